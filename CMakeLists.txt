@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.22)
+project(blockrun VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BLOCKRUN_TESTS "Build the tests" ON)
+option(BLOCKRUN_BENCHMARKS "Build the benchmarks" ON)
+option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+
+if(BLOCKRUN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(muparser REQUIRED)
+
+include(GNUInstallDirs)
+
+# Every library source sits next to its header; the include root is the repository root
+# ("engine/block.hpp", "blocks/math/gain.hpp"), and the same layout is installed under
+# include/blockrun/.
+function(blockrun_library target)
+  cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
+  set(sources)
+  foreach(dir IN LISTS ARG_DIRS)
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  add_library(${target} STATIC ${sources})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  target_link_libraries(${target} PUBLIC ${ARG_LINK})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${target})
+endfunction()
+
+# The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
+blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser)
+# The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
+blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
+# The block library, a folder per family.
+file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
+list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")
+add_library(blockrun_blocks STATIC ${BLOCK_SOURCES})
+target_include_directories(blockrun_blocks PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
+target_compile_options(blockrun_blocks PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot)
+set_target_properties(blockrun_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(blockrun tools/blockrun.cpp)
+target_link_libraries(blockrun PRIVATE blockrun_blocks)
+target_compile_options(blockrun PRIVATE -Wall -Wextra -Wpedantic)
+
+if(BLOCKRUN_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BLOCKRUN_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(cmake/install.cmake)

@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+
+file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+foreach(source IN LISTS BENCHMARK_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE blockrun_blocks benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,130 @@
+#include "engine/error.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <numeric>
+
+namespace blockrun {
+
+std::string Where::str() const {
+  std::string out;
+  if (!file.empty()) {
+    out += file;
+    if (line > 0) {
+      out += ":" + std::to_string(line);
+      if (column > 0) out += ":" + std::to_string(column);
+    }
+    out += ": ";
+  }
+  if (!block.empty()) {
+    out += "block '" + block + "'";
+    if (!type.empty()) out += " (" + type + ")";
+    out += ": ";
+  } else if (!field.empty()) {
+    out += field + ": ";
+  }
+  if (!port.empty()) out += "port '" + port + "': ";
+  if (!parameter.empty()) out += "parameter '" + parameter + "': ";
+  return out;
+}
+
+Error::Error(std::string message, Where where, std::string hint, Kind kind)
+    : std::runtime_error(compose(message, where, hint)),
+      message_(std::move(message)),
+      where_(std::move(where)),
+      hint_(std::move(hint)),
+      kind_(kind) {}
+
+std::string Error::compose(const std::string& message, const Where& where, const std::string& hint) {
+  std::string out = where.str() + message;
+  if (!hint.empty()) out += " (" + hint + ")";
+  return out;
+}
+
+Error Error::with_file(std::string file, int line, int column) const {
+  Where w = where_;
+  if (w.file.empty()) {
+    w.file = std::move(file);
+    w.line = line;
+    w.column = column;
+  }
+  return Error(message_, w, hint_, kind_);
+}
+
+Error Error::with_block(std::string block, std::string type) const {
+  Where w = where_;
+  if (w.block.empty()) {
+    w.block = std::move(block);
+    w.type = std::move(type);
+  }
+  return Error(message_, w, hint_, kind_);
+}
+
+Error Error::with_where(const Where& outer) const {
+  Where w = where_;
+  if (w.file.empty()) {
+    w.file = outer.file;
+    w.line = outer.line;
+    w.column = outer.column;
+  }
+  if (w.block.empty()) w.block = outer.block, w.type = outer.type;
+  if (w.port.empty()) w.port = outer.port;
+  if (w.parameter.empty()) w.parameter = outer.parameter;
+  if (w.field.empty()) w.field = outer.field;
+  return Error(message_, w, hint_, kind_);
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  std::iota(row.begin(), row.end(), std::size_t{0});
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string nearest(std::string_view word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (const auto& candidate : candidates) {
+    const std::size_t d = edit_distance(word, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  // A typo: at most a third of the longer word wrong (and at least one letter allowed).
+  const std::size_t allowed = std::max<std::size_t>(1, std::max(word.size(), best.size()) / 3);
+  if (best.empty() || best_distance > allowed) return {};
+  return best;
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string near = nearest(word, candidates);
+  if (!near.empty()) return "did you mean '" + near + "'?";
+  if (candidates.empty()) return {};
+  if (candidates.size() > 12) {
+    std::vector<std::string> first(candidates.begin(), candidates.begin() + 12);
+    return "expected one of: " + join(first) + ", ...";
+  }
+  return "expected one of: " + join(candidates);
+}
+
+std::string join(const std::vector<std::string>& items, std::string_view separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+}  // namespace blockrun

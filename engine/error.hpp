@@ -1,0 +1,68 @@
+// The one error type of blockrun: what went wrong, where, and what was probably meant.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace blockrun {
+
+// Where something is: any field may be empty. Printed compiler-style:
+//   diagram.json:12:5: block 'err' (Sum): input 'in2': <message>
+struct Where {
+  std::string file;       // the diagram or data file
+  int line = 0;           // 1-based; 0 = unknown
+  int column = 0;         // 1-based; 0 = unknown
+  std::string block;      // the block's path, "jac/inv"
+  std::string type;       // the block's type, "Sum"
+  std::string port;       // "in2"
+  std::string parameter;  // "signs"
+  std::string field;      // a JSON path or another field name, when no block applies
+
+  std::string str() const;  // "file:line:col: block 'b' (T): port 'p': parameter 'x'"
+};
+
+// Thrown for every refusal (exit 2) and every run-time failure (exit 1).
+class Error : public std::runtime_error {
+ public:
+  enum class Kind { Refused, RunFailed };
+
+  Error(std::string message, Where where = {}, std::string hint = {}, Kind kind = Kind::Refused);
+
+  const std::string& message() const { return message_; }
+  const Where& where() const { return where_; }
+  const std::string& hint() const { return hint_; }
+  Kind kind() const { return kind_; }
+
+  // Copies with more context filled in where it is still empty (used as an error travels up).
+  Error with_file(std::string file, int line = 0, int column = 0) const;
+  Error with_block(std::string block, std::string type) const;
+  Error with_where(const Where& outer) const;  // fills every empty field from outer
+
+ private:
+  static std::string compose(const std::string& message, const Where& where, const std::string& hint);
+  std::string message_;
+  Where where_;
+  std::string hint_;
+  Kind kind_;
+};
+
+// The run-time failure of a block at a step (exit status 1).
+inline Error run_error(std::string message, Where where = {}) {
+  return Error(std::move(message), std::move(where), {}, Error::Kind::RunFailed);
+}
+
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+// The candidate nearest to `word` if it is near enough to be a likely typo, else "".
+std::string nearest(std::string_view word, const std::vector<std::string>& candidates);
+
+// "did you mean 'x'?" or, when nothing is near, "expected one of: a, b, c" (empty if no candidates).
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
+// "a, b, c"
+std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
+
+}  // namespace blockrun

@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per area, each globbing its folder, so areas build (and fail) apart.
+function(blockrun_test_program target)
+  cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
+  set(sources)
+  foreach(dir IN LISTS ARG_DIRS)
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${target} PRIVATE
+    BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BLOCKRUN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Orocos KDL is the independent reference for kinematics and dynamics: a test-only dependency.
+find_package(orocos_kdl QUIET)
+set(KDL_LINK)
+if(orocos_kdl_FOUND)
+  set(KDL_LINK ${orocos_kdl_LIBRARIES})
+  include_directories(${orocos_kdl_INCLUDE_DIRS})
+endif()
+
+blockrun_test_program(robot_model_tests DIRS robotics/model LINK blockrun_robot ${KDL_LINK})
+blockrun_test_program(dynamics_tests DIRS dynamics LINK blockrun_robot ${KDL_LINK})
+blockrun_test_program(engine_tests DIRS engine LINK blockrun_blocks)
+blockrun_test_program(blocks_tests DIRS blocks LINK blockrun_blocks)
+blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks)
