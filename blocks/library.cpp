@@ -1,0 +1,20 @@
+#include "blocks/library.hpp"
+
+namespace blockrun {
+
+void add_standard_blocks(Registry& registry) {
+  add_source_blocks(registry);
+  add_math_blocks(registry);
+  add_discrete_blocks(registry);
+  add_sink_blocks(registry);
+  add_structure_blocks(registry);
+  add_robotics_blocks(registry);
+}
+
+Registry standard_registry() {
+  Registry registry;
+  add_standard_blocks(registry);
+  return registry;
+}
+
+}  // namespace blockrun

@@ -1,0 +1,7 @@
+#include "blocks/library.hpp"
+
+namespace blockrun {
+
+void add_discrete_blocks(Registry& /*registry*/) {}
+
+}  // namespace blockrun

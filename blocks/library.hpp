@@ -1,0 +1,20 @@
+// The standard block library (spec section 4), a folder per family.
+#pragma once
+
+#include "engine/registry.hpp"
+
+namespace blockrun {
+
+void add_source_blocks(Registry& registry);     // blocks/sources/sources.cpp
+void add_math_blocks(Registry& registry);       // blocks/math/math.cpp
+void add_discrete_blocks(Registry& registry);   // blocks/discrete/discrete.cpp
+void add_sink_blocks(Registry& registry);       // blocks/sinks/sinks.cpp
+void add_structure_blocks(Registry& registry);  // blocks/structure/structure.cpp
+void add_robotics_blocks(Registry& registry);   // blocks/robotics/robotics.cpp
+
+// Every family above.
+void add_standard_blocks(Registry& registry);
+// A registry holding the standard library.
+Registry standard_registry();
+
+}  // namespace blockrun

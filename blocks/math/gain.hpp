@@ -1,0 +1,27 @@
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// Gain (in -> out), spec 4.2:
+//   elementwise:  y = K .* u   (a scalar K or u is expanded to the other's size)
+//   matrix:       y = K * u
+//   matrix_right: y = u * K
+class Gain final : public Block {
+ public:
+  static BlockInfo info();
+  explicit Gain(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void output(const Step&) override;
+
+ private:
+  enum class Multiplication { Elementwise, Matrix, MatrixRight };
+  Eigen::MatrixXd gain_;
+  Multiplication multiplication_;
+  bool scalar_gain_;
+};
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,124 @@
+#include "engine/params.hpp"
+
+#include <filesystem>
+
+namespace blockrun {
+
+std::string to_string(ParamKind kind) {
+  switch (kind) {
+    case ParamKind::Number: return "number";
+    case ParamKind::Vector: return "vector";
+    case ParamKind::Matrix: return "matrix";
+    case ParamKind::Integer: return "integer";
+    case ParamKind::Bool: return "bool";
+    case ParamKind::String: return "string";
+    case ParamKind::Choice: return "choice";
+    case ParamKind::StringList: return "list of strings";
+    case ParamKind::Robot: return "robot";
+    case ParamKind::Json: return "json";
+  }
+  return "?";
+}
+
+namespace {
+ParamSpec make_spec(std::string name, ParamKind kind, std::optional<Json> default_value, std::string doc) {
+  ParamSpec spec;
+  spec.name = std::move(name);
+  spec.kind = kind;
+  spec.default_value = std::move(default_value);
+  spec.doc = std::move(doc);
+  return spec;
+}
+std::optional<Json> or_required(Json value) {
+  if (value.is_null()) return std::nullopt;
+  return value;
+}
+}  // namespace
+
+ParamSpec ParamSpec::number(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::Number, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::vector(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::Vector, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::matrix(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::Matrix, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::integer(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::Integer, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::boolean(std::string name, bool d, std::string doc) { return make_spec(std::move(name), ParamKind::Bool, Json(d), std::move(doc)); }
+ParamSpec ParamSpec::string(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::String, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::strings(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::StringList, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::robot(std::string name, std::string doc) { return make_spec(std::move(name), ParamKind::Robot, std::nullopt, std::move(doc)); }
+ParamSpec ParamSpec::json(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::Json, or_required(std::move(d)), std::move(doc)); }
+ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, std::string d, std::string doc) {
+  ParamSpec spec = make_spec(std::move(name), ParamKind::Choice, Json(std::move(d)), std::move(doc));
+  spec.choices = std::move(choices);
+  return spec;
+}
+
+Params::Params(std::string block, std::string type, Where where)
+    : block_(std::move(block)), type_(std::move(type)), where_(std::move(where)) {
+  where_.block = block_;
+  where_.type = type_;
+}
+
+bool Params::has(const std::string& name) const { return entries_.count(name) > 0; }
+bool Params::given(const std::string& name) const {
+  auto it = entries_.find(name);
+  return it != entries_.end() && it->second.given;
+}
+
+const Params::Entry& Params::entry(const std::string& name) const {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) throw error(name, "has no value and no default");
+  return it->second;
+}
+
+template <class T>
+const T& Params::get(const std::string& name, const char* what) const {
+  const Entry& e = entry(name);
+  if (const T* value = std::get_if<T>(&e.value)) return *value;
+  throw error(name, std::string("is not ") + what + " (the block read it as one; a bug in the block's declaration)");
+}
+
+const Eigen::MatrixXd& Params::matrix(const std::string& name) const { return get<Eigen::MatrixXd>(name, "a number"); }
+
+double Params::number(const std::string& name) const {
+  const Eigen::MatrixXd& m = matrix(name);
+  if (m.size() != 1) throw error(name, "must be a scalar, not " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  return m(0, 0);
+}
+
+Eigen::VectorXd Params::vector(const std::string& name) const {
+  const Eigen::MatrixXd& m = matrix(name);
+  if (m.cols() != 1) throw error(name, "must be a vector (a JSON array of numbers), not a matrix");
+  return m.col(0);
+}
+
+long Params::integer(const std::string& name) const { return get<long>(name, "an integer"); }
+bool Params::boolean(const std::string& name) const { return get<bool>(name, "a bool"); }
+const std::string& Params::string(const std::string& name) const { return get<std::string>(name, "a string"); }
+const std::vector<std::string>& Params::strings(const std::string& name) const { return get<std::vector<std::string>>(name, "a list of strings"); }
+const RobotRef& Params::robot(const std::string& name) const { return get<RobotRef>(name, "a robot"); }
+const Json& Params::json(const std::string& name) const { return get<Json>(name, "JSON"); }
+
+Error Params::error(const std::string& name, std::string message, std::string hint) const {
+  Where w = where_;
+  auto it = entries_.find(name);
+  if (it != entries_.end() && it->second.where.line > 0) {
+    w.line = it->second.where.line;
+    w.column = it->second.where.column;
+  }
+  w.parameter = name;
+  return Error(std::move(message), w, std::move(hint));
+}
+
+Error Params::block_error(std::string message, std::string hint) const {
+  return Error(std::move(message), where_, std::move(hint));
+}
+
+std::string Params::resolve_path(const std::string& path) const {
+  std::filesystem::path p(path);
+  if (p.is_absolute() || base_dir_.empty()) return p.lexically_normal().string();
+  return (std::filesystem::path(base_dir_) / p).lexically_normal().string();
+}
+
+void Params::set(const std::string& name, Value value, bool given, Where where) {
+  entries_[name] = Entry{std::move(value), given, std::move(where)};
+}
+
+}  // namespace blockrun

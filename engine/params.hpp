@@ -1,0 +1,126 @@
+// Block parameters: what a block type declares (ParamSpec) and what a block instance receives
+// once the diagram's values, `$NAME`s and expressions are resolved (Params).
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/error.hpp"
+
+namespace blockrun {
+
+using Json = nlohmann::ordered_json;
+
+enum class ParamKind {
+  Number,      // a scalar
+  Vector,      // a column vector (a scalar is a 1-vector)
+  Matrix,      // a scalar, a vector (array) or a matrix (array of arrays, row by row)
+  Integer,     // a whole number
+  Bool,        // true / false
+  String,      // any string
+  Choice,      // one string of a fixed set
+  StringList,  // an array of strings
+  Robot,       // the name of a robot of the diagram (looked up outwards through subsystems)
+  Json,        // raw JSON, interpreted by the block (Subsystem's diagram and parameters)
+};
+
+std::string to_string(ParamKind kind);
+
+// One parameter a block type declares: name, kind, default, one-line doc. The same declaration
+// feeds the engine, `--describe`, `--schema` and the error messages.
+struct ParamSpec {
+  std::string name;
+  ParamKind kind = ParamKind::Number;
+  std::optional<Json> default_value;  // none: required, unless `optional`
+  std::string doc;
+  std::vector<std::string> choices;   // for Choice
+  bool allow_inf = false;             // only limits take "inf"
+  bool optional = false;              // may be left out, with no default (a limit that is no limit)
+
+  static ParamSpec number(std::string name, Json default_value, std::string doc);
+  static ParamSpec vector(std::string name, Json default_value, std::string doc);
+  static ParamSpec matrix(std::string name, Json default_value, std::string doc);
+  static ParamSpec integer(std::string name, Json default_value, std::string doc);
+  static ParamSpec boolean(std::string name, bool default_value, std::string doc);
+  static ParamSpec string(std::string name, Json default_value, std::string doc);
+  static ParamSpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
+                          std::string doc);
+  static ParamSpec strings(std::string name, Json default_value, std::string doc);
+  static ParamSpec robot(std::string name, std::string doc);
+  static ParamSpec json(std::string name, Json default_value, std::string doc);
+
+  ParamSpec& required() { default_value.reset(); optional = false; return *this; }
+  ParamSpec& may_be_absent() { default_value.reset(); optional = true; return *this; }
+  ParamSpec& limit() { allow_inf = true; return *this; }
+};
+
+// A robot named by a block, as the diagram gives it: the robotics library turns it into a model.
+struct RobotRef {
+  std::string name;
+  Json definition;      // the robot's JSON object
+  std::string source;   // where it was defined, for messages: a file, or "diagram.json: robots.scara"
+};
+
+// The values a block instance receives, resolved and typed. Every getter throws an Error that
+// names the block and the parameter if the parameter has no value.
+class Params {
+ public:
+  using Value = std::variant<Eigen::MatrixXd, long, bool, std::string, std::vector<std::string>,
+                             RobotRef, Json>;
+
+  Params() = default;
+  Params(std::string block, std::string type, Where where);
+
+  bool has(const std::string& name) const;    // given, or has a default
+  bool given(const std::string& name) const;  // written in the diagram
+
+  const Eigen::MatrixXd& matrix(const std::string& name) const;
+  double number(const std::string& name) const;
+  Eigen::VectorXd vector(const std::string& name) const;
+  long integer(const std::string& name) const;
+  bool boolean(const std::string& name) const;
+  const std::string& string(const std::string& name) const;
+  const std::vector<std::string>& strings(const std::string& name) const;
+  const RobotRef& robot(const std::string& name) const;
+  const Json& json(const std::string& name) const;
+
+  // An error located at the parameter (file, line, block, parameter).
+  Error error(const std::string& name, std::string message, std::string hint = {}) const;
+  // An error located at the block.
+  Error block_error(std::string message, std::string hint = {}) const;
+
+  // A path written in the diagram, resolved against the diagram file's folder.
+  std::string resolve_path(const std::string& path) const;
+
+  const std::string& block() const { return block_; }
+  const std::string& type() const { return type_; }
+  const Where& where() const { return where_; }
+
+  // Filled by the engine while it resolves a block's parameters.
+  void set(const std::string& name, Value value, bool given, Where where);
+  void set_base_dir(std::string dir) { base_dir_ = std::move(dir); }
+
+ private:
+  struct Entry {
+    Value value;
+    bool given = false;
+    Where where;
+  };
+  const Entry& entry(const std::string& name) const;
+  template <class T>
+  const T& get(const std::string& name, const char* what) const;
+
+  std::string block_;
+  std::string type_;
+  Where where_;
+  std::string base_dir_;
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace blockrun

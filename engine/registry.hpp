@@ -1,0 +1,69 @@
+// The registry of block types. The standard library fills one (blocks/library.hpp); a program
+// embedding the engine adds its own types the same way.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/block.hpp"
+#include "engine/params.hpp"
+
+namespace blockrun {
+
+// Subsystem, Inport and Outport are structure, not equations: the engine flattens them away.
+enum class StructureRole { None, Subsystem, Inport, Outport };
+
+struct PortDoc {
+  std::string name;  // "in", or a rule such as "in1..inN"
+  std::string doc;
+};
+
+// Everything known about a block type before any instance exists: the one declaration that the
+// engine, `--describe`, `--schema` and the error messages read.
+struct BlockInfo {
+  std::string type;
+  std::string family;  // sources, math, discrete, sinks, robotics, structure, or a user's own
+  std::string doc;     // one paragraph, with the equations
+  std::vector<ParamSpec> params;
+  std::vector<PortDoc> inputs;
+  std::vector<PortDoc> outputs;
+  StructureRole role = StructureRole::None;
+  std::function<std::unique_ptr<Block>(const Params&)> make;
+
+  BlockInfo(std::string type, std::string family, std::string doc)
+      : type(std::move(type)), family(std::move(family)), doc(std::move(doc)) {}
+  BlockInfo& param(ParamSpec spec) { params.push_back(std::move(spec)); return *this; }
+  BlockInfo& input(std::string name, std::string doc) { inputs.push_back({std::move(name), std::move(doc)}); return *this; }
+  BlockInfo& output(std::string name, std::string doc) { outputs.push_back({std::move(name), std::move(doc)}); return *this; }
+  BlockInfo& structure(StructureRole r) { role = r; return *this; }
+
+  const ParamSpec* find_param(const std::string& name) const;
+  std::vector<std::string> param_names() const;
+};
+
+class Registry {
+ public:
+  // Adds a block type; refuses a type name that is already taken.
+  void add(BlockInfo info);
+  // Adds a block class B that has `static BlockInfo info()` and a constructor B(const Params&).
+  template <class B>
+  void add() {
+    BlockInfo info = B::info();
+    info.make = [](const Params& params) -> std::unique_ptr<Block> { return std::make_unique<B>(params); };
+    add(std::move(info));
+  }
+
+  const BlockInfo* find(const std::string& type) const;
+  // The type, or an Error with the nearest name ("did you mean 'Gain'?").
+  const BlockInfo& get(const std::string& type) const;
+  // Type names in the order they were added.
+  std::vector<std::string> types() const;
+  const std::vector<BlockInfo>& all() const { return infos_; }
+
+ private:
+  std::vector<BlockInfo> infos_;
+};
+
+}  // namespace blockrun

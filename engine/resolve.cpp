@@ -1,0 +1,117 @@
+#include "engine/resolve.hpp"
+
+#include <cmath>
+
+namespace blockrun {
+
+Params::Value convert_param(const ParamSpec& spec, const Json& written, const ResolveContext& context) {
+  static const ParameterScope no_parameters;
+  const ParameterScope& scope = context.scope ? *context.scope : no_parameters;
+  std::string ref;
+  const Json value = is_reference(written, &ref) ? scope.value(ref) : written;
+  const std::string via = ref.empty() ? "" : " (from $" + ref + ")";
+
+  switch (spec.kind) {
+    case ParamKind::Number:
+    case ParamKind::Vector:
+    case ParamKind::Matrix: {
+      if (value.is_boolean() || value.is_object() || value.is_null())
+        throw Error(std::string("expected a number, found ") + value.type_name() + via);
+      Eigen::MatrixXd m = json_to_matrix(value, scope, spec.allow_inf);
+      if (spec.kind == ParamKind::Number && m.size() != 1)
+        throw Error("expected a scalar, found a " + Size::of(m).str() + " value" + via);
+      if (spec.kind == ParamKind::Vector && m.cols() != 1)
+        throw Error("expected a vector (an array of numbers), found a " + Size::of(m).str() + " matrix" + via);
+      return m;
+    }
+    case ParamKind::Integer: {
+      if (!value.is_number() && !value.is_string())
+        throw Error(std::string("expected a whole number, found ") + value.type_name() + via);
+      const double x = json_to_matrix(value, scope, false)(0, 0);
+      if (x != std::floor(x)) throw Error("expected a whole number, found " + value.dump() + via);
+      return static_cast<long>(x);
+    }
+    case ParamKind::Bool:
+      if (!value.is_boolean()) throw Error(std::string("expected true or false, found ") + value.dump() + via);
+      return value.get<bool>();
+    case ParamKind::String:
+      if (!value.is_string()) throw Error(std::string("expected a string, found ") + value.type_name() + via);
+      return value.get<std::string>();
+    case ParamKind::Choice: {
+      if (!value.is_string())
+        throw Error(std::string("expected one of: ") + join(spec.choices) + "; found " + value.dump() + via);
+      const std::string s = value.get<std::string>();
+      for (const auto& c : spec.choices)
+        if (c == s) return s;
+      throw Error("'" + s + "' is not a choice" + via, {}, did_you_mean(s, spec.choices));
+    }
+    case ParamKind::StringList: {
+      if (value.is_string()) return std::vector<std::string>{value.get<std::string>()};
+      if (!value.is_array()) throw Error(std::string("expected an array of strings, found ") + value.type_name() + via);
+      std::vector<std::string> out;
+      for (const auto& e : value) {
+        if (!e.is_string()) throw Error("expected an array of strings, found an element " + e.dump() + via);
+        out.push_back(e.get<std::string>());
+      }
+      return out;
+    }
+    case ParamKind::Robot: {
+      if (!value.is_string()) throw Error(std::string("expected the name of a robot, found ") + value.type_name());
+      if (!context.robot) throw Error("no robots are known here");
+      return context.robot(value.get<std::string>());
+    }
+    case ParamKind::Json:
+      return written;
+  }
+  throw Error("unsupported parameter kind");
+}
+
+Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
+                      const Where& block_where, const ResolveContext& context) {
+  Params params(block_path, info.type, block_where);
+  params.set_base_dir(context.base_dir);
+  auto located = [&](const std::string& name) {
+    Where w = context.locate ? context.locate(name) : Where{};
+    w.file = w.file.empty() ? block_where.file : w.file;
+    w.block = block_path;
+    w.type = info.type;
+    w.parameter = name;
+    return w;
+  };
+
+  if (!given.is_null() && !given.is_object()) {
+    Where w = block_where;
+    w.field = "params";
+    throw Error("'params' must be an object of name: value", w);
+  }
+  if (given.is_object()) {
+    for (const auto& [name, value] : given.items()) {
+      const ParamSpec* spec = info.find_param(name);
+      if (!spec) {
+        Where w = located(name);
+        throw Error("unknown parameter '" + name + "' for " + info.type, w, did_you_mean(name, info.param_names()));
+      }
+    }
+  }
+  for (const ParamSpec& spec : info.params) {
+    const bool is_given = given.is_object() && given.contains(spec.name);
+    if (!is_given && !spec.default_value) {
+      if (spec.optional) continue;
+      throw Error("missing parameter '" + spec.name + "' (" + spec.doc + ")", block_where);
+    }
+    const Json& value = is_given ? given.at(spec.name) : *spec.default_value;
+    Where w = is_given ? located(spec.name) : block_where;
+    try {
+      ResolveContext ctx = context;
+      if (!is_given) ctx.scope = nullptr;  // defaults name no parameters
+      params.set(spec.name, convert_param(spec, value, ctx), is_given, w);
+    } catch (const Error& e) {
+      Where here = w;
+      here.parameter = spec.name;
+      throw e.with_where(here);
+    }
+  }
+  return params;
+}
+
+}  // namespace blockrun

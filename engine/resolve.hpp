@@ -1,0 +1,30 @@
+// From a block's `params` as written to the typed values its constructor reads.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "engine/params.hpp"
+#include "engine/registry.hpp"
+#include "engine/scope.hpp"
+
+namespace blockrun {
+
+struct ResolveContext {
+  const ParameterScope* scope = nullptr;
+  // The robot a block names, looked up outwards through the enclosing diagrams.
+  std::function<RobotRef(const std::string& name)> robot;
+  // Where a parameter's value is written (file, line, column), for messages.
+  std::function<Where(const std::string& param)> locate;
+  std::string base_dir;  // the diagram file's folder
+};
+
+// Checks every given parameter against the type's declaration (unknown names are refused with
+// the nearest one), fills defaults, and converts each value to its kind.
+Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
+                      const Where& block_where, const ResolveContext& context);
+
+// Converts one value to a spec's kind (used for parameters and for their defaults).
+Params::Value convert_param(const ParamSpec& spec, const Json& value, const ResolveContext& context);
+
+}  // namespace blockrun

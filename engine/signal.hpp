@@ -1,0 +1,26 @@
+// Signals: every port carries a real matrix of doubles whose size is fixed before the first step
+// (spec section 2). Values live in one arena allocated at compile time; blocks see them through
+// Eigen::Map views, so stepping never allocates.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace blockrun {
+
+struct Size {
+  int rows = 0;
+  int cols = 0;
+
+  bool operator==(const Size&) const = default;
+  bool is_scalar() const { return rows == 1 && cols == 1; }
+  bool is_vector() const { return cols == 1; }
+  int count() const { return rows * cols; }
+  std::string str() const { return std::to_string(rows) + "x" + std::to_string(cols); }
+  static Size of(const Eigen::MatrixXd& m) { return {static_cast<int>(m.rows()), static_cast<int>(m.cols())}; }
+};
+
+using Signal = Eigen::Map<Eigen::MatrixXd>;              // an output, written by its block
+using ConstSignal = Eigen::Map<const Eigen::MatrixXd>;   // an input, read-only
+
+}  // namespace blockrun
