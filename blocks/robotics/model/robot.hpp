@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/expression.hpp"
+
 namespace blockrun::robot {
 
 enum class Convention { Standard, Modified };
@@ -44,10 +46,14 @@ struct Robot {
 // Builds a robot from its JSON object (spec section 5). `source` names where it came from (a
 // file path, or "diagram.json: robots.scara") for error messages. Refuses (throws
 // blockrun::Error naming robot, joint and field) anything that does not make sense.
+// The robot's name is `name` (the name the diagram gives it) or, if that is empty, the file's
+// optional "name". Numbers may be expressions ("-pi/2"); `scope` gives their `$NAME`s (none in a
+// robot file). Every location is in Where::field: "robot 'scara', joint 3, field 'limits'".
+// Joint limits are limits of q (not of theta or d); "inf"/"-inf" is accepted there only.
 Robot robot_from_json(const nlohmann::ordered_json& definition, const std::string& name,
-                      const std::string& source);
+                      const std::string& source, const ExpressionScope& scope = empty_scope());
 
-// Reads a robot file.
+// Reads a robot file. An empty `name` takes the file's "name", else the file's stem.
 Robot robot_from_file(const std::string& path, const std::string& name);
 
 }  // namespace blockrun::robot

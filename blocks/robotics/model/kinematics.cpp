@@ -1,0 +1,361 @@
+#include "blocks/robotics/model/kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/error.hpp"
+
+namespace blockrun::robot {
+
+namespace {
+
+const std::vector<std::string> kTaskNames = {"x", "y", "z", "phi"};
+const std::vector<std::string> kObjectiveNames = {"joint_limits", "manipulability"};
+
+// How far from exact a multiple of pi or a unit axis may be (rounding in "pi/2" and the like).
+constexpr double kAxisTolerance = 1e-9;
+
+std::string number_text(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+std::string robot_label(const Robot& robot) { return "robot '" + robot.name + "'"; }
+
+// A programming error of the caller (a block handing matrices of the wrong size).
+void require_size(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
+                  Eigen::Index want_cols) {
+  if (rows == want_rows && cols == want_cols) return;
+  throw std::invalid_argument(std::string(what) + " is " + std::to_string(rows) + "x" + std::to_string(cols) +
+                              ", expected " + std::to_string(want_rows) + "x" + std::to_string(want_cols));
+}
+
+bool is_multiple_of_pi(double angle) { return std::abs(std::sin(angle)) < kAxisTolerance; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Task coordinates
+
+Task default_task() { return {TaskCoordinate::X, TaskCoordinate::Y, TaskCoordinate::Z}; }
+
+std::string task_name(TaskCoordinate coordinate) { return kTaskNames[static_cast<int>(coordinate)]; }
+
+Task task_from_names(const std::vector<std::string>& names) {
+  if (names.empty()) throw Error("the task list is empty", {}, "list task coordinates from: " + join(kTaskNames));
+  Task task;
+  for (const std::string& name : names) {
+    const auto found = std::find(kTaskNames.begin(), kTaskNames.end(), name);
+    if (found == kTaskNames.end())
+      throw Error("unknown task coordinate '" + name + "'", {}, did_you_mean(name, kTaskNames));
+    const auto coordinate = static_cast<TaskCoordinate>(found - kTaskNames.begin());
+    if (std::find(task.begin(), task.end(), coordinate) != task.end())
+      throw Error("task coordinate '" + name + "' is listed twice", {}, "list each coordinate once");
+    task.push_back(coordinate);
+  }
+  return task;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Joints
+
+double joint_theta(const Joint& joint, double q) {
+  return joint.type == JointType::Revolute ? joint.scale * q + joint.offset : joint.theta;
+}
+
+double joint_d(const Joint& joint, double q) {
+  return joint.type == JointType::Prismatic ? joint.scale * q + joint.offset : joint.d;
+}
+
+Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, double q) {
+  const double theta = joint_theta(joint, q), d = joint_d(joint, q), a = joint.a;
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double ca = std::cos(joint.alpha), sa = std::sin(joint.alpha);
+  Eigen::Isometry3d A;
+  Eigen::Matrix4d& m = A.matrix();
+  if (convention == Convention::Standard) {
+    m << ct, -st * ca, st * sa, a * ct,
+         st, ct * ca, -ct * sa, a * st,
+         0, sa, ca, d,
+         0, 0, 0, 1;
+  } else {
+    m << ct, -st, 0, a,
+         st * ca, ct * ca, -sa, -sa * d,
+         st * sa, ct * sa, ca, ca * d,
+         0, 0, 0, 1;
+  }
+  return A;
+}
+
+Eigen::Isometry3d forward_kinematics(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  require_size("q", q.rows(), q.cols(), robot.dof(), 1);
+  Eigen::Isometry3d T = robot.base;
+  for (int i = 0; i < robot.dof(); ++i) T = T * joint_transform(robot.joints[i], robot.convention, q(i));
+  return T * robot.tool;
+}
+
+std::string why_phi_is_undefined(const Robot& robot) {
+  const std::string reason =
+      "phi (the rotation about the base z axis) is defined only for arms whose joint axes all stay "
+      "parallel to the base z axis (every alpha a multiple of pi, a base that keeps z, as a SCARA or a "
+      "planar arm): ";
+  if (std::abs(std::abs(robot.base.linear()(2, 2)) - 1) > kAxisTolerance)
+    return reason + robot_label(robot) + " has a base that tilts the z axis";
+  for (int i = 0; i < robot.dof(); ++i)
+    if (!is_multiple_of_pi(robot.joints[i].alpha))
+      return reason + robot_label(robot) + ", joint " + std::to_string(i + 1) + " has alpha = " +
+             number_text(robot.joints[i].alpha);
+  return "";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Kinematics
+
+Kinematics::Kinematics(Robot robot, Task task)
+    : robot_(std::move(robot)),
+      task_(std::move(task)),
+      frames_(robot_.dof() + 2, Eigen::Isometry3d::Identity()),
+      thetas_(robot_.dof(), 0.0),
+      phi_undefined_(why_phi_is_undefined(robot_)) {
+  const int n = robot_.dof();
+  if (n < 1 || n > kMaxJoints)
+    throw Error(robot_label(robot_) + " has " + std::to_string(n) + " joints", {},
+                "kinematics handles 1 to " + std::to_string(kMaxJoints) + " joints");
+  if (task_.empty() || task_size() > kMaxTaskRows)
+    throw Error("the task list has " + std::to_string(task_size()) + " coordinates", {},
+                "list 1 to 4 of: " + join(kTaskNames));
+  const bool wants_phi = std::find(task_.begin(), task_.end(), TaskCoordinate::Phi) != task_.end();
+  if (wants_phi && !phi_undefined_.empty()) throw Error("task coordinate 'phi' is refused: " + phi_undefined_);
+
+  if (phi_undefined_.empty()) {
+    // The joint axes do not move: read their z components at q = 0.
+    update(Eigen::VectorXd::Zero(n));
+    for (int i = 0; i < n; ++i) {
+      const int axis_frame = robot_.convention == Convention::Standard ? i : i + 1;
+      axis_signs_.push_back(frames_[axis_frame].linear()(2, 2) > 0 ? 1.0 : -1.0);
+    }
+  }
+  jacobian_.resize(task_size(), n);
+  update(Eigen::VectorXd::Zero(n));
+}
+
+void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const int n = dof();
+  require_size("q", q.rows(), q.cols(), n, 1);
+  frames_[0] = robot_.base;
+  for (int i = 0; i < n; ++i) {
+    const Joint& joint = robot_.joints[i];
+    thetas_[i] = joint_theta(joint, q(i));
+    frames_[i + 1] = frames_[i] * joint_transform(joint, robot_.convention, q(i));
+  }
+  frames_[n + 1] = frames_[n] * robot_.tool;
+}
+
+double Kinematics::phi() const {
+  if (!phi_undefined_.empty()) throw Error(phi_undefined_);
+  double sum = 0;
+  for (int i = 0; i < dof(); ++i)
+    if (robot_.joints[i].type == JointType::Revolute) sum += axis_signs_[i] * thetas_[i];
+  return sum;
+}
+
+void Kinematics::task(Eigen::Ref<Eigen::VectorXd> x) const {
+  require_size("the task vector", x.rows(), x.cols(), task_size(), 1);
+  const Eigen::Vector3d p = pose().translation();
+  for (int r = 0; r < task_size(); ++r) {
+    const TaskCoordinate c = task_[r];
+    x(r) = c == TaskCoordinate::Phi ? phi() : p(static_cast<int>(c));
+  }
+}
+
+Twist Kinematics::joint_column(int i) const {
+  const Joint& joint = robot_.joints[i];
+  const Eigen::Isometry3d& axis_frame = frames_[robot_.convention == Convention::Standard ? i : i + 1];
+  const Eigen::Vector3d z = axis_frame.linear().col(2);
+  Twist column;
+  if (joint.type == JointType::Revolute) {
+    column.head<3>() = joint.scale * z.cross(pose().translation() - axis_frame.translation());
+    column.tail<3>() = joint.scale * z;
+  } else {
+    column.head<3>() = joint.scale * z;
+    column.tail<3>().setZero();
+  }
+  return column;
+}
+
+void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
+  require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
+  for (int i = 0; i < dof(); ++i) {
+    const Twist column = joint_column(i);
+    for (int r = 0; r < task_size(); ++r) {
+      const TaskCoordinate c = task_[r];
+      J(r, i) = c == TaskCoordinate::Phi ? column(5) : column(static_cast<int>(c));
+    }
+  }
+}
+
+void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
+  require_size("the geometric Jacobian", J.rows(), J.cols(), 6, dof());
+  for (int i = 0; i < dof(); ++i) J.col(i) = joint_column(i);
+}
+
+double Kinematics::manipulability() const {
+  jacobian(jacobian_);
+  return robot::manipulability(jacobian_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inverses
+
+double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J) {
+  if (J.rows() > kMaxTaskRows) throw std::invalid_argument("manipulability: J has more than 6 rows");
+  TaskSquareMatrix JJt(J.rows(), J.rows());
+  JJt.noalias() = J * J.transpose();
+  return std::sqrt(std::max(0.0, JJt.determinant()));
+}
+
+JacobianInverse::JacobianInverse(int rows, int cols, double damping)
+    : rows_(rows),
+      cols_(cols),
+      damping_(damping),
+      J_(rows, cols),
+      svd_(rows, cols, Eigen::ComputeThinU | Eigen::ComputeThinV),
+      JJt_(rows, rows),
+      llt_(rows) {
+  if (rows < 1 || rows > kMaxTaskRows || cols < 1 || cols > kMaxJoints)
+    throw Error("a " + std::to_string(rows) + "x" + std::to_string(cols) + " Jacobian is not supported", {},
+                "up to " + std::to_string(kMaxTaskRows) + " rows and " + std::to_string(kMaxJoints) + " columns");
+  if (!(damping >= 0) || !std::isfinite(damping))
+    throw Error("damping " + number_text(damping) + " is negative or not finite", {},
+                "damping lambda is >= 0 (0: the plain pseudo-inverse)");
+}
+
+void JacobianInverse::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, Eigen::Ref<Eigen::MatrixXd> Jinv) {
+  require_size("J", J.rows(), J.cols(), rows_, cols_);
+  require_size("the inverse", Jinv.rows(), Jinv.cols(), cols_, rows_);
+  J_ = J;
+  if (damping_ > 0)
+    damped_inverse(Jinv);
+  else
+    pseudo_inverse(Jinv);
+}
+
+// J^+ = sum over sigma_k > tol of v_k u_k^T / sigma_k, tol = max(m, n) * eps * sigma_max.
+void JacobianInverse::pseudo_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv) {
+  svd_.compute(J_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sigma = svd_.singularValues();
+  const double tolerance = std::max(rows_, cols_) * std::numeric_limits<double>::epsilon() * sigma(0);
+  Jinv.setZero();
+  for (Eigen::Index k = 0; k < sigma.size() && sigma(k) > tolerance; ++k)
+    Jinv.noalias() += (svd_.matrixV().col(k) / sigma(k)) * svd_.matrixU().col(k).transpose();
+}
+
+// J^T (J J^T + lambda^2 I)^-1 = ((J J^T + lambda^2 I)^-1 J)^T, the matrix being symmetric positive definite.
+void JacobianInverse::damped_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv) {
+  JJt_.noalias() = J_ * J_.transpose();
+  JJt_.diagonal().array() += damping_ * damping_;
+  llt_.compute(JJt_);
+  llt_.solveInPlace(J_);
+  Jinv = J_.transpose();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Null space
+
+Objective objective_from_name(const std::string& name) {
+  const auto found = std::find(kObjectiveNames.begin(), kObjectiveNames.end(), name);
+  if (found == kObjectiveNames.end())
+    throw Error("unknown objective '" + name + "'", {}, did_you_mean(name, kObjectiveNames));
+  return static_cast<Objective>(found - kObjectiveNames.begin());
+}
+
+NullSpace::NullSpace(const Robot& robot, Objective objective, double k0, Task task)
+    : objective_(objective),
+      k0_(k0),
+      n_(robot.dof()),
+      middle_(robot.dof()),
+      range_(robot.dof()),
+      kinematics_(robot, objective == Objective::Manipulability ? std::move(task) : default_task()),
+      J_(kinematics_.task_size(), robot.dof()),
+      q_(robot.dof()),
+      grad_(robot.dof()),
+      Jgrad_(kinematics_.task_size()) {
+  if (!(k0 >= 0) || !std::isfinite(k0))
+    throw Error("k0 " + number_text(k0) + " is negative or not finite", {}, "k0 >= 0; 0 turns the term off");
+  if (objective != Objective::JointLimits) return;
+  for (int i = 0; i < n_; ++i) {
+    const Joint& joint = robot.joints[i];
+    if (!std::isfinite(joint.q_min) || !std::isfinite(joint.q_max))
+      throw Error("objective 'joint_limits' needs finite limits, and " + robot_label(robot) + ", joint " +
+                      std::to_string(i + 1) + " has " +
+                      (joint.has_limits ? "limits [" + number_text(joint.q_min) + ", " + number_text(joint.q_max) + "]"
+                                        : std::string("no 'limits'")),
+                  {}, "give every joint finite 'limits' [min, max] in the robot, or use 'manipulability'");
+    if (!(joint.q_max > joint.q_min))
+      throw Error("objective 'joint_limits' needs a range of positive width, and " + robot_label(robot) +
+                      ", joint " + std::to_string(i + 1) + " has limits [" + number_text(joint.q_min) + ", " +
+                      number_text(joint.q_max) + "]",
+                  {}, "give every joint 'limits' [min, max] with min < max");
+    middle_(i) = (joint.q_min + joint.q_max) / 2;
+    range_(i) = joint.q_max - joint.q_min;
+  }
+}
+
+double NullSpace::manipulability_at(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  kinematics_.update(q);
+  kinematics_.jacobian(J_);
+  return manipulability(J_);
+}
+
+double NullSpace::value(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  require_size("q", q.rows(), q.cols(), n_, 1);
+  if (objective_ == Objective::Manipulability) return manipulability_at(q);
+  return -((q - middle_).cwiseQuotient(range_)).squaredNorm() / (2.0 * n_);
+}
+
+void NullSpace::gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> grad) {
+  require_size("q", q.rows(), q.cols(), n_, 1);
+  require_size("the gradient", grad.rows(), grad.cols(), n_, 1);
+  if (objective_ == Objective::JointLimits) {
+    grad = -(q - middle_).cwiseQuotient(range_.cwiseProduct(range_)) / n_;
+    return;
+  }
+  constexpr double h = 1e-6;
+  q_ = q;
+  for (int i = 0; i < n_; ++i) {
+    q_(i) = q(i) + h;
+    const double above = manipulability_at(q_);
+    q_(i) = q(i) - h;
+    const double below = manipulability_at(q_);
+    q_(i) = q(i);
+    grad(i) = (above - below) / (2 * h);
+  }
+}
+
+double NullSpace::compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& J,
+                          const Eigen::Ref<const Eigen::MatrixXd>& Jpinv, Eigen::Ref<Eigen::VectorXd> qdot0) {
+  require_size("J", J.rows(), J.cols(), J.rows(), n_);
+  require_size("Jpinv", Jpinv.rows(), Jpinv.cols(), n_, J.rows());
+  require_size("qdot0", qdot0.rows(), qdot0.cols(), n_, 1);
+  if (J.rows() > kMaxTaskRows) throw std::invalid_argument("J has more than 6 rows");
+  const double w = value(q);
+  if (k0_ == 0) {
+    qdot0.setZero();
+    return w;
+  }
+  gradient(q, grad_);
+  grad_ *= k0_;
+  // (I - Jpinv J) g = g - Jpinv (J g)
+  Jgrad_.resize(J.rows());
+  Jgrad_.noalias() = J * grad_;
+  qdot0 = grad_;
+  qdot0.noalias() -= Jpinv * Jgrad_;
+  return w;
+}
+
+}  // namespace blockrun::robot

@@ -1,0 +1,216 @@
+// Kinematics of a serial DH robot (spec sections 4.5 and 5): joint transforms, forward
+// kinematics, task coordinates, analytic and geometric Jacobians, their (damped) pseudo-inverse,
+// manipulability and the null-space term of redundancy resolution.
+//
+// Built for blocks that run every step: each object is set up once (sizes checked, refusals
+// thrown there) and its per-step methods never allocate on the heap. Inputs are taken as
+// Eigen::Ref (an engine Signal, a VectorXd or a block binds without a copy) and outputs are written
+// into preallocated matrices of the right size.
+//
+// Frames, "base frame": the world frame in which the robot's `base` transform is given; every pose
+// and Jacobian below is expressed in it, and the end effector includes the `tool` transform.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <string>
+#include <vector>
+
+#include "blocks/robotics/model/robot.hpp"
+
+namespace blockrun::robot {
+
+// Largest sizes the fixed-capacity workspaces hold: n joints, m task rows.
+inline constexpr int kMaxJoints = 16;
+inline constexpr int kMaxTaskRows = 6;
+
+// Matrices with a fixed capacity and a run-time size: they live on the stack or inside their owner.
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>;
+using JacobianMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxJoints>;
+using InverseMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxTaskRows>;
+using TaskSquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
+using Twist = Eigen::Matrix<double, 6, 1>;  // vx vy vz wx wy wz
+
+// ---------------------------------------------------------------------------------------------
+// Task coordinates
+
+// x, y, z: the end effector's position in the base frame. phi: the end effector's rotation angle
+// about the base z axis, see Kinematics::phi().
+enum class TaskCoordinate { X, Y, Z, Phi };
+using Task = std::vector<TaskCoordinate>;
+
+Task default_task();                                 // {x, y, z}
+std::string task_name(TaskCoordinate coordinate);    // "x", "y", "z", "phi"
+// Reads a task list such as ["x", "y", "phi"]. Refuses (blockrun::Error) an empty list, an unknown
+// name (with a did-you-mean) and a repeated one.
+Task task_from_names(const std::vector<std::string>& names);
+
+// ---------------------------------------------------------------------------------------------
+// Joints
+
+// The joint's DH variables: theta = scale*q + offset for a revolute joint (else its fixed theta),
+// d = scale*q + offset for a prismatic joint (else its fixed d).
+double joint_theta(const Joint& joint, double q);
+double joint_d(const Joint& joint, double q);
+
+// A_i(q), the transform from DH frame i-1 to frame i:
+//   standard: A_i = Rotz(theta_i) Transz(d_i) Transx(a_i) Rotx(alpha_i)
+//     = [ ct  -st*ca   st*sa  a*ct ]
+//       [ st   ct*ca  -ct*sa  a*st ]
+//       [ 0    sa      ca     d    ]
+//   modified (Craig): A_i = Rotx(alpha_{i-1}) Transx(a_{i-1}) Rotz(theta_i) Transz(d_i)
+//     = [ ct     -st     0    a     ]
+//       [ st*ca   ct*ca -sa  -sa*d  ]
+//       [ st*sa   ct*sa  ca   ca*d  ]
+//   (joint i's `a` and `alpha` are Craig's a_{i-1}, alpha_{i-1} in the modified convention).
+Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, double q);
+
+// T(q) = base * A_1(q_1) ... A_n(q_n) * tool. q has n elements.
+Eigen::Isometry3d forward_kinematics(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+
+// Why phi is undefined on this robot, or "" where it is defined: every joint's alpha a multiple of
+// pi and a base whose rotation keeps z parallel to the base z axis (R_base * z = +-z), so that
+// every joint axis stays parallel to the base z axis whatever q is.
+std::string why_phi_is_undefined(const Robot& robot);
+
+// ---------------------------------------------------------------------------------------------
+// Kinematics: frames, task vector and Jacobians of one robot for one task list.
+//
+//   Kinematics kin(robot, task);     // set-up: refuses phi where it is undefined
+//   kin.update(q);                   // every step: all frames, once
+//   kin.task(x); kin.jacobian(J);    // reuse those frames
+class Kinematics {
+ public:
+  // Refuses (blockrun::Error naming the robot, the joint and the reason) a robot with more than
+  // kMaxJoints joints, and `phi` in the task on a robot where phi is undefined.
+  explicit Kinematics(Robot robot, Task task = default_task());
+
+  const Robot& robot() const { return robot_; }
+  const Task& task_coordinates() const { return task_; }
+  int dof() const { return robot_.dof(); }
+  int task_size() const { return static_cast<int>(task_.size()); }
+
+  // Computes every frame at q (n elements): frame 0 = base, frame i = base A_1 ... A_i
+  // (i = 1..n), frame n+1 = the end effector, base A_1 ... A_n tool. Call before the queries below.
+  void update(const Eigen::Ref<const Eigen::VectorXd>& q);
+
+  // The frames of the last update, for drawing the arm: frame_count() = n + 2.
+  int frame_count() const { return static_cast<int>(frames_.size()); }
+  const Eigen::Isometry3d& frame(int i) const { return frames_[i]; }
+  // T: the end effector's pose in the base frame (the last frame).
+  const Eigen::Isometry3d& pose() const { return frames_.back(); }
+
+  // The task vector x (task_size() elements) of the task list: x, y, z = T's translation, phi below.
+  void task(Eigen::Ref<Eigen::VectorXd> x) const;
+
+  // phi = sum over revolute joints i of s_i * theta_i, theta_i = scale_i*q_i + offset_i, where
+  // s_i = +1 or -1 is the z component (in the base frame) of joint i's axis. It is the angle by
+  // which the joints turn the end-effector frame about the base z axis away from its orientation
+  // at theta = 0: R_ee(q) = Rotz(phi) R_ee(theta = 0) (not wrapped to (-pi, pi]). For a SCARA with
+  // a plain base, phi = theta_1 + theta_2 + theta_4. Its rate is the z component of the angular
+  // velocity. Defined only where why_phi_is_undefined() is "" (throws blockrun::Error otherwise).
+  double phi() const;
+
+  // The m x n analytic Jacobian of the task list (m = task_size()): the rows of the geometric
+  // Jacobian for x, y, z (linear velocity vx, vy, vz) and phi (angular velocity wz).
+  void jacobian(Eigen::Ref<Eigen::MatrixXd> J) const;
+
+  // The 6 x n geometric Jacobian in the base frame at the end effector (tool included), rows
+  // vx vy vz wx wy wz. Column i, with z_i the unit axis and p_i a point of joint i's axis (standard
+  // DH: frame i-1; modified DH: frame i), p_e the end effector's position and s_i the joint's scale:
+  //   revolute:  [ s_i * z_i x (p_e - p_i) ; s_i * z_i ]
+  //   prismatic: [ s_i * z_i ; 0 ]
+  void geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const;
+
+  // w = sqrt(det(J J^T)) of the task Jacobian at the last update.
+  double manipulability() const;
+
+ private:
+  Twist joint_column(int i) const;  // column i (0-based) of the geometric Jacobian
+
+  Robot robot_;
+  Task task_;
+  std::vector<Eigen::Isometry3d> frames_;  // n + 2
+  std::vector<double> thetas_;             // theta_i of the last update
+  std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
+  std::string phi_undefined_;              // why phi is undefined, "" if it is defined
+  mutable JacobianMatrix jacobian_;        // workspace of manipulability()
+};
+
+// ---------------------------------------------------------------------------------------------
+// Inverses
+
+// w = sqrt(det(J J^T)) for an m x n J with m <= kMaxTaskRows (0 where J J^T is singular).
+double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J);
+
+// The inverse of an m x n Jacobian (m <= kMaxTaskRows, n <= kMaxJoints), n x m:
+//   damping = 0: the Moore-Penrose pseudo-inverse J^+ = V S^+ U^T from the SVD J = U S V^T, the
+//     singular values below max(m, n) * eps * sigma_max taken as zero (MATLAB's pinv); for a
+//     square regular J it is J^-1;
+//   damping = lambda > 0: the damped least-squares inverse J^T (J J^T + lambda^2 I)^-1.
+class JacobianInverse {
+ public:
+  JacobianInverse(int rows, int cols, double damping = 0);  // refuses damping < 0 or too big a J
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  double damping() const { return damping_; }
+  // Jinv (cols x rows) from J (rows x cols).
+  void compute(const Eigen::Ref<const Eigen::MatrixXd>& J, Eigen::Ref<Eigen::MatrixXd> Jinv);
+
+ private:
+  void pseudo_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv);
+  void damped_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv);
+
+  int rows_, cols_;
+  double damping_;
+  JacobianMatrix J_;
+  Eigen::JacobiSVD<JacobianMatrix> svd_;
+  TaskSquareMatrix JJt_;
+  Eigen::LLT<TaskSquareMatrix> llt_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Null space: qdot0 = (I - Jpinv J) k0 grad w(q), joint motion that leaves the task alone and
+// climbs the objective w.
+//   joint_limits:   w(q) = -1/(2n) sum_i ((q_i - qbar_i)/(qmax_i - qmin_i))^2, qbar_i the middle of
+//                   joint i's range; grad w_i = -(1/n) (q_i - qbar_i)/(qmax_i - qmin_i)^2.
+//   manipulability: w(q) = sqrt(det(J(q) J(q)^T)) for the given task; grad w by central differences
+//                   (w(q + h e_i) - w(q - h e_i)) / (2h), h = 1e-6: relative error ~1e-10.
+
+enum class Objective { JointLimits, Manipulability };
+// "joint_limits" or "manipulability"; refuses anything else with a did-you-mean.
+Objective objective_from_name(const std::string& name);
+
+class NullSpace {
+ public:
+  // Refuses k0 < 0 and, for joint_limits, a joint without finite limits (naming robot and joint).
+  NullSpace(const Robot& robot, Objective objective, double k0, Task task = default_task());
+
+  Objective objective() const { return objective_; }
+  double k0() const { return k0_; }
+
+  // w(q) and its gradient (n elements).
+  double value(const Eigen::Ref<const Eigen::VectorXd>& q);
+  void gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> grad);
+
+  // qdot0 = (I - Jpinv J) k0 grad w(q) for the given J (m x n) and Jpinv (n x m); returns w(q).
+  double compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& J,
+                 const Eigen::Ref<const Eigen::MatrixXd>& Jpinv, Eigen::Ref<Eigen::VectorXd> qdot0);
+
+ private:
+  double manipulability_at(const Eigen::Ref<const Eigen::VectorXd>& q);
+
+  Objective objective_;
+  double k0_;
+  int n_;
+  JointVector middle_, range_;  // joint_limits: qbar_i and qmax_i - qmin_i
+  Kinematics kinematics_;       // manipulability: J(q) of the task
+  JacobianMatrix J_;
+  JointVector q_, grad_;
+  TaskVector Jgrad_;
+};
+
+}  // namespace blockrun::robot
