@@ -1,7 +1,22 @@
 #include "blocks/library.hpp"
+#include "blocks/sources/clock.hpp"
+#include "blocks/sources/constant.hpp"
+#include "blocks/sources/cubic_trajectory.hpp"
+#include "blocks/sources/from_workspace.hpp"
+#include "blocks/sources/ramp.hpp"
+#include "blocks/sources/sine.hpp"
+#include "blocks/sources/step.hpp"
 
 namespace blockrun {
 
-void add_source_blocks(Registry& /*registry*/) {}
+void add_source_blocks(Registry& registry) {
+  registry.add<blocks::Constant>();
+  registry.add<blocks::Clock>();
+  registry.add<blocks::FromWorkspace>();
+  registry.add<blocks::CubicTrajectory>();
+  registry.add<blocks::StepBlock>();
+  registry.add<blocks::Sine>();
+  registry.add<blocks::Ramp>();
+}
 
 }  // namespace blockrun

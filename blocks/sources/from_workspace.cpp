@@ -1,0 +1,296 @@
+#include "blocks/sources/from_workspace.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace blockrun::blocks {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+// One CSV field with the 1-based character column where it starts.
+struct Field {
+  std::string text;
+  int column = 0;  // 1-based character column of the field's first character
+};
+
+std::vector<Field> split_fields(const std::string& line) {
+  std::vector<Field> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::size_t end = comma == std::string::npos ? line.size() : comma;
+    fields.push_back({trim(line.substr(start, end - start)), static_cast<int>(start) + 1});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+std::string unquote(const std::string& s) {
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
+  return s;
+}
+
+}  // namespace
+
+BlockInfo FromWorkspace::info() {
+  return BlockInfo("FromWorkspace", "sources",
+                   "Plays back sampled data: from a CSV `file` (a header row of names, the first column time, "
+                   "strictly increasing) or from inline `time` + `data` (one row of data per time). Outputs "
+                   "the selected `columns` as a column vector, interpolated linearly (v_i + (t - t_i)/(t_{i+1} "
+                   "- t_i)*(v_{i+1} - v_i)) or held (zoh: the last sample at or before t). Before the first "
+                   "sample: the first value. After the last: hold it, extrapolate the last segment (linear "
+                   "only; zoh holds) or zero. Bad data is refused with the file, line and column (the CSV "
+                   "column, 1-based).")
+      .param(ParamSpec::string("file", nullptr,
+                               "a CSV file, relative to the diagram's folder (or give time + data instead)")
+                 .may_be_absent())
+      .param(ParamSpec::vector("time", nullptr, "inline sample times, strictly increasing (with data)").may_be_absent())
+      .param(ParamSpec::matrix("data", nullptr,
+                               "inline samples, one row per time (a vector: one value per time)")
+                 .may_be_absent())
+      .param(ParamSpec::strings("columns", nullptr,
+                                "the CSV columns to output, in order (default: every column but time)")
+                 .may_be_absent())
+      .param(ParamSpec::choice("interpolation", {"linear", "zoh"}, "linear",
+                               "linear: between samples; zoh: the last sample at or before t"))
+      .param(ParamSpec::choice("after_final", {"hold", "extrapolate", "zero"}, "hold",
+                               "after the last sample: hold it, extrapolate the last segment (linear only; "
+                               "zoh holds), or output zero"))
+      .output("out", "the selected columns at t, m x 1");
+}
+
+FromWorkspace::FromWorkspace(const Params& params) : Block(params) {
+  zoh_ = params.string("interpolation") == "zoh";
+  const std::string& after = params.string("after_final");
+  after_final_ = after == "zero" ? AfterFinal::Zero : after == "extrapolate" ? AfterFinal::Extrapolate : AfterFinal::Hold;
+
+  const bool file = params.given("file");
+  const bool time = params.given("time");
+  const bool data = params.given("data");
+  if (file && (time || data))
+    throw params.error(time ? "time" : "data", "is given together with 'file'",
+                       "give the samples either in a CSV file or inline as time + data, not both");
+  if (!file && !time && !data)
+    throw params.block_error("has no data", "give 'file' (a CSV file) or 'time' and 'data'");
+  if (file) {
+    read_csv(params);
+  } else {
+    if (!time) throw params.error("data", "is given without 'time'", "inline data needs a 'time' vector, one per row");
+    if (!data) throw params.error("time", "is given without 'data'", "inline samples need 'data', one row per time");
+    if (params.given("columns"))
+      throw params.error("columns", "only selects columns of a CSV file",
+                         "with inline data, write only the columns you want in 'data'");
+    read_inline(params);
+  }
+  add_output("out");
+}
+
+void FromWorkspace::read_inline(const Params& params) {
+  const Eigen::VectorXd time = params.vector("time");
+  Eigen::MatrixXd data = params.matrix("data");
+  const Eigen::Index n = time.size();
+  if (n == 0) throw params.error("time", "is empty", "give at least one sample time");
+  // A single sample written as a flat array [a, b, c] is one row, not three.
+  if (n == 1 && data.cols() == 1 && data.rows() > 1) data.transposeInPlace();
+  if (data.rows() != n)
+    throw params.error("data",
+                       "has " + std::to_string(data.rows()) + " rows but 'time' has " + std::to_string(n) + " samples",
+                       "give one row of data per time");
+  if (data.cols() == 0) throw params.error("data", "has no columns");
+  for (Eigen::Index i = 1; i < n; ++i)
+    if (!(time(i) > time(i - 1)))
+      throw params.error("time",
+                         "is not strictly increasing: element " + std::to_string(i + 1) + " (" +
+                             std::to_string(time(i)) + ") follows " + std::to_string(time(i - 1)),
+                         "sample times must increase from one row to the next");
+  times_.assign(time.data(), time.data() + n);
+  values_ = data.transpose();
+}
+
+void FromWorkspace::read_csv(const Params& params) {
+  const std::string path = params.resolve_path(params.string("file"));
+  auto fail = [&](int line, int column, const std::string& message, const std::string& hint = {}) {
+    Where w;
+    w.file = path;
+    w.line = line;
+    w.column = column;
+    w.block = params.block();
+    w.type = params.type();
+    return Error(message, w, hint);
+  };
+
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw params.error("file", "cannot open '" + path + "'", "the path is relative to the diagram's folder");
+
+  std::string text;
+  int line_no = 0;
+  // Header.
+  std::vector<std::string> names;
+  while (std::getline(in, text)) {
+    ++line_no;
+    if (!trim(text).empty()) break;
+  }
+  if (trim(text).empty()) throw fail(1, 1, "the file is empty", "expected a header row of names, then rows of numbers");
+  const int header_line = line_no;
+  {
+    if (line_no == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 BOM
+    const std::vector<Field> fields = split_fields(text);
+    std::map<std::string, int> seen;
+    for (std::size_t j = 0; j < fields.size(); ++j) {
+      names.push_back(unquote(fields[j].text));
+      const std::string& name = names.back();
+      if (name.empty()) continue;
+      if (auto it = seen.find(name); it != seen.end())
+        throw fail(header_line, static_cast<int>(j) + 1,
+                   "column " + std::to_string(j + 1) + " is named '" + name + "' like column " +
+                       std::to_string(it->second),
+                   "give every column its own name");
+      seen[name] = static_cast<int>(j) + 1;
+    }
+    // A header of numbers is data without a header.
+    double probe = 0;
+    const std::string& first = fields[0].text;
+    if (std::from_chars(first.data(), first.data() + first.size(), probe).ec == std::errc() && fields.size() > 1) {
+      bool all_numbers = true;
+      for (const Field& f : fields)
+        all_numbers = all_numbers && std::from_chars(f.text.data(), f.text.data() + f.text.size(), probe).ec == std::errc();
+      if (all_numbers)
+        throw fail(header_line, 1, "the first row is numbers, not a header of names",
+                   "start the file with a row of column names, such as t,x,y");
+    }
+  }
+  const std::size_t width = names.size();
+
+  // Which columns to output.
+  std::vector<std::size_t> selected;
+  if (params.given("columns")) {
+    const std::vector<std::string>& wanted = params.strings("columns");
+    if (wanted.empty()) throw params.error("columns", "is empty", "name at least one column, or leave 'columns' out for all");
+    std::vector<std::string> candidates;
+    for (const std::string& n : names)
+      if (!n.empty()) candidates.push_back(n);
+    for (const std::string& name : wanted) {
+      auto it = std::find(names.begin(), names.end(), name);
+      if (name.empty() || it == names.end()) {
+        Error e = fail(header_line, 0, "has no column '" + name + "' (its header is: " + join(names, ",") + ")",
+                       did_you_mean(name, candidates));
+        Where w = e.where();
+        w.parameter = "columns";
+        throw Error(e.message(), w, e.hint());
+      }
+      selected.push_back(static_cast<std::size_t>(it - names.begin()));
+    }
+  } else {
+    if (width < 2)
+      throw fail(header_line, 2, "has only a time column", "add a column of data after the time column");
+    for (std::size_t j = 1; j < width; ++j) selected.push_back(j);
+  }
+
+  // Rows.
+  std::vector<double> row(width);
+  std::vector<double> flat;  // sample-major: the selected values of each row, in order
+  while (std::getline(in, text)) {
+    ++line_no;
+    if (trim(text).empty()) continue;
+    const std::vector<Field> fields = split_fields(text);
+    if (fields.size() != width) {
+      const int column = static_cast<int>(std::min(fields.size(), width)) + 1;
+      throw fail(line_no, column,
+                 "has " + std::to_string(fields.size()) + " fields but the header has " + std::to_string(width),
+                 "every row needs one value per column of the header");
+    }
+    for (std::size_t j = 0; j < width; ++j) {
+      const std::string& f = fields[j].text;
+      double x = 0;
+      // from_chars takes no leading '+'; a CSV writer may put one.
+      const char* begin = f.data() + (f.size() > 1 && f[0] == '+' && f[1] != '-' && f[1] != '+' ? 1 : 0);
+      const auto [end, ec] = std::from_chars(begin, f.data() + f.size(), x);
+      const std::string column_name = names[j].empty() ? "" : " ('" + names[j] + "')";
+      if (f.empty())
+        throw fail(line_no, static_cast<int>(j) + 1, "column " + std::to_string(j + 1) + column_name + " is empty",
+                   "every field must be a number");
+      if (ec != std::errc() || end != f.data() + f.size())
+        throw fail(line_no, static_cast<int>(j) + 1,
+                   "column " + std::to_string(j + 1) + column_name + ": '" + f + "' is not a number");
+      if (!std::isfinite(x))
+        throw fail(line_no, static_cast<int>(j) + 1,
+                   "column " + std::to_string(j + 1) + column_name + ": '" + f + "' is not a finite number",
+                   "NaN and infinity are not data");
+      row[j] = x;
+    }
+    if (!times_.empty() && !(row[0] > times_.back()))
+      throw fail(line_no, 1,
+                 "time " + fields[0].text + " does not come after the previous row's time " + std::to_string(times_.back()),
+                 "the first column is time and must be strictly increasing");
+    times_.push_back(row[0]);
+    for (std::size_t j : selected) flat.push_back(row[j]);
+  }
+  if (times_.empty()) throw fail(header_line + 1, 1, "has a header but no data rows", "add rows of numbers after the header");
+
+  values_.resize(static_cast<Eigen::Index>(selected.size()), static_cast<Eigen::Index>(times_.size()));
+  for (Eigen::Index i = 0; i < values_.cols(); ++i)
+    for (Eigen::Index j = 0; j < values_.rows(); ++j) values_(j, i) = flat[static_cast<std::size_t>(i * values_.rows() + j)];
+}
+
+void FromWorkspace::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {static_cast<int>(values_.rows()), 1}); }
+
+void FromWorkspace::initialize() { cursor_ = 0; }
+
+std::size_t FromWorkspace::interval(double t) {
+  // Forward: a few steps of the cursor (t usually moves by less than a sample).
+  if (t >= times_[cursor_]) {
+    for (int tries = 0; tries < 8; ++tries) {
+      if (cursor_ + 1 >= times_.size() || t < times_[cursor_ + 1]) return cursor_;
+      ++cursor_;
+    }
+  }
+  // Backwards, or far ahead: binary search for the last t_i <= t.
+  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+  cursor_ = static_cast<std::size_t>(it - times_.begin()) - 1;
+  return cursor_;
+}
+
+void FromWorkspace::output(const Step& step) {
+  auto y = out(0);
+  const double t = step.t;
+  const std::size_t n = times_.size();
+  if (t <= times_.front()) {
+    y = values_.col(0);
+    return;
+  }
+  if (t >= times_.back()) {
+    if (t == times_.back() || after_final_ == AfterFinal::Hold ||
+        (after_final_ == AfterFinal::Extrapolate && (zoh_ || n < 2))) {
+      y = values_.col(static_cast<Eigen::Index>(n - 1));
+    } else if (after_final_ == AfterFinal::Zero) {
+      y.setZero();
+    } else {
+      const Eigen::Index a = static_cast<Eigen::Index>(n - 2), b = static_cast<Eigen::Index>(n - 1);
+      const double w = (t - times_[a]) / (times_[b] - times_[a]);
+      y = values_.col(a) + w * (values_.col(b) - values_.col(a));
+    }
+    return;
+  }
+  const std::size_t i = interval(t);
+  const Eigen::Index a = static_cast<Eigen::Index>(i);
+  if (zoh_) {
+    y = values_.col(a);
+    return;
+  }
+  const double w = (t - times_[i]) / (times_[i + 1] - times_[i]);
+  y = values_.col(a) + w * (values_.col(a + 1) - values_.col(a));
+}
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// FromWorkspace (-> out), spec 4.1. Samples (t_i, v_i), i = 0..n-1, t strictly increasing, from a
+// CSV `file` (header row of names, first column time) or from inline `time` + `data` (one row
+// per sample). The output is the selected `columns` as a column vector:
+//   t < t_0:               v_0                                    (before the first sample)
+//   t_i <= t < t_{i+1}:    linear: v_i + (t - t_i)/(t_{i+1} - t_i) * (v_{i+1} - v_i)
+//                          zoh:    v_i   (the last sample at or before t)
+//   t == t_{n-1}:          v_{n-1}
+//   t > t_{n-1}:           hold: v_{n-1};  zero: 0;
+//                          extrapolate: the line through the last two samples (linear only;
+//                          with zoh, or a single sample, it holds)
+// The interval is found with a cursor that moves forward (amortised O(1) per step), falling back
+// to a binary search when t goes back or jumps far ahead.
+class FromWorkspace final : public Block {
+ public:
+  static BlockInfo info();
+  explicit FromWorkspace(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
+  void output(const Step& step) override;
+
+ private:
+  enum class AfterFinal { Hold, Extrapolate, Zero };
+  void read_csv(const Params& params);
+  void read_inline(const Params& params);
+  // The index i of the last sample with t_i <= t (t >= t_0 and t < t_{n-1} assumed).
+  std::size_t interval(double t);
+
+  std::vector<double> times_;
+  Eigen::MatrixXd values_;  // one column per sample: values_.col(i) is v_i
+  bool zoh_ = false;
+  AfterFinal after_final_ = AfterFinal::Hold;
+  std::size_t cursor_ = 0;
+};
+
+}  // namespace blockrun::blocks
