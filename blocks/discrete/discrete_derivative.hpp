@@ -1,0 +1,27 @@
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// DiscreteDerivative (in -> out), spec 4.3, T the block's period:
+//   y_k = (u_k - u_{k-1}) / T,  with u_{-1} = u_0, so the first hit outputs y_0 = 0.
+// Direct feedthrough, with state: the previous input.
+class DiscreteDerivative final : public Block {
+ public:
+  static BlockInfo info();
+  explicit DiscreteDerivative(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
+  void output(const Step& step) override;
+  void update(const Step& step) override;
+
+ private:
+  Eigen::MatrixXd previous_;  // u_{k-1}
+  bool first_ = true;         // no hit yet: u_{-1} = u_0
+  double period_ = 0;            // T
+};
+
+}  // namespace blockrun::blocks

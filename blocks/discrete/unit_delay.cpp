@@ -1,0 +1,50 @@
+#include "blocks/discrete/unit_delay.hpp"
+
+namespace blockrun::blocks {
+
+BlockInfo UnitDelay::info() {
+  return BlockInfo("UnitDelay", "discrete",
+                   "Delays its input by one hit of the block: y_k = x_k, x_{k+1} = u_k, x_0 = initial. Not "
+                   "direct feedthrough, so it breaks algebraic loops. A non-scalar initial sets the output's "
+                   "size; a scalar one is expanded to the input's.")
+      .param(ParamSpec::matrix("initial", 0, "x_0, the output at the first hit (and before); its size sets the "
+                                             "output's (a scalar is expanded to the input's size)"))
+      .input("in", "u, the output's size (not direct feedthrough)")
+      .output("out", "y_k = u_{k-1}");
+}
+
+UnitDelay::UnitDelay(const Params& params) : Block(params), initial_(params.matrix("initial")) {
+  if (initial_.size() == 0) throw params.error("initial", "is empty", "give a number, or one number per element");
+  add_input("in", /*feedthrough=*/false);
+  add_output("out");
+  declare_state();
+}
+
+void UnitDelay::infer_sizes(SizeContext& sizes) {
+  const bool known = initial_.size() > 1;
+  if (known) sizes.set_output(0, Size::of(initial_));  // before the input: loop-friendly
+  const Size u = sizes.input(0);
+  if (!known) {
+    sizes.set_output(0, u);
+    return;
+  }
+  if (u != Size::of(initial_))
+    throw sizes.input_error(0, "is " + u.str() + " but 'initial' is " + Size::of(initial_).str(),
+                            "the delayed signal has the size of 'initial': give the input the same size, or a "
+                            "scalar initial");
+}
+
+void UnitDelay::initialize() {
+  const Size size = output_size(0);
+  if (initial_.size() == 1)
+    x_ = Eigen::MatrixXd::Constant(size.rows, size.cols, initial_(0, 0));
+  else
+    x_ = initial_;
+  out(0) = x_;
+}
+
+void UnitDelay::output(const Step&) { out(0) = x_; }
+
+void UnitDelay::update(const Step&) { x_ = in(0); }
+
+}  // namespace blockrun::blocks

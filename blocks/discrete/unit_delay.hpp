@@ -1,0 +1,26 @@
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// UnitDelay (in -> out), spec 4.3:  x_0 = initial,  y_k = x_k,  x_{k+1} = u_k  (u not feedthrough).
+// Size as DiscreteIntegrator's: a non-scalar `initial` sets the output's size before the input's
+// is known (so the block can close a feedback loop); a scalar one is expanded to the input's size.
+class UnitDelay final : public Block {
+ public:
+  static BlockInfo info();
+  explicit UnitDelay(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
+  void output(const Step& step) override;
+  void update(const Step& step) override;
+
+ private:
+  Eigen::MatrixXd initial_;
+  Eigen::MatrixXd x_;
+};
+
+}  // namespace blockrun::blocks
