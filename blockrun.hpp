@@ -1,2 +1,22 @@
-// Everything a program embedding blockrun needs: load a diagram, register blocks, run, read logs.
+// Everything a program embedding blockrun needs: load a diagram, register block types of its
+// own, compile, run, and read logs as Eigen matrices.
+//
+//   blockrun::Registry registry = blockrun::standard_registry();
+//   registry.add<MyBlock>();
+//   auto model = blockrun::load_diagram("diagram.json", registry);
+//   blockrun::Simulator sim(blockrun::compile(*model, registry));
+//   blockrun::RunResult result = sim.run();
+//   Eigen::MatrixXd q = sim.log("q_log");   // rows of [t, values...]
 #pragma once
+
+#include "blocks/library.hpp"
+#include "blocks/visual.hpp"
+#include "engine/block.hpp"
+#include "engine/describe.hpp"
+#include "engine/error.hpp"
+#include "engine/expression.hpp"
+#include "engine/log.hpp"
+#include "engine/model.hpp"
+#include "engine/program.hpp"
+#include "engine/registry.hpp"
+#include "engine/simulator.hpp"

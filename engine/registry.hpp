@@ -62,8 +62,13 @@ class Registry {
   std::vector<std::string> types() const;
   const std::vector<BlockInfo>& all() const { return infos_; }
 
+  // Checks a robot the diagram defines (set by the robotics family; the engine knows no robots).
+  void set_robot_check(std::function<void(const RobotRef&)> check) { robot_check_ = std::move(check); }
+  const std::function<void(const RobotRef&)>& robot_check() const { return robot_check_; }
+
  private:
   std::vector<BlockInfo> infos_;
+  std::function<void(const RobotRef&)> robot_check_;
 };
 
 }  // namespace blockrun

@@ -37,7 +37,7 @@ const Json& ParameterScope::value(const std::string& name) const {
   if (e.resolving) throw Error("parameter '" + name + "' is defined in terms of itself", e.where);
   e.resolving = true;
   try {
-    e.resolved = resolve(e.raw, e.where);
+    e.resolved = evaluate(e.raw, e.where);
   } catch (const Error& error) {
     e.resolving = false;
     Where w = e.where;
@@ -49,7 +49,7 @@ const Json& ParameterScope::value(const std::string& name) const {
   return e.resolved;
 }
 
-Json ParameterScope::resolve(const Json& raw, const Where& where) const {
+Json ParameterScope::evaluate(const Json& raw, const Where& where) const {
   std::string ref;
   if (is_reference(raw, &ref)) return value(ref);
   if (raw.is_number()) {
@@ -74,7 +74,7 @@ Json ParameterScope::resolve(const Json& raw, const Where& where) const {
       if (element.is_string() && !is_reference(element)) {
         out.push_back(evaluate_expression(element.get<std::string>(), *this, true));
       } else {
-        out.push_back(resolve(element, where));
+        out.push_back(evaluate(element, where));
       }
     }
     return out;

@@ -25,6 +25,9 @@ class ParameterScope final : public ExpressionScope {
   std::optional<double> scalar(const std::string& name) const override;
   std::vector<std::string> names() const override { return order_; }
   const Where& where(const std::string& name) const { return entries_.at(name).where; }
+  // Evaluates a value written in this scope: "$NAME" takes the parameter's value, expression
+  // strings become numbers (also inside arrays), other strings, bools and objects stay.
+  Json evaluate(const Json& raw, const Where& where = {}) const;
 
  private:
   struct Entry {
@@ -34,7 +37,6 @@ class ParameterScope final : public ExpressionScope {
     mutable bool done = false;
     mutable bool resolving = false;
   };
-  Json resolve(const Json& raw, const Where& where) const;
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;
 };

@@ -17,14 +17,14 @@ class FixedSizes final : public SizeContext {
     set_.at(i) = true;
   }
   std::string source_of(int i) const override { return "'test.in" + std::to_string(i + 1) + "'"; }
-  Error input_error(int i, const std::string& message, const std::string& hint) const override {
+  Error input_error(int i, const std::string& message, const std::string& hint = {}) const override {
     Where w;
     w.block = block_.path();
     w.type = block_.type();
     w.port = block_.input_port(i).name;
     return Error(message, w, hint);
   }
-  Error error(const std::string& message, const std::string& hint) const override {
+  Error error(const std::string& message, const std::string& hint = {}) const override {
     Where w;
     w.block = block_.path();
     w.type = block_.type();

@@ -1,1 +1,205 @@
-int main() { return 0; }
+// blockrun: run a diagram, check it, or print the block library's documentation (spec section 6).
+// A thin program over the engine library: every decision is the library's.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "blockrun.hpp"
+
+namespace fs = std::filesystem;
+using namespace blockrun;
+
+namespace {
+
+constexpr int kOk = 0;
+constexpr int kRunFailed = 1;
+constexpr int kRefused = 2;
+
+const char* const kUsage = R"(usage:
+  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--plot] [--quiet]
+  blockrun --check DIAGRAM.json [--set NAME=VALUE]...
+  blockrun --draw DIAGRAM.json [--out DIR]
+  blockrun --list-blocks
+  blockrun --describe TYPE
+  blockrun --schema
+
+  --out DIR         where logs (DIR/<sink>.csv) and pictures go (default: out/<diagram name>)
+  --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
+                    --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
+  --t-final T       end the run at T instead of simulation.t_final
+  --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
+  --check           validate the diagram and print its execution order, without running
+  --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
+  --quiet           no progress bar and no summary
+exit status: 0 success, 1 a failure during the run (logs up to that step are written),
+             2 a diagram or command line that is refused
+)";
+
+struct Options {
+  std::string mode = "run";  // run, check, draw, list, describe, schema, help
+  std::string diagram;
+  std::string describe_type;
+  std::optional<fs::path> out;
+  CompileOptions compile;
+  bool plot = false;
+  bool quiet = false;
+};
+
+Error usage_error(const std::string& message, const std::string& hint = {}) {
+  Where w;
+  w.field = "command line";
+  return Error(message, w, hint.empty() ? "see blockrun --help" : hint);
+}
+
+Options parse_arguments(int argc, char** argv) {
+  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--plot", "--check", "--draw", "--list-blocks",
+                                          "--describe", "--schema", "--quiet", "--help"};
+  Options o;
+  auto value_of = [&](int& i, const std::string& flag) -> std::string {
+    if (i + 1 >= argc) throw usage_error(flag + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") o.mode = "help";
+    else if (a == "--out") o.out = value_of(i, a);
+    else if (a == "--set") {
+      const std::string s = value_of(i, a);
+      const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0) throw usage_error("--set needs NAME=VALUE, found '" + s + "'");
+      const std::string text = s.substr(eq + 1);
+      Json value = Json::parse(text, nullptr, false);
+      if (value.is_discarded()) value = text;  // not JSON: an expression such as 2*pi
+      o.compile.overrides.emplace_back(s.substr(0, eq), value);
+    } else if (a == "--t-final") {
+      const std::string s = value_of(i, a);
+      try {
+        o.compile.t_final = evaluate_expression(s);
+      } catch (const Error& e) {
+        throw usage_error("--t-final: " + e.message());
+      }
+    } else if (a == "--plot") o.plot = true;
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "--check") o.mode = "check";
+    else if (a == "--draw") o.mode = "draw";
+    else if (a == "--list-blocks") o.mode = "list";
+    else if (a == "--schema") o.mode = "schema";
+    else if (a == "--describe") {
+      o.mode = "describe";
+      o.describe_type = value_of(i, a);
+    } else if (a.rfind("-", 0) == 0) {
+      throw usage_error("unknown option '" + a + "'", did_you_mean(a, known));
+    } else if (o.diagram.empty()) {
+      o.diagram = a;
+    } else {
+      throw usage_error("two diagrams given: '" + o.diagram + "' and '" + a + "'", "run one diagram at a time");
+    }
+  }
+  if ((o.mode == "run" || o.mode == "check" || o.mode == "draw") && o.diagram.empty())
+    throw usage_error("no diagram given", "blockrun DIAGRAM.json, or blockrun --help");
+  return o;
+}
+
+void print_error(const Error& e) {
+  std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << e.what() << "\n";
+}
+
+// A progress bar on stderr, only when stderr is a terminal.
+std::function<void(long, long)> progress_bar() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](long k, long n) {
+    const int width = 40;
+    const double f = n > 0 ? static_cast<double>(k) / static_cast<double>(n) : 1.0;
+    const int filled = static_cast<int>(f * width);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  step %ld/%ld", filled, "########################################",
+                 width - filled, "", static_cast<int>(f * 100), k, n);
+    if (k >= n) std::fprintf(stderr, "\r%*s\r", width + 40, "");
+    std::fflush(stderr);
+  };
+}
+
+int run(const Options& o, const Registry& registry) {
+  auto model = load_diagram(o.diagram, registry);
+  Program program = compile(*model, registry, o.compile);
+  if (o.mode == "check") {
+    std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
+              << " steps (dt = " << program.dt() << ", t = " << program.t_start() << " .. " << program.t_final()
+              << "); execution order:\n";
+    for (const auto& line : program.execution_order()) std::cout << "  " << line << "\n";
+    return kOk;
+  }
+  const fs::path out = o.out.value_or(fs::path("out") / model->name);
+  Simulator simulator(std::move(program));
+  RunOptions run_options;
+  run_options.out_dir = out;
+  if (!o.quiet) run_options.progress = progress_bar();
+  RunResult result = simulator.run(run_options);
+  if (o.plot) {
+    const auto plotted = plot_logs(simulator.logs(), out);
+    result.files.insert(result.files.end(), plotted.begin(), plotted.end());
+  }
+  if (!o.quiet || result.failure) {
+    const Program& p = simulator.program();
+    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << p.t_start()
+              << " .. " << p.time(std::max(0L, result.steps_run - 1)) << " s, dt = " << p.dt() << "), "
+              << p.blocks().size() << " blocks, " << result.seconds << " s\n";
+    std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "
+              << out.string() << "/:\n";
+    for (const auto& f : result.files) {
+      std::string line = "  " + f.filename().string();
+      if (const Log* log = simulator.logs().find(f.stem().string()); log && f.extension() == ".csv")
+        line += "  (" + std::to_string(log->rows()) + " rows: t, " + join(log->labels()) + ")";
+      if (line.size() > 110) line = line.substr(0, 107) + "...";
+      std::cout << line << "\n";
+    }
+  }
+  if (result.failure) {
+    print_error(*result.failure);
+    return kRunFailed;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Options o = parse_arguments(argc, argv);
+    Registry registry = standard_registry();
+    if (o.mode == "help") {
+      std::cout << kUsage;
+      return kOk;
+    }
+    if (o.mode == "list") {
+      std::cout << list_blocks(registry);
+      return kOk;
+    }
+    if (o.mode == "describe") {
+      std::cout << describe_block(registry.get(o.describe_type));
+      return kOk;
+    }
+    if (o.mode == "schema") {
+      std::cout << diagram_schema(registry).dump(2) << "\n";
+      return kOk;
+    }
+    if (o.mode == "draw") {
+      auto model = load_diagram(o.diagram, registry);
+      const fs::path out = o.out.value_or(fs::path("out") / model->name);
+      const fs::path picture = draw_diagram(*model, registry, out);
+      std::cout << "wrote " << picture.string() << "\n";
+      return kOk;
+    }
+    return run(o, registry);
+  } catch (const Error& e) {
+    print_error(e);
+    return e.kind() == Error::Kind::RunFailed ? kRunFailed : kRefused;
+  } catch (const std::exception& e) {
+    std::cerr << "blockrun: error: " << e.what() << "\n";
+    return kRefused;
+  }
+}

@@ -1,7 +1,36 @@
+// Subsystem, Inport and Outport (spec 4.6) are structure: the engine flattens them before
+// sorting, so they cost nothing at run time. They are declared here for the docs, the schema and
+// the parameter checks.
 #include "blocks/library.hpp"
 
 namespace blockrun {
 
-void add_structure_blocks(Registry& /*registry*/) {}
+void add_structure_blocks(Registry& registry) {
+  registry.add(
+      BlockInfo("Subsystem", "structure",
+                "Holds another diagram, inline or by path, whose Inport and Outport blocks become this block's "
+                "ports, numbered in the order they are listed. It sees only its own `parameters` (values passed "
+                "down are evaluated here and must name a parameter the inner diagram declares); robots are looked "
+                "up outwards. A `sample_time` on the Subsystem is taken by every block inside that has none. "
+                "Flattened before sorting: blocks inside are named by path (`jac/inv`), and a loop broken by a "
+                "UnitDelay inside a subsystem is not an algebraic loop.")
+          .param(ParamSpec::json("diagram", nullptr, "a path to a diagram file, or an inline diagram object "
+                                                     "(without 'simulation')"))
+          .param(ParamSpec::json("parameters", Json::object(), "values for the inner diagram's parameters"))
+          .input("<Inport names>", "one input per Inport block inside, in listing order")
+          .output("<Outport names>", "one output per Outport block inside, in listing order")
+          .structure(StructureRole::Subsystem));
+  registry.add(BlockInfo("Inport", "structure",
+                         "An input port of the subsystem whose diagram holds it; outputs what feeds that port.")
+                   .param(ParamSpec::string("port", nullptr, "the port's name (default: this block's name)").may_be_absent())
+                   .output("out", "the signal entering the subsystem")
+                   .structure(StructureRole::Inport));
+  registry.add(BlockInfo("Outport", "structure",
+                         "An output port of the subsystem whose diagram holds it; the subsystem's output is what "
+                         "feeds this block.")
+                   .param(ParamSpec::string("port", nullptr, "the port's name (default: this block's name)").may_be_absent())
+                   .input("in", "the signal leaving the subsystem")
+                   .structure(StructureRole::Outport));
+}
 
 }  // namespace blockrun

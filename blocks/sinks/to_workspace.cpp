@@ -1,0 +1,77 @@
+#include "blocks/sinks/to_workspace.hpp"
+
+namespace blockrun::blocks {
+
+BlockInfo& ToWorkspace::add_log_params(BlockInfo& info) {
+  return info
+      .param(ParamSpec::strings("labels", nullptr, "column names after t, one per element (default <name>_1 ... <name>_n, "
+                                                   "or <name>_r_c for a matrix signal)")
+                 .may_be_absent())
+      .param(ParamSpec::integer("decimation", 1, "record every d-th hit (the first one included)"))
+      .input("in", "the signal to record");
+}
+
+BlockInfo ToWorkspace::info() {
+  BlockInfo info("ToWorkspace", "sinks",
+                 "Records its input at each hit: with `blockrun --out DIR` to DIR/<name>.csv (header t,<labels>, "
+                 "one row per recorded hit, 17 significant digits; inside subsystems the name is the path "
+                 "joined by dots), and through the library API as an Eigen matrix [t, values...]. Memory does "
+                 "not grow with the run when logs go to a file.");
+  return add_log_params(info);
+}
+
+ToWorkspace::ToWorkspace(const Params& params) : Block(params), decimation_(params.integer("decimation")) {
+  name_ = params.block().substr(params.block().rfind('/') + 1);
+  if (params.has("labels")) labels_ = params.strings("labels");
+  if (decimation_ < 1) throw params.error("decimation", "must be >= 1, found " + std::to_string(decimation_));
+  add_input("in", true);
+  declare_sink();
+}
+
+std::vector<std::string> ToWorkspace::default_labels(const std::string& name, Size s) {
+  std::vector<std::string> labels;
+  for (int r = 1; r <= s.rows; ++r) {
+    if (s.cols == 1) {
+      labels.push_back(name + "_" + std::to_string(r));
+    } else {
+      for (int c = 1; c <= s.cols; ++c) labels.push_back(name + "_" + std::to_string(r) + "_" + std::to_string(c));
+    }
+  }
+  return labels;
+}
+
+void ToWorkspace::infer_sizes(SizeContext& sizes) {
+  const Size u = sizes.input(0);
+  if (labels_.empty()) {
+    labels_ = default_labels(name_, u);
+  } else if (static_cast<int>(labels_.size()) != u.count()) {
+    throw sizes.input_error(0, "is " + u.str() + " (" + std::to_string(u.count()) + " values) but 'labels' names " +
+                                   std::to_string(labels_.size()) + " columns");
+  }
+  row_.assign(u.count(), 0.0);
+}
+
+void ToWorkspace::start(RunSetup& setup) {
+  hits_ = 0;
+  const long rows = (setup.hits + decimation_ - 1) / decimation_;
+  log_ = &setup.logs->open(setup.log_name, labels_, rows, setup.out_dir, setup.keep_logs_in_memory);
+}
+
+void ToWorkspace::record(const Step& step) {
+  if (hits_++ % decimation_ != 0) return;
+  const auto u = in(0);
+  if (u.cols() == 1) {
+    log_->append(step.t, u.data());
+    return;
+  }
+  std::size_t i = 0;
+  for (Eigen::Index r = 0; r < u.rows(); ++r)
+    for (Eigen::Index c = 0; c < u.cols(); ++c) row_[i++] = u(r, c);
+  log_->append(step.t, row_.data());
+}
+
+void ToWorkspace::finish(const RunEnd&) {
+  if (log_) log_->flush();
+}
+
+}  // namespace blockrun::blocks

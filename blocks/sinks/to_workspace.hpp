@@ -1,0 +1,42 @@
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/log.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// ToWorkspace (in ->), spec 4.4: records its input at every `decimation`-th hit (the first hit
+// included) as one row: t, then the input's elements. `blockrun --out DIR` writes
+// DIR/<path joined by dots>.csv, header t,<labels>, 17 significant digits; the library API hands
+// the same log over as an Eigen matrix. Default labels: <name>_1 ... <name>_n for a column
+// vector; a signal with more than one column is written row by row as <name>_r_c.
+class ToWorkspace : public Block {
+ public:
+  static BlockInfo info();
+  explicit ToWorkspace(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void start(RunSetup& setup) override;
+  void record(const Step& step) override;
+  void finish(const RunEnd& end) override;
+
+  // The default column labels of a signal of size `s` logged under `name`.
+  static std::vector<std::string> default_labels(const std::string& name, Size s);
+
+ protected:
+  // The parameters ToWorkspace and the sinks built on it (Scope) share.
+  static BlockInfo& add_log_params(BlockInfo& info);
+  const std::vector<std::string>& labels() const { return labels_; }
+  Log* log() const { return log_; }
+
+ private:
+  std::string name_;
+  std::vector<std::string> labels_;
+  long decimation_;
+  long hits_ = 0;
+  Log* log_ = nullptr;
+  std::vector<double> row_;  // the input row by row, when it has more than one column
+};
+
+}  // namespace blockrun::blocks

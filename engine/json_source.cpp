@@ -1,0 +1,217 @@
+#include "engine/json_source.hpp"
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <vector>
+
+namespace blockrun {
+
+std::string pointer_join(const std::string& pointer, const std::string& key) {
+  std::string escaped;
+  for (char c : key) {
+    if (c == '~') escaped += "~0";
+    else if (c == '/') escaped += "~1";
+    else escaped += c;
+  }
+  return pointer + "/" + escaped;
+}
+
+std::string pointer_join(const std::string& pointer, std::size_t index) {
+  return pointer + "/" + std::to_string(index);
+}
+
+Where JsonDocument::where(const std::string& pointer) const {
+  Where w;
+  w.file = file;
+  std::string p = pointer;
+  while (true) {
+    auto it = positions.find(p);
+    if (it != positions.end()) {
+      w.line = it->second.first;
+      w.column = it->second.second;
+      return w;
+    }
+    if (p.empty()) return w;
+    p = p.substr(0, p.rfind('/'));
+  }
+}
+
+namespace {
+
+struct Cursor {
+  int line = 1;
+  int column = 1;
+};
+
+// A character iterator that keeps the line and column of the next character to be read.
+class CountingIterator {
+ public:
+  using iterator_category = std::forward_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+
+  CountingIterator(const char* p, Cursor* cursor) : p_(p), cursor_(cursor) {}
+  reference operator*() const { return *p_; }
+  CountingIterator& operator++() {
+    if (*p_ == '\n') {
+      ++cursor_->line;
+      cursor_->column = 1;
+    } else {
+      ++cursor_->column;
+    }
+    ++p_;
+    return *this;
+  }
+  CountingIterator operator++(int) {
+    CountingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const CountingIterator& o) const { return p_ == o.p_; }
+  bool operator!=(const CountingIterator& o) const { return p_ != o.p_; }
+
+ private:
+  const char* p_;
+  Cursor* cursor_;
+};
+
+// Builds the DOM like nlohmann's own SAX parser, and records where each value starts.
+class PositionedBuilder {
+ public:
+  using number_integer_t = Json::number_integer_t;
+  using number_unsigned_t = Json::number_unsigned_t;
+  using number_float_t = Json::number_float_t;
+  using string_t = Json::string_t;
+  using binary_t = Json::binary_t;
+
+  PositionedBuilder(JsonDocument& doc, const Cursor& cursor, const std::string& text)
+      : doc_(doc), cursor_(cursor), text_(text) {}
+
+  bool null() { return add(Json(nullptr)); }
+  bool boolean(bool v) { return add(Json(v)); }
+  bool number_integer(number_integer_t v) { return add(Json(v)); }
+  bool number_unsigned(number_unsigned_t v) { return add(Json(v)); }
+  bool number_float(number_float_t v, const string_t&) { return add(Json(v)); }
+  bool string(string_t& v) { return add(Json(v)); }
+  bool binary(binary_t&) { return add(Json()); }
+  bool start_object(std::size_t) { return open(Json::object()); }
+  bool end_object() { return close(); }
+  bool start_array(std::size_t) { return open(Json::array()); }
+  bool end_array() { return close(); }
+  bool key(string_t& k) {
+    Frame& top = stack_.back();
+    if (top.value->contains(k)) {
+      Where w;
+      w.file = doc_.file;
+      w.line = cursor_.line;
+      w.column = cursor_.column;
+      throw Error("duplicate key '" + k + "' (JSON would silently keep only the last)", w);
+    }
+    key_ = k;
+    doc_.positions[pointer_join(top.pointer, k)] = {cursor_.line, cursor_.column};
+    return true;
+  }
+  bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& ex) {
+    Where w;
+    w.file = doc_.file;
+    w.line = 1;
+    w.column = 1;
+    // byte is 1-based: the position of the offending character.
+    for (std::size_t i = 0; i + 1 < byte && i < text_.size(); ++i) {
+      if (text_[i] == '\n') {
+        ++w.line;
+        w.column = 1;
+      } else {
+        ++w.column;
+      }
+    }
+    // nlohmann says "[json.exception.parse_error.101] parse error at line 4, column 4: syntax
+    // error while parsing value - unexpected ']'": keep what follows the last " - " or "] ".
+    std::string what = ex.what();
+    const auto dash = what.rfind(" - ");
+    const auto bracket = what.find("] ");
+    if (dash != std::string::npos) what = what.substr(dash + 3);
+    else if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    if (what.find("number overflow") != std::string::npos)
+      throw Error("number is not finite: " + what, w, "write infinity as \"inf\", and only where a limit is meant");
+    throw Error("malformed JSON: " + what, w);
+  }
+
+ private:
+  struct Frame {
+    Json* value;
+    std::string pointer;
+  };
+
+  Json* place(Json v, std::string* pointer_out) {
+    if (stack_.empty()) {
+      doc_.root = std::move(v);
+      *pointer_out = "";
+      doc_.positions[""] = {cursor_.line, cursor_.column};
+      return &doc_.root;
+    }
+    Frame& top = stack_.back();
+    if (top.value->is_array()) {
+      const std::size_t index = top.value->size();
+      top.value->push_back(std::move(v));
+      *pointer_out = pointer_join(top.pointer, index);
+      doc_.positions[*pointer_out] = {cursor_.line, cursor_.column};
+      return &top.value->back();
+    }
+    Json& slot = (*top.value)[key_];
+    slot = std::move(v);
+    *pointer_out = pointer_join(top.pointer, key_);
+    return &slot;
+  }
+  bool add(Json v) {
+    std::string pointer;
+    place(std::move(v), &pointer);
+    return true;
+  }
+  bool open(Json container) {
+    std::string pointer;
+    Json* p = place(std::move(container), &pointer);
+    stack_.push_back({p, pointer});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  JsonDocument& doc_;
+  const Cursor& cursor_;
+  const std::string& text_;
+  std::vector<Frame> stack_;
+  std::string key_;
+};
+
+}  // namespace
+
+std::shared_ptr<const JsonDocument> parse_json_text(const std::string& text, const std::string& file) {
+  auto doc = std::make_shared<JsonDocument>();
+  doc->file = file;
+  Cursor cursor;
+  PositionedBuilder builder(*doc, cursor, text);
+  CountingIterator first(text.data(), &cursor);
+  CountingIterator last(text.data() + text.size(), &cursor);
+  Json::sax_parse(first, last, &builder);
+  return doc;
+}
+
+std::shared_ptr<const JsonDocument> parse_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    Where w;
+    w.file = path;
+    throw Error("cannot open file", w, "check the path; paths in a diagram are relative to the diagram's folder");
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_json_text(buffer.str(), path);
+}
+
+}  // namespace blockrun

@@ -1,0 +1,299 @@
+#include "engine/model.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <regex>
+
+#include "engine/expression.hpp"
+
+namespace fs = std::filesystem;
+
+namespace blockrun {
+
+Where DiagramModel::where(const std::string& relative_pointer) const {
+  Where w = document ? document->where(pointer + relative_pointer) : Where{};
+  if (w.file.empty()) w.file = file;
+  return w;
+}
+
+const BlockModel* DiagramModel::find_block(const std::string& block_name) const {
+  for (const auto& b : blocks)
+    if (b.name == block_name) return &b;
+  return nullptr;
+}
+
+std::vector<std::string> DiagramModel::block_names() const {
+  std::vector<std::string> names;
+  for (const auto& b : blocks) names.push_back(b.name);
+  return names;
+}
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
+                                           "parameters", "robots", "blocks", "links"};
+const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start"};
+const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
+const std::vector<std::string> kLinkKeys = {"from", "to"};
+
+class Loader {
+ public:
+  explicit Loader(const Registry& registry) : registry_(registry) {}
+
+  std::shared_ptr<DiagramModel> load(std::shared_ptr<const JsonDocument> doc, const std::string& pointer,
+                                     const std::string& base_dir, bool top) {
+    auto d = std::make_shared<DiagramModel>();
+    d->document = doc;
+    d->pointer = pointer;
+    d->file = doc->file;
+    d->base_dir = base_dir;
+    const Json& root = pointer.empty() ? doc->root : doc->root.at(Json::json_pointer(pointer));
+    if (!root.is_object())
+      throw Error(std::string("a diagram must be a JSON object, found ") + root.type_name(), d->where(),
+                  "a diagram looks like {\"blockrun\": 1, \"simulation\": {...}, \"blocks\": [...], \"links\": [...]}");
+    check_keys(*d, root, "", kTopKeys, top ? "the diagram" : "the subsystem's diagram");
+
+    if (root.contains("blockrun")) {
+      const Json& v = root["blockrun"];
+      if (!v.is_number_integer() || v.get<long>() != 1)
+        throw Error("unsupported format version " + v.dump(), d->where("/blockrun"),
+                    "this blockrun reads format version 1: \"blockrun\": 1");
+    } else if (top) {
+      throw Error("missing \"blockrun\": 1 (the format version)", d->where());
+    }
+    d->name = root.contains("name") ? text(*d, root, "name")
+                                    : fs::path(doc->file).stem().string();
+    if (root.contains("description")) d->description = text(*d, root, "description");
+
+    if (root.contains("simulation")) {
+      if (!top)
+        throw Error("a subsystem has no 'simulation' of its own", d->where("/simulation"),
+                    "it runs at its parent's dt; remove 'simulation'");
+      d->simulation = simulation(*d, root["simulation"]);
+    } else if (top) {
+      throw Error("missing 'simulation' (with dt and t_final)", d->where(),
+                  "add \"simulation\": {\"dt\": 0.001, \"t_final\": 1}");
+    }
+    if (root.contains("parameters")) {
+      if (!root["parameters"].is_object())
+        throw Error("'parameters' must be an object of name: value", d->where("/parameters"));
+      for (const auto& [name, value] : root["parameters"].items()) check_name(*d, name, "/parameters/" + name, "parameter");
+      d->parameters = root["parameters"];
+    }
+    if (root.contains("robots")) robots(*d, root["robots"]);
+    if (!root.contains("blocks") || !root["blocks"].is_array())
+      throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
+    for (std::size_t i = 0; i < root["blocks"].size(); ++i) block(*d, root["blocks"][i], pointer_join("/blocks", i));
+    if (root.contains("links")) {
+      if (!root["links"].is_array()) throw Error("'links' must be an array of links", d->where("/links"));
+      for (std::size_t i = 0; i < root["links"].size(); ++i) link(*d, root["links"][i], pointer_join("/links", i));
+    }
+    return d;
+  }
+
+  std::shared_ptr<DiagramModel> load_file(const std::string& path, bool top) {
+    const std::string canonical = fs::weakly_canonical(path).string();
+    if (std::find(open_.begin(), open_.end(), canonical) != open_.end())
+      throw Error("subsystem file includes itself", Where{path}, "a chain of subsystems must end");
+    open_.push_back(canonical);
+    auto doc = parse_json_file(path);
+    auto d = load(doc, "", fs::path(path).parent_path().string(), top);
+    open_.pop_back();
+    return d;
+  }
+
+ private:
+  static void check_keys(const DiagramModel& d, const Json& object, const std::string& pointer,
+                         const std::vector<std::string>& allowed, const std::string& what) {
+    for (const auto& [key, value] : object.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      throw Error("unknown key '" + key + "' in " + what, d.where(pointer_join(pointer, key)),
+                  did_you_mean(key, allowed));
+    }
+  }
+
+  static std::string text(const DiagramModel& d, const Json& object, const std::string& key,
+                          const std::string& pointer = "") {
+    const Json& v = object[key];
+    if (!v.is_string())
+      throw Error("'" + key + "' must be a string, found " + v.dump(), d.where(pointer_join(pointer, key)));
+    return v.get<std::string>();
+  }
+
+  static void check_name(const DiagramModel& d, const std::string& name, const std::string& pointer,
+                         const std::string& what) {
+    static const std::regex valid("^[A-Za-z0-9_]+$");
+    if (std::regex_match(name, valid)) return;
+    std::string fixed = name;
+    for (char& c : fixed)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+    throw Error(what + " name '" + name + "' may use only letters, digits and _", d.where(pointer),
+                fixed.empty() ? std::string() : "did you mean '" + fixed + "'?");
+  }
+
+  static double time_value(const DiagramModel& d, const Json& sim, const std::string& key) {
+    const Json& v = sim[key];
+    const Where w = d.where("/simulation/" + key);
+    try {
+      if (v.is_number()) return v.get<double>();
+      if (v.is_string()) return evaluate_expression(v.get<std::string>());
+    } catch (const Error& e) {
+      throw e.with_where(w);
+    }
+    throw Error("simulation." + key + " must be a number, found " + v.dump(), w);
+  }
+
+  static SimulationModel simulation(const DiagramModel& d, const Json& sim) {
+    if (!sim.is_object()) throw Error("'simulation' must be an object with dt and t_final", d.where("/simulation"));
+    check_keys(d, sim, "/simulation", kSimulationKeys, "'simulation'");
+    SimulationModel s;
+    for (const char* key : {"dt", "t_final"})
+      if (!sim.contains(key))
+        throw Error(std::string("missing simulation.") + key, d.where("/simulation"));
+    s.dt = time_value(d, sim, "dt");
+    s.t_final = time_value(d, sim, "t_final");
+    if (sim.contains("t_start")) s.t_start = time_value(d, sim, "t_start");
+    if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
+    if (s.t_final < 0)
+      throw Error("simulation.t_final must be >= 0, found " + sim["t_final"].dump(), d.where("/simulation/t_final"));
+    if (s.t_final < s.t_start)
+      throw Error("simulation.t_final (" + sim["t_final"].dump() + ") is before t_start (" +
+                      (sim.contains("t_start") ? sim["t_start"].dump() : "0") + ")",
+                  d.where("/simulation/t_final"));
+    return s;
+  }
+
+  void robots(DiagramModel& d, const Json& robots) {
+    if (!robots.is_object())
+      throw Error("'robots' must be an object of name: robot (an inline robot or a file path)", d.where("/robots"));
+    for (const auto& [name, value] : robots.items()) {
+      const std::string pointer = pointer_join("/robots", name);
+      check_name(d, name, pointer, "robot");
+      RobotModel r;
+      r.name = name;
+      r.pointer = pointer;
+      r.ref.name = name;
+      if (value.is_string()) {
+        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
+        std::shared_ptr<const JsonDocument> doc;
+        try {
+          doc = parse_json_file(path);
+        } catch (const Error& e) {
+          Where w = d.where(pointer);
+          w.field = "robot '" + name + "'";
+          throw Error(e.message() + ": " + path, w, e.hint());
+        }
+        r.ref.definition = doc->root;
+        r.ref.source = path;
+      } else if (value.is_object()) {
+        r.ref.definition = value;
+        const Where w = d.where(pointer);
+        r.ref.source = w.file + (w.line ? ":" + std::to_string(w.line) : "") + " (robots." + name + ")";
+      } else {
+        throw Error("robot '" + name + "' must be an object or the path of a robot file", d.where(pointer));
+      }
+      d.robots.push_back(std::move(r));
+    }
+  }
+
+  void block(DiagramModel& d, const Json& b, const std::string& pointer) {
+    if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where(pointer));
+    check_keys(d, b, pointer, kBlockKeys, "a block");
+    BlockModel m;
+    m.pointer = pointer;
+    if (!b.contains("name")) throw Error("block without a 'name'", d.where(pointer));
+    if (!b.contains("type")) throw Error("block without a 'type'", d.where(pointer));
+    m.name = text(d, b, "name", pointer);
+    check_name(d, m.name, pointer_join(pointer, "name"), "block");
+    if (const BlockModel* other = d.find_block(m.name)) {
+      const Where first = d.where(other->pointer);
+      throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
+                  d.where(pointer_join(pointer, "name")), "block names must be unique within a diagram");
+    }
+    m.type = text(d, b, "type", pointer);
+    const BlockInfo* info = registry_.find(m.type);
+    if (!info) {
+      Where w = d.where(pointer_join(pointer, "type"));
+      w.block = m.name;
+      throw Error("unknown block type '" + m.type + "'", w, did_you_mean(m.type, registry_.types()));
+    }
+    if (b.contains("comment")) m.comment = text(d, b, "comment", pointer);
+    if (b.contains("params")) m.params = b["params"];
+    if (b.contains("sample_time")) m.sample_time = b["sample_time"];
+    if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m);
+    d.blocks.push_back(std::move(m));
+  }
+
+  std::shared_ptr<const DiagramModel> subsystem(const DiagramModel& d, const BlockModel& m) {
+    Where w = d.where(pointer_join(m.pointer, "params"));
+    w.block = m.name;
+    w.type = m.type;
+    if (!m.params.is_object() || !m.params.contains("diagram"))
+      throw Error("missing parameter 'diagram' (a path or an inline diagram object)", w);
+    const Json& diagram = m.params["diagram"];
+    const std::string pointer = m.pointer + "/params/diagram";
+    try {
+      if (diagram.is_string()) {
+        const std::string path = (fs::path(d.base_dir) / diagram.get<std::string>()).lexically_normal().string();
+        if (!fs::exists(path)) throw Error("subsystem file not found: " + path, d.where(pointer));
+        return load_file(path, false);
+      }
+      if (diagram.is_object()) return load(d.document, d.pointer + pointer, d.base_dir, false);
+    } catch (const Error& e) {
+      throw e.with_block(m.name, m.type);
+    }
+    w.parameter = "diagram";
+    throw Error("'diagram' must be a path or an inline diagram object", w);
+  }
+
+  static PortRef port_ref(const DiagramModel& d, const Json& v, const std::string& pointer) {
+    if (!v.is_string())
+      throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where(pointer));
+    PortRef p;
+    p.text = v.get<std::string>();
+    p.pointer = pointer;
+    const auto dot = p.text.find('.');
+    p.block = p.text.substr(0, dot);
+    if (dot != std::string::npos) p.port = p.text.substr(dot + 1);
+    if (p.block.empty() || (dot != std::string::npos && p.port.empty()))
+      throw Error("malformed link end \"" + p.text + "\"", d.where(pointer), "write \"block\" or \"block.port\"");
+    if (!d.find_block(p.block))
+      throw Error("link names an unknown block '" + p.block + "'", d.where(pointer), did_you_mean(p.block, d.block_names()));
+    return p;
+  }
+
+  static void link(DiagramModel& d, const Json& l, const std::string& pointer) {
+    if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where(pointer));
+    check_keys(d, l, pointer, kLinkKeys, "a link");
+    if (!l.contains("from") || !l.contains("to")) throw Error("a link needs 'from' and 'to'", d.where(pointer));
+    LinkModel m;
+    m.pointer = pointer;
+    m.from = port_ref(d, l["from"], pointer + "/from");
+    const Json& to = l["to"];
+    if (to.is_array()) {
+      if (to.empty()) throw Error("a link's 'to' is empty", d.where(pointer + "/to"));
+      for (std::size_t i = 0; i < to.size(); ++i) m.to.push_back(port_ref(d, to[i], pointer_join(pointer + "/to", i)));
+    } else {
+      m.to.push_back(port_ref(d, to, pointer + "/to"));
+    }
+    d.links.push_back(std::move(m));
+  }
+
+  const Registry& registry_;
+  std::vector<std::string> open_;
+};
+
+}  // namespace
+
+std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const Registry& registry) {
+  Loader loader(registry);
+  return loader.load_file(path, true);
+}
+
+std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
+                                                      const Registry& registry) {
+  Loader loader(registry);
+  return loader.load(parse_json_text(text, file), "", fs::path(file).parent_path().string(), true);
+}
+
+}  // namespace blockrun

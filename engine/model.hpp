@@ -1,0 +1,78 @@
+// Loading: a diagram file to a Model, what the user wrote, checked field by field (spec section 1).
+// Subsystems stay nested here; compiling flattens them.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/json_source.hpp"
+#include "engine/params.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun {
+
+struct DiagramModel;
+
+struct BlockModel {
+  std::string name;
+  std::string type;
+  std::string comment;
+  Json params;                       // as written (an object, or null when absent)
+  std::optional<Json> sample_time;   // as written
+  std::string pointer;               // the block's JSON pointer in its document
+  std::shared_ptr<const DiagramModel> subsystem;  // a Subsystem's inner diagram
+};
+
+struct PortRef {
+  std::string block;
+  std::string port;  // a name, a 1-based number, or "" for the block's only port on that side
+  std::string text;  // as written: "err.in2"
+  std::string pointer;
+};
+
+struct LinkModel {
+  PortRef from;
+  std::vector<PortRef> to;
+  std::string pointer;
+};
+
+struct SimulationModel {
+  double dt = 0;
+  double t_final = 0;
+  double t_start = 0;
+};
+
+struct RobotModel {
+  std::string name;
+  RobotRef ref;        // the robot's JSON object and where it came from
+  std::string pointer;
+};
+
+struct DiagramModel {
+  std::shared_ptr<const JsonDocument> document;  // the file this diagram is written in
+  std::string pointer;                            // the diagram object's pointer ("" at the top)
+  std::string file;                               // the file, for messages
+  std::string base_dir;                           // relative paths resolve from here
+  std::string name;
+  std::string description;
+  std::optional<SimulationModel> simulation;      // the top-level diagram only
+  Json parameters = Json::object();               // name -> value as written (in order)
+  std::vector<RobotModel> robots;
+  std::vector<BlockModel> blocks;
+  std::vector<LinkModel> links;
+
+  // Where something at a pointer relative to this diagram is written.
+  Where where(const std::string& relative_pointer = "") const;
+  const BlockModel* find_block(const std::string& name) const;
+  std::vector<std::string> block_names() const;
+};
+
+// Loads and checks a top-level diagram file (and every subsystem it holds, inline or by path).
+std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const Registry& registry);
+// The same from text already in memory (`file` names it in messages and sets the base folder).
+std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
+                                                      const Registry& registry);
+
+}  // namespace blockrun

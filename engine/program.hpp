@@ -1,0 +1,68 @@
+// Compiling: a Model to a Program, everything decided before the first step (architecture:
+// load, compile, run). A Program is the flat, sorted, sized diagram with every buffer in place.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/block.hpp"
+#include "engine/model.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun {
+
+struct CompileOptions {
+  // `--set NAME=VALUE`: values for the top-level diagram's parameters (JSON).
+  std::vector<std::pair<std::string, Json>> overrides;
+  // `--t-final T`: replaces simulation.t_final.
+  std::optional<double> t_final;
+};
+
+// One block of the flat diagram, in execution order.
+struct ProgramBlock {
+  std::unique_ptr<Block> block;
+  std::string path;         // "jac/inv"
+  std::string type;
+  Where where;              // where the block is written
+  long period_steps = 1;    // p = period / dt
+  long offset_steps = 0;    // o = offset / dt
+  // For each input: the source block (index into Program::blocks) and its output port.
+  std::vector<std::pair<int, int>> sources;
+};
+
+class Program {
+ public:
+  double dt() const { return dt_; }
+  double t_start() const { return t_start_; }
+  double t_final() const { return t_final_; }
+  long steps() const { return steps_; }  // N: the run has steps 0..N
+  double time(long k) const { return t_start_ + static_cast<double>(k) * dt_; }
+
+  const std::vector<ProgramBlock>& blocks() const { return blocks_; }
+  std::vector<ProgramBlock>& blocks() { return blocks_; }
+  std::vector<double>& arena() { return arena_; }
+  const std::string& name() const { return name_; }
+  const std::string& file() const { return file_; }
+
+  // The execution order, one line per block: "3. jac/inv (Product)  in1 <- jac/J.J ..."
+  std::vector<std::string> execution_order() const;
+  const ProgramBlock* find(const std::string& path) const;
+
+ private:
+  friend class Compiler;
+  std::string name_;
+  std::string file_;
+  double dt_ = 0, t_start_ = 0, t_final_ = 0;
+  long steps_ = 0;
+  std::vector<ProgramBlock> blocks_;
+  std::vector<double> arena_;  // every output's values
+};
+
+// Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing
+// algebraic loops), works out sample hits and allocates every buffer.
+Program compile(const DiagramModel& model, const Registry& registry, const CompileOptions& options = {});
+
+}  // namespace blockrun

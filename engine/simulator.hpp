@@ -1,0 +1,65 @@
+// Running a Program: the spec's three phases at every step k = 0..N (section 3).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "engine/log.hpp"
+#include "engine/program.hpp"
+
+namespace blockrun {
+
+struct RunOptions {
+  std::optional<std::filesystem::path> out_dir;  // sinks write DIR/<name>.csv
+  // Keep logs in memory as well (default: yes without out_dir, no with it; a log on file is
+  // read back when asked for as a matrix).
+  std::optional<bool> keep_logs_in_memory;
+  // Called about 200 times along the run with (k, N).
+  std::function<void(long, long)> progress;
+};
+
+struct RunResult {
+  bool completed = false;
+  long steps_run = 0;   // steps that ran phases 1 and 2
+  double seconds = 0;   // wall time of the step loop
+  std::vector<std::filesystem::path> files;  // what the sinks wrote
+  std::optional<Error> failure;              // why the run stopped midway
+};
+
+class Simulator {
+ public:
+  explicit Simulator(Program program);
+
+  // Runs from t_start to t_final. A failure midway stops the run, still writes the logs up to
+  // the failing step, and is returned in RunResult::failure (not thrown).
+  RunResult run(const RunOptions& options = {});
+
+  const LogBook& logs() const { return logs_; }
+  // A sink's log as rows of [t, values...] (its name: the block's path joined by dots).
+  Eigen::MatrixXd log(const std::string& name) const { return logs_.get(name).matrix(); }
+  const Program& program() const { return program_; }
+
+ private:
+  struct Node {
+    Block* block;
+    long period;
+    long countdown;
+    bool hit;
+  };
+  void prepare(const RunOptions& options);
+  void finish(RunResult& result, long last_step, const RunOptions& options);
+  void loop(long& k);
+
+  Program program_;
+  LogBook logs_;
+  std::vector<Node> nodes_;
+  std::vector<int> sinks_;
+  std::vector<int> stateful_;
+  bool all_base_rate_ = true;
+  const Node* current_ = nullptr;
+  std::function<void(long, long)> progress_;
+};
+
+}  // namespace blockrun
