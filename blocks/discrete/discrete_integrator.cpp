@@ -1,5 +1,7 @@
 #include "blocks/discrete/discrete_integrator.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <limits>
 
 namespace blockrun::blocks {
@@ -9,6 +11,12 @@ namespace {
 Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size) {
   if (value.size() == 1) return Eigen::MatrixXd::Constant(size.rows, size.cols, value(0, 0));
   return value;
+}
+// The shortest text that reads back as x: "0.1", "1", "1e-07".
+std::string number_text(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 }  // namespace
 
@@ -61,14 +69,20 @@ DiscreteIntegrator::DiscreteIntegrator(const Params& params)
                          "give a scalar, which applies to every element, or one value per element");
     if (!sized) sized = name, size = Size::of(*value);
   }
+  for (Eigen::Index i = 0; i < lower_.size(); ++i)
+    if (lower_(i) == inf)
+      throw params.error("lower", "is +inf, which would hold everything at +inf", "no lower limit is \"-inf\", or leave 'lower' out");
+  for (Eigen::Index i = 0; i < upper_.size(); ++i)
+    if (upper_(i) == -inf)
+      throw params.error("upper", "is -inf, which would hold everything at -inf", "no upper limit is \"inf\", or leave 'upper' out");
   if (lower_.size() == 1 || upper_.size() == 1 || lower_.size() == upper_.size()) {
     const Size common = lower_.size() > 1 ? Size::of(lower_) : Size::of(upper_);
     const Eigen::MatrixXd lo = expanded(lower_, common), hi = expanded(upper_, common);
     for (Eigen::Index i = 0; i < lo.size(); ++i)
       if (lo(i) > hi(i))
         throw params.error("lower",
-                           "is greater than 'upper' (element " + std::to_string(i + 1) + ": " + std::to_string(lo(i)) +
-                               " > " + std::to_string(hi(i)) + ")",
+                           "is greater than 'upper' (element " + std::to_string(i + 1) + ": " + number_text(lo(i)) +
+                               " > " + number_text(hi(i)) + ")",
                            "lower and upper may have been swapped");
   }
   add_input("in", /*feedthrough=*/method_ != Method::ForwardEuler);

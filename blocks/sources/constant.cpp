@@ -4,7 +4,7 @@ namespace blockrun::blocks {
 
 BlockInfo Constant::info() {
   return BlockInfo("Constant", "sources", "Outputs a constant value: y_k = value (a scalar, a vector or a matrix).")
-      .param(ParamSpec::matrix("value", nullptr, "the value: a scalar, a vector or a matrix (required)"))
+      .param(ParamSpec::matrix("value", nullptr, "the value: a scalar, a vector or a matrix"))
       .output("out", "value, with value's size");
 }
 

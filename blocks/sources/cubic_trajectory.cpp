@@ -1,6 +1,17 @@
 #include "blocks/sources/cubic_trajectory.hpp"
 
+#include <charconv>
+
 namespace blockrun::blocks {
+
+namespace {
+// The shortest text that reads back as x: "0.1", "1", "1e-07".
+std::string number_text(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
 
 BlockInfo CubicTrajectory::info() {
   return BlockInfo("CubicTrajectory", "sources",
@@ -26,11 +37,11 @@ CubicTrajectory::CubicTrajectory(const Params& params)
   if (initial_.size() == 0) throw params.error("initial", "is empty", "give the start position as an array of numbers");
   if (final_.size() != initial_.size())
     throw params.error("final",
-                       "has " + std::to_string(final_.size()) + " elements but 'initial' has " +
-                           std::to_string(initial_.size()),
+                       "has " + std::to_string(final_.size()) + (final_.size() == 1 ? " element" : " elements") +
+                           " but 'initial' has " + std::to_string(initial_.size()),
                        "initial and final are positions of the same signal: give them the same size");
   if (!(t1_ > t0_))
-    throw params.error("t1", "must be greater than t0 (t0 = " + std::to_string(t0_) + ", t1 = " + std::to_string(t1_) + ")",
+    throw params.error("t1", "must be greater than t0 (t0 = " + number_text(t0_) + ", t1 = " + number_text(t1_) + ")",
                        "t1 is the end time of the motion, t0 its start");
   delta_ = final_ - initial_;
   add_output("pos");

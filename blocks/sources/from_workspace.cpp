@@ -37,6 +37,13 @@ std::vector<Field> split_fields(const std::string& line) {
   return fields;
 }
 
+// The shortest text that reads back as x: "0.1", "1", "1e-07".
+std::string number_text(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
 std::string unquote(const std::string& s) {
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
   return s;
@@ -112,8 +119,8 @@ void FromWorkspace::read_inline(const Params& params) {
   for (Eigen::Index i = 1; i < n; ++i)
     if (!(time(i) > time(i - 1)))
       throw params.error("time",
-                         "is not strictly increasing: element " + std::to_string(i + 1) + " (" +
-                             std::to_string(time(i)) + ") follows " + std::to_string(time(i - 1)),
+                         "is not strictly increasing: element " + std::to_string(i + 1) + " (" + number_text(time(i)) +
+                             ") follows " + number_text(time(i - 1)),
                          "sample times must increase from one row to the next");
   times_.assign(time.data(), time.data() + n);
   values_ = data.transpose();
@@ -232,7 +239,7 @@ void FromWorkspace::read_csv(const Params& params) {
     }
     if (!times_.empty() && !(row[0] > times_.back()))
       throw fail(line_no, 1,
-                 "time " + fields[0].text + " does not come after the previous row's time " + std::to_string(times_.back()),
+                 "time " + fields[0].text + " does not come after the previous row's time " + number_text(times_.back()),
                  "the first column is time and must be strictly increasing");
     times_.push_back(row[0]);
     for (std::size_t j : selected) flat.push_back(row[j]);

@@ -13,7 +13,7 @@ std::vector<Eigen::VectorXd> elementwise_vectors(const Params& params, std::init
     if (len == 1) continue;
     if (widest && len != n)
       throw params.error(name,
-                         "has " + std::to_string(len) + " elements but '" + widest + "' has " + std::to_string(n),
+                         "has " + std::to_string(len) + " elements but '" + widest + "' has " + std::to_string(n) + " elements",
                          "vector parameters are applied element by element: give them the same length, or "
                          "a scalar that applies to every element");
     n = len;
