@@ -1,0 +1,80 @@
+#include "blocks/discrete/unit_delay.hpp"
+
+#include <gtest/gtest.h>
+
+#include "blocks/library.hpp"
+#include "engine/resolve.hpp"
+#include "engine/testing.hpp"
+
+using namespace blockrun;
+
+namespace {
+Eigen::MatrixXd col(std::initializer_list<double> v) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(v.size()), 1);
+  Eigen::Index i = 0;
+  for (double x : v) m(i++, 0) = x;
+  return m;
+}
+void expect_equal(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const char* what) {
+  ASSERT_EQ(actual.rows(), expected.rows()) << what;
+  ASSERT_EQ(actual.cols(), expected.cols()) << what;
+  for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual(i), expected(i)) << what << " element " << i;
+}
+class NotReady final : public SizeContext {
+ public:
+  Size input(int) const override { throw SizeNotReady{}; }
+  bool input_known(int) const override { return false; }
+  void set_output(int i, Size s) override { set[i] = s; }
+  std::string source_of(int) const override { return "'loop.out'"; }
+  Error input_error(int, const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
+  Error error(const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
+  std::map<int, Size> set;
+};
+}  // namespace
+
+TEST(UnitDelay, OutputsTheInitialValueThenThePreviousInput) {
+  BlockHarness h(standard_registry(), "UnitDelay", {{"initial", {1, 2}}}, {{2, 1}});
+  EXPECT_FALSE(h.block().input_port(0).feedthrough);
+  EXPECT_TRUE(h.block().has_state());
+  expect_equal(h.out(), col({1, 2}), "before the first hit");
+  h.set_input(0, col({5, 6}));
+  expect_equal(h.step(), col({1, 2}), "y0 = x0");
+  h.set_input(0, col({-7, 8}));
+  expect_equal(h.step(), col({5, 6}), "y1 = u0");
+  h.set_input(0, col({0, 0}));
+  expect_equal(h.step(), col({-7, 8}), "y2 = u1");
+}
+
+TEST(UnitDelay, OutputDoesNotReadTheInputOfTheSameStep) {
+  BlockHarness h(standard_registry(), "UnitDelay", Json::object(), {{1, 1}});
+  h.set_input(0, Eigen::MatrixXd::Constant(1, 1, 9));
+  EXPECT_DOUBLE_EQ(h.output()(0, 0), 0);  // default initial 0
+  h.update();
+  EXPECT_DOUBLE_EQ(h.output()(0, 0), 9);
+}
+
+TEST(UnitDelay, ScalarInitialIsExpandedToTheInputsSize) {
+  BlockHarness h(standard_registry(), "UnitDelay", {{"initial", 7}}, {{2, 2}});
+  EXPECT_EQ(h.output_size(), (Size{2, 2}));
+  expect_equal(h.out(), Eigen::MatrixXd::Constant(2, 2, 7), "x0");
+}
+
+TEST(UnitDelay, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
+  const Registry registry = standard_registry();
+  const BlockInfo& info = registry.get("UnitDelay");
+  auto block = info.make(resolve_params(info, {{"initial", {0, 0, 0, 0}}}, "test", {}, ResolveContext{}));
+  NotReady sizes;
+  EXPECT_THROW(block->infer_sizes(sizes), SizeNotReady);
+  ASSERT_EQ(sizes.set.count(0), 1u);
+  EXPECT_EQ(sizes.set[0], (Size{4, 1}));
+}
+
+TEST(UnitDelay, InputOfAnotherSizeThanInitialIsRefused) {
+  try {
+    BlockHarness h(standard_registry(), "UnitDelay", {{"initial", {1, 2}}}, {{3, 1}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().port, "in");
+    EXPECT_NE(std::string(e.what()).find("3x1"), std::string::npos) << e.what();
+  }
+}
