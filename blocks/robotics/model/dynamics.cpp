@@ -40,10 +40,12 @@ void check_size(const char* what, Eigen::Index rows, Eigen::Index cols, int n) {
 
 }  // namespace
 
-void dh_transform(Convention convention, double a, double alpha, double d, double theta,
-                  Matrix3d& R, Vector3d& p) {
+namespace {
+
+// dh_transform with alpha's cosine and sine given (they are constant per joint).
+inline void dh_transform_cs(Convention convention, double a, double ca, double sa, double d,
+                            double theta, Matrix3d& R, Vector3d& p) {
   const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
   if (convention == Convention::Standard) {
     R << ct, -st * ca, st * sa,  //
         st, ct * ca, -ct * sa,   //
@@ -55,6 +57,13 @@ void dh_transform(Convention convention, double a, double alpha, double d, doubl
         st * sa, ct * sa, ca;
     p << a, -d * sa, d * ca;
   }
+}
+
+}  // namespace
+
+void dh_transform(Convention convention, double a, double alpha, double d, double theta,
+                  Matrix3d& R, Vector3d& p) {
+  dh_transform_cs(convention, a, std::cos(alpha), std::sin(alpha), d, theta, R, p);
 }
 
 Dynamics::Dynamics(const Robot& robot)
@@ -75,7 +84,8 @@ Dynamics::Dynamics(const Robot& robot)
     Link& l = links_[static_cast<std::size_t>(i)];
     l.prismatic = j.type == JointType::Prismatic;
     l.a = j.a;
-    l.alpha = j.alpha;
+    l.cos_alpha = std::cos(j.alpha);
+    l.sin_alpha = std::sin(j.alpha);
     l.d = j.d;
     l.theta = j.theta;
     l.scale = j.scale;
@@ -99,7 +109,7 @@ void Dynamics::update_transforms(const ConstVectorRef& q) {
     // joint, d for a prismatic one), which robot.hpp fixes at 0.
     const double theta = l.prismatic ? l.theta : x;
     const double d = l.prismatic ? x : l.d;
-    dh_transform(convention_, l.a, l.alpha, d, theta, w.R, w.p);
+    dh_transform_cs(convention_, l.a, l.cos_alpha, l.sin_alpha, d, theta, w.R, w.p);
     w.r.noalias() = w.R.transpose() * w.p;
     if (convention_ == Convention::Standard) {
       w.u = w.R.row(2).transpose();  // z_{i-1} in frame i: R^T e_z

@@ -125,7 +125,7 @@ class Dynamics {
  private:
   struct Link {
     bool prismatic = false;
-    double a = 0, alpha = 0, d = 0, theta = 0, scale = 1, offset = 0;
+    double a = 0, cos_alpha = 1, sin_alpha = 0, d = 0, theta = 0, scale = 1, offset = 0;
     double mass = 0;
     Eigen::Vector3d com = Eigen::Vector3d::Zero();
     Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // mass * com
