@@ -73,8 +73,9 @@ TEST(DynamicsEnergy, TwoLinkArmReleasedFromRestConservesEnergy) {
               "semi-implicit Euler %.2e J (%.2e)\n",
               rk4.absolute, rk4.relative, rk4.max_kinetic, euler.absolute, euler.relative);
   EXPECT_GT(rk4.max_kinetic, 10.0);  // it really fell
-  EXPECT_LT(rk4.relative, 1e-9);
-  EXPECT_LT(euler.relative, 1e-2);  // first order, bounded oscillation
+  // Measured: 1.5e-14 (rounding level; RK4's own error at this step is far below it).
+  EXPECT_LT(rk4.relative, 1e-11);
+  EXPECT_LT(euler.relative, 5e-3);  // first order, bounded oscillation; measured 8.7e-4
 }
 
 TEST(DynamicsEnergy, SpatialArmsReleasedFromRestConserveEnergy) {
@@ -90,8 +91,9 @@ TEST(DynamicsEnergy, SpatialArmsReleasedFromRestConserveEnergy) {
                 convention == Convention::Standard ? "standard" : "modified", rk4.absolute,
                 rk4.relative, rk4.max_kinetic, euler.absolute, euler.relative);
     EXPECT_GT(rk4.max_kinetic, 1.0);
-    EXPECT_LT(rk4.relative, 1e-8);
-    EXPECT_LT(euler.relative, 5e-2);
+    // Measured: about 2e-14 (RK4), 5e-4 (semi-implicit Euler).
+    EXPECT_LT(rk4.relative, 1e-11);
+    EXPECT_LT(euler.relative, 5e-3);
   }
 }
 
