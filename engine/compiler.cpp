@@ -65,8 +65,8 @@ class Compiler {
 
     instantiate(model, "", -1, "", std::nullopt, nullptr);
     for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
+    const std::vector<int> order = sort();  // loops first: they also leave sizes undecidable
     infer_sizes();
-    const std::vector<int> order = sort();
     allocate(order);
     return std::move(program_);
   }

@@ -4,12 +4,28 @@
 
 namespace blockrun {
 
+namespace {
+Params::Value convert(const ParamSpec& spec, const Json& written, const Json& value, const std::string& via,
+                      const ParameterScope& scope, const ResolveContext& context);
+}
+
 Params::Value convert_param(const ParamSpec& spec, const Json& written, const ResolveContext& context) {
   static const ParameterScope no_parameters;
   const ParameterScope& scope = context.scope ? *context.scope : no_parameters;
   std::string ref;
-  const Json value = is_reference(written, &ref) ? scope.value(ref) : written;
-  const std::string via = ref.empty() ? "" : " (from $" + ref + ")";
+  if (!is_reference(written, &ref)) return convert(spec, written, written, "", scope, context);
+  const Json& value = scope.value(ref);
+  try {
+    return convert(spec, written, value, " (from $" + ref + ")", scope, context);
+  } catch (const Error& e) {
+    if (e.message().find("$" + ref) != std::string::npos) throw;
+    throw Error(e.message() + " (the value of $" + ref + ")", e.where(), e.hint());
+  }
+}
+
+namespace {
+Params::Value convert(const ParamSpec& spec, const Json& written, const Json& value, const std::string& via,
+                      const ParameterScope& scope, const ResolveContext& context) {
 
   switch (spec.kind) {
     case ParamKind::Number:
@@ -65,6 +81,7 @@ Params::Value convert_param(const ParamSpec& spec, const Json& written, const Re
   }
   throw Error("unsupported parameter kind");
 }
+}  // namespace
 
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
                       const Where& block_where, const ResolveContext& context) {
