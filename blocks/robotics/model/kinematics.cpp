@@ -173,13 +173,16 @@ void Kinematics::task(Eigen::Ref<Eigen::VectorXd> x) const {
   }
 }
 
+const Eigen::Isometry3d& Kinematics::axis_frame(int i) const {
+  return frames_[robot_.convention == Convention::Standard ? i : i + 1];
+}
+
 Twist Kinematics::joint_column(int i) const {
   const Joint& joint = robot_.joints[i];
-  const Eigen::Isometry3d& axis_frame = frames_[robot_.convention == Convention::Standard ? i : i + 1];
-  const Eigen::Vector3d z = axis_frame.linear().col(2);
+  const Eigen::Vector3d z = axis_frame(i).linear().col(2);
   Twist column;
   if (joint.type == JointType::Revolute) {
-    column.head<3>() = joint.scale * z.cross(pose().translation() - axis_frame.translation());
+    column.head<3>() = joint.scale * z.cross(pose().translation() - axis_frame(i).translation());
     column.tail<3>() = joint.scale * z;
   } else {
     column.head<3>() = joint.scale * z;
@@ -188,20 +191,60 @@ Twist Kinematics::joint_column(int i) const {
   return column;
 }
 
-void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
-  require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
-  for (int i = 0; i < dof(); ++i) {
-    const Twist column = joint_column(i);
-    for (int r = 0; r < task_size(); ++r) {
-      const TaskCoordinate c = task_[r];
-      J(r, i) = c == TaskCoordinate::Phi ? column(5) : column(static_cast<int>(c));
+// Joint k moves joint i's axis only when k < i: dz_i = s_k z_k x z_i (revolute k), and a point of
+// the axis with the velocity it gives that point: s_k z_k x (o_i - o_k) (revolute) or s_k z_k.
+// The end effector moves with the linear part of column k.
+Twist Kinematics::joint_column_derivative(int i, int k) const {
+  const Joint& joint = robot_.joints[i];
+  const Joint& mover = robot_.joints[k];
+  const Eigen::Vector3d z = axis_frame(i).linear().col(2), o = axis_frame(i).translation();
+  Eigen::Vector3d dz = Eigen::Vector3d::Zero(), d_o = Eigen::Vector3d::Zero();
+  if (k < i) {
+    const Eigen::Vector3d zk = axis_frame(k).linear().col(2);
+    if (mover.type == JointType::Revolute) {
+      dz = mover.scale * zk.cross(z);
+      d_o = mover.scale * zk.cross(o - axis_frame(k).translation());
+    } else {
+      d_o = mover.scale * zk;
     }
   }
+  Twist derivative;
+  if (joint.type == JointType::Revolute) {
+    const Eigen::Vector3d d_pe = joint_column(k).head<3>();
+    derivative.head<3>() = joint.scale * (dz.cross(pose().translation() - o) + z.cross(d_pe - d_o));
+    derivative.tail<3>() = joint.scale * dz;
+  } else {
+    derivative.head<3>() = joint.scale * dz;
+    derivative.tail<3>().setZero();
+  }
+  return derivative;
+}
+
+void Kinematics::task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out) const {
+  for (int r = 0; r < task_size(); ++r) {
+    const TaskCoordinate c = task_[r];
+    out(r) = c == TaskCoordinate::Phi ? column(5) : column(static_cast<int>(c));
+  }
+}
+
+void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
+  require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
+  for (int i = 0; i < dof(); ++i) task_rows(joint_column(i), J.col(i));
 }
 
 void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   require_size("the geometric Jacobian", J.rows(), J.cols(), 6, dof());
   for (int i = 0; i < dof(); ++i) J.col(i) = joint_column(i);
+}
+
+void Kinematics::jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const {
+  require_size("the Jacobian's derivative", dJ.rows(), dJ.cols(), task_size(), dof());
+  for (int i = 0; i < dof(); ++i) task_rows(joint_column_derivative(i, k), dJ.col(i));
+}
+
+void Kinematics::geometric_jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const {
+  require_size("the geometric Jacobian's derivative", dJ.rows(), dJ.cols(), 6, dof());
+  for (int i = 0; i < dof(); ++i) dJ.col(i) = joint_column_derivative(i, k);
 }
 
 double Kinematics::manipulability() const {
@@ -224,9 +267,7 @@ JacobianInverse::JacobianInverse(int rows, int cols, double damping)
       cols_(cols),
       damping_(damping),
       J_(rows, cols),
-      svd_(rows, cols, Eigen::ComputeThinU | Eigen::ComputeThinV),
-      JJt_(rows, rows),
-      llt_(rows) {
+      svd_(rows, cols, Eigen::ComputeThinU | Eigen::ComputeThinV) {
   if (rows < 1 || rows > kMaxTaskRows || cols < 1 || cols > kMaxJoints)
     throw Error("a " + std::to_string(rows) + "x" + std::to_string(cols) + " Jacobian is not supported", {},
                 "up to " + std::to_string(kMaxTaskRows) + " rows and " + std::to_string(kMaxJoints) + " columns");
@@ -239,29 +280,16 @@ void JacobianInverse::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, Eigen:
   require_size("J", J.rows(), J.cols(), rows_, cols_);
   require_size("the inverse", Jinv.rows(), Jinv.cols(), cols_, rows_);
   J_ = J;
-  if (damping_ > 0)
-    damped_inverse(Jinv);
-  else
-    pseudo_inverse(Jinv);
-}
-
-// J^+ = sum over sigma_k > tol of v_k u_k^T / sigma_k, tol = max(m, n) * eps * sigma_max.
-void JacobianInverse::pseudo_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv) {
   svd_.compute(J_, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const auto& sigma = svd_.singularValues();
   const double tolerance = std::max(rows_, cols_) * std::numeric_limits<double>::epsilon() * sigma(0);
   Jinv.setZero();
-  for (Eigen::Index k = 0; k < sigma.size() && sigma(k) > tolerance; ++k)
-    Jinv.noalias() += (svd_.matrixV().col(k) / sigma(k)) * svd_.matrixU().col(k).transpose();
-}
-
-// J^T (J J^T + lambda^2 I)^-1 = ((J J^T + lambda^2 I)^-1 J)^T, the matrix being symmetric positive definite.
-void JacobianInverse::damped_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv) {
-  JJt_.noalias() = J_ * J_.transpose();
-  JJt_.diagonal().array() += damping_ * damping_;
-  llt_.compute(JJt_);
-  llt_.solveInPlace(J_);
-  Jinv = J_.transpose();
+  for (Eigen::Index k = 0; k < sigma.size(); ++k) {
+    const double weight = damping_ > 0 ? sigma(k) / (sigma(k) * sigma(k) + damping_ * damping_)
+                          : sigma(k) > tolerance ? 1 / sigma(k)
+                                                 : 0.0;
+    if (weight != 0) Jinv.noalias() += (weight * svd_.matrixV().col(k)) * svd_.matrixU().col(k).transpose();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -282,7 +310,10 @@ NullSpace::NullSpace(const Robot& robot, Objective objective, double k0, Task ta
       range_(robot.dof()),
       kinematics_(robot, objective == Objective::Manipulability ? std::move(task) : default_task()),
       J_(kinematics_.task_size(), robot.dof()),
-      q_(robot.dof()),
+      dJ_(kinematics_.task_size(), robot.dof()),
+      weights_(kinematics_.task_size(), robot.dof()),
+      JJt_(kinematics_.task_size(), kinematics_.task_size()),
+      llt_(kinematics_.task_size()),
       grad_(robot.dof()),
       Jgrad_(kinematics_.task_size()) {
   if (!(k0 >= 0) || !std::isfinite(k0))
@@ -325,15 +356,19 @@ void NullSpace::gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<
     grad = -(q - middle_).cwiseQuotient(range_.cwiseProduct(range_)) / n_;
     return;
   }
-  constexpr double h = 1e-6;
-  q_ = q;
-  for (int i = 0; i < n_; ++i) {
-    q_(i) = q(i) + h;
-    const double above = manipulability_at(q_);
-    q_(i) = q(i) - h;
-    const double below = manipulability_at(q_);
-    q_(i) = q(i);
-    grad(i) = (above - below) / (2 * h);
+  // dw/dq_k = w tr(J^T (J J^T)^-1 dJ/dq_k) = w <(J J^T)^-1 J, dJ/dq_k>  (Frobenius product)
+  const double w = manipulability_at(q);
+  JJt_.noalias() = J_ * J_.transpose();
+  llt_.compute(JJt_);
+  if (w == 0 || llt_.info() != Eigen::Success) {
+    grad.setZero();  // at a singularity w has a kink: no gradient
+    return;
+  }
+  weights_ = J_;
+  llt_.solveInPlace(weights_);
+  for (int k = 0; k < n_; ++k) {
+    kinematics_.jacobian_derivative(k, dJ_);
+    grad(k) = w * weights_.cwiseProduct(dJ_).sum();
   }
 }
 

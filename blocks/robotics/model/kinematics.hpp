@@ -125,11 +125,25 @@ class Kinematics {
   //   prismatic: [ s_i * z_i ; 0 ]
   void geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const;
 
+  // dJ/dq_k (k 0-based) at the last update, of the task Jacobian (m x n) and of the geometric one
+  // (6 x n). With o_i a point of joint i's axis and v_k, z_k, s_k as above, joint k moves axis i
+  // only if k < i:
+  //   dz_i/dq_k = s_k z_k x z_i (k < i, revolute k; else 0)
+  //   do_i/dq_k = s_k z_k x (o_i - o_k) (k < i, revolute k), s_k z_k (k < i, prismatic k), else 0
+  //   dp_e/dq_k = v_k (the linear part of column k)
+  //   revolute i:  dJ_i = s_i [ dz_i x (p_e - o_i) + z_i x (dp_e - do_i) ; dz_i ]
+  //   prismatic i: dJ_i = s_i [ dz_i ; 0 ]
+  void jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const;
+  void geometric_jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const;
+
   // w = sqrt(det(J J^T)) of the task Jacobian at the last update.
   double manipulability() const;
 
  private:
-  Twist joint_column(int i) const;  // column i (0-based) of the geometric Jacobian
+  const Eigen::Isometry3d& axis_frame(int i) const;  // the frame whose z is joint i's axis (0-based i)
+  Twist joint_column(int i) const;                    // column i (0-based) of the geometric Jacobian
+  Twist joint_column_derivative(int i, int k) const;  // d(column i)/dq_k
+  void task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out) const;  // the task's rows of a column
 
   Robot robot_;
   Task task_;
@@ -150,7 +164,9 @@ double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J);
 //   damping = 0: the Moore-Penrose pseudo-inverse J^+ = V S^+ U^T from the SVD J = U S V^T, the
 //     singular values below max(m, n) * eps * sigma_max taken as zero (MATLAB's pinv); for a
 //     square regular J it is J^-1;
-//   damping = lambda > 0: the damped least-squares inverse J^T (J J^T + lambda^2 I)^-1.
+//   damping = lambda > 0: the damped least-squares inverse J^T (J J^T + lambda^2 I)^-1, computed
+//     from the same SVD as V diag(sigma_k / (sigma_k^2 + lambda^2)) U^T (the same matrix, without
+//     forming the ill-conditioned J J^T + lambda^2 I when lambda is small and J near singular).
 class JacobianInverse {
  public:
   JacobianInverse(int rows, int cols, double damping = 0);  // refuses damping < 0 or too big a J
@@ -161,15 +177,10 @@ class JacobianInverse {
   void compute(const Eigen::Ref<const Eigen::MatrixXd>& J, Eigen::Ref<Eigen::MatrixXd> Jinv);
 
  private:
-  void pseudo_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv);
-  void damped_inverse(Eigen::Ref<Eigen::MatrixXd> Jinv);
-
   int rows_, cols_;
   double damping_;
   JacobianMatrix J_;
   Eigen::JacobiSVD<JacobianMatrix> svd_;
-  TaskSquareMatrix JJt_;
-  Eigen::LLT<TaskSquareMatrix> llt_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -177,8 +188,9 @@ class JacobianInverse {
 // climbs the objective w.
 //   joint_limits:   w(q) = -1/(2n) sum_i ((q_i - qbar_i)/(qmax_i - qmin_i))^2, qbar_i the middle of
 //                   joint i's range; grad w_i = -(1/n) (q_i - qbar_i)/(qmax_i - qmin_i)^2.
-//   manipulability: w(q) = sqrt(det(J(q) J(q)^T)) for the given task; grad w by central differences
-//                   (w(q + h e_i) - w(q - h e_i)) / (2h), h = 1e-6: relative error ~1e-10.
+//   manipulability: w(q) = sqrt(det(J(q) J(q)^T)) for the given task; grad w analytic,
+//                   dw/dq_k = w tr(J^T (J J^T)^-1 dJ/dq_k) with Kinematics::jacobian_derivative
+//                   (exact to rounding; 0 at a singularity, where w has a kink).
 
 enum class Objective { JointLimits, Manipulability };
 // "joint_limits" or "manipulability"; refuses anything else with a did-you-mean.
@@ -208,8 +220,10 @@ class NullSpace {
   int n_;
   JointVector middle_, range_;  // joint_limits: qbar_i and qmax_i - qmin_i
   Kinematics kinematics_;       // manipulability: J(q) of the task
-  JacobianMatrix J_;
-  JointVector q_, grad_;
+  JacobianMatrix J_, dJ_, weights_;
+  TaskSquareMatrix JJt_;
+  Eigen::LLT<TaskSquareMatrix> llt_;
+  JointVector grad_;
   TaskVector Jgrad_;
 };
 

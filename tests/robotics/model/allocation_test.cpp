@@ -1,0 +1,96 @@
+// The per-step calls never touch the heap once their objects are set up: the global operator new
+// of this test program counts, and each call is run with engine-style Map outputs.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "engine/signal.hpp"
+#include "model_test_support.hpp"
+
+namespace {
+std::atomic<long> allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  ++allocations;
+  const std::size_t a = static_cast<std::size_t>(alignment);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) { return operator new(size, alignment); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace blockrun::robot {
+namespace {
+
+TEST(NoAllocation, TheCounterCounts) {
+  const long before = allocations.load();
+  Eigen::VectorXd v = Eigen::VectorXd::Random(100);
+  volatile double sink = v.sum();
+  (void)sink;
+  EXPECT_GT(allocations.load() - before, 0);
+}
+
+TEST(NoAllocation, PerStepCallsWithEngineSignals) {
+  for (const auto& [robot, names] : std::vector<std::pair<Robot, std::vector<std::string>>>{
+           {testing::shipped_robot("scara"), {"x", "y", "z", "phi"}},
+           {testing::shipped_robot("arm4"), {"x", "y", "z"}},
+           {testing::modified_dh_arm(), {"x", "z"}}}) {
+    Kinematics kin(robot, task_from_names(names));
+    const int n = kin.dof(), m = kin.task_size();
+    JacobianInverse pinv(m, n), dls(m, n, 0.1), geometric_pinv(6, n);
+    NullSpace limits(testing::shipped_robot("scara"), Objective::JointLimits, 1.0);
+    NullSpace manip(robot, Objective::Manipulability, 1.0, task_from_names(names));
+
+    // The engine's arena and its Map views.
+    std::vector<double> arena(n + m + 2 * m * n + 2 * 6 * n + 16 + n + 4, 0.0);
+    double* at = arena.data();
+    const auto take = [&](int rows, int cols) {
+      Signal s(at, rows, cols);
+      at += rows * cols;
+      return s;
+    };
+    Signal q = take(n, 1), x = take(m, 1), J = take(m, n), Jpinv = take(n, m), Jg = take(6, n),
+           Jgpinv = take(n, 6), T = take(4, 4), qdot0 = take(n, 1), q_scara = take(4, 1);
+    ConstSignal q_in(q.data(), n, 1), J_in(J.data(), m, n), Jpinv_in(Jpinv.data(), n, m),
+        q_scara_in(q_scara.data(), 4, 1);
+    std::mt19937 rng(5);
+    q = testing::random_configuration(robot, rng);
+    q_scara = Eigen::Vector4d(0.2, -0.4, 0.5, 0.1);
+
+    const long before = allocations.load();
+    for (int step = 0; step < 10; ++step) {
+      kin.update(q_in);
+      kin.task(x);
+      T = kin.pose().matrix();
+      kin.jacobian(J);
+      kin.geometric_jacobian(Jg);
+      pinv.compute(J_in, Jpinv);
+      dls.compute(J_in, Jpinv);
+      geometric_pinv.compute(Jg, Jgpinv);
+      volatile double w = kin.manipulability();
+      (void)w;
+      manip.compute(q_in, J_in, Jpinv_in, qdot0);
+      limits.compute(q_scara_in, J_in, Jpinv_in, qdot0);  // every arm here has 4 joints
+    }
+    EXPECT_EQ(allocations.load() - before, 0) << robot.name;
+  }
+}
+
+}  // namespace
+}  // namespace blockrun::robot
