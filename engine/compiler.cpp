@@ -465,6 +465,7 @@ class Compiler {
     void set_output(int i, Size s) override {
       Flat& f = c_.flats_[b_];
       if (s.rows < 1 || s.cols < 1) throw error("output '" + f.block->output_port(i).name + "' would be " + s.str());
+      if (f.output_known[i] && !(f.output_sizes[i] == s) && c_.guessed_[b_]) throw GuessRevised{b_, i, s};
       if (f.output_known[i] && !(f.output_sizes[i] == s))
         throw error("output '" + f.block->output_port(i).name + "' is " + f.output_sizes[i].str() + " and " + s.str() +
                     " at once");
@@ -492,34 +493,80 @@ class Compiler {
     int b_;
   };
 
+  // Sizes flow from sources and parameters to a fixpoint. A loop whose blocks all take their size
+  // from their inputs (a UnitDelay with a scalar `initial` beside Sums and Gains) has no such
+  // source: then a block with state and no feedthrough input, where the loop is cut, is assumed
+  // to output a scalar (Simulink's default), and if its input turns out larger the assumption is
+  // revised to that size and the sizes are worked out again.
+  struct GuessRevised {
+    int block, port;
+    Size size;
+  };
+
   void infer_sizes() {
+    std::map<std::pair<int, int>, Size> guesses;  // (block, output) -> assumed size
+    for (std::size_t attempt = 0;; ++attempt) {
+      try {
+        infer_sizes_once(guesses);
+        return;
+      } catch (const GuessRevised& r) {
+        if (attempt > 2 * flats_.size())
+          throw Error("signal sizes do not settle around a loop", flats_[r.block].where,
+                      "give a UnitDelay or DiscreteIntegrator in the loop an 'initial' of the right size");
+        guesses[{r.block, r.port}] = r.size;
+      }
+    }
+  }
+
+  void infer_sizes_once(const std::map<std::pair<int, int>, Size>& revised) {
+    for (Flat& f : flats_) f.output_known.assign(f.output_known.size(), false);
+    guessed_.assign(flats_.size(), false);
     std::vector<int> pending(flats_.size());
     for (std::size_t i = 0; i < flats_.size(); ++i) pending[i] = static_cast<int>(i);
-    do {
-      progress_ = false;
-      std::vector<int> still;
-      for (int b : pending) {
-        FlatSizes sizes(*this, b);
-        try {
-          flats_[b].block->infer_sizes(sizes);
-          for (int o = 0; o < flats_[b].block->output_count(); ++o)
-            if (!flats_[b].output_known[o])
-              throw Error("block did not say the size of its output '" + flats_[b].block->output_port(o).name + "'",
-                          flats_[b].where, "a bug in the block type");
-          progress_ = true;
-        } catch (const SizeNotReady&) {
-          still.push_back(b);
+    while (!pending.empty()) {
+      do {
+        progress_ = false;
+        std::vector<int> still;
+        for (int b : pending) {
+          FlatSizes sizes(*this, b);
+          try {
+            flats_[b].block->infer_sizes(sizes);
+            for (int o = 0; o < flats_[b].block->output_count(); ++o)
+              if (!flats_[b].output_known[o])
+                throw Error("block did not say the size of its output '" + flats_[b].block->output_port(o).name + "'",
+                            flats_[b].where, "a bug in the block type");
+            progress_ = true;
+          } catch (const SizeNotReady&) {
+            still.push_back(b);
+          }
         }
+        pending.swap(still);
+      } while (!pending.empty() && progress_);
+      if (pending.empty()) return;
+      // Stuck: assume the outputs of the first block that cuts a loop (state, no feedthrough input).
+      auto cut = std::find_if(pending.begin(), pending.end(), [&](int b) {
+        const Block& block = *flats_[b].block;
+        if (!block.has_state() || guessed_[b]) return false;
+        for (int i = 0; i < block.input_count(); ++i)
+          if (block.input_port(i).feedthrough) return false;
+        return true;
+      });
+      if (cut == pending.end()) {
+        std::vector<std::string> names;
+        for (int b : pending) names.push_back(flats_[b].path);
+        throw Error("cannot work out the signal sizes of: " + join(names) +
+                        " (each waits for another's size, around a loop)",
+                    flats_[pending.front()].where,
+                    "give a UnitDelay or DiscreteIntegrator in the loop an 'initial' of the right size");
       }
-      pending.swap(still);
-    } while (!pending.empty() && progress_);
-    if (!pending.empty()) {
-      std::vector<std::string> names;
-      for (int b : pending) names.push_back(flats_[b].path);
-      throw Error("cannot work out the signal sizes of: " + join(names) +
-                      " (each waits for another's size, around a loop)",
-                  flats_[pending.front()].where,
-                  "give a UnitDelay or DiscreteIntegrator in the loop an 'initial' of the right size");
+      Flat& f = flats_[*cut];
+      guessed_[*cut] = true;
+      for (int o = 0; o < f.block->output_count(); ++o) {
+        if (f.output_known[o]) continue;
+        auto it = revised.find({*cut, o});
+        f.output_sizes[o] = it != revised.end() ? it->second : Size{1, 1};
+        f.output_known[o] = true;
+      }
     }
   }
 
@@ -621,6 +668,7 @@ class Compiler {
   std::deque<Instance> instances_;
   std::vector<Flat> flats_;
   bool progress_ = false;
+  std::vector<bool> guessed_;  // blocks whose output sizes were assumed to cut a loop
   std::pair<const DiagramModel*, std::string> pass_origin_;
 };
 
