@@ -1,7 +1,20 @@
 #include "blocks/library.hpp"
+#include "blocks/robotics/direct_kinematics.hpp"
+#include "blocks/robotics/jacobian_subsystem.hpp"
+#include "blocks/robotics/manipulability.hpp"
+#include "blocks/robotics/null_space_subsystem.hpp"
+#include "blocks/robotics/robot_cache.hpp"
 
 namespace blockrun {
 
-void add_robotics_blocks(Registry& /*registry*/) {}
+// The robotics family, spec 4.5. Every robot a diagram defines is parsed and checked when the
+// diagram compiles (refusals name robot, joint and field), whether or not a block uses it.
+void add_robotics_blocks(Registry& registry) {
+  registry.add<blocks::DirectKinematics>();
+  registry.add<blocks::JacobianSubsystem>();
+  registry.add<blocks::NullSpaceSubsystem>();
+  registry.add<blocks::Manipulability>();
+  registry.set_robot_check(blocks::check_robot);
+}
 
 }  // namespace blockrun

@@ -1,0 +1,24 @@
+#pragma once
+
+#include "blocks/robotics/model/kinematics.hpp"
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// Manipulability (q -> w), spec 4.5: w = sqrt(det(J(q) J(q)^T)), J the m x n task Jacobian
+// (Yoshikawa's measure; 0 at a singularity).
+class Manipulability final : public Block {
+ public:
+  static BlockInfo info();
+  explicit Manipulability(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void output(const Step&) override;
+
+ private:
+  robot::Kinematics kin_;
+  int n_;
+};
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,63 @@
+#include "blocks/robotics/robot_cache.hpp"
+
+#include <map>
+#include <mutex>
+
+namespace blockrun::blocks {
+
+namespace {
+struct Cache {
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<const robot::Robot>> models;
+};
+Cache& cache() {
+  static Cache c;
+  return c;
+}
+}  // namespace
+
+std::shared_ptr<const robot::Robot> robot_model(const RobotRef& ref) {
+  std::string key = ref.name;
+  key += '\n';
+  key += ref.source;
+  key += '\n';
+  key += ref.definition.dump();
+  Cache& c = cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (auto found = c.models.find(key); found != c.models.end()) return found->second;
+  }
+  auto model = std::make_shared<const robot::Robot>(robot::robot_from_json(ref.definition, ref.name, ref.source));
+  std::lock_guard<std::mutex> lock(c.mutex);
+  if (c.models.size() > 256) c.models.clear();  // a long-lived process editing robots: stay small
+  return c.models.emplace(std::move(key), std::move(model)).first->second;
+}
+
+void check_robot(const RobotRef& ref) { (void)robot_model(ref); }
+
+robot::Task task_param(const Params& params, const std::string& name) {
+  try {
+    return robot::task_from_names(params.strings(name));
+  } catch (const Error& e) {
+    if (!e.where().parameter.empty()) throw;
+    throw params.error(name, e.message(), e.hint());
+  }
+}
+
+robot::Kinematics make_kinematics(const Params& params, const robot::Robot& robot, const robot::Task& task) {
+  try {
+    return robot::Kinematics(robot, task);
+  } catch (const Error& e) {
+    throw params.error("task", e.message(), e.hint());
+  }
+}
+
+void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot) {
+  const Size q = sizes.input(port);
+  if (q.rows == robot.dof() && q.cols == 1) return;
+  throw sizes.input_error(port, "q is " + q.str() + " but robot '" + robot.name + "' has " +
+                                    std::to_string(robot.dof()) + (robot.dof() == 1 ? " joint" : " joints"),
+                          "feed a " + std::to_string(robot.dof()) + "x1 column of joint values");
+}
+
+}  // namespace blockrun::blocks
