@@ -72,10 +72,11 @@ double joint_d(const Joint& joint, double q) {
   return joint.type == JointType::Prismatic ? joint.scale * q + joint.offset : joint.d;
 }
 
-Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, double q) {
-  const double theta = joint_theta(joint, q), d = joint_d(joint, q), a = joint.a;
+namespace {
+
+// The DH transform of section 5 from theta, d, a and alpha's cosine and sine.
+Eigen::Isometry3d dh_transform(Convention convention, double theta, double d, double a, double ca, double sa) {
   const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(joint.alpha), sa = std::sin(joint.alpha);
   Eigen::Isometry3d A;
   Eigen::Matrix4d& m = A.matrix();
   if (convention == Convention::Standard) {
@@ -90,6 +91,13 @@ Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, dou
          0, 0, 0, 1;
   }
   return A;
+}
+
+}  // namespace
+
+Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, double q) {
+  return dh_transform(convention, joint_theta(joint, q), joint_d(joint, q), joint.a, std::cos(joint.alpha),
+                      std::sin(joint.alpha));
 }
 
 Eigen::Isometry3d forward_kinematics(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -123,6 +131,10 @@ Kinematics::Kinematics(Robot robot, Task task)
       thetas_(robot_.dof(), 0.0),
       phi_undefined_(why_phi_is_undefined(robot_)) {
   const int n = robot_.dof();
+  for (const Joint& joint : robot_.joints) {
+    cos_alpha_.push_back(std::cos(joint.alpha));
+    sin_alpha_.push_back(std::sin(joint.alpha));
+  }
   if (n < 1 || n > kMaxJoints)
     throw Error(robot_label(robot_) + " has " + std::to_string(n) + " joints", {},
                 "kinematics handles 1 to " + std::to_string(kMaxJoints) + " joints");
@@ -151,7 +163,8 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   for (int i = 0; i < n; ++i) {
     const Joint& joint = robot_.joints[i];
     thetas_[i] = joint_theta(joint, q(i));
-    frames_[i + 1] = frames_[i] * joint_transform(joint, robot_.convention, q(i));
+    frames_[i + 1] = frames_[i] * dh_transform(robot_.convention, thetas_[i], joint_d(joint, q(i)), joint.a,
+                                               cos_alpha_[i], sin_alpha_[i]);
   }
   frames_[n + 1] = frames_[n] * robot_.tool;
 }
@@ -349,20 +362,19 @@ double NullSpace::value(const Eigen::Ref<const Eigen::VectorXd>& q) {
   return -((q - middle_).cwiseQuotient(range_)).squaredNorm() / (2.0 * n_);
 }
 
-void NullSpace::gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> grad) {
-  require_size("q", q.rows(), q.cols(), n_, 1);
+double NullSpace::gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> grad) {
   require_size("the gradient", grad.rows(), grad.cols(), n_, 1);
   if (objective_ == Objective::JointLimits) {
     grad = -(q - middle_).cwiseQuotient(range_.cwiseProduct(range_)) / n_;
-    return;
+    return value(q);
   }
   // dw/dq_k = w tr(J^T (J J^T)^-1 dJ/dq_k) = w <(J J^T)^-1 J, dJ/dq_k>  (Frobenius product)
-  const double w = manipulability_at(q);
+  const double w = value(q);  // and J_ at q
   JJt_.noalias() = J_ * J_.transpose();
   llt_.compute(JJt_);
   if (w == 0 || llt_.info() != Eigen::Success) {
     grad.setZero();  // at a singularity w has a kink: no gradient
-    return;
+    return w;
   }
   weights_ = J_;
   llt_.solveInPlace(weights_);
@@ -370,6 +382,7 @@ void NullSpace::gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<
     kinematics_.jacobian_derivative(k, dJ_);
     grad(k) = w * weights_.cwiseProduct(dJ_).sum();
   }
+  return w;
 }
 
 double NullSpace::compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& J,
@@ -378,12 +391,11 @@ double NullSpace::compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   require_size("Jpinv", Jpinv.rows(), Jpinv.cols(), n_, J.rows());
   require_size("qdot0", qdot0.rows(), qdot0.cols(), n_, 1);
   if (J.rows() > kMaxTaskRows) throw std::invalid_argument("J has more than 6 rows");
-  const double w = value(q);
   if (k0_ == 0) {
     qdot0.setZero();
-    return w;
+    return value(q);
   }
-  gradient(q, grad_);
+  const double w = gradient(q, grad_);
   grad_ *= k0_;
   // (I - Jpinv J) g = g - Jpinv (J g)
   Jgrad_.resize(J.rows());

@@ -148,6 +148,7 @@ class Kinematics {
   Robot robot_;
   Task task_;
   std::vector<Eigen::Isometry3d> frames_;  // n + 2
+  std::vector<double> cos_alpha_, sin_alpha_;  // of each joint's alpha, computed once
   std::vector<double> thetas_;             // theta_i of the last update
   std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
   std::string phi_undefined_;              // why phi is undefined, "" if it is defined
@@ -204,9 +205,9 @@ class NullSpace {
   Objective objective() const { return objective_; }
   double k0() const { return k0_; }
 
-  // w(q) and its gradient (n elements).
+  // w(q); and its gradient (n elements), returning w(q) as well.
   double value(const Eigen::Ref<const Eigen::VectorXd>& q);
-  void gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> grad);
+  double gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> grad);
 
   // qdot0 = (I - Jpinv J) k0 grad w(q) for the given J (m x n) and Jpinv (n x m); returns w(q).
   double compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& J,
