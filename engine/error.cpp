@@ -24,9 +24,8 @@ std::string Where::str() const {
     out += "block '" + block + "'";
     if (!type.empty()) out += " (" + type + ")";
     out += ": ";
-  } else if (!field.empty()) {
-    out += field + ": ";
   }
+  if (!field.empty()) out += field + ": ";
   if (!port.empty()) out += "port '" + port + "': ";
   if (!parameter.empty()) out += "parameter '" + parameter + "': ";
   return out;
