@@ -1,0 +1,271 @@
+#include "blocks/math/product.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace blockrun::blocks {
+
+BlockInfo Product::info() {
+  return BlockInfo("Product", "math",
+                   "Multiplies and divides its inputs, one input per character of `ops`. Element-wise "
+                   "(default): y = u1 o1 u2 o2 ... element by element, a 1x1 beside larger inputs "
+                   "expanded; with a single input '*' gives the product of its elements and '/' one "
+                   "over that product (1x1). Matrix: y = op1(u1) * op2(u2) * ..., '/' meaning the "
+                   "matrix inverse, applied by an LU solve (\"/*\": inv(u1)*u2 = u1 \\ u2, \"*/\": "
+                   "u1*inv(u2) = u1 / u2); a single '*' input passes through, a single '/' input is "
+                   "inverted. A '/' input whose reciprocal condition number (1-norm) is below machine "
+                   "epsilon, or whose LU has a zero pivot, is singular and stops the run.")
+      .param(ParamSpec::string("ops", "**",
+                               "a string of * and /, one per input (\"*/\": in1 divided by in2); its length "
+                               "sets the number of inputs"))
+      .param(ParamSpec::choice("multiplication", {"elementwise", "matrix"}, "elementwise",
+                               "elementwise: element by element; matrix: matrix products, '/' the inverse"))
+      .input("in1..inN", "u_i, one per op")
+      .output("out", "y");
+}
+
+namespace {
+std::string ops_hint(const std::string& ops) {
+  if (!ops.empty() && ops.find_first_not_of("0123456789") == std::string::npos && ops.size() < 4) {
+    const int n = std::stoi(ops);
+    if (n >= 1 && n <= 64) return "did you mean \"" + std::string(n, '*') + "\"? (a count of inputs is written as that many '*')";
+  }
+  if (ops.find_first_of("+-") != std::string::npos) return "'+' and '-' belong to a Sum block's `signs`";
+  if (ops.find_first_of("xX.") != std::string::npos) {
+    std::string fixed;
+    for (char c : ops) fixed += (c == 'x' || c == 'X' || c == '.') ? '*' : c;
+    if (fixed.find_first_not_of("*/") == std::string::npos) return "did you mean \"" + fixed + "\"?";
+  }
+  return "write one '*' or '/' per input, e.g. \"*/\"";
+}
+
+double norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {  // max column sum of |a_ij|
+  double best = 0;
+  for (Eigen::Index c = 0; c < a.cols(); ++c) {
+    double s = 0;
+    for (Eigen::Index r = 0; r < a.rows(); ++r) s += std::abs(a(r, c));
+    if (!(s <= best)) best = s;  // a nan column makes the norm nan
+  }
+  return best;
+}
+}  // namespace
+
+Product::Product(const Params& params) : Block(params), ops_(params.string("ops")) {
+  matrix_ = params.string("multiplication") == "matrix";
+  if (ops_.empty()) throw params.error("ops", "is empty: a Product needs at least one input", "write one '*' or '/' per input, e.g. \"**\"");
+  for (std::size_t i = 0; i < ops_.size(); ++i) {
+    const char c = ops_[i];
+    if (c != '*' && c != '/')
+      throw params.error("ops", "\"" + ops_ + "\" has '" + std::string(1, c) + "' at position " + std::to_string(i + 1) +
+                                    ": only '*' and '/' are allowed",
+                         ops_hint(ops_));
+    divide_.push_back(c == '/');
+    add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
+  }
+  expand_.assign(ops_.size(), false);
+  divisors_.resize(ops_.size());
+  add_output("out");
+}
+
+void Product::infer_sizes(SizeContext& sizes) {
+  if (matrix_)
+    infer_matrix(sizes);
+  else
+    infer_elementwise(sizes);
+}
+
+void Product::infer_elementwise(SizeContext& sizes) {
+  const int n = input_count();
+  if (n == 1) {
+    sizes.input(0);
+    return sizes.set_output(0, {1, 1});
+  }
+  int first = -1;
+  for (int i = 0; i < n; ++i) {
+    const Size s = sizes.input(i);
+    if (s.is_scalar()) continue;
+    if (first < 0) {
+      first = i;
+      continue;
+    }
+    const Size f = sizes.input(first);
+    if (s != f)
+      throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + input_port(first).name +
+                                     " is " + f.str() + " (from " + sizes.source_of(first) + ")",
+                              "element-wise Product needs inputs of one size, or 1x1 beside them; for matrix "
+                              "products set multiplication: \"matrix\"");
+  }
+  const Size y = first < 0 ? Size{1, 1} : sizes.input(first);
+  for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
+  sizes.set_output(0, y);
+}
+
+void Product::infer_matrix(SizeContext& sizes) {
+  const int n = input_count();
+  std::string so_far;  // "inv(in1)*in2": the product chained so far, for messages
+  int cols = 0;
+  int max_cols = 0;
+  for (int i = 0; i < n; ++i) {
+    const Size s = sizes.input(i);
+    const std::string& port = input_port(i).name;
+    if (divide_[i] && s.rows != s.cols)
+      throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) +
+                                     "): '/' (the matrix inverse) needs a square matrix",
+                              "for element-wise division set multiplication: \"elementwise\"");
+    if (i == 0) {
+      rows_ = s.rows;
+    } else if (s.rows != cols) {
+      const bool single = i == 1;
+      throw sizes.input_error(
+          i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + (single ? "" : "the product so far, ") + so_far +
+                 (single ? " (from " + sizes.source_of(0) + ")" : "") + ", is " + std::to_string(rows_) + "x" +
+                 std::to_string(cols) + ": " + port + " needs " + std::to_string(cols) + " rows",
+          "in matrix mode op1(in1) * op2(in2) * ... must chain: each factor's rows equal the columns before it");
+    }
+    cols = s.cols;
+    max_cols = std::max(max_cols, cols);
+    so_far += (i ? "*" : "") + (divide_[i] ? "inv(" + port + ")" : port);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!divide_[i]) continue;
+    const int m = sizes.input(i).rows;
+    divisors_[i].lu = Eigen::PartialPivLU<Eigen::MatrixXd>(m);
+    divisors_[i].inverse = Eigen::MatrixXd::Zero(m, m);
+    divisors_[i].identity = Eigen::MatrixXd::Identity(m, m);
+  }
+  const std::size_t work = static_cast<std::size_t>(rows_) * std::max(max_cols, 1);
+  work_a_.assign(work, 0.0);
+  work_b_.assign(work, 0.0);
+  work_t_.assign(work, 0.0);
+  sizes.set_output(0, {rows_, cols});
+}
+
+void Product::output(const Step& step) {
+  if (matrix_)
+    output_matrix(step);
+  else
+    output_elementwise();
+}
+
+void Product::output_elementwise() {
+  auto y = out(0);
+  const int n = input_count();
+  if (n == 1) {
+    const auto u = in(0);
+    double p = 1;
+    for (Eigen::Index i = 0; i < u.size(); ++i) p *= u.data()[i];
+    y(0, 0) = divide_[0] ? 1.0 / p : p;
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto u = in(i);
+    if (i == 0) {
+      if (expand_[0])
+        y.setConstant(divide_[0] ? 1.0 / u(0, 0) : u(0, 0));
+      else if (divide_[0])
+        y.array() = 1.0 / u.array();
+      else
+        y = u;
+    } else if (expand_[i]) {
+      if (divide_[i])
+        y.array() /= u(0, 0);
+      else
+        y.array() *= u(0, 0);
+    } else if (divide_[i]) {
+      y.array() /= u.array();
+    } else {
+      y.array() *= u.array();
+    }
+  }
+}
+
+void Product::factorize(int i, const Step& step) {
+  Divisor& d = divisors_[i];
+  const auto a = in(i);
+  const double norm = norm1(a);
+  d.lu.compute(a);
+  if (!std::isfinite(norm)) {  // inf / nan inside: no test, IEEE carries them to the output
+    d.inverse = d.lu.solve(d.identity);
+    return;
+  }
+  const auto& lu = d.lu.matrixLU();
+  bool zero_pivot = false;
+  for (Eigen::Index k = 0; k < lu.rows(); ++k)
+    if (lu(k, k) == 0) zero_pivot = true;
+  double rcond = 0;
+  if (!zero_pivot) {
+    d.inverse = d.lu.solve(d.identity);
+    rcond = 1.0 / (norm * norm1(d.inverse));
+  }
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  if (zero_pivot || !(rcond >= eps)) {
+    char detail[160];
+    if (zero_pivot)
+      std::snprintf(detail, sizeof detail, "its LU factorisation has a zero pivot");
+    else
+      std::snprintf(detail, sizeof detail, "reciprocal condition number %.3g < eps = %.3g", rcond, eps);
+    throw run_failure(step, "matrix '" + input_port(i).name + "' is singular to working precision (" + detail +
+                                "), so '/' (its inverse) cannot be applied");
+  }
+}
+
+void Product::output_matrix(const Step& step) {
+  using Map = Eigen::Map<Eigen::MatrixXd>;
+  auto y = out(0);
+  const int n = input_count();
+  double* cur_data = work_a_.data();
+  double* next_data = work_b_.data();
+  int cols = 0;  // columns of the running product, which has rows_ rows
+  int i = 0;
+  if (!divide_[0]) {
+    if (n == 1) {
+      y = in(0);
+      return;
+    }
+    cols = static_cast<int>(in(0).cols());
+    Map(cur_data, rows_, cols) = in(0);
+    i = 1;
+  } else {
+    factorize(0, step);
+    if (n == 1) {
+      y = divisors_[0].inverse;
+      return;
+    }
+    if (!divide_[1]) {  // inv(u1) * u2, solved
+      cols = static_cast<int>(in(1).cols());
+      Map(cur_data, rows_, cols) = divisors_[0].lu.solve(in(1));
+      i = 2;
+    } else {  // inv(u1) * inv(u2) ...: the first inverse itself is needed
+      cols = rows_;
+      Map(cur_data, rows_, cols) = divisors_[0].inverse;
+      i = 1;
+    }
+  }
+  for (; i < n; ++i) {
+    const auto u = in(i);
+    const Map cur(cur_data, rows_, cols);
+    const int next_cols = static_cast<int>(u.cols());
+    Map next(next_data, rows_, next_cols);
+    if (!divide_[i]) {
+      next.noalias() = cur * u;
+    } else {
+      // cur * inv(u), solved from the right with u = P^-1 L U (PartialPivLU: P u = L U):
+      // W U = cur, then Z L = W, then the result is Z P. (Eigen's lu.transpose().solve()
+      // allocates a mask for its in-place permutation; this does not.)
+      factorize(i, step);
+      const auto& lu = divisors_[i].lu;
+      Map w(work_t_.data(), rows_, next_cols);
+      w = cur;
+      lu.matrixLU().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(w);
+      lu.matrixLU().triangularView<Eigen::UnitLower>().solveInPlace<Eigen::OnTheRight>(w);
+      next.noalias() = w * lu.permutationP();
+    }
+    std::swap(cur_data, next_data);
+    cols = next_cols;
+  }
+  y = Map(cur_data, rows_, cols);
+}
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,109 @@
+#include "blocks/math/sum.hpp"
+
+#include <string>
+
+namespace blockrun::blocks {
+
+BlockInfo Sum::info() {
+  return BlockInfo("Sum", "math",
+                   "Adds and subtracts its inputs element by element: y = s1*u1 + s2*u2 + ... with "
+                   "the signs s_i from `signs`, one input per sign. A 1x1 input beside larger inputs "
+                   "is expanded (added to every element); the larger inputs must all have one size. "
+                   "With a single input the block sums that input's elements into a 1x1 output "
+                   "(\"-\": the negated sum), as Simulink's Sum does.")
+      .param(ParamSpec::string("signs", "++",
+                               "a string of + and -, one per input (\"+-\": y = in1 - in2); its length "
+                               "sets the number of inputs"))
+      .input("in1..inN", "u_i, one per sign; a 1x1 beside larger inputs is expanded")
+      .output("out", "y = sum of s_i*u_i (1x1 with a single input: the signed sum of its elements)");
+}
+
+namespace {
+// What was probably meant by a `signs` string that holds something else than + and -.
+std::string signs_hint(const std::string& signs) {
+  if (!signs.empty() && signs.find_first_not_of("0123456789") == std::string::npos && signs.size() < 4) {
+    const int n = std::stoi(signs);
+    if (n >= 1 && n <= 64) return "did you mean \"" + std::string(n, '+') + "\"? (a count of inputs is written as that many '+')";
+  }
+  if (signs.find('|') != std::string::npos) {
+    std::string cleaned;
+    for (char c : signs)
+      if (c == '+' || c == '-') cleaned += c;
+    if (!cleaned.empty()) return "did you mean \"" + cleaned + "\"? (Simulink's '|' spacer is not part of the format)";
+  }
+  if (signs.find_first_of("*/") != std::string::npos) return "'*' and '/' belong to a Product block's `ops`";
+  return "write one '+' or '-' per input, e.g. \"+-\"";
+}
+}  // namespace
+
+Sum::Sum(const Params& params) : Block(params) {
+  const std::string& signs = params.string("signs");
+  if (signs.empty()) throw params.error("signs", "is empty: a Sum needs at least one input", "write one '+' or '-' per input, e.g. \"++\"");
+  for (std::size_t i = 0; i < signs.size(); ++i) {
+    const char c = signs[i];
+    if (c != '+' && c != '-')
+      throw params.error("signs", "\"" + signs + "\" has '" + std::string(1, c) + "' at position " + std::to_string(i + 1) +
+                                      ": only '+' and '-' are allowed",
+                         signs_hint(signs));
+    negative_.push_back(c == '-');
+    add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
+  }
+  expand_.assign(signs.size(), false);
+  add_output("out");
+}
+
+void Sum::infer_sizes(SizeContext& sizes) {
+  const int n = input_count();
+  if (n == 1) {
+    sizes.input(0);  // any size; it only has to be known
+    return sizes.set_output(0, {1, 1});
+  }
+  int first = -1;  // the first input that is not 1x1: it sets the output's size
+  for (int i = 0; i < n; ++i) {
+    const Size s = sizes.input(i);
+    if (s.is_scalar()) continue;
+    if (first < 0) {
+      first = i;
+      continue;
+    }
+    const Size f = sizes.input(first);
+    if (s != f)
+      throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + input_port(first).name +
+                                     " is " + f.str() + " (from " + sizes.source_of(first) + ")",
+                              "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
+  }
+  const Size y = first < 0 ? Size{1, 1} : sizes.input(first);
+  for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
+  sizes.set_output(0, y);
+}
+
+void Sum::output(const Step&) {
+  auto y = out(0);
+  const int n = input_count();
+  if (n == 1) {
+    const auto u = in(0);
+    double s = 0;
+    for (Eigen::Index i = 0; i < u.size(); ++i) s += u.data()[i];
+    y(0, 0) = negative_[0] ? -s : s;
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto u = in(i);
+    if (i == 0) {
+      if (expand_[0])
+        y.setConstant(negative_[0] ? -u(0, 0) : u(0, 0));
+      else if (negative_[0])
+        y = -u;
+      else
+        y = u;
+    } else if (expand_[i]) {
+      y.array() += negative_[i] ? -u(0, 0) : u(0, 0);
+    } else if (negative_[i]) {
+      y -= u;
+    } else {
+      y += u;
+    }
+  }
+}
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,114 @@
+#include "blocks/math/sum.hpp"
+
+#include <gtest/gtest.h>
+
+#include "blocks/library.hpp"
+#include "engine/testing.hpp"
+
+using namespace blockrun;
+
+namespace {
+const Registry& registry() {
+  static const Registry r = standard_registry();
+  return r;
+}
+std::string refusal(const Json& params, std::vector<Size> sizes, Where* where = nullptr) {
+  try {
+    BlockHarness h(registry(), "Sum", params, std::move(sizes));
+  } catch (const Error& e) {
+    if (where) *where = e.where();
+    return e.what();
+  }
+  return "(not refused)";
+}
+}  // namespace
+
+TEST(Sum, DefaultSignsAddTwoInputs) {
+  BlockHarness h(registry(), "Sum", Json::object(), {{2, 1}, {2, 1}});
+  EXPECT_EQ(h.block().input_count(), 2);
+  EXPECT_EQ(h.block().input_port(1).name, "in2");
+  h.set_input(0, Eigen::Vector2d(1, 2));
+  h.set_input(1, Eigen::Vector2d(10, -20));
+  EXPECT_EQ(h.output(), Eigen::MatrixXd(Eigen::Vector2d(11, -18)));
+}
+
+TEST(Sum, SignsSubtractAndDeclareOneInputEach) {
+  BlockHarness h(registry(), "Sum", {{"signs", "+-+"}}, {{3, 1}, {3, 1}, {3, 1}});
+  ASSERT_EQ(h.block().input_count(), 3);
+  EXPECT_EQ(h.block().input_port(2).name, "in3");
+  h.set_input(0, Eigen::Vector3d(1, 2, 3));
+  h.set_input(1, Eigen::Vector3d(0.5, 0.5, 4));
+  h.set_input(2, Eigen::Vector3d(0, 10, 0));
+  EXPECT_EQ(h.output(), Eigen::MatrixXd(Eigen::Vector3d(0.5, 11.5, -1)));
+}
+
+TEST(Sum, ScalarBesideVectorIsExpanded) {
+  BlockHarness h(registry(), "Sum", {{"signs", "-+-"}}, {{2, 1}, {1, 1}, {2, 1}});
+  EXPECT_EQ(h.output_size(), (Size{2, 1}));
+  h.set_input(0, Eigen::Vector2d(1, 2));
+  h.set_input(1, Eigen::MatrixXd::Constant(1, 1, 10));
+  h.set_input(2, Eigen::Vector2d(3, 4));
+  EXPECT_EQ(h.output(), Eigen::MatrixXd(Eigen::Vector2d(6, 4)));  // -1+10-3, -2+10-4
+}
+
+TEST(Sum, LeadingScalarIsExpandedAndNegated) {
+  BlockHarness h(registry(), "Sum", {{"signs", "-+"}}, {{1, 1}, {2, 2}});
+  EXPECT_EQ(h.output_size(), (Size{2, 2}));
+  h.set_input(0, Eigen::MatrixXd::Constant(1, 1, 1));
+  Eigen::MatrixXd m(2, 2);
+  m << 1, 2, 3, 4;
+  h.set_input(1, m);
+  Eigen::MatrixXd expected(2, 2);
+  expected << 0, 1, 2, 3;
+  EXPECT_EQ(h.output(), expected);
+}
+
+TEST(Sum, AllScalarsGiveAScalar) {
+  BlockHarness h(registry(), "Sum", {{"signs", "+-"}}, {{1, 1}, {1, 1}});
+  EXPECT_EQ(h.output_size(), (Size{1, 1}));
+  h.set_input(0, Eigen::MatrixXd::Constant(1, 1, 3));
+  h.set_input(1, Eigen::MatrixXd::Constant(1, 1, 5));
+  EXPECT_EQ(h.output()(0, 0), -2);
+}
+
+TEST(Sum, SingleInputSumsItsElements) {
+  BlockHarness plus(registry(), "Sum", {{"signs", "+"}}, {{2, 2}});
+  EXPECT_EQ(plus.output_size(), (Size{1, 1}));
+  EXPECT_EQ(plus.block().input_port(0).name, "in1");
+  Eigen::MatrixXd m(2, 2);
+  m << 1, 2, 3, 4.5;
+  plus.set_input(0, m);
+  EXPECT_EQ(plus.output()(0, 0), 10.5);
+
+  BlockHarness minus(registry(), "Sum", {{"signs", "-"}}, {{3, 1}});
+  minus.set_input(0, Eigen::Vector3d(1, -2, 7));
+  EXPECT_EQ(minus.output_size(), (Size{1, 1}));
+  EXPECT_EQ(minus.output()(0, 0), -6);
+}
+
+TEST(Sum, SizeMismatchNamesBothPortsAndSizes) {
+  Where where;
+  const std::string what = refusal({{"signs", "++"}}, {{3, 1}, {2, 1}}, &where);
+  EXPECT_EQ(where.port, "in2") << what;
+  EXPECT_NE(what.find("2x1"), std::string::npos) << what;
+  EXPECT_NE(what.find("3x1"), std::string::npos) << what;
+  EXPECT_NE(what.find("in1"), std::string::npos) << what;
+  EXPECT_NE(what.find("'test.in1'"), std::string::npos) << what;  // the other input's source
+}
+
+TEST(Sum, BadSignsAreRefusedWithWhatWasMeant) {
+  Where where;
+  std::string what = refusal({{"signs", "+*"}}, {{1, 1}, {1, 1}}, &where);
+  EXPECT_EQ(where.parameter, "signs") << what;
+  EXPECT_NE(what.find("'*'"), std::string::npos) << what;
+  EXPECT_NE(what.find("Product"), std::string::npos) << what;
+
+  what = refusal({{"signs", "3"}}, {{1, 1}});
+  EXPECT_NE(what.find("\"+++\""), std::string::npos) << what;
+
+  what = refusal({{"signs", "|+-"}}, {{1, 1}});
+  EXPECT_NE(what.find("\"+-\""), std::string::npos) << what;
+
+  what = refusal({{"signs", ""}}, {});
+  EXPECT_NE(what.find("empty"), std::string::npos) << what;
+}
