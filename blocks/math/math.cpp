@@ -1,7 +1,11 @@
 #include "blocks/library.hpp"
+#include "blocks/math/demux.hpp"
 #include "blocks/math/gain.hpp"
+#include "blocks/math/mux.hpp"
 #include "blocks/math/product.hpp"
+#include "blocks/math/selector.hpp"
 #include "blocks/math/sum.hpp"
+#include "blocks/math/transpose.hpp"
 
 namespace blockrun {
 
@@ -10,6 +14,10 @@ void add_math_blocks(Registry& registry) {
   registry.add<blocks::Sum>();
   registry.add<blocks::Gain>();
   registry.add<blocks::Product>();
+  registry.add<blocks::Transpose>();
+  registry.add<blocks::Mux>();
+  registry.add<blocks::Demux>();
+  registry.add<blocks::Selector>();
 }
 
 }  // namespace blockrun
