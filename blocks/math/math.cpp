@@ -1,8 +1,10 @@
 #include "blocks/library.hpp"
 #include "blocks/math/demux.hpp"
 #include "blocks/math/gain.hpp"
+#include "blocks/math/math_function.hpp"
 #include "blocks/math/mux.hpp"
 #include "blocks/math/product.hpp"
+#include "blocks/math/saturation.hpp"
 #include "blocks/math/selector.hpp"
 #include "blocks/math/sum.hpp"
 #include "blocks/math/transpose.hpp"
@@ -18,6 +20,8 @@ void add_math_blocks(Registry& registry) {
   registry.add<blocks::Mux>();
   registry.add<blocks::Demux>();
   registry.add<blocks::Selector>();
+  registry.add<blocks::Saturation>();
+  registry.add<blocks::MathFunction>();
 }
 
 }  // namespace blockrun

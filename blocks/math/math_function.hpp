@@ -1,0 +1,28 @@
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// MathFunction (in -> out), spec 4.2: y_i = f(u_i) element by element, any size, with
+// `function` f one of (default exp, as Simulink's Math Function block):
+//   abs: |u|   sqrt: sqrt(u)   exp: e^u   log: ln(u)   sin, cos, tan (radians)
+//   square: u*u   reciprocal: 1/u
+// Each is the C library's function (std::sqrt, std::exp, ...), so results are those of IEEE
+// arithmetic: outside a function's domain the output is nan or inf, not an error
+// (sqrt(-1) = nan, log(0) = -inf, log(-1) = nan, reciprocal(0) = inf). Direct feedthrough.
+class MathFunction final : public Block {
+ public:
+  static BlockInfo info();
+  explicit MathFunction(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void output(const Step&) override;
+
+ private:
+  enum class Function { Abs, Sqrt, Exp, Log, Sin, Cos, Tan, Square, Reciprocal };
+  Function function_;
+};
+
+}  // namespace blockrun::blocks
