@@ -1,0 +1,166 @@
+// The step loop allocates nothing: every math block's output() runs 1000 times with zero heap
+// allocations after its first call. This file replaces the global operator new / delete with
+// counting ones and, on glibc without AddressSanitizer, also interposes malloc / calloc /
+// realloc (Eigen allocates with std::malloc, not operator new), so both kinds are seen.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "blocks/library.hpp"
+#include "engine/testing.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+void note_allocation() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  note_allocation();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  note_allocation();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define BLOCKRUN_COUNTS_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  note_allocation();
+  return __libc_realloc(p, n);
+}
+}
+#endif
+
+using namespace blockrun;
+
+namespace {
+template <class F>
+long count_allocations(F&& f) {
+  allocations = 0;
+  counting = true;
+  f();
+  counting = false;
+  return allocations.load();
+}
+void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
+
+struct Case {
+  const char* type;
+  Json params;
+  std::vector<Size> sizes;
+};
+
+// Inputs that keep every block regular: a square input gets 4*I added, so '/' never meets a
+// singular matrix.
+Eigen::MatrixXd input_for(Size s, int i) {
+  Eigen::MatrixXd m = Eigen::MatrixXd::Random(s.rows, s.cols);
+  if (s.rows == s.cols) m += 4.0 * Eigen::MatrixXd::Identity(s.rows, s.cols);
+  return m.array() + 0.1 * i;
+}
+}  // namespace
+
+TEST(MathAllocations, TheCounterSeesOperatorNewAndEigen) {
+  EXPECT_GT(count_allocations([] {
+              auto* v = new std::vector<double>(100);
+              escape(v->data());
+              delete v;
+            }),
+            0);
+#ifdef BLOCKRUN_COUNTS_MALLOC
+  EXPECT_GT(count_allocations([] {
+              Eigen::MatrixXd m(40, 40);
+              escape(m.data());
+            }),
+            0);
+#endif
+}
+
+TEST(MathAllocations, OutputAllocatesNothingAfterTheFirstCall) {
+  const Registry registry = standard_registry();
+  const Json matrix = "matrix";
+  const std::vector<Case> cases = {
+      {"Product", {{"ops", "/*"}, {"multiplication", matrix}}, {{4, 4}, {4, 4}}},
+      {"Product", {{"ops", "/*"}, {"multiplication", matrix}}, {{4, 4}, {4, 1}}},
+      {"Product", {{"ops", "*/"}, {"multiplication", matrix}}, {{4, 4}, {4, 4}}},
+      {"Product", {{"ops", "*/*"}, {"multiplication", matrix}}, {{3, 4}, {4, 4}, {4, 2}}},
+      {"Product", {{"ops", "//"}, {"multiplication", matrix}}, {{4, 4}, {4, 4}}},
+      {"Product", {{"ops", "/"}, {"multiplication", matrix}}, {{6, 6}}},
+      {"Product", {{"ops", "**"}, {"multiplication", matrix}}, {{6, 6}, {6, 6}}},
+      {"Product", {{"ops", "*/*"}}, {{3, 1}, {1, 1}, {3, 1}}},
+      {"Product", {{"ops", "/"}}, {{3, 1}}},
+      {"Sum", {{"signs", "+-+"}}, {{4, 1}, {1, 1}, {4, 1}}},
+      {"Sum", {{"signs", "-"}}, {{3, 3}}},
+      {"Gain", {{"gain", {{1, 2}, {3, 4}}}, {"multiplication", matrix}}, {{2, 1}}},
+      {"Gain", {{"gain", 2.5}}, {{3, 1}}},
+      {"Transpose", Json::object(), {{2, 3}}},
+      {"Mux", {{"inputs", 3}}, {{2, 1}, {1, 1}, {3, 1}}},
+      {"Demux", {{"outputs", {1, 3}}}, {{4, 1}}},
+      {"Selector", {{"indices", {3, 1}}}, {{3, 1}}},
+      {"Saturation", {{"lower", {0, "-inf", -1}}, {"upper", 0.5}}, {{3, 1}}},
+      {"MathFunction", {{"function", "sin"}}, {{3, 2}}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.type) + " " + c.params.dump());
+    BlockHarness h(registry, c.type, c.params, c.sizes);
+    for (std::size_t i = 0; i < c.sizes.size(); ++i) h.set_input(static_cast<int>(i), input_for(c.sizes[i], static_cast<int>(i)));
+    Block& block = h.block();
+    block.output(Step{0, 0.0});
+    const Eigen::MatrixXd first = h.out(0);
+    const long n = count_allocations([&] {
+      for (long k = 1; k <= 1000; ++k) block.output(Step{k, k * 0.001});
+    });
+    EXPECT_EQ(n, 0);
+    EXPECT_EQ(h.out(0), first);  // the same inputs give the same outputs, call after call
+  }
+}
+
+TEST(MathAllocations, MatrixProductResultIsRightAfterTheCountedCalls) {
+  const Registry registry = standard_registry();
+  BlockHarness h(registry, "Product", {{"ops", "/*"}, {"multiplication", "matrix"}}, {{4, 4}, {4, 4}});
+  const Eigen::MatrixXd a = input_for({4, 4}, 0);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(4, 4);
+  h.set_input(0, a);
+  h.set_input(1, b);
+  h.block().output(Step{0, 0.0});
+  EXPECT_EQ(count_allocations([&] {
+              for (long k = 1; k <= 1000; ++k) h.block().output(Step{k, k * 0.001});
+            }),
+            0);
+  const Eigen::MatrixXd expected = a.partialPivLu().solve(b);
+  EXPECT_LT((h.out(0) - expected).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((a * h.out(0) - b).cwiseAbs().maxCoeff(), 1e-13);
+}
