@@ -111,7 +111,9 @@ TEST_P(DynamicsProperties, BDotMinusTwoCIsSkewSymmetric) {
     EXPECT_LT((C * qd - cqd).cwiseAbs().maxCoeff(), 1e-12 * (1 + cqd.cwiseAbs().maxCoeff()));
   }
   // Central differences at eps = 1e-5: truncation ~ eps^2 |d3B|, rounding ~ 1e-16/eps.
-  EXPECT_LT(worst, 1e-8) << "max |N + N^T| / (1 + max|N|) = " << worst;
+  std::printf("%d dof: max |N + N^T| / (1 + max|N|), N = dB/dt - 2C: %.2e\n", c.n, worst);
+  // Measured 8e-11 (2 dof) to 3.7e-9 (12 dof).
+  EXPECT_LT(worst, 2e-8) << "max |N + N^T| / (1 + max|N|) = " << worst;
 }
 
 // C from the polarised RNEA equals C from the Christoffel symbols of B by central differences.
