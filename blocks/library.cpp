@@ -9,6 +9,7 @@ void add_standard_blocks(Registry& registry) {
   add_sink_blocks(registry);
   add_structure_blocks(registry);
   add_robotics_blocks(registry);
+  add_dynamics_blocks(registry);
 }
 
 Registry standard_registry() {

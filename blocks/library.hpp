@@ -11,6 +11,7 @@ void add_discrete_blocks(Registry& registry);   // blocks/discrete/discrete.cpp
 void add_sink_blocks(Registry& registry);       // blocks/sinks/sinks.cpp
 void add_structure_blocks(Registry& registry);  // blocks/structure/structure.cpp
 void add_robotics_blocks(Registry& registry);   // blocks/robotics/robotics.cpp
+void add_dynamics_blocks(Registry& registry);   // blocks/robotics/dynamics_blocks.cpp
 
 // Every family above.
 void add_standard_blocks(Registry& registry);

@@ -1,0 +1,7 @@
+#include "blocks/library.hpp"
+
+namespace blockrun {
+
+void add_dynamics_blocks(Registry& /*registry*/) {}
+
+}  // namespace blockrun
