@@ -1,10 +1,14 @@
 #include "blocks/library.hpp"
+#include "blocks/sinks/arm_animation.hpp"
+#include "blocks/sinks/scope.hpp"
 #include "blocks/sinks/to_workspace.hpp"
 
 namespace blockrun {
 
 void add_sink_blocks(Registry& registry) {
   registry.add<blocks::ToWorkspace>();
+  registry.add<blocks::Scope>();
+  registry.add<blocks::ArmAnimation>();
 }
 
 }  // namespace blockrun
