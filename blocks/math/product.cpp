@@ -30,7 +30,7 @@ namespace {
 std::string ops_hint(const std::string& ops) {
   if (!ops.empty() && ops.find_first_not_of("0123456789") == std::string::npos && ops.size() < 4) {
     const int n = std::stoi(ops);
-    if (n >= 1 && n <= 64) return "did you mean \"" + std::string(n, '*') + "\"? (a count of inputs is written as that many '*')";
+    if (n >= 1 && n <= 64) return "did you mean \"" + std::string(n, '*') + "\"?; a count of inputs is written as that many '*'";
   }
   if (ops.find_first_of("+-") != std::string::npos) return "'+' and '-' belong to a Sum block's `signs`";
   if (ops.find_first_of("xX.") != std::string::npos) {
@@ -117,11 +117,12 @@ void Product::infer_matrix(SizeContext& sizes) {
     if (i == 0) {
       rows_ = s.rows;
     } else if (s.rows != cols) {
-      const bool single = i == 1;
+      const std::string before = std::to_string(rows_) + "x" + std::to_string(cols);
       throw sizes.input_error(
-          i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + (single ? "" : "the product so far, ") + so_far +
-                 (single ? " (from " + sizes.source_of(0) + ")" : "") + ", is " + std::to_string(rows_) + "x" +
-                 std::to_string(cols) + ": " + port + " needs " + std::to_string(cols) + " rows",
+          i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " +
+                 (i == 1 ? so_far + " is " + before + " (from " + sizes.source_of(0) + ")"
+                         : "the product so far, " + so_far + ", is " + before) +
+                 ": " + port + " needs " + std::to_string(cols) + " rows",
           "in matrix mode op1(in1) * op2(in2) * ... must chain: each factor's rows equal the columns before it");
     }
     cols = s.cols;

@@ -23,13 +23,13 @@ namespace {
 std::string signs_hint(const std::string& signs) {
   if (!signs.empty() && signs.find_first_not_of("0123456789") == std::string::npos && signs.size() < 4) {
     const int n = std::stoi(signs);
-    if (n >= 1 && n <= 64) return "did you mean \"" + std::string(n, '+') + "\"? (a count of inputs is written as that many '+')";
+    if (n >= 1 && n <= 64) return "did you mean \"" + std::string(n, '+') + "\"?; a count of inputs is written as that many '+'";
   }
   if (signs.find('|') != std::string::npos) {
     std::string cleaned;
     for (char c : signs)
       if (c == '+' || c == '-') cleaned += c;
-    if (!cleaned.empty()) return "did you mean \"" + cleaned + "\"? (Simulink's '|' spacer is not part of the format)";
+    if (!cleaned.empty()) return "did you mean \"" + cleaned + "\"?; Simulink's '|' spacer is not part of the format";
   }
   if (signs.find_first_of("*/") != std::string::npos) return "'*' and '/' belong to a Product block's `ops`";
   return "write one '+' or '-' per input, e.g. \"+-\"";
