@@ -48,7 +48,8 @@ void Simulator::loop(long& k) {
   const double t_start = program_.t_start();
   const double dt = program_.dt();
   const long progress_every = std::max(1L, n / 200);
-  long next_progress = progress_ ? 0 : n + 1;
+  const bool report_progress = static_cast<bool>(progress_);
+  long next_progress = report_progress ? 0 : n + 1;
   Node* const nodes = nodes_.data();
   const std::size_t count = nodes_.size();
 
@@ -81,7 +82,7 @@ void Simulator::loop(long& k) {
         if (all_base_rate_ || nodes[i].hit) nodes[i].block->update(step);
       }
     }
-    if (k == next_progress) {
+    if (k == next_progress || (k == n && report_progress)) {  // the last step is always reported
       progress_(k, n);
       next_progress += progress_every;
     }
@@ -98,7 +99,8 @@ RunResult Simulator::run(const RunOptions& options) {
     loop(k);
     result.completed = true;
   } catch (const Error& e) {
-    result.failure = e;
+    // A block's run_failure names the block, the step and the time; add where it is written.
+    result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where) : e;
   } catch (const std::exception& e) {
     const ProgramBlock& b = program_.blocks()[current_ - nodes_.data()];
     result.failure = run_error(std::string(e.what()) + " at step " + std::to_string(k) + " (t = " +
