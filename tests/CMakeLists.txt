@@ -33,3 +33,15 @@ blockrun_test_program(dynamics_tests DIRS dynamics LINK blockrun_robot ${KDL_LIN
 blockrun_test_program(engine_tests DIRS engine LINK blockrun_blocks)
 blockrun_test_program(blocks_tests DIRS blocks LINK blockrun_blocks)
 blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks)
+
+# The real blockrun binary on a catalogue of bad inputs (tests/cli/bad), a schema check of the
+# shipped diagrams, and an install + find_package build of examples/embed.
+blockrun_test_program(cli_tests DIRS cli LINK blockrun_blocks)
+if(TARGET cli_tests)
+  add_dependencies(cli_tests blockrun)
+endif()
+add_test(NAME schema_check
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+add_test(NAME embed_install
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(embed_install PROPERTIES TIMEOUT 900)

@@ -1,0 +1,256 @@
+// The real `blockrun` binary on a catalogue of bad inputs (tests/cli/bad/): each is refused with
+// exit status 2 (or fails with 1 during the run), and stderr says what, where (file:line, block,
+// port, parameter) and, where a near name exists, what was meant. Nothing crashes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
+const fs::path kBad = fs::path(BLOCKRUN_SOURCE_DIR) / "tests" / "cli" / "bad";
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> read_lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() / ("blockrun_cli_" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+struct Outcome {
+  int status = -1;     // the exit status, or -1
+  int signal = 0;      // the signal that ended it, or 0
+  std::string out, err;
+};
+
+// Runs blockrun with `args` (already quoted) in the folder tests/cli/bad, so messages name the
+// files as given, relative to it.
+Outcome run_blockrun(const std::string& args, const fs::path& scratch) {
+  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string command = "cd " + quote(kBad.string()) + " && exec " + quote(kBinary.string()) + " " + args +
+                              " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int raw = std::system(command.c_str());
+  Outcome o;
+  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
+  if (raw != -1 && WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
+  o.out = read_text(out);
+  o.err = read_text(err);
+  return o;
+}
+
+// True when `text` holds `wanted`, or one of its alternatives written "a || b".
+bool contains_any(const std::string& text, const std::string& wanted) {
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t bar = wanted.find(" || ", start);
+    if (text.find(wanted.substr(start, bar == std::string::npos ? std::string::npos : bar - start)) != std::string::npos)
+      return true;
+    if (bar == std::string::npos) return false;
+    start = bar + 4;
+  }
+}
+
+struct Case {
+  std::string name;    // the test's name; also the diagram file <name>.json unless args say otherwise
+  std::string args;    // extra arguments; "{}" stands for the diagram file
+  int status;          // expected exit status
+  std::vector<std::string> expected;  // substrings of stderr
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+const std::vector<Case>& catalogue() {
+  static const std::vector<Case> cases = {
+      {"malformed_json", "{}", 2, {"malformed_json.json:4:", "malformed JSON"}},
+      {"top_not_object", "{}", 2, {"top_not_object.json:1", "must be a JSON object", "array"}},
+      {"wrong_version", "{}", 2, {"wrong_version.json:2", "format version 2", "\"blockrun\": 1"}},
+      {"unknown_block_type", "{}", 2,
+       {"unknown_block_type.json:6", "block 'g'", "unknown block type 'Gian'", "did you mean 'Gain'?"}},
+      {"unknown_param", "{}", 2,
+       {"unknown_param.json:7", "block 'g' (Gain)", "parameter 'gian'", "did you mean 'gain'?"}},
+      {"bad_param_type", "{}", 2,
+       {"bad_param_type.json:7", "block 'g' (Gain)", "parameter 'gain'", "expected a number", "boolean"}},
+      {"unknown_dollar_param", "{}", 2,
+       {"unknown_dollar_param.json:8", "block 'g' (Gain)", "parameter 'gain'", "unknown parameter '$Kpp'",
+        "did you mean 'Kp'?"}},
+      {"bad_expression", "{}", 2, {"bad_expression.json:7", "block 'g' (Gain)", "parameter 'gain'", "2*(pi"}},
+      {"division_by_zero", "{}", 2,
+       {"division_by_zero.json:8", "block 'g' (Gain)", "parameter 'gain'", "\"1/$L\"", "divides by zero"}},
+      // Refused while parsing the JSON, before blocks exist: the file, line and column of the number.
+      {"non_finite", "{}", 2, {"non_finite.json:6:", "1e309", "not finite", "\"inf\""}},
+      {"unknown_port", "{}", 2,
+       {"unknown_port.json:12", "block 's' (Sum)", "'inn2'", "did you mean 'in2'?"}},
+      {"unconnected_input", "{}", 2,
+       {"unconnected_input.json:6", "block 's' (Sum)", "port 'in2'", "not connected", "s.in2"}},
+      {"two_sources", "{}", 2,
+       {"two_sources.json:11", "block 'log' (ToWorkspace)", "port 'in'", "two sources", "'a' (line 10)", "'b'"}},
+      {"duplicate_names", "{}", 2, {"duplicate_names.json:7", "duplicate block name 'a'", "line 5"}},
+      {"size_mismatch", "{}", 2,
+       {"size_mismatch.json:7", "block 'err' (Sum)", "port 'in2'", "'pos.out'", "2x1", "in1", "'ref.out'", "3x1"}},
+      {"algebraic_loop", "{}", 2,
+       {"algebraic_loop.json:", "algebraic loop",
+        "err -> Kp -> plant -> err || Kp -> plant -> err -> Kp || plant -> err -> Kp -> plant"}},
+      {"missing_data_file", "{}", 2,
+       {"missing_data_file.json:6", "block 'xd' (FromWorkspace)", "parameter 'file'", "no_such_file.csv"}},
+      {"csv_ragged", "{}", 2, {"csv_ragged.csv:3", "block 'xd'"}},
+      {"csv_not_number", "{}", 2, {"csv_not_number.csv:3:", "abc", "block 'xd'"}},
+      {"csv_nan", "{}", 2, {"csv_nan.csv:4:", "NaN", "block 'xd'"}},
+      {"csv_time_not_increasing", "{}", 2, {"csv_time_not_increasing.csv:4:", "increasing", "block 'xd'"}},
+      {"dt_not_positive", "{}", 2, {"dt_not_positive.json:3", "dt must be > 0"}},
+      {"t_final_before_start", "{}", 2, {"t_final_before_start.json:4", "before t_start"}},
+      {"sample_time_not_multiple", "{}", 2,
+       {"sample_time_not_multiple.json:6", "block 'clk' (Clock)", "sample_time", "0.015", "multiple of dt"}},
+      {"offset_not_below_period", "{}", 2,
+       {"offset_not_below_period.json:7", "block 'log' (ToWorkspace)", "sample_time", "offset < period"}},
+      {"unknown_key_block", "{}", 2, {"unknown_key_block.json:7", "unknown key 'sampletime'", "did you mean 'sample_time'?"}},
+      {"unknown_key_top", "{}", 2, {"unknown_key_top.json:8", "unknown key 'link'", "did you mean 'links'?"}},
+      {"error_in_subsystem", "{}", 2,
+       {"error_in_subsystem.json:10", "block 'jac/inv' (Product)", "port 'in2'", "3x1", "'v.out'", "2x2", "'jac/J.out'"}},
+      {"unknown_set_name", "good.json --set Kx=3", 2, {"--set", "'Kx'", "did you mean 'K'?"}},
+      {"set_bad_size", "good.json --set 'q0=[[1,2],[3,4]]' --set 'K=[1,2,3]'", 2,
+       {"good.json:8", "block 'g' (Gain)", "'c.out'", "2x2", "3x1"}},
+      {"unknown_option", "good.json --outt somewhere", 2, {"unknown option '--outt'", "did you mean '--out'?"}},
+      {"missing_diagram_file", "no_such_diagram.json", 2, {"no_such_diagram.json", "cannot open"}},
+      {"t_final_option_not_a_number", "good.json --t-final abc", 2, {"command line", "--t-final", "abc"}},
+      {"set_without_value", "good.json --set K", 2, {"command line", "--set needs NAME=VALUE", "'K'"}},
+      {"describe_unknown_type", "--describe Gian", 2, {"unknown block type 'Gian'", "did you mean 'Gain'?"}},
+  };
+  return cases;
+}
+
+class BadInput : public ::testing::TestWithParam<Case> {};
+
+TEST_P(BadInput, IsRefusedWithWhatAndWhere) {
+  const Case& c = GetParam();
+  TempDir scratch;
+  std::string args = c.args;
+  if (const auto at = args.find("{}"); at != std::string::npos) args.replace(at, 2, quote(c.name + ".json"));
+  args += " --quiet --out " + quote((scratch.path() / "out").string());
+  const Outcome o = run_blockrun(args, scratch.path());
+  EXPECT_EQ(o.signal, 0) << "blockrun was killed by signal " << o.signal << "\nstderr: " << o.err;
+  EXPECT_TRUE(o.status == 0 || o.status == 1 || o.status == 2) << "exit status " << o.status;
+  EXPECT_EQ(o.status, c.status) << "stderr: " << o.err;
+  for (const auto& s : c.expected) EXPECT_TRUE(contains_any(o.err, s)) << "expected '" << s << "' in: " << o.err;
+  // One message, starting with "blockrun: error:"; nothing on stdout for a refusal.
+  EXPECT_EQ(o.err.rfind("blockrun: error: ", 0), 0u) << o.err;
+  if (c.status == 2) EXPECT_EQ(o.out, "") << o.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(catalogue()),
+                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+TEST(BadInputs, EveryFileInTheFolderIsInTheCatalogue) {
+  // So a bad diagram added to tests/cli/bad is not silently left untested.
+  std::vector<std::string> named;
+  for (const auto& c : catalogue()) named.push_back(c.name + ".json");
+  named.push_back("good.json");
+  named.push_back("singular_midway.json");
+  for (const auto& entry : fs::directory_iterator(kBad)) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string file = entry.path().filename().string();
+    EXPECT_NE(std::find(named.begin(), named.end(), file), named.end()) << file << " is not in the catalogue";
+  }
+  EXPECT_GE(catalogue().size(), 24u);
+}
+
+TEST(GoodInput, RunsAndWritesItsLog) {
+  TempDir scratch;
+  const Outcome o = run_blockrun("good.json --quiet --out " + quote((scratch.path() / "out").string()), scratch.path());
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.err, "");
+  const auto lines = read_lines(scratch.path() / "out" / "log.csv");
+  ASSERT_EQ(lines.size(), 12u);  // header + 11 steps
+  EXPECT_EQ(lines[0], "t,log_1,log_2");
+  EXPECT_EQ(lines[1], "0,2,4");
+}
+
+TEST(GoodInput, SetAndTFinalOnTheCommandLine) {
+  TempDir scratch;
+  const Outcome o = run_blockrun("good.json --quiet --set K=10 --set 'q0=[0.5, 1]' --t-final 0.5 --out " +
+                                     quote((scratch.path() / "out").string()),
+                                 scratch.path());
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto lines = read_lines(scratch.path() / "out" / "log.csv");
+  ASSERT_EQ(lines.size(), 7u);  // header + k = 0..5
+  EXPECT_EQ(lines[1], "0,5,10");
+  EXPECT_EQ(lines[6], "0.5,5,10");
+}
+
+TEST(GoodInput, CheckPrintsTheExecutionOrder) {
+  TempDir scratch;
+  const Outcome o = run_blockrun("--check good.json", scratch.path());
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto c = o.out.find("1. c (Constant)"), g = o.out.find("2. g (Gain)"), l = o.out.find("3. log (ToWorkspace)");
+  EXPECT_NE(c, std::string::npos) << o.out;
+  EXPECT_NE(g, std::string::npos) << o.out;
+  EXPECT_NE(l, std::string::npos) << o.out;
+}
+
+TEST(RunFailure, SingularMatrixMidwayStopsWithLogsUpToTheStep) {
+  // M(t) = [[1, 0], [0, 1 - 2t]], dt = 0.1: singular at k = 5 (t = 0.5). solve = inv(M) * [1; 1].
+  TempDir scratch;
+  const fs::path out = scratch.path() / "out";
+  const Outcome o = run_blockrun("singular_midway.json --quiet --out " + quote(out.string()), scratch.path());
+  EXPECT_EQ(o.signal, 0);
+  ASSERT_EQ(o.status, 1) << o.err;
+  EXPECT_NE(o.err.find("blockrun: run failed: "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("singular_midway.json:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("block 'solve' (Product)"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("singular"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("step 5"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("t = 0.5"), std::string::npos) << o.err;
+  // The log holds k = 0..4 exactly: x = [1, 1/(1 - 2t)].
+  const auto lines = read_lines(out / "x.csv");
+  ASSERT_EQ(lines.size(), 6u) << read_text(out / "x.csv");
+  EXPECT_EQ(lines[0], "t,x_1,x_2");
+  EXPECT_EQ(lines[1], "0,1,1");
+  EXPECT_EQ(lines[5].substr(0, lines[5].find(',')), "0.40000000000000002");
+  const double x2 = std::stod(lines[5].substr(lines[5].rfind(',') + 1));
+  EXPECT_NEAR(x2, 1 / (1 - 2 * 0.4), 1e-12);
+  // The summary says how far it got.
+  EXPECT_NE(o.out.find("5 of 11 steps"), std::string::npos) << o.out;
+}
+
+}  // namespace
