@@ -244,7 +244,11 @@ std::vector<fs::path> draw_plot(const Eigen::MatrixXd& log, const PlotStyle& sty
 
   std::ostringstream body;
   body << "set xrange [" << number(one_time ? t0 - 0.5 : t0) << ":" << number(one_time ? t1 - 0.5 : t1) << "]\n";
-  body << "set grid lc rgb '#d8d8d8'\nset border lc rgb '#404040'\nset key top right opaque box lc rgb '#c0c0c0'\n";
+  body << "set grid lc rgb '#d8d8d8'\nset border lc rgb '#404040'\nset key outside right top box lc rgb '#c0c0c0'\n";
+  // The legend sits right of the plot, never over the data; a fixed margin keeps panels aligned.
+  std::size_t longest = 4;
+  for (const auto& l : style.labels) longest = std::max(longest, l.size());
+  body << "set rmargin " << std::min<std::size_t>(40, longest + 9) << "\n";
   body << "set offsets 0, 0, graph 0.05, graph 0.05\n";
   if (style.log_scale) body << "set logscale y\nset format y '%.0e'\n";
   else body << "set format y '%g'\n";

@@ -45,3 +45,4 @@ add_test(NAME schema_check
 add_test(NAME embed_install
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
+blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
