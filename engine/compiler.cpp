@@ -58,8 +58,8 @@ class Compiler {
     program_.t_start_ = sim.t_start;
     program_.t_final_ = options_.t_final.value_or(sim.t_final);
     if (program_.t_final_ < program_.t_start_)
-      throw Error("t_final (" + std::to_string(program_.t_final_) + ") is before t_start (" +
-                      std::to_string(program_.t_start_) + ")",
+      throw Error("t_final (" + number_text(program_.t_final_) + ") is before t_start (" +
+                      number_text(program_.t_start_) + ")",
                   model.where("/simulation"));
     program_.steps_ = std::lround((program_.t_final_ - program_.t_start_) / program_.dt_);
 
@@ -329,9 +329,9 @@ class Compiler {
       const double ratio = seconds / dt;
       const long steps = std::lround(ratio);
       if (std::abs(ratio - static_cast<double>(steps)) > 1e-9 * std::max(1.0, std::abs(ratio)))
-        throw Error(std::string("sample_time ") + what + " " + std::to_string(seconds) + " is not a whole multiple of dt = " +
-                        std::to_string(dt),
-                    w, "try " + std::to_string(std::max(1L, steps) * dt));
+        throw Error(std::string("sample_time ") + what + " " + number_text(seconds) + " is not a whole multiple of dt = " +
+                        number_text(dt),
+                    w, "try " + number_text(static_cast<double>(std::max(1L, steps)) * dt));
       return steps;
     };
     SampleTime s;

@@ -1,6 +1,7 @@
 #include "engine/error.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <numeric>
 
@@ -111,6 +112,9 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   // A typo: at most a third of the longer word wrong (and at least one letter allowed).
   const std::size_t allowed = std::max<std::size_t>(1, std::max(word.size(), best.size()) / 3);
   if (best.empty() || best_distance > allowed) return {};
+  // A one- or two-letter word is a typo of another only by a missing or extra letter ("q" for
+  // "q0"), not by a different letter ("q" for "K").
+  if (best_distance > 0 && std::min(word.size(), best.size()) <= 2 && word.size() == best.size()) return {};
   return best;
 }
 
@@ -123,6 +127,12 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
     return "expected one of: " + join(first) + ", ...";
   }
   return "expected one of: " + join(candidates);
+}
+
+std::string number_text(double x) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
 }
 
 std::string join(const std::vector<std::string>& items, std::string_view separator) {

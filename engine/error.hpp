@@ -62,6 +62,9 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
 // "did you mean 'x'?" or, when nothing is near, "expected one of: a, b, c" (empty if no candidates).
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
+// The shortest text that reads back as x: "0.1", "1", "1.5e-07".
+std::string number_text(double x);
+
 // "a, b, c"
 std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
 

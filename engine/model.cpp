@@ -198,7 +198,12 @@ class Loader {
 
   void block(DiagramModel& d, const Json& b, const std::string& pointer) {
     if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where(pointer));
-    check_keys(d, b, pointer, kBlockKeys, "a block");
+    try {
+      check_keys(d, b, pointer, kBlockKeys, "a block");
+    } catch (const Error& e) {
+      if (b.contains("name") && b["name"].is_string()) throw e.with_block(b["name"].get<std::string>(), b.value("type", ""));
+      throw;
+    }
     BlockModel m;
     m.pointer = pointer;
     if (!b.contains("name")) throw Error("block without a 'name'", d.where(pointer));

@@ -2,7 +2,9 @@
 // A thin program over the engine library: every decision is the library's.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -74,7 +76,14 @@ Options parse_arguments(int argc, char** argv) {
       if (eq == std::string::npos || eq == 0) throw usage_error("--set needs NAME=VALUE, found '" + s + "'");
       const std::string text = s.substr(eq + 1);
       Json value = Json::parse(text, nullptr, false);
-      if (value.is_discarded()) value = text;  // not JSON: an expression such as 2*pi
+      if (value.is_discarded()) {
+        char* end = nullptr;
+        const double number = std::strtod(text.c_str(), &end);
+        if (!text.empty() && *end == '\0' && !std::isfinite(number))
+          throw usage_error("--set " + s.substr(0, eq) + ": " + text + " is not a finite number",
+                            "write infinity as inf, and only where a limit is meant");
+        value = text;  // not JSON: an expression such as 2*pi, or a string such as trapezoidal
+      }
       o.compile.overrides.emplace_back(s.substr(0, eq), value);
     } else if (a == "--t-final") {
       const std::string s = value_of(i, a);
