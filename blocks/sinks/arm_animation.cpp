@@ -207,6 +207,9 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
   arm.precision(9);
   ee.precision(9);
   auto put = [](std::ofstream& f, const Eigen::Vector3d& p) { f << p.x() << ' ' << p.y() << ' ' << p.z(); };
+  bool has_revolute = false, has_prismatic = false;
+  for (const auto& joint : robot_.joints) (joint.type == robot::JointType::Prismatic ? has_prismatic : has_revolute) = true;
+  const int blocks_per_frame = 1 + has_revolute + has_prismatic;
   Eigen::VectorXd q(n);
   for (long j = 0; j < recorded_; ++j) {
     for (int i = 0; i < n; ++i) q[i] = q_[j * n + i];
@@ -238,11 +241,17 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
       grow(p);
     }
     arm << "\n\n";
-    for (const auto& [p, marker] : joints) {
-      put(arm, p);
-      arm << ' ' << marker << '\n';
+    // Then a block of revolute joints and one of prismatic joints, each only if the robot has any
+    // (gnuplot reads several blank lines as one separator, so an empty block would shift indices).
+    for (const int kind : {7, 5}) {
+      if (!(kind == 7 ? has_revolute : has_prismatic)) continue;
+      for (const auto& [p, marker] : joints)
+        if (marker == kind) {
+          put(arm, p);
+          arm << '\n';
+        }
+      arm << "\n\n";
     }
-    arm << "\n\n";
     put(ee, kin.frame(n + 1).translation());
     ee << '\n';
   }
@@ -261,7 +270,14 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
   {
     std::ofstream desired(tmp.path() / "desired.dat");
     desired.precision(9);
-    for (std::size_t r = 0; r + 2 < desired_.size(); r += 3) {
+    // Redrawn in every frame: at most ~600 points (the last one kept), the path's shape stays.
+    const std::size_t rows = desired_.size() / 3;
+    const std::size_t stride = std::max<std::size_t>(1, (rows + 599) / 600);
+    std::vector<std::size_t> keep;
+    for (std::size_t k = 0; k < rows; k += stride) keep.push_back(k);
+    if (rows > 0 && keep.back() != rows - 1) keep.push_back(rows - 1);
+    for (const std::size_t k : keep) {
+      const std::size_t r = 3 * k;
       const Eigen::Vector3d p(desired_[r], desired_[r + 1], desired_[r + 2]);
       put(desired, p);
       desired << '\n';
@@ -273,7 +289,7 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
   const double half = std::max(0.25, 0.55 * (hi - lo).maxCoeff());
   Eigen::Vector3d rlo = centre.array() - half, rhi = centre.array() + half;
   const double zlo = std::min(0.0, lo.z()) - 0.05 * half;  // the floor sits at the bottom, or inside
-  rhi.z() = std::max(hi.z() + 0.05 * half, zlo + 2 * half);
+  rhi.z() = std::max(hi.z() + 0.05 * half, zlo + 0.5 * half);  // flat for a planar arm
   rlo.z() = zlo;
   {
     std::ofstream floor(tmp.path() / "floor.dat");
@@ -318,10 +334,13 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
     if (!desired_.empty()) script << ", 'desired.dat' with lines dt 2 lw 2 lc rgb '#2ca02c' title 'desired path'";
     if (trace_ && j > 0)
       script << ", 'ee.dat' every ::0::" << j << " with lines lw 2 lc rgb '#d62728' title 'end-effector path'";
-    script << ", 'arm.dat' index " << 2 * j << " with lines lw 5 lc rgb '#1f4e9a' title 'links'"
-           << ", 'arm.dat' index " << 2 * j + 1
-           << " using 1:2:3:4 with points pt variable ps 1.8 lc rgb '#000000' title 'joints'"
-           << ", 'ee.dat' every ::" << j << "::" << j << " with points pt 6 ps 2 lc rgb '#d62728' notitle\n";
+    long index = blocks_per_frame * j;
+    script << ", 'arm.dat' index " << index++ << " with lines lw 5 lc rgb '#1f4e9a' title 'links'";
+    if (has_revolute)
+      script << ", 'arm.dat' index " << index++ << " with points pt 7 ps 1.6 lc rgb '#000000' title 'revolute joints'";
+    if (has_prismatic)
+      script << ", 'arm.dat' index " << index++ << " with points pt 5 ps 1.6 lc rgb '#000000' title 'prismatic joints'";
+    script << ", 'ee.dat' every ::" << j << "::" << j << " with points pt 6 ps 2 lc rgb '#d62728' notitle\n";
   }
   script << "unset output\n";
   script.close();
