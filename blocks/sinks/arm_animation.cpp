@@ -318,7 +318,7 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
          << "set zrange [" << rlo.z() << ":" << rhi.z() << "]\nset xyplane at " << rlo.z() << "\n"
          << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
          << "set xtics 0.5 offset 0,-0.5\nset ytics 0.5\nset ztics 0.5\nset tics font ',9'\n"
-         << "set key top left samplen 2 font ',9'\nset border 4095 lc rgb '#b0b0b0'\n";
+         << "set key at screen 0.01, 0.99 left top Left reverse samplen 2 spacing 0.9 font ',8'\nset border 4095 lc rgb '#b0b0b0'\n";
   const std::string robot_name = robot_.name.empty() ? "arm" : robot_.name;
   for (long j = 0; j < recorded_; ++j) {
     if (format_ != "gif") {
