@@ -1,0 +1,33 @@
+#pragma once
+
+#include <Eigen/Cholesky>
+
+#include "blocks/robotics/model/dynamics.hpp"
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// ForwardDynamics (q, qd, tau -> qdd), spec 4.5: the plant of a simulated manipulator,
+//   qdd = B(q)^-1 (tau - h(q, qd)),
+// solved by a Cholesky factorisation of B (never inverted). A B(q) that is not numerically
+// positive definite stops the run with an error naming the block, the step and the time.
+// All three inputs are direct feedthrough: integrate qdd with DiscreteIntegrators to close loops.
+class ForwardDynamics final : public Block {
+ public:
+  static BlockInfo info();
+  explicit ForwardDynamics(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void output(const Step& step) override;
+
+ private:
+  std::shared_ptr<const robot::Robot> robot_;
+  robot::Dynamics dyn_;
+  int n_;
+  Eigen::MatrixXd B_;
+  Eigen::VectorXd h_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+}  // namespace blockrun::blocks

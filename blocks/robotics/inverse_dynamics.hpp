@@ -1,0 +1,27 @@
+#pragma once
+
+#include "blocks/robotics/model/dynamics.hpp"
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// InverseDynamics (q, qd, qdd -> tau), spec 4.5: the joint torques that produce qdd,
+//   tau = B(q) qdd + C(q, qd) qd + G(q) = B(q) qdd + h(q, qd),
+// by the recursive Newton-Euler algorithm (O(n), B is never formed). All inputs are direct
+// feedthrough.
+class InverseDynamics final : public Block {
+ public:
+  static BlockInfo info();
+  explicit InverseDynamics(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void output(const Step&) override;
+
+ private:
+  std::shared_ptr<const robot::Robot> robot_;
+  robot::Dynamics dyn_;
+  int n_;
+};
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,50 @@
+#include "blocks/robotics/manipulator_dynamics.hpp"
+
+#include "blocks/robotics/dynamics_support.hpp"
+
+namespace blockrun::blocks {
+
+BlockInfo ManipulatorDynamics::info() {
+  return BlockInfo("ManipulatorDynamics", "robotics",
+                   "The terms of the manipulator's joint-space dynamic model tau = B(q) qdd + C(q, qd) qd + G(q) "
+                   "= B(q) qdd + h(q, qd): B(q), the n x n symmetric positive definite inertia matrix (composite-"
+                   "rigid-body algorithm), and h(q, qd) = C(q, qd) qd + G(q), the n x 1 centrifugal, Coriolis and "
+                   "gravity torques (recursive Newton-Euler with qdd = 0). With a Product (matrix) and a Sum it "
+                   "makes the model-based law tau = B(q) tau' + h(q, qd) of computed-torque control. Needs the "
+                   "robot's link masses and inertias (spec section 5); a robot without them is refused.")
+      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
+      .input("q", "the joint positions, n x 1")
+      .input("qd", "the joint velocities, n x 1")
+      .output("B", "the joint-space inertia matrix B(q), n x n")
+      .output("h", "h(q, qd) = C(q, qd) qd + G(q), n x 1");
+}
+
+ManipulatorDynamics::ManipulatorDynamics(const Params& params)
+    : Block(params), robot_(dynamics_robot(params)), dyn_(*robot_), n_(robot_->dof()) {
+  add_input("q", /*feedthrough=*/true);
+  add_input("qd", /*feedthrough=*/true);
+  add_output("B");
+  add_output("h");
+}
+
+void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {
+  expect_joint_input(sizes, 0, "q", *robot_);
+  expect_joint_input(sizes, 1, "qd", *robot_);
+  sizes.set_output(0, {n_, n_});
+  sizes.set_output(1, {n_, 1});
+}
+
+void ManipulatorDynamics::output(const Step&) {
+  const Eigen::Map<const Eigen::VectorXd> q(in(0).data(), n_);
+  const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
+  if (output_used(0)) {
+    Eigen::Map<Eigen::MatrixXd> B(out(0).data(), n_, n_);
+    dyn_.inertia_matrix(q, B);
+  }
+  if (output_used(1)) {
+    Eigen::Map<Eigen::VectorXd> h(out(1).data(), n_);
+    dyn_.nonlinear_effects(q, qd, h);
+  }
+}
+
+}  // namespace blockrun::blocks

@@ -1,0 +1,26 @@
+#pragma once
+
+#include "blocks/robotics/model/dynamics.hpp"
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// ManipulatorEnergy (q, qd -> E, T, U): the arm's mechanical energy, for logging (an addition to
+// spec 4.5): T = 1/2 qd^T B(q) qd from the link velocities, U = -sum_i m_i g . p_ci, E = T + U.
+// Both inputs are direct feedthrough.
+class ManipulatorEnergy final : public Block {
+ public:
+  static BlockInfo info();
+  explicit ManipulatorEnergy(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void output(const Step&) override;
+
+ private:
+  std::shared_ptr<const robot::Robot> robot_;
+  robot::Dynamics dyn_;
+  int n_;
+};
+
+}  // namespace blockrun::blocks
