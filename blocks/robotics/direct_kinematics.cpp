@@ -25,7 +25,8 @@ BlockInfo DirectKinematics::info() {
 
 DirectKinematics::DirectKinematics(const Params& params)
     : Block(params),
-      kin_(make_kinematics(params, *robot_model(params.robot("robot")), task_param(params))),
+      model_(robot_model(params.robot("robot"))),
+      kin_(make_kinematics(params, *model_, task_param(params))),
       n_(kin_.dof()),
       m_(kin_.task_size()) {
   add_input("q", /*feedthrough=*/true);
@@ -39,15 +40,20 @@ void DirectKinematics::infer_sizes(SizeContext& sizes) {
   sizes.set_output(1, {4, 4});
 }
 
+void DirectKinematics::initialize() {
+  chain_ = shared_chain(model_.get(), kin_, in(0).data());
+  chain_->invalidate();
+}
+
 void DirectKinematics::output(const Step&) {
   const bool want_x = output_used(0), want_T = output_used(1);
   if (!want_x && !want_T) return;
-  kin_.update(Eigen::Map<const Eigen::VectorXd>(in(0).data(), n_));
+  const robot::Kinematics& kin = chain_->at(in(0).data());
   if (want_x) {
     Eigen::Map<Eigen::VectorXd> x(out(0).data(), m_);
-    kin_.task(x);
+    kin.task(x);
   }
-  if (want_T) Eigen::Map<Eigen::Matrix4d>(out(1).data()) = kin_.pose().matrix();
+  if (want_T) Eigen::Map<Eigen::Matrix4d>(out(1).data()) = kin.pose().matrix();
 }
 
 }  // namespace blockrun::blocks

@@ -38,7 +38,8 @@ robot::JacobianInverse make_inverse(const Params& params, int rows, int cols) {
 
 JacobianSubsystem::JacobianSubsystem(const Params& params)
     : Block(params),
-      kin_(make_kinematics(params, *robot_model(params.robot("robot")),
+      model_(robot_model(params.robot("robot"))),
+      kin_(make_kinematics(params, *model_,
                            params.boolean("geometric") ? robot::default_task() : task_param(params))),
       geometric_(params.boolean("geometric")),
       n_(kin_.dof()),
@@ -55,15 +56,20 @@ void JacobianSubsystem::infer_sizes(SizeContext& sizes) {
   sizes.set_output(1, {n_, rows_});
 }
 
+void JacobianSubsystem::initialize() {
+  chain_ = shared_chain(model_.get(), kin_, in(0).data());
+  chain_->invalidate();
+}
+
 void JacobianSubsystem::output(const Step&) {
   const bool want_J = output_used(0), want_inverse = output_used(1);
   if (!want_J && !want_inverse) return;
-  kin_.update(Eigen::Map<const Eigen::VectorXd>(in(0).data(), n_));
+  const robot::Kinematics& kin = chain_->at(in(0).data());
   auto J = out(0);  // written even when unused: it is the inverse's input
   if (geometric_)
-    kin_.geometric_jacobian(J);
+    kin.geometric_jacobian(J);
   else
-    kin_.jacobian(J);
+    kin.jacobian(J);
   if (want_inverse) {
     auto Jpinv = out(1);
     inverse_.compute(J, Jpinv);

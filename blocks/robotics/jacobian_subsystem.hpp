@@ -1,6 +1,9 @@
 #pragma once
 
+#include <memory>
+
 #include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot_cache.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 
@@ -19,10 +22,13 @@ class JacobianSubsystem final : public Block {
   explicit JacobianSubsystem(const Params& params);
 
   void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
   void output(const Step&) override;
 
  private:
-  robot::Kinematics kin_;
+  std::shared_ptr<const robot::Robot> model_;
+  robot::Kinematics kin_;                // the block's own (checks at construction)
+  std::shared_ptr<SharedChain> chain_;   // shared with blocks of the same robot, task and q
   bool geometric_;
   int n_;
   int rows_;

@@ -2,6 +2,7 @@
 // process-wide cache), the task parameter, and the q-size check every block makes.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,35 @@ robot::Task task_param(const Params& params, const std::string& name = "task");
 
 // Builds Kinematics(robot, task); a refusal (phi on a non-planar arm) is located at `task`.
 robot::Kinematics make_kinematics(const Params& params, const robot::Robot& robot, const robot::Task& task);
+
+// Kinematics shared by the blocks of one program that evaluate the same robot, for the same task,
+// at the same q (the same output port: the same buffer of the program's arena), so that the chain
+// is computed once per step: the first block that runs in a step updates it, the others find q
+// unchanged and reuse its frames. Keyed by the model, the task and the q buffer's address, so two
+// programs (two arenas) never share one. Obtain it in Block::initialize (buffers are bound by then).
+class SharedChain {
+ public:
+  explicit SharedChain(robot::Kinematics kinematics) : kin_(std::move(kinematics)), last_q_(kin_.dof()) {}
+  // Updates the frames at q (n values) unless they are already at this q.
+  const robot::Kinematics& at(const double* q) {
+    const int n = kin_.dof();
+    if (valid_ && std::equal(q, q + n, last_q_.data())) return kin_;
+    kin_.update(Eigen::Map<const Eigen::VectorXd>(q, n));
+    std::copy(q, q + n, last_q_.data());
+    valid_ = true;
+    return kin_;
+  }
+  void invalidate() { valid_ = false; }
+
+ private:
+  robot::Kinematics kin_;
+  robot::JointVector last_q_;
+  bool valid_ = false;
+};
+
+// `model` is robot_model()'s pointer for the robot, `kinematics` the block's own (robot and task).
+std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot::Kinematics& kinematics,
+                                          const double* q_buffer);
 
 // Refuses input `port` unless it is n x 1, n the robot's joint count:
 //   "q is 3x1 but robot 'scara' has 4 joints".
