@@ -24,6 +24,9 @@ find_package(muparser REQUIRED)
 
 include(GNUInstallDirs)
 
+# Precompiled headers: Eigen and nlohmann-json dominate compile times on a 2-core machine.
+set(BLOCKRUN_PCH <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp> <string> <vector> <map> <memory> <functional>)
+
 # Every library source sits next to its header; the include root is the repository root
 # ("engine/block.hpp", "blocks/math/gain.hpp"), and the same layout is installed under
 # include/blockrun/.
@@ -44,6 +47,7 @@ function(blockrun_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   target_link_libraries(${target} PUBLIC ${ARG_LINK})
+  target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH})
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${target})
 endfunction()
 
@@ -60,6 +64,7 @@ target_include_directories(blockrun_blocks PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
 target_compile_options(blockrun_blocks PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot)
+target_precompile_headers(blockrun_blocks PRIVATE ${BLOCKRUN_PCH})
 set_target_properties(blockrun_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(blockrun tools/blockrun.cpp)

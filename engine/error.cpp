@@ -112,9 +112,9 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   // A typo: at most a third of the longer word wrong (and at least one letter allowed).
   const std::size_t allowed = std::max<std::size_t>(1, std::max(word.size(), best.size()) / 3);
   if (best.empty() || best_distance > allowed) return {};
-  // A one- or two-letter word is a typo of another only by a missing or extra letter ("q" for
-  // "q0"), not by a different letter ("q" for "K").
-  if (best_distance > 0 && std::min(word.size(), best.size()) <= 2 && word.size() == best.size()) return {};
+  // A one-letter word is a typo of another only by a missing or extra letter ("q" for "q0"),
+  // not by a different letter ("q" for "K").
+  if (best_distance > 0 && std::min(word.size(), best.size()) <= 1 && word.size() == best.size()) return {};
   return best;
 }
 

@@ -14,6 +14,7 @@ function(blockrun_test_program target)
   endif()
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest_main GTest::gmock)
+  target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH} <gtest/gtest.h>)
   target_compile_definitions(${target} PRIVATE
     BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BLOCKRUN_BINARY_DIR="${PROJECT_BINARY_DIR}")

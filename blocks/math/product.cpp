@@ -50,6 +50,23 @@ double norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {  // max column sum of
   }
   return best;
 }
+
+template <int N>
+double fixed_inverse_norm1_of(const Eigen::Ref<const Eigen::MatrixXd>& a) {
+  const Eigen::Matrix<double, N, N> m = a;
+  const Eigen::Matrix<double, N, N> inverse = m.inverse();
+  return norm1(inverse);
+}
+
+// ||inv(a)||_1 for a square a of at most 4x4, by Eigen's fixed-size (cofactor) inverse.
+double fixed_inverse_norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {
+  switch (a.rows()) {
+    case 1: return 1.0 / std::abs(a(0, 0));
+    case 2: return fixed_inverse_norm1_of<2>(a);
+    case 3: return fixed_inverse_norm1_of<3>(a);
+    default: return fixed_inverse_norm1_of<4>(a);
+  }
+}
 }  // namespace
 
 Product::Product(const Params& params) : Block(params), ops_(params.string("ops")) {
@@ -197,8 +214,18 @@ void Product::factorize(int i, const Step& step) {
     if (lu(k, k) == 0) zero_pivot = true;
   double rcond = 0;
   if (!zero_pivot) {
-    d.inverse = d.lu.solve(d.identity);
-    rcond = 1.0 / (norm * norm1(d.inverse));
+    // rcond = 1 / (||u||_1 ||inv(u)||_1). inv(u) is itself an output only when the product
+    // starts with it; otherwise, up to 4x4, a fixed-size inverse gives its norm at a fraction of
+    // the cost of n dynamic-size solves (the result itself is still solved through the LU).
+    const bool inverse_is_used = i == 0 && (divide_.size() == 1 || divide_[1]);
+    double inverse_norm = 0;
+    if (!inverse_is_used && a.rows() <= 4) {
+      inverse_norm = fixed_inverse_norm1(a);
+    } else {
+      d.inverse = d.lu.solve(d.identity);
+      inverse_norm = norm1(d.inverse);
+    }
+    rcond = 1.0 / (norm * inverse_norm);
   }
   constexpr double eps = std::numeric_limits<double>::epsilon();
   if (zero_pivot || !(rcond >= eps)) {

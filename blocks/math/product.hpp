@@ -34,7 +34,7 @@ namespace blockrun::blocks {
 //   is below machine epsilon (2.2e-16): MATLAB's "singular to working precision". It stops the
 //   run with an error naming the block, the input, the step and the time. (An input with inf or
 //   nan elements is not tested: its result is IEEE's nan/inf.) rcond is computed exactly from
-//   inv(u), so each '/' costs one more n x n solve per step.
+//   inv(u): up to 4x4 from a fixed-size cofactor inverse, beyond from one more n x n solve.
 //
 // All inputs are direct feedthrough. Nothing is allocated per step: every LU, inverse and work
 // buffer is sized in infer_sizes.
