@@ -21,6 +21,13 @@ struct Where {
   std::string field;      // a JSON path or another field name, when no block applies
 
   std::string str() const;  // "file:line:col: block 'b' (T): port 'p': parameter 'x'"
+  static Where in_file(std::string file, int line = 0, int column = 0) {
+    Where w;
+    w.file = std::move(file);
+    w.line = line;
+    w.column = column;
+    return w;
+  }
 };
 
 // Thrown for every refusal (exit 2) and every run-time failure (exit 1).

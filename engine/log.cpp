@@ -16,7 +16,7 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
     std::error_code ec;
     std::filesystem::create_directories(csv_->parent_path(), ec);
     file_ = std::fopen(csv_->c_str(), "w");
-    if (!file_) throw Error("cannot write log file " + csv_->string(), Where{csv_->string()});
+    if (!file_) throw Error("cannot write log file " + csv_->string(), Where::in_file(csv_->string()));
     file_buffer_.resize(1 << 16);
     std::setvbuf(file_, file_buffer_.data(), _IOFBF, file_buffer_.size());
     std::string header = "t";
@@ -107,7 +107,7 @@ void LogBook::close_all() {
 
 Eigen::MatrixXd read_csv_log(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw Error("cannot read log file", Where{file.string()});
+  if (!in) throw Error("cannot read log file", Where::in_file(file.string()));
   std::string line;
   std::getline(in, line);  // header
   std::vector<std::vector<double>> rows;
@@ -119,7 +119,7 @@ Eigen::MatrixXd read_csv_log(const std::filesystem::path& file) {
     while (p < end) {
       double v = 0;
       auto [next, ec] = std::from_chars(p, end, v);
-      if (ec != std::errc()) throw Error("not a number in log", Where{file.string(), static_cast<int>(rows.size()) + 2});
+      if (ec != std::errc()) throw Error("not a number in log", Where::in_file(file.string(), static_cast<int>(rows.size()) + 2));
       row.push_back(v);
       p = next;
       if (p < end && *p == ',') ++p;

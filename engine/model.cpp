@@ -94,7 +94,7 @@ class Loader {
   std::shared_ptr<DiagramModel> load_file(const std::string& path, bool top) {
     const std::string canonical = fs::weakly_canonical(path).string();
     if (std::find(open_.begin(), open_.end(), canonical) != open_.end())
-      throw Error("subsystem file includes itself", Where{path}, "a chain of subsystems must end");
+      throw Error("subsystem file includes itself", Where::in_file(path), "a chain of subsystems must end");
     open_.push_back(canonical);
     auto doc = parse_json_file(path);
     auto d = load(doc, "", fs::path(path).parent_path().string(), top);

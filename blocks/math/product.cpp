@@ -67,6 +67,39 @@ double fixed_inverse_norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {
     default: return fixed_inverse_norm1_of<4>(a);
   }
 }
+
+// x = a \ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
+// same LU with partial pivoting and the same regularity test as the general path, in fixed-size
+// types. Returns the reciprocal condition number (0 for an exact zero pivot; a non-finite a is
+// not tested and returns 1).
+template <int N>
+double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+  const Eigen::Map<const Matrix> a(a_data);
+  const Eigen::PartialPivLU<Matrix> lu(a);
+  Eigen::Map<Vector> x(x_data);
+  x = lu.solve(Eigen::Map<const Vector>(b_data));
+  const double norm = norm1(a);
+  if (!std::isfinite(norm)) return 1;
+  for (int k = 0; k < N; ++k)
+    if (lu.matrixLU()(k, k) == 0) return 0;
+  const Matrix inverse = N <= 4 ? Matrix(a.inverse()) : Matrix(lu.inverse());
+  return 1.0 / (norm * norm1(inverse));
+}
+
+using FixedSolve = double (*)(const double*, const double*, double*);
+FixedSolve fixed_solve_for(int n) {
+  switch (n) {
+    case 1: return &solve_fixed<1>;
+    case 2: return &solve_fixed<2>;
+    case 3: return &solve_fixed<3>;
+    case 4: return &solve_fixed<4>;
+    case 5: return &solve_fixed<5>;
+    case 6: return &solve_fixed<6>;
+    default: return nullptr;
+  }
+}
 }  // namespace
 
 Product::Product(const Params& params) : Block(params), ops_(params.string("ops")) {
@@ -153,6 +186,8 @@ void Product::infer_matrix(SizeContext& sizes) {
     divisors_[i].inverse = Eigen::MatrixXd::Zero(m, m);
     divisors_[i].identity = Eigen::MatrixXd::Identity(m, m);
   }
+  // The common "/*" of a square matrix and a vector (J \ v) up to 6x6 takes a fixed-size path.
+  fixed_solve_ = n == 2 && divide_[0] && !divide_[1] && sizes.input(1).cols == 1 ? fixed_solve_for(rows_) : nullptr;
   const std::size_t work = static_cast<std::size_t>(rows_) * std::max(max_cols, 1);
   work_a_.assign(work, 0.0);
   work_b_.assign(work, 0.0);
@@ -227,16 +262,18 @@ void Product::factorize(int i, const Step& step) {
     }
     rcond = 1.0 / (norm * inverse_norm);
   }
+  if (zero_pivot || !(rcond >= std::numeric_limits<double>::epsilon())) singular(i, step, zero_pivot, rcond);
+}
+
+void Product::singular(int i, const Step& step, bool zero_pivot, double rcond) const {
   constexpr double eps = std::numeric_limits<double>::epsilon();
-  if (zero_pivot || !(rcond >= eps)) {
-    char detail[160];
-    if (zero_pivot)
-      std::snprintf(detail, sizeof detail, "its LU factorisation has a zero pivot");
-    else
-      std::snprintf(detail, sizeof detail, "reciprocal condition number %.3g < eps = %.3g", rcond, eps);
-    throw run_failure(step, "matrix '" + input_port(i).name + "' is singular to working precision (" + detail +
-                                "), so '/' (its inverse) cannot be applied");
-  }
+  char detail[160];
+  if (zero_pivot)
+    std::snprintf(detail, sizeof detail, "its LU factorisation has a zero pivot");
+  else
+    std::snprintf(detail, sizeof detail, "reciprocal condition number %.3g < eps = %.3g", rcond, eps);
+  throw run_failure(step, "matrix '" + input_port(i).name + "' is singular to working precision (" + detail +
+                              "), so '/' (its inverse) cannot be applied");
 }
 
 void Product::output_matrix(const Step& step) {
@@ -255,6 +292,10 @@ void Product::output_matrix(const Step& step) {
     cols = static_cast<int>(in(0).cols());
     Map(cur_data, rows_, cols) = in(0);
     i = 1;
+  } else if (fixed_solve_) {
+    const double rcond = fixed_solve_(in(0).data(), in(1).data(), y.data());
+    if (!(rcond >= std::numeric_limits<double>::epsilon())) singular(0, step, rcond == 0, rcond);
+    return;
   } else {
     factorize(0, step);
     if (n == 1) {

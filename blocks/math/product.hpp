@@ -59,6 +59,8 @@ class Product final : public Block {
   // Factorises input i, checks that it is regular (else throws run_failure) and leaves its
   // inverse in divisors_[i].inverse.
   void factorize(int i, const Step& step);
+  // Stops the run: input i is singular to working precision.
+  [[noreturn]] void singular(int i, const Step& step, bool zero_pivot, double rcond) const;
 
   std::string ops_;
   std::vector<bool> divide_;  // o_i == '/'
@@ -67,6 +69,8 @@ class Product final : public Block {
   std::vector<Divisor> divisors_;
   std::vector<double> work_a_, work_b_, work_t_;  // matrix mode: ping-pong products, a right solve
   int rows_ = 0;                                 // rows of the running product
+  // "/*" of an N x N matrix and an N-vector, N <= 6: a fixed-size solve (y = in1 \ in2, returns rcond).
+  double (*fixed_solve_)(const double*, const double*, double*) = nullptr;
 };
 
 }  // namespace blockrun::blocks
