@@ -9,6 +9,14 @@
 #include "engine/signal.hpp"
 #include "model_test_support.hpp"
 
+// AddressSanitizer owns malloc: there the interposition is left out and the tests are skipped.
+#if defined(__SANITIZE_ADDRESS__)
+#define BLOCKRUN_COUNTS_MALLOC 0
+#else
+#define BLOCKRUN_COUNTS_MALLOC 1
+#endif
+
+#if BLOCKRUN_COUNTS_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
@@ -19,6 +27,9 @@ void* __libc_memalign(std::size_t alignment, std::size_t size);
 namespace {
 std::atomic<long> allocations{0};
 }
+
+#define SKIP_WITHOUT_MALLOC_COUNTING() \
+  if (!BLOCKRUN_COUNTS_MALLOC) GTEST_SKIP() << "malloc counting is off under AddressSanitizer"
 
 extern "C" {
 void* malloc(std::size_t size) {
@@ -43,11 +54,13 @@ int posix_memalign(void** p, std::size_t alignment, std::size_t size) {
   return *p ? 0 : 12;  // ENOMEM
 }
 }
+#endif
 
 namespace blockrun::robot {
 namespace {
 
 TEST(NoAllocation, TheCounterCounts) {
+  SKIP_WITHOUT_MALLOC_COUNTING();
   const long before = allocations.load();
   Eigen::VectorXd v = Eigen::VectorXd::Random(100);
   volatile double sink = v.sum();
@@ -56,6 +69,7 @@ TEST(NoAllocation, TheCounterCounts) {
 }
 
 TEST(NoAllocation, PerStepCallsWithEngineSignals) {
+  SKIP_WITHOUT_MALLOC_COUNTING();
   for (const auto& [robot, names] : std::vector<std::pair<Robot, std::vector<std::string>>>{
            {testing::shipped_robot("scara"), {"x", "y", "z", "phi"}},
            {testing::shipped_robot("arm4"), {"x", "y", "z"}},
