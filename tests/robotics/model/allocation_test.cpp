@@ -16,6 +16,13 @@
 #define BLOCKRUN_COUNTS_MALLOC 1
 #endif
 
+namespace {
+std::atomic<long> allocations{0};
+}
+
+#define SKIP_WITHOUT_MALLOC_COUNTING() \
+  if (!BLOCKRUN_COUNTS_MALLOC) GTEST_SKIP() << "malloc counting is off under AddressSanitizer"
+
 #if BLOCKRUN_COUNTS_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -24,12 +31,6 @@ void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 }
 
-namespace {
-std::atomic<long> allocations{0};
-}
-
-#define SKIP_WITHOUT_MALLOC_COUNTING() \
-  if (!BLOCKRUN_COUNTS_MALLOC) GTEST_SKIP() << "malloc counting is off under AddressSanitizer"
 
 extern "C" {
 void* malloc(std::size_t size) {
