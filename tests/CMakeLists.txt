@@ -43,7 +43,11 @@ if(TARGET cli_tests)
 endif()
 add_test(NAME schema_check
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
-add_test(NAME embed_install
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
+# (Not in the sanitizer build: its installed libraries need the sanitizer runtime, which a plain
+# find_package consumer does not link; the normal build runs it.)
+if(NOT BLOCKRUN_SANITIZE)
+  add_test(NAME embed_install
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
+endif()
 blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
