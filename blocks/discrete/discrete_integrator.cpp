@@ -12,12 +12,6 @@ Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size) {
   if (value.size() == 1) return Eigen::MatrixXd::Constant(size.rows, size.cols, value(0, 0));
   return value;
 }
-// The shortest text that reads back as x: "0.1", "1", "1e-07".
-std::string number_text(double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
 }  // namespace
 
 BlockInfo DiscreteIntegrator::info() {

@@ -4,15 +4,6 @@
 
 namespace blockrun::blocks {
 
-namespace {
-// The shortest text that reads back as x: "0.1", "1", "1e-07".
-std::string number_text(double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-}  // namespace
-
 BlockInfo CubicTrajectory::info() {
   return BlockInfo("CubicTrajectory", "sources",
                    "A point-to-point cubic with zero velocity at both ends. With D = t1 - t0, s = (t - t0)/D: "

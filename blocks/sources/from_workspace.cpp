@@ -37,12 +37,6 @@ std::vector<Field> split_fields(const std::string& line) {
   return fields;
 }
 
-// The shortest text that reads back as x: "0.1", "1", "1e-07".
-std::string number_text(double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
 
 std::string unquote(const std::string& s) {
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
