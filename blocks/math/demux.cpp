@@ -1,7 +1,6 @@
 #include "blocks/math/demux.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 namespace blockrun::blocks {
@@ -15,14 +14,6 @@ BlockInfo Demux::info() {
       .input("in", "u, a column vector")
       .output("out1..outN", "consecutive pieces of u");
 }
-
-namespace {
-std::string number_text(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-}  // namespace
 
 Demux::Demux(const Params& params) : Block(params) {
   const Eigen::VectorXd v = params.vector("outputs");

@@ -1,6 +1,5 @@
 #include "blocks/math/saturation.hpp"
 
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -16,14 +15,6 @@ BlockInfo Saturation::info() {
       .input("in", "u")
       .output("out", "u held inside the limits");
 }
-
-namespace {
-std::string number_text(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-}  // namespace
 
 Saturation::Saturation(const Params& params) : Block(params) {
   constexpr double inf = std::numeric_limits<double>::infinity();
