@@ -132,8 +132,18 @@ Kinematics::Kinematics(Robot robot, Task task)
       phi_undefined_(why_phi_is_undefined(robot_)) {
   const int n = robot_.dof();
   for (const Joint& joint : robot_.joints) {
-    cos_alpha_.push_back(std::cos(joint.alpha));
-    sin_alpha_.push_back(std::sin(joint.alpha));
+    JointStep step;
+    step.revolute = joint.type == JointType::Revolute;
+    step.scale = joint.scale;
+    step.offset = joint.offset;
+    step.a = joint.a;
+    step.d = joint.d;
+    step.cos_alpha = std::cos(joint.alpha);
+    step.sin_alpha = std::sin(joint.alpha);
+    step.cos_theta = std::cos(joint.theta);
+    step.sin_theta = std::sin(joint.theta);
+    steps_.push_back(step);
+    if (!step.revolute) thetas_[steps_.size() - 1] = joint.theta;
   }
   if (n < 1 || n > kMaxJoints)
     throw Error(robot_label(robot_) + " has " + std::to_string(n) + " joints", {},
@@ -143,6 +153,8 @@ Kinematics::Kinematics(Robot robot, Task task)
                 "list 1 to 4 of: " + join(kTaskNames));
   const bool wants_phi = std::find(task_.begin(), task_.end(), TaskCoordinate::Phi) != task_.end();
   if (wants_phi && !phi_undefined_.empty()) throw Error("task coordinate 'phi' is refused: " + phi_undefined_);
+  tool_is_identity_ = robot_.tool.matrix() == Eigen::Matrix4d::Identity();
+  for (const TaskCoordinate c : task_) twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : static_cast<int>(c));
 
   if (phi_undefined_.empty()) {
     // The joint axes do not move: read their z components at q = 0.
@@ -156,17 +168,61 @@ Kinematics::Kinematics(Robot robot, Task task)
   update(Eigen::VectorXd::Zero(n));
 }
 
+namespace {
+
+// out = T * A, A the joint's DH transform (see joint_transform), from T's columns: the rotation's
+// columns x, y, z and the origin p move as each factor of A says, which costs a third of the 4x4
+// product T * A.
+//   standard, Rotz(theta) Transz(d) Transx(a) Rotx(alpha):
+//     x' = ct x + st y,  y' = ct y - st x,  p' = p + d z + a x',
+//     y'' = ca y' + sa z,  z'' = ca z - sa y'
+//   modified, Rotx(alpha) Transx(a) Rotz(theta) Transz(d):
+//     y' = ca y + sa z,  z' = ca z - sa y,  p' = p + a x,
+//     x'' = ct x + st y',  y'' = ct y' - st x,  p'' = p' + d z'
+void apply_dh(Convention convention, const Eigen::Isometry3d& T, double ct, double st, double d, double a, double ca,
+              double sa, Eigen::Isometry3d& out) {
+  const auto R = T.linear();
+  const Eigen::Vector3d x = R.col(0), y = R.col(1), z = R.col(2), p = T.translation();
+  auto R_out = out.linear();
+  if (convention == Convention::Standard) {
+    const Eigen::Vector3d x1 = ct * x + st * y, y1 = ct * y - st * x;
+    out.translation() = p + d * z + a * x1;
+    R_out.col(0) = x1;
+    R_out.col(1) = ca * y1 + sa * z;
+    R_out.col(2) = ca * z - sa * y1;
+  } else {
+    const Eigen::Vector3d y1 = ca * y + sa * z, z1 = ca * z - sa * y;
+    out.translation() = p + a * x + d * z1;
+    R_out.col(0) = ct * x + st * y1;
+    R_out.col(1) = ct * y1 - st * x;
+    R_out.col(2) = z1;
+  }
+}
+
+}  // namespace
+
+// Every frame's last row stays 0 0 0 1 (set at construction): only the upper 3x4 is written.
 void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = dof();
   require_size("q", q.rows(), q.cols(), n, 1);
   frames_[0] = robot_.base;
   for (int i = 0; i < n; ++i) {
-    const Joint& joint = robot_.joints[i];
-    thetas_[i] = joint_theta(joint, q(i));
-    frames_[i + 1] = frames_[i] * dh_transform(robot_.convention, thetas_[i], joint_d(joint, q(i)), joint.a,
-                                               cos_alpha_[i], sin_alpha_[i]);
+    const JointStep& j = steps_[i];
+    const double v = j.scale * q(i) + j.offset;  // the joint's variable: theta or d
+    double ct = j.cos_theta, st = j.sin_theta, d = j.d;
+    if (j.revolute) {
+      ct = std::cos(v);
+      st = std::sin(v);
+      thetas_[i] = v;
+    } else {
+      d = v;
+    }
+    apply_dh(robot_.convention, frames_[i], ct, st, d, j.a, j.cos_alpha, j.sin_alpha, frames_[i + 1]);
   }
-  frames_[n + 1] = frames_[n] * robot_.tool;
+  if (tool_is_identity_)
+    frames_[n + 1] = frames_[n];
+  else
+    frames_[n + 1] = frames_[n] * robot_.tool;
 }
 
 double Kinematics::phi() const {
@@ -186,15 +242,15 @@ void Kinematics::task(Eigen::Ref<Eigen::VectorXd> x) const {
   }
 }
 
-const Eigen::Isometry3d& Kinematics::axis_frame(int i) const {
+inline const Eigen::Isometry3d& Kinematics::axis_frame(int i) const {
   return frames_[robot_.convention == Convention::Standard ? i : i + 1];
 }
 
-Twist Kinematics::joint_column(int i) const {
-  const Joint& joint = robot_.joints[i];
+inline Twist Kinematics::joint_column(int i) const {
+  const JointStep& joint = steps_[i];
   const Eigen::Vector3d z = axis_frame(i).linear().col(2);
   Twist column;
-  if (joint.type == JointType::Revolute) {
+  if (joint.revolute) {
     column.head<3>() = joint.scale * z.cross(pose().translation() - axis_frame(i).translation());
     column.tail<3>() = joint.scale * z;
   } else {
@@ -234,15 +290,15 @@ Twist Kinematics::joint_column_derivative(int i, int k) const {
 }
 
 void Kinematics::task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out) const {
-  for (int r = 0; r < task_size(); ++r) {
-    const TaskCoordinate c = task_[r];
-    out(r) = c == TaskCoordinate::Phi ? column(5) : column(static_cast<int>(c));
-  }
+  for (int r = 0; r < task_size(); ++r) out(r) = column(twist_rows_[r]);
 }
 
 void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
-  for (int i = 0; i < dof(); ++i) task_rows(joint_column(i), J.col(i));
+  for (int i = 0; i < dof(); ++i) {
+    const Twist column = joint_column(i);
+    for (int r = 0; r < task_size(); ++r) J(r, i) = column(twist_rows_[r]);
+  }
 }
 
 void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {

@@ -148,7 +148,17 @@ class Kinematics {
   Robot robot_;
   Task task_;
   std::vector<Eigen::Isometry3d> frames_;  // n + 2
-  std::vector<double> cos_alpha_, sin_alpha_;  // of each joint's alpha, computed once
+  // What update() needs of each joint, read once from the robot: the variable is theta or d.
+  struct JointStep {
+    bool revolute;
+    double scale, offset;      // variable = scale * q + offset
+    double a, d;               // d: the fixed d of a revolute joint
+    double cos_alpha, sin_alpha;
+    double cos_theta, sin_theta;  // of the fixed theta of a prismatic joint
+  };
+  std::vector<JointStep> steps_;
+  bool tool_is_identity_ = false;
+  std::vector<int> twist_rows_;            // the row of a Twist each task coordinate reads
   std::vector<double> thetas_;             // theta_i of the last update
   std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
   std::string phi_undefined_;              // why phi is undefined, "" if it is defined
