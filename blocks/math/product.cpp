@@ -41,7 +41,8 @@ std::string ops_hint(const std::string& ops) {
   return "write one '*' or '/' per input, e.g. \"*/\"";
 }
 
-double norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {  // max column sum of |a_ij|
+template <typename Derived>
+double norm1(const Eigen::MatrixBase<Derived>& a) {  // max column sum of |a_ij|
   double best = 0;
   for (Eigen::Index c = 0; c < a.cols(); ++c) {
     double s = 0;
@@ -78,8 +79,9 @@ double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   using Vector = Eigen::Matrix<double, N, 1>;
   const Eigen::Map<const Matrix> a(a_data);
   const Eigen::PartialPivLU<Matrix> lu(a);
-  Eigen::Map<Vector> x(x_data);
-  x = lu.solve(Eigen::Map<const Vector>(b_data));
+  const Vector b = Eigen::Map<const Vector>(b_data);
+  const Vector x = lu.solve(b);  // a local: the solve's chain stays in registers
+  Eigen::Map<Vector>{x_data} = x;
   const double norm = norm1(a);
   if (!std::isfinite(norm)) return 1;
   for (int k = 0; k < N; ++k)
