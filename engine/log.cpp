@@ -1,5 +1,6 @@
 #include "engine/log.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -9,9 +10,17 @@
 namespace blockrun {
 
 Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
-         std::optional<std::filesystem::path> csv, bool keep_in_memory)
-    : name_(std::move(name)), labels_(std::move(labels)), csv_(std::move(csv)), keep_(keep_in_memory || !csv_) {
-  if (keep_) memory_.reserve(static_cast<std::size_t>(std::max<long>(expected_rows, 0)) * (labels_.size() + 1));
+         std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory)
+    : name_(std::move(name)),
+      labels_(std::move(labels)),
+      csv_(std::move(csv)),
+      keep_(keep_in_memory || !csv_),
+      memory_(std::move(memory)) {
+  // Allocated and touched here, before the first step: appending the expected rows only copies.
+  if (keep_)
+    memory_.resize(static_cast<std::size_t>(std::max<long>(expected_rows, 0)) * (labels_.size() + 1));
+  else
+    memory_ = {};
   if (csv_) {
     std::error_code ec;
     std::filesystem::create_directories(csv_->parent_path(), ec);
@@ -28,29 +37,24 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
 
 Log::~Log() { close(); }
 
-void Log::append(double t, const double* values) {
+void Log::grow_memory(std::size_t at_least) { memory_.resize(std::max(2 * memory_.size(), at_least)); }
+
+void Log::write_row(double t, const double* values) {
   const std::size_t n = labels_.size();
-  if (keep_) {
-    memory_.push_back(t);
-    memory_.insert(memory_.end(), values, values + n);
-  }
-  if (file_) {
-    char line[32 * 64];
-    char* p = line;
-    char* const end = line + sizeof line - 1;
-    p = std::to_chars(p, end, t, std::chars_format::general, 17).ptr;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (end - p < 32) {  // a very wide row: write what is there and go on
-        std::fwrite(line, 1, p - line, file_);
-        p = line;
-      }
-      *p++ = ',';
-      p = std::to_chars(p, end, values[i], std::chars_format::general, 17).ptr;
+  char line[32 * 64];
+  char* p = line;
+  char* const end = line + sizeof line - 1;
+  p = std::to_chars(p, end, t, std::chars_format::general, 17).ptr;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (end - p < 32) {  // a very wide row: write what is there and go on
+      std::fwrite(line, 1, p - line, file_);
+      p = line;
     }
-    *p++ = '\n';
-    std::fwrite(line, 1, p - line, file_);
+    *p++ = ',';
+    p = std::to_chars(p, end, values[i], std::chars_format::general, 17).ptr;
   }
-  ++rows_;
+  *p++ = '\n';
+  std::fwrite(line, 1, p - line, file_);
 }
 
 void Log::flush() {
@@ -76,12 +80,20 @@ Eigen::MatrixXd Log::matrix() const {
   return read_csv_log(*csv_);
 }
 
+std::vector<double> Log::release_memory() {
+  rows_ = 0;
+  keep_ = false;
+  return std::move(memory_);
+}
+
 Log& LogBook::open(std::string name, std::vector<std::string> labels, long expected_rows,
                    const std::optional<std::filesystem::path>& out_dir, bool keep_in_memory) {
   if (find(name)) throw Error("two sinks log under the same name '" + name + "'");
   std::optional<std::filesystem::path> csv;
   if (out_dir) csv = *out_dir / (name + ".csv");
-  return logs_.emplace_back(std::move(name), std::move(labels), expected_rows, csv, keep_in_memory);
+  std::vector<double> memory;
+  if (next_spare_ < spare_.size()) memory = std::move(spare_[next_spare_++]);
+  return logs_.emplace_back(std::move(name), std::move(labels), expected_rows, csv, keep_in_memory, std::move(memory));
 }
 
 const Log* LogBook::find(const std::string& name) const {
@@ -99,6 +111,14 @@ std::vector<std::string> LogBook::names() const {
   std::vector<std::string> out;
   for (const auto& log : logs_) out.push_back(log.name());
   return out;
+}
+
+void LogBook::clear() {
+  std::vector<std::vector<double>> spare;
+  for (auto& log : logs_) spare.push_back(log.release_memory());
+  logs_.clear();
+  spare_ = std::move(spare);
+  next_spare_ = 0;
 }
 
 void LogBook::close_all() {

@@ -16,14 +16,19 @@ namespace blockrun {
 class Log {
  public:
   // `labels` name the columns after t. `expected_rows` sizes the in-memory buffer.
+  // `memory` is storage to reuse for the in-memory rows (a previous run's, see LogBook::clear).
   Log(std::string name, std::vector<std::string> labels, long expected_rows,
-      std::optional<std::filesystem::path> csv, bool keep_in_memory);
+      std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory = {});
   ~Log();
   Log(const Log&) = delete;
   Log& operator=(const Log&) = delete;
 
-  // One row: t, then `values` (count = labels().size()).
-  void append(double t, const double* values);
+  // One row: t, then `values` (count = labels().size()). Inline: sinks call it every step.
+  void append(double t, const double* values) {
+    if (keep_) keep_row(t, values);
+    if (file_) write_row(t, values);
+    ++rows_;
+  }
   void flush();
   void close();
 
@@ -33,15 +38,27 @@ class Log {
   const std::optional<std::filesystem::path>& file() const { return csv_; }
   // The log as rows of [t, values...]: from memory, or read back from the CSV file.
   Eigen::MatrixXd matrix() const;
+  // Gives up the in-memory storage (for the next run's log); the log keeps its CSV file.
+  std::vector<double> release_memory();
 
  private:
+  void keep_row(double t, const double* values) {
+    const std::size_t width = labels_.size() + 1, at = static_cast<std::size_t>(rows_) * width;
+    if (at + width > memory_.size()) grow_memory(at + width);  // more rows than expected
+    double* row = memory_.data() + at;
+    row[0] = t;
+    for (std::size_t i = 1; i < width; ++i) row[i] = values[i - 1];
+  }
+  void grow_memory(std::size_t at_least);
+  void write_row(double t, const double* values);  // one CSV line
+
   std::string name_;
   std::vector<std::string> labels_;
   std::optional<std::filesystem::path> csv_;
   std::FILE* file_ = nullptr;
   std::vector<char> file_buffer_;
   bool keep_ = false;
-  std::vector<double> memory_;  // row-major, reserved for the expected rows
+  std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
 };
 
@@ -55,9 +72,14 @@ class LogBook {
   const Log* find(const std::string& name) const;
   std::vector<std::string> names() const;
   void close_all();
+  // Closes and forgets every log, keeping their memory for the logs the next run opens: a
+  // program run again does not allocate (and fault in) its log buffers afresh.
+  void clear();
 
  private:
   std::deque<Log> logs_;
+  std::vector<std::vector<double>> spare_;  // the memory of the last run's logs, in opening order
+  std::size_t next_spare_ = 0;
 };
 
 // Reads a CSV log written by Log (header, then numbers) back into a matrix.

@@ -16,7 +16,7 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
 }
 
 void Simulator::prepare(const RunOptions& options) {
-  logs_ = LogBook();
+  logs_.clear();
   std::fill(program_.arena().begin(), program_.arena().end(), 0.0);
   if (options.out_dir) std::filesystem::create_directories(*options.out_dir);
   const long n = program_.steps();

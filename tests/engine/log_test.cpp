@@ -117,5 +117,37 @@ TEST(LogMatrix, UnknownLogNameSuggestsTheNearOne) {
   EXPECT_NE(std::string(e.what()).find("did you mean 'a'?"), std::string::npos) << e.what();
 }
 
+// The in-memory log: rows beyond the expected count still go in, and a LogBook cleared for the
+// next run hands the old storage to the next log without its old rows.
+TEST(LogBook, GrowsPastTheExpectedRowsAndReusesMemoryWithoutOldRows) {
+  LogBook book;
+  Log& first = book.open("a", {"u", "v"}, /*expected_rows=*/2, std::nullopt, true);
+  const double rows[4][2] = {{1, 2}, {3, 4}, {5, 6}, {7, 8}};
+  for (int k = 0; k < 4; ++k) first.append(0.5 * k, rows[k]);
+  Eigen::MatrixXd expected(4, 3);
+  expected << 0, 1, 2, 0.5, 3, 4, 1, 5, 6, 1.5, 7, 8;
+  EXPECT_EQ(first.matrix(), expected);
+
+  book.clear();
+  EXPECT_EQ(book.find("a"), nullptr);
+  Log& second = book.open("a", {"u", "v"}, 4, std::nullopt, true);
+  EXPECT_EQ(second.rows(), 0);
+  const double row[2] = {-1, -2};
+  second.append(9, row);
+  Eigen::MatrixXd one(1, 3);
+  one << 9, -1, -2;
+  EXPECT_EQ(second.matrix(), one);
+}
+
+// Run twice, the same Simulator gives the same logs (the second run reuses the first's memory).
+TEST(LogMatrix, SecondRunGivesTheSameLogs) {
+  Simulator sim(compile_text(kTwoLogs));
+  ASSERT_TRUE(sim.run().completed);
+  const Eigen::MatrixXd a = sim.log("a"), b = sim.log("b");
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_EQ(sim.log("a"), a);
+  EXPECT_EQ(sim.log("b"), b);
+}
+
 }  // namespace
 }  // namespace blockrun::testing
