@@ -45,7 +45,7 @@ Sum::Sum(const Params& params) : Block(params) {
       throw params.error("signs", "\"" + signs + "\" has '" + std::string(1, c) + "' at position " + std::to_string(i + 1) +
                                       ": only '+' and '-' are allowed",
                          signs_hint(signs));
-    negative_.push_back(c == '-');
+    sign_.push_back(c == '-' ? -1.0 : 1.0);
     add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
   }
   expand_.assign(signs.size(), false);
@@ -77,31 +77,28 @@ void Sum::infer_sizes(SizeContext& sizes) {
   sizes.set_output(0, y);
 }
 
+// Plain loops over the elements (a few, every step). s_i * u is exact for s_i = +-1, so
+// y += s_i * u is y + u or y - u to the bit.
 void Sum::output(const Step&) {
   auto y = out(0);
+  double* const out_values = y.data();
+  const Eigen::Index count = y.size();
   const int n = input_count();
   if (n == 1) {
     const auto u = in(0);
     double s = 0;
     for (Eigen::Index i = 0; i < u.size(); ++i) s += u.data()[i];
-    y(0, 0) = negative_[0] ? -s : s;
+    out_values[0] = sign_[0] * s;
     return;
   }
   for (int i = 0; i < n; ++i) {
-    const auto u = in(i);
+    const double* const u = in(i).data();
+    const double sign = sign_[i];
+    const Eigen::Index stride = expand_[i] ? 0 : 1;  // a 1x1 beside larger inputs: its one value
     if (i == 0) {
-      if (expand_[0])
-        y.setConstant(negative_[0] ? -u(0, 0) : u(0, 0));
-      else if (negative_[0])
-        y = -u;
-      else
-        y = u;
-    } else if (expand_[i]) {
-      y.array() += negative_[i] ? -u(0, 0) : u(0, 0);
-    } else if (negative_[i]) {
-      y -= u;
+      for (Eigen::Index e = 0; e < count; ++e) out_values[e] = sign * u[e * stride];
     } else {
-      y += u;
+      for (Eigen::Index e = 0; e < count; ++e) out_values[e] += sign * u[e * stride];
     }
   }
 }

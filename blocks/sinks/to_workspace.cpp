@@ -52,13 +52,17 @@ void ToWorkspace::infer_sizes(SizeContext& sizes) {
 }
 
 void ToWorkspace::start(RunSetup& setup) {
-  hits_ = 0;
+  to_skip_ = 0;
   const long rows = (setup.hits + decimation_ - 1) / decimation_;
   log_ = &setup.logs->open(setup.log_name, labels_, rows, setup.out_dir, setup.keep_logs_in_memory);
 }
 
 void ToWorkspace::record(const Step& step) {
-  if (hits_++ % decimation_ != 0) return;
+  if (to_skip_ > 0) {
+    --to_skip_;
+    return;
+  }
+  to_skip_ = decimation_ - 1;
   const auto u = in(0);
   if (u.cols() == 1) {
     log_->append(step.t, u.data());

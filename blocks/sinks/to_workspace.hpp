@@ -34,7 +34,7 @@ class ToWorkspace : public Block {
   std::string name_;
   std::vector<std::string> labels_;
   long decimation_;
-  long hits_ = 0;
+  long to_skip_ = 0;  // hits left before the next recorded one (decimation)
   Log* log_ = nullptr;
   std::vector<double> row_;  // the input row by row, when it has more than one column
 };
