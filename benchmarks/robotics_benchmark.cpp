@@ -2,12 +2,16 @@
 //  (a) the SCARA Part 1 diagram (diagrams/scara/jacobian_inverse.json) per step, compiled once and
 //      run by the Simulator with logs in memory, against a hand-written loop of the same math with
 //      fixed-size Eigen (the same trajectory table with linear interpolation, the same DH chain,
-//      Jacobian from the frames, a 4x4 LU solve, forward Euler, the same three logs);
+//      Jacobian from the frames, a 4x4 LU solve, forward Euler, and the diagram's five logs:
+//      three ToWorkspace and two Scopes); the hand loop also with the Product block's per-step
+//      regularity test ("Checked"), and the diagram without its sinks (the math alone);
 //  (b) the Jacobian-inverse against the Jacobian-transpose diagram per step.
 // Per-step figures: the counter "ns_per_step" (the Simulator's step loop only, not compiling or
-// opening the logs: manual time from RunResult::seconds).
+// opening the logs: manual time from RunResult::seconds). This machine's timings drift from one
+// repetition to the next, so compare interleaved repetitions:
 //
-//   build-rob/benchmarks/robotics_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/benchmarks/robotics_benchmark --benchmark_filter=Scara --benchmark_repetitions=15 \
+//       --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
@@ -15,6 +19,9 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,9 +41,8 @@ const blockrun::Registry& registry() {
   return r;
 }
 
-void run_diagram(benchmark::State& state, const std::string& relative) {
-  const auto model = blockrun::load_diagram(source(relative), registry());
-  blockrun::Simulator sim(blockrun::compile(*model, registry()));
+void run_program(benchmark::State& state, blockrun::Program program) {
+  blockrun::Simulator sim(std::move(program));
   const long steps = sim.program().steps() + 1;
   for (auto _ : state) {
     const blockrun::RunResult result = sim.run();
@@ -49,7 +55,48 @@ void run_diagram(benchmark::State& state, const std::string& relative) {
                                                          benchmark::Counter::kInvert);
 }
 
+void run_diagram(benchmark::State& state, const std::string& relative) {
+  const auto model = blockrun::load_diagram(source(relative), registry());
+  run_program(state, blockrun::compile(*model, registry()));
+}
+
+// The diagram without its sinks (ToWorkspace, Scope, ArmAnimation and the links to them): the
+// math alone, for the breakdown of where the time goes.
+void run_diagram_without_sinks(benchmark::State& state, const std::string& relative) {
+  std::ifstream file(source(relative));
+  nlohmann::ordered_json diagram = nlohmann::ordered_json::parse(file);
+  std::set<std::string> sinks;
+  auto& blocks = diagram["blocks"];
+  for (auto it = blocks.begin(); it != blocks.end();) {
+    const std::string type = (*it)["type"];
+    if (type == "ToWorkspace" || type == "Scope" || type == "ArmAnimation") {
+      sinks.insert((*it)["name"].get<std::string>());
+      it = blocks.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  nlohmann::ordered_json links = nlohmann::ordered_json::array();
+  for (auto link : diagram["links"]) {
+    nlohmann::ordered_json to = nlohmann::ordered_json::array();
+    for (const auto& target : link["to"].is_array() ? link["to"] : nlohmann::ordered_json::array({link["to"]})) {
+      const std::string name = target.get<std::string>();
+      if (!sinks.count(name.substr(0, name.find('.')))) to.push_back(target);
+    }
+    if (!to.empty()) {
+      link["to"] = to;
+      links.push_back(link);
+    }
+  }
+  diagram["links"] = links;
+  const auto model = blockrun::load_diagram_text(diagram.dump(), source(relative), registry());
+  run_program(state, blockrun::compile(*model, registry()));
+}
+
 void BM_ScaraInverseDiagram(benchmark::State& state) { run_diagram(state, "diagrams/scara/jacobian_inverse.json"); }
+void BM_ScaraInverseDiagramWithoutSinks(benchmark::State& state) {
+  run_diagram_without_sinks(state, "diagrams/scara/jacobian_inverse.json");
+}
 void BM_ScaraTransposeDiagram(benchmark::State& state) { run_diagram(state, "diagrams/scara/jacobian_transpose.json"); }
 void BM_ScaraPseudoInverseDiagram(benchmark::State& state) {
   run_diagram(state, "diagrams/scara/pseudo_inverse_wrist_high.json");
@@ -90,57 +137,89 @@ Eigen::Isometry3d dh(double theta, double d, double a, double alpha) {
   return A;
 }
 
-void BM_ScaraInverseHandWritten(benchmark::State& state) {
-  const Table table = read_circle();
+// The diagram's five logs, rows of [t, 4 values]: log_q, log_x, log_error and the two Scopes'
+// (scope_q, scope_error), which record q and e again.
+struct HandLogs {
+  explicit HandLogs(long rows) : q(5 * rows), x(5 * rows), e(5 * rows), scope_q(5 * rows), scope_e(5 * rows) {}
+  std::vector<double> q, x, e, scope_q, scope_e;
+};
+
+void put_row(std::vector<double>& log, long k, double t, const Eigen::Vector4d& v) {
+  log[5 * k] = t;
+  Eigen::Vector4d::Map(&log[5 * k + 1]) = v;
+}
+
+// One run of the hand-written loop: 5 s at dt = 1 ms, the same math as the diagram, logged in
+// preallocated buffers. Not inlined, so that a profiler sees one run as one call.
+// kCheckRegular: also make the regularity test the Product block makes every step (spec 4.2: a
+// singular matrix stops the run), rcond = 1 / (||J||_1 ||inv(J)||_1) >= eps with the 4x4
+// cofactor inverse, the block's own method.
+template <bool kCheckRegular>
+[[gnu::noinline]] bool run_hand_loop(const Table& table, HandLogs& logs) {
   const double dt = 0.001, K = 1000;
   const long n = 5000;
-  const Eigen::Vector4d q0(0.95170261203685502, -0.94610728878163164, 0.6, -0.0055953232552233834);
-  std::vector<double> log_q((n + 1) * 4), log_x((n + 1) * 4), log_e((n + 1) * 4);
+  Eigen::Vector4d q(0.95170261203685502, -0.94610728878163164, 0.6, -0.0055953232552233834);
+  std::size_t cursor = 0;
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * dt;
+    // xd, xd_dot: linear interpolation in the table, a cursor that moves forward.
+    while (cursor + 2 < table.t.size() && table.t[cursor + 1] <= t) ++cursor;
+    const double s = std::clamp((t - table.t[cursor]) / (table.t[cursor + 1] - table.t[cursor]), 0.0, 1.0);
+    const Eigen::Matrix<double, 8, 1> ref = table.rows[cursor] + s * (table.rows[cursor + 1] - table.rows[cursor]);
+    // The DH chain: base, 4 joints (frames 0..4).
+    Eigen::Isometry3d frames[5];
+    frames[0] = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 1));
+    frames[1] = frames[0] * dh(q(0), 0, 0.5, 0);
+    frames[2] = frames[1] * dh(q(1), 0, 0.5, 0);
+    frames[3] = frames[2] * dh(0, -q(2), 0, 0);
+    frames[4] = frames[3] * dh(q(3), 0, 0, 0);
+    const Eigen::Vector3d p = frames[4].translation();
+    const Eigen::Vector4d x(p.x(), p.y(), p.z(), q(0) + q(1) + q(3));
+    // J from the frames: revolute [z x (p - o); z], prismatic (scale -1) [-z; 0]; rows x y z wz.
+    Eigen::Matrix4d J;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d z = frames[i].linear().col(2);
+      Eigen::Vector3d v;
+      double wz;
+      if (i == 2) {
+        v = -z;
+        wz = 0;
+      } else {
+        v = z.cross(p - frames[i].translation());
+        wz = z.z();
+      }
+      J.col(i) << v, wz;
+    }
+    const Eigen::Vector4d e = ref.head<4>() - x;
+    const Eigen::Vector4d v = ref.tail<4>() + K * e;
+    const Eigen::PartialPivLU<Eigen::Matrix4d> lu(J);
+    const Eigen::Vector4d qdot = lu.solve(v);
+    if constexpr (kCheckRegular) {
+      const double rcond = 1.0 / (J.cwiseAbs().colwise().sum().maxCoeff() *
+                                  Eigen::Matrix4d(J.inverse()).cwiseAbs().colwise().sum().maxCoeff());
+      if (!(rcond >= std::numeric_limits<double>::epsilon())) return false;
+    }
+    put_row(logs.q, k, t, q);
+    put_row(logs.x, k, t, x);
+    put_row(logs.e, k, t, e);
+    put_row(logs.scope_q, k, t, q);
+    put_row(logs.scope_e, k, t, e);
+    if (k < n) q += dt * qdot;
+  }
+  return true;
+}
+
+template <bool kCheckRegular>
+void hand_written(benchmark::State& state) {
+  const Table table = read_circle();
+  const long n = 5000;
+  HandLogs logs(n + 1);
   double checksum = 0;
   for (auto _ : state) {
     const auto started = std::chrono::steady_clock::now();
-    Eigen::Vector4d q = q0;
-    std::size_t cursor = 0;
-    for (long k = 0; k <= n; ++k) {
-      const double t = k * dt;
-      // xd, xd_dot: linear interpolation in the table, a cursor that moves forward.
-      while (cursor + 2 < table.t.size() && table.t[cursor + 1] <= t) ++cursor;
-      const double s = std::clamp((t - table.t[cursor]) / (table.t[cursor + 1] - table.t[cursor]), 0.0, 1.0);
-      const Eigen::Matrix<double, 8, 1> ref = table.rows[cursor] + s * (table.rows[cursor + 1] - table.rows[cursor]);
-      // The DH chain: base, 4 joints (frames 0..4).
-      Eigen::Isometry3d frames[5];
-      frames[0] = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 1));
-      frames[1] = frames[0] * dh(q(0), 0, 0.5, 0);
-      frames[2] = frames[1] * dh(q(1), 0, 0.5, 0);
-      frames[3] = frames[2] * dh(0, -q(2), 0, 0);
-      frames[4] = frames[3] * dh(q(3), 0, 0, 0);
-      const Eigen::Vector3d p = frames[4].translation();
-      const Eigen::Vector4d x(p.x(), p.y(), p.z(), q(0) + q(1) + q(3));
-      // J from the frames: revolute [z x (p - o); z], prismatic (scale -1) [-z; 0]; rows x y z wz.
-      Eigen::Matrix4d J;
-      for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector3d z = frames[i].linear().col(2);
-        Eigen::Vector3d v;
-        double wz;
-        if (i == 2) {
-          v = -z;
-          wz = 0;
-        } else {
-          v = z.cross(p - frames[i].translation());
-          wz = z.z();
-        }
-        J.col(i) << v, wz;
-      }
-      const Eigen::Vector4d e = ref.head<4>() - x;
-      const Eigen::Vector4d v = ref.tail<4>() + K * e;
-      const Eigen::Vector4d qdot = J.partialPivLu().solve(v);
-      Eigen::Vector4d::Map(&log_q[4 * k]) = q;
-      Eigen::Vector4d::Map(&log_x[4 * k]) = x;
-      Eigen::Vector4d::Map(&log_e[4 * k]) = e;
-      if (k < n) q += dt * qdot;
-    }
+    if (!run_hand_loop<kCheckRegular>(table, logs)) state.SkipWithError("J became singular");
     state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-    checksum += log_e[4 * n];
+    checksum += logs.e[5 * n + 1];
     benchmark::DoNotOptimize(checksum);
     benchmark::ClobberMemory();
   }
@@ -148,8 +227,11 @@ void BM_ScaraInverseHandWritten(benchmark::State& state) {
   state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(n + 1) * 1e-9,
                                                      benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
-  state.counters["final_error"] = std::abs(log_e[4 * n]) + std::abs(log_e[4 * n + 1]);
+  state.counters["final_error"] = std::abs(logs.e[5 * n + 1]) + std::abs(logs.e[5 * n + 2]);
 }
+
+void BM_ScaraInverseHandWritten(benchmark::State& state) { hand_written<false>(state); }
+void BM_ScaraInverseHandWrittenChecked(benchmark::State& state) { hand_written<true>(state); }
 
 // ---- the robotics library's pieces, one call each (for the breakdown) --------------------------
 
@@ -181,7 +263,9 @@ void BM_JacobianInverseSvd4x4(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ScaraInverseDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScaraInverseDiagramWithoutSinks)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraInverseHandWritten)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScaraInverseHandWrittenChecked)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraTransposeDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraPseudoInverseDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KinematicsUpdateScara);
