@@ -77,28 +77,32 @@ void Sum::infer_sizes(SizeContext& sizes) {
   sizes.set_output(0, y);
 }
 
-// Plain loops over the elements (a few, every step). s_i * u is exact for s_i = +-1, so
-// y += s_i * u is y + u or y - u to the bit.
 void Sum::output(const Step&) {
   auto y = out(0);
-  double* const out_values = y.data();
-  const Eigen::Index count = y.size();
   const int n = input_count();
   if (n == 1) {
     const auto u = in(0);
     double s = 0;
     for (Eigen::Index i = 0; i < u.size(); ++i) s += u.data()[i];
-    out_values[0] = sign_[0] * s;
+    y(0, 0) = sign_[0] * s;
     return;
   }
   for (int i = 0; i < n; ++i) {
-    const double* const u = in(i).data();
-    const double sign = sign_[i];
-    const Eigen::Index stride = expand_[i] ? 0 : 1;  // a 1x1 beside larger inputs: its one value
+    const auto u = in(i);
+    const bool negative = sign_[i] < 0;
     if (i == 0) {
-      for (Eigen::Index e = 0; e < count; ++e) out_values[e] = sign * u[e * stride];
+      if (expand_[0])
+        y.setConstant(negative ? -u(0, 0) : u(0, 0));
+      else if (negative)
+        y = -u;
+      else
+        y = u;
+    } else if (expand_[i]) {
+      y.array() += negative ? -u(0, 0) : u(0, 0);
+    } else if (negative) {
+      y -= u;
     } else {
-      for (Eigen::Index e = 0; e < count; ++e) out_values[e] += sign * u[e * stride];
+      y += u;
     }
   }
 }

@@ -291,11 +291,7 @@ void FromWorkspace::output(const Step& step) {
     return;
   }
   const double w = (t - times_[i]) / (times_[i + 1] - times_[i]);
-  // v_i + w (v_{i+1} - v_i), element by element (a plain loop: a few elements, every step)
-  const double* v0 = values_.col(a).data();
-  const double* v1 = values_.col(a + 1).data();
-  double* out_values = y.data();
-  for (Eigen::Index r = 0; r < values_.rows(); ++r) out_values[r] = v0[r] + w * (v1[r] - v0[r]);
+  y = values_.col(a) + w * (values_.col(a + 1) - values_.col(a));
 }
 
 }  // namespace blockrun::blocks
