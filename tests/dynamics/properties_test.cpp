@@ -4,8 +4,6 @@
 // G = dU/dq, T = 1/2 qd^T B qd, inverse/forward dynamics round trip, no heap allocation per call.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <Eigen/Eigenvalues>
 #include <random>
 
@@ -14,29 +12,10 @@
 #include "engine/error.hpp"
 
 // Counting malloc: glibc lets the executable interpose malloc, and both operator new and Eigen's
-// aligned_malloc go through it. Not under AddressSanitizer, which owns malloc itself.
-#if !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
-#define BLOCKRUN_COUNT_MALLOC 1
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t s) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_calloc(n, s);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-#endif
+// aligned_malloc go through it, so operator new is left to the library. Not under
+// AddressSanitizer, which owns malloc itself.
+#define BLOCKRUN_ALLOCATION_COUNTER_MALLOC_ONLY
+#include "tests/support/allocation_counter.hpp"
 
 namespace blockrun::robot {
 namespace {
@@ -194,9 +173,7 @@ TEST_P(DynamicsProperties, InverseAndForwardDynamicsRoundTrip) {
 }
 
 TEST_P(DynamicsProperties, NoHeapAllocationPerCall) {
-#ifndef BLOCKRUN_COUNT_MALLOC
-  GTEST_SKIP() << "malloc counting needs glibc and no AddressSanitizer";
-#else
+  BLOCKRUN_SKIP_UNLESS_COUNTING_MALLOC();
   const Case c = GetParam();
   const int n = c.n;
   Dynamics dyn(test::random_arm(n, c.seed, c.convention));
@@ -207,22 +184,21 @@ TEST_P(DynamicsProperties, NoHeapAllocationPerCall) {
   MatrixXd B(n, n), C(n, n);
   // Outputs may also be blocks of a larger buffer.
   MatrixXd big = MatrixXd::Zero(n + 3, n + 3);
-  g_allocations = 0;
-  g_counting = true;
-  dyn.inverse_dynamics(q, qd, qdd, tau);
-  dyn.nonlinear_effects(q, qd, h);
-  dyn.gravity_torques(q, G);
-  dyn.coriolis_torques(q, qd, out);
-  dyn.inertia_matrix(q, B);
-  dyn.inertia_matrix(q, big.topLeftCorner(n, n));
-  dyn.coriolis_matrix(q, qd, C);
-  dyn.forward_dynamics(q, qd, tau, out);
-  dyn.forward_dynamics(q, qd, tau, big.col(1).head(n));
-  const double E = dyn.total_energy(q, qd);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  double E = 0;
+  const long allocations = allocation_counter::count_in([&] {
+    dyn.inverse_dynamics(q, qd, qdd, tau);
+    dyn.nonlinear_effects(q, qd, h);
+    dyn.gravity_torques(q, G);
+    dyn.coriolis_torques(q, qd, out);
+    dyn.inertia_matrix(q, B);
+    dyn.inertia_matrix(q, big.topLeftCorner(n, n));
+    dyn.coriolis_matrix(q, qd, C);
+    dyn.forward_dynamics(q, qd, tau, out);
+    dyn.forward_dynamics(q, qd, tau, big.col(1).head(n));
+    E = dyn.total_energy(q, qd);
+  });
+  EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(std::isfinite(E));
-#endif
 }
 
 TEST(Dynamics, RefusesWrongSizesAndAMasslessArm) {

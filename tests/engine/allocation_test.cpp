@@ -1,80 +1,26 @@
 // The step loop allocates nothing after the first step (architecture: everything is sized before
-// the run). This file replaces the global operator new / delete with counting versions (and, on
-// glibc without sanitizers, malloc itself, since Eigen allocates with malloc), for the whole
-// engine_tests program; the counters only ever go up, so other tests are not disturbed.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// the run). operator new / delete and (on glibc without sanitizers, since Eigen allocates with
+// malloc) malloc itself are counted for the whole engine_tests program by
+// tests/support/allocation_counter.hpp, included here once; the count only ever goes up, so other
+// tests are not disturbed.
 #include "engine_helpers.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define BLOCKRUN_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
-#endif
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t align = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(align, (n + align - 1) / align * align)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+// engine_tests also counts the std::align_val_t forms of operator new.
+#define BLOCKRUN_ALLOCATION_COUNTER_ALIGNED_NEW
+#include "tests/support/allocation_counter.hpp"
 
 namespace blockrun::testing {
 namespace {
 
 TEST(Allocation, CountersSeeAllocations) {
-  const long before = g_allocations.load();
+  const long before = allocation_counter::total();
   auto* p = new std::vector<double>(100);
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 2);
-#ifdef BLOCKRUN_COUNT_MALLOC
-  const long m = g_allocations.load();
+  EXPECT_GE(allocation_counter::total() - before, 2);
+#if BLOCKRUN_COUNTS_MALLOC
+  const long m = allocation_counter::total();
   Eigen::MatrixXd big(50, 50);  // Eigen allocates with malloc
   big.setZero();
-  EXPECT_GE(g_allocations.load() - m, 1);
+  EXPECT_GE(allocation_counter::total() - m, 1);
 #endif
 }
 
@@ -111,10 +57,10 @@ Counts run_counting(Simulator& sim, RunOptions options) {
   counts = Counts{};
   options.progress = [](long k, long n) {
     if (k >= 1 && counts.at_first < 0) {
-      counts.at_first = g_allocations.load();
+      counts.at_first = allocation_counter::total();
       counts.first_k = k;
     }
-    if (k == n) counts.at_last = g_allocations.load();
+    if (k == n) counts.at_last = allocation_counter::total();
   };
   const RunResult r = sim.run(options);
   EXPECT_TRUE(r.completed);

@@ -1,81 +1,19 @@
 // The step loop allocates nothing: every math block's output() runs 1000 times with zero heap
-// allocations after its first call. This file replaces the global operator new / delete with
-// counting ones and, on glibc without AddressSanitizer, also interposes malloc / calloc /
-// realloc (Eigen allocates with std::malloc, not operator new), so both kinds are seen.
+// allocations after its first call. operator new and (on glibc without AddressSanitizer) malloc
+// are counted by tests/support/allocation_counter.hpp, included here once for blocks_tests.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-void note_allocation() {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  note_allocation();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  note_allocation();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  note_allocation();
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  note_allocation();
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define BLOCKRUN_COUNTS_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) noexcept {
-  note_allocation();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  note_allocation();
-  return __libc_realloc(p, n);
-}
-}
-#endif
+#include "tests/support/allocation_counter.hpp"
 
 using namespace blockrun;
 
 namespace {
-template <class F>
-long count_allocations(F&& f) {
-  allocations = 0;
-  counting = true;
-  f();
-  counting = false;
-  return allocations.load();
-}
+using allocation_counter::count_in;
 void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
 
 struct Case {
@@ -94,14 +32,14 @@ Eigen::MatrixXd input_for(Size s, int i) {
 }  // namespace
 
 TEST(MathAllocations, TheCounterSeesOperatorNewAndEigen) {
-  EXPECT_GT(count_allocations([] {
+  EXPECT_GT(count_in([] {
               auto* v = new std::vector<double>(100);
               escape(v->data());
               delete v;
             }),
             0);
-#ifdef BLOCKRUN_COUNTS_MALLOC
-  EXPECT_GT(count_allocations([] {
+#if BLOCKRUN_COUNTS_MALLOC
+  EXPECT_GT(count_in([] {
               Eigen::MatrixXd m(40, 40);
               escape(m.data());
             }),
@@ -140,7 +78,7 @@ TEST(MathAllocations, OutputAllocatesNothingAfterTheFirstCall) {
     Block& block = h.block();
     block.output(Step{0, 0.0});
     const Eigen::MatrixXd first = h.out(0);
-    const long n = count_allocations([&] {
+    const long n = count_in([&] {
       for (long k = 1; k <= 1000; ++k) block.output(Step{k, k * 0.001});
     });
     EXPECT_EQ(n, 0);
@@ -156,7 +94,7 @@ TEST(MathAllocations, MatrixProductResultIsRightAfterTheCountedCalls) {
   h.set_input(0, a);
   h.set_input(1, b);
   h.block().output(Step{0, 0.0});
-  EXPECT_EQ(count_allocations([&] {
+  EXPECT_EQ(count_in([&] {
               for (long k = 1; k <= 1000; ++k) h.block().output(Step{k, k * 0.001});
             }),
             0);

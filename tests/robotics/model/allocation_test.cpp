@@ -1,76 +1,31 @@
 // The per-step calls never touch the heap once their objects are set up. This test program
 // interposes glibc's malloc family (Eigen allocates with std::malloc, operator new ends there too)
-// and counts; each call is run with engine-style Map outputs.
+// and counts, with tests/support/allocation_counter.hpp; each call is run with engine-style Map
+// outputs.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstddef>
 
 #include "engine/signal.hpp"
 #include "model_test_support.hpp"
-
-// AddressSanitizer owns malloc: there the interposition is left out and the tests are skipped.
-#if defined(__SANITIZE_ADDRESS__)
-#define BLOCKRUN_COUNTS_MALLOC 0
-#else
-#define BLOCKRUN_COUNTS_MALLOC 1
-#endif
-
-namespace {
-std::atomic<long> allocations{0};
-}
-
-#define SKIP_WITHOUT_MALLOC_COUNTING() \
-  if (!BLOCKRUN_COUNTS_MALLOC) GTEST_SKIP() << "malloc counting is off under AddressSanitizer"
-
-#if BLOCKRUN_COUNTS_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-
-extern "C" {
-void* malloc(std::size_t size) {
-  ++allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  ++allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  ++allocations;
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  ++allocations;
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** p, std::size_t alignment, std::size_t size) {
-  ++allocations;
-  *p = __libc_memalign(alignment, size);
-  return *p ? 0 : 12;  // ENOMEM
-}
-}
-#endif
+// Only the malloc family is interposed here (operator new is the library's and ends in malloc),
+// aligned_alloc and posix_memalign included; under AddressSanitizer nothing is, and the tests skip.
+#define BLOCKRUN_ALLOCATION_COUNTER_MALLOC_ONLY
+#define BLOCKRUN_ALLOCATION_COUNTER_MEMALIGN
+#include "tests/support/allocation_counter.hpp"
 
 namespace blockrun::robot {
 namespace {
 
 TEST(NoAllocation, TheCounterCounts) {
-  SKIP_WITHOUT_MALLOC_COUNTING();
-  const long before = allocations.load();
+  BLOCKRUN_SKIP_UNLESS_COUNTING_MALLOC();
+  const long before = allocation_counter::total();
   Eigen::VectorXd v = Eigen::VectorXd::Random(100);
   volatile double sink = v.sum();
   (void)sink;
-  EXPECT_GT(allocations.load() - before, 0);
+  EXPECT_GT(allocation_counter::total() - before, 0);
 }
 
 TEST(NoAllocation, PerStepCallsWithEngineSignals) {
-  SKIP_WITHOUT_MALLOC_COUNTING();
+  BLOCKRUN_SKIP_UNLESS_COUNTING_MALLOC();
   for (const auto& [robot, names] : std::vector<std::pair<Robot, std::vector<std::string>>>{
            {testing::shipped_robot("scara"), {"x", "y", "z", "phi"}},
            {testing::shipped_robot("arm4"), {"x", "y", "z"}},
@@ -97,7 +52,7 @@ TEST(NoAllocation, PerStepCallsWithEngineSignals) {
     q = testing::random_configuration(robot, rng);
     q_scara = Eigen::Vector4d(0.2, -0.4, 0.5, 0.1);
 
-    const long before = allocations.load();
+    const long before = allocation_counter::total();
     for (int step = 0; step < 10; ++step) {
       kin.update(q_in);
       kin.task(x);
@@ -112,7 +67,7 @@ TEST(NoAllocation, PerStepCallsWithEngineSignals) {
       manip.compute(q_in, J_in, Jpinv_in, qdot0);
       limits.compute(q_scara_in, J_in, Jpinv_in, qdot0);  // every arm here has 4 joints
     }
-    EXPECT_EQ(allocations.load() - before, 0) << robot.name;
+    EXPECT_EQ(allocation_counter::total() - before, 0) << robot.name;
   }
 }
 
