@@ -34,6 +34,24 @@ int Block::add_output(std::string name) {
   return output_count() - 1;
 }
 
+Size Block::elementwise_size(const SizeContext& sizes, const std::string& hint) const {
+  int first = -1;  // the first input that is not 1x1: it sets the size
+  for (int i = 0; i < input_count(); ++i) {
+    const Size s = sizes.input(i);
+    if (s.is_scalar()) continue;
+    if (first < 0) {
+      first = i;
+      continue;
+    }
+    const Size f = sizes.input(first);
+    if (s != f)
+      throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + input_port(first).name +
+                                     " is " + f.str() + " (from " + sizes.source_of(first) + ")",
+                              hint);
+  }
+  return first < 0 ? Size{1, 1} : sizes.input(first);
+}
+
 Error Block::run_failure(const Step& step, const std::string& message) const {
   char when[96];
   std::snprintf(when, sizeof when, " at step %ld (t = %.17g)", step.k, step.t);

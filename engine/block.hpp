@@ -131,6 +131,11 @@ class Block {
   }
   Size input_size(int i) const { return {inputs_[i].buffer.rows, inputs_[i].buffer.cols}; }
   Size output_size(int i) const { return {outputs_[i].buffer.rows, outputs_[i].buffer.cols}; }
+  // The size of an element-wise operation on all inputs with scalar expansion (Simulink's): the
+  // inputs that are not 1x1 must all have one size, which is the result (1x1 when every input
+  // is); a 1x1 beside them is expanded. Refuses an input of another size, naming it, the first
+  // larger input and both sources, with `hint`.
+  Size elementwise_size(const SizeContext& sizes, const std::string& hint) const;
   // False when nothing reads output i: the block may skip computing it.
   bool output_used(int i) const { return outputs_[i].used; }
 

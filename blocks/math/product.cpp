@@ -134,22 +134,9 @@ void Product::infer_elementwise(SizeContext& sizes) {
     sizes.input(0);
     return sizes.set_output(0, {1, 1});
   }
-  int first = -1;
-  for (int i = 0; i < n; ++i) {
-    const Size s = sizes.input(i);
-    if (s.is_scalar()) continue;
-    if (first < 0) {
-      first = i;
-      continue;
-    }
-    const Size f = sizes.input(first);
-    if (s != f)
-      throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + input_port(first).name +
-                                     " is " + f.str() + " (from " + sizes.source_of(first) + ")",
-                              "element-wise Product needs inputs of one size, or 1x1 beside them; for matrix "
-                              "products set multiplication: \"matrix\"");
-  }
-  const Size y = first < 0 ? Size{1, 1} : sizes.input(first);
+  const Size y = elementwise_size(sizes,
+                                  "element-wise Product needs inputs of one size, or 1x1 beside them; "
+                                  "for matrix products set multiplication: \"matrix\"");
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
   sizes.set_output(0, y);
 }

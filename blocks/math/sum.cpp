@@ -58,21 +58,8 @@ void Sum::infer_sizes(SizeContext& sizes) {
     sizes.input(0);  // any size; it only has to be known
     return sizes.set_output(0, {1, 1});
   }
-  int first = -1;  // the first input that is not 1x1: it sets the output's size
-  for (int i = 0; i < n; ++i) {
-    const Size s = sizes.input(i);
-    if (s.is_scalar()) continue;
-    if (first < 0) {
-      first = i;
-      continue;
-    }
-    const Size f = sizes.input(first);
-    if (s != f)
-      throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + input_port(first).name +
-                                     " is " + f.str() + " (from " + sizes.source_of(first) + ")",
-                              "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
-  }
-  const Size y = first < 0 ? Size{1, 1} : sizes.input(first);
+  const Size y =
+      elementwise_size(sizes, "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
   sizes.set_output(0, y);
 }
