@@ -45,7 +45,7 @@ Sum::Sum(const Params& params) : Block(params) {
       throw params.error("signs", "\"" + signs + "\" has '" + std::string(1, c) + "' at position " + std::to_string(i + 1) +
                                       ": only '+' and '-' are allowed",
                          signs_hint(signs));
-    sign_.push_back(c == '-' ? -1.0 : 1.0);
+    negative_.push_back(c == '-');
     add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
   }
   expand_.assign(signs.size(), false);
@@ -71,12 +71,12 @@ void Sum::output(const Step&) {
     const auto u = in(0);
     double s = 0;
     for (Eigen::Index i = 0; i < u.size(); ++i) s += u.data()[i];
-    y(0, 0) = sign_[0] * s;
+    y(0, 0) = negative_[0] ? -s : s;
     return;
   }
   for (int i = 0; i < n; ++i) {
     const auto u = in(i);
-    const bool negative = sign_[i] < 0;
+    const bool negative = negative_[i];
     if (i == 0) {
       if (expand_[0])
         y.setConstant(negative ? -u(0, 0) : u(0, 0));

@@ -24,7 +24,7 @@ class Sum final : public Block {
   void output(const Step&) override;
 
  private:
-  std::vector<double> sign_;  // s_i: +1 or -1
+  std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
 };
 

@@ -295,10 +295,7 @@ void Kinematics::task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out)
 
 void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
-  for (int i = 0; i < dof(); ++i) {
-    const Twist column = joint_column(i);
-    for (int r = 0; r < task_size(); ++r) J(r, i) = column(twist_rows_[r]);
-  }
+  for (int i = 0; i < dof(); ++i) task_rows(joint_column(i), J.col(i));
 }
 
 void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
