@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "blocks/math/regularity.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo Product::info() {
@@ -41,16 +43,7 @@ std::string ops_hint(const std::string& ops) {
   return "write one '*' or '/' per input, e.g. \"*/\"";
 }
 
-template <typename Derived>
-double norm1(const Eigen::MatrixBase<Derived>& a) {  // max column sum of |a_ij|
-  double best = 0;
-  for (Eigen::Index c = 0; c < a.cols(); ++c) {
-    double s = 0;
-    for (Eigen::Index r = 0; r < a.rows(); ++r) s += std::abs(a(r, c));
-    if (!(s <= best)) best = s;  // a nan column makes the norm nan
-  }
-  return best;
-}
+using regularity::norm1;
 
 template <int N>
 double fixed_inverse_norm1_of(const Eigen::Ref<const Eigen::MatrixXd>& a) {
@@ -69,10 +62,11 @@ double fixed_inverse_norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {
   }
 }
 
-// x = a \ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
+// x = a \\ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
 // same LU with partial pivoting and the same regularity test as the general path, in fixed-size
-// types. Returns the reciprocal condition number (0 for an exact zero pivot; a non-finite a is
-// not tested and returns 1).
+// types. Returns the reciprocal condition number, or a lower bound of it when that already
+// clears regularity::kClearlyRegular (0 for an exact zero pivot; a non-finite a is not tested
+// and returns 1).
 template <int N>
 double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   using Matrix = Eigen::Matrix<double, N, N>;
@@ -84,8 +78,13 @@ double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   Eigen::Map<Vector>{x_data} = x;
   const double norm = norm1(a);
   if (!std::isfinite(norm)) return 1;
-  for (int k = 0; k < N; ++k)
+  double abs_det = 1;
+  for (int k = 0; k < N; ++k) {
     if (lu.matrixLU()(k, k) == 0) return 0;
+    abs_det *= std::abs(lu.matrixLU()(k, k));
+  }
+  const double bound = regularity::rcond_lower_bound(a, norm, abs_det);
+  if (bound >= regularity::kClearlyRegular && bound <= 1) return bound;
   const Matrix inverse = N <= 4 ? Matrix(a.inverse()) : Matrix(lu.inverse());
   return 1.0 / (norm * norm1(inverse));
 }
@@ -234,14 +233,21 @@ void Product::factorize(int i, const Step& step) {
   }
   const auto& lu = d.lu.matrixLU();
   bool zero_pivot = false;
-  for (Eigen::Index k = 0; k < lu.rows(); ++k)
+  double abs_det = 1;
+  for (Eigen::Index k = 0; k < lu.rows(); ++k) {
     if (lu(k, k) == 0) zero_pivot = true;
+    abs_det *= std::abs(lu(k, k));
+  }
+  const bool inverse_is_used = i == 0 && (divide_.size() == 1 || divide_[1]);
+  if (!zero_pivot && !inverse_is_used) {  // clearly regular: no inverse needed for the test
+    const double bound = regularity::rcond_lower_bound(a, norm, abs_det);
+    if (bound >= regularity::kClearlyRegular && bound <= 1) return;
+  }
   double rcond = 0;
   if (!zero_pivot) {
     // rcond = 1 / (||u||_1 ||inv(u)||_1). inv(u) is itself an output only when the product
     // starts with it; otherwise, up to 4x4, a fixed-size inverse gives its norm at a fraction of
     // the cost of n dynamic-size solves (the result itself is still solved through the LU).
-    const bool inverse_is_used = i == 0 && (divide_.size() == 1 || divide_[1]);
     double inverse_norm = 0;
     if (!inverse_is_used && a.rows() <= 4) {
       inverse_norm = fixed_inverse_norm1(a);

@@ -33,8 +33,10 @@ namespace blockrun::blocks {
 //   when its reciprocal condition number in the 1-norm, rcond = 1 / (||u||_1 * ||inv(u)||_1),
 //   is below machine epsilon (2.2e-16): MATLAB's "singular to working precision". It stops the
 //   run with an error naming the block, the input, the step and the time. (An input with inf or
-//   nan elements is not tested: its result is IEEE's nan/inf.) rcond is computed exactly from
-//   inv(u): up to 4x4 from a fixed-size cofactor inverse, beyond from one more n x n solve.
+//   nan elements is not tested: its result is IEEE's nan/inf.) A cheap lower bound of rcond
+//   (Hadamard's inequality, blocks/math/regularity.hpp) settles the clearly regular matrices;
+//   below 1e-6 rcond is computed exactly from inv(u): up to 4x4 from a fixed-size cofactor
+//   inverse, beyond from one more n x n solve. Either way the decision is the exact test's.
 //
 // All inputs are direct feedthrough. Nothing is allocated per step: every LU, inverse and work
 // buffer is sized in infer_sizes.
