@@ -28,11 +28,16 @@ std::string number_text(double value) {
 std::string robot_label(const Robot& robot) { return "robot '" + robot.name + "'"; }
 
 // A programming error of the caller (a block handing matrices of the wrong size).
-void require_size(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
-                  Eigen::Index want_cols) {
-  if (rows == want_rows && cols == want_cols) return;
+[[noreturn, gnu::noinline]] void size_error(const char* what, Eigen::Index rows, Eigen::Index cols,
+                                            Eigen::Index want_rows, Eigen::Index want_cols) {
   throw std::invalid_argument(std::string(what) + " is " + std::to_string(rows) + "x" + std::to_string(cols) +
                               ", expected " + std::to_string(want_rows) + "x" + std::to_string(want_cols));
+}
+// Inline: the step loop's queries make this check every step.
+inline void require_size(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
+                         Eigen::Index want_cols) {
+  if (rows != want_rows || cols != want_cols) [[unlikely]]
+    size_error(what, rows, cols, want_rows, want_cols);
 }
 
 bool is_multiple_of_pi(double angle) { return std::abs(std::sin(angle)) < kAxisTolerance; }
@@ -129,7 +134,8 @@ Kinematics::Kinematics(Robot robot, Task task)
       task_(std::move(task)),
       frames_(robot_.dof() + 2, Eigen::Isometry3d::Identity()),
       thetas_(robot_.dof(), 0.0),
-      phi_undefined_(why_phi_is_undefined(robot_)) {
+      phi_undefined_(why_phi_is_undefined(robot_)),
+      phi_defined_(phi_undefined_.empty()) {
   const int n = robot_.dof();
   for (const Joint& joint : robot_.joints) {
     JointStep step;
@@ -226,10 +232,10 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
 }
 
 double Kinematics::phi() const {
-  if (!phi_undefined_.empty()) throw Error(phi_undefined_);
+  if (!phi_defined_) throw Error(phi_undefined_);
   double sum = 0;
   for (int i = 0; i < dof(); ++i)
-    if (robot_.joints[i].type == JointType::Revolute) sum += axis_signs_[i] * thetas_[i];
+    if (steps_[i].revolute) sum += axis_signs_[i] * thetas_[i];
   return sum;
 }
 
@@ -295,7 +301,11 @@ void Kinematics::task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out)
 
 void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
-  for (int i = 0; i < dof(); ++i) task_rows(joint_column(i), J.col(i));
+  const int m = task_size();
+  for (int i = 0; i < dof(); ++i) {
+    const Twist column = joint_column(i);
+    for (int r = 0; r < m; ++r) J(r, i) = column(twist_rows_[r]);
+  }
 }
 
 void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
