@@ -13,6 +13,7 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
          std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory)
     : name_(std::move(name)),
       labels_(std::move(labels)),
+      values_(labels_.size()),
       csv_(std::move(csv)),
       keep_(keep_in_memory || !csv_),
       memory_(std::move(memory)) {

@@ -43,17 +43,19 @@ class Log {
 
  private:
   void keep_row(double t, const double* values) {
-    const std::size_t width = labels_.size() + 1, at = static_cast<std::size_t>(rows_) * width;
-    if (at + width > memory_.size()) grow_memory(at + width);  // more rows than expected
+    const std::size_t at = static_cast<std::size_t>(rows_) * (values_ + 1);
+    if (at + values_ + 1 > memory_.size()) [[unlikely]]
+      grow_memory(at + values_ + 1);  // more rows than expected
     double* row = memory_.data() + at;
     row[0] = t;
-    for (std::size_t i = 1; i < width; ++i) row[i] = values[i - 1];
+    for (std::size_t i = 0; i < values_; ++i) row[i + 1] = values[i];
   }
   void grow_memory(std::size_t at_least);
   void write_row(double t, const double* values);  // one CSV line
 
   std::string name_;
   std::vector<std::string> labels_;
+  std::size_t values_ = 0;  // labels_.size(): values per row after t
   std::optional<std::filesystem::path> csv_;
   std::FILE* file_ = nullptr;
   std::vector<char> file_buffer_;
