@@ -61,10 +61,32 @@ void Sum::infer_sizes(SizeContext& sizes) {
   const Size y =
       elementwise_size(sizes, "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
+  pair_ = n == 2 && !expand_[0] && !expand_[1];
   sizes.set_output(0, y);
 }
 
+// Two inputs of one size, the usual Sum (an error e = xd - x, a feedforward v = xd_dot + K e):
+// one pass over plain arrays, with the same operations as the general loop ((-a) + b for "-+").
+void Sum::output_pair() {
+  const Eigen::Index count = output_size(0).count();
+  double* __restrict y = out(0).data();
+  const double* __restrict a = in(0).data();
+  const double* __restrict b = in(1).data();
+  if (!negative_[0]) {
+    if (!negative_[1])
+      for (Eigen::Index e = 0; e < count; ++e) y[e] = a[e] + b[e];
+    else
+      for (Eigen::Index e = 0; e < count; ++e) y[e] = a[e] - b[e];
+  } else {
+    if (!negative_[1])
+      for (Eigen::Index e = 0; e < count; ++e) y[e] = -a[e] + b[e];
+    else
+      for (Eigen::Index e = 0; e < count; ++e) y[e] = -a[e] - b[e];
+  }
+}
+
 void Sum::output(const Step&) {
+  if (pair_) return output_pair();
   auto y = out(0);
   const int n = input_count();
   if (n == 1) {

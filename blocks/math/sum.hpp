@@ -24,8 +24,10 @@ class Sum final : public Block {
   void output(const Step&) override;
 
  private:
+  void output_pair();
   std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
+  bool pair_ = false;         // two inputs of the output's size
 };
 
 }  // namespace blockrun::blocks

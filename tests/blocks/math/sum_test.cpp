@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
 
@@ -40,6 +45,26 @@ TEST(Sum, SignsSubtractAndDeclareOneInputEach) {
   h.set_input(1, Eigen::Vector3d(0.5, 0.5, 4));
   h.set_input(2, Eigen::Vector3d(0, 10, 0));
   EXPECT_EQ(h.output(), Eigen::MatrixXd(Eigen::Vector3d(0.5, 11.5, -1)));
+}
+
+TEST(Sum, TwoInputsEverySignPatternOnAMatrix) {
+  // Two inputs of one size take a one-pass path; each pattern worked by hand, -0 included:
+  // a = [1 -2; 0.5 0], b = [4 8; 0.25 0].
+  Eigen::MatrixXd a(2, 2), b(2, 2);
+  a << 1, -2, 0.5, 0;
+  b << 4, 8, 0.25, 0;
+  const std::vector<std::pair<std::string, std::vector<double>>> cases = {
+      {"++", {5, 0.75, 6, 0}}, {"+-", {-3, 0.25, -10, 0}}, {"-+", {3, -0.25, 10, 0}}, {"--", {-5, -0.75, -6, -0.0}}};
+  for (const auto& [signs, column_major] : cases) {
+    BlockHarness h(registry(), "Sum", {{"signs", signs}}, {{2, 2}, {2, 2}});
+    h.set_input(0, a);
+    h.set_input(1, b);
+    const Eigen::MatrixXd y = h.output();
+    for (int e = 0; e < 4; ++e) {
+      EXPECT_EQ(y.data()[e], column_major[e]) << signs << " element " << e;
+      EXPECT_EQ(std::signbit(y.data()[e]), std::signbit(column_major[e])) << signs << " element " << e;
+    }
+  }
 }
 
 TEST(Sum, ScalarBesideVectorIsExpanded) {
