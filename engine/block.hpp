@@ -88,7 +88,8 @@ class Block {
   // Before step 0 (and before every new run): set x_0, and the outputs a block with state shows
   // before its first hit. Outputs are zero when this is called.
   virtual void initialize() {}
-  // Phase 1: outputs at step k from the state x_k and the inputs at k.
+  // Phase 1: outputs at step k from the state x_k and the inputs at k. Not called on a block
+  // without output ports (a sink's work is `record`, a stateful block's `update`).
   virtual void output(const Step&) {}
   // Phase 2 (sinks): record the inputs at k.
   virtual void record(const Step&) {}

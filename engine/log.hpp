@@ -42,11 +42,11 @@ class Log {
   std::vector<double> release_memory();
 
  private:
-  void keep_row(double t, const double* values) {
+  void keep_row(double t, const double* __restrict values) {
     const std::size_t at = static_cast<std::size_t>(rows_) * (values_ + 1);
     if (at + values_ + 1 > memory_.size()) [[unlikely]]
       grow_memory(at + values_ + 1);  // more rows than expected
-    double* row = memory_.data() + at;
+    double* __restrict row = memory_.data() + at;
     row[0] = t;
     for (std::size_t i = 0; i < values_; ++i) row[i + 1] = values[i];
   }

@@ -9,6 +9,7 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   for (auto& b : program_.blocks()) {
     const int index = static_cast<int>(nodes_.size());
     nodes_.push_back({b.block.get(), b.period_steps, b.offset_steps, false});
+    if (b.block->output_count() > 0) producers_.push_back(index);
     if (b.block->is_sink()) sinks_.push_back(index);
     if (b.block->has_state()) stateful_.push_back(index);
     if (b.period_steps != 1) all_base_rate_ = false;
@@ -57,17 +58,19 @@ void Simulator::loop(long& k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
     // 1. outputs, in execution order
     if (all_base_rate_) {
-      for (std::size_t i = 0; i < count; ++i) {
+      for (int i : producers_) {
         current_ = &nodes[i];
         nodes[i].block->output(step);
       }
     } else {
-      for (std::size_t i = 0; i < count; ++i) {
+      for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
         Node& node = nodes[i];
         node.hit = node.countdown == 0;
         node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
-        current_ = &node;
-        if (node.hit) node.block->output(step);
+      }
+      for (int i : producers_) {
+        current_ = &nodes[i];
+        if (nodes[i].hit) nodes[i].block->output(step);
       }
     }
     // 2. logging

@@ -55,6 +55,7 @@ class Simulator {
   Program program_;
   LogBook logs_;
   std::vector<Node> nodes_;
+  std::vector<int> producers_;  // blocks with output ports: phase 1 (a block without any has nothing to show)
   std::vector<int> sinks_;
   std::vector<int> stateful_;
   bool all_base_rate_ = true;

@@ -9,20 +9,29 @@ namespace {
 class Probe final : public Block {
  public:
   static BlockInfo info() {
-    return BlockInfo("Probe", "test", "Counts its phases; x_{k+1} = x_k + T*u_k.").input("in", "u");
+    return BlockInfo("Probe", "test", "Counts its phases; x_{k+1} = x_k + T*u_k, y_k = x_k.")
+        .input("in", "u")
+        .output("out", "x");
   }
   explicit Probe(const Params& p) : Block(p) {
     add_input("in", false);
+    add_output("out");  // phase 1 runs only on blocks with outputs
     declare_state();
     declare_sink();
   }
-  void infer_sizes(SizeContext& s) override { s.expect_input(0, {1, 1}); }
+  void infer_sizes(SizeContext& s) override {
+    s.expect_input(0, {1, 1});
+    s.set_output(0, {1, 1});
+  }
   void initialize() override {
     x = 0;
     outputs = records = updates = 0;
     last_update_k = -1;
   }
-  void output(const Step&) override { ++outputs; }
+  void output(const Step&) override {
+    ++outputs;
+    out(0)(0, 0) = x;
+  }
   void record(const Step& s) override {
     ++records;
     times.push_back(s.t);
