@@ -132,7 +132,7 @@ std::string why_phi_is_undefined(const Robot& robot) {
 Kinematics::Kinematics(Robot robot, Task task)
     : robot_(std::move(robot)),
       task_(std::move(task)),
-      frames_(robot_.dof() + 2, Eigen::Isometry3d::Identity()),
+      frames_(robot_.dof() + 2, Eigen::Isometry3d::Identity()),  // frame 0, the base, set below once
       thetas_(robot_.dof(), 0.0),
       phi_undefined_(why_phi_is_undefined(robot_)),
       phi_defined_(phi_undefined_.empty()) {
@@ -160,6 +160,7 @@ Kinematics::Kinematics(Robot robot, Task task)
   const bool wants_phi = std::find(task_.begin(), task_.end(), TaskCoordinate::Phi) != task_.end();
   if (wants_phi && !phi_undefined_.empty()) throw Error("task coordinate 'phi' is refused: " + phi_undefined_);
   tool_is_identity_ = robot_.tool.matrix() == Eigen::Matrix4d::Identity();
+  frames_[0] = robot_.base;  // constant: update() starts from it
   for (const TaskCoordinate c : task_) twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : static_cast<int>(c));
 
   if (phi_undefined_.empty()) {
@@ -211,7 +212,6 @@ void apply_dh(Convention convention, const Eigen::Isometry3d& T, double ct, doub
 void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = dof();
   require_size("q", q.rows(), q.cols(), n, 1);
-  frames_[0] = robot_.base;
   for (int i = 0; i < n; ++i) {
     const JointStep& j = steps_[i];
     const double v = j.scale * q(i) + j.offset;  // the joint's variable: theta or d
