@@ -152,8 +152,8 @@ void put_row(std::vector<double>& log, long k, double t, const Eigen::Vector4d& 
 // One run of the hand-written loop: 5 s at dt = 1 ms, the same math as the diagram, logged in
 // preallocated buffers. Not inlined, so that a profiler sees one run as one call.
 // kCheckRegular: also make the regularity test the Product block makes every step (spec 4.2: a
-// singular matrix stops the run), rcond = 1 / (||J||_1 ||inv(J)||_1) >= eps with the 4x4
-// cofactor inverse, the block's own method.
+// singular matrix stops the run), rcond = 1 / (||J||_1 ||inv(J)||_1) >= eps, by the block's own
+// method (blocks/math/regularity.hpp).
 template <bool kCheckRegular>
 [[gnu::noinline]] bool run_hand_loop(const Table& table, HandLogs& logs) {
   const double dt = 0.001, K = 1000;
@@ -195,9 +195,17 @@ template <bool kCheckRegular>
     const Eigen::PartialPivLU<Eigen::Matrix4d> lu(J);
     const Eigen::Vector4d qdot = lu.solve(v);
     if constexpr (kCheckRegular) {
-      const double rcond = 1.0 / (J.cwiseAbs().colwise().sum().maxCoeff() *
-                                  Eigen::Matrix4d(J.inverse()).cwiseAbs().colwise().sum().maxCoeff());
-      if (!(rcond >= std::numeric_limits<double>::epsilon())) return false;
+      // As the block: the Hadamard lower bound of rcond from the LU's pivots, the exact rcond
+      // (an LU inverse) only below 1e-6 (the range guards of regularity.hpp left out: the SCARA's
+      // J is of order 1).
+      const double norm = J.cwiseAbs().colwise().sum().maxCoeff();
+      const Eigen::Vector4d squared = J.colwise().squaredNorm();
+      const double abs_det = lu.matrixLU().diagonal().cwiseAbs().prod();
+      const double bound = abs_det / (4 * norm * std::sqrt(squared.prod() / squared.minCoeff()));
+      if (!(bound >= 1e-6)) {
+        const double rcond = 1.0 / (norm * Eigen::Matrix4d(lu.inverse()).cwiseAbs().colwise().sum().maxCoeff());
+        if (!(rcond >= std::numeric_limits<double>::epsilon())) return false;
+      }
     }
     put_row(logs.q, k, t, q);
     put_row(logs.x, k, t, x);

@@ -45,23 +45,6 @@ std::string ops_hint(const std::string& ops) {
 
 using regularity::norm1;
 
-template <int N>
-double fixed_inverse_norm1_of(const Eigen::Ref<const Eigen::MatrixXd>& a) {
-  const Eigen::Matrix<double, N, N> m = a;
-  const Eigen::Matrix<double, N, N> inverse = m.inverse();
-  return norm1(inverse);
-}
-
-// ||inv(a)||_1 for a square a of at most 4x4, by Eigen's fixed-size (cofactor) inverse.
-double fixed_inverse_norm1(const Eigen::Ref<const Eigen::MatrixXd>& a) {
-  switch (a.rows()) {
-    case 1: return 1.0 / std::abs(a(0, 0));
-    case 2: return fixed_inverse_norm1_of<2>(a);
-    case 3: return fixed_inverse_norm1_of<3>(a);
-    default: return fixed_inverse_norm1_of<4>(a);
-  }
-}
-
 // x = a \\ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
 // same LU with partial pivoting and the same regularity test as the general path, in fixed-size
 // types. Returns the reciprocal condition number, or a lower bound of it when that already
@@ -77,15 +60,12 @@ double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   const Vector x = lu.solve(b);  // a local: the solve's chain stays in registers
   Eigen::Map<Vector>{x_data} = x;
   const double norm = norm1(a);
-  if (!std::isfinite(norm)) return 1;
-  double abs_det = 1;
-  for (int k = 0; k < N; ++k) {
-    if (lu.matrixLU()(k, k) == 0) return 0;
-    abs_det *= std::abs(lu.matrixLU()(k, k));
-  }
-  const double bound = regularity::rcond_lower_bound(a, norm, abs_det);
+  const double bound = regularity::rcond_lower_bound(a, norm, lu.matrixLU().diagonal());
   if (bound >= regularity::kClearlyRegular && bound <= 1) return bound;
-  const Matrix inverse = N <= 4 ? Matrix(a.inverse()) : Matrix(lu.inverse());
+  if (!std::isfinite(norm)) return 1;
+  for (int k = 0; k < N; ++k)
+    if (lu.matrixLU()(k, k) == 0) return 0;
+  const Matrix inverse = lu.inverse();  // not the cofactor inverse: its determinant underflows at small scales
   return 1.0 / (norm * norm1(inverse));
 }
 
@@ -232,30 +212,20 @@ void Product::factorize(int i, const Step& step) {
     return;
   }
   const auto& lu = d.lu.matrixLU();
-  bool zero_pivot = false;
-  double abs_det = 1;
-  for (Eigen::Index k = 0; k < lu.rows(); ++k) {
-    if (lu(k, k) == 0) zero_pivot = true;
-    abs_det *= std::abs(lu(k, k));
-  }
   const bool inverse_is_used = i == 0 && (divide_.size() == 1 || divide_[1]);
-  if (!zero_pivot && !inverse_is_used) {  // clearly regular: no inverse needed for the test
-    const double bound = regularity::rcond_lower_bound(a, norm, abs_det);
+  if (!inverse_is_used) {  // clearly regular: no inverse needed for the test
+    const double bound = regularity::rcond_lower_bound(a, norm, lu.diagonal());
     if (bound >= regularity::kClearlyRegular && bound <= 1) return;
   }
+  bool zero_pivot = false;
+  for (Eigen::Index k = 0; k < lu.rows(); ++k)
+    if (lu(k, k) == 0) zero_pivot = true;
   double rcond = 0;
   if (!zero_pivot) {
-    // rcond = 1 / (||u||_1 ||inv(u)||_1). inv(u) is itself an output only when the product
-    // starts with it; otherwise, up to 4x4, a fixed-size inverse gives its norm at a fraction of
-    // the cost of n dynamic-size solves (the result itself is still solved through the LU).
-    double inverse_norm = 0;
-    if (!inverse_is_used && a.rows() <= 4) {
-      inverse_norm = fixed_inverse_norm1(a);
-    } else {
-      d.inverse = d.lu.solve(d.identity);
-      inverse_norm = norm1(d.inverse);
-    }
-    rcond = 1.0 / (norm * inverse_norm);
+    // rcond = 1 / (||u||_1 ||inv(u)||_1), inv(u) from the LU (also an output when the product
+    // starts with it).
+    d.inverse = d.lu.solve(d.identity);
+    rcond = 1.0 / (norm * norm1(d.inverse));
   }
   if (zero_pivot || !(rcond >= std::numeric_limits<double>::epsilon())) singular(i, step, zero_pivot, rcond);
 }

@@ -35,8 +35,8 @@ namespace blockrun::blocks {
 //   run with an error naming the block, the input, the step and the time. (An input with inf or
 //   nan elements is not tested: its result is IEEE's nan/inf.) A cheap lower bound of rcond
 //   (Hadamard's inequality, blocks/math/regularity.hpp) settles the clearly regular matrices;
-//   below 1e-6 rcond is computed exactly from inv(u): up to 4x4 from a fixed-size cofactor
-//   inverse, beyond from one more n x n solve. Either way the decision is the exact test's.
+//   below 1e-6 rcond is computed exactly from inv(u), itself from the LU (one more n x n solve).
+//   Either way the decision is the exact test's.
 //
 // All inputs are direct feedthrough. Nothing is allocated per step: every LU, inverse and work
 // buffer is sized in infer_sizes.

@@ -15,7 +15,8 @@
 // kClearlyRegular = 1e-6, ten orders of magnitude above eps: the rounding of (*) and of the LU's
 // determinant (relative error about kappa * n * eps, kappa = 1 / rcond) cannot carry a matrix
 // with rcond near eps that far, so the fast answer is always the exact test's answer. Below
-// 1e-6 (and for a non-finite bound: overflow, underflow) the exact rcond decides.
+// 1e-6, and where the bound gives no answer (scales that could over- or underflow, below), the
+// exact rcond decides.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,18 +40,28 @@ double norm1(const Eigen::MatrixBase<Derived>& a) {
   return best;
 }
 
-// The lower bound (*) of rcond(a): a is square, norm1_a = ||a||_1 and abs_det = |det a|.
-// Not finite (or 0) when the column norms overflow or underflow: then it says nothing.
-template <typename Derived>
-double rcond_lower_bound(const Eigen::MatrixBase<Derived>& a, double norm1_a, double abs_det) {
+// The lower bound (*) of rcond(a), a square n x n, norm1_a = ||a||_1, from the diagonal of a's LU
+// factorisation (the pivots), or 0 (no answer) where it cannot be trusted: a pivot or a column's
+// squared norm outside [2^-E, 2^E], E = 900 / n, or a non-finite ||a||_1. Within those ranges no
+// product below over- or underflows, so every operation rounds to within eps of the exact value.
+// A zero pivot always gives 0.
+template <typename Derived, typename Pivots>
+double rcond_lower_bound(const Eigen::MatrixBase<Derived>& a, double norm1_a, const Pivots& pivots) {
+  const int n = static_cast<int>(a.cols());
+  const int e = 900 / n;
+  const double lo = std::ldexp(1.0, -e), hi = std::ldexp(1.0, e);
+  if (!(norm1_a >= lo && norm1_a <= hi)) return 0;
+  double abs_det = 1;
   double product = 1;  // P^2
-  double smallest = std::numeric_limits<double>::infinity();  // m^2
-  for (Eigen::Index c = 0; c < a.cols(); ++c) {
-    const double squared = a.col(c).squaredNorm();
+  double smallest = hi;  // m^2
+  for (int c = 0; c < n; ++c) {
+    const double pivot = std::abs(pivots(c)), squared = a.col(c).squaredNorm();
+    if (!(pivot >= lo && pivot <= hi && squared >= lo && squared <= hi)) return 0;
+    abs_det *= pivot;
     product *= squared;
     if (squared < smallest) smallest = squared;
   }
-  return abs_det / (static_cast<double>(a.cols()) * norm1_a * std::sqrt(product / smallest));
+  return abs_det / (static_cast<double>(n) * norm1_a * std::sqrt(product / smallest));
 }
 
 }  // namespace blockrun::blocks::regularity

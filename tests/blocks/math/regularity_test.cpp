@@ -21,7 +21,8 @@ using blockrun::blocks::regularity::rcond_lower_bound;
 namespace {
 double exact_rcond(const Eigen::MatrixXd& a) { return 1.0 / (norm1(a) * norm1(Eigen::MatrixXd(a.inverse()))); }
 double bound_of(const Eigen::MatrixXd& a) {
-  return rcond_lower_bound(a, norm1(a), std::abs(a.partialPivLu().determinant()));
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
+  return rcond_lower_bound(a, norm1(a), lu.matrixLU().diagonal());
 }
 // A random n x n matrix with singular values from 1 down to 1 / condition.
 Eigen::MatrixXd with_condition(int n, double condition, std::mt19937& rng) {
@@ -48,7 +49,7 @@ TEST(Regularity, BoundWorkedByHand) {
   Eigen::Matrix2d a;
   a << 2, 1, 1, 3;
   EXPECT_DOUBLE_EQ(norm1(a), 4);
-  EXPECT_DOUBLE_EQ(rcond_lower_bound(a, 4, 5), 5 / (8 * std::sqrt(10.0)));
+  EXPECT_DOUBLE_EQ(rcond_lower_bound(a, 4, Eigen::Vector2d(2, 2.5)), 5 / (8 * std::sqrt(10.0)));  // |det| = 2 * 2.5
   EXPECT_DOUBLE_EQ(exact_rcond(a), 1 / 3.2);
   // The identity: rcond 1, bound 1/n.
   EXPECT_DOUBLE_EQ(bound_of(Eigen::MatrixXd::Identity(4, 4)), 0.25);
@@ -64,6 +65,24 @@ TEST(Regularity, BoundNeverExceedsTheExactRcond) {
     ASSERT_GT(bound, 0) << a;
     ASSERT_LE(bound, exact * (1 + 1e-9)) << "n = " << n << ", rcond " << exact << "\n" << a;
   }
+}
+
+TEST(Regularity, BoundGivesNoAnswerOutsideTheSafeRange) {
+  // A zero pivot, a non-finite norm, and scales where the products could over- or underflow
+  // (entries 2^-300 and 2^300 in a 4x4: squared norms beyond 2^+-225) give 0, leaving the
+  // decision to the exact rcond.
+  EXPECT_EQ(bound_of(Eigen::MatrixXd::Zero(3, 3)), 0);
+  Eigen::MatrixXd with_inf = Eigen::MatrixXd::Identity(2, 2);
+  with_inf(0, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(bound_of(with_inf), 0);
+  EXPECT_EQ(bound_of(Eigen::MatrixXd::Identity(4, 4) * std::ldexp(1.0, -300)), 0);
+  EXPECT_EQ(bound_of(Eigen::MatrixXd::Identity(4, 4) * std::ldexp(1.0, 300)), 0);
+  EXPECT_GT(bound_of(Eigen::MatrixXd::Identity(4, 4) * std::ldexp(1.0, 100)), 0.2);
+  // The block still decides at those scales, by the exact rcond: I * 2^-300 is regular.
+  BlockHarness h(registry(), "Product", {{"ops", "/*"}, {"multiplication", "matrix"}}, {{4, 4}, {4, 1}});
+  h.set_input(0, Eigen::MatrixXd::Identity(4, 4) * std::ldexp(1.0, -300));
+  h.set_input(1, Eigen::VectorXd::Ones(4));
+  EXPECT_EQ(h.output(), Eigen::MatrixXd(Eigen::VectorXd::Constant(4, std::ldexp(1.0, 300))));
 }
 
 TEST(Regularity, BoundClearsTheThresholdForWellConditionedMatrices) {
