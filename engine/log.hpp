@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <optional>
@@ -48,7 +49,9 @@ class Log {
       grow_memory(at + values_ + 1);  // more rows than expected
     double* __restrict row = memory_.data() + at;
     row[0] = t;
-    for (std::size_t i = 0; i < values_; ++i) row[i + 1] = values[i];
+    std::size_t i = 0;  // in pairs: a loop GCC would make a memmove call of, for a few values
+    for (; i + 2 <= values_; i += 2) std::memcpy(row + 1 + i, values + i, 2 * sizeof(double));
+    if (i < values_) row[1 + i] = values[i];
   }
   void grow_memory(std::size_t at_least);
   void write_row(double t, const double* values);  // one CSV line
