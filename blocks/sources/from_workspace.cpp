@@ -284,14 +284,25 @@ void FromWorkspace::output(const Step& step) {
     }
     return;
   }
-  const std::size_t i = interval(t);
+  // t_i <= t < t_{i+1}: usually the cursor's interval or the next one (t moves by one step).
+  std::size_t i = cursor_;
+  if (!(times_[i] <= t && t < times_[i + 1])) {
+    i = t >= times_[i + 1] && t < times_[i + 2] ? i + 1 : interval(t);
+    cursor_ = i;
+  }
   const Eigen::Index a = static_cast<Eigen::Index>(i);
   if (zoh_) {
     y = values_.col(a);
     return;
   }
   const double w = (t - times_[i]) / (times_[i + 1] - times_[i]);
-  y = values_.col(a) + w * (values_.col(a + 1) - values_.col(a));
+  // y = v_a + w (v_b - v_a), one pass over plain arrays (Eigen's dynamic-size expression costs
+  // more than the arithmetic for a few channels); the same operations, so the same bits.
+  const Eigen::Index channels = values_.rows();
+  const double* __restrict va = values_.col(a).data();
+  const double* __restrict vb = values_.col(a + 1).data();
+  double* __restrict out = y.data();
+  for (Eigen::Index c = 0; c < channels; ++c) out[c] = va[c] + w * (vb[c] - va[c]);
 }
 
 }  // namespace blockrun::blocks
