@@ -238,8 +238,13 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
     frames_[n + 1] = frames_[n] * robot_.tool;
 }
 
+namespace {
+[[noreturn, gnu::noinline]] void phi_refused(const std::string& why) { throw Error(why); }
+}  // namespace
+
 double Kinematics::phi() const {
-  if (!phi_defined_) throw Error(phi_undefined_);
+  if (!phi_defined_) [[unlikely]]
+    phi_refused(phi_undefined_);
   double sum = 0;
   for (int i = 0; i < dof(); ++i)
     if (steps_[i].revolute) sum += axis_signs_[i] * thetas_[i];
