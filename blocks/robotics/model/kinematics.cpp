@@ -186,31 +186,33 @@ namespace {
 //   modified, Rotx(alpha) Transx(a) Rotz(theta) Transz(d):
 //     y' = ca y + sa z,  z' = ca z - sa y,  p' = p + a x,
 //     x'' = ct x + st y',  y'' = ct y' - st x,  p'' = p' + d z'
-// The columns are taken whole, as 4-vectors (two SIMD pairs each, where a 3-vector is a pair and
-// a scalar): the same operations on the top three rows, and the last row, which the products leave
-// at +-0 (and 1 for p), is written back as 0 0 0 1.
+// The columns are computed whole, as 4-vectors (two SIMD pairs each, where a 3-vector is a pair
+// and a scalar), and only their top three rows are stored: the last row of every frame stays
+// 0 0 0 1 as the constructor set it.
 void apply_dh(Convention convention, const Eigen::Isometry3d& T, double ct, double st, double d, double a, double ca,
               double sa, Eigen::Isometry3d& out) {
   using Column = Eigen::Map<const Eigen::Vector4d, Eigen::Aligned16>;
-  using OutColumn = Eigen::Map<Eigen::Vector4d, Eigen::Aligned16>;
   const double* m = T.matrix().data();
-  double* o = out.matrix().data();
   const Eigen::Vector4d x = Column(m), y = Column(m + 4), z = Column(m + 8), p = Column(m + 12);
+  Eigen::Vector4d x2, y2, z2, p2;
   if (convention == Convention::Standard) {
     const Eigen::Vector4d x1 = ct * x + st * y, y1 = ct * y - st * x;
-    OutColumn{o + 12} = p + d * z + a * x1;
-    OutColumn{o} = x1;
-    OutColumn{o + 4} = ca * y1 + sa * z;
-    OutColumn{o + 8} = ca * z - sa * y1;
+    p2 = p + d * z + a * x1;
+    x2 = x1;
+    y2 = ca * y1 + sa * z;
+    z2 = ca * z - sa * y1;
   } else {
     const Eigen::Vector4d y1 = ca * y + sa * z, z1 = ca * z - sa * y;
-    OutColumn{o + 12} = p + a * x + d * z1;
-    OutColumn{o} = ct * x + st * y1;
-    OutColumn{o + 4} = ct * y1 - st * x;
-    OutColumn{o + 8} = z1;
+    p2 = p + a * x + d * z1;
+    x2 = ct * x + st * y1;
+    y2 = ct * y1 - st * x;
+    z2 = z1;
   }
-  o[3] = o[7] = o[11] = 0.0;
-  o[15] = 1.0;
+  auto R_out = out.linear();
+  R_out.col(0) = x2.head<3>();
+  R_out.col(1) = y2.head<3>();
+  R_out.col(2) = z2.head<3>();
+  out.translation() = p2.head<3>();
 }
 
 }  // namespace
