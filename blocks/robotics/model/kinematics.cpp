@@ -161,6 +161,7 @@ Kinematics::Kinematics(Robot robot, Task task)
   if (wants_phi && !phi_undefined_.empty()) throw Error("task coordinate 'phi' is refused: " + phi_undefined_);
   tool_is_identity_ = robot_.tool.matrix() == Eigen::Matrix4d::Identity();
   frames_[0] = robot_.base;  // constant: update() starts from it
+  pose_frame_ = tool_is_identity_ ? n : n + 1;
   for (const TaskCoordinate c : task_) twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : static_cast<int>(c));
 
   if (phi_undefined_.empty()) {
@@ -234,10 +235,7 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
     }
     apply_dh(robot_.convention, frames_[i], ct, st, d, j.a, j.cos_alpha, j.sin_alpha, frames_[i + 1]);
   }
-  if (tool_is_identity_)
-    frames_[n + 1] = frames_[n];
-  else
-    frames_[n + 1] = frames_[n] * robot_.tool;
+  if (!tool_is_identity_) frames_[n + 1] = frames_[n] * robot_.tool;
 }
 
 namespace {

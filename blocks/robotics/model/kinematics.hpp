@@ -11,6 +11,8 @@
 // and Jacobian below is expressed in it, and the end effector includes the `tool` transform.
 #pragma once
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -99,9 +101,9 @@ class Kinematics {
 
   // The frames of the last update, for drawing the arm: frame_count() = n + 2.
   int frame_count() const { return static_cast<int>(frames_.size()); }
-  const Eigen::Isometry3d& frame(int i) const { return frames_[i]; }
+  const Eigen::Isometry3d& frame(int i) const { return frames_[std::min(i, pose_frame_)]; }
   // T: the end effector's pose in the base frame (the last frame).
-  const Eigen::Isometry3d& pose() const { return frames_.back(); }
+  const Eigen::Isometry3d& pose() const { return frames_[pose_frame_]; }
 
   // The task vector x (task_size() elements) of the task list: x, y, z = T's translation, phi below.
   void task(Eigen::Ref<Eigen::VectorXd> x) const;
@@ -148,6 +150,7 @@ class Kinematics {
   Robot robot_;
   Task task_;
   std::vector<Eigen::Isometry3d> frames_;  // n + 2
+  int pose_frame_ = 0;  // n + 1, or n where the tool is the identity (frame n+1 is frame n, not copied)
   // What update() needs of each joint, read once from the robot: the variable is theta or d.
   struct JointStep {
     bool revolute;
