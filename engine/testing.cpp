@@ -1,5 +1,7 @@
 #include "engine/testing.hpp"
 
+#include <fstream>
+
 #include "engine/resolve.hpp"
 
 namespace blockrun {
@@ -42,10 +44,46 @@ class FixedSizes final : public SizeContext {
 BlockHarness::BlockHarness(const Registry& registry, const std::string& type, const Json& params,
                            std::vector<Size> input_sizes, double period, double dt,
                            const ParameterScope* scope)
-    : dt_(dt > 0 ? dt : period) {
+    : BlockHarness(registry, type, params, std::move(input_sizes), HarnessOptions{period, dt, scope}) {}
+
+namespace {
+// The harness's robots as RobotRefs (a file is read), each checked as a diagram's robots are.
+std::vector<RobotRef> harness_robots(const Registry& registry, const Json& robots) {
+  if (!robots.is_object()) throw Error("the harness's robots must be an object: name -> robot or file");
+  std::vector<RobotRef> refs;
+  for (const auto& [name, value] : robots.items()) {
+    RobotRef ref{name, value, "test robots." + name};
+    if (value.is_string()) {
+      const std::string path = value.get<std::string>();
+      std::ifstream file(path);
+      if (!file) throw Error("cannot read robot file " + path, Where::in_file(path));
+      ref.definition = Json::parse(file);
+      ref.source = path;
+    }
+    if (registry.robot_check()) registry.robot_check()(ref);
+    refs.push_back(std::move(ref));
+  }
+  return refs;
+}
+}  // namespace
+
+BlockHarness::BlockHarness(const Registry& registry, const std::string& type, const Json& params,
+                           std::vector<Size> input_sizes, const HarnessOptions& options)
+    : dt_(options.dt > 0 ? options.dt : options.period) {
+  const double period = options.period;
   const BlockInfo& info = registry.get(type);
   ResolveContext context;
-  context.scope = scope;
+  context.scope = options.scope;
+  const std::vector<RobotRef> robots = harness_robots(registry, options.robots);
+  context.robot = [&robots](const std::string& name) {
+    std::vector<std::string> names;
+    for (const auto& r : robots) {
+      if (r.name == name) return r;
+      names.push_back(r.name);
+    }
+    throw Error("unknown robot '" + name + "'", {},
+                names.empty() ? "give the harness its robots: HarnessOptions::robots" : did_you_mean(name, names));
+  };
   block_ = info.make(resolve_params(info, params, "test", {}, context));
   if (static_cast<int>(input_sizes.size()) != block_->input_count())
     throw Error("the harness was given " + std::to_string(input_sizes.size()) + " input sizes for " +

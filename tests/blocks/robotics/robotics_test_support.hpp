@@ -1,6 +1,7 @@
 // Runs robotics blocks through the engine: a one-step diagram with Constant inputs, the block
-// under test and a ToWorkspace on each output read back as matrices. (BlockHarness cannot
-// resolve `robot` parameters: robots live in a diagram.)
+// under test and a ToWorkspace on each output read back as matrices, so that the blocks are also
+// checked wired into a compiled diagram. (BlockHarness takes robots too, through
+// HarnessOptions::robots: tests/blocks/robotics/harness_robots_test.cpp.)
 #pragma once
 
 #include <gtest/gtest.h>
