@@ -1,5 +1,9 @@
 #include "engine/json_source.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <string_view>
+
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -119,8 +123,9 @@ class PositionedBuilder {
     w.file = doc_.file;
     w.line = 1;
     w.column = 1;
-    // byte is 1-based: the position of the offending character.
-    for (std::size_t i = 0; i + 1 < byte && i < text_.size(); ++i) {
+    const bool in_string = std::string_view(ex.what()).find("invalid string") != std::string_view::npos;
+    const std::size_t start = in_string ? std::max<std::size_t>(byte, 1) : token_start(byte);
+    for (std::size_t i = 0; i + 1 < start && i < text_.size(); ++i) {
       if (text_[i] == '\n') {
         ++w.line;
         w.column = 1;
@@ -141,6 +146,31 @@ class PositionedBuilder {
   }
 
  private:
+  // nlohmann's `byte` (1-based) is the last character it read: the end of the offending token, or
+  // the character after a literal or number that it could not end. The 1-based position of the
+  // token's first character instead, so that the message points where a reader looks: the "t" of
+  // `tru`, the opening quote of an unexpected string, the first digit of an overflowing number.
+  // (A bad character inside a string, a raw line break, is pointed at itself by the caller.)
+  std::size_t token_start(std::size_t byte) const {
+    if (byte == 0 || text_.empty()) return 1;
+    if (byte > text_.size()) return byte;  // the end of the input: just past the last character
+    std::size_t i = byte - 1;
+    const auto word = [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
+    };
+    if (text_[i] == '"') {  // a string's closing quote: back to its opening one
+      for (std::size_t j = i; j-- > 0;) {
+        std::size_t backslashes = 0;
+        while (backslashes < j && text_[j - 1 - backslashes] == '\\') ++backslashes;
+        if (text_[j] == '"' && backslashes % 2 == 0) return j + 1;
+      }
+      return i + 1;
+    }
+    if (!word(text_[i]) && i > 0 && word(text_[i - 1])) --i;  // the character that ended a literal
+    while (word(text_[i]) && i > 0 && word(text_[i - 1])) --i;
+    return i + 1;
+  }
+
   struct Frame {
     Json* value;
     std::string pointer;
