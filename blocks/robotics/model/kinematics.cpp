@@ -163,6 +163,7 @@ Kinematics::Kinematics(Robot robot, Task task)
   frames_[0] = robot_.base;  // constant: update() starts from it
   pose_frame_ = tool_is_identity_ ? n : n + 1;
   for (const TaskCoordinate c : task_) twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : static_cast<int>(c));
+  task_has_phi_ = wants_phi;
 
   if (phi_undefined_.empty()) {
     // The joint axes do not move: read their z components at q = 0.
@@ -251,13 +252,29 @@ double Kinematics::phi() const {
   return sum;
 }
 
+// For 3 or 4 task rows (x y z, x y z phi, ...) the rows are gathered in registers and stored
+// whole: the block that reads them next (the LU of J, the Sum of e = xd - x) loads them in pairs
+// straight from those stores, where element-by-element stores cannot be forwarded to a pair load
+// and make it wait.
+inline void Kinematics::put_task_rows(const Twist& source, double* out) const {
+  const int* rows = twist_rows_.data();
+  switch (task_size()) {
+    case 4:
+      Eigen::Map<Eigen::Vector4d>{out} = Eigen::Vector4d(source(rows[0]), source(rows[1]), source(rows[2]), source(rows[3]));
+      return;
+    case 3:
+      Eigen::Map<Eigen::Vector3d>{out} = Eigen::Vector3d(source(rows[0]), source(rows[1]), source(rows[2]));
+      return;
+    default:
+      for (int r = 0; r < task_size(); ++r) out[r] = source(rows[r]);
+  }
+}
+
 void Kinematics::task(Eigen::Ref<Eigen::VectorXd> x) const {
   require_size("the task vector", x.rows(), x.cols(), task_size(), 1);
-  const Eigen::Vector3d p = pose().translation();
-  for (int r = 0; r < task_size(); ++r) {
-    const TaskCoordinate c = task_[r];
-    x(r) = c == TaskCoordinate::Phi ? phi() : p(static_cast<int>(c));
-  }
+  Twist coordinates;  // by the row of a twist each coordinate reads: x y z at 0..2, phi at 5
+  coordinates << pose().translation(), 0, 0, task_has_phi_ ? phi() : 0;
+  put_task_rows(coordinates, x.data());
 }
 
 inline const Eigen::Isometry3d& Kinematics::axis_frame(int i) const {
@@ -307,17 +324,9 @@ Twist Kinematics::joint_column_derivative(int i, int k) const {
   return derivative;
 }
 
-void Kinematics::task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out) const {
-  for (int r = 0; r < task_size(); ++r) out(r) = column(twist_rows_[r]);
-}
-
 void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
-  const int m = task_size();
-  for (int i = 0; i < dof(); ++i) {
-    const Twist column = joint_column(i);
-    for (int r = 0; r < m; ++r) J(r, i) = column(twist_rows_[r]);
-  }
+  for (int i = 0; i < dof(); ++i) put_task_rows(joint_column(i), &J(0, i));
 }
 
 void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
@@ -327,7 +336,7 @@ void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
 
 void Kinematics::jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const {
   require_size("the Jacobian's derivative", dJ.rows(), dJ.cols(), task_size(), dof());
-  for (int i = 0; i < dof(); ++i) task_rows(joint_column_derivative(i, k), dJ.col(i));
+  for (int i = 0; i < dof(); ++i) put_task_rows(joint_column_derivative(i, k), &dJ(0, i));
 }
 
 void Kinematics::geometric_jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const {

@@ -145,7 +145,7 @@ class Kinematics {
   const Eigen::Isometry3d& axis_frame(int i) const;  // the frame whose z is joint i's axis (0-based i)
   Twist joint_column(int i) const;                    // column i (0-based) of the geometric Jacobian
   Twist joint_column_derivative(int i, int k) const;  // d(column i)/dq_k
-  void task_rows(const Twist& column, Eigen::Ref<Eigen::VectorXd> out) const;  // the task's rows of a column
+  void put_task_rows(const Twist& source, double* out) const;  // the task's rows of a column, out[0..m)
 
   Robot robot_;
   Task task_;
@@ -162,6 +162,7 @@ class Kinematics {
   std::vector<JointStep> steps_;
   bool tool_is_identity_ = false;
   std::vector<int> twist_rows_;            // the row of a Twist each task coordinate reads
+  bool task_has_phi_ = false;
   std::vector<double> thetas_;             // theta_i of the last update
   std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
   std::string phi_undefined_;              // why phi is undefined, "" if it is defined
