@@ -83,7 +83,10 @@ void run_program(const fs::path& program, const std::vector<std::string>& args, 
                  const std::string& what) {
   const fs::path log = dir / (program.filename().string() + ".log");
   std::string command = "cd " + shell_quote(dir.string()) + " && " + shell_quote(program.string());
-  for (const auto& a : args) command += " " + shell_quote(a);
+  for (const auto& a : args) {
+    command += ' ';
+    command += shell_quote(a);
+  }
   command += " >>" + shell_quote(log.string()) + " 2>&1 </dev/null";
   const int status = std::system(command.c_str());
   if (status == -1) throw Error("cannot start " + program.string() + " (for " + what + ")");
@@ -192,7 +195,15 @@ std::string name_of(const std::string& label) {
 std::string axis_label(const std::string& label, bool log_scale) {
   if (!log_scale) return label;
   const std::string unit = unit_of(label);
-  return "|" + name_of(label) + "|" + (unit.empty() ? "" : " [" + unit + "]");
+  std::string text = "|";
+  text += name_of(label);
+  text += '|';
+  if (!unit.empty()) {
+    text += " [";
+    text += unit;
+    text += ']';
+  }
+  return text;
 }
 
 }  // namespace
@@ -240,7 +251,7 @@ std::vector<fs::path> draw_plot(const Eigen::MatrixXd& log, const PlotStyle& sty
   const bool one_time = !(t1 > t0);
   if (one_time) t1 = t0 + 1;
 
-  auto label_of = [&](int s) { return s < static_cast<int>(style.labels.size()) ? style.labels[s] : "y" + std::to_string(s + 1); };
+  auto label_of = [&](int s) { return s < static_cast<int>(style.labels.size()) ? style.labels[s] : std::string("y") + std::to_string(s + 1); };
 
   std::ostringstream body;
   body << "set xrange [" << number(one_time ? t0 - 0.5 : t0) << ":" << number(one_time ? t1 - 0.5 : t1) << "]\n";
@@ -541,7 +552,12 @@ class DiagramDrawer {
       std::string label = "{";
       if (role != StructureRole::Inport && !p.in.empty()) {
         label += "{";
-        for (std::size_t i = 0; i < p.in.size(); ++i) label += (i ? "|" : "") + std::string("<i") + std::to_string(i) + "> " + record_text(p.in[i]);
+        for (std::size_t i = 0; i < p.in.size(); ++i) {
+          label += i ? "|<i" : "<i";
+          label += std::to_string(i);
+          label += "> ";
+          label += record_text(p.in[i]);
+        }
         label += "}|";
       }
       std::string type = b.type;
@@ -549,7 +565,12 @@ class DiagramDrawer {
       label += record_text(b.name) + "\\n" + record_text("(" + type + ")");
       if (role != StructureRole::Outport && !p.out.empty()) {
         label += "|{";
-        for (std::size_t i = 0; i < p.out.size(); ++i) label += (i ? "|" : "") + std::string("<o") + std::to_string(i) + "> " + record_text(p.out[i]);
+        for (std::size_t i = 0; i < p.out.size(); ++i) {
+          label += i ? "|<o" : "<o";
+          label += std::to_string(i);
+          label += "> ";
+          label += record_text(p.out[i]);
+        }
         label += "}";
       }
       label += "}";

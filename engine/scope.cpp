@@ -17,7 +17,10 @@ bool is_reference(const Json& value, std::string* name) {
 
 void ParameterScope::declare(const std::string& name, Json raw, Where where) {
   if (!contains(name)) order_.push_back(name);
-  entries_[name] = Entry{std::move(raw), std::move(where)};
+  Entry& entry = entries_[name];
+  entry = Entry();
+  entry.raw = std::move(raw);
+  entry.where = std::move(where);
 }
 
 void ParameterScope::override_value(const std::string& name, Json value, Where where) {

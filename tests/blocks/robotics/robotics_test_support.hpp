@@ -23,7 +23,11 @@ namespace robotics_test {
 using blockrun::Json;
 
 inline std::string robot_file(const std::string& name) {
-  return std::string(BLOCKRUN_SOURCE_DIR) + "/diagrams/robots/" + name + ".json";
+  std::string path = BLOCKRUN_SOURCE_DIR;  // appended piece by piece: GCC 12 warns falsely on a + chain here
+  path += "/diagrams/robots/";
+  path += name;
+  path += ".json";
+  return path;
 }
 
 inline blockrun::robot::Robot load_robot(const std::string& name) {
