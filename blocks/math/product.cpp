@@ -45,11 +45,10 @@ std::string ops_hint(const std::string& ops) {
 
 using regularity::norm1;
 
-// x = a \\ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
+// x = a \ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
 // same LU with partial pivoting and the same regularity test as the general path, in fixed-size
-// types. Returns the reciprocal condition number, or a lower bound of it when that already
-// clears regularity::kClearlyRegular (0 for an exact zero pivot; a non-finite a is not tested
-// and returns 1).
+// types. Returns the reciprocal condition number, or kClearlyRegular (a lower bound of it) for a
+// clearly regular a (0 for an exact zero pivot; a non-finite a is not tested and returns 1).
 template <int N>
 double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   using Matrix = Eigen::Matrix<double, N, N>;
@@ -60,8 +59,7 @@ double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   const Vector x = lu.solve(b);  // a local: the solve's chain stays in registers
   Eigen::Map<Vector>{x_data} = x;
   const double norm = norm1(a);
-  const double bound = regularity::rcond_lower_bound(a, norm, lu.matrixLU().diagonal());
-  if (bound >= regularity::kClearlyRegular && bound <= 1) return bound;
+  if (regularity::clearly_regular(a, norm, lu.matrixLU().diagonal())) return regularity::kClearlyRegular;
   if (!std::isfinite(norm)) return 1;
   for (int k = 0; k < N; ++k)
     if (lu.matrixLU()(k, k) == 0) return 0;
@@ -213,10 +211,7 @@ void Product::factorize(int i, const Step& step) {
   }
   const auto& lu = d.lu.matrixLU();
   const bool inverse_is_used = i == 0 && (divide_.size() == 1 || divide_[1]);
-  if (!inverse_is_used) {  // clearly regular: no inverse needed for the test
-    const double bound = regularity::rcond_lower_bound(a, norm, lu.diagonal());
-    if (bound >= regularity::kClearlyRegular && bound <= 1) return;
-  }
+  if (!inverse_is_used && regularity::clearly_regular(a, norm, lu.diagonal())) return;  // no inverse needed
   bool zero_pivot = false;
   for (Eigen::Index k = 0; k < lu.rows(); ++k)
     if (lu(k, k) == 0) zero_pivot = true;

@@ -64,4 +64,11 @@ double rcond_lower_bound(const Eigen::MatrixBase<Derived>& a, double norm1_a, co
   return abs_det / (static_cast<double>(n) * norm1_a * std::sqrt(product / smallest));
 }
 
+// True where the bound (*) settles that a is regular: rcond(a) >= kClearlyRegular.
+template <typename Derived, typename Pivots>
+bool clearly_regular(const Eigen::MatrixBase<Derived>& a, double norm1_a, const Pivots& pivots) {
+  const double bound = rcond_lower_bound(a, norm1_a, pivots);
+  return bound >= kClearlyRegular && bound <= 1;
+}
+
 }  // namespace blockrun::blocks::regularity

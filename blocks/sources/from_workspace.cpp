@@ -249,15 +249,20 @@ void FromWorkspace::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {stati
 
 void FromWorkspace::initialize() { cursor_ = 0; }
 
-std::size_t FromWorkspace::interval(double t) {
-  // Forward: a few steps of the cursor (t usually moves by less than a sample).
+// Inline (output() calls it every step): a few forward steps of the cursor, as t usually moves by
+// less than a sample; the binary search apart.
+inline std::size_t FromWorkspace::interval(double t) {
   if (t >= times_[cursor_]) {
     for (int tries = 0; tries < 8; ++tries) {
       if (cursor_ + 1 >= times_.size() || t < times_[cursor_ + 1]) return cursor_;
       ++cursor_;
     }
   }
-  // Backwards, or far ahead: binary search for the last t_i <= t.
+  return search(t);
+}
+
+// Backwards, or far ahead: binary search for the last t_i <= t.
+std::size_t FromWorkspace::search(double t) {
   const auto it = std::upper_bound(times_.begin(), times_.end(), t);
   cursor_ = static_cast<std::size_t>(it - times_.begin()) - 1;
   return cursor_;
@@ -284,12 +289,7 @@ void FromWorkspace::output(const Step& step) {
     }
     return;
   }
-  // t_i <= t < t_{i+1}: usually the cursor's interval or the next one (t moves by one step).
-  std::size_t i = cursor_;
-  if (!(times_[i] <= t && t < times_[i + 1])) {
-    i = t >= times_[i + 1] && t < times_[i + 2] ? i + 1 : interval(t);
-    cursor_ = i;
-  }
+  const std::size_t i = interval(t);
   const Eigen::Index a = static_cast<Eigen::Index>(i);
   if (zoh_) {
     y = values_.col(a);

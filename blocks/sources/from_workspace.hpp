@@ -35,7 +35,8 @@ class FromWorkspace final : public Block {
   void read_csv(const Params& params);
   void read_inline(const Params& params);
   // The index i of the last sample with t_i <= t (t >= t_0 and t < t_{n-1} assumed).
-  std::size_t interval(double t);
+  std::size_t interval(double t);  // the last i with t_i <= t, moving the cursor
+  [[gnu::noinline]] std::size_t search(double t);
 
   std::vector<double> times_;
   Eigen::MatrixXd values_;  // one column per sample: values_.col(i) is v_i

@@ -134,8 +134,7 @@ Kinematics::Kinematics(Robot robot, Task task)
       task_(std::move(task)),
       frames_(robot_.dof() + 2, Eigen::Isometry3d::Identity()),  // frame 0, the base, set below once
       thetas_(robot_.dof(), 0.0),
-      phi_undefined_(why_phi_is_undefined(robot_)),
-      phi_defined_(phi_undefined_.empty()) {
+      phi_undefined_(why_phi_is_undefined(robot_)) {
   const int n = robot_.dof();
   for (const Joint& joint : robot_.joints) {
     JointStep step;
@@ -244,7 +243,7 @@ namespace {
 }  // namespace
 
 double Kinematics::phi() const {
-  if (!phi_defined_) [[unlikely]]
+  if (!phi_undefined_.empty()) [[unlikely]]
     phi_refused(phi_undefined_);
   double sum = 0;
   for (int i = 0; i < dof(); ++i)

@@ -166,7 +166,6 @@ class Kinematics {
   std::vector<double> thetas_;             // theta_i of the last update
   std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
   std::string phi_undefined_;              // why phi is undefined, "" if it is defined
-  bool phi_defined_;                       // phi_undefined_ is ""
   mutable JacobianMatrix jacobian_;        // workspace of manipulability()
 };
 
