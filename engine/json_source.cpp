@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <string_view>
-
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 namespace blockrun {

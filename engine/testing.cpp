@@ -1,7 +1,6 @@
 #include "engine/testing.hpp"
 
-#include <fstream>
-
+#include "engine/json_source.hpp"
 #include "engine/resolve.hpp"
 
 namespace blockrun {
@@ -53,12 +52,9 @@ std::vector<RobotRef> harness_robots(const Registry& registry, const Json& robot
   std::vector<RobotRef> refs;
   for (const auto& [name, value] : robots.items()) {
     RobotRef ref{name, value, "test robots." + name};
-    if (value.is_string()) {
-      const std::string path = value.get<std::string>();
-      std::ifstream file(path);
-      if (!file) throw Error("cannot read robot file " + path, Where::in_file(path));
-      ref.definition = Json::parse(file);
-      ref.source = path;
+    if (value.is_string()) {  // read as a diagram's robot files are: refusals located in the file
+      ref.source = value.get<std::string>();
+      ref.definition = parse_json_file(ref.source)->root;
     }
     if (registry.robot_check()) registry.robot_check()(ref);
     refs.push_back(std::move(ref));
