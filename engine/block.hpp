@@ -4,6 +4,7 @@
 // `update` are its equations, run in the spec's three phases (section 3).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -59,6 +60,7 @@ struct RunSetup {
   long hits = 0;                                   // how many times this block hits
   double dt = 0;
   double t_start = 0;
+  std::uint64_t seed = 0;                          // the run's seed (simulation.seed, --seed)
   LogBook* logs = nullptr;
   bool keep_logs_in_memory = true;
 };

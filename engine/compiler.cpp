@@ -57,6 +57,7 @@ class Compiler {
     program_.dt_ = sim.dt;
     program_.t_start_ = sim.t_start;
     program_.t_final_ = options_.t_final.value_or(sim.t_final);
+    program_.seed_ = options_.seed.value_or(sim.seed);
     if (program_.t_final_ < program_.t_start_)
       throw Error("t_final (" + number_text(program_.t_final_) + ") is before t_start (" +
                       number_text(program_.t_start_) + ")",

@@ -162,7 +162,9 @@ Json diagram_schema(const Registry& registry) {
                                   {"properties",
                                    {{"dt", {{"$ref", "#/definitions/number"}, {"description", "the base step in seconds (> 0)"}}},
                                     {"t_final", {{"$ref", "#/definitions/number"}, {"description", "the end time (>= t_start)"}}},
-                                    {"t_start", {{"$ref", "#/definitions/number"}, {"default", 0}}}}}};
+                                    {"t_start", {{"$ref", "#/definitions/number"}, {"default", 0}}},
+                                    {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 0},
+                                              {"description", "the run's seed for random sources"}}}}}};
   definitions["number"] = number;
   definitions["vector"] = vector;
   definitions["matrix"] = matrix;

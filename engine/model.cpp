@@ -1,6 +1,7 @@
 #include "engine/model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 
@@ -32,7 +33,7 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
                                            "parameters", "robots", "blocks", "links"};
-const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start"};
+const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed"};
 const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
 const std::vector<std::string> kLinkKeys = {"from", "to"};
 
@@ -143,6 +144,15 @@ class Loader {
     throw Error("simulation." + key + " must be a number, found " + v.dump(), w);
   }
 
+  // simulation.seed: a whole number >= 0 (a JSON integer, or a float with a whole value below 2^64).
+  static std::uint64_t seed_value(const DiagramModel& d, const Json& v) {
+    if (v.is_number_unsigned()) return v.get<std::uint64_t>();
+    const double x = v.is_number() ? v.get<double>() : -1;
+    if (v.is_number() && x >= 0 && x == std::floor(x) && x < 18446744073709551616.0) return static_cast<std::uint64_t>(x);
+    throw Error("simulation.seed must be a whole number >= 0, found " + v.dump(), d.where("/simulation/seed"),
+                "the run's seed for random sources: 0, 1, 2, ... (blockrun --seed S overrides it)");
+  }
+
   static SimulationModel simulation(const DiagramModel& d, const Json& sim) {
     if (!sim.is_object()) throw Error("'simulation' must be an object with dt and t_final", d.where("/simulation"));
     check_keys(d, sim, "/simulation", kSimulationKeys, "'simulation'");
@@ -153,6 +163,7 @@ class Loader {
     s.dt = time_value(d, sim, "dt");
     s.t_final = time_value(d, sim, "t_final");
     if (sim.contains("t_start")) s.t_start = time_value(d, sim, "t_start");
+    if (sim.contains("seed")) s.seed = seed_value(d, sim["seed"]);
     if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
     if (s.t_final < 0)
       throw Error("simulation.t_final must be >= 0, found " + sim["t_final"].dump(), d.where("/simulation/t_final"));

@@ -2,6 +2,7 @@
 // Subsystems stay nested here; compiling flattens them.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,7 @@ struct SimulationModel {
   double dt = 0;
   double t_final = 0;
   double t_start = 0;
+  std::uint64_t seed = 0;  // the run's seed for random sources (spec 4.1)
 };
 
 struct RobotModel {

@@ -2,6 +2,7 @@
 // load, compile, run). A Program is the flat, sorted, sized diagram with every buffer in place.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,8 @@ struct CompileOptions {
   std::vector<std::pair<std::string, Json>> overrides;
   // `--t-final T`: replaces simulation.t_final.
   std::optional<double> t_final;
+  // `--seed S`: replaces simulation.seed.
+  std::optional<std::uint64_t> seed;
 };
 
 // One block of the flat diagram, in execution order.
@@ -39,6 +42,7 @@ class Program {
   double t_start() const { return t_start_; }
   double t_final() const { return t_final_; }
   long steps() const { return steps_; }  // N: the run has steps 0..N
+  std::uint64_t seed() const { return seed_; }  // the run's seed for random sources
   double time(long k) const { return t_start_ + static_cast<double>(k) * dt_; }
 
   const std::vector<ProgramBlock>& blocks() const { return blocks_; }
@@ -57,6 +61,7 @@ class Program {
   std::string file_;
   double dt_ = 0, t_start_ = 0, t_final_ = 0;
   long steps_ = 0;
+  std::uint64_t seed_ = 0;
   std::vector<ProgramBlock> blocks_;
   std::vector<double> arena_;  // every output's values
 };

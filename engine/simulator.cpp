@@ -34,6 +34,7 @@ void Simulator::prepare(const RunOptions& options) {
     setup.hits = n >= b.offset_steps ? (n - b.offset_steps) / b.period_steps + 1 : 0;
     setup.dt = program_.dt();
     setup.t_start = program_.t_start();
+    setup.seed = program_.seed();
     setup.logs = &logs_;
     setup.keep_logs_in_memory = options.keep_logs_in_memory.value_or(!options.out_dir);
     try {

@@ -2,7 +2,9 @@
 // A thin program over the engine library: every decision is the library's.
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,7 +25,7 @@ constexpr int kRunFailed = 1;
 constexpr int kRefused = 2;
 
 const char* const kUsage = R"(usage:
-  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--plot] [--quiet]
+  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--plot] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
   blockrun --list-blocks
@@ -34,6 +36,7 @@ const char* const kUsage = R"(usage:
   --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
                     --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
   --t-final T       end the run at T instead of simulation.t_final
+  --seed S          the run's seed for random sources instead of simulation.seed (a whole number >= 0)
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
   --check           validate the diagram and print its execution order, without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
@@ -59,7 +62,7 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
 }
 
 Options parse_arguments(int argc, char** argv) {
-  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--plot", "--check", "--draw", "--list-blocks",
+  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--plot", "--check", "--draw", "--list-blocks",
                                           "--describe", "--schema", "--quiet", "--help"};
   Options o;
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
@@ -92,6 +95,15 @@ Options parse_arguments(int argc, char** argv) {
       } catch (const Error& e) {
         throw usage_error("--t-final: " + e.message());
       }
+    } else if (a == "--seed") {
+      const std::string s = value_of(i, a);
+      const bool digits = !s.empty() && s.size() <= 20 && s.find_first_not_of("0123456789") == std::string::npos;
+      errno = 0;
+      const unsigned long long seed = digits ? std::strtoull(s.c_str(), nullptr, 10) : 0;
+      if (!digits || errno == ERANGE)
+        throw usage_error("--seed: '" + s + "' is not a whole number >= 0",
+                          "the run's seed for random sources: --seed 0, --seed 42, ... (below 2^64)");
+      o.compile.seed = static_cast<std::uint64_t>(seed);
     } else if (a == "--plot") o.plot = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--check") o.mode = "check";
