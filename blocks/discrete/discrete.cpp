@@ -1,6 +1,9 @@
 #include "blocks/discrete/discrete_derivative.hpp"
 #include "blocks/discrete/discrete_integrator.hpp"
+#include "blocks/discrete/discrete_state_space.hpp"
+#include "blocks/discrete/discrete_transfer_function.hpp"
 #include "blocks/discrete/unit_delay.hpp"
+#include "blocks/discrete/zero_order_hold.hpp"
 #include "blocks/library.hpp"
 
 namespace blockrun {
@@ -9,6 +12,9 @@ void add_discrete_blocks(Registry& registry) {
   registry.add<blocks::DiscreteIntegrator>();
   registry.add<blocks::UnitDelay>();
   registry.add<blocks::DiscreteDerivative>();
+  registry.add<blocks::DiscreteStateSpace>();
+  registry.add<blocks::DiscreteTransferFunction>();
+  registry.add<blocks::ZeroOrderHold>();
 }
 
 }  // namespace blockrun

@@ -4,8 +4,10 @@
 #include "blocks/sources/cubic_trajectory.hpp"
 #include "blocks/sources/from_workspace.hpp"
 #include "blocks/sources/ramp.hpp"
+#include "blocks/sources/random_number.hpp"
 #include "blocks/sources/sine.hpp"
 #include "blocks/sources/step.hpp"
+#include "blocks/sources/uniform_random_number.hpp"
 
 namespace blockrun {
 
@@ -17,6 +19,8 @@ void add_source_blocks(Registry& registry) {
   registry.add<blocks::StepBlock>();
   registry.add<blocks::Sine>();
   registry.add<blocks::Ramp>();
+  registry.add<blocks::RandomNumber>();
+  registry.add<blocks::UniformRandomNumber>();
 }
 
 }  // namespace blockrun
