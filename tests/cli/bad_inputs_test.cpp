@@ -156,6 +156,27 @@ const std::vector<Case>& catalogue() {
       {"t_final_option_not_a_number", "good.json --t-final abc", 2, {"command line", "--t-final", "abc"}},
       {"set_without_value", "good.json --set K", 2, {"command line", "--set needs NAME=VALUE", "'K'"}},
       {"describe_unknown_type", "--describe Gian", 2, {"unknown block type 'Gian'", "did you mean 'Gain'?"}},
+      // Issue 11's discrete blocks, random sources and seeds.
+      {"random_negative_std", "{}", 2,
+       {"random_negative_std.json:6", "block 'noise' (RandomNumber)", "parameter 'std'", "must be >= 0, found -0.5",
+        "did you mean 0.5?"}},
+      {"uniform_min_not_below_max", "{}", 2,
+       {"uniform_min_not_below_max.json:6", "block 'u' (UniformRandomNumber)", "parameter 'max'",
+        "min = 2 and max = 2 (element 2)", "min < max"}},
+      {"negative_seed", "{}", 2,
+       {"negative_seed.json:4", "simulation.seed must be a whole number >= 0, found -3", "--seed"}},
+      {"negative_block_seed", "{}", 2,
+       {"negative_block_seed.json:6", "block 'noise' (RandomNumber)", "parameter 'seed'", "found -2"}},
+      {"seed_option_negative", "good.json --seed -3", 2, {"command line", "--seed", "'-3'", "whole number >= 0"}},
+      {"seed_option_fractional", "good.json --seed 1.5", 2, {"command line", "--seed", "'1.5'"}},
+      {"dtf_denominator_leading_zero", "{}", 2,
+       {"dtf_denominator_leading_zero.json:7", "block 'H' (DiscreteTransferFunction)", "parameter 'denominator'",
+        "starts with 0", "drop the leading zero"}},
+      {"dtf_improper", "{}", 2,
+       {"dtf_improper.json:7", "block 'H' (DiscreteTransferFunction)", "parameter 'numerator'", "degree 2",
+        "denominator's 1", "improper"}},
+      {"dss_inconsistent_sizes", "{}", 2,
+       {"dss_inconsistent_sizes.json:8", "block 'plant' (DiscreteStateSpace)", "parameter 'B'", "3x1", "'A'", "2x2"}},
   };
   return cases;
 }
@@ -187,6 +208,7 @@ TEST(BadInputs, EveryFileInTheFolderIsInTheCatalogue) {
   for (const auto& c : catalogue()) named.push_back(c.name + ".json");
   named.push_back("good.json");
   named.push_back("singular_midway.json");
+  named.push_back("good_random.json");
   for (const auto& entry : fs::directory_iterator(kBad)) {
     if (entry.path().extension() != ".json") continue;
     const std::string file = entry.path().filename().string();
@@ -216,6 +238,22 @@ TEST(GoodInput, SetAndTFinalOnTheCommandLine) {
   ASSERT_EQ(lines.size(), 7u);  // header + k = 0..5
   EXPECT_EQ(lines[1], "0,5,10");
   EXPECT_EQ(lines[6], "0.5,5,10");
+}
+
+TEST(GoodInput, SeedOnTheCommandLineReplacesTheDiagramsSeed) {
+  // good_random.json has simulation.seed 1: --seed 1 gives its run bit for bit, --seed 2 another.
+  auto log_with = [](const std::string& seed) {
+    TempDir scratch;
+    const Outcome o = run_blockrun("good_random.json --quiet" + seed + " --out " + quote((scratch.path() / "out").string()),
+                                   scratch.path());
+    EXPECT_EQ(o.status, 0) << o.err;
+    return read_text(scratch.path() / "out" / "log.csv");
+  };
+  const std::string own = log_with(""), one = log_with(" --seed 1"), two = log_with(" --seed 2");
+  EXPECT_EQ(std::count(own.begin(), own.end(), '\n'), 12);  // header + 11 steps
+  EXPECT_EQ(own, one);
+  EXPECT_NE(own, two);
+  EXPECT_EQ(two, log_with(" --seed 2"));
 }
 
 TEST(GoodInput, CheckPrintsTheExecutionOrder) {

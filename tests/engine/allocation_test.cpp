@@ -95,3 +95,40 @@ TEST(Allocation, NoneInTheStepLoopMultiRateWithOutDir) { expect_no_allocation(tr
 
 }  // namespace
 }  // namespace blockrun::testing
+
+namespace blockrun::testing {
+namespace {
+
+// Issue 11's discrete blocks in a whole run: noise into a discrete PI loop around a discrete plant
+// (DiscreteStateSpace), a transfer-function filter, a zero-order hold at 5 ms, with logs.
+TEST(Allocation, NoneInTheStepLoopWithTheDiscreteBlocksAndRandomSources) {
+  const std::string text = diagram(R"(
+    {"name": "ref", "type": "UniformRandomNumber", "params": {"min": -1, "max": 1}, "sample_time": 0.005},
+    {"name": "noise", "type": "RandomNumber", "params": {"std": 0.01}},
+    {"name": "e", "type": "Sum", "params": {"signs": "+-+"}},
+    {"name": "pi", "type": "DiscreteTransferFunction", "params": {"numerator": [0.5, -0.45], "denominator": [1, -1]}},
+    {"name": "plant", "type": "DiscreteStateSpace",
+     "params": {"A": [[1, 0.001], [0, 0.99]], "B": [0, 0.001], "C": [[1, 0]]}},
+    {"name": "zoh", "type": "ZeroOrderHold", "sample_time": 0.005},
+    {"name": "log", "type": "ToWorkspace"})",
+                                   R"({"from": "ref", "to": "e.in1"}, {"from": "zoh", "to": "e.in2"}, {"from": "noise", "to": "e.in3"},
+       {"from": "e", "to": "pi"}, {"from": "pi", "to": "plant"}, {"from": "plant", "to": ["zoh", "log"]})",
+                                   R"({"dt": 0.001, "t_final": 1, "seed": 3})");
+  Simulator sim(compile_text(text));
+  for (bool to_file : {false, true}) {
+    SCOPED_TRACE(to_file ? "with an out dir" : "in memory");
+    TempDir dir;
+    RunOptions options;
+    if (to_file) options.out_dir = dir.path();
+    const Counts c = run_counting(sim, options);
+    ASSERT_GE(c.at_first, 0);
+    ASSERT_GE(c.at_last, 0);
+    EXPECT_EQ(c.at_last - c.at_first, 0) << "allocations between step " << c.first_k << " and the last step";
+    const Eigen::MatrixXd m = sim.log("log");
+    EXPECT_EQ(m.rows(), 1001);
+    EXPECT_NE(m(1000, 1), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace blockrun::testing

@@ -102,3 +102,37 @@ TEST(MathAllocations, MatrixProductResultIsRightAfterTheCountedCalls) {
   EXPECT_LT((h.out(0) - expected).cwiseAbs().maxCoeff(), 1e-13);
   EXPECT_LT((a * h.out(0) - b).cwiseAbs().maxCoeff(), 1e-13);
 }
+
+// The same for issue 11's discrete blocks and random sources, with their update() as well (the
+// state-space update swaps two preallocated vectors; the transfer function shifts its history).
+TEST(DiscreteAllocations, OutputAndUpdateAllocateNothingAfterTheFirstStep) {
+  const Registry registry = standard_registry();
+  const std::vector<Case> cases = {
+      {"DiscreteStateSpace",
+       {{"A", {{0.5, 0.1, 0}, {0, 0.5, 0.1}, {0, 0, 0.5}}}, {"B", {{1, 0}, {0, 1}, {1, 1}}}, {"C", {{1, 0, 1}, {0, 1, 0}}},
+        {"D", {{0, 1}, {1, 0}}}, {"initial", 1}},
+       {{2, 1}}},
+      {"DiscreteStateSpace", {{"A", {{0.9, 0.1}, {0, 0.9}}}, {"B", {0, 1}}, {"C", {{1, 0}}}}, {{1, 1}}},
+      {"DiscreteTransferFunction", {{"numerator", {1, 0.5, 0.25}}, {"denominator", {1, -0.5, 0.1}}}, {{1, 1}}},
+      {"DiscreteTransferFunction", {{"numerator", 1}, {"denominator", {1, -0.9}}}, {{1, 1}}},
+      {"ZeroOrderHold", Json::object(), {{3, 2}}},
+      {"RandomNumber", {{"mean", {0, 1, 2}}, {"std", 2}}, {}},
+      {"UniformRandomNumber", {{"min", -1}, {"max", {1, 2, 3, 4}}}, {}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.type) + " " + c.params.dump());
+    BlockHarness h(registry, c.type, c.params, c.sizes);
+    for (std::size_t i = 0; i < c.sizes.size(); ++i) h.set_input(static_cast<int>(i), input_for(c.sizes[i], static_cast<int>(i)));
+    Block& block = h.block();
+    block.output(Step{0, 0.0});
+    block.update(Step{0, 0.0});
+    const long n = count_in([&] {
+      for (long k = 1; k <= 1000; ++k) {
+        block.output(Step{k, k * 0.001});
+        block.update(Step{k, k * 0.001});
+      }
+    });
+    EXPECT_EQ(n, 0);
+    EXPECT_TRUE(h.out(0).allFinite());
+  }
+}
