@@ -23,15 +23,18 @@ struct Step {
   double t = 0;
 };
 
-// Thrown by SizeContext::input when an input's size is not known yet; the engine calls
-// infer_sizes again once it is.
+// Thrown by SizeContext::input when asked for an input whose size is not known yet. The engine
+// asks a block for its sizes once all its inputs' sizes are known, except that, around a loop
+// whose sizes wait on each other, it asks a block with state once before (engine/sizes.hpp):
+// such a block sets what it knows without its inputs (a vector `initial`) and returns when
+// `input_known` says an input is not there yet. A block that asks anyway is asked again later.
 struct SizeNotReady {};
 
 // What a block sees while sizes are worked out (implemented by the engine).
 class SizeContext {
  public:
   virtual ~SizeContext() = default;
-  // The size of input i; throws SizeNotReady if it is not known yet.
+  // The size of input i; throws SizeNotReady if it is not known yet (see above).
   virtual Size input(int i) const = 0;
   virtual bool input_known(int i) const = 0;
   // Sets output i's size (setting it again to the same size is allowed).
@@ -82,8 +85,9 @@ class Block {
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
 
-  // Output sizes from input sizes (and parameters). Called until it returns without asking for
-  // an input whose size is unknown; refusals throw Error through the context's helpers.
+  // Output sizes from input sizes (and parameters); refusals throw Error through the context's
+  // helpers. Called once every input's size is known (and, for a block with state inside a
+  // loop, possibly once before: see SizeNotReady).
   virtual void infer_sizes(SizeContext& sizes) = 0;
   // Before step 0 (and before every new run): set x_0, and the outputs a block with state shows
   // before its first hit. Outputs are zero when this is called.

@@ -17,7 +17,11 @@ Where DiagramModel::where(const std::string& relative_pointer) const {
 }
 
 const BlockModel* DiagramModel::find_block(const std::string& block_name) const {
-  for (const auto& b : blocks)
+  if (block_index.size() == blocks.size()) {
+    const auto it = block_index.find(block_name);
+    return it == block_index.end() ? nullptr : &blocks[it->second];
+  }
+  for (const auto& b : blocks)  // a model built by hand, without the index
     if (b.name == block_name) return &b;
   return nullptr;
 }
@@ -226,6 +230,7 @@ class Loader {
     if (b.contains("params")) m.params = b["params"];
     if (b.contains("sample_time")) m.sample_time = b["sample_time"];
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m);
+    d.block_index.emplace(m.name, d.blocks.size());
     d.blocks.push_back(std::move(m));
   }
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/json_source.hpp"
@@ -62,9 +63,11 @@ struct DiagramModel {
   std::vector<RobotModel> robots;
   std::vector<BlockModel> blocks;
   std::vector<LinkModel> links;
+  std::unordered_map<std::string, std::size_t> block_index;  // name -> position in blocks
 
   // Where something at a pointer relative to this diagram is written.
   Where where(const std::string& relative_pointer = "") const;
+  // The block of that name, or null (constant time through block_index once it is filled).
   const BlockModel* find_block(const std::string& name) const;
   std::vector<std::string> block_names() const;
 };

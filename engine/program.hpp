@@ -14,6 +14,8 @@
 
 namespace blockrun {
 
+struct FlatDiagram;
+class Program;
 struct CompileOptions {
   // `--set NAME=VALUE`: values for the top-level diagram's parameters (JSON).
   std::vector<std::pair<std::string, Json>> overrides;
@@ -52,7 +54,8 @@ class Program {
   const ProgramBlock* find(const std::string& path) const;
 
  private:
-  friend class Compiler;
+  friend Program compile(const DiagramModel&, const Registry&, const CompileOptions&);
+  friend void allocate(FlatDiagram&, const std::vector<int>&, Program&);
   std::string name_;
   std::string file_;
   double dt_ = 0, t_start_ = 0, t_final_ = 0;

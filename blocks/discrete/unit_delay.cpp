@@ -23,6 +23,7 @@ UnitDelay::UnitDelay(const Params& params) : Block(params), initial_(params.matr
 void UnitDelay::infer_sizes(SizeContext& sizes) {
   const bool known = initial_.size() > 1;
   if (known) sizes.set_output(0, Size::of(initial_));  // before the input: loop-friendly
+  if (!sizes.input_known(0)) return;  // asked early, around a loop: asked again with the input
   const Size u = sizes.input(0);
   if (!known) {
     sizes.set_output(0, u);

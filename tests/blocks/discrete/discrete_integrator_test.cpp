@@ -141,7 +141,7 @@ TEST(DiscreteIntegrator, ScalarInitialIsExpandedToTheInputsSize) {
 TEST(DiscreteIntegrator, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
   auto block = make("DiscreteIntegrator", {{"initial", {1, 2, 3}}});
   NotReady sizes;
-  EXPECT_THROW(block->infer_sizes(sizes), SizeNotReady);
+  EXPECT_NO_THROW(block->infer_sizes(sizes));  // it does not ask for the unknown input
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{3, 1}));
 }

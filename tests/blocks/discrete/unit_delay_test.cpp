@@ -64,7 +64,7 @@ TEST(UnitDelay, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
   const BlockInfo& info = registry.get("UnitDelay");
   auto block = info.make(resolve_params(info, {{"initial", {0, 0, 0, 0}}}, "test", {}, ResolveContext{}));
   NotReady sizes;
-  EXPECT_THROW(block->infer_sizes(sizes), SizeNotReady);
+  EXPECT_NO_THROW(block->infer_sizes(sizes));  // it does not ask for the unknown input
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{4, 1}));
 }

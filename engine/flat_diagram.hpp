@@ -1,0 +1,41 @@
+// The diagram between the compile passes (engine/compiler.cpp runs them in order):
+//   flatten (flatten.cpp)     subsystems expanded, parameters resolved, blocks constructed,
+//                             sample times in whole steps (sample_time.cpp), links resolved to
+//                             each input's source block and port;
+//   sort (sort.cpp)           the execution order by direct feedthrough, algebraic loops refused;
+//   sizes (sizes.cpp)         every output's size, driven by the graph;
+//   allocate (arena.cpp)      one arena for every signal, inputs bound to their sources, the
+//                             Program assembled in execution order.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/block.hpp"
+
+namespace blockrun {
+
+// A sample time in whole base steps: the block hits at k >= offset with (k - offset) % period == 0.
+struct SampleTime {
+  long period = 1;
+  long offset = 0;
+};
+
+// One real block (not Subsystem, Inport or Outport) of the flattened diagram.
+struct FlatBlock {
+  std::unique_ptr<Block> block;
+  std::string path;  // "jac/inv"
+  std::string type;
+  Where where;
+  SampleTime sample;
+  std::vector<std::pair<int, int>> sources;  // per input: (flat block, its output port)
+  std::vector<Size> output_sizes;            // set by the sizes pass
+};
+
+struct FlatDiagram {
+  std::vector<FlatBlock> blocks;  // in listing order, subsystems' blocks where the subsystem is listed
+};
+
+}  // namespace blockrun

@@ -1,0 +1,409 @@
+#include "engine/flatten.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+#include "engine/resolve.hpp"
+#include "engine/sample_time.hpp"
+#include "engine/scope.hpp"
+
+namespace blockrun {
+
+namespace {
+
+class Flattener {
+ public:
+  Flattener(const Registry& registry, const CompileOptions& options, double dt)
+      : registry_(registry), options_(options), dt_(dt) {}
+
+  FlatDiagram run(const DiagramModel& model) {
+    instantiate(model, "", -1, "", std::nullopt, nullptr);
+    for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
+    return std::move(flat_);
+  }
+
+ private:
+  enum class Kind { Real, Subsystem, Inport, Outport };
+  // A block of one subsystem instance as the links see it: its port names, and what it is.
+  struct Local {
+    Kind kind = Kind::Real;
+    int flat = -1;         // Real: index into flat_.blocks
+    int child = -1;        // Subsystem: its instance
+    int port_number = -1;  // Inport / Outport: the port's position on the subsystem
+    std::vector<std::string> inputs, outputs;
+    const BlockModel* model = nullptr;
+    std::string path;
+    Where where;
+  };
+  struct Feed {
+    std::string block;
+    int port = 0;
+    Where where;
+  };
+  // One instance of a diagram: the top level, or a subsystem where it is used.
+  struct Instance {
+    const DiagramModel* model = nullptr;
+    std::string prefix;
+    int parent = -1;
+    std::string name_in_parent;
+    std::unique_ptr<ParameterScope> scope;
+    std::map<std::string, Local> blocks;
+    std::vector<std::string> inports, outports;  // Inport / Outport block names, in port order
+    std::set<std::string> port_names[2];          // the names the Inports [0] and Outports [1] give
+    std::map<std::pair<std::string, int>, Feed> feeds;  // (block, input) -> its source
+  };
+
+  static std::string path_of(const std::string& prefix, const std::string& name) {
+    return prefix.empty() ? name : prefix + "/" + name;
+  }
+
+  static Where block_where(const DiagramModel& model, const BlockModel& b, const std::string& path) {
+    Where w = model.where(b.pointer);
+    w.block = path;
+    w.type = b.type;
+    return w;
+  }
+
+  void instantiate(const DiagramModel& model, const std::string& prefix, int parent, const std::string& name_in_parent,
+                   std::optional<SampleTime> inherited, const Json* passed) {
+    const int index = static_cast<int>(instances_.size());
+    instances_.emplace_back();
+    {
+      Instance& inst = instances_.back();
+      inst.model = &model;
+      inst.prefix = prefix;
+      inst.parent = parent;
+      inst.name_in_parent = name_in_parent;
+      inst.scope = std::make_unique<ParameterScope>();
+      for (const auto& [name, value] : model.parameters.items()) {
+        Where w = model.where("/parameters/" + name);
+        w.field = "parameter '" + name + "'";
+        inst.scope->declare(name, value, w);
+      }
+      if (parent < 0) apply_overrides(inst);
+      if (passed) pass_down(inst, *passed);
+      if (registry_.robot_check())
+        for (const auto& robot : model.robots) registry_.robot_check()(robot.ref);
+    }
+
+    for (const BlockModel& b : model.blocks) {
+      const std::string path = path_of(prefix, b.name);
+      const Where where = block_where(model, b, path);
+      const BlockInfo& info = registry_.get(b.type);
+      Local local;
+      local.model = &b;
+      local.path = path;
+      local.where = where;
+      std::optional<SampleTime> sample = inherited;
+      if (b.sample_time) {
+        Where w = model.where(b.pointer + "/sample_time");
+        w.block = path;
+        w.type = b.type;
+        w.field = "sample_time";
+        sample = sample_time_in_steps(*b.sample_time, *instances_[index].scope, dt_, w);
+      }
+
+      switch (info.role) {
+        case StructureRole::Subsystem:
+          subsystem(model, b, index, path, sample, info, local);
+          break;
+        case StructureRole::Inport:
+        case StructureRole::Outport:
+          port_block(model, b, index, path, where, info, local);
+          break;
+        case StructureRole::None:
+          real_block(model, b, index, path, where, sample, info, local);
+          break;
+      }
+      instances_[index].blocks.emplace(b.name, std::move(local));
+    }
+
+    for (const LinkModel& link : model.links) add_link(index, link);
+  }
+
+  void subsystem(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+                 std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
+    check_param_names(info, b, model, path);
+    const Json passed_values = b.params.value("parameters", Json::object());
+    if (!passed_values.is_object()) {
+      Where w = model.where(b.pointer + "/params/parameters");
+      w.block = path;
+      w.parameter = "parameters";
+      throw Error("'parameters' must be an object of name: value", w);
+    }
+    Json evaluated = Json::object();
+    for (const auto& [name, value] : passed_values.items()) {
+      Where w = model.where(b.pointer + "/params/parameters/" + name);
+      w.block = path;
+      w.type = b.type;
+      w.parameter = "parameters." + name;
+      try {
+        evaluated[name] = instances_[index].scope->evaluate(value, w);
+      } catch (const Error& e) {
+        throw e.with_where(w);
+      }
+    }
+    local.kind = Kind::Subsystem;
+    local.child = static_cast<int>(instances_.size());
+    Json passed_with_where = Json::object();
+    passed_with_where["values"] = evaluated;
+    passed_with_where["block"] = path;
+    passed_with_where["pointer"] = b.pointer + "/params/parameters";
+    pass_origin_ = {&model, path};
+    instantiate(*b.subsystem, path, index, b.name, sample, &passed_with_where);
+    const Instance& child = instances_[local.child];
+    for (const auto& in : child.inports) local.inputs.push_back(port_name(child, in));
+    for (const auto& out : child.outports) local.outputs.push_back(port_name(child, out));
+  }
+
+  void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
+                  const BlockInfo& info, Local& local) {
+    check_param_names(info, b, model, path);
+    Instance& inst = instances_[index];
+    if (inst.parent < 0)
+      throw Error(b.type + " belongs inside a subsystem's diagram", where,
+                  "the top-level diagram has no ports; use a source or a sink");
+    const bool is_in = info.role == StructureRole::Inport;
+    local.kind = is_in ? Kind::Inport : Kind::Outport;
+    const std::string name = port_name_of(b);
+    if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
+      throw Error("two " + b.type + " blocks name the port '" + name + "'", where);
+    std::vector<std::string>& ports = is_in ? inst.inports : inst.outports;
+    local.port_number = static_cast<int>(ports.size());
+    ports.push_back(b.name);
+    if (is_in) local.outputs = {"out"};
+    else local.inputs = {"in"};
+  }
+
+  void real_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
+                  std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
+    ResolveContext context;
+    context.scope = instances_[index].scope.get();
+    context.base_dir = model.base_dir;
+    context.robot = [this, index](const std::string& name) { return find_robot(index, name); };
+    context.locate = [&model, &b](const std::string& param) { return model.where(b.pointer + "/params/" + param); };
+    FlatBlock flat;
+    try {
+      Params params = resolve_params(info, b.params, path, where, context);
+      flat.block = info.make(params);
+    } catch (const Error& e) {
+      throw e.with_where(where);
+    }
+    flat.path = path;
+    flat.type = b.type;
+    flat.where = where;
+    flat.sample = sample.value_or(SampleTime{});
+    BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
+    for (int i = 0; i < flat.block->input_count(); ++i) local.inputs.push_back(flat.block->input_port(i).name);
+    for (int i = 0; i < flat.block->output_count(); ++i) local.outputs.push_back(flat.block->output_port(i).name);
+    flat.sources.assign(flat.block->input_count(), {-1, -1});
+    flat.output_sizes.assign(flat.block->output_count(), Size{});
+    local.kind = Kind::Real;
+    local.flat = static_cast<int>(flat_.blocks.size());
+    flat_.blocks.push_back(std::move(flat));
+  }
+
+  static std::string port_name_of(const BlockModel& b) {
+    if (b.params.is_object() && b.params.contains("port") && b.params["port"].is_string())
+      return b.params["port"].get<std::string>();
+    return b.name;
+  }
+  static std::string port_name(const Instance& inst, const std::string& block) {
+    return port_name_of(*inst.blocks.at(block).model);
+  }
+
+  static void check_param_names(const BlockInfo& info, const BlockModel& b, const DiagramModel& model,
+                                const std::string& path) {
+    if (b.params.is_null()) return;
+    Where w = block_where(model, b, path);
+    if (!b.params.is_object()) throw Error("'params' must be an object of name: value", w);
+    for (const auto& [name, value] : b.params.items()) {
+      Where pw = model.where(b.pointer + "/params/" + name);
+      pw.block = path;
+      pw.type = b.type;
+      pw.parameter = name;
+      if (!info.find_param(name))
+        throw Error("unknown parameter '" + name + "' for " + info.type, pw, did_you_mean(name, info.param_names()));
+      if (name == "port" && !value.is_string()) throw Error("expected the port's name, a string", pw);
+    }
+  }
+
+  void apply_overrides(Instance& inst) {
+    for (const auto& [name, value] : options_.overrides) {
+      Where w;
+      w.field = "--set " + name;
+      if (!inst.scope->contains(name))
+        throw Error("--set names an unknown parameter '" + name + "'", w,
+                    inst.scope->names().empty() ? "the diagram declares no parameters"
+                                                : did_you_mean(name, inst.scope->names()));
+      inst.scope->override_value(name, inst.scope->evaluate(value, w), w);
+    }
+  }
+
+  void pass_down(Instance& inst, const Json& passed) {
+    const auto& [parent_model, block_path] = pass_origin_;
+    for (const auto& [name, value] : passed["values"].items()) {
+      Where w = parent_model->where(passed["pointer"].get<std::string>() + "/" + name);
+      w.block = block_path;
+      w.type = "Subsystem";
+      w.parameter = "parameters." + name;
+      if (!inst.scope->contains(name))
+        throw Error("the subsystem's diagram declares no parameter '" + name + "'", w,
+                    inst.scope->names().empty() ? "declare it in the subsystem's \"parameters\""
+                                                : did_you_mean(name, inst.scope->names()));
+      inst.scope->override_value(name, value, w);
+    }
+  }
+
+  RobotRef find_robot(int index, const std::string& name) const {
+    std::vector<std::string> visible;
+    for (int i = index; i >= 0; i = instances_[i].parent) {
+      for (const auto& r : instances_[i].model->robots) {
+        if (r.name == name) return r.ref;
+        visible.push_back(r.name);
+      }
+    }
+    throw Error("unknown robot '" + name + "'", {},
+                visible.empty() ? "the diagram defines no robots: add \"robots\": {\"" + name + "\": \"robots/" + name + ".json\"}"
+                                : did_you_mean(name, visible));
+  }
+
+  // ---- links -----------------------------------------------------------------------------
+
+  // The position of the port a link end names among the block's inputs or outputs: by name, by
+  // 1-based number, or the only one when the end names none.
+  int resolve_port(const Instance& inst, const PortRef& ref, bool input) {
+    const Local& local = inst.blocks.at(ref.block);
+    const std::vector<std::string>& names = input ? local.inputs : local.outputs;
+    const std::string side = input ? "input" : "output";
+    Where w = inst.model->where(ref.pointer);
+    w.block = local.path;
+    w.type = local.model->type;
+    if (ref.port.empty()) {
+      if (names.size() == 1) return 0;
+      if (names.empty()) throw Error("block has no " + side + "s, so \"" + ref.text + "\" cannot be a link's " + (input ? "'to'" : "'from'"), w);
+      throw Error("block has " + std::to_string(names.size()) + " " + side + "s; name one in \"" + ref.text + "\"", w,
+                  "write one of: " + join([&] {
+                    std::vector<std::string> full;
+                    for (const auto& n : names) full.push_back(ref.block + "." + n);
+                    return full;
+                  }()));
+    }
+    if (const int found = find_port(names, ref.port); found >= 0) return found;
+    if (std::all_of(ref.port.begin(), ref.port.end(), ::isdigit)) {
+      const long n = ref.port.size() > 9 ? -1 : std::stol(ref.port);
+      if (n >= 1 && n <= static_cast<long>(names.size())) return static_cast<int>(n - 1);
+      w.port = ref.port;
+      throw Error("no " + side + " number " + ref.port + " (the block has " + std::to_string(names.size()) + ")", w);
+    }
+    w.port = ref.port;
+    throw Error("unknown " + side + " port '" + ref.port + "'", w,
+                names.empty() ? "the block has no " + side + "s" : did_you_mean(ref.port, names));
+  }
+
+  // A block with many ports (a Mux of hundreds of inputs) gets an index, so that linking each
+  // of them stays constant time; a few are searched in place.
+  int find_port(const std::vector<std::string>& names, const std::string& port) {
+    if (names.size() <= 16) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == port) return static_cast<int>(i);
+      return -1;
+    }
+    auto& index = port_index_[&names];
+    if (index.empty())
+      for (std::size_t i = 0; i < names.size(); ++i) index.emplace(names[i], static_cast<int>(i));
+    const auto it = index.find(port);
+    return it == index.end() ? -1 : it->second;
+  }
+
+  void add_link(int index, const LinkModel& link) {
+    Instance& inst = instances_[index];
+    const int from_port = resolve_port(inst, link.from, false);
+    for (const PortRef& to : link.to) {
+      const int to_port = resolve_port(inst, to, true);
+      const auto key = std::make_pair(to.block, to_port);
+      Where w = inst.model->where(to.pointer);
+      if (auto it = inst.feeds.find(key); it != inst.feeds.end()) {
+        const Local& local = inst.blocks.at(to.block);
+        w.block = local.path;
+        w.type = local.model->type;
+        w.port = local.inputs[to_port];
+        throw Error("input has two sources: '" + it->second.block + "' (line " + std::to_string(it->second.where.line) +
+                        ") and '" + link.from.text + "'",
+                    w, "an input has exactly one source; an output may feed many inputs");
+      }
+      inst.feeds[key] = Feed{link.from.block, from_port, w};
+    }
+  }
+
+  // The real block output that drives (instance, block, output port), through subsystem ports.
+  std::pair<int, int> driver(int index, const std::string& block, int port, int depth = 0) const {
+    if (depth > 1000) throw Error("subsystem ports form a cycle");
+    const Instance& inst = instances_[index];
+    const Local& local = inst.blocks.at(block);
+    switch (local.kind) {
+      case Kind::Real:
+        return {local.flat, port};
+      case Kind::Subsystem: {
+        const Instance& child = instances_[local.child];
+        const std::string& outport = child.outports[port];
+        auto it = child.feeds.find({outport, 0});
+        if (it == child.feeds.end()) {
+          Where w = child.blocks.at(outport).where;
+          throw Error("the Outport is not connected inside the subsystem", w);
+        }
+        return driver(local.child, it->second.block, it->second.port, depth + 1);
+      }
+      case Kind::Inport: {
+        const Instance& parent = instances_[inst.parent];
+        auto it = parent.feeds.find({inst.name_in_parent, local.port_number});
+        if (it == parent.feeds.end()) {
+          Where w = parent.blocks.at(inst.name_in_parent).where;
+          w.port = port_name(inst, block);
+          throw Error("input is not connected", w, "connect it with a link {\"from\": ..., \"to\": \"" +
+                                                       inst.name_in_parent + "." + port_name(inst, block) + "\"}");
+        }
+        return driver(inst.parent, it->second.block, it->second.port, depth + 1);
+      }
+      case Kind::Outport:
+        break;
+    }
+    throw Error("an Outport has no output inside its diagram", local.where);
+  }
+
+  void connect(int index) {
+    const Instance& inst = instances_[index];
+    for (const BlockModel& b : inst.model->blocks) {
+      const Local& local = inst.blocks.at(b.name);
+      for (std::size_t i = 0; i < local.inputs.size(); ++i) {
+        auto it = inst.feeds.find({b.name, static_cast<int>(i)});
+        if (it == inst.feeds.end()) {
+          Where w = local.where;
+          w.port = local.inputs[i];
+          throw Error("input is not connected", w,
+                      "connect it with a link {\"from\": ..., \"to\": \"" + b.name + "." + local.inputs[i] + "\"}");
+        }
+        if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, it->second.block, it->second.port);
+      }
+    }
+  }
+
+  const Registry& registry_;
+  const CompileOptions& options_;
+  const double dt_;
+  FlatDiagram flat_;
+  std::deque<Instance> instances_;
+  std::pair<const DiagramModel*, std::string> pass_origin_;
+  std::map<const std::vector<std::string>*, std::unordered_map<std::string, int>> port_index_;
+};
+
+}  // namespace
+
+FlatDiagram flatten(const DiagramModel& model, const Registry& registry, const CompileOptions& options, double dt) {
+  return Flattener(registry, options, dt).run(model);
+}
+
+}  // namespace blockrun
