@@ -1,18 +1,13 @@
 #include "blocks/discrete/discrete_integrator.hpp"
 
+#include "blocks/limits.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <limits>
 
 namespace blockrun::blocks {
 
-namespace {
-// `value` as a matrix of `size`: a scalar is expanded, anything else must have that size.
-Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size) {
-  if (value.size() == 1) return Eigen::MatrixXd::Constant(size.rows, size.cols, value(0, 0));
-  return value;
-}
-}  // namespace
 
 BlockInfo DiscreteIntegrator::info() {
   return BlockInfo("DiscreteIntegrator", "discrete",
@@ -27,14 +22,8 @@ BlockInfo DiscreteIntegrator::info() {
       .param(ParamSpec::matrix("gain", 1, "the gain K: a scalar, or one per element of the output"))
       .param(ParamSpec::choice("method", {"forward_euler", "backward_euler", "trapezoidal"}, "forward_euler",
                                "the integration rule"))
-      .param(ParamSpec::matrix("lower", nullptr, "the lower limit of the state and output: a scalar, or one per "
-                                                 "element (\"-inf\": none); no limit if left out")
-                 .may_be_absent()
-                 .limit())
-      .param(ParamSpec::matrix("upper", nullptr, "the upper limit of the state and output: a scalar, or one per "
-                                                 "element (\"inf\": none); no limit if left out")
-                 .may_be_absent()
-                 .limit())
+      .param(Limits::lower_spec("the state and output"))
+      .param(Limits::upper_spec("the state and output"))
       .input("in", "u: the rate, the output's size (direct feedthrough except with forward_euler)")
       .output("out", "y: the integral");
 }
@@ -45,40 +34,12 @@ DiscreteIntegrator::DiscreteIntegrator(const Params& params)
   method_ = m == "backward_euler" ? Method::BackwardEuler : m == "trapezoidal" ? Method::Trapezoidal : Method::ForwardEuler;
   if (initial_.size() == 0) throw params.error("initial", "is empty", "give a number, or one number per element");
   if (gain_.size() == 0) throw params.error("gain", "is empty", "give a number, or one number per element");
-  const double inf = std::numeric_limits<double>::infinity();
-  limited_ = params.given("lower") || params.given("upper");
-  lower_ = params.given("lower") ? params.matrix("lower") : Eigen::MatrixXd::Constant(1, 1, -inf);
-  upper_ = params.given("upper") ? params.matrix("upper") : Eigen::MatrixXd::Constant(1, 1, inf);
-  if (lower_.size() == 0) throw params.error("lower", "is empty", "give a number, or one number per element");
-  if (upper_.size() == 0) throw params.error("upper", "is empty", "give a number, or one number per element");
-
+  const Limits limits = Limits::read(params);
+  limited_ = limits.given;
+  lower_ = limits.lower;
+  upper_ = limits.upper;
   // Every non-scalar among initial, gain, lower, upper must have one size.
-  const char* sized = initial_.size() > 1 ? "initial" : nullptr;
-  Size size = Size::of(initial_);
-  for (auto [name, value] : {std::pair<const char*, const Eigen::MatrixXd*>{"gain", &gain_}, {"lower", &lower_},
-                             {"upper", &upper_}}) {
-    if (value->size() == 1) continue;
-    if (sized && Size::of(*value) != size)
-      throw params.error(name, "is " + Size::of(*value).str() + " but '" + sized + "' is " + size.str(),
-                         "give a scalar, which applies to every element, or one value per element");
-    if (!sized) sized = name, size = Size::of(*value);
-  }
-  for (Eigen::Index i = 0; i < lower_.size(); ++i)
-    if (lower_(i) == inf)
-      throw params.error("lower", "is +inf, which would hold everything at +inf", "no lower limit is \"-inf\", or leave 'lower' out");
-  for (Eigen::Index i = 0; i < upper_.size(); ++i)
-    if (upper_(i) == -inf)
-      throw params.error("upper", "is -inf, which would hold everything at -inf", "no upper limit is \"inf\", or leave 'upper' out");
-  if (lower_.size() == 1 || upper_.size() == 1 || lower_.size() == upper_.size()) {
-    const Size common = lower_.size() > 1 ? Size::of(lower_) : Size::of(upper_);
-    const Eigen::MatrixXd lo = expanded(lower_, common), hi = expanded(upper_, common);
-    for (Eigen::Index i = 0; i < lo.size(); ++i)
-      if (lo(i) > hi(i))
-        throw params.error("lower",
-                           "is greater than 'upper' (element " + std::to_string(i + 1) + ": " + number_text(lo(i)) +
-                               " > " + number_text(hi(i)) + ")",
-                           "lower and upper may have been swapped");
-  }
+  common_size(params, {{"initial", &initial_}, {"gain", &gain_}, {"lower", &lower_}, {"upper", &upper_}});
   add_input("in", /*feedthrough=*/method_ != Method::ForwardEuler);
   add_output("out");
   declare_state();
@@ -92,6 +53,7 @@ void DiscreteIntegrator::infer_sizes(SizeContext& sizes) {
   for (const Eigen::MatrixXd* m : {&gain_, &lower_, &upper_})
     if (!known && m->size() > 1) size = Size::of(*m), known = true;
   if (known) sizes.set_output(0, size);
+  if (!sizes.input_known(0)) return;  // asked early, around a loop: asked again with the input
   const Size u = sizes.input(0);
   if (!known) {
     sizes.set_output(0, u);

@@ -1,0 +1,34 @@
+// Lower / upper limits of a state (DiscreteIntegrator, Integrator): each a scalar or one value
+// per element, "-inf" / "inf" for none, left out for none. One reading and one set of checks
+// for every block that takes them.
+#pragma once
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <utility>
+
+#include "engine/params.hpp"
+#include "engine/signal.hpp"
+
+namespace blockrun::blocks {
+
+struct Limits {
+  Eigen::MatrixXd lower, upper;  // as given; -inf / inf where absent
+  bool given = false;            // either was given
+
+  // Reads `lower` and `upper`; refuses an empty one, a lower limit of +inf, an upper limit of
+  // -inf, and lower > upper in any element (naming it).
+  static Limits read(const Params& params);
+  static ParamSpec lower_spec(const std::string& what);
+  static ParamSpec upper_spec(const std::string& what);
+};
+
+// `value` as a matrix of `size`: a scalar is expanded, anything else must have that size already.
+Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size);
+
+// Every non-scalar among the named parameter values must have one size; returns it and the name
+// that set it (nullptr when all are scalars). Refuses, at the parameter, one of another size.
+std::pair<Size, const char*> common_size(const Params& params,
+                                         std::initializer_list<std::pair<const char*, const Eigen::MatrixXd*>> named);
+
+}  // namespace blockrun::blocks
