@@ -22,7 +22,7 @@ BlockInfo ToWorkspace::info() {
 
 ToWorkspace::ToWorkspace(const Params& params) : Block(params), decimation_(params.integer("decimation")) {
   name_ = params.block().substr(params.block().rfind('/') + 1);
-  if (params.has("labels")) labels_ = params.strings("labels");
+  if (params.has("labels")) given_labels_ = params.strings("labels");
   if (decimation_ < 1) throw params.error("decimation", "must be >= 1, found " + std::to_string(decimation_));
   add_input("in", true);
   declare_sink();
@@ -42,11 +42,14 @@ std::vector<std::string> ToWorkspace::default_labels(const std::string& name, Si
 
 void ToWorkspace::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
-  if (labels_.empty()) {
+  // Asked again with another size (a loop's assumption revised), it starts from the labels given.
+  if (given_labels_.empty()) {
     labels_ = default_labels(name_, u);
-  } else if (static_cast<int>(labels_.size()) != u.count()) {
+  } else if (static_cast<int>(given_labels_.size()) != u.count()) {
     throw sizes.input_error(0, "is " + u.str() + " (" + std::to_string(u.count()) + " values) but 'labels' names " +
-                                   std::to_string(labels_.size()) + " columns");
+                                   std::to_string(given_labels_.size()) + " columns");
+  } else {
+    labels_ = given_labels_;
   }
   row_.assign(u.count(), 0.0);
 }

@@ -32,7 +32,8 @@ class ToWorkspace : public Block {
 
  private:
   std::string name_;
-  std::vector<std::string> labels_;
+  std::vector<std::string> given_labels_;  // the 'labels' parameter, if any
+  std::vector<std::string> labels_;        // the log's: given, or the defaults for the input's size
   long decimation_;
   long to_skip_ = 0;  // hits left before the next recorded one (decimation)
   Log* log_ = nullptr;
