@@ -21,6 +21,10 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(muparser REQUIRED)
+# The variable-step solvers (ode45: ARKODE's Dormand-Prince; cvode: CVODE's BDF), Debian's libsundials-dev.
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+set(BLOCKRUN_SUNDIALS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+    SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
 include(GNUInstallDirs)
 
@@ -52,7 +56,7 @@ function(blockrun_library target)
 endfunction()
 
 # The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
-blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser)
+blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS})
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
 blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
 # The block library, a folder per family.

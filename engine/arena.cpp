@@ -21,7 +21,6 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
   program.arena_.assign(total, 0.0);
   double* arena = program.arena_.data();
 
-  program.blocks_.reserve(order.size());
   for (int b : order) {
     FlatBlock& f = blocks[b];
     for (int o = 0; o < f.block->output_count(); ++o)
@@ -30,7 +29,25 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
       const auto [src, port] = f.sources[i];
       BlockAccess::bind_input(*f.block, i, arena + offsets[src][port], blocks[src].output_sizes[port]);
     }
+  }
+  // Continuous state, once the blocks know their sizes: one slice each, in execution order.
+  std::size_t states = 0;
+  for (const FlatBlock& f : blocks) states += static_cast<std::size_t>(f.block->continuous_state_size());
+  program.continuous_state_.assign(states, 0.0);
+  program.state_derivatives_.assign(states, 0.0);
+  int state_offset = 0;
+
+  program.blocks_.reserve(order.size());
+  for (int b : order) {
+    FlatBlock& f = blocks[b];
+    const int n = f.block->continuous_state_size();
+    BlockAccess::bind_continuous_state(*f.block, program.continuous_state_.data() + state_offset,
+                                       program.state_derivatives_.data() + state_offset, n);
     ProgramBlock pb;
+    pb.continuous_rate = f.continuous_rate;
+    pb.state_offset = state_offset;
+    pb.state_size = n;
+    state_offset += n;
     pb.path = std::move(f.path);
     pb.type = std::move(f.type);
     pb.where = std::move(f.where);

@@ -17,7 +17,8 @@ namespace blockrun {
 
 class LogBook;
 
-// The step being run: k counts from 0 at t_start, t = t_start + k*dt.
+// The step being run: k counts from 0 at t_start, t = t_start + k*dt. Inside an integration
+// (phase 4, continuous time) t is the solver's time tau in [t_k, t_{k+1}].
 struct Step {
   long k = 0;
   double t = 0;
@@ -99,6 +100,13 @@ class Block {
   virtual void record(const Step&) {}
   // Phase 3 (blocks with state): x_{k+1} from x_k and the inputs at k.
   virtual void update(const Step&) {}
+  // Continuous state (spec 3.1, docs/diagram-format.md): a block that declared it says its size
+  // once sizes are known, sets x_0 in `initialize`, and writes x' = f(t, x, u) into
+  // state_derivative() in `derivatives` (phase 4, at the solver's times).
+  virtual int continuous_state_size() const { return 0; }
+  virtual void derivatives(const Step&) {}
+  // After each step of the solver: puts the state back inside its limits; true if it moved.
+  virtual bool project_state() { return false; }
   // Before the run: open logs, allocate what the run needs.
   virtual void start(RunSetup&) {}
   // After the run, whether it completed or failed midway.
@@ -110,6 +118,8 @@ class Block {
   const PortDecl& output_port(int i) const { return outputs_[i].decl; }
   bool has_state() const { return has_state_; }
   bool is_sink() const { return is_sink_; }
+  bool has_continuous_state() const { return has_continuous_state_; }
+  bool is_piecewise_constant() const { return piecewise_constant_; }
   const std::string& path() const { return path_; }
   const std::string& type() const { return type_; }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
@@ -124,6 +134,10 @@ class Block {
   void set_feedthrough(int input, bool feedthrough) { inputs_[input].decl.feedthrough = feedthrough; }
   void declare_state() { has_state_ = true; }
   void declare_sink() { is_sink_ = true; }
+  void declare_continuous_state() { has_continuous_state_ = true; }
+  // Outputs that change only at grid times (Step, a zero-order-hold FromWorkspace): inside an
+  // integration they hold their value at t_k, so no discontinuity falls inside a solver's step.
+  void declare_piecewise_constant() { piecewise_constant_ = true; }
 
   // The signals, valid from `initialize` on.
   ConstSignal in(int i) const {
@@ -141,6 +155,10 @@ class Block {
   // is); a 1x1 beside them is expanded. Refuses an input of another size, naming it, the first
   // larger input and both sources, with `hint`.
   Size elementwise_size(const SizeContext& sizes, const std::string& hint) const;
+  // The continuous state x and its derivative x', valid from `initialize` on.
+  Eigen::Map<Eigen::VectorXd> continuous_state() { return {continuous_.x, continuous_.size}; }
+  Eigen::Map<const Eigen::VectorXd> continuous_state() const { return {continuous_.x, continuous_.size}; }
+  Eigen::Map<Eigen::VectorXd> state_derivative() { return {continuous_.dx, continuous_.size}; }
   // False when nothing reads output i: the block may skip computing it.
   bool output_used(int i) const { return outputs_[i].used; }
 
@@ -163,10 +181,18 @@ class Block {
     Buffer buffer;
     bool used = false;
   };
+  struct ContinuousState {
+    double* x = nullptr;
+    double* dx = nullptr;
+    int size = 0;
+  };
   std::vector<InputPort> inputs_;
   std::vector<OutputPort> outputs_;
+  ContinuousState continuous_;
   bool has_state_ = false;
   bool is_sink_ = false;
+  bool has_continuous_state_ = false;
+  bool piecewise_constant_ = false;
   std::string path_;
   std::string type_;
   double period_ = 0;
@@ -180,6 +206,9 @@ struct BlockAccess {
     b.outputs_[i].used = used;
   }
   static void set_period(Block& b, double period) { b.period_ = period; }
+  static void bind_continuous_state(Block& b, double* x, double* dx, int size) { b.continuous_ = {x, dx, size}; }
+  static const double* output_data(const Block& b, int i) { return b.outputs_[i].buffer.data; }
+  static int output_elements(const Block& b, int i) { return b.outputs_[i].buffer.rows * b.outputs_[i].buffer.cols; }
 };
 
 }  // namespace blockrun

@@ -4,6 +4,7 @@
 #include "engine/arena.hpp"
 #include "engine/flatten.hpp"
 #include "engine/program.hpp"
+#include "engine/rates.hpp"
 #include "engine/sizes.hpp"
 #include "engine/sort.hpp"
 
@@ -26,6 +27,7 @@ Program compile(const DiagramModel& model, const Registry& registry, const Compi
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
   const std::vector<int> order = sort_by_feedthrough(diagram);  // loops first: they also leave sizes undecidable
   infer_sizes(diagram);
+  assign_rates(diagram, sim, program);
   allocate(diagram, order, program);
   return program;
 }

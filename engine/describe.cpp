@@ -1,4 +1,5 @@
 #include "engine/describe.hpp"
+#include "engine/solvers/solver.hpp"
 
 #include <map>
 #include <sstream>
@@ -162,7 +163,18 @@ Json diagram_schema(const Registry& registry) {
                                   {"properties",
                                    {{"dt", {{"$ref", "#/definitions/number"}, {"description", "the base step in seconds (> 0)"}}},
                                     {"t_final", {{"$ref", "#/definitions/number"}, {"description", "the end time (>= t_start)"}}},
-                                    {"t_start", {{"$ref", "#/definitions/number"}, {"default", 0}}}}}};
+                                    {"t_start", {{"$ref", "#/definitions/number"}, {"default", 0}}},
+                                    {"solver", {{"enum", solver_names()},
+                                                {"default", "auto"},
+                                                {"description", "how continuous states are integrated: auto (ode45 with "
+                                                                "continuous state, else discrete), discrete, ode1, ode2, "
+                                                                "ode4 (fixed step dt), ode45, cvode (variable step)"}}},
+                                    {"rtol", {{"$ref", "#/definitions/number"},
+                                              {"description", "ode45 and cvode: relative tolerance (default 1e-6)"}}},
+                                    {"atol", {{"$ref", "#/definitions/number"},
+                                              {"description", "ode45 and cvode: absolute tolerance (default 1e-8)"}}},
+                                    {"max_step", {{"$ref", "#/definitions/number"},
+                                                  {"description", "ode45 and cvode: the largest internal step (default dt)"}}}}}};
   definitions["number"] = number;
   definitions["vector"] = vector;
   definitions["matrix"] = matrix;

@@ -3,6 +3,7 @@
 //                             sample times in whole steps (sample_time.cpp), links resolved to
 //                             each input's source block and port;
 //   sort (sort.cpp)           the execution order by direct feedthrough, algebraic loops refused;
+//   rates (rates.cpp)         the solver, and which blocks are continuous-rate (spec 3.1);
 //   sizes (sizes.cpp)         every output's size, driven by the graph;
 //   allocate (arena.cpp)      one arena for every signal, inputs bound to their sources, the
 //                             Program assembled in execution order.
@@ -30,6 +31,8 @@ struct FlatBlock {
   std::string type;
   Where where;
   SampleTime sample;
+  bool sample_given = false;     // a sample_time of its own or from an enclosing Subsystem
+  bool continuous_rate = false;  // set by the rates pass
   std::vector<std::pair<int, int>> sources;  // per input: (flat block, its output port)
   std::vector<Size> output_sizes;            // set by the sizes pass
 };

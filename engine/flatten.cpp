@@ -196,6 +196,7 @@ class Flattener {
     flat.type = b.type;
     flat.where = where;
     flat.sample = sample.value_or(SampleTime{});
+    flat.sample_given = sample.has_value();
     BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
     for (int i = 0; i < flat.block->input_count(); ++i) local.inputs.push_back(flat.block->input_port(i).name);
     for (int i = 0; i < flat.block->output_count(); ++i) local.outputs.push_back(flat.block->output_port(i).name);

@@ -1,10 +1,12 @@
 #include "engine/model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 
 #include "engine/expression.hpp"
+#include "engine/solvers/solver.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,7 +38,7 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
                                            "parameters", "robots", "blocks", "links"};
-const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start"};
+const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "solver", "rtol", "atol", "max_step"};
 const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
 const std::vector<std::string> kLinkKeys = {"from", "to"};
 
@@ -157,6 +159,26 @@ class Loader {
     s.dt = time_value(d, sim, "dt");
     s.t_final = time_value(d, sim, "t_final");
     if (sim.contains("t_start")) s.t_start = time_value(d, sim, "t_start");
+    s.solver_where = d.where(sim.contains("solver") ? "/simulation/solver" : "/simulation");
+    if (sim.contains("solver")) {
+      s.solver = text(d, sim, "solver", "/simulation");
+      if (std::find(solver_names().begin(), solver_names().end(), s.solver) == solver_names().end())
+        throw Error("unknown solver '" + s.solver + "'", s.solver_where, did_you_mean(s.solver, solver_names()));
+    }
+    for (const char* key : {"rtol", "atol", "max_step"}) {
+      if (!sim.contains(key)) continue;
+      const double v = time_value(d, sim, key);
+      if (!(v > 0) || !std::isfinite(v))
+        throw Error(std::string("simulation.") + key + " must be a number > 0, found " + sim[key].dump(),
+                    d.where(std::string("/simulation/") + key));
+      (std::string(key) == "rtol" ? s.rtol : std::string(key) == "atol" ? s.atol : s.max_step) = v;
+      if (s.tolerance_where.file.empty()) s.tolerance_where = d.where(std::string("/simulation/") + key);
+      if (s.solver == "discrete" || is_fixed_step(s.solver))
+        throw Error(std::string("simulation.") + key + " has no use with the solver '" + s.solver + "'",
+                    d.where(std::string("/simulation/") + key),
+                    "only the variable-step solvers (ode45, cvode) take rtol, atol and max_step; remove it, or "
+                    "choose one of them");
+    }
     if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
     if (s.t_final < 0)
       throw Error("simulation.t_final must be >= 0, found " + sim["t_final"].dump(), d.where("/simulation/t_final"));

@@ -43,6 +43,9 @@ struct SimulationModel {
   double dt = 0;
   double t_final = 0;
   double t_start = 0;
+  std::string solver = "auto";    // spec 3.1: auto, discrete, ode1, ode2, ode4, ode45, cvode
+  std::optional<double> rtol, atol, max_step;  // as written (only the variable-step solvers take them)
+  Where solver_where, tolerance_where;         // where they are written, for later refusals
 };
 
 struct RobotModel {

@@ -11,6 +11,7 @@
 #include "engine/block.hpp"
 #include "engine/model.hpp"
 #include "engine/registry.hpp"
+#include "engine/solvers/solver.hpp"
 
 namespace blockrun {
 
@@ -31,6 +32,9 @@ struct ProgramBlock {
   Where where;              // where the block is written
   long period_steps = 1;    // p = period / dt
   long offset_steps = 0;    // o = offset / dt
+  bool continuous_rate = false;  // recomputed at the solver's times (spec 3.1)
+  int state_offset = 0;     // its continuous state in Program::continuous_state()
+  int state_size = 0;
   // For each input: the source block (index into Program::blocks) and its output port.
   std::vector<std::pair<int, int>> sources;
 };
@@ -46,6 +50,11 @@ class Program {
   const std::vector<ProgramBlock>& blocks() const { return blocks_; }
   std::vector<ProgramBlock>& blocks() { return blocks_; }
   std::vector<double>& arena() { return arena_; }
+  // The solver ("discrete" when the diagram has no continuous state) and its tolerances.
+  const SolverOptions& solver() const { return solver_; }
+  // Every continuous state, block after block, and the derivatives beside it.
+  std::vector<double>& continuous_state() { return continuous_state_; }
+  std::vector<double>& state_derivatives() { return state_derivatives_; }
   const std::string& name() const { return name_; }
   const std::string& file() const { return file_; }
 
@@ -56,12 +65,15 @@ class Program {
  private:
   friend Program compile(const DiagramModel&, const Registry&, const CompileOptions&);
   friend void allocate(FlatDiagram&, const std::vector<int>&, Program&);
+  friend void assign_rates(FlatDiagram&, const SimulationModel&, Program&);
   std::string name_;
   std::string file_;
   double dt_ = 0, t_start_ = 0, t_final_ = 0;
   long steps_ = 0;
   std::vector<ProgramBlock> blocks_;
   std::vector<double> arena_;  // every output's values
+  std::vector<double> continuous_state_, state_derivatives_;
+  SolverOptions solver_;
 };
 
 // Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -26,11 +27,13 @@ struct RunResult {
   double seconds = 0;   // wall time of the step loop
   std::vector<std::filesystem::path> files;  // what the sinks wrote
   std::optional<Error> failure;              // why the run stopped midway
+  long derivative_evaluations = 0;           // continuous time: how often the solver asked for x'
 };
 
 class Simulator {
  public:
   explicit Simulator(Program program);
+  ~Simulator();
 
   // Runs from t_start to t_final. A failure midway stops the run, still writes the logs up to
   // the failing step, and is returned in RunResult::failure (not thrown).
@@ -51,6 +54,7 @@ class Simulator {
   void prepare(const RunOptions& options);
   void finish(RunResult& result, long last_step, const RunOptions& options);
   void loop(long& k);
+  class ContinuousPart;  // the continuous blocks as the solver's OdeSystem (phase 4)
 
   Program program_;
   LogBook logs_;
@@ -60,6 +64,8 @@ class Simulator {
   std::vector<int> stateful_;
   bool all_base_rate_ = true;
   const Node* current_ = nullptr;
+  long logged_through_ = -1;  // the last step whose phases 1 and 2 ran
+  std::unique_ptr<ContinuousPart> continuous_;
   std::function<void(long, long)> progress_;
 };
 

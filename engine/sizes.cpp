@@ -80,10 +80,13 @@ class SizeInference {
 
   int slot(int block, int port) const { return first_slot_[block] + port; }
 
-  // A block that can cut a loop: it has state and none of its inputs feeds through.
+  static bool has_state(const Block& block) { return block.has_state() || block.has_continuous_state(); }
+
+  // A block that can cut a loop: it has state (discrete or continuous) and none of its inputs
+  // feeds through.
   bool cuts_loops(int b) const {
     const Block& block = *blocks_[b].block;
-    if (!block.has_state()) return false;
+    if (!has_state(block)) return false;
     for (int i = 0; i < block.input_count(); ++i)
       if (block.input_port(i).feedthrough) return false;
     return true;
@@ -159,7 +162,7 @@ class SizeInference {
       if (!asked_early) {  // once: the waiting blocks with state that know their sizes without their inputs
         asked_early = true;
         for (int b = 0; b < n; ++b)
-          if (!done_[b] && unknown_inputs_[b] > 0 && blocks_[b].block->has_state()) ask(b, true);
+          if (!done_[b] && unknown_inputs_[b] > 0 && has_state(*blocks_[b].block)) ask(b, true);
         if (head < ready_.size()) continue;
       }
       while (next_candidate < candidates_.size() && !assume(candidates_[next_candidate])) ++next_candidate;

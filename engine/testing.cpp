@@ -100,6 +100,10 @@ BlockHarness::BlockHarness(const Registry& registry, const std::string& type, co
     outputs_.emplace_back(Eigen::MatrixXd::Zero(output_sizes_[i].rows, output_sizes_[i].cols));
     BlockAccess::bind_output(*block_, i, outputs_.back().data(), output_sizes_[i], true);
   }
+  const int states = block_->continuous_state_size();
+  state_ = Eigen::VectorXd::Zero(states);
+  derivative_ = Eigen::VectorXd::Zero(states);
+  BlockAccess::bind_continuous_state(*block_, state_.data(), derivative_.data(), states);
   block_->initialize();
 }
 
@@ -129,5 +133,16 @@ Eigen::MatrixXd BlockHarness::step() {
 }
 
 Eigen::MatrixXd BlockHarness::out(int i) const { return outputs_.at(i); }
+
+Eigen::VectorXd BlockHarness::derivatives(double t) {
+  block_->derivatives({k_, t});
+  return derivative_;
+}
+
+void BlockHarness::set_state(const Eigen::VectorXd& x) {
+  if (x.size() != state_.size())
+    throw Error("harness state has " + std::to_string(state_.size()) + " elements, given " + std::to_string(x.size()));
+  state_ = x;
+}
 
 }  // namespace blockrun

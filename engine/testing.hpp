@@ -40,6 +40,10 @@ class BlockHarness {
   // Phases 1, 2 and 3, then the next step; returns output 0 as phase 1 computed it.
   Eigen::MatrixXd step();
   Eigen::MatrixXd out(int i = 0) const;
+  // Continuous state (a block that declared it): x, set by hand or by initialize; x' at time t.
+  const Eigen::VectorXd& state() const { return state_; }
+  void set_state(const Eigen::VectorXd& x);
+  Eigen::VectorXd derivatives(double t = 0);
   Size output_size(int i = 0) const { return output_sizes_[i]; }
   long k() const { return k_; }
   Block& block() { return *block_; }
@@ -50,6 +54,7 @@ class BlockHarness {
   std::vector<Eigen::MatrixXd> inputs_;
   std::vector<Eigen::MatrixXd> outputs_;
   std::vector<Size> output_sizes_;
+  Eigen::VectorXd state_, derivative_;
   long k_ = 0;
   double dt_ = 1.0;
 };

@@ -1,0 +1,50 @@
+// Solvers for continuous state (spec section 3.1). A solver sees only an OdeSystem: a vector x
+// (the engine's continuous-state arena) and a function that fills x' for a time and a trial x.
+// It never knows a block. Everything a solver allocates, it allocates in `reset`; `advance`
+// allocates nothing.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace blockrun {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int size() const = 0;
+  // The state at the solver's current time, which `advance` leaves at its end time.
+  virtual double* state() = 0;
+  // x' = f(t, x) into xdot (both of size()). May throw Error (a run failure).
+  virtual void derivatives(double t, const double* x, double* xdot) = 0;
+};
+
+struct SolverOptions {
+  std::string name;   // ode1, ode2, ode4, ode45, cvode
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0;  // 0: none beyond the grid interval
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  // Before the run: the system, its size, the start time; x is already x_0.
+  virtual void reset(OdeSystem& system, double t0) = 0;
+  // Integrates the state from t to t_next (the next grid time), landing on t_next exactly.
+  // `inputs_changed`: the held (discrete) inputs of the continuous part, or the state itself
+  // (clamped into limits), changed at t: a solver that carries history (steps, stages) restarts
+  // there instead of carrying it across the jump.
+  virtual void advance(double t, double t_next, bool inputs_changed) = 0;
+  // Work done, for the run's summary and benchmarks.
+  virtual long evaluations() const = 0;
+};
+
+// The names a diagram may give `simulation.solver`.
+const std::vector<std::string>& solver_names();
+bool is_fixed_step(const std::string& name);  // ode1, ode2, ode4
+std::unique_ptr<Solver> make_solver(const SolverOptions& options);
+
+}  // namespace blockrun

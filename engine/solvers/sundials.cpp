@@ -1,0 +1,166 @@
+#include "engine/solvers/sundials.hpp"
+
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "engine/error.hpp"
+
+namespace blockrun {
+
+struct SundialsCallback {
+  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* self) {
+    return static_cast<SundialsSolver*>(self)->evaluate(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  }
+
+  // CVODE's dense difference-quotient Jacobian (cvLsDenseDQJac), column by column with the
+  // same increments, but in the temporaries CVODE hands over: its own allocates a vector header
+  // on every call, and the step loop allocates nothing.
+  static int jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* self, N_Vector tmp1, N_Vector tmp2,
+                      N_Vector tmp3) {
+    auto* solver = static_cast<SundialsSolver*>(self);
+    const sunindextype n = N_VGetLength(y);
+    realtype h = 0;
+    CVodeGetCurrentStep(solver->memory_, &h);
+    CVodeGetErrWeights(solver->memory_, tmp3);
+    const double uround = std::numeric_limits<double>::epsilon(), srur = std::sqrt(uround);
+    const double fnorm = N_VWrmsNorm(fy, tmp3);
+    const double min_inc = fnorm != 0 ? 1000 * std::abs(h) * uround * static_cast<double>(n) * fnorm : 1.0;
+    const double* yd = N_VGetArrayPointer(y);
+    const double* f0 = N_VGetArrayPointer(fy);
+    const double* ewt = N_VGetArrayPointer(tmp3);
+    double* f1 = N_VGetArrayPointer(tmp1);
+    double* yt = N_VGetArrayPointer(tmp2);
+    std::copy(yd, yd + n, yt);
+    for (sunindextype j = 0; j < n; ++j) {
+      const double inc = std::max(srur * std::abs(yd[j]), min_inc / ewt[j]);
+      yt[j] = yd[j] + inc;
+      if (solver->evaluate(t, yt, f1) != 0) return -1;
+      double* column = SUNDenseMatrix_Column(J, j);
+      for (sunindextype i = 0; i < n; ++i) column[i] = (f1[i] - f0[i]) / inc;
+      yt[j] = yd[j];
+    }
+    return 0;
+  }
+};
+
+namespace {
+// A source whose derivative jumps at a grid time (a CubicTrajectory's acceleration at t1) makes
+// the first step after it fail its error test until the step is as small as the jump demands:
+// from dt down to 1e-10 takes more than the libraries' default of 7 failures in a row.
+constexpr int kMaxErrorTestFailures = 40;
+SUNContext ctx(void* p) { return static_cast<SUNContext>(p); }
+N_Vector vec(void* p) { return static_cast<N_Vector>(p); }
+}  // namespace
+
+SundialsSolver::SundialsSolver(Method method, const SolverOptions& options) : method_(method), options_(options) {}
+
+SundialsSolver::~SundialsSolver() { release(); }
+
+void SundialsSolver::release() {
+  if (memory_) {
+    if (method_ == Method::Bdf) CVodeFree(&memory_);
+    else ERKStepFree(&memory_);
+  }
+  if (linear_) SUNLinSolFree(static_cast<SUNLinearSolver>(linear_));
+  if (matrix_) SUNMatDestroy(static_cast<SUNMatrix>(matrix_));
+  if (y_) N_VDestroy(vec(y_));
+  if (context_) {
+    SUNContext c = ctx(context_);
+    SUNContext_Free(&c);
+  }
+  memory_ = linear_ = matrix_ = y_ = context_ = nullptr;
+}
+
+int SundialsSolver::evaluate(double t, const double* y, double* ydot) noexcept {
+  try {
+    system_->derivatives(t, y, ydot);
+    ++evaluations_;
+    return 0;
+  } catch (...) {
+    failure_ = std::current_exception();
+    return -1;  // unrecoverable: the solver returns, and advance rethrows
+  }
+}
+
+void SundialsSolver::check(int flag, const char* call, double t) const {
+  if (flag >= 0) return;
+  throw Error(std::string("the solver ") + options_.name + " failed in " + call + " (flag " + std::to_string(flag) +
+                  ") at t = " + number_text(t),
+              {}, {}, Error::Kind::RunFailed);
+}
+
+void SundialsSolver::reset(OdeSystem& system, double t0) {
+  release();
+  system_ = &system;
+  evaluations_ = 0;
+  SUNContext c = nullptr;
+  if (SUNContext_Create(nullptr, &c) != 0) throw Error("cannot create a SUNDIALS context");
+  context_ = c;
+  N_Vector y = N_VMake_Serial(system.size(), system.state(), c);  // the engine's arena, not a copy
+  y_ = y;
+  const double max_step = options_.max_step;
+  if (method_ == Method::Bdf) {
+    memory_ = CVodeCreate(CV_BDF, c);
+    check(CVodeInit(memory_, &SundialsCallback::rhs, t0, y), "CVodeInit", t0);
+    check(CVodeSStolerances(memory_, options_.rtol, options_.atol), "CVodeSStolerances", t0);
+    SUNMatrix a = SUNDenseMatrix(system.size(), system.size(), c);
+    matrix_ = a;
+    SUNLinearSolver ls = SUNLinSol_Dense(y, a, c);
+    linear_ = ls;
+    check(CVodeSetLinearSolver(memory_, ls, a), "CVodeSetLinearSolver", t0);
+    check(CVodeSetJacFn(memory_, &SundialsCallback::jacobian), "CVodeSetJacFn", t0);
+    check(CVodeSetUserData(memory_, this), "CVodeSetUserData", t0);
+    if (max_step > 0) check(CVodeSetMaxStep(memory_, max_step), "CVodeSetMaxStep", t0);
+    check(CVodeSetMaxNumSteps(memory_, 1000000), "CVodeSetMaxNumSteps", t0);
+    check(CVodeSetMaxErrTestFails(memory_, kMaxErrorTestFailures), "CVodeSetMaxErrTestFails", t0);
+    CVodeSetErrHandlerFn(memory_, [](int, const char*, const char*, char*, void*) {}, nullptr);  // we say it
+  } else {
+    memory_ = ERKStepCreate(&SundialsCallback::rhs, t0, y, c);
+    check(ERKStepSetTableNum(memory_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum", t0);
+    check(ERKStepSStolerances(memory_, options_.rtol, options_.atol), "ERKStepSStolerances", t0);
+    check(ERKStepSetUserData(memory_, this), "ERKStepSetUserData", t0);
+    if (max_step > 0) check(ERKStepSetMaxStep(memory_, max_step), "ERKStepSetMaxStep", t0);
+    check(ERKStepSetMaxNumSteps(memory_, 1000000), "ERKStepSetMaxNumSteps", t0);
+    check(ERKStepSetMaxErrTestFails(memory_, kMaxErrorTestFailures), "ERKStepSetMaxErrTestFails", t0);
+    ERKStepSetErrHandlerFn(memory_, [](int, const char*, const char*, char*, void*) {}, nullptr);
+  }
+}
+
+void SundialsSolver::advance(double t, double t_next, bool inputs_changed) {
+  N_Vector y = vec(y_);
+  const double min_step = 1e-12 * std::max(1.0, std::abs(t));
+  double reached = t;
+  int flag = 0;
+  failure_ = nullptr;
+  if (method_ == Method::Bdf) {
+    if (inputs_changed) check(CVodeReInit(memory_, t, y), "CVodeReInit", t);
+    check(CVodeSetStopTime(memory_, t_next), "CVodeSetStopTime", t);
+    check(CVodeSetMinStep(memory_, min_step), "CVodeSetMinStep", t);
+    flag = CVode(memory_, t_next, y, &reached, CV_NORMAL);
+  } else {
+    if (inputs_changed) check(ERKStepReset(memory_, t, y), "ERKStepReset", t);
+    check(ERKStepSetStopTime(memory_, t_next), "ERKStepSetStopTime", t);
+    check(ERKStepSetMinStep(memory_, min_step), "ERKStepSetMinStep", t);
+    flag = ERKStepEvolve(memory_, t_next, y, &reached, ARK_NORMAL);
+  }
+  if (failure_) std::rethrow_exception(failure_);
+  if (flag < 0)
+    throw Error("the solver " + options_.name + " cannot meet its tolerances (rtol " + number_text(options_.rtol) +
+                    ", atol " + number_text(options_.atol) + ") with a step above " + number_text(min_step) +
+                    " near t = " + number_text(reached) + " (" +
+                    (method_ == Method::Bdf ? CVodeGetReturnFlagName(flag) : ERKStepGetReturnFlagName(flag)) + ")",
+                {}, method_ == Method::Bdf ? "try cvode for a stiff system, or loosen rtol and atol"
+                                           : "try cvode if the system is stiff, or loosen rtol and atol",
+                Error::Kind::RunFailed);
+}
+
+}  // namespace blockrun

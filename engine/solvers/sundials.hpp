@@ -1,0 +1,44 @@
+// The variable-step solvers, from SUNDIALS (Debian's libsundials-dev), not from us:
+//   ode45  ARKODE's explicit stepper (ERKStep) with the Dormand-Prince 5(4) table;
+//   cvode  CVODE's variable-order BDF with a dense Newton solver, for stiff systems.
+// The engine's continuous-state arena is wrapped as the solution vector (N_VMake_Serial: no
+// copy). Each grid interval is one call with the next grid time as the stop time, so the solver
+// lands on it exactly; where the held inputs changed at a grid time, the solver restarts there.
+#pragma once
+
+#include <exception>
+#include <memory>
+
+#include "engine/solvers/solver.hpp"
+
+namespace blockrun {
+
+class SundialsSolver final : public Solver {
+ public:
+  enum class Method { DormandPrince, Bdf };
+  SundialsSolver(Method method, const SolverOptions& options);
+  ~SundialsSolver() override;
+  void reset(OdeSystem& system, double t0) override;
+  void advance(double t, double t_next, bool inputs_changed) override;
+  long evaluations() const override { return evaluations_; }
+
+ private:
+  friend struct SundialsCallback;  // SUNDIALS' right-hand-side function calls evaluate
+  int evaluate(double t, const double* y, double* ydot) noexcept;
+  void release();
+  void check(int flag, const char* call, double t) const;
+
+  Method method_;
+  SolverOptions options_;
+  OdeSystem* system_ = nullptr;
+  // SUNDIALS' handles, kept opaque so that our installed headers need none of SUNDIALS'.
+  void* context_ = nullptr;  // SUNContext
+  void* y_ = nullptr;        // N_Vector over the engine's state
+  void* memory_ = nullptr;   // CVODE's or ERKStep's
+  void* matrix_ = nullptr;   // SUNMatrix (cvode)
+  void* linear_ = nullptr;   // SUNLinearSolver (cvode)
+  std::exception_ptr failure_;  // an Error thrown inside the callback, rethrown after the call
+  long evaluations_ = 0;
+};
+
+}  // namespace blockrun
