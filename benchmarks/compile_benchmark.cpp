@@ -31,7 +31,7 @@ void BM_LoadCompile(benchmark::State& state) {
     benchmark::DoNotOptimize(flat);
   }
   state.counters["blocks"] = static_cast<double>(flat);
-  state.SetComplexityN(static_cast<benchmark::ComplexityN>(flat));
+  state.SetComplexityN(static_cast<int64_t>(flat));
 }
 
 std::string chain(int n) { return bench::chain_diagram(n); }

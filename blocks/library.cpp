@@ -6,6 +6,7 @@ void add_standard_blocks(Registry& registry) {
   add_source_blocks(registry);
   add_math_blocks(registry);
   add_discrete_blocks(registry);
+  add_continuous_blocks(registry);
   add_sink_blocks(registry);
   add_structure_blocks(registry);
   add_robotics_blocks(registry);

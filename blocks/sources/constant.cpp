@@ -8,7 +8,10 @@ BlockInfo Constant::info() {
       .output("out", "value, with value's size");
 }
 
-Constant::Constant(const Params& params) : Block(params), value_(params.matrix("value")) { add_output("out"); }
+Constant::Constant(const Params& params) : Block(params), value_(params.matrix("value")) {
+  add_output("out");
+  declare_piecewise_constant();
+}
 
 void Constant::infer_sizes(SizeContext& sizes) { sizes.set_output(0, Size::of(value_)); }
 

@@ -96,6 +96,7 @@ FromWorkspace::FromWorkspace(const Params& params) : Block(params) {
     read_inline(params);
   }
   add_output("out");
+  if (zoh_) declare_piecewise_constant();  // the last sample at or before t_k, over the whole interval
 }
 
 void FromWorkspace::read_inline(const Params& params) {

@@ -40,6 +40,7 @@ StepBlock::StepBlock(const Params& params) : Block(params) {
   before_ = std::move(v[1]);
   after_ = std::move(v[2]);
   add_output("out");
+  declare_piecewise_constant();  // changes only at grid times, even inside an integration
 }
 
 void StepBlock::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {static_cast<int>(time_.size()), 1}); }

@@ -88,6 +88,30 @@ void expect_no_allocation(bool multirate, bool to_file) {
   EXPECT_EQ(again.at_last - again.at_first, 0);
 }
 
+// A continuous plant (StateSpace and an Integrator with limits) fed by a FromWorkspace and a
+// digital Gain, with each solver.
+void expect_no_allocation_continuous(const std::string& solver) {
+  SCOPED_TRACE(solver);
+  Simulator sim(compile_text(diagram(
+      R"({"name": "u", "type": "FromWorkspace", "params": {"time": [0, 0.5, 1], "data": [[1], [2], [0]]}},
+         {"name": "k", "type": "Gain", "params": {"gain": 2}, "sample_time": 0.002},
+         {"name": "ss", "type": "StateSpace", "params": {"A": [[0, 1], [-4, -1]], "B": [[0], [1]], "C": [[1, 0]]}},
+         {"name": "x", "type": "Integrator", "params": {"upper": 0.1}},
+         {"name": "log", "type": "ToWorkspace"})",
+      R"({"from": "u", "to": "k"}, {"from": "k", "to": "ss"}, {"from": "ss", "to": "x"}, {"from": "x", "to": "log"})",
+      R"({"dt": 0.001, "t_final": 1, "solver": ")" + solver + "\"}")));
+  const Counts c = run_counting(sim, {});
+  ASSERT_GE(c.at_first, 0);
+  EXPECT_EQ(c.at_last - c.at_first, 0) << "allocations between step " << c.first_k << " and the last step";
+  EXPECT_GT(sim.log("log")(1000, 1), 0.0);
+  const Counts again = run_counting(sim, {});
+  EXPECT_EQ(again.at_last - again.at_first, 0);
+}
+
+TEST(Allocation, NoneInTheStepLoopWithEachSolver) {
+  for (const char* solver : {"ode1", "ode2", "ode4", "ode45", "cvode"}) expect_no_allocation_continuous(solver);
+}
+
 TEST(Allocation, NoneInTheStepLoopInMemory) { expect_no_allocation(false, false); }
 TEST(Allocation, NoneInTheStepLoopWithOutDir) { expect_no_allocation(false, true); }
 TEST(Allocation, NoneInTheStepLoopMultiRateInMemory) { expect_no_allocation(true, false); }
