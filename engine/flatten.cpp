@@ -20,13 +20,20 @@ class Flattener {
       : registry_(registry), options_(options), dt_(dt) {}
 
   FlatDiagram run(const DiagramModel& model) {
-    instantiate(model, "", -1, "", std::nullopt, nullptr);
+    instantiate(model, "", -1, -1, std::nullopt, nullptr);
     for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
     return std::move(flat_);
   }
 
  private:
   enum class Kind { Real, Subsystem, Inport, Outport };
+  // An input's source within its instance: a block there (index) and its output port.
+  struct Feed {
+    int block = -1;
+    int port = 0;
+    const PortRef* from = nullptr;  // the link's ends as written, for messages
+    const PortRef* to = nullptr;
+  };
   // A block of one subsystem instance as the links see it: its port names, and what it is.
   struct Local {
     Kind kind = Kind::Real;
@@ -34,13 +41,9 @@ class Flattener {
     int child = -1;        // Subsystem: its instance
     int port_number = -1;  // Inport / Outport: the port's position on the subsystem
     std::vector<std::string> inputs, outputs;
+    std::vector<Feed> feeds;  // one per input, filled by the instance's links
     const BlockModel* model = nullptr;
     std::string path;
-    Where where;
-  };
-  struct Feed {
-    std::string block;
-    int port = 0;
     Where where;
   };
   // One instance of a diagram: the top level, or a subsystem where it is used.
@@ -48,12 +51,16 @@ class Flattener {
     const DiagramModel* model = nullptr;
     std::string prefix;
     int parent = -1;
-    std::string name_in_parent;
+    int index_in_parent = -1;  // this subsystem's block in the parent instance
     std::unique_ptr<ParameterScope> scope;
-    std::map<std::string, Local> blocks;
-    std::vector<std::string> inports, outports;  // Inport / Outport block names, in port order
-    std::set<std::string> port_names[2];          // the names the Inports [0] and Outports [1] give
-    std::map<std::pair<std::string, int>, Feed> feeds;  // (block, input) -> its source
+    std::vector<Local> blocks;           // as model->blocks lists them
+    std::vector<int> inports, outports;  // the Inport / Outport blocks, in port order
+    std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
+
+    // A block named in a link (the loader checked that it exists).
+    int find(const std::string& name) const {
+      return static_cast<int>(model->find_block(name) - model->blocks.data());
+    }
   };
 
   static std::string path_of(const std::string& prefix, const std::string& name) {
@@ -67,7 +74,7 @@ class Flattener {
     return w;
   }
 
-  void instantiate(const DiagramModel& model, const std::string& prefix, int parent, const std::string& name_in_parent,
+  void instantiate(const DiagramModel& model, const std::string& prefix, int parent, int index_in_parent,
                    std::optional<SampleTime> inherited, const Json* passed) {
     const int index = static_cast<int>(instances_.size());
     instances_.emplace_back();
@@ -76,7 +83,8 @@ class Flattener {
       inst.model = &model;
       inst.prefix = prefix;
       inst.parent = parent;
-      inst.name_in_parent = name_in_parent;
+      inst.index_in_parent = index_in_parent;
+      inst.blocks.reserve(model.blocks.size());
       inst.scope = std::make_unique<ParameterScope>();
       for (const auto& [name, value] : model.parameters.items()) {
         Where w = model.where("/parameters/" + name);
@@ -118,7 +126,8 @@ class Flattener {
           real_block(model, b, index, path, where, sample, info, local);
           break;
       }
-      instances_[index].blocks.emplace(b.name, std::move(local));
+      local.feeds.assign(local.inputs.size(), Feed{});
+      instances_[index].blocks.push_back(std::move(local));
     }
 
     for (const LinkModel& link : model.links) add_link(index, link);
@@ -153,10 +162,10 @@ class Flattener {
     passed_with_where["block"] = path;
     passed_with_where["pointer"] = b.pointer + "/params/parameters";
     pass_origin_ = {&model, path};
-    instantiate(*b.subsystem, path, index, b.name, sample, &passed_with_where);
+    instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &passed_with_where);
     const Instance& child = instances_[local.child];
-    for (const auto& in : child.inports) local.inputs.push_back(port_name(child, in));
-    for (const auto& out : child.outports) local.outputs.push_back(port_name(child, out));
+    for (int in : child.inports) local.inputs.push_back(port_name_of(*child.blocks[in].model));
+    for (int out : child.outports) local.outputs.push_back(port_name_of(*child.blocks[out].model));
   }
 
   void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
@@ -171,9 +180,9 @@ class Flattener {
     const std::string name = port_name_of(b);
     if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
       throw Error("two " + b.type + " blocks name the port '" + name + "'", where);
-    std::vector<std::string>& ports = is_in ? inst.inports : inst.outports;
+    std::vector<int>& ports = is_in ? inst.inports : inst.outports;
     local.port_number = static_cast<int>(ports.size());
-    ports.push_back(b.name);
+    ports.push_back(static_cast<int>(inst.blocks.size()));
     if (is_in) local.outputs = {"out"};
     else local.inputs = {"in"};
   }
@@ -211,9 +220,6 @@ class Flattener {
     if (b.params.is_object() && b.params.contains("port") && b.params["port"].is_string())
       return b.params["port"].get<std::string>();
     return b.name;
-  }
-  static std::string port_name(const Instance& inst, const std::string& block) {
-    return port_name_of(*inst.blocks.at(block).model);
   }
 
   static void check_param_names(const BlockInfo& info, const BlockModel& b, const DiagramModel& model,
@@ -276,24 +282,24 @@ class Flattener {
 
   // The position of the port a link end names among the block's inputs or outputs: by name, by
   // 1-based number, or the only one when the end names none.
-  int resolve_port(const Instance& inst, const PortRef& ref, bool input) {
-    const Local& local = inst.blocks.at(ref.block);
+  int resolve_port(const Instance& inst, int block, const PortRef& ref, bool input) {
+    const Local& local = inst.blocks[block];
     const std::vector<std::string>& names = input ? local.inputs : local.outputs;
+    if (!ref.port.empty())
+      if (const int found = find_port(names, ref.port); found >= 0) return found;
+    if (ref.port.empty() && names.size() == 1) return 0;
+    // Refused: where, and what was meant.
     const std::string side = input ? "input" : "output";
     Where w = inst.model->where(ref.pointer);
     w.block = local.path;
     w.type = local.model->type;
     if (ref.port.empty()) {
-      if (names.size() == 1) return 0;
       if (names.empty()) throw Error("block has no " + side + "s, so \"" + ref.text + "\" cannot be a link's " + (input ? "'to'" : "'from'"), w);
+      std::vector<std::string> full;
+      for (const auto& n : names) full.push_back(ref.block + "." + n);
       throw Error("block has " + std::to_string(names.size()) + " " + side + "s; name one in \"" + ref.text + "\"", w,
-                  "write one of: " + join([&] {
-                    std::vector<std::string> full;
-                    for (const auto& n : names) full.push_back(ref.block + "." + n);
-                    return full;
-                  }()));
+                  "write one of: " + join(full));
     }
-    if (const int found = find_port(names, ref.port); found >= 0) return found;
     if (std::all_of(ref.port.begin(), ref.port.end(), ::isdigit)) {
       const long n = ref.port.size() > 9 ? -1 : std::stol(ref.port);
       if (n >= 1 && n <= static_cast<long>(names.size())) return static_cast<int>(n - 1);
@@ -322,52 +328,52 @@ class Flattener {
 
   void add_link(int index, const LinkModel& link) {
     Instance& inst = instances_[index];
-    const int from_port = resolve_port(inst, link.from, false);
+    const int from_block = inst.find(link.from.block);
+    const int from_port = resolve_port(inst, from_block, link.from, false);
     for (const PortRef& to : link.to) {
-      const int to_port = resolve_port(inst, to, true);
-      const auto key = std::make_pair(to.block, to_port);
-      Where w = inst.model->where(to.pointer);
-      if (auto it = inst.feeds.find(key); it != inst.feeds.end()) {
-        const Local& local = inst.blocks.at(to.block);
+      const int to_block = inst.find(to.block);
+      const int to_port = resolve_port(inst, to_block, to, true);
+      Local& local = inst.blocks[to_block];
+      Feed& feed = local.feeds[to_port];
+      if (feed.block >= 0) {
+        Where w = inst.model->where(to.pointer);
         w.block = local.path;
         w.type = local.model->type;
         w.port = local.inputs[to_port];
-        throw Error("input has two sources: '" + it->second.block + "' (line " + std::to_string(it->second.where.line) +
-                        ") and '" + link.from.text + "'",
+        throw Error("input has two sources: '" + feed.from->block + "' (line " +
+                        std::to_string(inst.model->where(feed.to->pointer).line) + ") and '" + link.from.text + "'",
                     w, "an input has exactly one source; an output may feed many inputs");
       }
-      inst.feeds[key] = Feed{link.from.block, from_port, w};
+      feed = Feed{from_block, from_port, &link.from, &to};
     }
   }
 
   // The real block output that drives (instance, block, output port), through subsystem ports.
-  std::pair<int, int> driver(int index, const std::string& block, int port, int depth = 0) const {
+  std::pair<int, int> driver(int index, int block, int port, int depth = 0) const {
     if (depth > 1000) throw Error("subsystem ports form a cycle");
     const Instance& inst = instances_[index];
-    const Local& local = inst.blocks.at(block);
+    const Local& local = inst.blocks[block];
     switch (local.kind) {
       case Kind::Real:
         return {local.flat, port};
       case Kind::Subsystem: {
         const Instance& child = instances_[local.child];
-        const std::string& outport = child.outports[port];
-        auto it = child.feeds.find({outport, 0});
-        if (it == child.feeds.end()) {
-          Where w = child.blocks.at(outport).where;
-          throw Error("the Outport is not connected inside the subsystem", w);
-        }
-        return driver(local.child, it->second.block, it->second.port, depth + 1);
+        const Local& outport = child.blocks[child.outports[port]];
+        const Feed& feed = outport.feeds[0];
+        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where);
+        return driver(local.child, feed.block, feed.port, depth + 1);
       }
       case Kind::Inport: {
         const Instance& parent = instances_[inst.parent];
-        auto it = parent.feeds.find({inst.name_in_parent, local.port_number});
-        if (it == parent.feeds.end()) {
-          Where w = parent.blocks.at(inst.name_in_parent).where;
-          w.port = port_name(inst, block);
+        const Local& subsystem = parent.blocks[inst.index_in_parent];
+        const Feed& feed = subsystem.feeds[local.port_number];
+        if (feed.block < 0) {
+          Where w = subsystem.where;
+          w.port = subsystem.inputs[local.port_number];
           throw Error("input is not connected", w, "connect it with a link {\"from\": ..., \"to\": \"" +
-                                                       inst.name_in_parent + "." + port_name(inst, block) + "\"}");
+                                                       subsystem.model->name + "." + w.port + "\"}");
         }
-        return driver(inst.parent, it->second.block, it->second.port, depth + 1);
+        return driver(inst.parent, feed.block, feed.port, depth + 1);
       }
       case Kind::Outport:
         break;
@@ -377,17 +383,17 @@ class Flattener {
 
   void connect(int index) {
     const Instance& inst = instances_[index];
-    for (const BlockModel& b : inst.model->blocks) {
-      const Local& local = inst.blocks.at(b.name);
+    for (int b = 0; b < static_cast<int>(inst.blocks.size()); ++b) {
+      const Local& local = inst.blocks[b];
       for (std::size_t i = 0; i < local.inputs.size(); ++i) {
-        auto it = inst.feeds.find({b.name, static_cast<int>(i)});
-        if (it == inst.feeds.end()) {
+        const Feed& feed = local.feeds[i];
+        if (feed.block < 0) {
           Where w = local.where;
           w.port = local.inputs[i];
           throw Error("input is not connected", w,
-                      "connect it with a link {\"from\": ..., \"to\": \"" + b.name + "." + local.inputs[i] + "\"}");
+                      "connect it with a link {\"from\": ..., \"to\": \"" + local.model->name + "." + local.inputs[i] + "\"}");
         }
-        if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, it->second.block, it->second.port);
+        if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, feed.block, feed.port);
       }
     }
   }
