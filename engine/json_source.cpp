@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
 
 namespace blockrun {
@@ -24,20 +26,53 @@ std::string pointer_join(const std::string& pointer, std::size_t index) {
   return pointer + "/" + std::to_string(index);
 }
 
+std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
+  std::string k = std::to_string(node);
+  k += ':';
+  k += key;
+  return k;
+}
+
 Where JsonDocument::where(const std::string& pointer) const {
   Where w;
   w.file = file;
-  std::string p = pointer;
-  while (true) {
-    auto it = positions.find(p);
-    if (it != positions.end()) {
-      w.line = it->second.first;
-      w.column = it->second.second;
-      return w;
+  if (nodes.empty()) return w;
+  std::uint32_t node = 0;
+  w.line = nodes[0].line;
+  w.column = nodes[0].column;
+  // Walk the pointer's tokens ("/a~1b/3" -> "a/b", "3") as far as they lead.
+  std::size_t at = 0;
+  std::string token;
+  while (at < pointer.size() && pointer[at] == '/') {
+    const std::size_t end = std::min(pointer.find('/', at + 1), pointer.size());
+    token.clear();
+    for (std::size_t i = at + 1; i < end; ++i) {
+      if (pointer[i] == '~' && i + 1 < end && (pointer[i + 1] == '0' || pointer[i + 1] == '1')) {
+        token += pointer[i + 1] == '0' ? '~' : '/';
+        ++i;
+      } else {
+        token += pointer[i];
+      }
     }
-    if (p.empty()) return w;
-    p = p.substr(0, p.rfind('/'));
+    at = end;
+    const Node& n = nodes[node];
+    std::uint32_t next = 0;
+    if (n.is_array) {
+      std::size_t index = 0;
+      const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), index);
+      if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || index >= n.items.size())
+        return w;
+      next = n.items[index];
+    } else {
+      const auto it = members.find(member_key(node, token));
+      if (it == members.end()) return w;
+      next = it->second;
+    }
+    node = next;
+    w.line = nodes[node].line;
+    w.column = nodes[node].column;
   }
+  return w;
 }
 
 namespace {
@@ -100,13 +135,15 @@ class PositionedBuilder {
   bool number_float(number_float_t v, const string_t&) { return add(Json(v)); }
   bool string(string_t& v) { return add(Json(v)); }
   bool binary(binary_t&) { return add(Json()); }
-  bool start_object(std::size_t) { return open(Json::object()); }
+  bool start_object(std::size_t) { return open(Json::object(), false); }
   bool end_object() { return close(); }
-  bool start_array(std::size_t) { return open(Json::array()); }
+  bool start_array(std::size_t) { return open(Json::array(), true); }
   bool end_array() { return close(); }
   bool key(string_t& k) {
     Frame& top = stack_.back();
-    if (top.value->contains(k)) {
+    // A set per open object: the ordered object's own lookup is linear, so checking through it
+    // would make an object of n keys cost n^2.
+    if (!top.keys.insert(k).second) {
       Where w;
       w.file = doc_.file;
       w.line = cursor_.line;
@@ -114,7 +151,8 @@ class PositionedBuilder {
       throw Error("duplicate key '" + k + "' (JSON would silently keep only the last)", w);
     }
     key_ = k;
-    doc_.positions[pointer_join(top.pointer, k)] = {cursor_.line, cursor_.column};
+    member_ = new_node();
+    doc_.members.emplace(JsonDocument::member_key(top.node, k), member_);
     return true;
   }
   bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& ex) {
@@ -159,9 +197,10 @@ class PositionedBuilder {
     };
     if (text_[i] == '"') {  // a string's closing quote: back to its opening one
       for (std::size_t j = i; j-- > 0;) {
+        if (text_[j] != '"') continue;  // (counting backslashes only before quotes keeps this linear)
         std::size_t backslashes = 0;
         while (backslashes < j && text_[j - 1 - backslashes] == '\\') ++backslashes;
-        if (text_[j] == '"' && backslashes % 2 == 0) return j + 1;
+        if (backslashes % 2 == 0) return j + 1;
       }
       return i + 1;
     }
@@ -172,38 +211,53 @@ class PositionedBuilder {
 
   struct Frame {
     Json* value;
-    std::string pointer;
+    std::uint32_t node;
+    std::unordered_set<std::string> keys;  // an object's keys so far
   };
 
-  Json* place(Json v, std::string* pointer_out) {
+  std::uint32_t new_node() {
+    JsonDocument::Node n;
+    n.line = cursor_.line;
+    n.column = cursor_.column;
+    doc_.nodes.push_back(std::move(n));
+    return static_cast<std::uint32_t>(doc_.nodes.size() - 1);
+  }
+
+  // Puts a value where the parser is: the root, an array's next element or the member whose
+  // key was just read. Returns the value and its position node.
+  std::pair<Json*, std::uint32_t> place(Json v) {
     if (stack_.empty()) {
       doc_.root = std::move(v);
-      *pointer_out = "";
-      doc_.positions[""] = {cursor_.line, cursor_.column};
-      return &doc_.root;
+      return {&doc_.root, new_node()};
     }
     Frame& top = stack_.back();
     if (top.value->is_array()) {
-      const std::size_t index = top.value->size();
       top.value->push_back(std::move(v));
-      *pointer_out = pointer_join(top.pointer, index);
-      doc_.positions[*pointer_out] = {cursor_.line, cursor_.column};
-      return &top.value->back();
+      const std::uint32_t node = new_node();
+      doc_.nodes[top.node].items.push_back(node);
+      return {&top.value->back(), node};
     }
-    Json& slot = (*top.value)[key_];
-    slot = std::move(v);
-    *pointer_out = pointer_join(top.pointer, key_);
-    return &slot;
+    // Appended without the ordered object's linear search: the key is new (key() checked).
+    auto& members = static_cast<Json::object_t::Container&>(top.value->get_ref<Json::object_t&>());
+    members.emplace_back(std::move(key_), std::move(v));
+    return {&members.back().second, member_};
   }
   bool add(Json v) {
-    std::string pointer;
-    place(std::move(v), &pointer);
+    place(std::move(v));
     return true;
   }
-  bool open(Json container) {
-    std::string pointer;
-    Json* p = place(std::move(container), &pointer);
-    stack_.push_back({p, pointer});
+  bool open(Json container, bool is_array) {
+    if (stack_.size() >= static_cast<std::size_t>(kMaxJsonDepth)) {
+      Where w;
+      w.file = doc_.file;
+      w.line = cursor_.line;
+      w.column = std::max(1, cursor_.column - 1);  // the bracket just read
+      throw Error("arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep", w,
+                  "a diagram needs a few levels; this looks like a generated or damaged file");
+    }
+    const auto [value, node] = place(std::move(container));
+    doc_.nodes[node].is_array = is_array;
+    stack_.push_back({value, node, {}});
     return true;
   }
   bool close() {
@@ -215,7 +269,8 @@ class PositionedBuilder {
   const Cursor& cursor_;
   const std::string& text_;
   std::vector<Frame> stack_;
-  std::string key_;
+  std::string key_;          // the key just read
+  std::uint32_t member_ = 0;  // its position node
 };
 
 }  // namespace

@@ -1,26 +1,45 @@
 // JSON files with the line and column of every value, so that a refusal can say where.
 #pragma once
 
-#include <map>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
 
 #include "engine/error.hpp"
 #include "engine/params.hpp"
 
 namespace blockrun {
 
+// Arrays and objects nested deeper than this are refused while parsing (a diagram needs a
+// handful of levels; the limit keeps a hostile file of brackets from costing more than its bytes).
+inline constexpr int kMaxJsonDepth = 256;
+
 struct JsonDocument {
   Json root;
   std::string file;  // as given (for messages)
-  // JSON pointer ("/blocks/2/params/gain") -> (line, column) where the value (or its key) is.
-  std::map<std::string, std::pair<int, int>> positions;
 
-  // The location of a pointer, or of its nearest ancestor that has one.
+  // The location of a JSON pointer ("/blocks/2/params/gain"): where the value (or its key) is,
+  // or where its nearest ancestor that exists is.
   Where where(const std::string& pointer) const;
+
+  // Where each value starts: one node per value (so memory is linear in the file, whatever its
+  // depth), an array's elements by index, an object's members by (node, key).
+  struct Node {
+    int line = 0;
+    int column = 0;
+    bool is_array = false;
+    std::vector<std::uint32_t> items;  // an array's elements
+  };
+  std::vector<Node> nodes;                                  // nodes[0] is the root
+  std::unordered_map<std::string, std::uint32_t> members;  // member_key(node, key) -> node
+  static std::string member_key(std::uint32_t node, std::string_view key);
 };
 
-// Parses a file. Refuses a missing file, malformed JSON (with line and column) and duplicate keys.
+// Parses a file. Refuses a missing file, malformed JSON (with line and column), duplicate keys
+// and nesting deeper than kMaxJsonDepth.
 std::shared_ptr<const JsonDocument> parse_json_file(const std::string& path);
 std::shared_ptr<const JsonDocument> parse_json_text(const std::string& text, const std::string& file);
 
