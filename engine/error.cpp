@@ -99,10 +99,22 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return previous[b.size()];
 }
 
+namespace {
+// Names longer than this get no "did you mean": the distance costs |word| x |candidate|.
+constexpr std::size_t kMaxSuggestedLength = 64;
+}  // namespace
+
 std::string nearest(std::string_view word, const std::vector<std::string>& candidates) {
+  // The distance costs |word| x |candidate|: a name longer than any typo worth suggesting gets no
+  // suggestion, so a hostile name of n letters costs n, not n^2 per candidate.
+  if (word.size() > kMaxSuggestedLength) return {};
   std::string best;
   std::size_t best_distance = std::string::npos;
   for (const auto& candidate : candidates) {
+    if (candidate.size() > kMaxSuggestedLength) continue;
+    // The lengths' difference is a lower bound of the distance: skip what cannot be nearer.
+    const std::size_t gap = word.size() > candidate.size() ? word.size() - candidate.size() : candidate.size() - word.size();
+    if (gap >= best_distance) continue;
     const std::size_t d = edit_distance(word, candidate);
     if (d < best_distance) {
       best_distance = d;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <regex>
 
 #include "engine/error.hpp"
+#include "engine/names.hpp"
 
 namespace blockrun {
 
@@ -19,9 +19,30 @@ class EmptyScope final : public ExpressionScope {
   std::vector<std::string> names() const override { return {}; }
 };
 
+// The texts below are scanned by hand, in one pass: libstdc++'s std::regex recurses once per
+// character matched, so a long expression would overflow the stack.
+
+// Whether `inf` appears as a word of its own (not inside a name such as $inflow).
 bool mentions_inf(const std::string& text) {
-  static const std::regex inf_token(R"((^|[^A-Za-z0-9_$])inf($|[^A-Za-z0-9_]))");
-  return std::regex_search(text, inf_token);
+  for (std::size_t at = text.find("inf"); at != std::string::npos; at = text.find("inf", at + 1)) {
+    const bool starts = at == 0 || !(is_name_char(text[at - 1]) || text[at - 1] == '$');
+    const bool ends = at + 3 == text.size() || !is_name_char(text[at + 3]);
+    if (starts && ends) return true;
+  }
+  return false;
+}
+
+// The NAMEs of every $NAME in `text`, in order.
+std::vector<std::string> dollar_names(const std::string& text) {
+  std::vector<std::string> names;
+  for (std::size_t at = text.find('$'); at != std::string::npos; at = text.find('$', at + 1)) {
+    if (at + 1 >= text.size() || !is_name_start(text[at + 1])) continue;
+    std::size_t end = at + 2;
+    while (end < text.size() && is_name_char(text[end])) ++end;
+    names.push_back(text.substr(at + 1, end - at - 1));
+    at = end - 1;
+  }
+  return names;
 }
 
 }  // namespace
@@ -38,10 +59,8 @@ double evaluate_expression(const std::string& text, const ExpressionScope& scope
   parser.DefineConst("inf", std::numeric_limits<double>::infinity());
 
   // Every $NAME must be a scalar parameter of the scope; unknown names are refused with a hint.
-  static const std::regex dollar_name(R"(\$([A-Za-z_][A-Za-z0-9_]*))");
   std::deque<double> values;  // stable addresses for muparser's variables
-  for (std::sregex_iterator it(text.begin(), text.end(), dollar_name), end; it != end; ++it) {
-    const std::string name = (*it)[1].str();
+  for (const std::string& name : dollar_names(text)) {
     const std::optional<double> value = scope.scalar(name);
     if (!value) {
       std::vector<std::string> known = scope.names();

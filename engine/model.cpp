@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <regex>
 
 #include "engine/expression.hpp"
+#include "engine/names.hpp"
 
 namespace fs = std::filesystem;
 
@@ -122,8 +122,8 @@ class Loader {
 
   static void check_name(const DiagramModel& d, const std::string& name, const std::string& pointer,
                          const std::string& what) {
-    static const std::regex valid("^[A-Za-z0-9_]+$");
-    if (std::regex_match(name, valid)) return;
+    // [A-Za-z0-9_]+, by hand: std::regex recurses per character and overflows on a long name.
+    if (!name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return is_name_char(c); })) return;
     std::string fixed = name;
     for (char& c : fixed)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';

@@ -1,17 +1,20 @@
 #include "engine/scope.hpp"
 
 #include <cmath>
-#include <regex>
+
+#include "engine/names.hpp"
 
 namespace blockrun {
 
+// "$NAME", NAME = [A-Za-z_][A-Za-z0-9_]*. Scanned by hand: libstdc++'s std::regex recurses once
+// per character matched, so a long string overflows the stack.
 bool is_reference(const Json& value, std::string* name) {
-  static const std::regex reference(R"(^\$([A-Za-z_][A-Za-z0-9_]*)$)");
   if (!value.is_string()) return false;
-  std::smatch m;
   const std::string& s = value.get_ref<const std::string&>();
-  if (!std::regex_match(s, m, reference)) return false;
-  if (name) *name = m[1].str();
+  if (s.size() < 2 || s[0] != '$' || !is_name_start(s[1])) return false;
+  for (std::size_t i = 2; i < s.size(); ++i)
+    if (!is_name_char(s[i])) return false;
+  if (name) *name = s.substr(1);
   return true;
 }
 
