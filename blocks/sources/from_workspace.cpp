@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 namespace blockrun::blocks {
 
@@ -37,6 +38,14 @@ std::vector<Field> split_fields(const std::string& line) {
   return fields;
 }
 
+
+// The header for a message: its first 12 names, then how many more.
+std::string header_text(const std::vector<std::string>& names) {
+  constexpr std::size_t kShown = 12;
+  if (names.size() <= kShown) return join(names, ",");
+  const std::vector<std::string> first(names.begin(), names.begin() + kShown);
+  return join(first, ",") + ",... (" + std::to_string(names.size() - kShown) + " more)";
+}
 
 std::string unquote(const std::string& s) {
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
@@ -179,19 +188,24 @@ void FromWorkspace::read_csv(const Params& params) {
   if (params.given("columns")) {
     const std::vector<std::string>& wanted = params.strings("columns");
     if (wanted.empty()) throw params.error("columns", "is empty", "name at least one column, or leave 'columns' out for all");
-    std::vector<std::string> candidates;
-    for (const std::string& n : names)
-      if (!n.empty()) candidates.push_back(n);
+    // Names to columns once (the names are distinct): each wanted column costs one lookup, not a
+    // pass over the header.
+    std::unordered_map<std::string, std::size_t> column_of;
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (!names[j].empty()) column_of.emplace(names[j], j);
     for (const std::string& name : wanted) {
-      auto it = std::find(names.begin(), names.end(), name);
-      if (name.empty() || it == names.end()) {
-        Error e = fail(header_line, 0, "has no column '" + name + "' (its header is: " + join(names, ",") + ")",
+      const auto it = column_of.find(name);
+      if (it == column_of.end()) {
+        std::vector<std::string> candidates;
+        for (const std::string& n : names)
+          if (!n.empty()) candidates.push_back(n);
+        Error e = fail(header_line, 0, "has no column '" + name + "' (its header is: " + header_text(names) + ")",
                        did_you_mean(name, candidates));
         Where w = e.where();
         w.parameter = "columns";
         throw Error(e.message(), w, e.hint());
       }
-      selected.push_back(static_cast<std::size_t>(it - names.begin()));
+      selected.push_back(it->second);
     }
   } else {
     if (width < 2)
@@ -218,16 +232,17 @@ void FromWorkspace::read_csv(const Params& params) {
       // from_chars takes no leading '+'; a CSV writer may put one.
       const char* begin = f.data() + (f.size() > 1 && f[0] == '+' && f[1] != '-' && f[1] != '+' ? 1 : 0);
       const auto [end, ec] = std::from_chars(begin, f.data() + f.size(), x);
-      const std::string column_name = names[j].empty() ? "" : " ('" + names[j] + "')";
+      // (Only for a message: built per field, a long header name would cost its length per row.)
+      const auto column_name = [&] { return names[j].empty() ? std::string() : " ('" + names[j] + "')"; };
       if (f.empty())
-        throw fail(line_no, static_cast<int>(j) + 1, "column " + std::to_string(j + 1) + column_name + " is empty",
+        throw fail(line_no, static_cast<int>(j) + 1, "column " + std::to_string(j + 1) + column_name() + " is empty",
                    "every field must be a number");
       if (ec != std::errc() || end != f.data() + f.size())
         throw fail(line_no, static_cast<int>(j) + 1,
-                   "column " + std::to_string(j + 1) + column_name + ": '" + f + "' is not a number");
+                   "column " + std::to_string(j + 1) + column_name() + ": '" + f + "' is not a number");
       if (!std::isfinite(x))
         throw fail(line_no, static_cast<int>(j) + 1,
-                   "column " + std::to_string(j + 1) + column_name + ": '" + f + "' is not a finite number",
+                   "column " + std::to_string(j + 1) + column_name() + ": '" + f + "' is not a finite number",
                    "NaN and infinity are not data");
       row[j] = x;
     }
