@@ -227,6 +227,67 @@ TEST(ComputedTorque, AWrongModelTracksWorseButStaysBounded) {
   EXPECT_NEAR(worst_half / worst, 1.0, 0.005);
 }
 
+// Issue 10, item 3: the textbook two-link arm with point masses, its inertia matrices written as
+// zero. Before, a zero inertia was refused as "not positive definite" (the arm could only be
+// written with the inertia left out). The masses sit at the rods' middles, l1 = l2 = a/2 = 0.5 m.
+Json planar2_with(const std::function<void(Json& joint)>& edit) {
+  std::ifstream in(kDiagrams + "robots/planar2.json");
+  Json robot = Json::parse(in);
+  for (Json& joint : robot["joints"]) edit(joint);
+  return robot;
+}
+
+// Siciliano et al. sec. 7.3.2 with I1 = I2 = 0 (no motors): tau = B(q) qdd + C(q, qd) qd + G(q).
+VectorXd point_mass_closed_form(const VectorXd& q, const VectorXd& qd, const VectorXd& qdd) {
+  const double m1 = 5, m2 = 3, a1 = 1, l1 = 0.5, l2 = 0.5, g = 9.81;
+  const double c1 = std::cos(q(0)), c2 = std::cos(q(1)), s2 = std::sin(q(1)), c12 = std::cos(q(0) + q(1));
+  Eigen::Matrix2d B, C;
+  B(0, 0) = m1 * l1 * l1 + m2 * (a1 * a1 + l2 * l2 + 2 * a1 * l2 * c2);
+  B(0, 1) = B(1, 0) = m2 * (l2 * l2 + a1 * l2 * c2);
+  B(1, 1) = m2 * l2 * l2;
+  const double h = -m2 * a1 * l2 * s2;
+  C << h * qd(1), h * (qd(0) + qd(1)), -h * qd(0), 0;
+  const Eigen::Vector2d G((m1 * l1 + m2 * a1) * g * c1 + m2 * l2 * g * c12, m2 * l2 * g * c12);
+  return B * qdd + C * qd + G;
+}
+
+TEST(ComputedTorque, WithPointMassesAZeroInertiaIsAcceptedAndMatchesTheClosedForm) {
+  const Json zero = Json::array({Json::array({0, 0, 0}), Json::array({0, 0, 0}), Json::array({0, 0, 0})});
+  const Json point_masses = planar2_with([&](Json& joint) { joint["inertia"] = zero; });
+  const DiagramRun run = run_edited("dynamics/computed_torque.json", {},
+                                    [&](Json& d) { d["robots"]["planar2"] = point_masses; });
+  ASSERT_TRUE(run.result.completed);
+  const MatrixXd q = run.log("log_q"), qd = run.log("log_qd"), qdes = run.log("log_q_desired"),
+                 qddes = run.log("log_qd_desired"), tau = run.log("log_tau"), e = run.log("log_error");
+  ASSERT_EQ(tau.rows(), 3001);
+  // The logged torque is the closed form's at the logged state, with the servo law's qdd.
+  double worst = 0;
+  for (Eigen::Index r = 0; r < tau.rows(); r += 7) {
+    const VectorXd qk = q.row(r).tail(2).transpose(), qdk = qd.row(r).tail(2).transpose();
+    const VectorXd tau_prime = Cubic().acc(q(r, 0)) + kKv * (qddes.row(r).tail(2).transpose() - qdk) +
+                               kKp * (qdes.row(r).tail(2).transpose() - qk);
+    worst = std::max(worst, (tau.row(r).tail(2).transpose() - point_mass_closed_form(qk, qdk, tau_prime)).cwiseAbs().maxCoeff());
+  }
+  std::cout << "[ computed torque, point masses ] max |tau - closed form| = " << worst << " N m, max |e| = "
+            << max_abs_after(e) << " rad\n";
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_GT(max_abs_after(tau), 10.0);  // the arm is loaded: 4 kg m of gravity torque and more
+  // The law cancels this model as exactly as the rods': the same Euler-level error as the
+  // right-model run (2.1214e-4 rad there), the same first-order prediction at t = 1 s.
+  EXPECT_LT(max_abs_after(e), 2.13e-4);
+  EXPECT_GT(max_abs_after(e), 2.0e-4);
+  const Eigen::Index r1 = row_at(e, 1.0);
+  const VectorXd expected = predicted_error(1.0, 0.001);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(e(r1, 1 + i), expected(i), 0.02 * std::abs(expected(i))) << "joint " << i + 1;
+  // And it is the arm that could be written before only with the inertia left out: the same
+  // logs, bit for bit.
+  const Json left_out = planar2_with([](Json& joint) { joint.erase("inertia"); });
+  const DiagramRun before = run_edited("dynamics/computed_torque.json", {},
+                                       [&](Json& d) { d["robots"]["planar2"] = left_out; });
+  EXPECT_EQ((before.log("log_tau") - tau).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((before.log("log_q") - q).cwiseAbs().maxCoeff(), 0.0);
+}
+
 // Energy of the free-falling arm: the logged E (ManipulatorEnergy) against E(q, qd) recomputed with
 // Dynamics::total_energy, and its drift for the two integrator arrangements.
 struct Drift {

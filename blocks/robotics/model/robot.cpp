@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "engine/error.hpp"
+#include "engine/json_source.hpp"
 
 namespace blockrun::robot {
 
@@ -192,24 +192,48 @@ void read_limits(const Json& value, Joint& joint, const Context& ctx, int index)
   joint.has_limits = true;
 }
 
-// The link's inertia about its centre of mass: symmetric, positive definite (semi-definite for a
-// massless link).
-void check_inertia(const Eigen::Matrix3d& inertia, double mass, const Context& ctx, int index) {
-  const double scale = std::max(1.0, inertia.cwiseAbs().maxCoeff());
-  if ((inertia - inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
-    ctx.refuse(index, "inertia", "the inertia matrix is not symmetric",
+// The link's inertia about its centre of mass is physical when it is symmetric, its principal
+// moments (eigenvalues) are >= 0, and no principal moment exceeds the sum of the other two
+// (I1 + I2 >= I3: a flat plate has equality, a thin rod I1 = 0, I2 = I3). All to a tolerance
+// relative to the matrix's largest entry: inertias are usually written with 6 or 7 significant
+// digits, so a plate's equality holds only to that. The zero matrix (a point mass, or with mass 0
+// a massless link) is physical; so is a singular one (a thin rod).
+constexpr double kInertiaTolerance = 1e-6;
+
+void check_inertia(const Eigen::Matrix3d& inertia, const Context& ctx, int index) {
+  const double scale = inertia.cwiseAbs().maxCoeff();
+  const double tolerance = kInertiaTolerance * scale;
+  int worst_r = 0, worst_c = 0;
+  double asymmetry = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = r + 1; c < 3; ++c)
+      if (std::abs(inertia(r, c) - inertia(c, r)) > asymmetry) {
+        asymmetry = std::abs(inertia(r, c) - inertia(c, r));
+        worst_r = r;
+        worst_c = c;
+      }
+  if (asymmetry > tolerance) {
+    const auto entry = [&](int r, int c) {
+      return "inertia[" + std::to_string(r + 1) + "][" + std::to_string(c + 1) + "] = " + number_text(inertia(r, c));
+    };
+    ctx.refuse(index, "inertia",
+               "the inertia matrix is not symmetric: " + entry(worst_r, worst_c) + " but " + entry(worst_c, worst_r),
                "inertia[i][j] must equal inertia[j][i]");
-  const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
-  const double smallest = eigenvalues.minCoeff();
-  const double tolerance = 1e-12 * scale;
-  if (mass == 0 && smallest < -tolerance)
+  }
+  const Eigen::Matrix3d symmetric = (inertia + inertia.transpose()) / 2;
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(symmetric, Eigen::EigenvaluesOnly).eigenvalues();
+  const std::string moments =
+      "principal moments (eigenvalues) " + number_text(m(0)) + ", " + number_text(m(1)) + ", " + number_text(m(2));
+  if (m(0) < -tolerance)
+    ctx.refuse(index, "inertia", "the inertia matrix has a negative principal moment: " + moments,
+               "an inertia about the centre of mass is positive semi-definite (all principal moments >= 0)");
+  // Ascending, so the one inequality that can fail is m0 + m1 >= m2.
+  if (m(0) + m(1) < m(2) - tolerance)
     ctx.refuse(index, "inertia",
-               "the inertia matrix is not positive semi-definite (smallest eigenvalue " +
-                   number_text(smallest) + ")");
-  if (mass > 0 && smallest <= tolerance)
-    ctx.refuse(index, "inertia",
-               "the inertia matrix is not positive definite (smallest eigenvalue " + number_text(smallest) + ")",
-               "a link with mass has positive principal moments; leave 'inertia' out for a point mass");
+               "the inertia matrix breaks the triangle inequality: " + moments + ", and " + number_text(m(0)) +
+                   " + " + number_text(m(1)) + " < " + number_text(m(2)),
+               "no rigid body has a principal moment larger than the sum of the other two (a flat plate has "
+               "I3 = I1 + I2)");
 }
 
 void read_dynamics(const Json& value, Joint& joint, const Context& ctx, int index) {
@@ -225,7 +249,7 @@ void read_dynamics(const Json& value, Joint& joint, const Context& ctx, int inde
   }
   if (value.contains("inertia")) {
     joint.inertia = matrix(value["inertia"], 3, 3, ctx, index, "inertia");
-    check_inertia(joint.inertia, joint.mass, ctx, index);
+    check_inertia(joint.inertia, ctx, index);
     joint.has_inertia = true;
   }
 }
@@ -292,22 +316,22 @@ Robot robot_from_json(const nlohmann::ordered_json& definition, const std::strin
   if (!joints.is_array())
     ctx.refuse(0, "joints", "expected an array of joints, got " + kind_of(joints));
   if (joints.empty()) ctx.refuse(0, "joints", "the robot has no joints", "a robot has at least one joint");
+  // Dynamics makes n x n matrices: a file of n joints must not cost n^2 (1024 joints: 8 MB).
+  constexpr std::size_t kMaxRobotJoints = 1024;
+  if (joints.size() > kMaxRobotJoints)
+    ctx.refuse(0, "joints", "the robot has " + std::to_string(joints.size()) + " joints, more than " +
+                                std::to_string(kMaxRobotJoints),
+               "a serial chain of more joints than this is not a manipulator");
   for (std::size_t i = 0; i < joints.size(); ++i)
     robot.joints.push_back(read_joint(joints[i], ctx, static_cast<int>(i) + 1));
   return robot;
 }
 
 Robot robot_from_file(const std::string& path, const std::string& name) {
-  Where file;
-  file.file = path;
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open the robot file", file);
-  nlohmann::ordered_json definition;
-  try {
-    definition = nlohmann::ordered_json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(std::string("the robot file is not valid JSON: ") + e.what(), file);
-  }
+  // The diagrams' JSON reader: line and column in its refusals, duplicate keys refused, and
+  // nesting deeper than kMaxJsonDepth refused before it costs anything.
+  const auto document = parse_json_file(path);
+  const Json& definition = document->root;
   std::string robot_name = name;
   if (robot_name.empty() && !(definition.is_object() && definition.contains("name")))
     robot_name = std::filesystem::path(path).stem().string();

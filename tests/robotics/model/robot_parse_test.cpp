@@ -144,6 +144,10 @@ TEST(RobotParse, PositiveSemiDefiniteInertiaIsAcceptedForAMasslessLink) {
 TEST(RobotRefusals, NoJoints) {
   expect_refused(R"({ "joints": [] })", 0, "joints", "no joints");
   expect_refused(R"({ "name": "x" })", 0, "joints", "no 'joints'");
+  // A cap on the joints, so that a robot file's cost stays close to its size (B(q) is n x n).
+  std::string many = R"({ "joints": [)";
+  for (int i = 0; i < 1025; ++i) many += std::string(i ? ", " : "") + R"({ "type": "revolute" })";
+  expect_refused(many + "] }", 0, "joints", "1025 joints, more than 1024");
   expect_refused(R"({ "joints": { "type": "revolute" } })", 0, "joints", "expected an array");
 }
 
@@ -212,11 +216,11 @@ TEST(RobotRefusals, BadInertia) {
   expect_refused(with_joint(R"({ "type": "revolute", "mass": 1, "inertia": [[1, 0.1, 0], [0, 1, 0], [0, 0, 1]] })"),
                  2, "inertia", "not symmetric");
   expect_refused(with_joint(R"({ "type": "revolute", "mass": 1, "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, -1]] })"),
-                 2, "inertia", "not positive definite");
-  expect_refused(with_joint(R"({ "type": "revolute", "mass": 1, "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 0]] })"),
-                 2, "inertia", "not positive definite");
+                 2, "inertia", "negative principal moment");
+  expect_refused(with_joint(R"({ "type": "revolute", "mass": 1, "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 3]] })"),
+                 2, "inertia", "triangle inequality");
   expect_refused(with_joint(R"({ "type": "revolute", "mass": 0, "inertia": [[1, 0, 0], [0, -1, 0], [0, 0, 1]] })"),
-                 2, "inertia", "not positive semi-definite");
+                 2, "inertia", "negative principal moment");
   expect_refused(with_joint(R"({ "type": "revolute", "mass": 1, "inertia": [[1, 0, 0], [0, 1, 0]] })"), 2,
                  "inertia", "3x3");
   expect_refused(with_joint(R"({ "type": "revolute", "com": [0, 0] })"), 2, "com", "3 numbers");
