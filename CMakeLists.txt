@@ -12,9 +12,19 @@ endif()
 option(BLOCKRUN_TESTS "Build the tests" ON)
 option(BLOCKRUN_BENCHMARKS "Build the benchmarks" ON)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(BLOCKRUN_FUZZ "Build the libFuzzer targets of fuzz/ (clang only, a build dir of its own: fuzz/README.md)" OFF)
 
 if(BLOCKRUN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(BLOCKRUN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BLOCKRUN_FUZZ needs clang: CXX=clang++ cmake -S . -B build-fuzz -DBLOCKRUN_FUZZ=ON")
+  endif()
+  # Every library gets libFuzzer's coverage instrumentation and the sanitizers; fuzz/ links the main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -78,5 +88,8 @@ endif()
 if(BLOCKRUN_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+# The fuzzers (BLOCKRUN_FUZZ), and in every build with tests a replay of their seeds and kept
+# crashes as a ctest test.
+add_subdirectory(fuzz)
 
 include(cmake/install.cmake)

@@ -1,0 +1,37 @@
+# The fuzz targets: each is one LLVMFuzzerTestOneInput in one file. With BLOCKRUN_FUZZ (clang;
+# see README.md here) each links libFuzzer's main; the libraries are then built with
+# -fsanitize=fuzzer-no-link,address,undefined by the top-level CMakeLists. In every build with
+# tests, each also links replay_main.cpp, and ctest replays the seeds and the kept crashes
+# (fuzz/regressions/<target>/) through it: a crash once found stays fixed, also under gcc.
+set(BLOCKRUN_FUZZ_TARGETS diagram robot csv)
+set(fuzz_diagram_LINK blockrun_blocks)
+set(fuzz_robot_LINK blockrun_robot)
+set(fuzz_csv_LINK blockrun_blocks)
+
+foreach(name IN LISTS BLOCKRUN_FUZZ_TARGETS)
+  set(target fuzz_${name})
+  if(BLOCKRUN_FUZZ)
+    add_executable(${target} ${target}.cpp)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  elseif(BLOCKRUN_TESTS)
+    set(target fuzz_${name}_replay)
+    add_executable(${target} fuzz_${name}.cpp replay_main.cpp)
+  else()
+    continue()
+  endif()
+  target_link_libraries(${target} PRIVATE ${fuzz_${name}_LINK})
+  target_compile_definitions(${target} PRIVATE BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endforeach()
+
+if(BLOCKRUN_FUZZ)
+  add_custom_target(fuzzers DEPENDS fuzz_diagram fuzz_robot fuzz_csv)
+elseif(BLOCKRUN_TESTS)
+  # The seeds (fuzz/seeds.sh lists them) and every kept crash, once each.
+  set(src ${PROJECT_SOURCE_DIR})
+  add_test(NAME fuzz_replay_diagram COMMAND fuzz_diagram_replay
+    ${src}/diagrams/dynamics ${src}/diagrams/lecture ${src}/diagrams/scara ${src}/tests/cli/bad ${src}/fuzz/regressions/diagram)
+  add_test(NAME fuzz_replay_robot COMMAND fuzz_robot_replay ${src}/diagrams/robots ${src}/fuzz/regressions/robot)
+  add_test(NAME fuzz_replay_csv COMMAND fuzz_csv_replay --prefix-csv
+    ${src}/diagrams/scara/data ${src}/diagrams/lecture/data ${src}/tests/cli/bad ${src}/fuzz/regressions/csv)
+endif()

@@ -1,0 +1,42 @@
+#!/bin/sh
+# Builds the libFuzzer targets with clang (in build-fuzz, -O1, with ASan and UBSan) and runs each
+# on its seeds for RUNS inputs (default 20000; -1 for ever), with any further arguments passed to
+# libFuzzer. New inputs that reach new code go to build-fuzz/corpus/<target>/; a crash is written
+# to build-fuzz/crash-<target>-* and the script exits non-zero. See fuzz/README.md.
+#   fuzz/run.sh                 # what CI runs
+#   fuzz/run.sh -1 -max_total_time=3600 -jobs=2 -workers=2    # an hour on two cores
+set -e
+cd "$(dirname "$0")/.."
+runs=${1:-20000}
+[ $# -gt 0 ] && shift
+build=${BLOCKRUN_FUZZ_BUILD:-build-fuzz}
+
+CXX=clang++ cmake -S . -B "$build" -DBLOCKRUN_FUZZ=ON -DBLOCKRUN_TESTS=OFF -DBLOCKRUN_BENCHMARKS=OFF \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" >/dev/null
+cmake --build "$build" -j2 --target fuzzers
+
+# The seeds: the shipped diagrams, the catalogue of bad diagrams, robot files and CSV files (each
+# CSV behind a zero byte, the CSV target's options).
+seed() {  # seed TARGET FILE [prefix]
+  mkdir -p "$build/corpus/$1"
+  name=$(basename "$2")
+  if [ -n "$3" ]; then printf '\000' | cat - "$2" >"$build/corpus/$1/seed-$name"; else cp "$2" "$build/corpus/$1/seed-$name"; fi
+}
+for f in diagrams/*/*.json tests/cli/bad/*.json; do
+  case "$f" in diagrams/robots/*) ;; *) seed diagram "$f" ;; esac
+done
+for f in diagrams/robots/*.json; do seed robot "$f"; done
+for f in diagrams/*/data/*.csv tests/cli/bad/*.csv; do seed csv "$f" prefix; done
+
+status=0
+for target in diagram robot csv; do
+  echo "== fuzz_$target: $runs runs"
+  # -max_len: the diagram seeds are up to 5 KB (circle.csv, 327 KB, is cut to its first 16 KB).
+  if ! "$build/fuzz/fuzz_$target" -runs="$runs" -max_len=16384 -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+      -artifact_prefix="$build/crash-$target-" "$@" "$build/corpus/$target" "fuzz/regressions/$target" 2>"$build/fuzz_$target.log"; then
+    status=1
+    tail -n 60 "$build/fuzz_$target.log"
+  fi
+  grep -E "^(Done|stat::number_of_executed_units|stat::average_exec_per_sec)|#[0-9]+ *DONE" "$build/fuzz_$target.log" || true
+done
+exit $status
