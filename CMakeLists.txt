@@ -21,6 +21,10 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(muparser REQUIRED)
+# MAT-files (FromWorkspace reads them, ToWorkspace writes them): Debian's libmatio-dev, levels 5,
+# 7 and 7.3 (through HDF5); it ships a pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 include(GNUInstallDirs)
 
@@ -53,6 +57,8 @@ endfunction()
 
 # The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
 blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser)
+# Only engine/matfile.cpp includes matio.h: consumers link it, its headers stay private.
+target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
 blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
 # The block library, a folder per family.

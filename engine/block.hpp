@@ -51,6 +51,10 @@ class SizeContext {
   void expect_same(int i, int j) const;
 };
 
+// How a sink writes its log under the out dir (spec 4.4): DIR/<name>.csv, streamed as the run
+// goes, or DIR/<name>.mat, kept in memory and written when the run ends.
+enum class LogFormat { Csv, Mat };
+
 // Handed to a block before the run (`start`): where its logs go, how long the run is.
 struct RunSetup {
   std::string log_name;                            // the block's path joined by dots
@@ -61,6 +65,7 @@ struct RunSetup {
   double t_start = 0;
   LogBook* logs = nullptr;
   bool keep_logs_in_memory = true;
+  std::optional<LogFormat> log_format;             // `--format`: overrides every sink's own format
 };
 
 // Handed to a block after the run, also after a failure midway (the logs are still written).

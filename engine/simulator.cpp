@@ -36,6 +36,7 @@ void Simulator::prepare(const RunOptions& options) {
     setup.t_start = program_.t_start();
     setup.logs = &logs_;
     setup.keep_logs_in_memory = options.keep_logs_in_memory.value_or(!options.out_dir);
+    setup.log_format = options.log_format;
     try {
       b.block->start(setup);
     } catch (const Error& e) {

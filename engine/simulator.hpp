@@ -16,6 +16,8 @@ struct RunOptions {
   // Keep logs in memory as well (default: yes without out_dir, no with it; a log on file is
   // read back when asked for as a matrix).
   std::optional<bool> keep_logs_in_memory;
+  // Every sink's log format (blockrun --format csv|mat); unset: each sink's own `format`.
+  std::optional<LogFormat> log_format;
   // Called about 200 times along the run with (k, N).
   std::function<void(long, long)> progress;
 };
