@@ -1,11 +1,16 @@
 #include "blocks/sources/from_workspace.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
+
+#include "engine/matfile.hpp"
 
 namespace blockrun::blocks {
 
@@ -43,26 +48,70 @@ std::string unquote(const std::string& s) {
   return s;
 }
 
+bool is_mat_file(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".mat";
+}
+
+// `columns` as written: names (a CSV file's) or 1-based numbers (a MAT-file's).
+struct ColumnChoice {
+  std::vector<std::string> names;
+  std::vector<long> numbers;
+};
+
+ColumnChoice column_choice(const Params& params) {
+  const Json& j = params.json("columns");
+  const Json items = j.is_array() ? j : Json::array({j});
+  ColumnChoice c;
+  for (const Json& e : items) {
+    if (e.is_string()) {
+      c.names.push_back(e.get<std::string>());
+    } else if (e.is_number() && std::isfinite(e.get<double>()) && e.get<double>() == std::floor(e.get<double>())) {
+      c.numbers.push_back(static_cast<long>(e.get<double>()));
+    } else {
+      throw params.error("columns", "expected column names or 1-based column numbers, found " + e.dump(),
+                         "a CSV file's columns by name ([\"x\", \"y\"]), a MAT-file's by number ([1, 2])");
+    }
+  }
+  if (!c.names.empty() && !c.numbers.empty())
+    throw params.error("columns", "mixes names and numbers",
+                       "a CSV file's columns by name ([\"x\", \"y\"]), a MAT-file's by number ([1, 2])");
+  if (c.names.empty() && c.numbers.empty())
+    throw params.error("columns", "is empty", "name at least one column, or leave 'columns' out for all");
+  return c;
+}
+
 }  // namespace
 
 BlockInfo FromWorkspace::info() {
   return BlockInfo("FromWorkspace", "sources",
                    "Plays back sampled data: from a CSV `file` (a header row of names, the first column time, "
-                   "strictly increasing) or from inline `time` + `data` (one row of data per time). Outputs "
-                   "the selected `columns` as a column vector, interpolated linearly (v_i + (t - t_i)/(t_{i+1} "
-                   "- t_i)*(v_{i+1} - v_i)) or held (zoh: the last sample at or before t). Before the first "
-                   "sample: the first value. After the last: hold it, extrapolate the last segment (linear "
-                   "only; zoh holds) or zero. Bad data is refused with the file, line and column (the CSV "
-                   "column, 1-based).")
+                   "strictly increasing), from a MATLAB MAT-file (a `file` ending in .mat, levels 5, 7 and 7.3: "
+                   "the `variable`, either a real double matrix [t, u] whose first column is time or Simulink's "
+                   "structure with time, fields time (N x 1) and signals.values (N x n)) or from inline `time` + "
+                   "`data` (one row of data per time). Outputs the selected `columns` as a column vector, "
+                   "interpolated linearly (v_i + (t - t_i)/(t_{i+1} - t_i)*(v_{i+1} - v_i)) or held (zoh: the "
+                   "last sample at or before t). Before the first sample: the first value. After the last: hold "
+                   "it, extrapolate the last segment (linear only; zoh holds) or zero. Bad data is refused with "
+                   "the file, line and column (the CSV column, 1-based), or for a MAT-file the file, the "
+                   "variable and the row. A MAT-file is read whole when the diagram is compiled: 8 bytes per "
+                   "value, as for a CSV file.")
       .param(ParamSpec::string("file", nullptr,
-                               "a CSV file, relative to the diagram's folder (or give time + data instead)")
+                               "a CSV file or a MAT-file (*.mat), relative to the diagram's folder (or give time + "
+                               "data instead)")
+                 .may_be_absent())
+      .param(ParamSpec::string("variable", nullptr,
+                               "the MAT-file's variable to play back (default: the file's only variable)")
                  .may_be_absent())
       .param(ParamSpec::vector("time", nullptr, "inline sample times, strictly increasing (with data)").may_be_absent())
       .param(ParamSpec::matrix("data", nullptr,
                                "inline samples, one row per time (a vector: one value per time)")
                  .may_be_absent())
-      .param(ParamSpec::strings("columns", nullptr,
-                                "the CSV columns to output, in order (default: every column but time)")
+      .param(ParamSpec::json("columns", nullptr,
+                             "the columns to output, in order: a CSV file's by name ([\"x\", \"y\"]), a MAT-file's "
+                             "by 1-based number among the data columns ([1, 3]; time is not one); default: every "
+                             "column but time")
                  .may_be_absent())
       .param(ParamSpec::choice("interpolation", {"linear", "zoh"}, "linear",
                                "linear: between samples; zoh: the last sample at or before t"))
@@ -85,13 +134,18 @@ FromWorkspace::FromWorkspace(const Params& params) : Block(params) {
                        "give the samples either in a CSV file or inline as time + data, not both");
   if (!file && !time && !data)
     throw params.block_error("has no data", "give 'file' (a CSV file) or 'time' and 'data'");
+  if (params.given("variable") && !(file && is_mat_file(params.string("file"))))
+    throw params.error("variable", "only names a variable of a MAT-file",
+                       file ? "the file '" + params.string("file") + "' is read as CSV; a MAT-file's name ends in .mat"
+                            : "give a MAT-file as 'file', or leave 'variable' out");
   if (file) {
-    read_csv(params);
+    if (is_mat_file(params.string("file"))) read_mat(params);
+    else read_csv(params);
   } else {
     if (!time) throw params.error("data", "is given without 'time'", "inline data needs a 'time' vector, one per row");
     if (!data) throw params.error("time", "is given without 'data'", "inline samples need 'data', one row per time");
     if (params.given("columns"))
-      throw params.error("columns", "only selects columns of a CSV file",
+      throw params.error("columns", "only selects columns of a file (CSV or MAT)",
                          "with inline data, write only the columns you want in 'data'");
     read_inline(params);
   }
@@ -177,8 +231,11 @@ void FromWorkspace::read_csv(const Params& params) {
   // Which columns to output.
   std::vector<std::size_t> selected;
   if (params.given("columns")) {
-    const std::vector<std::string>& wanted = params.strings("columns");
-    if (wanted.empty()) throw params.error("columns", "is empty", "name at least one column, or leave 'columns' out for all");
+    const ColumnChoice choice = column_choice(params);
+    if (!choice.numbers.empty())
+      throw params.error("columns", "chooses a CSV file's columns by number",
+                         "a CSV file's columns are chosen by name; its header is: " + join(names, ","));
+    const std::vector<std::string>& wanted = choice.names;
     std::vector<std::string> candidates;
     for (const std::string& n : names)
       if (!n.empty()) candidates.push_back(n);
@@ -243,6 +300,146 @@ void FromWorkspace::read_csv(const Params& params) {
   values_.resize(static_cast<Eigen::Index>(selected.size()), static_cast<Eigen::Index>(times_.size()));
   for (Eigen::Index i = 0; i < values_.cols(); ++i)
     for (Eigen::Index j = 0; j < values_.rows(); ++j) values_(j, i) = flat[static_cast<std::size_t>(i * values_.rows() + j)];
+}
+
+// A MAT-file: the variable (a [t, u] matrix or Simulink's structure with time), checked row by
+// row as a CSV file is; messages name the file, the variable and the row (1-based).
+void FromWorkspace::read_mat(const Params& params) {
+  const std::string path = params.resolve_path(params.string("file"));
+  auto where = [&](const std::string& field = {}) {
+    Where w;
+    w.file = path;
+    w.block = params.block();
+    w.type = params.type();
+    w.field = field;
+    return w;
+  };
+  std::optional<matfile::Reader> reader;
+  try {
+    reader.emplace(path);
+  } catch (const Error& e) {
+    Where w = where();
+    w.parameter = "file";
+    throw Error(e.message(), w, e.hint());
+  }
+  const std::vector<std::string>& names = reader->variables();
+  if (names.empty())
+    throw Error("holds no variables", where(), "save the data into it from MATLAB or Octave: save('file.mat', 'name')");
+  std::string name;
+  if (params.given("variable")) {
+    name = params.string("variable");
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw params.error("variable", "'" + path + "' has no variable '" + name + "' (it holds: " + join(names) + ")",
+                         did_you_mean(name, names));
+  } else if (names.size() == 1) {
+    name = names.front();
+  } else {
+    throw params.error("file", "'" + path + "' holds " + std::to_string(names.size()) + " variables (" + join(names) + ")",
+                       "say which with 'variable'");
+  }
+  const std::string var = "variable '" + name + "'";
+  matfile::Value value;
+  try {
+    value = reader->read(name);
+  } catch (const Error& e) {
+    throw Error(e.message(), where(), e.hint());
+  }
+  reader.reset();
+
+  const std::string expected = "a real double matrix [t, u] (time in the first column) or Simulink's structure with "
+                               "time (fields time and signals.values)";
+  Eigen::VectorXd time;
+  Eigen::MatrixXd data;  // one row per sample
+  std::string time_name;  // how the messages call it
+  bool from_struct = false;
+  if (value.kind == matfile::Value::Kind::Matrix) {
+    const Eigen::MatrixXd& m = value.matrix;
+    if (m.rows() == 0 || m.cols() == 0)
+      throw Error(var + " is empty (" + value.what + ")", where(), "expected " + expected);
+    if (m.cols() < 2)
+      throw Error(var + " is " + value.what + ": only a time column", where(),
+                  "a [t, u] matrix has time in its first column and data after it; one row per sample");
+    time = m.col(0);
+    data = m.rightCols(m.cols() - 1);
+    time_name = "time (column 1)";
+  } else if (value.kind == matfile::Value::Kind::Struct) {
+    const matfile::Value* t = value.field("time");
+    const matfile::Value* signals = value.field("signals");
+    const matfile::Value* values = signals && signals->kind == matfile::Value::Kind::Struct ? signals->field("values") : nullptr;
+    if (!t || !signals)
+      throw Error(var + " is a struct without the field" + std::string(!t && !signals ? "s time and signals" : !t ? " time" : " signals") +
+                      " (its fields: " + join(value.field_names) + ")",
+                  where(), "expected " + expected);
+    if (signals->kind != matfile::Value::Kind::Struct)
+      throw Error(var + ": signals is " + signals->what + ", not a 1 x 1 struct", where(), "expected " + expected);
+    if (!values)
+      throw Error(var + ": signals has no field values (its fields: " + join(signals->field_names) + ")", where(),
+                  "expected " + expected);
+    if (t->kind != matfile::Value::Kind::Matrix)
+      throw Error(var + ": time is " + t->what + ", not a real double vector", where(), "expected N x 1 sample times");
+    if (t->matrix.size() == 0)
+      throw Error(var + ": time is empty (Simulink's structure without time)", where(),
+                  "save it as a structure with time, or as a [t, u] matrix");
+    if (values->kind != matfile::Value::Kind::Matrix)
+      throw Error(var + ": signals.values is " + values->what + ", not a real double matrix", where(),
+                  "expected N x n values, one row per sample time");
+    const Eigen::MatrixXd& tm = t->matrix;
+    const Eigen::MatrixXd& vm = values->matrix;
+    const bool column = tm.cols() == 1, row = tm.rows() == 1 && tm.cols() == vm.rows();
+    if (!column && !row)
+      throw Error(var + ": time is " + t->what + ", not a vector", where(), "expected N x 1 sample times");
+    time = column ? Eigen::VectorXd(tm.col(0)) : Eigen::VectorXd(tm.row(0).transpose());
+    if (vm.rows() != time.size())
+      throw Error(var + ": signals.values has " + std::to_string(vm.rows()) + " rows but time has " +
+                      std::to_string(time.size()) + " samples",
+                  where(), "give one row of values per sample time");
+    if (vm.cols() == 0) throw Error(var + ": signals.values has no columns", where());
+    data = vm;
+    time_name = "time";
+    from_struct = true;
+  } else {
+    throw Error(var + " is " + value.what + ", not " + expected, where(),
+                value.what.find("struct array") != std::string::npos ? "give a 1 x 1 struct" : "");
+  }
+
+  // Which data columns (1-based among them).
+  std::vector<Eigen::Index> selected;
+  if (params.given("columns")) {
+    const ColumnChoice choice = column_choice(params);
+    if (!choice.names.empty())
+      throw params.error("columns", "names columns, but a MAT-file's columns are chosen by number",
+                         "[1, 2] for the first two data columns of " + var + " (it has " +
+                             std::to_string(data.cols()) + "; time is not one)");
+    for (long k : choice.numbers) {
+      if (k < 1 || k > data.cols())
+        throw params.error("columns", std::to_string(k) + " is not a data column of " + var + ": it has " +
+                                          std::to_string(data.cols()) + " (1.." + std::to_string(data.cols()) + ")",
+                           "columns are numbered from 1 among the data columns; time is not one");
+      selected.push_back(static_cast<Eigen::Index>(k - 1));
+    }
+  } else {
+    for (Eigen::Index j = 0; j < data.cols(); ++j) selected.push_back(j);
+  }
+
+  const Eigen::Index n = time.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::string at = var + ", row " + std::to_string(i + 1);
+    if (!std::isfinite(time(i)))
+      throw Error(time_name + " is " + (std::isnan(time(i)) ? std::string("NaN") : number_text(time(i))) + ", not a finite number", where(at), "NaN and infinity are not data");
+    if (i > 0 && !(time(i) > time(i - 1)))
+      throw Error(time_name + " " + number_text(time(i)) + " does not come after the previous row's time " +
+                      number_text(time(i - 1)),
+                  where(at), "sample times must be strictly increasing");
+    for (Eigen::Index j = 0; j < data.cols(); ++j)
+      if (!std::isfinite(data(i, j)))
+        throw Error((from_struct ? "signals.values column " + std::to_string(j + 1)
+                                 : "column " + std::to_string(j + 2) + " (data column " + std::to_string(j + 1) + ")") +
+                        " is " + (std::isnan(data(i, j)) ? std::string("NaN") : number_text(data(i, j))) + ", not a finite number",
+                    where(at), "NaN and infinity are not data");
+  }
+  times_.assign(time.data(), time.data() + n);
+  values_.resize(static_cast<Eigen::Index>(selected.size()), n);
+  for (std::size_t j = 0; j < selected.size(); ++j) values_.row(static_cast<Eigen::Index>(j)) = data.col(selected[j]).transpose();
 }
 
 void FromWorkspace::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {static_cast<int>(values_.rows()), 1}); }

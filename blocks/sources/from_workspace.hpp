@@ -11,7 +11,8 @@ namespace blockrun::blocks {
 
 // FromWorkspace (-> out), spec 4.1. Samples (t_i, v_i), i = 0..n-1, t strictly increasing, from a
 // CSV `file` (header row of names, first column time) or from inline `time` + `data` (one row
-// per sample). The output is the selected `columns` as a column vector:
+// per sample) or a MAT-file (`file` *.mat: `variable`, a [t, u] matrix or Simulink's structure
+// with time, read through engine/matfile.hpp). The output is the selected `columns` as a column vector:
 //   t < t_0:               v_0                                    (before the first sample)
 //   t_i <= t < t_{i+1}:    linear: v_i + (t - t_i)/(t_{i+1} - t_i) * (v_{i+1} - v_i)
 //                          zoh:    v_i   (the last sample at or before t)
@@ -33,6 +34,7 @@ class FromWorkspace final : public Block {
  private:
   enum class AfterFinal { Hold, Extrapolate, Zero };
   void read_csv(const Params& params);
+  void read_mat(const Params& params);
   void read_inline(const Params& params);
   // The index i of the last sample with t_i <= t (t >= t_0 and t < t_{n-1} assumed).
   std::size_t interval(double t);  // the last i with t_i <= t, moving the cursor
