@@ -23,7 +23,7 @@ constexpr int kRunFailed = 1;
 constexpr int kRefused = 2;
 
 const char* const kUsage = R"(usage:
-  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--plot] [--quiet]
+  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--format csv|mat] [--plot] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
   blockrun --list-blocks
@@ -34,6 +34,8 @@ const char* const kUsage = R"(usage:
   --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
                     --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
   --t-final T       end the run at T instead of simulation.t_final
+  --format csv|mat  every sink's log format: csv (DIR/<sink>.csv) or mat (DIR/<sink>.mat, a
+                    MAT-file in Simulink's structure with time); default: each sink's `format`
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
   --check           validate the diagram and print its execution order, without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
@@ -48,6 +50,7 @@ struct Options {
   std::string describe_type;
   std::optional<fs::path> out;
   CompileOptions compile;
+  std::optional<LogFormat> format;
   bool plot = false;
   bool quiet = false;
 };
@@ -59,7 +62,7 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
 }
 
 Options parse_arguments(int argc, char** argv) {
-  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--plot", "--check", "--draw", "--list-blocks",
+  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--format", "--plot", "--check", "--draw", "--list-blocks",
                                           "--describe", "--schema", "--quiet", "--help"};
   Options o;
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
@@ -92,6 +95,11 @@ Options parse_arguments(int argc, char** argv) {
       } catch (const Error& e) {
         throw usage_error("--t-final: " + e.message());
       }
+    } else if (a == "--format") {
+      const std::string s = value_of(i, a);
+      if (s == "csv") o.format = LogFormat::Csv;
+      else if (s == "mat") o.format = LogFormat::Mat;
+      else throw usage_error("--format: '" + s + "' is not a log format", did_you_mean(s, {"csv", "mat"}));
     } else if (a == "--plot") o.plot = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--check") o.mode = "check";
@@ -146,6 +154,7 @@ int run(const Options& o, const Registry& registry) {
   Simulator simulator(std::move(program));
   RunOptions run_options;
   run_options.out_dir = out;
+  run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
   RunResult result = simulator.run(run_options);
   if (o.plot) {
@@ -161,7 +170,7 @@ int run(const Options& o, const Registry& registry) {
               << out.string() << "/:\n";
     for (const auto& f : result.files) {
       std::string line = "  " + f.filename().string();
-      if (const Log* log = simulator.logs().find(f.stem().string()); log && f.extension() == ".csv")
+      if (const Log* log = simulator.logs().find(f.stem().string()); log && (f.extension() == ".csv" || f.extension() == ".mat"))
         line += "  (" + std::to_string(log->rows()) + " rows: t, " + join(log->labels()) + ")";
       if (line.size() > 110) line = line.substr(0, 107) + "...";
       std::cout << line << "\n";

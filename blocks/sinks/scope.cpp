@@ -5,7 +5,7 @@ namespace blockrun::blocks {
 BlockInfo Scope::info() {
   BlockInfo info("Scope", "sinks",
                  "A ToWorkspace that is also drawn when the run ends (by gnuplot, package gnuplot-nox): "
-                 "DIR/<name>.png and DIR/<name>.svg next to DIR/<name>.csv, time on the x axis, one panel per "
+                 "DIR/<name>.png and DIR/<name>.svg next to DIR/<name>.csv (or DIR/<name>.mat with format mat), time on the x axis, one panel per "
                  "component unless `layout` says otherwise, a title, axis labels and a legend. Drawn also after "
                  "a failed run, from what was recorded. Long logs are thinned for drawing to about 4000 points "
                  "per series (the minimum and maximum of each stretch, so spikes stay); the CSV stays complete. "

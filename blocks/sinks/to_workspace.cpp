@@ -1,5 +1,7 @@
 #include "blocks/sinks/to_workspace.hpp"
 
+#include "engine/matfile.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo& ToWorkspace::add_log_params(BlockInfo& info) {
@@ -8,6 +10,9 @@ BlockInfo& ToWorkspace::add_log_params(BlockInfo& info) {
                                                    "or <name>_r_c for a matrix signal)")
                  .may_be_absent())
       .param(ParamSpec::integer("decimation", 1, "record every d-th hit (the first one included)"))
+      .param(ParamSpec::choice("format", {"csv", "mat"}, "csv",
+                               "csv: DIR/<name>.csv, streamed; mat: DIR/<name>.mat (level 5), Simulink's structure "
+                               "with time, written when the run ends (blockrun --format sets it for every sink)"))
       .input("in", "the signal to record");
 }
 
@@ -16,11 +21,20 @@ BlockInfo ToWorkspace::info() {
                  "Records its input at each hit: with `blockrun --out DIR` to DIR/<name>.csv (header t,<labels>, "
                  "one row per recorded hit, 17 significant digits; inside subsystems the name is the path "
                  "joined by dots), and through the library API as an Eigen matrix [t, values...]. Memory does "
-                 "not grow with the run when logs go to a file.");
+                 "not grow with the run when logs go to a CSV file. With `format: \"mat\"` (or `blockrun "
+                 "--format mat`) the log goes to DIR/<name>.mat instead, a level-5 MAT-file holding one variable "
+                 "in Simulink's structure with time: time (N x 1), signals.values (N x n, the CSV's columns), "
+                 "signals.dimensions (n), signals.labels (a 1 x n cell of the labels), blockName (the sink's "
+                 "path, such as arm/log_q). The variable is the log's name made a valid MATLAB name: every "
+                 "character but letters, digits and _ becomes _ (arm.log_q), an x in front of a name that does "
+                 "not start with a letter, at most 63 characters. A MAT log is kept in memory, 8 (n + 1) bytes "
+                 "per recorded row, and written when the run ends (also after a failed run, up to the failing "
+                 "step); writing it takes as much again for a moment.");
   return add_log_params(info);
 }
 
 ToWorkspace::ToWorkspace(const Params& params) : Block(params), decimation_(params.integer("decimation")) {
+  format_ = params.string("format") == "mat" ? LogFormat::Mat : LogFormat::Csv;
   name_ = params.block().substr(params.block().rfind('/') + 1);
   if (params.has("labels")) labels_ = params.strings("labels");
   if (decimation_ < 1) throw params.error("decimation", "must be >= 1, found " + std::to_string(decimation_));
@@ -54,6 +68,14 @@ void ToWorkspace::infer_sizes(SizeContext& sizes) {
 void ToWorkspace::start(RunSetup& setup) {
   to_skip_ = 0;
   const long rows = (setup.hits + decimation_ - 1) / decimation_;
+  mat_file_.reset();
+  if (setup.log_format.value_or(format_) == LogFormat::Mat && setup.out_dir) {
+    // Kept in memory (sized for the whole run before the first step), written by finish().
+    mat_file_ = *setup.out_dir / (setup.log_name + ".mat");
+    mat_variable_ = matfile::variable_name(setup.log_name);
+    log_ = &setup.logs->open(setup.log_name, labels_, rows, std::nullopt, true);
+    return;
+  }
   log_ = &setup.logs->open(setup.log_name, labels_, rows, setup.out_dir, setup.keep_logs_in_memory);
 }
 
@@ -74,8 +96,13 @@ void ToWorkspace::record(const Step& step) {
   log_->append(step.t, row_.data());
 }
 
-void ToWorkspace::finish(const RunEnd&) {
-  if (log_) log_->flush();
+void ToWorkspace::finish(const RunEnd& end) {
+  if (!log_) return;
+  log_->flush();
+  if (mat_file_) {
+    matfile::write_structure_with_time(*mat_file_, mat_variable_, log_->matrix(), labels_, path());
+    if (end.files_written) end.files_written->push_back(*mat_file_);
+  }
 }
 
 }  // namespace blockrun::blocks

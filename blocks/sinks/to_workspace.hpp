@@ -11,6 +11,9 @@ namespace blockrun::blocks {
 // DIR/<path joined by dots>.csv, header t,<labels>, 17 significant digits; the library API hands
 // the same log over as an Eigen matrix. Default labels: <name>_1 ... <name>_n for a column
 // vector; a signal with more than one column is written row by row as <name>_r_c.
+// format "mat" (or RunSetup::log_format): the log is kept in memory and written when the run ends
+// to DIR/<name>.mat, Simulink's structure with time (engine/matfile.hpp), variable
+// matfile::variable_name(<name>).
 class ToWorkspace : public Block {
  public:
   static BlockInfo info();
@@ -34,6 +37,9 @@ class ToWorkspace : public Block {
   std::string name_;
   std::vector<std::string> labels_;
   long decimation_;
+  LogFormat format_ = LogFormat::Csv;
+  std::optional<std::filesystem::path> mat_file_;  // this run's DIR/<name>.mat, when the log goes there
+  std::string mat_variable_;
   long to_skip_ = 0;  // hits left before the next recorded one (decimation)
   Log* log_ = nullptr;
   std::vector<double> row_;  // the input row by row, when it has more than one column
