@@ -34,6 +34,12 @@ blockrun_test_program(dynamics_tests DIRS dynamics LINK blockrun_robot ${KDL_LIN
 blockrun_test_program(engine_tests DIRS engine LINK blockrun_blocks)
 blockrun_test_program(blocks_tests DIRS blocks LINK blockrun_blocks)
 blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks)
+# MAT-files: the test writes its own files with matio directly (levels 5 and 7.3), and SciPy
+# (Debian's python3-scipy) writes levels 5 and 7 and reads blockrun's MAT logs back.
+blockrun_test_program(matfile_tests DIRS matfile LINK blockrun_blocks PkgConfig::MATIO)
+add_test(NAME matfile_scipy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/matfile/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
 
 # The real blockrun binary on a catalogue of bad inputs (tests/cli/bad), a schema check of the
 # shipped diagrams, and an install + find_package build of examples/embed.
