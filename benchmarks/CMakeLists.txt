@@ -7,3 +7,5 @@ foreach(source IN LISTS BENCHMARK_SOURCES)
   target_link_libraries(${name} PRIVATE blockrun_blocks benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# It writes its MAT-files with matio directly.
+target_link_libraries(matfile_benchmark PRIVATE PkgConfig::MATIO)
