@@ -35,6 +35,10 @@ find_package(muparser REQUIRED)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
 set(BLOCKRUN_SUNDIALS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
     SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+# MAT-files (FromWorkspace reads them, ToWorkspace writes them): Debian's libmatio-dev, levels 5,
+# 7 and 7.3 (through HDF5); it ships a pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 include(GNUInstallDirs)
 
@@ -67,6 +71,8 @@ endfunction()
 
 # The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
 blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS})
+# Only engine/matfile.cpp includes matio.h: consumers link it, its headers stay private.
+target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
 blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
 # The block library, a folder per family.

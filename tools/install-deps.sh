@@ -1,14 +1,29 @@
 #!/bin/sh
-# Installs, from Debian 12's packages, whatever blockrun needs that this machine lacks: the
-# compiler and CMake, Eigen, nlohmann-json, muparser (expressions), GoogleTest, Google Benchmark,
-# SUNDIALS (the variable-step ODE solvers), Orocos KDL (the independent reference in tests),
-# gnuplot and Graphviz (pictures), ImageMagick (picture tests), python3-jsonschema (schema test),
-# and clang with its compiler-rt (libFuzzer and the sanitizers' runtimes, for fuzz/). Run as
-# root; does nothing when all is there.
+# Installs, from Debian 12's packages, whatever blockrun needs that this machine lacks. Run as
+# root; does nothing when all is there. One package a line, with what it is for.
 set -e
-packages="g++ make cmake libeigen3-dev nlohmann-json3-dev libmuparser-dev libgtest-dev libgmock-dev
-libbenchmark-dev libsundials-dev liborocos-kdl-dev gnuplot-nox graphviz imagemagick fonts-dejavu-core python3 python3-jsonschema
-clang libclang-rt-14-dev"
+packages="
+g++ make cmake pkg-config
+libeigen3-dev
+nlohmann-json3-dev
+libmuparser-dev
+libgtest-dev libgmock-dev
+libbenchmark-dev
+libsundials-dev
+libmatio-dev
+liborocos-kdl-dev
+gnuplot-nox graphviz
+imagemagick fonts-dejavu-core
+python3 python3-jsonschema python3-scipy
+clang libclang-rt-14-dev
+"
+# libeigen3-dev: all linear algebra. nlohmann-json3-dev: parsing. libmuparser-dev: expressions.
+# libgtest-dev, libgmock-dev: tests. libbenchmark-dev: benchmarks. libsundials-dev: the
+# variable-step ODE solvers (ode45, cvode). libmatio-dev: MAT-files (levels 5, 7, 7.3 through
+# HDF5). liborocos-kdl-dev: the independent kinematics and dynamics reference in tests.
+# gnuplot-nox, graphviz: Scope pictures and --draw. imagemagick, fonts-dejavu-core: the picture
+# tests. python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write
+# MAT-files with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
