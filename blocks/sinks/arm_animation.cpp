@@ -195,7 +195,7 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
   visual::TempDir tmp;
   fs::create_directories(out_dir);
 
-  const bool modified = robot_.convention == robot::Convention::Modified;
+  const bool modified = robot_.convention != robot::Convention::Standard;  // axis joints too: on frame i
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   auto grow = [&](const Eigen::Vector3d& p) {

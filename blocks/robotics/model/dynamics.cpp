@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "blocks/robotics/model/kinematics.hpp"
 #include "engine/error.hpp"
 
 namespace blockrun::robot {
@@ -90,6 +91,9 @@ Dynamics::Dynamics(const Robot& robot)
     l.theta = j.theta;
     l.scale = j.scale;
     l.offset = j.offset;
+    l.origin_R = j.origin.linear();
+    l.origin_p = j.origin.translation();
+    l.axis = j.axis;
     l.mass = j.mass;
     l.com = j.com;
     l.first_moment = j.mass * j.com;
@@ -107,6 +111,19 @@ void Dynamics::update_transforms(const ConstVectorRef& q) {
     const double x = l.scale * q[i] + l.offset;
     // As in kinematics.cpp: the joint's variable replaces its DH field (theta for a revolute
     // joint, d for a prismatic one), which robot.hpp fixes at 0.
+    if (convention_ == Convention::Axis) {
+      // Frame i's origin lies on the axis and u_i = axis: the modified-DH recursions apply.
+      if (l.prismatic) {
+        w.R = l.origin_R;
+        w.p = l.origin_p + x * (l.origin_R * l.axis);
+      } else {
+        w.R.noalias() = l.origin_R * axis_rotation(l.axis, x);
+        w.p = l.origin_p;
+      }
+      w.r.noalias() = w.R.transpose() * w.p;
+      w.u = l.axis;
+      continue;
+    }
     const double theta = l.prismatic ? l.theta : x;
     const double d = l.prismatic ? x : l.d;
     dh_transform_cs(convention_, l.a, l.cos_alpha, l.sin_alpha, d, theta, w.R, w.p);

@@ -1,4 +1,4 @@
-// Rigid-body dynamics of a serial Denavit-Hartenberg chain (spec sections 4.5 and 5):
+// Rigid-body dynamics of a serial chain, DH or axis joints (spec sections 4.5, 5 and 5.1):
 //
 //   tau = B(q) qdd + C(q, qd) qd + G(q) = B(q) qdd + h(q, qd)
 //
@@ -7,8 +7,11 @@
 //    offset_i (prismatic); every quantity here is with respect to q, so generalised forces carry
 //    the factor scale_i (tau_i = scale_i * torque-or-force about/along the joint axis);
 //  - link i is the body joint i moves; its mass m_i, centre of mass c_i and inertia I_i (about
-//    c_i) are given in DH frame i, the frame after A_i (standard DH: at the link's far end;
-//    modified DH: on joint i's axis);
+//    c_i) are given in frame i, the frame after A_i (standard DH: at the link's far end;
+//    modified DH: on joint i's axis; axis joints (URDF): the link frame, on joint i's axis, where
+//    A_i = origin_i Motion(axis_i): R = R_o Rot(axis, theta), p = p_o (revolute) or R = R_o,
+//    p = p_o + d R_o axis (prismatic), u_i = axis_i; the recursions below are then the modified
+//    DH ones);
 //  - the chain starts at `base` (frame 0 = base frame), `gravity` is given in the world frame and
 //    is expressed in frame 0 as g0 = R_base^T g; `tool` carries no mass and has no effect here.
 //
@@ -125,6 +128,9 @@ class Dynamics {
  private:
   struct Link {
     bool prismatic = false;
+    // Convention::Axis: A_i = origin * Motion(axis, x), the joint's axis through o_i (as modified DH)
+    Eigen::Matrix3d origin_R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d origin_p = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitZ();
     double a = 0, cos_alpha = 1, sin_alpha = 0, d = 0, theta = 0, scale = 1, offset = 0;
     double mass = 0;
     Eigen::Vector3d com = Eigen::Vector3d::Zero();

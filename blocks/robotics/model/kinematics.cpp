@@ -12,7 +12,7 @@ namespace blockrun::robot {
 
 namespace {
 
-const std::vector<std::string> kTaskNames = {"x", "y", "z", "phi"};
+const std::vector<std::string> kTaskNames = {"x", "y", "z", "phi", "roll", "pitch", "yaw"};
 const std::vector<std::string> kObjectiveNames = {"joint_limits", "manipulability"};
 
 // How far from exact a multiple of pi or a unit axis may be (rounding in "pi/2" and the like).
@@ -100,7 +100,25 @@ Eigen::Isometry3d dh_transform(Convention convention, double theta, double d, do
 
 }  // namespace
 
+Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& a, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle), t = 1 - c;
+  Eigen::Matrix3d R;
+  R << c + t * a.x() * a.x(), t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
+       t * a.x() * a.y() + s * a.z(), c + t * a.y() * a.y(), t * a.y() * a.z() - s * a.x(),
+       t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), c + t * a.z() * a.z();
+  return R;
+}
+
 Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, double q) {
+  if (convention == Convention::Axis) {
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    const double v = joint.scale * q + joint.offset;
+    if (joint.type == JointType::Revolute)
+      motion.linear() = axis_rotation(joint.axis, v);
+    else
+      motion.translation() = v * joint.axis;
+    return joint.origin * motion;
+  }
   return dh_transform(convention, joint_theta(joint, q), joint_d(joint, q), joint.a, std::cos(joint.alpha),
                       std::sin(joint.alpha));
 }
@@ -119,6 +137,18 @@ std::string why_phi_is_undefined(const Robot& robot) {
       "planar arm): ";
   if (std::abs(std::abs(robot.base.linear()(2, 2)) - 1) > kAxisTolerance)
     return reason + robot_label(robot) + " has a base that tilts the z axis";
+  if (robot.convention == Convention::Axis) {
+    for (int i = 0; i < robot.dof(); ++i) {
+      const Joint& joint = robot.joints[i];
+      const std::string label = robot_label(robot) + ", joint " + std::to_string(i + 1) +
+                                (joint.name.empty() ? "" : " ('" + joint.name + "')");
+      if (std::abs(std::abs(joint.origin.linear()(2, 2)) - 1) > kAxisTolerance)
+        return reason + label + " has an origin whose rotation tilts the z axis";
+      if (joint.type == JointType::Revolute && std::abs(std::abs(joint.axis.z()) - 1) > kAxisTolerance)
+        return reason + label + " turns about an axis that is not z";
+    }
+    return "";
+  }
   for (int i = 0; i < robot.dof(); ++i)
     if (!is_multiple_of_pi(robot.joints[i].alpha))
       return reason + robot_label(robot) + ", joint " + std::to_string(i + 1) + " has alpha = " +
@@ -149,27 +179,32 @@ Kinematics::Kinematics(Robot robot, Task task)
     step.sin_theta = std::sin(joint.theta);
     steps_.push_back(step);
     if (!step.revolute) thetas_[steps_.size() - 1] = joint.theta;
+    axis_steps_.push_back({joint.origin.linear(), joint.origin.translation(), joint.axis});
   }
+  axis_model_ = robot_.convention == Convention::Axis;
+  axes_.assign(robot_.joints.size(), Eigen::Vector3d::UnitZ());
   if (n < 1 || n > kMaxJoints)
     throw Error(robot_label(robot_) + " has " + std::to_string(n) + " joints", {},
                 "kinematics handles 1 to " + std::to_string(kMaxJoints) + " joints");
   if (task_.empty() || task_size() > kMaxTaskRows)
     throw Error("the task list has " + std::to_string(task_size()) + " coordinates", {},
-                "list 1 to 4 of: " + join(kTaskNames));
+                "list 1 to 6 of: " + join(kTaskNames));
   const bool wants_phi = std::find(task_.begin(), task_.end(), TaskCoordinate::Phi) != task_.end();
   if (wants_phi && !phi_undefined_.empty()) throw Error("task coordinate 'phi' is refused: " + phi_undefined_);
   tool_is_identity_ = robot_.tool.matrix() == Eigen::Matrix4d::Identity();
   frames_[0] = robot_.base;  // constant: update() starts from it
   pose_frame_ = tool_is_identity_ ? n : n + 1;
-  for (const TaskCoordinate c : task_) twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : static_cast<int>(c));
+  // Rows of a Twist (x y z at 0..2, phi at 5); the Euler angles' rows 6..8 of an extended column.
+  for (const TaskCoordinate c : task_)
+    twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : c >= TaskCoordinate::Roll ? static_cast<int>(c) + 2 : static_cast<int>(c));
   task_has_phi_ = wants_phi;
+  for (const TaskCoordinate c : task_) task_has_euler_ = task_has_euler_ || c >= TaskCoordinate::Roll;
 
   if (phi_undefined_.empty()) {
     // The joint axes do not move: read their z components at q = 0.
     update(Eigen::VectorXd::Zero(n));
     for (int i = 0; i < n; ++i) {
-      const int axis_frame = robot_.convention == Convention::Standard ? i : i + 1;
-      axis_signs_.push_back(frames_[axis_frame].linear()(2, 2) > 0 ? 1.0 : -1.0);
+      axis_signs_.push_back(axis_direction(i).z() > 0 ? 1.0 : -1.0);
     }
   }
   jacobian_.resize(task_size(), n);
@@ -222,6 +257,10 @@ void apply_dh(Convention convention, const Eigen::Isometry3d& T, double ct, doub
 void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = dof();
   require_size("q", q.rows(), q.cols(), n, 1);
+  if (axis_model_) [[unlikely]] {
+    update_axis_joints(q);
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     const JointStep& j = steps_[i];
     const double v = j.scale * q(i) + j.offset;  // the joint's variable: theta or d
@@ -234,6 +273,32 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
       d = v;
     }
     apply_dh(robot_.convention, frames_[i], ct, st, d, j.a, j.cos_alpha, j.sin_alpha, frames_[i + 1]);
+  }
+  if (!tool_is_identity_) frames_[n + 1] = frames_[n] * robot_.tool;
+}
+
+// Frame i+1 = frame i * origin * Motion: F = frame i * origin, then the rotation about (or the
+// translation along) the axis a: R' = F_R Rot(a, v), p' = F_p (revolute); R' = F_R,
+// p' = F_p + v F_R a (prismatic). The joint's axis in the base frame is F_R a either way.
+void Kinematics::update_axis_joints(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const int n = dof();
+  for (int i = 0; i < n; ++i) {
+    const JointStep& j = steps_[i];
+    const AxisStep& a = axis_steps_[i];
+    const double v = j.scale * q(i) + j.offset;
+    const Eigen::Isometry3d& T = frames_[i];
+    const Eigen::Matrix3d FR = T.linear() * a.origin_R;
+    const Eigen::Vector3d Fp = T.translation() + T.linear() * a.origin_p;
+    axes_[i] = FR * a.axis;
+    Eigen::Isometry3d& out = frames_[i + 1];
+    if (j.revolute) {
+      thetas_[i] = v;
+      out.linear().noalias() = FR * axis_rotation(a.axis, v);
+      out.translation() = Fp;
+    } else {
+      out.linear() = FR;
+      out.translation() = Fp + v * axes_[i];
+    }
   }
   if (!tool_is_identity_) frames_[n + 1] = frames_[n] * robot_.tool;
 }
@@ -269,8 +334,51 @@ inline void Kinematics::put_task_rows(const Twist& source, double* out) const {
   }
 }
 
+Eigen::Vector3d Kinematics::euler_angles() const {
+  const Eigen::Matrix3d& R = pose().linear();
+  const double cp = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), cp);
+  double roll, yaw;
+  if (cp < kEulerSingularity) {
+    yaw = 0;
+    roll = std::atan2(-R(1, 2), R(1, 1));
+  } else {
+    yaw = std::atan2(R(1, 0), R(0, 0));
+    roll = std::atan2(R(2, 1), R(2, 2));
+  }
+  const double pi = 3.14159265358979323846;
+  if (yaw <= -pi) yaw = pi;  // (-pi, pi]
+  if (roll <= -pi) roll = pi;
+  return {roll, pitch, yaw};
+}
+
+bool Kinematics::at_euler_singularity() const {
+  const Eigen::Matrix3d& R = pose().linear();
+  return std::hypot(R(0, 0), R(1, 0)) < kEulerSingularity;
+}
+
+void Kinematics::euler_inverse(Eigen::Matrix3d& Tinv) const {
+  const Eigen::Vector3d e = euler_angles();
+  const double cp = std::cos(e(1)), sp = std::sin(e(1)), cy = std::cos(e(2)), sy = std::sin(e(2));
+  Tinv << cy / cp, sy / cp, 0,
+          -sy, cy, 0,
+          sp * cy / cp, sp * sy / cp, 1;
+}
+
+void Kinematics::put_euler_rows(const Twist& column, const Eigen::Matrix3d& Tinv, double* out) const {
+  Eigen::Matrix<double, 9, 1> extended;
+  extended << column, Tinv * column.tail<3>();
+  for (int r = 0; r < task_size(); ++r) out[r] = extended(twist_rows_[r]);
+}
+
 void Kinematics::task(Eigen::Ref<Eigen::VectorXd> x) const {
   require_size("the task vector", x.rows(), x.cols(), task_size(), 1);
+  if (task_has_euler_) [[unlikely]] {
+    Eigen::Matrix<double, 9, 1> coordinates;
+    coordinates << pose().translation(), 0, 0, task_has_phi_ ? phi() : 0, euler_angles();
+    for (int r = 0; r < task_size(); ++r) x(r) = coordinates(twist_rows_[r]);
+    return;
+  }
   Twist coordinates;  // by the row of a twist each coordinate reads: x y z at 0..2, phi at 5
   coordinates << pose().translation(), 0, 0, task_has_phi_ ? phi() : 0;
   put_task_rows(coordinates, x.data());
@@ -280,12 +388,24 @@ inline const Eigen::Isometry3d& Kinematics::axis_frame(int i) const {
   return frames_[robot_.convention == Convention::Standard ? i : i + 1];
 }
 
+inline Eigen::Vector3d Kinematics::axis_direction(int i) const {
+  if (axis_model_) [[unlikely]]
+    return axes_[i];
+  return axis_frame(i).linear().col(2);
+}
+
+inline Eigen::Vector3d Kinematics::axis_point(int i) const {
+  if (axis_model_) [[unlikely]]
+    return frames_[i + 1].translation();
+  return axis_frame(i).translation();
+}
+
 inline Twist Kinematics::joint_column(int i) const {
   const JointStep& joint = steps_[i];
-  const Eigen::Vector3d z = axis_frame(i).linear().col(2);
+  const Eigen::Vector3d z = axis_direction(i);
   Twist column;
   if (joint.revolute) {
-    column.head<3>() = joint.scale * z.cross(pose().translation() - axis_frame(i).translation());
+    column.head<3>() = joint.scale * z.cross(pose().translation() - axis_point(i));
     column.tail<3>() = joint.scale * z;
   } else {
     column.head<3>() = joint.scale * z;
@@ -300,13 +420,13 @@ inline Twist Kinematics::joint_column(int i) const {
 Twist Kinematics::joint_column_derivative(int i, int k) const {
   const Joint& joint = robot_.joints[i];
   const Joint& mover = robot_.joints[k];
-  const Eigen::Vector3d z = axis_frame(i).linear().col(2), o = axis_frame(i).translation();
+  const Eigen::Vector3d z = axis_direction(i), o = axis_point(i);
   Eigen::Vector3d dz = Eigen::Vector3d::Zero(), d_o = Eigen::Vector3d::Zero();
   if (k < i) {
-    const Eigen::Vector3d zk = axis_frame(k).linear().col(2);
+    const Eigen::Vector3d zk = axis_direction(k);
     if (mover.type == JointType::Revolute) {
       dz = mover.scale * zk.cross(z);
-      d_o = mover.scale * zk.cross(o - axis_frame(k).translation());
+      d_o = mover.scale * zk.cross(o - axis_point(k));
     } else {
       d_o = mover.scale * zk;
     }
@@ -325,6 +445,12 @@ Twist Kinematics::joint_column_derivative(int i, int k) const {
 
 void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
   require_size("the Jacobian", J.rows(), J.cols(), task_size(), dof());
+  if (task_has_euler_) [[unlikely]] {
+    Eigen::Matrix3d Tinv;
+    euler_inverse(Tinv);
+    for (int i = 0; i < dof(); ++i) put_euler_rows(joint_column(i), Tinv, &J(0, i));
+    return;
+  }
   for (int i = 0; i < dof(); ++i) put_task_rows(joint_column(i), &J(0, i));
 }
 
@@ -335,6 +461,26 @@ void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
 
 void Kinematics::jacobian_derivative(int k, Eigen::Ref<Eigen::MatrixXd> dJ) const {
   require_size("the Jacobian's derivative", dJ.rows(), dJ.cols(), task_size(), dof());
+  if (task_has_euler_) [[unlikely]] {
+    // d(T^-1 w_i)/dq_k = T^-1 dw_i/dq_k - T^-1 (dT/dq_k) T^-1 w_i, dT/dq_k = dT/dpitch pitch_k +
+    // dT/dyaw yaw_k, (roll_k, pitch_k, yaw_k) = T^-1 w_k, the Euler rates of column k.
+    Eigen::Matrix3d Tinv;
+    euler_inverse(Tinv);
+    const Eigen::Vector3d e = euler_angles();
+    const double cp = std::cos(e(1)), sp = std::sin(e(1)), cy = std::cos(e(2)), sy = std::sin(e(2));
+    const Eigen::Vector3d rates = Tinv * joint_column(k).tail<3>();
+    Eigen::Matrix3d dT_dpitch, dT_dyaw;
+    dT_dpitch << -cy * sp, 0, 0, -sy * sp, 0, 0, -cp, 0, 0;
+    dT_dyaw << -sy * cp, -cy, 0, cy * cp, -sy, 0, 0, 0, 0;
+    const Eigen::Matrix3d dTinv = -Tinv * (dT_dpitch * rates(1) + dT_dyaw * rates(2)) * Tinv;
+    for (int i = 0; i < dof(); ++i) {
+      const Twist d = joint_column_derivative(i, k);
+      Eigen::Matrix<double, 9, 1> extended;
+      extended << d, Tinv * d.tail<3>() + dTinv * joint_column(i).tail<3>();
+      for (int r = 0; r < task_size(); ++r) dJ(r, i) = extended(twist_rows_[r]);
+    }
+    return;
+  }
   for (int i = 0; i < dof(); ++i) put_task_rows(joint_column_derivative(i, k), &dJ(0, i));
 }
 

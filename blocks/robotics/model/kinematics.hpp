@@ -1,4 +1,4 @@
-// Kinematics of a serial DH robot (spec sections 4.5 and 5): joint transforms, forward
+// Kinematics of a serial robot, DH or axis joints (spec sections 4.5, 5 and 5.1): joint transforms, forward
 // kinematics, task coordinates, analytic and geometric Jacobians, their (damped) pseudo-inverse,
 // manipulability and the null-space term of redundancy resolution.
 //
@@ -27,6 +27,8 @@ namespace blockrun::robot {
 // Largest sizes the fixed-capacity workspaces hold: n joints, m task rows.
 inline constexpr int kMaxJoints = 16;
 inline constexpr int kMaxTaskRows = 6;
+// |cos(pitch)| below which the Z-Y-X Euler angles are at their singularity (pitch = +-pi/2).
+inline constexpr double kEulerSingularity = 1e-9;
 
 // Matrices with a fixed capacity and a run-time size: they live on the stack or inside their owner.
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
@@ -40,12 +42,13 @@ using Twist = Eigen::Matrix<double, 6, 1>;  // vx vy vz wx wy wz
 // Task coordinates
 
 // x, y, z: the end effector's position in the base frame. phi: the end effector's rotation angle
-// about the base z axis, see Kinematics::phi().
-enum class TaskCoordinate { X, Y, Z, Phi };
+// about the base z axis, see Kinematics::phi(). roll, pitch, yaw: the Z-Y-X Euler angles of the end
+// effector in the base frame (spec 5.2), see Kinematics::euler_angles().
+enum class TaskCoordinate { X, Y, Z, Phi, Roll, Pitch, Yaw };
 using Task = std::vector<TaskCoordinate>;
 
 Task default_task();                                 // {x, y, z}
-std::string task_name(TaskCoordinate coordinate);    // "x", "y", "z", "phi"
+std::string task_name(TaskCoordinate coordinate);    // "x", "y", "z", "phi", "roll", "pitch", "yaw"
 // Reads a task list such as ["x", "y", "phi"]. Refuses (blockrun::Error) an empty list, an unknown
 // name (with a did-you-mean) and a repeated one.
 Task task_from_names(const std::vector<std::string>& names);
@@ -58,7 +61,7 @@ Task task_from_names(const std::vector<std::string>& names);
 double joint_theta(const Joint& joint, double q);
 double joint_d(const Joint& joint, double q);
 
-// A_i(q), the transform from DH frame i-1 to frame i:
+// A_i(q), the transform from frame i-1 to frame i:
 //   standard: A_i = Rotz(theta_i) Transz(d_i) Transx(a_i) Rotx(alpha_i)
 //     = [ ct  -st*ca   st*sa  a*ct ]
 //       [ st   ct*ca  -ct*sa  a*st ]
@@ -68,13 +71,18 @@ double joint_d(const Joint& joint, double q);
 //       [ st*ca   ct*ca -sa  -sa*d  ]
 //       [ st*sa   ct*sa  ca   ca*d  ]
 //   (joint i's `a` and `alpha` are Craig's a_{i-1}, alpha_{i-1} in the modified convention).
+//   axis: A_i = origin_i * Rot(axis_i, theta_i) (revolute) or origin_i * Trans(d_i * axis_i)
+//     (prismatic), Rot(a, v) = cos v I + sin v [a]x + (1 - cos v) a a^T (Rodrigues).
 Eigen::Isometry3d joint_transform(const Joint& joint, Convention convention, double q);
+// Rot(a, angle) for a unit axis a (Rodrigues' formula).
+Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& a, double angle);
 
 // T(q) = base * A_1(q_1) ... A_n(q_n) * tool. q has n elements.
 Eigen::Isometry3d forward_kinematics(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 // Why phi is undefined on this robot, or "" where it is defined: every joint's alpha a multiple of
-// pi and a base whose rotation keeps z parallel to the base z axis (R_base * z = +-z), so that
+// pi (axis joints: every origin's rotation keeps z parallel to z and every revolute axis is +-z)
+// and a base whose rotation keeps z parallel to the base z axis (R_base * z = +-z), so that
 // every joint axis stays parallel to the base z axis whatever q is.
 std::string why_phi_is_undefined(const Robot& robot);
 
@@ -116,13 +124,29 @@ class Kinematics {
   // velocity. Defined only where why_phi_is_undefined() is "" (throws blockrun::Error otherwise).
   double phi() const;
 
+  // The Z-Y-X Euler angles (roll, pitch, yaw) of the end effector: R = Rz(yaw) Ry(pitch) Rx(roll),
+  //   pitch = atan2(-r31, sqrt(r11^2 + r21^2)) in [-pi/2, pi/2], yaw = atan2(r21, r11),
+  //   roll = atan2(r32, r33), yaw and roll in (-pi, pi] (at pitch = +-pi/2: yaw = 0, roll from
+  //   r12, r22). Their rates follow from the angular velocity w = T(pitch, yaw) [roll' pitch' yaw']:
+  //     T = [ cy cp  -sy  0 ]        T^-1 w = [ (cy wx + sy wy) / cp              ]
+  //         [ sy cp   cy  0 ]                 [ -sy wx + cy wy                    ]
+  //         [ -sp     0   1 ]                 [ wz + sp (cy wx + sy wy) / cp      ]
+  //   (cp = cos(pitch), sy = sin(yaw), ...), singular at pitch = +-pi/2 (det T = cp).
+  Eigen::Vector3d euler_angles() const;
+  bool task_has_euler() const { return task_has_euler_; }
+  // Where T is singular: |cos(pitch)| < 1e-9, pitch = +-pi/2 to rounding. The task's Jacobian rows
+  // for roll and yaw are then infinite: the blocks stop the run (naming block and time) first.
+  bool at_euler_singularity() const;
+
   // The m x n analytic Jacobian of the task list (m = task_size()): the rows of the geometric
-  // Jacobian for x, y, z (linear velocity vx, vy, vz) and phi (angular velocity wz).
+  // Jacobian for x, y, z (linear velocity vx, vy, vz) and phi (angular velocity wz); for roll,
+  // pitch and yaw the rows of T^-1 J_omega (Siciliano's (3.64), T as at euler_angles()).
   void jacobian(Eigen::Ref<Eigen::MatrixXd> J) const;
 
   // The 6 x n geometric Jacobian in the base frame at the end effector (tool included), rows
   // vx vy vz wx wy wz. Column i, with z_i the unit axis and p_i a point of joint i's axis (standard
-  // DH: frame i-1; modified DH: frame i), p_e the end effector's position and s_i the joint's scale:
+  // DH: frame i-1's z and origin; modified DH: frame i's; axis joints: R_i axis_i and frame i's
+  // origin), p_e the end effector's position and s_i the joint's scale:
   //   revolute:  [ s_i * z_i x (p_e - p_i) ; s_i * z_i ]
   //   prismatic: [ s_i * z_i ; 0 ]
   void geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const;
@@ -142,10 +166,17 @@ class Kinematics {
   double manipulability() const;
 
  private:
-  const Eigen::Isometry3d& axis_frame(int i) const;  // the frame whose z is joint i's axis (0-based i)
+  const Eigen::Isometry3d& axis_frame(int i) const;  // DH: the frame whose z is joint i's axis (0-based i)
+  Eigen::Vector3d axis_direction(int i) const;       // z_i, joint i's unit axis in the base frame
+  Eigen::Vector3d axis_point(int i) const;           // o_i, a point of joint i's axis
+  void update_axis_joints(const Eigen::Ref<const Eigen::VectorXd>& q);  // update() of Convention::Axis
   Twist joint_column(int i) const;                    // column i (0-based) of the geometric Jacobian
   Twist joint_column_derivative(int i, int k) const;  // d(column i)/dq_k
   void put_task_rows(const Twist& source, double* out) const;  // the task's rows of a column, out[0..m)
+  // The task's rows of a column (linear; angular) where the task holds Euler angles: the Euler
+  // angles' rows are Tinv applied to the angular part.
+  void put_euler_rows(const Twist& column, const Eigen::Matrix3d& Tinv, double* out) const;
+  void euler_inverse(Eigen::Matrix3d& Tinv) const;  // T(pitch, yaw)^-1 at the last update
 
   Robot robot_;
   Task task_;
@@ -160,9 +191,19 @@ class Kinematics {
     double cos_theta, sin_theta;  // of the fixed theta of a prismatic joint
   };
   std::vector<JointStep> steps_;
+  // Convention::Axis: each joint's fixed origin and unit axis, and the axes in the base frame of
+  // the last update (the DH path reads its axes from the frames' z columns instead).
+  struct AxisStep {
+    Eigen::Matrix3d origin_R;
+    Eigen::Vector3d origin_p, axis;
+  };
+  std::vector<AxisStep> axis_steps_;
+  std::vector<Eigen::Vector3d> axes_;
+  bool axis_model_ = false;
   bool tool_is_identity_ = false;
   std::vector<int> twist_rows_;            // the row of a Twist each task coordinate reads
   bool task_has_phi_ = false;
+  bool task_has_euler_ = false;
   std::vector<double> thetas_;             // theta_i of the last update
   std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
   std::string phi_undefined_;              // why phi is undefined, "" if it is defined

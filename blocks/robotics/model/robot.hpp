@@ -1,4 +1,5 @@
-// A serial robot described by Denavit-Hartenberg parameters (spec section 5).
+// A serial robot (spec section 5): Denavit-Hartenberg joints, or joints that are each a fixed
+// transform followed by a motion about or along a unit axis (URDF robots, spec 5.1).
 // A plain library: it knows nothing of blocks or of the engine's internals.
 #pragma once
 
@@ -12,7 +13,14 @@
 
 namespace blockrun::robot {
 
-enum class Convention { Standard, Modified };
+// How a joint's transform A_i is built (one convention for the whole robot):
+//   Standard, Modified: the DH conventions of spec section 5;
+//   Axis: A_i = origin_i * Motion(axis_i, v_i), a fixed transform followed by a rotation by v_i about
+//     (revolute) or a translation by v_i along (prismatic) the unit axis `axis` of the joint frame
+//     (URDF's joint: origin, then motion). Frame i is the frame after the motion (URDF's child link
+//     frame), the joint's axis passes through its origin, and a DH joint is the special case
+//     origin = Rotx(alpha_{i-1}) Transx(a_{i-1}) (modified DH), axis = z.
+enum class Convention { Standard, Modified, Axis };
 enum class JointType { Revolute, Prismatic };
 
 struct Joint {
@@ -22,10 +30,15 @@ struct Joint {
   // In the modified convention `a` and `alpha` are Craig's a_{i-1} and alpha_{i-1}.
   double a = 0, alpha = 0, d = 0, theta = 0;
   double scale = 1, offset = 0;
+  // Convention::Axis: the fixed transform before the motion and the motion's unit axis, in the
+  // frame after `origin` (the DH fields above are unused there).
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  std::string name;  // the joint's name where the robot file gives one (URDF), else ""
   double q_min = -std::numeric_limits<double>::infinity();
   double q_max = std::numeric_limits<double>::infinity();
   bool has_limits = false;
-  // Dynamics: the link this joint moves, in DH frame i (after A_i).
+  // Dynamics: the link this joint moves, in frame i (after A_i: DH frame i, or URDF's link frame).
   double mass = 0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the centre of mass
@@ -53,7 +66,19 @@ struct Robot {
 Robot robot_from_json(const nlohmann::ordered_json& definition, const std::string& name,
                       const std::string& source, const ExpressionScope& scope = empty_scope());
 
-// Reads a robot file. An empty `name` takes the file's "name", else the file's stem.
+// Reads a robot file: a JSON robot, or a URDF file (a name ending in .urdf, see robot_from_urdf).
+// An empty `name` takes the file's "name" (URDF: the robot's name), else the file's stem.
 Robot robot_from_file(const std::string& path, const std::string& name);
+
+// A robot from a URDF file (spec 5.1), the chain from `base_link` (empty: the root link) to
+// `tip_link` (empty: the only leaf). Parsed by urdfdom (ROS's parser) after a well-formedness check
+// with tinyxml2 (whose errors carry the line); every refusal names the file, the line where it is
+// known, and the joint or link. Fixed joints fold into the next joint's origin (or the tool), and
+// the inertials of the links they carry fold into the link before them.
+// A robot definition {"urdf": path, "base_link", "tip_link", "gravity"} in robot_from_json reads
+// the file through this function (the path as given: the diagram reader makes it absolute).
+Robot robot_from_urdf(const std::string& path, const std::string& name, const std::string& base_link = {},
+                      const std::string& tip_link = {},
+                      const Eigen::Vector3d& gravity = Eigen::Vector3d(0, 0, -9.81));
 
 }  // namespace blockrun::robot
