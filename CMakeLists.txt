@@ -21,6 +21,9 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(muparser REQUIRED)
+# URDF robots (spec 5.1): urdfdom, the parser ROS uses, and tinyxml2 for the lines of the file.
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -54,7 +57,7 @@ endfunction()
 # The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
 blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
-blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
+blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # The block library, a folder per family.
 file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")

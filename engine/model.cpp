@@ -173,7 +173,17 @@ class Loader {
       r.name = name;
       r.pointer = pointer;
       r.ref.name = name;
-      if (value.is_string()) {
+      const auto is_urdf = [](const std::string& p) {
+        std::string ext = fs::path(p).extension().string();
+        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        return ext == ".urdf";
+      };
+      if (value.is_string() && is_urdf(value.get<std::string>())) {
+        // A URDF robot (spec 5.1): the robotics library reads the file; its path made absolute here.
+        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
+        r.ref.definition = Json{{"urdf", path}};
+        r.ref.source = path;
+      } else if (value.is_string()) {
         const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
         std::shared_ptr<const JsonDocument> doc;
         try {
@@ -187,6 +197,9 @@ class Loader {
         r.ref.source = path;
       } else if (value.is_object()) {
         r.ref.definition = value;
+        if (value.contains("urdf") && value["urdf"].is_string())  // relative to the diagram, as a file robot
+          r.ref.definition["urdf"] =
+              (fs::path(d.base_dir) / value["urdf"].get<std::string>()).lexically_normal().string();
         const Where w = d.where(pointer);
         r.ref.source = w.file + (w.line ? ":" + std::to_string(w.line) : "") + " (robots." + name + ")";
       } else {

@@ -1,6 +1,7 @@
 #include "blocks/robotics/robot_cache.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <mutex>
 
@@ -23,6 +24,11 @@ std::shared_ptr<const robot::Robot> robot_model(const RobotRef& ref) {
   key += ref.source;
   key += '\n';
   key += ref.definition.dump();
+  if (ref.definition.is_object() && ref.definition.contains("urdf") && ref.definition["urdf"].is_string()) {
+    std::error_code ec;  // an edited URDF file is read afresh
+    const auto stamp = std::filesystem::last_write_time(ref.definition["urdf"].get<std::string>(), ec);
+    if (!ec) key += '\n' + std::to_string(stamp.time_since_epoch().count());
+  }
   Cache& c = cache();
   {
     std::lock_guard<std::mutex> lock(c.mutex);
@@ -54,6 +60,12 @@ std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot
   auto chain = std::make_shared<SharedChain>(kinematics);
   registry.chains[key] = chain;
   return chain;
+}
+
+std::string euler_singularity_message() {
+  return "the end effector reached pitch = +-pi/2, where the Z-Y-X Euler angles are singular (roll and yaw "
+         "are not defined there and their Jacobian rows are infinite); use the geometric Jacobian and "
+         "PoseError for such orientations, or keep the path away from pitch = +-pi/2";
 }
 
 void check_robot(const RobotRef& ref) { (void)robot_model(ref); }

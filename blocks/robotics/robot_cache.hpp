@@ -57,6 +57,9 @@ class SharedChain {
 std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot::Kinematics& kinematics,
                                           const double* q_buffer);
 
+// The run-time error of a block whose Euler-angle task reached pitch = +-pi/2.
+std::string euler_singularity_message();
+
 // Refuses input `port` unless it is n x 1, n the robot's joint count:
 //   "q is 3x1 but robot 'scara' has 4 joints".
 void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot);

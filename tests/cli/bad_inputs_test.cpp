@@ -156,6 +156,15 @@ const std::vector<Case>& catalogue() {
       {"t_final_option_not_a_number", "good.json --t-final abc", 2, {"command line", "--t-final", "abc"}},
       {"set_without_value", "good.json --set K", 2, {"command line", "--set needs NAME=VALUE", "'K'"}},
       {"describe_unknown_type", "--describe Gian", 2, {"unknown block type 'Gian'", "did you mean 'Gain'?"}},
+      // URDF robots (spec 5.1): each refusal names the file, its line and the joint or link.
+      {"urdf_malformed", "{}", 2, {"urdf_malformed.urdf:8", "not well-formed XML"}},
+      {"urdf_mimic", "{}", 2, {"urdf_mimic.urdf:7", "joint 'finger'", "mimic"}},
+      {"urdf_floating", "{}", 2, {"urdf_floating.urdf:5", "joint 'j1'", "floating"}},
+      {"urdf_planar", "{}", 2, {"urdf_planar.urdf:5", "joint 'j1'", "planar"}},
+      {"urdf_branching", "{}", 2, {"urdf_tree.urdf:4", "branches at link 'a'", "tip_link", "tip_c", "d"}},
+      {"urdf_unknown_tip", "{}", 2, {"urdf_tree.urdf", "unknown link 'tip_d'", "tip_link", "did you mean 'tip_c'?"}},
+      {"urdf_no_moving_joint", "{}", 2, {"urdf_tree.urdf:12", "joint 'jtip'", "no moving joint"}},
+      {"euler_singular", "{}", 1, {"block 'fk' (DirectKinematics)", "t = 1", "pitch = +-pi/2"}},
   };
   return cases;
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -265,8 +266,41 @@ Joint read_joint(const Json& value, const Context& ctx, int index) {
 
 }  // namespace
 
+namespace {
+
+const std::vector<std::string> kUrdfKeys = {"urdf", "base_link", "tip_link", "gravity", "name", "comment"};
+
+bool ends_with_urdf(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".urdf";
+}
+
+// { "urdf": path, "base_link", "tip_link", "gravity" } (spec 5.1).
+Robot urdf_robot(const Json& definition, const std::string& name, const Context& ctx) {
+  refuse_unknown_keys(definition, kUrdfKeys, ctx, 0, "");
+  const auto text = [&](const char* key) -> std::string {
+    if (!definition.contains(key)) return "";
+    if (!definition[key].is_string()) ctx.refuse(0, key, std::string("expected a string, got ") + kind_of(definition[key]));
+    return definition[key].get<std::string>();
+  };
+  const std::string path = text("urdf");
+  if (path.empty()) ctx.refuse(0, "urdf", "the URDF file's path is empty", "write \"urdf\": \"robots/arm.urdf\"");
+  Eigen::Vector3d gravity(0, 0, -9.81);
+  if (definition.contains("gravity")) gravity = vector3(definition["gravity"], ctx, 0, "gravity");
+  std::string robot_name = name;
+  if (robot_name.empty()) robot_name = text("name");
+  return robot_from_urdf(path, robot_name, text("base_link"), text("tip_link"), gravity);
+}
+
+}  // namespace
+
 Robot robot_from_json(const nlohmann::ordered_json& definition, const std::string& name,
                       const std::string& source, const ExpressionScope& scope) {
+  if (definition.is_object() && definition.contains("urdf")) {
+    const std::string label = name.empty() ? "robot" : name;
+    return urdf_robot(definition, name, Context(source, label, scope));
+  }
   Robot robot;
   if (definition.is_object() && definition.contains("name") && definition["name"].is_string())
     robot.name = definition["name"].get<std::string>();
@@ -298,6 +332,7 @@ Robot robot_from_json(const nlohmann::ordered_json& definition, const std::strin
 }
 
 Robot robot_from_file(const std::string& path, const std::string& name) {
+  if (ends_with_urdf(path)) return robot_from_urdf(path, name);
   Where file;
   file.file = path;
   std::ifstream in(path);
