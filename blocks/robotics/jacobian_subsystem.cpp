@@ -6,9 +6,11 @@ namespace blockrun::blocks {
 
 BlockInfo JacobianSubsystem::info() {
   return BlockInfo("JacobianSubsystem", "robotics",
-                   "The Jacobian of a DH robot and its inverse. J is the m x n analytic Jacobian of the task "
-                   "coordinates: rows x, y, z are the linear velocity of the end effector, row phi the z "
-                   "component of its angular velocity; column i is [s_i z_i x (p_e - p_i); s_i z_i] for a "
+                   "The Jacobian of a DH or URDF robot and its inverse. J is the m x n analytic Jacobian of the "
+                   "task coordinates: rows x, y, z are the linear velocity of the end effector, row phi the z "
+                   "component of its angular velocity, rows roll, pitch, yaw those of T^-1 J_omega (T the "
+                   "Z-Y-X Euler-angle rate matrix, w = T [roll' pitch' yaw']; the run stops at pitch = +-pi/2, "
+                   "where T is singular); column i is [s_i z_i x (p_e - p_i); s_i z_i] for a "
                    "revolute joint and [s_i z_i; 0] for a prismatic one (z_i, p_i: joint i's axis and a point "
                    "of it, p_e: the end effector, s_i: the joint's scale). With geometric = true J is the full "
                    "6 x n geometric Jacobian in the base frame, rows vx, vy, vz, wx, wy, wz. Jpinv is the "
@@ -18,7 +20,7 @@ BlockInfo JacobianSubsystem::info() {
                    "J^T (J J^T + lambda^2 I)^-1. Jpinv is not computed when nothing reads it.")
       .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`)"))
       .param(ParamSpec::strings("task", Json::array({"x", "y", "z"}),
-                                "the task coordinates, from x, y, z, phi (ignored with geometric = true)"))
+                                "the task coordinates, from x, y, z, phi, roll, pitch, yaw (ignored with geometric = true)"))
       .param(ParamSpec::number("damping", 0, "lambda >= 0 of the damped least-squares inverse (0: pinv)"))
       .param(ParamSpec::boolean("geometric", false, "true: J is the 6 x n geometric Jacobian"))
       .input("q", "the joint values, n x 1")
@@ -61,11 +63,13 @@ void JacobianSubsystem::initialize() {
   chain_->invalidate();
 }
 
-void JacobianSubsystem::output(const Step&) {
+void JacobianSubsystem::output(const Step& step) {
   const bool want_J = output_used(0), want_inverse = output_used(1);
   if (!want_J && !want_inverse) return;
   const robot::Kinematics& kin = chain_->at(in(0).data());
   auto J = out(0);  // written even when unused: it is the inverse's input
+  if (!geometric_ && kin.task_has_euler() && kin.at_euler_singularity()) [[unlikely]]
+    throw run_failure(step, euler_singularity_message());
   if (geometric_)
     kin.geometric_jacobian(J);
   else

@@ -3,6 +3,8 @@
 #include "blocks/robotics/jacobian_subsystem.hpp"
 #include "blocks/robotics/manipulability.hpp"
 #include "blocks/robotics/null_space_subsystem.hpp"
+#include "blocks/robotics/pose_error.hpp"
+#include "blocks/robotics/pose_from_vector.hpp"
 #include "blocks/robotics/robot_cache.hpp"
 
 namespace blockrun {
@@ -14,6 +16,8 @@ void add_robotics_blocks(Registry& registry) {
   registry.add<blocks::JacobianSubsystem>();
   registry.add<blocks::NullSpaceSubsystem>();
   registry.add<blocks::Manipulability>();
+  registry.add<blocks::PoseError>();
+  registry.add<blocks::PoseFromVector>();
   registry.set_robot_check(blocks::check_robot);
 }
 
