@@ -5,7 +5,9 @@
 //      Jacobian from the frames, a 4x4 LU solve, forward Euler, and the diagram's five logs:
 //      three ToWorkspace and two Scopes); the hand loop also with the Product block's per-step
 //      regularity test ("Checked"), and the diagram without its sinks (the math alone);
-//  (b) the Jacobian-inverse against the Jacobian-transpose diagram per step.
+//  (b) the Jacobian-inverse against the Jacobian-transpose diagram per step;
+//  (c) the UR5 full-pose tracking diagram (diagrams/ur5/pose_tracking.json, a URDF robot) against a
+//      hand-written fixed-size loop of the same equations (issue 13).
 // Per-step figures: the counter "ns_per_step" (the Simulator's step loop only, not compiling or
 // opening the logs: manual time from RunResult::seconds). This machine's timings drift from one
 // repetition to the next, so compare interleaved repetitions:
@@ -241,6 +243,139 @@ void hand_written(benchmark::State& state) {
 void BM_ScaraInverseHandWritten(benchmark::State& state) { hand_written<false>(state); }
 void BM_ScaraInverseHandWrittenChecked(benchmark::State& state) { hand_written<true>(state); }
 
+// ---- the UR5 full-pose tracking (diagrams/ur5/pose_tracking.json) against a hand loop ----------
+
+void BM_Ur5PoseTrackingDiagram(benchmark::State& state) { run_diagram(state, "diagrams/ur5/pose_tracking.json"); }
+
+struct PathTable {  // t; x y z qw qx qy qz vx vy vz wx wy wz
+  std::vector<double> t;
+  std::vector<Eigen::Matrix<double, 13, 1>> rows;
+};
+
+PathTable read_path() {
+  std::ifstream file(source("diagrams/ur5/data/path.csv"));
+  std::string line;
+  std::getline(file, line);
+  PathTable table;
+  while (std::getline(file, line)) {
+    std::stringstream s(line);
+    std::string cell;
+    std::getline(s, cell, ',');
+    table.t.push_back(std::stod(cell));
+    Eigen::Matrix<double, 13, 1> row;
+    for (int c = 0; c < 13; ++c) {
+      std::getline(s, cell, ',');
+      row(c) = std::stod(cell);
+    }
+    table.rows.push_back(row);
+  }
+  return table;
+}
+
+struct Ur5Joints {  // each joint's origin (R, p) and unit axis, read once from the URDF file
+  Eigen::Matrix3d R[6];
+  Eigen::Vector3d p[6], axis[6];
+  Eigen::Isometry3d tool;
+};
+
+Ur5Joints read_ur5() {
+  const blockrun::robot::Robot robot = blockrun::robot::robot_from_file(source("diagrams/robots/ur5.urdf"), "ur5");
+  Ur5Joints j;
+  for (int i = 0; i < 6; ++i) {
+    j.R[i] = robot.joints[i].origin.linear();
+    j.p[i] = robot.joints[i].origin.translation();
+    j.axis[i] = robot.joints[i].axis;
+  }
+  j.tool = robot.tool;
+  return j;
+}
+
+// The diagram's logs: log_q and log_error ([t, 6 values]) and the two Scopes ([t, 3 values]).
+struct Ur5Logs {
+  explicit Ur5Logs(long rows) : q(7 * rows), e(7 * rows), scope_p(4 * rows), scope_o(4 * rows) {}
+  std::vector<double> q, e, scope_p, scope_o;
+};
+
+// One run: 6 s at dt = 1 ms, the diagram's equations with fixed-size Eigen: the path by linear
+// interpolation, Td from the normalised quaternion, T = origin_1 Rot(a_1, q_1) ... tool, the
+// quaternion pose error, the geometric Jacobian, its pseudo-inverse by a 6x6 SVD, forward Euler.
+[[gnu::noinline]] void run_ur5_loop(const PathTable& table, const Ur5Joints& arm, Ur5Logs& logs) {
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  const double dt = 0.001, K = 50;
+  const long n = 6000;
+  Vector6d q;
+  q << 0.3, -1.2, 1.5, -1.9, -1.5707963267948966, 0.2;
+  std::size_t cursor = 0;
+  Eigen::JacobiSVD<Matrix6d> svd(6, 6, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * dt;
+    while (cursor + 2 < table.t.size() && table.t[cursor + 1] <= t) ++cursor;
+    const double s = std::clamp((t - table.t[cursor]) / (table.t[cursor + 1] - table.t[cursor]), 0.0, 1.0);
+    const Eigen::Matrix<double, 13, 1> ref = table.rows[cursor] + s * (table.rows[cursor + 1] - table.rows[cursor]);
+    Eigen::Quaterniond qd(ref(3), ref(4), ref(5), ref(6));
+    qd.normalize();
+    // The chain: frame i+1 = frame i * origin_i * Rot(axis_i, q_i); z_i and o_i its axis and origin.
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    Eigen::Vector3d z[6], o[6];
+    for (int i = 0; i < 6; ++i) {
+      p += R * arm.p[i];
+      R = R * arm.R[i];
+      z[i] = R * arm.axis[i];
+      o[i] = p;
+      R = R * Eigen::AngleAxisd(q(i), arm.axis[i]).toRotationMatrix();
+    }
+    const Eigen::Vector3d pe = p + R * arm.tool.translation();
+    const Eigen::Matrix3d Re = R * arm.tool.linear();
+    // e = [p_d - p; eta eps_d - eta_d eps - eps_d x eps], both quaternions with eta >= 0.
+    Eigen::Quaterniond qa(Re);
+    if (qa.w() < 0) qa.coeffs() *= -1;
+    if (qd.w() < 0) qd.coeffs() *= -1;
+    Vector6d e;
+    e << ref.head<3>() - pe, qa.w() * qd.vec() - qd.w() * qa.vec() - qd.vec().cross(qa.vec());
+    Matrix6d J;
+    for (int i = 0; i < 6; ++i) J.col(i) << z[i].cross(pe - o[i]), z[i];
+    svd.compute(J);
+    const Vector6d sigma = svd.singularValues();
+    const double tolerance = 6 * std::numeric_limits<double>::epsilon() * sigma(0);
+    Vector6d inv_sigma;
+    for (int i = 0; i < 6; ++i) inv_sigma(i) = sigma(i) > tolerance ? 1 / sigma(i) : 0;
+    const Matrix6d Jpinv = svd.matrixV() * inv_sigma.asDiagonal() * svd.matrixU().transpose();
+    const Vector6d qdot = Jpinv * (ref.tail<6>() + K * e);
+    logs.q[7 * k] = t;
+    Vector6d::Map(&logs.q[7 * k + 1]) = q;
+    logs.e[7 * k] = t;
+    Vector6d::Map(&logs.e[7 * k + 1]) = e;
+    logs.scope_p[4 * k] = t;
+    Eigen::Vector3d::Map(&logs.scope_p[4 * k + 1]) = e.head<3>();
+    logs.scope_o[4 * k] = t;
+    Eigen::Vector3d::Map(&logs.scope_o[4 * k + 1]) = e.tail<3>();
+    if (k < n) q += dt * qdot;
+  }
+}
+
+void BM_Ur5PoseTrackingHandWritten(benchmark::State& state) {
+  const PathTable table = read_path();
+  const Ur5Joints arm = read_ur5();
+  const long n = 6000;
+  Ur5Logs logs(n + 1);
+  double checksum = 0;
+  for (auto _ : state) {
+    const auto started = std::chrono::steady_clock::now();
+    run_ur5_loop(table, arm, logs);
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    checksum += logs.e[7 * n + 1];
+    benchmark::DoNotOptimize(checksum);
+    benchmark::ClobberMemory();
+  }
+  state.counters["steps"] = static_cast<double>(n + 1);
+  state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(n + 1) * 1e-9,
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+  state.counters["final_error"] = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(&logs.e[7 * n + 1]).norm();
+}
+
 // ---- the robotics library's pieces, one call each (for the breakdown) --------------------------
 
 void BM_KinematicsUpdateScara(benchmark::State& state) {
@@ -276,6 +411,8 @@ BENCHMARK(BM_ScaraInverseHandWritten)->UseManualTime()->Unit(benchmark::kMillise
 BENCHMARK(BM_ScaraInverseHandWrittenChecked)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraTransposeDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraPseudoInverseDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ur5PoseTrackingDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ur5PoseTrackingHandWritten)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KinematicsUpdateScara);
 BENCHMARK(BM_JacobianInverseSvd4x4);
 

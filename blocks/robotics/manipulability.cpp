@@ -12,7 +12,7 @@ BlockInfo Manipulability::info() {
                    "[\"x\", \"y\", \"phi\"]; with z its J has a zero row and w is 0).")
       .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`)"))
       .param(ParamSpec::strings("task", Json::array({"x", "y", "z"}),
-                                "the task coordinates, from x, y, z, phi"))
+                                "the task coordinates, from x, y, z, phi, roll, pitch, yaw"))
       .input("q", "the joint values, n x 1")
       .output("w", "the manipulability, 1x1");
 }
