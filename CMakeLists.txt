@@ -39,6 +39,9 @@ set(BLOCKRUN_SUNDIALS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::n
 # 7 and 7.3 (through HDF5); it ships a pkg-config file, no CMake package.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# URDF robots (spec 5.1): urdfdom, the parser ROS uses, and tinyxml2 for the lines of the file.
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -74,7 +77,7 @@ blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::n
 # Only engine/matfile.cpp includes matio.h: consumers link it, its headers stay private.
 target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
-blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
+blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # The block library, a folder per family.
 file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")

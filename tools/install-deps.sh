@@ -12,6 +12,7 @@ libbenchmark-dev
 libsundials-dev
 libmatio-dev
 liborocos-kdl-dev
+liburdfdom-dev libtinyxml2-dev
 gnuplot-nox graphviz
 imagemagick fonts-dejavu-core
 python3 python3-jsonschema python3-scipy
@@ -21,6 +22,7 @@ clang libclang-rt-14-dev
 # libgtest-dev, libgmock-dev: tests. libbenchmark-dev: benchmarks. libsundials-dev: the
 # variable-step ODE solvers (ode45, cvode). libmatio-dev: MAT-files (levels 5, 7, 7.3 through
 # HDF5). liborocos-kdl-dev: the independent kinematics and dynamics reference in tests.
+# liburdfdom-dev, libtinyxml2-dev: URDF robots (the parser ROS uses; tinyxml2 for the lines).
 # gnuplot-nox, graphviz: Scope pictures and --draw. imagemagick, fonts-dejavu-core: the picture
 # tests. python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write
 # MAT-files with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
