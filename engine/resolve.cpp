@@ -1,6 +1,7 @@
 #include "engine/resolve.hpp"
 
 #include <cmath>
+#include <regex>
 
 namespace blockrun {
 
@@ -83,6 +84,41 @@ Params::Value convert(const ParamSpec& spec, const Json& written, const Json& va
 }
 }  // namespace
 
+namespace {
+// The `$NAME`s written inside the given string parameters (a Fcn's run-time expressions, spec 4.8),
+// with the scope's scalar values, in the entry kExpressionScope: {"values": {NAME: value, ...},
+// "names": [every name of the scope, for hints]}. A name that is not a scalar is left out; the
+// block refuses it, since only it knows whether its strings are expressions.
+void record_expression_scope(const BlockInfo& info, const Json& given, const ResolveContext& context,
+                             Params& params) {
+  static const std::regex dollar_name(R"(\$([A-Za-z_][A-Za-z0-9_]*))");
+  if (!given.is_object() || !context.scope) return;
+  Json values = Json::object();
+  bool any = false;
+  for (const ParamSpec& spec : info.params) {
+    if ((spec.kind != ParamKind::String && spec.kind != ParamKind::StringList) || !given.contains(spec.name)) continue;
+    const Json& value = given.at(spec.name);
+    std::vector<std::string> texts;
+    if (value.is_string()) texts.push_back(value.get<std::string>());
+    if (value.is_array())
+      for (const auto& e : value)
+        if (e.is_string()) texts.push_back(e.get<std::string>());
+    for (const std::string& text : texts)
+      for (std::sregex_iterator it(text.begin(), text.end(), dollar_name), end; it != end; ++it) {
+        any = true;
+        const std::string name = (*it)[1].str();
+        try {
+          if (const std::optional<double> v = context.scope->scalar(name)) values[name] = *v;
+        } catch (const Error&) {
+          // not a scalar: left out
+        }
+      }
+  }
+  if (!any) return;
+  params.set(kExpressionScope, Json{{"values", values}, {"names", context.scope->names()}}, false, {});
+}
+}  // namespace
+
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
                       const Where& block_where, const ResolveContext& context) {
   Params params(block_path, info.type, block_where);
@@ -128,6 +164,7 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
       throw e.with_where(here);
     }
   }
+  record_expression_scope(info, given, context, params);
   return params;
 }
 

@@ -24,6 +24,11 @@ struct ResolveContext {
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
                       const Where& block_where, const ResolveContext& context);
 
+// The hidden entry of Params that holds the scalar values of the `$NAME`s written inside a block's
+// string parameters (for blocks whose strings are run-time expressions, such as Fcn):
+// {"values": {NAME: value}, "names": [the scope's names]}; absent when no string names one.
+inline constexpr const char* kExpressionScope = "$expression_scope";
+
 // Converts one value to a spec's kind (used for parameters and for their defaults).
 Params::Value convert_param(const ParamSpec& spec, const Json& value, const ResolveContext& context);
 
