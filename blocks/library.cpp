@@ -6,6 +6,8 @@ void add_standard_blocks(Registry& registry) {
   add_source_blocks(registry);
   add_math_blocks(registry);
   add_discrete_blocks(registry);
+  add_logic_blocks(registry);
+  add_lookup_blocks(registry);
   add_sink_blocks(registry);
   add_structure_blocks(registry);
   add_robotics_blocks(registry);

@@ -8,6 +8,8 @@ namespace blockrun {
 void add_source_blocks(Registry& registry);     // blocks/sources/sources.cpp
 void add_math_blocks(Registry& registry);       // blocks/math/math.cpp
 void add_discrete_blocks(Registry& registry);   // blocks/discrete/discrete.cpp
+void add_logic_blocks(Registry& registry);      // blocks/logic/logic.cpp
+void add_lookup_blocks(Registry& registry);     // blocks/lookup/lookup.cpp
 void add_sink_blocks(Registry& registry);       // blocks/sinks/sinks.cpp
 void add_structure_blocks(Registry& registry);  // blocks/structure/structure.cpp
 void add_robotics_blocks(Registry& registry);   // blocks/robotics/robotics.cpp

@@ -1,0 +1,15 @@
+#include "blocks/library.hpp"
+#include "blocks/logic/logical_operator.hpp"
+#include "blocks/logic/relational_operator.hpp"
+#include "blocks/logic/switch.hpp"
+
+namespace blockrun {
+
+// The logic family (spec 4.8): switching and comparisons; logical values are doubles, 1 and 0.
+void add_logic_blocks(Registry& registry) {
+  registry.add<blocks::Switch>();
+  registry.add<blocks::RelationalOperator>();
+  registry.add<blocks::LogicalOperator>();
+}
+
+}  // namespace blockrun

@@ -1,0 +1,55 @@
+#include "blocks/logic/relational_operator.hpp"
+
+#include <functional>
+
+namespace blockrun::blocks {
+
+BlockInfo RelationalOperator::info() {
+  return BlockInfo("RelationalOperator", "logic",
+                   "Compares its two inputs element by element: y = 1 where u1 op u2 holds, else 0. A 1x1 input "
+                   "beside a larger one is expanded. Comparisons are IEEE's: a NaN makes every operator false "
+                   "except ~=.")
+      .param(ParamSpec::choice("operator", {"==", "~=", "<", "<=", ">", ">="}, "<=",
+                               "the comparison u1 op u2 (~= is 'not equal', as in MATLAB)"))
+      .input("in1", "u1, the left operand")
+      .input("in2", "u2, the right operand")
+      .output("out", "1 or 0, element by element");
+}
+
+RelationalOperator::RelationalOperator(const Params& params) : Block(params) {
+  const std::string& o = params.string("operator");
+  op_ = o == "==" ? Op::Equal : o == "~=" ? Op::NotEqual : o == "<" ? Op::Less : o == "<=" ? Op::LessEqual
+        : o == ">" ? Op::Greater : Op::GreaterEqual;
+  add_input("in1");
+  add_input("in2");
+  add_output("out");
+}
+
+void RelationalOperator::infer_sizes(SizeContext& sizes) {
+  const Size y = elementwise_size(sizes, "the operands have one size, or one of them is 1x1");
+  for (int i = 0; i < 2; ++i) stride_[i] = sizes.input(i) == y ? 1 : 0;
+  sizes.set_output(0, y);
+}
+
+template <class Compare>
+void RelationalOperator::apply(Compare compare) {
+  double* y = out(0).data();
+  const double* a = in(0).data();
+  const double* b = in(1).data();
+  const int sa = stride_[0], sb = stride_[1];
+  const Eigen::Index n = output_size(0).count();
+  for (Eigen::Index e = 0; e < n; ++e) y[e] = compare(a[e * sa], b[e * sb]) ? 1.0 : 0.0;
+}
+
+void RelationalOperator::output(const Step&) {
+  switch (op_) {
+    case Op::Equal: return apply(std::equal_to<double>());
+    case Op::NotEqual: return apply(std::not_equal_to<double>());
+    case Op::Less: return apply(std::less<double>());
+    case Op::LessEqual: return apply(std::less_equal<double>());
+    case Op::Greater: return apply(std::greater<double>());
+    case Op::GreaterEqual: return apply(std::greater_equal<double>());
+  }
+}
+
+}  // namespace blockrun::blocks

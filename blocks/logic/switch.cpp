@@ -1,0 +1,60 @@
+#include "blocks/logic/switch.hpp"
+
+namespace blockrun::blocks {
+
+BlockInfo Switch::info() {
+  return BlockInfo("Switch", "logic",
+                   "Passes in1 where the control in2 passes the criterion, else in3, element by element: "
+                   "y = (u2 >= threshold) ? u1 : u3 (or u2 > threshold, or u2 ~= 0). A 1x1 input beside larger "
+                   "ones is expanded; the others must have one size. A NaN control passes only `u2 ~= 0`. "
+                   "Direct feedthrough on all three inputs.")
+      .param(ParamSpec::choice("criterion", {"u2 >= threshold", "u2 > threshold", "u2 ~= 0"}, "u2 >= threshold",
+                               "when in1 is passed"))
+      .param(ParamSpec::number("threshold", 0, "the threshold of the first two criteria"))
+      .input("in1", "passed where the control passes")
+      .input("in2", "the control, 1x1 or the output's size")
+      .input("in3", "passed where the control does not pass")
+      .output("out", "in1 or in3, element by element");
+}
+
+Switch::Switch(const Params& params) : Block(params), threshold_(params.number("threshold")) {
+  const std::string& c = params.string("criterion");
+  criterion_ = c == "u2 > threshold" ? Criterion::Above : c == "u2 ~= 0" ? Criterion::NonZero : Criterion::AtLeast;
+  if (criterion_ == Criterion::NonZero && params.given("threshold"))
+    throw params.error("threshold", "is not used by the criterion \"u2 ~= 0\"",
+                       "leave 'threshold' out, or choose \"u2 >= threshold\" or \"u2 > threshold\"");
+  add_input("in1");
+  add_input("in2");
+  add_input("in3");
+  add_output("out");
+}
+
+void Switch::infer_sizes(SizeContext& sizes) {
+  const Size y = elementwise_size(sizes, "in1 and in3 have one size (a 1x1 is expanded); the control in2 is 1x1 "
+                                         "or of that size");
+  for (int i = 0; i < 3; ++i) stride_[i] = sizes.input(i) == y ? 1 : 0;
+  sizes.set_output(0, y);
+}
+
+void Switch::output(const Step&) {
+  double* y = out(0).data();
+  const double* a = in(0).data();
+  const double* c = in(1).data();
+  const double* b = in(2).data();
+  const int sa = stride_[0], sc = stride_[1], sb = stride_[2];
+  const Eigen::Index n = output_size(0).count();
+  const double h = threshold_;
+  switch (criterion_) {
+    case Criterion::AtLeast:
+      for (Eigen::Index e = 0; e < n; ++e) y[e] = c[e * sc] >= h ? a[e * sa] : b[e * sb];
+      break;
+    case Criterion::Above:
+      for (Eigen::Index e = 0; e < n; ++e) y[e] = c[e * sc] > h ? a[e * sa] : b[e * sb];
+      break;
+    case Criterion::NonZero:
+      for (Eigen::Index e = 0; e < n; ++e) y[e] = c[e * sc] != 0 ? a[e * sa] : b[e * sb];
+      break;
+  }
+}
+
+}  // namespace blockrun::blocks
