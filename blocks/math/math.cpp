@@ -1,9 +1,15 @@
 #include "blocks/library.hpp"
+#include "blocks/math/dead_zone.hpp"
 #include "blocks/math/demux.hpp"
+#include "blocks/math/fcn.hpp"
 #include "blocks/math/gain.hpp"
 #include "blocks/math/math_function.hpp"
+#include "blocks/math/min_max.hpp"
 #include "blocks/math/mux.hpp"
 #include "blocks/math/product.hpp"
+#include "blocks/math/quantizer.hpp"
+#include "blocks/math/rate_limiter.hpp"
+#include "blocks/math/relay.hpp"
 #include "blocks/math/saturation.hpp"
 #include "blocks/math/selector.hpp"
 #include "blocks/math/sum.hpp"
@@ -22,6 +28,13 @@ void add_math_blocks(Registry& registry) {
   registry.add<blocks::Selector>();
   registry.add<blocks::Saturation>();
   registry.add<blocks::MathFunction>();
+  // Spec 4.8's math and discontinuity blocks.
+  registry.add<blocks::MinMax>();
+  registry.add<blocks::DeadZone>();
+  registry.add<blocks::Quantizer>();
+  registry.add<blocks::RateLimiter>();
+  registry.add<blocks::Relay>();
+  registry.add<blocks::Fcn>();
 }
 
 }  // namespace blockrun
