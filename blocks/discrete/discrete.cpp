@@ -1,5 +1,8 @@
+#include "blocks/discrete/delay.hpp"
 #include "blocks/discrete/discrete_derivative.hpp"
 #include "blocks/discrete/discrete_integrator.hpp"
+#include "blocks/discrete/pid.hpp"
+#include "blocks/discrete/transport_delay.hpp"
 #include "blocks/discrete/unit_delay.hpp"
 #include "blocks/library.hpp"
 
@@ -9,6 +12,10 @@ void add_discrete_blocks(Registry& registry) {
   registry.add<blocks::DiscreteIntegrator>();
   registry.add<blocks::UnitDelay>();
   registry.add<blocks::DiscreteDerivative>();
+  // Spec 4.8.
+  registry.add<blocks::Delay>();
+  registry.add<blocks::TransportDelay>();
+  registry.add<blocks::PID>();
 }
 
 }  // namespace blockrun

@@ -1,0 +1,100 @@
+#include "blocks/discrete/pid.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace blockrun::blocks {
+
+BlockInfo PID::info() {
+  return BlockInfo("PID", "discrete",
+                   "A PID controller with a filtered derivative and clamping anti-windup, element by element on "
+                   "e. Discrete form (period T): u_raw = P e_k + I x_k + D N (e_k - z_k), u = min(max(u_raw, "
+                   "lower), upper), x_{k+1} = x_k + T e_k, z_{k+1} = z_k + T N (e_k - z_k); while u_raw is "
+                   "outside the limits and I*e has the sign that drives it further out, the integrator holds "
+                   "(x_{k+1} = x_k). Direct feedthrough. With D != 0 the filter needs T*N <= 2 to be stable "
+                   "(refused otherwise).")
+      .param(ParamSpec::number("P", 1, "the proportional gain"))
+      .param(ParamSpec::number("I", 0, "the integral gain"))
+      .param(ParamSpec::number("D", 0, "the derivative gain"))
+      .param(ParamSpec::number("N", 100, "the derivative filter's coefficient (rad/s), >= 0"))
+      .param(ParamSpec::matrix("filter_initial", 0, "z_0, the filter's initial state: a scalar or e's size"))
+      .param(ParamSpec::matrix("initial", 0, "x_0, the integrator's initial state: a scalar or e's size"))
+      .param(ParamSpec::number("lower", nullptr, "the lower output limit (\"-inf\": none); no limit if left out")
+                 .may_be_absent()
+                 .limit())
+      .param(ParamSpec::number("upper", nullptr, "the upper output limit (\"inf\": none); no limit if left out")
+                 .may_be_absent()
+                 .limit())
+      .input("e", "the error, any size (direct feedthrough)")
+      .output("u", "the control, e's size");
+}
+
+PID::PID(const Params& params)
+    : Block(params),
+      p_(params.number("P")),
+      i_(params.number("I")),
+      d_(params.number("D")),
+      n_(params.number("N")),
+      initial_(params.matrix("initial")),
+      filter_initial_(params.matrix("filter_initial")) {
+  const double inf = std::numeric_limits<double>::infinity();
+  lower_ = params.given("lower") ? params.number("lower") : -inf;
+  upper_ = params.given("upper") ? params.number("upper") : inf;
+  if (lower_ == inf) throw params.error("lower", "is +inf", "no lower limit is \"-inf\", or leave 'lower' out");
+  if (upper_ == -inf) throw params.error("upper", "is -inf", "no upper limit is \"inf\", or leave 'upper' out");
+  if (lower_ > upper_)
+    throw params.error("lower", "is greater than 'upper' (" + number_text(lower_) + " > " + number_text(upper_) + ")",
+                       "lower and upper may have been swapped");
+  if (n_ < 0) throw params.error("N", "is " + number_text(n_) + ": the filter coefficient must be >= 0");
+  if (initial_.size() == 0) throw params.error("initial", "is empty", "give a number, or one number per element");
+  if (filter_initial_.size() == 0)
+    throw params.error("filter_initial", "is empty", "give a number, or one number per element");
+  add_input("e");
+  add_output("u");
+  declare_state();
+}
+
+void PID::infer_sizes(SizeContext& sizes) {
+  const double T = period();
+  if (d_ != 0 && T * n_ > 2)
+    throw sizes.error("the derivative filter z_{k+1} = z_k + T N (e_k - z_k) is unstable: T*N = " + number_text(T) +
+                          " * " + number_text(n_) + " = " + number_text(T * n_) + " > 2",
+                      "lower N to at most " + number_text(2 / T) + ", or run the PID with a smaller step");
+  const Size e = sizes.input(0);
+  for (auto [name, m] : {std::pair<const char*, const Eigen::MatrixXd*>{"initial", &initial_},
+                         {"filter_initial", &filter_initial_}})
+    if (m->size() > 1 && Size::of(*m) != e)
+      throw sizes.input_error(0, "is " + e.str() + " but '" + std::string(name) + "' is " + Size::of(*m).str(),
+                              "give a scalar, which applies to every element, or e's size");
+  sizes.set_output(0, e);
+}
+
+void PID::initialize() {
+  const Size s = output_size(0);
+  x_ = initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, initial_(0, 0)) : initial_;
+  z_ = filter_initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, filter_initial_(0, 0)) : filter_initial_;
+}
+
+void PID::output(const Step&) {
+  double* u = out(0).data();
+  const double* e = in(0).data();
+  const Eigen::Index n = x_.size();
+  for (Eigen::Index i = 0; i < n; ++i) u[i] = std::min(std::max(raw(i, e[i]), lower_), upper_);
+}
+
+void PID::update(const Step&) {
+  const double T = period();
+  const double* e = in(0).data();
+  double* x = x_.data();
+  double* z = z_.data();
+  const Eigen::Index n = x_.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double u_raw = raw(i, e[i]);
+    const double push = i_ * e[i];
+    const bool hold = (u_raw > upper_ && push > 0) || (u_raw < lower_ && push < 0);
+    if (!hold) x[i] += T * e[i];
+    z[i] += T * n_ * (e[i] - z[i]);
+  }
+}
+
+}  // namespace blockrun::blocks

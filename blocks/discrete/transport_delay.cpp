@@ -1,0 +1,92 @@
+#include "blocks/discrete/transport_delay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace blockrun::blocks {
+
+BlockInfo TransportDelay::info() {
+  return BlockInfo("TransportDelay", "discrete",
+                   "Delays its input by a time tau_d: y(t) = u(t - tau_d), and `initial` while t - tau_d is before "
+                   "the first record (t_start at the base rate). The input is recorded at every hit and u(t - "
+                   "tau_d) is the linear interpolation of the two records around t - tau_d, kept in a ring of "
+                   "ceil(tau_d/T) + 2 records sized before the run (T: dt, or the block's sample_time). tau_d >= "
+                   "T, so it is not direct feedthrough. A tau_d/T within 1e-9 (relative) of a whole number is "
+                   "taken as that number of steps exactly.")
+      .param(ParamSpec::number("delay", nullptr, "tau_d in seconds, >= dt (>= the block's period)").required())
+      .param(ParamSpec::matrix("initial", 0, "the output until t - tau_d reaches the first record: a scalar "
+                                             "(expanded) or the input's size"))
+      .input("in", "u, any size (not direct feedthrough)")
+      .output("out", "u(t - tau_d), the input's size");
+}
+
+TransportDelay::TransportDelay(const Params& params)
+    : Block(params), delay_(params.number("delay")), initial_(params.matrix("initial")) {
+  if (!(delay_ > 0))
+    throw params.error("delay", "is " + number_text(delay_) + ": a transport delay is a positive time",
+                       "give tau_d in seconds, at least one step dt");
+  if (initial_.size() == 0) throw params.error("initial", "is empty", "give a number, or one number per element");
+  add_input("in", /*feedthrough=*/false);
+  add_output("out");
+  declare_state();
+}
+
+void TransportDelay::infer_sizes(SizeContext& sizes) {
+  const double T = period();
+  double d = delay_ / T;
+  const double whole = std::round(d);
+  if (std::abs(d - whole) <= 1e-9 * whole) d = whole;
+  if (d < 1)
+    throw sizes.error("'delay' is " + number_text(delay_) + " s, shorter than the block's step T = " + number_text(T) +
+                          " s (dt, or its sample_time)",
+                      "a transport delay is at least one step: give delay >= " + number_text(T) +
+                          ", or a smaller dt; a fraction of a step would need this step's input (an algebraic "
+                          "loop)");
+  if (d > 1e8)
+    throw sizes.error("'delay' is " + number_text(delay_) + " s, " + number_text(d) +
+                      " steps: at most 100000000 steps of memory");
+  whole_ = static_cast<long>(std::floor(d));
+  fraction_ = d - static_cast<double>(whole_);
+  if (initial_.size() > 1) sizes.set_output(0, Size::of(initial_));
+  const Size u = sizes.input(0);
+  if (initial_.size() > 1 && u != Size::of(initial_))
+    throw sizes.input_error(0, "is " + u.str() + " but 'initial' is " + Size::of(initial_).str(),
+                            "give the input the size of 'initial', or a scalar initial");
+  sizes.set_output(0, u);
+}
+
+void TransportDelay::initialize() {
+  const Size s = output_size(0);
+  initial_full_ = initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, initial_(0, 0)) : initial_;
+  ring_.setZero(s.count(), whole_ + 2);
+  hits_ = 0;
+  out(0) = initial_full_;
+}
+
+void TransportDelay::output(const Step&) {
+  const long j = hits_;
+  const long capacity = whole_ + 2;
+  const Eigen::Index count = ring_.rows();
+  double* y = out(0).data();
+  // u at hit j - n - f: before record 0 it is `initial`.
+  if (static_cast<double>(j - whole_) - fraction_ < 0) {
+    std::copy_n(initial_full_.data(), count, y);
+    return;
+  }
+  const double* a = ring_.col((j - whole_) % capacity).data();
+  if (fraction_ == 0) {
+    std::copy_n(a, count, y);
+    return;
+  }
+  const double* b = ring_.col((j - whole_ - 1) % capacity).data();
+  const double f = fraction_;
+  for (Eigen::Index e = 0; e < count; ++e) y[e] = (1 - f) * a[e] + f * b[e];
+}
+
+void TransportDelay::update(const Step&) {
+  std::copy_n(in(0).data(), ring_.rows(), ring_.col(hits_ % (whole_ + 2)).data());
+  ++hits_;
+}
+
+}  // namespace blockrun::blocks

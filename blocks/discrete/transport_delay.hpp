@@ -1,0 +1,35 @@
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun::blocks {
+
+// TransportDelay (in -> out), spec 4.8: y(t) = u(t - tau_d), `initial` while t - tau_d is before
+// the first record. The input is recorded at every hit (every grid time at the base rate) into a
+// ring of ceil(tau_d/T) + 2 records sized before the run, and u(t - tau_d) is the linear
+// interpolation of the two records around it: with d = tau_d/T = n + f (n whole, 0 <= f < 1), at
+// hit j, y_j = (1 - f) u_{j-n} + f u_{j-n-1}. tau_d >= T (T = dt at the base rate), so only past
+// records are read: not direct feedthrough. A d within 1e-9 (relative) of a whole number is taken
+// as that number, so that tau_d = 0.3 with dt = 0.1 is exactly three steps.
+class TransportDelay final : public Block {
+ public:
+  static BlockInfo info();
+  explicit TransportDelay(const Params& params);
+
+  void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
+  void output(const Step&) override;
+  void update(const Step&) override;
+
+ private:
+  double delay_;
+  Eigen::MatrixXd initial_;
+  Eigen::MatrixXd initial_full_;  // initial, expanded to the output's size
+  long whole_ = 1;                // n
+  double fraction_ = 0;           // f
+  Eigen::MatrixXd ring_;          // count x (n + 2): record j in column j mod (n + 2)
+  long hits_ = 0;                 // the records made so far: the current hit's index j
+};
+
+}  // namespace blockrun::blocks
