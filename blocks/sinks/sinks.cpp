@@ -1,6 +1,7 @@
 #include "blocks/library.hpp"
 #include "blocks/sinks/arm_animation.hpp"
 #include "blocks/sinks/scope.hpp"
+#include "blocks/sinks/terminator.hpp"
 #include "blocks/sinks/to_workspace.hpp"
 
 namespace blockrun {
@@ -9,6 +10,7 @@ void add_sink_blocks(Registry& registry) {
   registry.add<blocks::ToWorkspace>();
   registry.add<blocks::Scope>();
   registry.add<blocks::ArmAnimation>();
+  registry.add<blocks::Terminator>();
 }
 
 }  // namespace blockrun

@@ -3,7 +3,10 @@
 #include "blocks/sources/constant.hpp"
 #include "blocks/sources/cubic_trajectory.hpp"
 #include "blocks/sources/from_workspace.hpp"
+#include "blocks/sources/ground.hpp"
+#include "blocks/sources/pulse_generator.hpp"
 #include "blocks/sources/ramp.hpp"
+#include "blocks/sources/signal_generator.hpp"
 #include "blocks/sources/sine.hpp"
 #include "blocks/sources/step.hpp"
 
@@ -17,6 +20,10 @@ void add_source_blocks(Registry& registry) {
   registry.add<blocks::StepBlock>();
   registry.add<blocks::Sine>();
   registry.add<blocks::Ramp>();
+  // Spec 4.8.
+  registry.add<blocks::Ground>();
+  registry.add<blocks::PulseGenerator>();
+  registry.add<blocks::SignalGenerator>();
 }
 
 }  // namespace blockrun
