@@ -102,3 +102,53 @@ TEST(MathAllocations, MatrixProductResultIsRightAfterTheCountedCalls) {
   EXPECT_LT((h.out(0) - expected).cwiseAbs().maxCoeff(), 1e-13);
   EXPECT_LT((a * h.out(0) - b).cwiseAbs().maxCoeff(), 1e-13);
 }
+
+// Spec 4.8's blocks: output() and update(), the whole step of a block with state, 1000 times
+// with zero allocations after the first step (the ring buffers and Fcn's bytecode are built
+// before the run).
+TEST(CommonBlockAllocations, AStepAllocatesNothingAfterTheFirst) {
+  const Registry registry = standard_registry();
+  const std::vector<Case> cases = {
+      {"Ground", {{"size", {3, 2}}}, {}},
+      {"Terminator", Json::object(), {{3, 1}}},
+      {"Switch", {{"criterion", "u2 > threshold"}}, {{3, 1}, {1, 1}, {3, 1}}},
+      {"RelationalOperator", {{"operator", ">="}}, {{4, 1}, {1, 1}}},
+      {"LogicalOperator", {{"operator", "XOR"}, {"inputs", 3}}, {{3, 1}, {3, 1}, {1, 1}}},
+      {"LogicalOperator", {{"operator", "OR"}, {"inputs", 1}}, {{3, 2}}},
+      {"LogicalOperator", {{"operator", "NOT"}}, {{2, 1}}},
+      {"MinMax", {{"function", "max"}, {"inputs", 2}}, {{3, 1}, {1, 1}}},
+      {"MinMax", Json::object(), {{2, 3}}},
+      {"DeadZone", Json::object(), {{4, 1}}},
+      {"Quantizer", {{"interval", 0.1}}, {{4, 1}}},
+      {"RateLimiter", {{"rising", 0.5}}, {{3, 1}}},
+      {"Relay", {{"on_point", 0.2}, {"off_point", -0.2}}, {{3, 1}}},
+      {"Lookup1D", {{"breakpoints", {-1, 0, 0.5, 1}}, {"table", {0, 1, 4, 9}}}, {{5, 1}}},
+      {"Lookup1D", {{"breakpoints", {-1, 1}}, {"table", {0, 1}}, {"interpolation", "nearest"}}, {{5, 1}}},
+      {"Lookup2D", {{"row_breakpoints", {-1, 1}}, {"col_breakpoints", {-1, 0, 1}}, {"table", {{1, 2, 3}, {4, 5, 6}}}},
+       {{3, 1}, {3, 1}}},
+      {"Fcn", {{"expression", "u1*sin(t) + atan2(u2, 1) + round(u3) + (u1 > u2)"}}, {{3, 1}}},
+      {"Fcn", {{"expressions", {"u1", "max(u1, u2)^2", "floor(u2) - ceil(u1)"}}}, {{2, 1}}},
+      {"Delay", {{"length", 7}}, {{3, 1}}},
+      {"TransportDelay", {{"delay", 2.5}}, {{3, 1}}},
+      {"PID", {{"P", 2}, {"I", 1}, {"D", 0.1}, {"N", 1}, {"lower", -1}, {"upper", 1}}, {{2, 1}}},
+      {"PulseGenerator", {{"period", 0.3}}, {}},
+      {"SignalGenerator", {{"waveform", "square"}}, {}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.type) + " " + c.params.dump());
+    BlockHarness h(registry, c.type, c.params, c.sizes);
+    for (std::size_t i = 0; i < c.sizes.size(); ++i) h.set_input(static_cast<int>(i), input_for(c.sizes[i], static_cast<int>(i)));
+    Block& block = h.block();
+    const bool outputs = block.output_count() > 0;
+    if (outputs) block.output(Step{0, 0.0});
+    block.update(Step{0, 0.0});
+    const long n = count_in([&] {
+      for (long k = 1; k <= 1000; ++k) {
+        const Step step{k, k * 0.001};
+        if (outputs) block.output(step);
+        block.update(step);
+      }
+    });
+    EXPECT_EQ(n, 0);
+  }
+}
