@@ -104,12 +104,10 @@ BlockInfo Fcn::info() {
                    "input's elements when sizes are worked out. A result that is not finite stops the run.")
       .param(ParamSpec::string("expression", nullptr, "the expression, e.g. \"u1*sin(t) + $K*u2\" (or give "
                                                       "`expressions`)")
-                 .may_be_absent()
-                 .run_time_expression())
+                 .may_be_absent())
       .param(ParamSpec::strings("expressions", nullptr, "a list of expressions, one output row each (or give "
                                                         "`expression`)")
-                 .may_be_absent()
-                 .run_time_expression())
+                 .may_be_absent())
       .input("in", "u, any size: its elements are u1..un, column-major")
       .output("out", "1x1 for `expression`, k x 1 for k `expressions`");
 }
