@@ -73,6 +73,13 @@ std::vector<Name> names_in(const std::string& s) {
   return names;
 }
 
+// "u<i>", built by appending (GCC 12 warns falsely, -Wstringop-overflow, on "u" + std::to_string(i)).
+std::string u_name(long i) {
+  std::string name = "u";
+  name += std::to_string(i);
+  return name;
+}
+
 // i for "u<i>" (i >= 1 without leading zeros), else 0.
 long u_index(const std::string& name) {
   if (name.size() < 2 || name[0] != 'u' || name[1] == '0') return 0;
@@ -216,7 +223,7 @@ Fcn::Fcn(const Params& params) : Block(params) {
     std::vector<double> dummies(static_cast<std::size_t>(used) + 1, 1.0);
     auto parser = make_parser(text);
     try {
-      for (long i = 1; i <= used; ++i) parser->DefineVar("u" + std::to_string(i), &dummies[i]);
+      for (long i = 1; i <= used; ++i) parser->DefineVar(u_name(i), &dummies[i]);
       parser->Eval();
     } catch (const mu::Parser::exception_type& e) {
       const int pos = std::max(0, e.GetPos());
@@ -247,7 +254,7 @@ void Fcn::initialize() {
   double* u = const_cast<double*>(in(0).data());
   t_ = 0;
   for (auto& parser : parsers_) {
-    for (long i = 1; i <= highest_u_; ++i) parser->DefineVar("u" + std::to_string(i), u + (i - 1));
+    for (long i = 1; i <= highest_u_; ++i) parser->DefineVar(u_name(i), u + (i - 1));
     parser->Eval();
   }
 }

@@ -11,7 +11,7 @@ using namespace blockrun;
 using namespace blockrun::test;
 
 namespace {
-const double nan = std::numeric_limits<double>::quiet_NaN();
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 TEST(Switch, DefaultCriterionPassesAtTheThresholdItself) {
@@ -33,12 +33,12 @@ TEST(Switch, StrictCriterionFailsAtTheThreshold) {
 TEST(Switch, NonZeroCriterionAndNaN) {
   BlockHarness h(registry(), "Switch", {{"criterion", "u2 ~= 0"}}, {{4, 1}, {4, 1}, {4, 1}});
   h.set_input(0, col({1, 2, 3, 4}));
-  h.set_input(1, col({0, -0.0, 1e-300, nan}));  // NaN ~= 0 is true
+  h.set_input(1, col({0, -0.0, 1e-300, kNaN}));  // NaN ~= 0 is true
   h.set_input(2, col({-1, -2, -3, -4}));
   EXPECT_EQ(h.output(), col({-1, -2, 3, 4}));
   BlockHarness at_least(registry(), "Switch", Json::object(), {{1, 1}, {1, 1}, {1, 1}});
   at_least.set_input(0, scalar(1));
-  at_least.set_input(1, scalar(nan));  // NaN >= 0 is false
+  at_least.set_input(1, scalar(kNaN));  // NaN >= 0 is false
   at_least.set_input(2, scalar(-1));
   EXPECT_EQ(at_least.output(), scalar(-1));
 }
@@ -84,12 +84,12 @@ TEST(RelationalOperator, EveryOperatorOnLessEqualGreater) {
 
 TEST(RelationalOperator, DefaultIsLessEqualAndNaNComparesFalseButUnequal) {
   BlockHarness le(registry(), "RelationalOperator", Json::object(), {{1, 1}, {2, 1}});
-  le.set_input(0, scalar(nan));
-  le.set_input(1, col({0, nan}));
+  le.set_input(0, scalar(kNaN));
+  le.set_input(1, col({0, kNaN}));
   EXPECT_EQ(le.output(), col({0, 0}));
   BlockHarness ne(registry(), "RelationalOperator", {{"operator", "~="}}, {{1, 1}, {1, 1}});
-  ne.set_input(0, scalar(nan));
-  ne.set_input(1, scalar(nan));
+  ne.set_input(0, scalar(kNaN));
+  ne.set_input(1, scalar(kNaN));
   EXPECT_EQ(ne.output(), scalar(1));
 }
 
@@ -123,7 +123,7 @@ TEST(LogicalOperator, XorOfThreeIsOddParity) {
 TEST(LogicalOperator, NotHasOneInputAndOneInputReducesTheOthers) {
   BlockHarness n(registry(), "LogicalOperator", {{"operator", "NOT"}}, {{3, 1}});
   EXPECT_EQ(n.block().input_count(), 1);
-  n.set_input(0, col({0, 2, nan}));
+  n.set_input(0, col({0, 2, kNaN}));
   EXPECT_EQ(n.output(), col({1, 0, 0}));
   BlockHarness all(registry(), "LogicalOperator", {{"operator", "AND"}, {"inputs", 1}}, {{3, 1}});
   all.set_input(0, col({1, 2, 3}));

@@ -11,7 +11,7 @@ using namespace blockrun;
 using namespace blockrun::test;
 
 namespace {
-const double nan = std::numeric_limits<double>::quiet_NaN();
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 TEST(MinMax, OneInputIsOverItsElements) {
@@ -28,7 +28,7 @@ TEST(MinMax, OneInputIsOverItsElements) {
 
 TEST(MinMax, SeveralInputsElementByElementWithExpansionAndNaN) {
   BlockHarness h(registry(), "MinMax", {{"function", "max"}, {"inputs", 3}}, {{3, 1}, {1, 1}, {3, 1}});
-  h.set_input(0, col({1, 5, nan}));
+  h.set_input(0, col({1, 5, kNaN}));
   h.set_input(1, scalar(2));
   h.set_input(2, col({0, 6, 1}));
   const Eigen::MatrixXd y = h.output();
@@ -92,7 +92,7 @@ TEST(Relay, SwitchesExactlyAtItsPointsAndHoldsBetween) {
   // on at u >= 1, off at u <= -1; on 5, off -5.
   BlockHarness h(registry(), "Relay", {{"on_point", 1}, {"off_point", -1}, {"on_value", 5}, {"off_value", -5}},
                  {{1, 1}});
-  const double u[] = {0, 0.999, 1, 0, -0.999, -1, 0, 2, nan, -2};
+  const double u[] = {0, 0.999, 1, 0, -0.999, -1, 0, 2, kNaN, -2};
   const double y[] = {-5, -5, 5, 5, 5, -5, -5, 5, 5, -5};
   for (int k = 0; k < 10; ++k) {
     h.set_input(0, scalar(u[k]));
