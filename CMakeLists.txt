@@ -66,6 +66,20 @@ target_compile_options(blockrun_blocks PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot)
 target_precompile_headers(blockrun_blocks PRIVATE ${BLOCKRUN_PCH})
 set_target_properties(blockrun_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The report page's scripts, styles and vendored libraries (tools/report/), embedded as string
+# literals so blockrun writes a self-contained page without files or Node at run time.
+set(REPORT_FILES vendor/three.min.js vendor/uPlot.iife.min.js vendor/uPlot.min.css report.js report.css)
+list(TRANSFORM REPORT_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report/)
+string(REPLACE ";" "|" REPORT_FILES_ARG "${REPORT_FILES}")
+set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
+add_custom_command(OUTPUT ${REPORT_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DFILES=${REPORT_FILES_ARG} -DOUTPUT=${REPORT_ASSETS_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${REPORT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the report page's files" VERBATIM)
+target_sources(blockrun_blocks PRIVATE ${REPORT_ASSETS_CPP})
+set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
+  COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON)
 
 add_executable(blockrun tools/blockrun.cpp)
 target_link_libraries(blockrun PRIVATE blockrun_blocks)

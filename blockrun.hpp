@@ -10,6 +10,7 @@
 #pragma once
 
 #include "blocks/library.hpp"
+#include "blocks/report/report.hpp"
 #include "blocks/visual.hpp"
 #include "engine/block.hpp"
 #include "engine/describe.hpp"

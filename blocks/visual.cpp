@@ -595,6 +595,11 @@ class DiagramDrawer {
 
 }  // namespace
 
+std::string diagram_dot(const DiagramModel& model, const Registry& registry, const Program* program) {
+  DiagramDrawer drawer(registry, program);
+  return drawer.dot(model);
+}
+
 fs::path draw_diagram(const DiagramModel& model, const Registry& registry, const fs::path& out_dir) {
   const fs::path dot = visual::require_program("dot", "graphviz", "--draw");
   // The compiled diagram knows every block's exact ports; a diagram that does not compile is

@@ -28,6 +28,11 @@ std::vector<std::filesystem::path> plot_logs(const LogBook& logs, const std::fil
 std::filesystem::path draw_diagram(const DiagramModel& model, const Registry& registry,
                                    const std::filesystem::path& out_dir);
 
+class Program;
+// The Graphviz text draw_diagram renders: each block a node named by its path ("jac/inv"), with
+// the compiled program's exact ports when `program` is given.
+std::string diagram_dot(const DiagramModel& model, const Registry& registry, const Program* program);
+
 namespace visual {
 
 // The absolute path of `program` found on PATH, or an Error: "gnuplot is not installed (needed

@@ -110,9 +110,11 @@ class Block {
   const std::string& type() const { return type_; }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
   double period() const { return period_; }
+  // The parameters as resolved ($parameters, --set, defaults), kept for reports and tools.
+  const Params& params() const { return params_; }
 
  protected:
-  explicit Block(const Params& params) : path_(params.block()), type_(params.type()) {}
+  explicit Block(const Params& params) : path_(params.block()), type_(params.type()), params_(params) {}
 
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
@@ -165,6 +167,7 @@ class Block {
   bool is_sink_ = false;
   std::string path_;
   std::string type_;
+  Params params_;
   double period_ = 0;
 };
 
@@ -176,6 +179,8 @@ struct BlockAccess {
     b.outputs_[i].used = used;
   }
   static void set_period(Block& b, double period) { b.period_ = period; }
+  static Size input_size(const Block& b, int i) { return b.input_size(i); }
+  static Size output_size(const Block& b, int i) { return b.output_size(i); }
 };
 
 }  // namespace blockrun

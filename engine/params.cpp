@@ -1,5 +1,6 @@
 #include "engine/params.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 namespace blockrun {
@@ -119,6 +120,50 @@ std::string Params::resolve_path(const std::string& path) const {
 
 void Params::set(const std::string& name, Value value, bool given, Where where) {
   entries_[name] = Entry{std::move(value), given, std::move(where)};
+}
+
+}  // namespace blockrun
+
+namespace blockrun {
+
+namespace {
+Json number_json(double v) {
+  if (std::isfinite(v)) return v;
+  return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");  // JSON has no infinities
+}
+}  // namespace
+
+Json Params::to_json() const {
+  Json out = Json::object();
+  for (const auto& [name, e] : entries_) {
+    Json value;
+    if (const auto* m = std::get_if<Eigen::MatrixXd>(&e.value)) {
+      if (m->size() == 1) {
+        value = number_json((*m)(0, 0));
+      } else {
+        value = Json::array();
+        for (Eigen::Index r = 0; r < m->rows(); ++r) {
+          Json row = Json::array();
+          for (Eigen::Index c = 0; c < m->cols(); ++c) row.push_back(number_json((*m)(r, c)));
+          value.push_back(m->cols() == 1 ? row[0] : row);
+        }
+      }
+    } else if (const auto* l = std::get_if<long>(&e.value)) {
+      value = *l;
+    } else if (const auto* b = std::get_if<bool>(&e.value)) {
+      value = *b;
+    } else if (const auto* s = std::get_if<std::string>(&e.value)) {
+      value = *s;
+    } else if (const auto* v = std::get_if<std::vector<std::string>>(&e.value)) {
+      value = *v;
+    } else if (const auto* r = std::get_if<RobotRef>(&e.value)) {
+      value = Json{{"robot", r->name}, {"source", r->source}};
+    } else if (const auto* j = std::get_if<Json>(&e.value)) {
+      value = *j;
+    }
+    out[name] = Json{{"value", value}, {"given", e.given}};
+  }
+  return out;
 }
 
 }  // namespace blockrun

@@ -101,6 +101,9 @@ class Params {
   const std::string& block() const { return block_; }
   const std::string& type() const { return type_; }
   const Where& where() const { return where_; }
+  // Every parameter as JSON, by name: {"value": ..., "given": bool} (a robot as its name and
+  // source, a matrix as nested arrays or a number).
+  Json to_json() const;
 
   // Filled by the engine while it resolves a block's parameters.
   void set(const std::string& name, Value value, bool given, Where where);

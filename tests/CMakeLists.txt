@@ -51,3 +51,16 @@ if(NOT BLOCKRUN_SANITIZE)
   set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
 endif()
 blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
+
+# The report page (blockrun --report) in a real browser, Debian's chromium headless: the SCARA
+# Part 1 page measured (canvases drawn, a block's panel, the slider moving the arm and the plots'
+# cursor, two screenshots), and every shipped diagram's page free of console errors. The C++ side
+# runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer build skips these.
+if(NOT BLOCKRUN_SANITIZE)
+  foreach(mode scara all)
+    add_test(NAME report_browser_${mode}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py $<TARGET_FILE:blockrun>
+              ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_${mode} ${mode})
+    set_tests_properties(report_browser_${mode} PROPERTIES TIMEOUT 900)
+  endforeach()
+endif()

@@ -23,7 +23,7 @@ constexpr int kRunFailed = 1;
 constexpr int kRefused = 2;
 
 const char* const kUsage = R"(usage:
-  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--plot] [--quiet]
+  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--plot] [--report] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
   blockrun --list-blocks
@@ -35,6 +35,8 @@ const char* const kUsage = R"(usage:
                     --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
   --t-final T       end the run at T instead of simulation.t_final
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
+  --report          also write DIR/index.html: the run as one self-contained interactive page
+                    (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
   --check           validate the diagram and print its execution order, without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
   --quiet           no progress bar and no summary
@@ -49,6 +51,7 @@ struct Options {
   std::optional<fs::path> out;
   CompileOptions compile;
   bool plot = false;
+  bool report = false;
   bool quiet = false;
 };
 
@@ -59,7 +62,7 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
 }
 
 Options parse_arguments(int argc, char** argv) {
-  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--plot", "--check", "--draw", "--list-blocks",
+  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--plot", "--report", "--check", "--draw", "--list-blocks",
                                           "--describe", "--schema", "--quiet", "--help"};
   Options o;
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
@@ -93,6 +96,7 @@ Options parse_arguments(int argc, char** argv) {
         throw usage_error("--t-final: " + e.message());
       }
     } else if (a == "--plot") o.plot = true;
+    else if (a == "--report") o.report = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--check") o.mode = "check";
     else if (a == "--draw") o.mode = "draw";
@@ -152,6 +156,7 @@ int run(const Options& o, const Registry& registry) {
     const auto plotted = plot_logs(simulator.logs(), out);
     result.files.insert(result.files.end(), plotted.begin(), plotted.end());
   }
+  if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
   if (!o.quiet || result.failure) {
     const Program& p = simulator.program();
     std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << p.t_start()

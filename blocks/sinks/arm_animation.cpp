@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "blocks/robotics/model/robot.hpp"
+#include "blocks/report/report.hpp"
 #include "blocks/visual.hpp"
 
 namespace fs = std::filesystem;
@@ -80,7 +81,7 @@ std::vector<double> read_desired(const Params& params, const std::string& file,
 
 }  // namespace
 
-std::vector<std::string> ArmAnimation::formats() { return {"gif", "mp4"}; }
+std::vector<std::string> ArmAnimation::formats() { return {"gif", "mp4", "html"}; }
 
 long ArmAnimation::frame_count(double duration, double fps, long max_frames) {
   const long full = static_cast<long>(std::floor(std::max(duration, 0.0) * fps + 1e-9)) + 1;
@@ -91,7 +92,8 @@ BlockInfo ArmAnimation::info() {
   BlockInfo info("ArmAnimation", "sinks",
                  "The arm of `robot` moving through the joint values q, drawn in 3-D by gnuplot (package "
                  "gnuplot-nox) when the run ends, also after a failed run: DIR/<name>.<format>. Formats offered by "
-                 "this build: gif (default) and mp4 (needs ffmpeg, package ffmpeg); html is not offered. Drawn: the "
+                 "this build: gif (default), mp4 (needs ffmpeg, package ffmpeg) and html (a self-contained page, the arm "
+                 "in 3-D with three.js: play, pause, time slider, speed, orbit, zoom; needs no gnuplot). Drawn: the "
                  "base column, the links through the DH frame origins (base, frame 1..n, tool), the joints "
                  "(circles revolute, squares prismatic), the floor z = 0 as a grid, the end effector's path so far "
                  "(`trace`) and the desired path (`desired`); fixed axes with equal scales over the whole run. One "
@@ -102,7 +104,7 @@ BlockInfo ArmAnimation::info() {
   info.param(ParamSpec::robot("robot", "the robot whose arm is drawn"))
       .param(ParamSpec::number("fps", 30, "frames per second of simulated time (and of playback)"))
       .param(ParamSpec::boolean("trace", true, "draw the end effector's path as it goes"))
-      .param(ParamSpec::string("format", "gif", "gif | mp4 (this build offers these two)"))
+      .param(ParamSpec::string("format", "gif", "gif | mp4 | html (this build offers all three)"))
       .param(ParamSpec::integer("max_frames", 1800, "at most this many frames (a long run is spread over them)"))
       .param(ParamSpec::string("desired", nullptr,
                                "a CSV file (header row of names) with the desired path, drawn dashed beside the arm")
@@ -160,7 +162,7 @@ void ArmAnimation::start(RunSetup& setup) {
   recorded_ = 0;
   frames_ = 0;
   if (!out_dir_) return;
-  gnuplot_ = visual::require_program("gnuplot", "gnuplot-nox", "the ArmAnimation '" + setup.log_name + "'");
+  if (format_ != "html") gnuplot_ = visual::require_program("gnuplot", "gnuplot-nox", "the ArmAnimation '" + setup.log_name + "'");
   if (format_ == "mp4") ffmpeg_ = visual::require_program("ffmpeg", "ffmpeg", "the ArmAnimation '" + setup.log_name + "' as mp4");
   const double duration = static_cast<double>(setup.steps) * setup.dt;
   frames_ = frame_count(duration, fps_, max_frames_);
@@ -189,13 +191,94 @@ void ArmAnimation::finish(const RunEnd& end) {
   render(*out_dir_, end.files_written);
 }
 
+void ArmAnimation::pose(robot::Kinematics& kin, const Eigen::VectorXd& q, std::vector<Eigen::Vector3d>& path,
+                        std::vector<std::pair<Eigen::Vector3d, int>>& joints) const {
+  const int n = robot_.dof();
+  const bool modified = robot_.convention == robot::Convention::Modified;
+  kin.update(q);
+  // The arm: base frame, then each joint's elbow (where the DH transform turns a corner) and
+  // frame origin, then the tool.
+  path.assign(1, kin.frame(0).translation());
+  joints.clear();
+  for (int i = 1; i <= n; ++i) {
+    const auto& prev = kin.frame(i - 1);
+    const robot::Joint& joint = robot_.joints[i - 1];
+    const int marker = joint.type == robot::JointType::Prismatic ? 5 : 7;
+    if (!modified) {
+      joints.emplace_back(prev.translation(), marker);
+      const double d = robot::joint_d(joint, q[i - 1]);
+      if (std::abs(d) > 1e-12 && std::abs(joint.a) > 1e-12)
+        path.push_back(prev.translation() + d * prev.linear().col(2));
+    } else {
+      if (std::abs(joint.a) > 1e-12 && std::abs(robot::joint_d(joint, q[i - 1])) > 1e-12)
+        path.push_back(prev.translation() + joint.a * prev.linear().col(0));
+      joints.emplace_back(kin.frame(i).translation(), marker);
+    }
+    path.push_back(kin.frame(i).translation());
+  }
+  path.push_back(kin.frame(n + 1).translation());
+}
+
+Json ArmAnimation::viewer_data() const {
+  if (recorded_ == 0) return nullptr;
+  const int n = robot_.dof();
+  robot::Kinematics kin(robot_);
+  // Positions to 0.01 mm, joint values to 6 digits: the page stays small, the picture exact.
+  auto mm = [](double v) { return std::round(v * 1e5) / 1e5; };
+  auto put = [&](Json& list, const Eigen::Vector3d& p) {
+    for (int k = 0; k < 3; ++k) list.push_back(mm(p[k]));
+  };
+  Json t = Json::array(), q = Json::array(), links = Json::array(), joints = Json::array(), ee = Json::array();
+  std::vector<Eigen::Vector3d> path;
+  std::vector<std::pair<Eigen::Vector3d, int>> marks;
+  Eigen::VectorXd qj(n);
+  for (long j = 0; j < recorded_; ++j) {
+    for (int i = 0; i < n; ++i) qj[i] = q_[j * n + i];
+    pose(kin, qj, path, marks);
+    t.push_back(std::round(t_[j] * 1e6) / 1e6);
+    Json qrow = Json::array();
+    for (int i = 0; i < n; ++i) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", qj[i]);
+      qrow.push_back(std::strtod(buf, nullptr));
+    }
+    q.push_back(std::move(qrow));
+    Json l = Json::array(), m = Json::array();
+    for (const auto& p : path) put(l, p);
+    for (const auto& [p, marker] : marks) put(m, p);
+    links.push_back(std::move(l));
+    joints.push_back(std::move(m));
+    put(ee, kin.frame(n + 1).translation());
+  }
+  Json types = Json::array();
+  for (const auto& joint : robot_.joints) types.push_back(joint.type == robot::JointType::Prismatic ? "prismatic" : "revolute");
+  Json base = Json::array();
+  const Eigen::Vector3d b = robot_.base.translation();
+  put(base, Eigen::Vector3d(b.x(), b.y(), 0.0));
+  put(base, b);
+  Json desired = Json::array();
+  const std::size_t rows = desired_.size() / 3;
+  const std::size_t stride = std::max<std::size_t>(1, (rows + 1999) / 2000);
+  for (std::size_t k = 0; k < rows; k += stride) put(desired, Eigen::Vector3d(desired_[3 * k], desired_[3 * k + 1], desired_[3 * k + 2]));
+  if (rows > 0 && (rows - 1) % stride != 0)
+    put(desired, Eigen::Vector3d(desired_[3 * rows - 3], desired_[3 * rows - 2], desired_[3 * rows - 1]));
+  return Json{{"name", log_name_},     {"robot", robot_.name}, {"fps", fps_},       {"trace", trace_},
+              {"joint_types", types},  {"t", t},               {"q", q},            {"links", links},
+              {"joints", joints},      {"ee", ee},             {"base", base},      {"desired", desired}};
+}
+
 void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* written) const {
   const int n = robot_.dof();
+  if (format_ == "html") {
+    const fs::path file = out_dir / (log_name_ + ".html");
+    report::write_arm_viewer(viewer_data(), file);
+    if (written) written->push_back(file);
+    return;
+  }
   robot::Kinematics kin(robot_);
   visual::TempDir tmp;
   fs::create_directories(out_dir);
 
-  const bool modified = robot_.convention == robot::Convention::Modified;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   auto grow = [&](const Eigen::Vector3d& p) {
@@ -213,28 +296,9 @@ void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* writte
   Eigen::VectorXd q(n);
   for (long j = 0; j < recorded_; ++j) {
     for (int i = 0; i < n; ++i) q[i] = q_[j * n + i];
-    kin.update(q);
-    // The arm: base frame, then each joint's elbow (where the DH transform turns a corner) and
-    // frame origin, then the tool.
-    std::vector<Eigen::Vector3d> path{kin.frame(0).translation()};
+    std::vector<Eigen::Vector3d> path;
     std::vector<std::pair<Eigen::Vector3d, int>> joints;
-    for (int i = 1; i <= n; ++i) {
-      const auto& prev = kin.frame(i - 1);
-      const robot::Joint& joint = robot_.joints[i - 1];
-      const int marker = joint.type == robot::JointType::Prismatic ? 5 : 7;
-      if (!modified) {
-        joints.emplace_back(prev.translation(), marker);
-        const double d = robot::joint_d(joint, q[i - 1]);
-        if (std::abs(d) > 1e-12 && std::abs(joint.a) > 1e-12)
-          path.push_back(prev.translation() + d * prev.linear().col(2));
-      } else {
-        if (std::abs(joint.a) > 1e-12 && std::abs(robot::joint_d(joint, q[i - 1])) > 1e-12)
-          path.push_back(prev.translation() + joint.a * prev.linear().col(0));
-        joints.emplace_back(kin.frame(i).translation(), marker);
-      }
-      path.push_back(kin.frame(i).translation());
-    }
-    path.push_back(kin.frame(n + 1).translation());
+    pose(kin, q, path, joints);
     for (const auto& p : path) {
       put(arm, p);
       arm << '\n';

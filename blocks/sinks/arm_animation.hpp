@@ -12,7 +12,7 @@ namespace blockrun::blocks {
 
 // ArmAnimation (q ->), spec 4.4: the arm of `robot` moving through the logged joint values, drawn
 // in 3-D by gnuplot when the run ends (also after a failed run, for what was recorded):
-// DIR/<name>.gif (or .mp4 through ffmpeg).
+// DIR/<name>.gif (or .mp4 through ffmpeg; or .html, the 3-D viewer of blocks/report, no gnuplot).
 //   Drawn: the base column from the floor up to the base frame, the links as segments through the
 //   DH frame origins (base, frame 1..n, tool; a link with both d and a goes through its elbow
 //   p_{i-1} + d_i z_{i-1}), the joints marked (circles revolute, squares prismatic), the floor
@@ -39,8 +39,14 @@ class ArmAnimation : public Block {
   static std::vector<std::string> formats();
   // Frames of a run of `duration` seconds at `fps`, capped at `max_frames`.
   static long frame_count(double duration, double fps, long max_frames);
+  // The recorded frames for the 3-D viewer (blocks/report): per frame t, q, the links' polyline
+  // and the joints' positions (flat x, y, z lists, the points render() draws), the end effector;
+  // the base column and the desired path. null before a run with an out dir has recorded.
+  Json viewer_data() const;
 
  private:
+  void pose(robot::Kinematics& kin, const Eigen::VectorXd& q, std::vector<Eigen::Vector3d>& path,
+            std::vector<std::pair<Eigen::Vector3d, int>>& joints) const;
   void render(const std::filesystem::path& out_dir, std::vector<std::filesystem::path>* written) const;
 
   robot::Robot robot_;

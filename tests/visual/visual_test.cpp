@@ -233,15 +233,14 @@ TEST_F(Visual, ArmAnimationSaysWhichFormatsItOffers) {
   std::string doc;  // the description with its line wrapping undone
   std::istringstream words(describe_block(registry_.get("ArmAnimation")));
   for (std::string w; words >> w;) doc += (doc.empty() ? "" : " ") + w;
-  EXPECT_NE(doc.find("gif (default) and mp4"), std::string::npos) << doc;
-  EXPECT_NE(doc.find("html is not offered"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("gif (default), mp4 (needs ffmpeg, package ffmpeg) and html"), std::string::npos) << doc;
   try {
-    run(std::string(kArmQ) + R"(, {"name": "arm", "type": "ArmAnimation", "params": {"robot": "scara", "format": "html"}})",
+    run(std::string(kArmQ) + R"(, {"name": "arm", "type": "ArmAnimation", "params": {"robot": "scara", "format": "avi"}})",
         R"({"from": "q", "to": "arm"})", 0.1);
     FAIL() << "accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'html' is not offered by this build"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("gif, mp4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'avi' is not offered by this build"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gif, mp4, html"), std::string::npos) << e.what();
   }
 }
 
