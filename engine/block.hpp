@@ -129,9 +129,11 @@ class Block {
   const std::string& type() const { return type_; }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
   double period() const { return period_; }
+  // The parameters as resolved ($parameters, --set, defaults), kept for reports and tools.
+  const Params& params() const { return params_; }
 
  protected:
-  explicit Block(const Params& params) : path_(params.block()), type_(params.type()) {}
+  explicit Block(const Params& params) : path_(params.block()), type_(params.type()), params_(params) {}
 
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
@@ -200,6 +202,7 @@ class Block {
   bool piecewise_constant_ = false;
   std::string path_;
   std::string type_;
+  Params params_;
   double period_ = 0;
 };
 
@@ -214,6 +217,8 @@ struct BlockAccess {
   static void bind_continuous_state(Block& b, double* x, double* dx, int size) { b.continuous_ = {x, dx, size}; }
   static const double* output_data(const Block& b, int i) { return b.outputs_[i].buffer.data; }
   static int output_elements(const Block& b, int i) { return b.outputs_[i].buffer.rows * b.outputs_[i].buffer.cols; }
+  static Size input_size(const Block& b, int i) { return b.input_size(i); }
+  static Size output_size(const Block& b, int i) { return b.output_size(i); }
 };
 
 }  // namespace blockrun

@@ -17,6 +17,7 @@ gnuplot-nox graphviz
 imagemagick fonts-dejavu-core
 python3 python3-jsonschema python3-scipy
 clang libclang-rt-14-dev
+chromium
 "
 # libeigen3-dev: all linear algebra. nlohmann-json3-dev: parsing. libmuparser-dev: expressions.
 # libgtest-dev, libgmock-dev: tests. libbenchmark-dev: benchmarks. libsundials-dev: the
@@ -26,6 +27,7 @@ clang libclang-rt-14-dev
 # gnuplot-nox, graphviz: Scope pictures and --draw. imagemagick, fonts-dejavu-core: the picture
 # tests. python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write
 # MAT-files with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
+# chromium: the report page's test, in a real browser, headless.
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
