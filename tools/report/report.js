@@ -196,7 +196,7 @@
 
   function makeArm(arm, host) {
     const THREE = window.THREE;
-    const width = Math.max(320, Math.min(760, (document.documentElement.clientWidth || 800) - 60)), height = 520;
+    const width = Math.max(320, Math.min(760, (window.innerWidth || 800) - 60)), height = 520;
     const canvas = el('canvas', { class: 'arm-canvas', width: width, height: height });
     const hud = el('div', { class: 'hud' });
     const box = el('div', { class: 'arm-box' }, canvas, hud);
@@ -276,7 +276,7 @@
     // The camera orbits the centre: azimuth, elevation, distance (z up).
     const camera = new THREE.PerspectiveCamera(40, width / height, radius * 0.01, radius * 100);
     camera.up.set(0, 0, 1);
-    const home = { az: -2.2, el: 0.55, dist: radius * 3.6, target: centre.clone() };
+    const home = { az: -2.2, el: 0.55, dist: radius * 4.5, target: centre.clone() };
     const view = { az: home.az, el: home.el, dist: home.dist, target: home.target.clone() };
     function placeCamera() {
       const c = Math.cos(view.el);
