@@ -6,7 +6,7 @@ namespace blockrun::blocks {
 
 BlockInfo DirectKinematics::info() {
   return BlockInfo("DirectKinematics", "robotics",
-                   "Forward kinematics of a DH or URDF robot (spec 5, 5.1). T = base * A_1(q_1) * ... * A_n(q_n) * tool, "
+                   "Forward kinematics of a DH or URDF robot (docs/diagram-format.md#5-robots). T = base * A_1(q_1) * ... * A_n(q_n) * tool, "
                    "standard DH A_i = Rotz(theta_i) Transz(d_i) Transx(a_i) Rotx(alpha_i) (modified: "
                    "Rotx(alpha_{i-1}) Transx(a_{i-1}) Rotz(theta_i) Transz(d_i)), theta = scale*q + offset for a "
                    "revolute joint, d = scale*q + offset for a prismatic one. x lists the task coordinates in "

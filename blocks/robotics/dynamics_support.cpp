@@ -12,7 +12,7 @@ std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const s
   throw params.error(name,
                      "robot '" + model->name + "' has no inertial parameters: no joint gives its link a mass or an "
                      "inertia, so B(q) would be zero",
-                     "give the joints 'mass', 'com' and 'inertia' as spec section 5 describes; "
+                     "give the joints 'mass', 'com' and 'inertia' as docs/diagram-format.md#5-robots describes; "
                      "diagrams/robots/planar2.json is an example");
 }
 

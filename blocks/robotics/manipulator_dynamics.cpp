@@ -11,7 +11,7 @@ BlockInfo ManipulatorDynamics::info() {
                    "rigid-body algorithm), and h(q, qd) = C(q, qd) qd + G(q), the n x 1 centrifugal, Coriolis and "
                    "gravity torques (recursive Newton-Euler with qdd = 0). With a Product (matrix) and a Sum it "
                    "makes the model-based law tau = B(q) tau' + h(q, qd) of computed-torque control. Needs the "
-                   "robot's link masses and inertias (spec section 5); a robot without them is refused.")
+                   "robot's link masses and inertias (docs/diagram-format.md#5-robots); a robot without them is refused.")
       .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
       .input("q", "the joint positions, n x 1")
       .input("qd", "the joint velocities, n x 1")

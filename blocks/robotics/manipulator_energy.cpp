@@ -10,7 +10,7 @@ BlockInfo ManipulatorEnergy::info() {
                    "1/2 w_i . I_i w_i) = 1/2 qd^T B(q) qd, potential U = - sum_i m_i g . p_ci (p_ci the world "
                    "position of link i's centre of mass; U = 0 with every centre of mass at the world origin) "
                    "and E = T + U. An unactuated, frictionless arm keeps E constant: its drift measures the "
-                   "integrator. Needs the robot's link masses and inertias (spec section 5).")
+                   "integrator. Needs the robot's link masses and inertias (docs/diagram-format.md#5-robots).")
       .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
       .input("q", "the joint positions, n x 1")
       .input("qd", "the joint velocities, n x 1")

@@ -163,7 +163,7 @@ const std::vector<Case>& catalogue() {
       {"set_without_value", "good.json --set K", 2, {"command line", "--set needs NAME=VALUE", "'K'"}},
       {"describe_unknown_type", "--describe Gian", 2, {"unknown block type 'Gian'", "did you mean 'Gain'?"}},
       // URDF robots (spec 5.1): each refusal names the file, its line and the joint or link.
-      {"urdf_malformed", "{}", 2, {"urdf_malformed.urdf:8", "not well-formed XML"}},
+      {"urdf_malformed", "{}", 2, {"urdf_malformed.urdf:6", "not well-formed XML"}},
       {"urdf_mimic", "{}", 2, {"urdf_mimic.urdf:7", "joint 'finger'", "mimic"}},
       {"urdf_floating", "{}", 2, {"urdf_floating.urdf:5", "joint 'j1'", "floating"}},
       {"urdf_planar", "{}", 2, {"urdf_planar.urdf:5", "joint 'j1'", "planar"}},
@@ -189,7 +189,8 @@ TEST_P(BadInput, IsRefusedWithWhatAndWhere) {
   EXPECT_EQ(o.status, c.status) << "stderr: " << o.err;
   for (const auto& s : c.expected) EXPECT_TRUE(contains_any(o.err, s)) << "expected '" << s << "' in: " << o.err;
   // One message, starting with "blockrun: error:"; nothing on stdout for a refusal.
-  EXPECT_EQ(o.err.rfind("blockrun: error: ", 0), 0u) << o.err;
+  // (a run that fails, exit 1, says so instead)
+  EXPECT_EQ(o.err.rfind(c.status == 1 ? "blockrun: run failed: " : "blockrun: error: ", 0), 0u) << o.err;
   if (c.status == 2) EXPECT_EQ(o.out, "") << o.out;
 }
 

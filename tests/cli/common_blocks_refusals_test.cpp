@@ -129,7 +129,8 @@ TEST_P(CommonBlocksBadInput, IsRefusedNamingTheCulprit) {
   const Outcome o = run(c.diagram);
   EXPECT_EQ(o.status, c.status) << o.err;
   for (const auto& s : c.expected) EXPECT_NE(o.err.find(s), std::string::npos) << "expected '" << s << "' in: " << o.err;
-  EXPECT_EQ(o.err.rfind("blockrun: error: ", 0), 0u) << o.err;
+  // (a run that fails, exit 1, says so instead)
+  EXPECT_EQ(o.err.rfind(c.status == 1 ? "blockrun: run failed: " : "blockrun: error: ", 0), 0u) << o.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, CommonBlocksBadInput, ::testing::ValuesIn(catalogue()),
