@@ -74,7 +74,9 @@ Json block_json(const ProgramBlock& pb, const Program& program, const Registry& 
       params.push_back({{"name", spec.name}, {"value", r["value"]}, {"given", r["given"]}, {"doc", spec.doc}});
     }
   }
-  for (const auto& [name, r] : resolved.items()) {
+  for (const auto& item : resolved.items()) {
+    const std::string& name = item.key();  // not a structured binding: clang 14 cannot capture one
+    const Json& r = item.value();
     const bool listed = std::any_of(params.begin(), params.end(), [&](const Json& p) { return p["name"] == name; });
     if (!listed) params.push_back({{"name", name}, {"value", r["value"]}, {"given", r["given"]}, {"doc", ""}});
   }
