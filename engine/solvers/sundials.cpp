@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -153,14 +154,18 @@ void SundialsSolver::advance(double t, double t_next, bool inputs_changed) {
     flag = ERKStepEvolve(memory_, t_next, y, &reached, ARK_NORMAL);
   }
   if (failure_) std::rethrow_exception(failure_);
-  if (flag < 0)
+  if (flag < 0) {
+    // SUNDIALS' flag names are malloc'd for the caller to free.
+    char* name = method_ == Method::Bdf ? CVodeGetReturnFlagName(flag) : ERKStepGetReturnFlagName(flag);
+    const std::string flag_name = name ? name : std::to_string(flag);
+    std::free(name);
     throw Error("the solver " + options_.name + " cannot meet its tolerances (rtol " + number_text(options_.rtol) +
                     ", atol " + number_text(options_.atol) + ") with a step above " + number_text(min_step) +
-                    " near t = " + number_text(reached) + " (" +
-                    (method_ == Method::Bdf ? CVodeGetReturnFlagName(flag) : ERKStepGetReturnFlagName(flag)) + ")",
+                    " near t = " + number_text(reached) + " (" + flag_name + ")",
                 {}, method_ == Method::Bdf ? "try cvode for a stiff system, or loosen rtol and atol"
                                            : "try cvode if the system is stiff, or loosen rtol and atol",
                 Error::Kind::RunFailed);
+  }
 }
 
 }  // namespace blockrun
