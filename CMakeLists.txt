@@ -12,15 +12,36 @@ endif()
 option(BLOCKRUN_TESTS "Build the tests" ON)
 option(BLOCKRUN_BENCHMARKS "Build the benchmarks" ON)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(BLOCKRUN_FUZZ "Build the libFuzzer targets of fuzz/ (clang only, a build dir of its own: fuzz/README.md)" OFF)
 
 if(BLOCKRUN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(BLOCKRUN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BLOCKRUN_FUZZ needs clang: CXX=clang++ cmake -S . -B build-fuzz -DBLOCKRUN_FUZZ=ON")
+  endif()
+  # Every library gets libFuzzer's coverage instrumentation and the sanitizers; fuzz/ links the main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(muparser REQUIRED)
+# The variable-step solvers (ode45: ARKODE's Dormand-Prince; cvode: CVODE's BDF), Debian's libsundials-dev.
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+set(BLOCKRUN_SUNDIALS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+    SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+# MAT-files (FromWorkspace reads them, ToWorkspace writes them): Debian's libmatio-dev, levels 5,
+# 7 and 7.3 (through HDF5); it ships a pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# URDF robots (spec 5.1): urdfdom, the parser ROS uses, and tinyxml2 for the lines of the file.
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -52,9 +73,11 @@ function(blockrun_library target)
 endfunction()
 
 # The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
-blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser)
+blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS})
+# Only engine/matfile.cpp includes matio.h: consumers link it, its headers stay private.
+target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
-blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine)
+blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # The block library, a folder per family.
 file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")
@@ -66,6 +89,20 @@ target_compile_options(blockrun_blocks PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot)
 target_precompile_headers(blockrun_blocks PRIVATE ${BLOCKRUN_PCH})
 set_target_properties(blockrun_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The report page's scripts, styles and vendored libraries (tools/report/), embedded as string
+# literals so blockrun writes a self-contained page without files or Node at run time.
+set(REPORT_FILES vendor/three.min.js vendor/uPlot.iife.min.js vendor/uPlot.min.css report.js report.css)
+list(TRANSFORM REPORT_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report/)
+string(REPLACE ";" "|" REPORT_FILES_ARG "${REPORT_FILES}")
+set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
+add_custom_command(OUTPUT ${REPORT_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DFILES=${REPORT_FILES_ARG} -DOUTPUT=${REPORT_ASSETS_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${REPORT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the report page's files" VERBATIM)
+target_sources(blockrun_blocks PRIVATE ${REPORT_ASSETS_CPP})
+set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
+  COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON)
 
 add_executable(blockrun tools/blockrun.cpp)
 target_link_libraries(blockrun PRIVATE blockrun_blocks)
@@ -78,5 +115,8 @@ endif()
 if(BLOCKRUN_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+# The fuzzers (BLOCKRUN_FUZZ), and in every build with tests a replay of their seeds and kept
+# crashes as a ctest test.
+add_subdirectory(fuzz)
 
 include(cmake/install.cmake)

@@ -18,21 +18,25 @@ namespace blockrun {
 
 class LogBook;
 
-// The step being run: k counts from 0 at t_start, t = t_start + k*dt.
+// The step being run: k counts from 0 at t_start, t = t_start + k*dt. Inside an integration
+// (phase 4, continuous time) t is the solver's time tau in [t_k, t_{k+1}].
 struct Step {
   long k = 0;
   double t = 0;
 };
 
-// Thrown by SizeContext::input when an input's size is not known yet; the engine calls
-// infer_sizes again once it is.
+// Thrown by SizeContext::input when asked for an input whose size is not known yet. The engine
+// asks a block for its sizes once all its inputs' sizes are known, except that, around a loop
+// whose sizes wait on each other, it asks a block with state once before (engine/sizes.hpp):
+// such a block sets what it knows without its inputs (a vector `initial`) and returns when
+// `input_known` says an input is not there yet. A block that asks anyway is asked again later.
 struct SizeNotReady {};
 
 // What a block sees while sizes are worked out (implemented by the engine).
 class SizeContext {
  public:
   virtual ~SizeContext() = default;
-  // The size of input i; throws SizeNotReady if it is not known yet.
+  // The size of input i; throws SizeNotReady if it is not known yet (see above).
   virtual Size input(int i) const = 0;
   virtual bool input_known(int i) const = 0;
   // Sets output i's size (setting it again to the same size is allowed).
@@ -52,6 +56,10 @@ class SizeContext {
   void expect_same(int i, int j) const;
 };
 
+// How a sink writes its log under the out dir (spec 4.4): DIR/<name>.csv, streamed as the run
+// goes, or DIR/<name>.mat, kept in memory and written when the run ends.
+enum class LogFormat { Csv, Mat };
+
 // Handed to a block before the run (`start`): where its logs go, how long the run is.
 struct RunSetup {
   std::string log_name;                            // the block's path joined by dots
@@ -63,6 +71,7 @@ struct RunSetup {
   std::uint64_t seed = 0;                          // the run's seed (simulation.seed, --seed)
   LogBook* logs = nullptr;
   bool keep_logs_in_memory = true;
+  std::optional<LogFormat> log_format;             // `--format`: overrides every sink's own format
 };
 
 // Handed to a block after the run, also after a failure midway (the logs are still written).
@@ -84,8 +93,9 @@ class Block {
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
 
-  // Output sizes from input sizes (and parameters). Called until it returns without asking for
-  // an input whose size is unknown; refusals throw Error through the context's helpers.
+  // Output sizes from input sizes (and parameters); refusals throw Error through the context's
+  // helpers. Called once every input's size is known (and, for a block with state inside a
+  // loop, possibly once before: see SizeNotReady).
   virtual void infer_sizes(SizeContext& sizes) = 0;
   // Before step 0 (and before every new run): set x_0, and the outputs a block with state shows
   // before its first hit. Outputs are zero when this is called.
@@ -97,6 +107,13 @@ class Block {
   virtual void record(const Step&) {}
   // Phase 3 (blocks with state): x_{k+1} from x_k and the inputs at k.
   virtual void update(const Step&) {}
+  // Continuous state (spec 3.1, docs/diagram-format.md): a block that declared it says its size
+  // once sizes are known, sets x_0 in `initialize`, and writes x' = f(t, x, u) into
+  // state_derivative() in `derivatives` (phase 4, at the solver's times).
+  virtual int continuous_state_size() const { return 0; }
+  virtual void derivatives(const Step&) {}
+  // After each step of the solver: puts the state back inside its limits; true if it moved.
+  virtual bool project_state() { return false; }
   // Before the run: open logs, allocate what the run needs.
   virtual void start(RunSetup&) {}
   // After the run, whether it completed or failed midway.
@@ -108,13 +125,17 @@ class Block {
   const PortDecl& output_port(int i) const { return outputs_[i].decl; }
   bool has_state() const { return has_state_; }
   bool is_sink() const { return is_sink_; }
+  bool has_continuous_state() const { return has_continuous_state_; }
+  bool is_piecewise_constant() const { return piecewise_constant_; }
   const std::string& path() const { return path_; }
   const std::string& type() const { return type_; }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
   double period() const { return period_; }
+  // The parameters as resolved ($parameters, --set, defaults), kept for reports and tools.
+  const Params& params() const { return params_; }
 
  protected:
-  explicit Block(const Params& params) : path_(params.block()), type_(params.type()) {}
+  explicit Block(const Params& params) : path_(params.block()), type_(params.type()), params_(params) {}
 
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
@@ -122,6 +143,10 @@ class Block {
   void set_feedthrough(int input, bool feedthrough) { inputs_[input].decl.feedthrough = feedthrough; }
   void declare_state() { has_state_ = true; }
   void declare_sink() { is_sink_ = true; }
+  void declare_continuous_state() { has_continuous_state_ = true; }
+  // Outputs that change only at grid times (Step, a zero-order-hold FromWorkspace): inside an
+  // integration they hold their value at t_k, so no discontinuity falls inside a solver's step.
+  void declare_piecewise_constant() { piecewise_constant_ = true; }
 
   // The signals, valid from `initialize` on.
   ConstSignal in(int i) const {
@@ -139,6 +164,10 @@ class Block {
   // is); a 1x1 beside them is expanded. Refuses an input of another size, naming it, the first
   // larger input and both sources, with `hint`.
   Size elementwise_size(const SizeContext& sizes, const std::string& hint) const;
+  // The continuous state x and its derivative x', valid from `initialize` on.
+  Eigen::Map<Eigen::VectorXd> continuous_state() { return {continuous_.x, continuous_.size}; }
+  Eigen::Map<const Eigen::VectorXd> continuous_state() const { return {continuous_.x, continuous_.size}; }
+  Eigen::Map<Eigen::VectorXd> state_derivative() { return {continuous_.dx, continuous_.size}; }
   // False when nothing reads output i: the block may skip computing it.
   bool output_used(int i) const { return outputs_[i].used; }
 
@@ -161,12 +190,21 @@ class Block {
     Buffer buffer;
     bool used = false;
   };
+  struct ContinuousState {
+    double* x = nullptr;
+    double* dx = nullptr;
+    int size = 0;
+  };
   std::vector<InputPort> inputs_;
   std::vector<OutputPort> outputs_;
+  ContinuousState continuous_;
   bool has_state_ = false;
   bool is_sink_ = false;
+  bool has_continuous_state_ = false;
+  bool piecewise_constant_ = false;
   std::string path_;
   std::string type_;
+  Params params_;
   double period_ = 0;
 };
 
@@ -178,6 +216,11 @@ struct BlockAccess {
     b.outputs_[i].used = used;
   }
   static void set_period(Block& b, double period) { b.period_ = period; }
+  static void bind_continuous_state(Block& b, double* x, double* dx, int size) { b.continuous_ = {x, dx, size}; }
+  static const double* output_data(const Block& b, int i) { return b.outputs_[i].buffer.data; }
+  static int output_elements(const Block& b, int i) { return b.outputs_[i].buffer.rows * b.outputs_[i].buffer.cols; }
+  static Size input_size(const Block& b, int i) { return b.input_size(i); }
+  static Size output_size(const Block& b, int i) { return b.output_size(i); }
 };
 
 }  // namespace blockrun

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
 
 #include "engine/expression.hpp"
+#include "engine/names.hpp"
+#include "engine/solvers/solver.hpp"
 
 namespace fs = std::filesystem;
 
@@ -18,7 +19,11 @@ Where DiagramModel::where(const std::string& relative_pointer) const {
 }
 
 const BlockModel* DiagramModel::find_block(const std::string& block_name) const {
-  for (const auto& b : blocks)
+  if (block_index.size() == blocks.size()) {
+    const auto it = block_index.find(block_name);
+    return it == block_index.end() ? nullptr : &blocks[it->second];
+  }
+  for (const auto& b : blocks)  // a model built by hand, without the index
     if (b.name == block_name) return &b;
   return nullptr;
 }
@@ -33,7 +38,7 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
                                            "parameters", "robots", "blocks", "links"};
-const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed"};
+const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed", "solver", "rtol", "atol", "max_step"};
 const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
 const std::vector<std::string> kLinkKeys = {"from", "to"};
 
@@ -123,8 +128,8 @@ class Loader {
 
   static void check_name(const DiagramModel& d, const std::string& name, const std::string& pointer,
                          const std::string& what) {
-    static const std::regex valid("^[A-Za-z0-9_]+$");
-    if (std::regex_match(name, valid)) return;
+    // [A-Za-z0-9_]+, by hand: std::regex recurses per character and overflows on a long name.
+    if (!name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return is_name_char(c); })) return;
     std::string fixed = name;
     for (char& c : fixed)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
@@ -164,6 +169,26 @@ class Loader {
     s.t_final = time_value(d, sim, "t_final");
     if (sim.contains("t_start")) s.t_start = time_value(d, sim, "t_start");
     if (sim.contains("seed")) s.seed = seed_value(d, sim["seed"]);
+    s.solver_where = d.where(sim.contains("solver") ? "/simulation/solver" : "/simulation");
+    if (sim.contains("solver")) {
+      s.solver = text(d, sim, "solver", "/simulation");
+      if (std::find(solver_names().begin(), solver_names().end(), s.solver) == solver_names().end())
+        throw Error("unknown solver '" + s.solver + "'", s.solver_where, did_you_mean(s.solver, solver_names()));
+    }
+    for (const char* key : {"rtol", "atol", "max_step"}) {
+      if (!sim.contains(key)) continue;
+      const double v = time_value(d, sim, key);
+      if (!(v > 0) || !std::isfinite(v))
+        throw Error(std::string("simulation.") + key + " must be a number > 0, found " + sim[key].dump(),
+                    d.where(std::string("/simulation/") + key));
+      (std::string(key) == "rtol" ? s.rtol : std::string(key) == "atol" ? s.atol : s.max_step) = v;
+      if (s.tolerance_where.file.empty()) s.tolerance_where = d.where(std::string("/simulation/") + key);
+      if (s.solver == "discrete" || is_fixed_step(s.solver))
+        throw Error(std::string("simulation.") + key + " has no use with the solver '" + s.solver + "'",
+                    d.where(std::string("/simulation/") + key),
+                    "only the variable-step solvers (ode45, cvode) take rtol, atol and max_step; remove it, or "
+                    "choose one of them");
+    }
     if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
     if (s.t_final < 0)
       throw Error("simulation.t_final must be >= 0, found " + sim["t_final"].dump(), d.where("/simulation/t_final"));
@@ -184,7 +209,17 @@ class Loader {
       r.name = name;
       r.pointer = pointer;
       r.ref.name = name;
-      if (value.is_string()) {
+      const auto is_urdf = [](const std::string& p) {
+        std::string ext = fs::path(p).extension().string();
+        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        return ext == ".urdf";
+      };
+      if (value.is_string() && is_urdf(value.get<std::string>())) {
+        // A URDF robot (spec 5.1): the robotics library reads the file; its path made absolute here.
+        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
+        r.ref.definition = Json{{"urdf", path}};
+        r.ref.source = path;
+      } else if (value.is_string()) {
         const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
         std::shared_ptr<const JsonDocument> doc;
         try {
@@ -198,6 +233,9 @@ class Loader {
         r.ref.source = path;
       } else if (value.is_object()) {
         r.ref.definition = value;
+        if (value.contains("urdf") && value["urdf"].is_string())  // relative to the diagram, as a file robot
+          r.ref.definition["urdf"] =
+              (fs::path(d.base_dir) / value["urdf"].get<std::string>()).lexically_normal().string();
         const Where w = d.where(pointer);
         r.ref.source = w.file + (w.line ? ":" + std::to_string(w.line) : "") + " (robots." + name + ")";
       } else {
@@ -237,6 +275,7 @@ class Loader {
     if (b.contains("params")) m.params = b["params"];
     if (b.contains("sample_time")) m.sample_time = b["sample_time"];
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m);
+    d.block_index.emplace(m.name, d.blocks.size());
     d.blocks.push_back(std::move(m));
   }
 

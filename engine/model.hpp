@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/json_source.hpp"
@@ -44,6 +45,9 @@ struct SimulationModel {
   double t_final = 0;
   double t_start = 0;
   std::uint64_t seed = 0;  // the run's seed for random sources (spec 4.1)
+  std::string solver = "auto";    // spec 3.1: auto, discrete, ode1, ode2, ode4, ode45, cvode
+  std::optional<double> rtol, atol, max_step;  // as written (only the variable-step solvers take them)
+  Where solver_where, tolerance_where;         // where they are written, for later refusals
 };
 
 struct RobotModel {
@@ -64,9 +68,11 @@ struct DiagramModel {
   std::vector<RobotModel> robots;
   std::vector<BlockModel> blocks;
   std::vector<LinkModel> links;
+  std::unordered_map<std::string, std::size_t> block_index;  // name -> position in blocks
 
   // Where something at a pointer relative to this diagram is written.
   Where where(const std::string& relative_pointer = "") const;
+  // The block of that name, or null (constant time through block_index once it is filled).
   const BlockModel* find_block(const std::string& name) const;
   std::vector<std::string> block_names() const;
 };

@@ -25,7 +25,7 @@ constexpr int kRunFailed = 1;
 constexpr int kRefused = 2;
 
 const char* const kUsage = R"(usage:
-  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--plot] [--quiet]
+  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
   blockrun --list-blocks
@@ -37,7 +37,11 @@ const char* const kUsage = R"(usage:
                     --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
   --t-final T       end the run at T instead of simulation.t_final
   --seed S          the run's seed for random sources instead of simulation.seed (a whole number >= 0)
+  --format csv|mat  every sink's log format: csv (DIR/<sink>.csv) or mat (DIR/<sink>.mat, a
+                    MAT-file in Simulink's structure with time); default: each sink's `format`
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
+  --report          also write DIR/index.html: the run as one self-contained interactive page
+                    (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
   --check           validate the diagram and print its execution order, without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
   --quiet           no progress bar and no summary
@@ -51,7 +55,9 @@ struct Options {
   std::string describe_type;
   std::optional<fs::path> out;
   CompileOptions compile;
+  std::optional<LogFormat> format;
   bool plot = false;
+  bool report = false;
   bool quiet = false;
 };
 
@@ -62,7 +68,7 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
 }
 
 Options parse_arguments(int argc, char** argv) {
-  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--plot", "--check", "--draw", "--list-blocks",
+  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
                                           "--describe", "--schema", "--quiet", "--help"};
   Options o;
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
@@ -104,7 +110,13 @@ Options parse_arguments(int argc, char** argv) {
         throw usage_error("--seed: '" + s + "' is not a whole number >= 0",
                           "the run's seed for random sources: --seed 0, --seed 42, ... (below 2^64)");
       o.compile.seed = static_cast<std::uint64_t>(seed);
+    } else if (a == "--format") {
+      const std::string s = value_of(i, a);
+      if (s == "csv") o.format = LogFormat::Csv;
+      else if (s == "mat") o.format = LogFormat::Mat;
+      else throw usage_error("--format: '" + s + "' is not a log format", did_you_mean(s, {"csv", "mat"}));
     } else if (a == "--plot") o.plot = true;
+    else if (a == "--report") o.report = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--check") o.mode = "check";
     else if (a == "--draw") o.mode = "draw";
@@ -158,12 +170,14 @@ int run(const Options& o, const Registry& registry) {
   Simulator simulator(std::move(program));
   RunOptions run_options;
   run_options.out_dir = out;
+  run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
   RunResult result = simulator.run(run_options);
   if (o.plot) {
     const auto plotted = plot_logs(simulator.logs(), out);
     result.files.insert(result.files.end(), plotted.begin(), plotted.end());
   }
+  if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
   if (!o.quiet || result.failure) {
     const Program& p = simulator.program();
     std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << p.t_start()
@@ -173,7 +187,7 @@ int run(const Options& o, const Registry& registry) {
               << out.string() << "/:\n";
     for (const auto& f : result.files) {
       std::string line = "  " + f.filename().string();
-      if (const Log* log = simulator.logs().find(f.stem().string()); log && f.extension() == ".csv")
+      if (const Log* log = simulator.logs().find(f.stem().string()); log && (f.extension() == ".csv" || f.extension() == ".mat"))
         line += "  (" + std::to_string(log->rows()) + " rows: t, " + join(log->labels()) + ")";
       if (line.size() > 110) line = line.substr(0, 107) + "...";
       std::cout << line << "\n";

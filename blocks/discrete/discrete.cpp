@@ -1,7 +1,10 @@
+#include "blocks/discrete/delay.hpp"
 #include "blocks/discrete/discrete_derivative.hpp"
 #include "blocks/discrete/discrete_integrator.hpp"
 #include "blocks/discrete/discrete_state_space.hpp"
 #include "blocks/discrete/discrete_transfer_function.hpp"
+#include "blocks/discrete/pid.hpp"
+#include "blocks/discrete/transport_delay.hpp"
 #include "blocks/discrete/unit_delay.hpp"
 #include "blocks/discrete/zero_order_hold.hpp"
 #include "blocks/library.hpp"
@@ -15,6 +18,10 @@ void add_discrete_blocks(Registry& registry) {
   registry.add<blocks::DiscreteStateSpace>();
   registry.add<blocks::DiscreteTransferFunction>();
   registry.add<blocks::ZeroOrderHold>();
+  // Spec 4.8.
+  registry.add<blocks::Delay>();
+  registry.add<blocks::TransportDelay>();
+  registry.add<blocks::PID>();
 }
 
 }  // namespace blockrun

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "blocks/discrete/linear_system.hpp"
+#include "blocks/linear_system.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 
@@ -20,9 +20,8 @@ class DiscreteStateSpace final : public Block {
   void update(const Step& step) override;
 
  private:
-  StateSpaceMatrices sys_;
+  LinearSystem sys_;
   bool feedthrough_ = false;
-  Eigen::VectorXd initial_;
   Eigen::VectorXd x_, next_;
 };
 

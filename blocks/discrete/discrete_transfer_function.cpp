@@ -3,23 +3,20 @@
 namespace blockrun::blocks {
 
 BlockInfo DiscreteTransferFunction::info() {
-  return BlockInfo("DiscreteTransferFunction", "discrete",
-                   "A SISO discrete transfer function b(z)/a(z), coefficients in descending powers of z. With "
-                   "the numerator padded on the left with zeros to b_0..b_n and the denominator a_0..a_n: "
-                   "a_0 y_k + a_1 y_{k-1} + ... + a_n y_{k-n} = b_0 u_k + b_1 u_{k-1} + ... + b_n u_{k-n}, "
-                   "counting in hits of the block, with u and y zero before the first hit (and y = 0 before "
-                   "it). Direct feedthrough only when b_0 != 0. The denominator's first coefficient must be "
-                   "non-zero and its degree at least the numerator's.")
-      .param(ParamSpec::vector("numerator", Json(), "b: the numerator's coefficients, descending powers of z").required())
-      .param(ParamSpec::vector("denominator", Json(), "a: the denominator's coefficients, descending powers of z "
-                                                      "(the first non-zero)")
-                 .required())
-      .input("u", "1x1 (direct feedthrough only when b_0 != 0)")
-      .output("y", "1x1");
+  BlockInfo info("DiscreteTransferFunction", "discrete",
+                 "A SISO discrete transfer function b(z)/a(z), coefficients in descending powers of z. With "
+                 "the numerator padded on the left with zeros to b_0..b_n and the denominator a_0..a_n: "
+                 "a_0 y_k + a_1 y_{k-1} + ... + a_n y_{k-n} = b_0 u_k + b_1 u_{k-1} + ... + b_n u_{k-n}, "
+                 "counting in hits of the block, with u and y zero before the first hit. Direct feedthrough "
+                 "only when b_0 != 0. The denominator's first coefficient must be non-zero and its degree at "
+                 "least the numerator's.");
+  LinearSystem::add_transfer_function_params(info, "z");
+  info.input("u", "1x1 (direct feedthrough only when b_0 != 0)").output("y", "1x1");
+  return info;
 }
 
 DiscreteTransferFunction::DiscreteTransferFunction(const Params& params)
-    : Block(params), tf_(transfer_function_coefficients(params, "z")) {
+    : Block(params), tf_(TransferFunctionCoefficients::from_params(params, "z")) {
   add_input("u", /*feedthrough=*/tf_.b(0) != 0);
   add_output("y");
   declare_state();

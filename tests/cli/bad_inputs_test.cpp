@@ -138,6 +138,12 @@ const std::vector<Case>& catalogue() {
       {"csv_not_number", "{}", 2, {"csv_not_number.csv:3:", "abc", "block 'xd'"}},
       {"csv_nan", "{}", 2, {"csv_nan.csv:4:", "NaN", "block 'xd'"}},
       {"csv_time_not_increasing", "{}", 2, {"csv_time_not_increasing.csv:4:", "increasing", "block 'xd'"}},
+      {"mat_not_a_mat_file", "{}", 2,
+       {"mat_not_a_mat_file.mat", "is not a MAT-file", "block 'xd' (FromWorkspace)", "parameter 'file'"}},
+      {"mat_unknown_variable", "{}", 2,
+       {"mat_unknown_variable.json:6", "block 'xd' (FromWorkspace)", "parameter 'variable'", "circle.mat",
+        "has no variable 'circel'", "did you mean 'circle'?"}},
+      {"bad_log_format", "good.json --format matt", 2, {"--format", "'matt'", "did you mean 'mat'?"}},
       {"dt_not_positive", "{}", 2, {"dt_not_positive.json:3", "dt must be > 0"}},
       {"t_final_before_start", "{}", 2, {"t_final_before_start.json:4", "before t_start"}},
       {"sample_time_not_multiple", "{}", 2,
@@ -174,9 +180,18 @@ const std::vector<Case>& catalogue() {
         "starts with 0", "drop the leading zero"}},
       {"dtf_improper", "{}", 2,
        {"dtf_improper.json:7", "block 'H' (DiscreteTransferFunction)", "parameter 'numerator'", "degree 2",
-        "denominator's 1", "improper"}},
+        "denominator's 1", "not proper"}},
       {"dss_inconsistent_sizes", "{}", 2,
        {"dss_inconsistent_sizes.json:8", "block 'plant' (DiscreteStateSpace)", "parameter 'B'", "3x1", "'A'", "2x2"}},
+      // URDF robots (spec 5.1): each refusal names the file, its line and the joint or link.
+      {"urdf_malformed", "{}", 2, {"urdf_malformed.urdf:6", "not well-formed XML"}},
+      {"urdf_mimic", "{}", 2, {"urdf_mimic.urdf:7", "joint 'finger'", "mimic"}},
+      {"urdf_floating", "{}", 2, {"urdf_floating.urdf:5", "joint 'j1'", "floating"}},
+      {"urdf_planar", "{}", 2, {"urdf_planar.urdf:5", "joint 'j1'", "planar"}},
+      {"urdf_branching", "{}", 2, {"urdf_tree.urdf:4", "branches at link 'a'", "tip_link", "tip_c", "d"}},
+      {"urdf_unknown_tip", "{}", 2, {"urdf_tree.urdf", "unknown link 'tip_d'", "tip_link", "did you mean 'tip_c'?"}},
+      {"urdf_no_moving_joint", "{}", 2, {"urdf_tree.urdf:12", "joint 'jtip'", "no moving joint"}},
+      {"euler_singular", "{}", 1, {"block 'fk' (DirectKinematics)", "t = 1", "pitch = +-pi/2"}},
   };
   return cases;
 }
@@ -195,7 +210,8 @@ TEST_P(BadInput, IsRefusedWithWhatAndWhere) {
   EXPECT_EQ(o.status, c.status) << "stderr: " << o.err;
   for (const auto& s : c.expected) EXPECT_TRUE(contains_any(o.err, s)) << "expected '" << s << "' in: " << o.err;
   // One message, starting with "blockrun: error:"; nothing on stdout for a refusal.
-  EXPECT_EQ(o.err.rfind("blockrun: error: ", 0), 0u) << o.err;
+  // (a run that fails, exit 1, says so instead)
+  EXPECT_EQ(o.err.rfind(c.status == 1 ? "blockrun: run failed: " : "blockrun: error: ", 0), 0u) << o.err;
   if (c.status == 2) EXPECT_EQ(o.out, "") << o.out;
 }
 

@@ -1,5 +1,5 @@
-// DiscreteStateSpace and the shared state-space checks (blocks/discrete/linear_system.hpp):
-// hand-worked steps, the feedthrough rule, the defaults, and every size refusal.
+// DiscreteStateSpace and the shared state-space checks (blocks/linear_system.hpp, shared with StateSpace):
+// hand-worked steps, the feedthrough rule, D's default, and every size refusal.
 #include "blocks/discrete/discrete_state_space.hpp"
 
 #include <gtest/gtest.h>
@@ -87,29 +87,24 @@ TEST(DiscreteStateSpace, MimoWithTwoStates) {
   expect_near(h.step(), col({3, 0.5, 5}), "y_2");
 }
 
-TEST(DiscreteStateSpace, OnlyDIsAStaticGainWithNoState) {
-  BlockHarness h(standard_registry(), "DiscreteStateSpace", {{"D", {{1, 2}, {3, 4}}}}, {{2, 1}});
+TEST(DiscreteStateSpace, AStaticGainHasNoStateAndABCAreRequired) {
+  // n = 0: A is 0x0 ([]), B 0 x m, C p x 0; only D acts.
+  BlockHarness h(standard_registry(), "DiscreteStateSpace",
+                 {{"A", Json::array()}, {"B", Json::array()}, {"C", Json::array()}, {"D", 2}}, {{1, 1}});
   EXPECT_TRUE(h.block().input_port(0).feedthrough);
-  EXPECT_EQ(h.output_size(), (Size{2, 1}));
-  h.set_input(0, col({1, -1}));
-  expect_near(h.step(), col({-1, -1}), "D u");
-}
-
-TEST(DiscreteStateSpace, EverythingLeftOutIsAZeroSystem) {
-  BlockHarness h(standard_registry(), "DiscreteStateSpace", Json::object(), {{1, 1}});
-  EXPECT_FALSE(h.block().input_port(0).feedthrough);
-  h.set_input(0, col({5}));
-  expect_near(h.step(), col({0}), "y");
-  // A missing A with B and C given is zeros: y_k = C B u_{k-1}.
-  BlockHarness g(standard_registry(), "DiscreteStateSpace", {{"B", {1, 2}}, {"C", {{3, 4}}}}, {{1, 1}});
-  g.set_input(0, col({1}));
-  expect_near(g.step(), col({0}), "y_0");
-  expect_near(g.step(), col({11}), "y_1 = C B u_0");
-  expect_near(g.step(), col({11}), "y_2: A = 0 forgets x_1");
+  h.set_input(0, col({1.5}));
+  expect_near(h.step(), col({3}), "D u");
+  for (const char* left_out : {"A", "B", "C"}) {
+    Json params = {{"A", 0.5}, {"B", 1}, {"C", 2}};
+    params.erase(left_out);
+    const std::string m = refusal(params);
+    EXPECT_EQ(m.rfind(std::string(left_out) + ": ", 0), 0u) << m;
+    EXPECT_NE(m.find("missing"), std::string::npos) << m;
+  }
 }
 
 TEST(DiscreteStateSpace, AScalarInitialFillsEveryState) {
-  BlockHarness h(standard_registry(), "DiscreteStateSpace", {{"A", {{1, 0}, {0, 1}}}, {"C", {{1, 2}}}, {"initial", 3}},
+  BlockHarness h(standard_registry(), "DiscreteStateSpace", {{"A", {{1, 0}, {0, 1}}}, {"B", {0, 0}}, {"C", {{1, 2}}}, {"initial", 3}},
                  {{1, 1}});
   expect_near(h.out(), col({9}), "C x_0 with x_0 = [3; 3]");
 }
@@ -126,27 +121,26 @@ TEST(DiscreteStateSpace, OutputSizeIsKnownBeforeTheInputs) {
 }
 
 TEST(DiscreteStateSpace, InconsistentSizesAreRefusedNamingTheMatrixAndBothSizes) {
-  const Json A = {{1, 0}, {0, 1}};
-  std::string m = refusal({{"A", A}, {"B", {1, 2, 3}}});
+  const Json A = {{1, 0}, {0, 1}}, B = {0, 1}, C = {{1, 0}};
+  std::string m = refusal({{"A", A}, {"B", {1, 2, 3}}, {"C", C}});
   EXPECT_EQ(m.rfind("B: is 3x1 but must be n x m = 2x1: n = 2 from 'A' (which is 2x2)", 0), 0u) << m;
-  m = refusal({{"A", A}, {"C", {1, 0}}});  // a column where a row was meant
+  m = refusal({{"A", A}, {"B", B}, {"C", {1, 0}}});  // a column where a row was meant
   EXPECT_EQ(m.rfind("C: is 2x1 but must be p x n = 2x2: n = 2 from 'A' (which is 2x2)", 0), 0u) << m;
-  m = refusal({{"A", A}, {"C", {1, 0, 0}}});
+  m = refusal({{"A", A}, {"B", B}, {"C", {1, 0, 0}}});
   EXPECT_NE(m.find("C: is 3x1"), std::string::npos) << m;
   m = refusal({{"A", A}, {"B", {1, 1}}, {"C", {{1, 1}}}, {"D", {{1, 1}}}});
   EXPECT_EQ(m.rfind("D: is 1x2 but must be p x m = 1x1: m = 1 from 'B' (which is 2x1)", 0), 0u) << m;
   m = refusal({{"A", A}, {"B", {1, 1}}, {"C", {{1, 1}}}, {"D", {1, 1}}});
   EXPECT_EQ(m.rfind("D: is 2x1 but must be p x m = 1x1: p = 1 from 'C' (which is 1x2)", 0), 0u) << m;
-  m = refusal({{"A", {{1, 2, 3}, {4, 5, 6}}}});
+  m = refusal({{"A", {{1, 2, 3}, {4, 5, 6}}}, {"B", B}, {"C", C}});
   EXPECT_EQ(m.rfind("A: is 2x3 but must be square", 0), 0u) << m;
-  m = refusal({{"B", {1, 1}}, {"C", {{1, 1, 1}}}});  // n from B
-  EXPECT_EQ(m.rfind("C: is 1x3 but must be p x n = 1x2: n = 2 from 'B' (which is 2x1)", 0), 0u) << m;
-  m = refusal({{"A", A}, {"initial", {1, 2, 3}}});
+  m = refusal({{"A", A}, {"B", B}, {"C", C}, {"initial", {1, 2, 3}}});
   EXPECT_EQ(m.rfind("initial: is 3x1 but the system has n = 2 states", 0), 0u) << m;
-  m = refusal({{"D", {{1, 2}}}}, {{1, 1}});  // m = 2 from D, the input is 1x1
+  m = refusal({{"A", 1}, {"B", {{1, 2}}}, {"C", 1}}, {{1, 1}});  // m = 2 from B, the input is 1x1
   EXPECT_EQ(m.rfind("port u: is 1x1, expected 2x1", 0), 0u) << m;
   // The transpose hint, where the transpose would fit.
-  EXPECT_NE(refusal({{"A", A}, {"C", {1, 0}}}).find("a row is written [[a, b]]"), std::string::npos);
-  EXPECT_EQ(refusal({{"A", {{1}}}, {"C", {{1}, {2}}}, {"D", {{1, 2}}}}).find("transpose"), std::string::npos);
-  EXPECT_NE(refusal({{"A", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"C", {1, 0, 0}}}).find("transpose"), std::string::npos);
+  EXPECT_NE(refusal({{"A", A}, {"B", B}, {"C", {1, 0}}}).find("a row is written [[a, b]]"), std::string::npos);
+  EXPECT_EQ(refusal({{"A", {{1}}}, {"B", 1}, {"C", {{1}, {2}}}, {"D", {{1, 2}}}}).find("transpose"), std::string::npos);
+  EXPECT_NE(refusal({{"A", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"B", {0, 0, 1}}, {"C", {1, 0, 0}}}).find("transpose"),
+            std::string::npos);
 }

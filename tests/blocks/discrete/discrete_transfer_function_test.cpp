@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "blocks/discrete/linear_system.hpp"
+#include "blocks/linear_system.hpp"
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
 
@@ -100,7 +100,8 @@ TEST(DiscreteTransferFunction, EqualsADiscreteStateSpaceOfTheSameSystemStepBySte
   Params params("tf", "DiscreteTransferFunction", {});
   params.set("numerator", Eigen::MatrixXd(Eigen::Vector2d(0.3, -0.1)), true, {});
   params.set("denominator", Eigen::MatrixXd(Eigen::Vector3d(1, -0.9, 0.2)), true, {});
-  const blocks::StateSpaceMatrices r = blocks::controllable_canonical(blocks::transfer_function_coefficients(params, "z"));
+  const blocks::LinearSystem r =
+      blocks::LinearSystem::controllable_canonical(blocks::TransferFunctionCoefficients::from_params(params, "z"));
   EXPECT_EQ(r.D(0, 0), 0);
   EXPECT_FALSE(r.feedthrough());
   const auto to_json = [](const Eigen::MatrixXd& m) {
@@ -122,7 +123,7 @@ TEST(DiscreteTransferFunction, BadCoefficientsAreRefusedAtTheParameter) {
   std::string m = refusal({{"numerator", 1}, {"denominator", {0, 1, 2}}});
   EXPECT_EQ(m.rfind("denominator: starts with 0", 0), 0u) << m;
   m = refusal({{"numerator", {1, 2, 3}}, {"denominator", {1, 2}}});
-  EXPECT_EQ(m.rfind("numerator: has degree 2, above the denominator's 1: the transfer function is improper", 0), 0u) << m;
+  EXPECT_EQ(m.rfind("numerator: has degree 2, above the denominator's 1: the transfer function is not proper", 0), 0u) << m;
   EXPECT_EQ(refusal({{"numerator", {0, 1, 2}}, {"denominator", {1, 2}}}), "accepted");
   m = refusal({{"numerator", Json::array()}, {"denominator", {1, 2}}});
   EXPECT_EQ(m.rfind("numerator: ", 0), 0u) << m;  // refused as empty, here or while resolving
