@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(BLOCKRUN_TESTS "Build the tests" ON)
-option(BLOCKRUN_BENCHMARKS "Build the benchmarks" ON)
+option(BLOCKRUN_BENCHMARKS "Build the benchmarks (benchmarks/README.md)" OFF)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKRUN_FUZZ "Build the libFuzzer targets of fuzz/ (clang only, a build dir of its own: fuzz/README.md)" OFF)
 
@@ -45,6 +45,17 @@ find_package(tinyxml2 REQUIRED)
 
 include(GNUInstallDirs)
 
+# Unity builds: Eigen and nlohmann-json instantiate the same templates in every file that uses
+# them, and that instantiation, not parsing (the precompiled headers below take care of that), is
+# most of a file's compile time. Compiling a library's or a test program's sources in batches
+# instantiates them once per batch: it halves a build from scratch on 2 cores (what CI and a new
+# user do). -DBLOCKRUN_UNITY_BUILD=OFF compiles file by file (quicker after a one-file edit).
+option(BLOCKRUN_UNITY_BUILD "Compile sources in batches (faster builds from scratch)" ON)
+if(BLOCKRUN_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 10)
+endif()
+
 # Precompiled headers: Eigen and nlohmann-json dominate compile times on a 2-core machine.
 set(BLOCKRUN_PCH <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp> <string> <vector> <map> <memory> <functional>)
 
@@ -78,6 +89,8 @@ blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::n
 target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
 blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
+# kinematics.cpp alone takes a minute to compile: in a batch it would be the build's long pole.
+set_target_properties(blockrun_robot PROPERTIES UNITY_BUILD OFF)
 # The block library, a folder per family.
 file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")
@@ -102,7 +115,7 @@ add_custom_command(OUTPUT ${REPORT_ASSETS_CPP}
   COMMENT "Embedding the report page's files" VERBATIM)
 target_sources(blockrun_blocks PRIVATE ${REPORT_ASSETS_CPP})
 set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
-  COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON)
+  COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_executable(blockrun tools/blockrun.cpp)
 target_link_libraries(blockrun PRIVATE blockrun_blocks)

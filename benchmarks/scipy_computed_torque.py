@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The continuous computed-torque run of diagrams/dynamics/computed_torque_continuous.json with
 SciPy's solve_ivp (RK45, rtol 1e-10, atol 1e-12, output at every 1 ms grid time), for comparing
-with blockrun's ode45 (build/benchmarks/continuous_benchmark). The two-link planar arm of
+with blockrun's ode45 (build-bench/benchmarks/continuous_benchmark). The two-link planar arm of
 diagrams/robots/planar2.json in closed form (uniform rods, centres of mass at mid-link).
 
     python3 benchmarks/scipy_computed_torque.py [repetitions]

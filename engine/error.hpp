@@ -72,6 +72,9 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
 // The shortest text that reads back as x: "0.1", "1", "1.5e-07".
 std::string number_text(double x);
 
+// `text` without its leading and trailing spaces, tabs and carriage returns.
+std::string trim(std::string_view text);
+
 // "a, b, c"
 std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
 

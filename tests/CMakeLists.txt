@@ -46,6 +46,8 @@ set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
 blockrun_test_program(cli_tests DIRS cli LINK blockrun_blocks)
 if(TARGET cli_tests)
   add_dependencies(cli_tests blockrun)
+  # Each file is a catalogue with its own Case and Outcome: compiled one by one.
+  set_target_properties(cli_tests PROPERTIES UNITY_BUILD OFF)
 endif()
 add_test(NAME schema_check
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})

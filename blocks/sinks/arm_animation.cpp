@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "blocks/robotics/model/robot.hpp"
+#include "engine/error.hpp"
 #include "blocks/report/report.hpp"
 #include "blocks/visual.hpp"
 
@@ -15,13 +16,6 @@ namespace fs = std::filesystem;
 namespace blockrun::blocks {
 
 namespace {
-
-std::string trim(std::string s) {
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\r' || s.back() == '\t')) s.pop_back();
-  std::size_t i = 0;
-  while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-  return s.substr(i);
-}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

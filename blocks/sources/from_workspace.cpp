@@ -11,18 +11,12 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "engine/error.hpp"
 #include "engine/matfile.hpp"
 
 namespace blockrun::blocks {
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
-}
 
 // One CSV field with the 1-based character column where it starts.
 struct Field {

@@ -1,4 +1,5 @@
-// Helpers shared by the tests of spec 4.8's blocks: the registry, column vectors, refusals.
+// Helpers shared by the block tests: the registry and refusals (col, scalar and the constants
+// are in tests/support.hpp).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 namespace blockrun::test {
 
@@ -16,15 +18,6 @@ inline const Registry& registry() {
   static const Registry r = standard_registry();
   return r;
 }
-
-inline Eigen::MatrixXd col(std::initializer_list<double> values) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(values.size()), 1);
-  Eigen::Index i = 0;
-  for (double v : values) m(i++, 0) = v;
-  return m;
-}
-
-inline Eigen::MatrixXd scalar(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
 
 // The Error a block's construction or size inference throws (a failure if there is none).
 inline Error refusal(const std::string& type, const Json& params, std::vector<Size> sizes,

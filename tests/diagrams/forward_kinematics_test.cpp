@@ -5,12 +5,13 @@
 #include <cmath>
 
 #include "robotics_diagram_support.hpp"
+#include "tests/support.hpp"
 
 using namespace robotics_diagrams;
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
+using blockrun::test::kPi;
 
 // Each set is held for 1 s (zoh), dt = 0.25: the rows at t = s, s + 0.25, s + 0.5, s + 0.75 show set s.
 void expect_sets(const Eigen::MatrixXd& log, const std::vector<std::vector<double>>& expected, const char* what) {

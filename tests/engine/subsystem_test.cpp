@@ -26,7 +26,7 @@ class RobotProbe final : public Block {
   double joints_ = 0;
 };
 
-const Registry& probe_registry() {
+const Registry& subsystem_probe_registry() {
   static const Registry r = [] {
     Registry reg = standard_registry();
     reg.add<RobotProbe>();
@@ -122,8 +122,8 @@ TEST(Subsystem, RobotsAreLookedUpOutwards) {
          {"name": "log", "type": "ToWorkspace"})",
       R"({"from": "outer", "to": "log"})", R"({"dt": 0.1, "t_final": 0.1})",
       R"("robots": {"arm": ")" + scara + R"("})");
-  auto model = load_diagram_text(text, "robots.json", probe_registry());
-  Simulator sim(compile(*model, probe_registry()));
+  auto model = load_diagram_text(text, "robots.json", subsystem_probe_registry());
+  Simulator sim(compile(*model, subsystem_probe_registry()));
   ASSERT_TRUE(sim.run().completed);
   EXPECT_DOUBLE_EQ(sim.log("log")(0, 1), 4.0);  // the SCARA's four joints
 
@@ -131,8 +131,8 @@ TEST(Subsystem, RobotsAreLookedUpOutwards) {
   std::string wrong = text;
   wrong.replace(wrong.find(R"("robot": "arm")"), 14, R"("robot": "arn")");
   const Error e = expect_error([&] {
-    auto m = load_diagram_text(wrong, "robots.json", probe_registry());
-    compile(*m, probe_registry());
+    auto m = load_diagram_text(wrong, "robots.json", subsystem_probe_registry());
+    compile(*m, subsystem_probe_registry());
   });
   const std::string what = e.what();
   EXPECT_NE(what.find("unknown robot 'arn'"), std::string::npos) << what;

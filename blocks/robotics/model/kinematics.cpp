@@ -18,7 +18,7 @@ const std::vector<std::string> kObjectiveNames = {"joint_limits", "manipulabilit
 // How far from exact a multiple of pi or a unit axis may be (rounding in "pi/2" and the like).
 constexpr double kAxisTolerance = 1e-9;
 
-std::string number_text(double value) {
+std::string six_digits(double value) {
   std::ostringstream out;
   out.precision(6);
   out << value;
@@ -152,7 +152,7 @@ std::string why_phi_is_undefined(const Robot& robot) {
   for (int i = 0; i < robot.dof(); ++i)
     if (!is_multiple_of_pi(robot.joints[i].alpha))
       return reason + robot_label(robot) + ", joint " + std::to_string(i + 1) + " has alpha = " +
-             number_text(robot.joints[i].alpha);
+             six_digits(robot.joints[i].alpha);
   return "";
 }
 
@@ -514,7 +514,7 @@ JacobianInverse::JacobianInverse(int rows, int cols, double damping)
     throw Error("a " + std::to_string(rows) + "x" + std::to_string(cols) + " Jacobian is not supported", {},
                 "up to " + std::to_string(kMaxTaskRows) + " rows and " + std::to_string(kMaxJoints) + " columns");
   if (!(damping >= 0) || !std::isfinite(damping))
-    throw Error("damping " + number_text(damping) + " is negative or not finite", {},
+    throw Error("damping " + six_digits(damping) + " is negative or not finite", {},
                 "damping lambda is >= 0 (0: the plain pseudo-inverse)");
 }
 
@@ -559,20 +559,20 @@ NullSpace::NullSpace(const Robot& robot, Objective objective, double k0, Task ta
       grad_(robot.dof()),
       Jgrad_(kinematics_.task_size()) {
   if (!(k0 >= 0) || !std::isfinite(k0))
-    throw Error("k0 " + number_text(k0) + " is negative or not finite", {}, "k0 >= 0; 0 turns the term off");
+    throw Error("k0 " + six_digits(k0) + " is negative or not finite", {}, "k0 >= 0; 0 turns the term off");
   if (objective != Objective::JointLimits) return;
   for (int i = 0; i < n_; ++i) {
     const Joint& joint = robot.joints[i];
     if (!std::isfinite(joint.q_min) || !std::isfinite(joint.q_max))
       throw Error("objective 'joint_limits' needs finite limits, and " + robot_label(robot) + ", joint " +
                       std::to_string(i + 1) + " has " +
-                      (joint.has_limits ? "limits [" + number_text(joint.q_min) + ", " + number_text(joint.q_max) + "]"
+                      (joint.has_limits ? "limits [" + six_digits(joint.q_min) + ", " + six_digits(joint.q_max) + "]"
                                         : std::string("no 'limits'")),
                   {}, "give every joint finite 'limits' [min, max] in the robot, or use 'manipulability'");
     if (!(joint.q_max > joint.q_min))
       throw Error("objective 'joint_limits' needs a range of positive width, and " + robot_label(robot) +
-                      ", joint " + std::to_string(i + 1) + " has limits [" + number_text(joint.q_min) + ", " +
-                      number_text(joint.q_max) + "]",
+                      ", joint " + std::to_string(i + 1) + " has limits [" + six_digits(joint.q_min) + ", " +
+                      six_digits(joint.q_max) + "]",
                   {}, "give every joint 'limits' [min, max] with min < max");
     middle_(i) = (joint.q_min + joint.q_max) / 2;
     range_(i) = joint.q_max - joint.q_min;

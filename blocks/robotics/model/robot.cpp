@@ -35,7 +35,7 @@ std::string kind_of(const Json& value) {
   return "an object";
 }
 
-std::string number_text(double value) {
+std::string ten_digits(double value) {
   std::ostringstream out;
   out.precision(10);
   out << value;
@@ -187,9 +187,9 @@ void read_limits(const Json& value, Joint& joint, const Context& ctx, int index)
   joint.q_max = number(value[1], ctx, index, "limits", true);
   if (joint.q_min > joint.q_max)
     ctx.refuse(index, "limits",
-               "min " + number_text(joint.q_min) + " is greater than max " + number_text(joint.q_max),
-               "limits are [min, max]: did you mean [" + number_text(joint.q_max) + ", " +
-                   number_text(joint.q_min) + "]?");
+               "min " + ten_digits(joint.q_min) + " is greater than max " + ten_digits(joint.q_max),
+               "limits are [min, max]: did you mean [" + ten_digits(joint.q_max) + ", " +
+                   ten_digits(joint.q_min) + "]?");
   joint.has_limits = true;
 }
 
@@ -215,7 +215,7 @@ void check_inertia(const Eigen::Matrix3d& inertia, const Context& ctx, int index
       }
   if (asymmetry > tolerance) {
     const auto entry = [&](int r, int c) {
-      return "inertia[" + std::to_string(r + 1) + "][" + std::to_string(c + 1) + "] = " + number_text(inertia(r, c));
+      return "inertia[" + std::to_string(r + 1) + "][" + std::to_string(c + 1) + "] = " + ten_digits(inertia(r, c));
     };
     ctx.refuse(index, "inertia",
                "the inertia matrix is not symmetric: " + entry(worst_r, worst_c) + " but " + entry(worst_c, worst_r),
@@ -224,15 +224,15 @@ void check_inertia(const Eigen::Matrix3d& inertia, const Context& ctx, int index
   const Eigen::Matrix3d symmetric = (inertia + inertia.transpose()) / 2;
   const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(symmetric, Eigen::EigenvaluesOnly).eigenvalues();
   const std::string moments =
-      "principal moments (eigenvalues) " + number_text(m(0)) + ", " + number_text(m(1)) + ", " + number_text(m(2));
+      "principal moments (eigenvalues) " + ten_digits(m(0)) + ", " + ten_digits(m(1)) + ", " + ten_digits(m(2));
   if (m(0) < -tolerance)
     ctx.refuse(index, "inertia", "the inertia matrix has a negative principal moment: " + moments,
                "an inertia about the centre of mass is positive semi-definite (all principal moments >= 0)");
   // Ascending, so the one inequality that can fail is m0 + m1 >= m2.
   if (m(0) + m(1) < m(2) - tolerance)
     ctx.refuse(index, "inertia",
-               "the inertia matrix breaks the triangle inequality: " + moments + ", and " + number_text(m(0)) +
-                   " + " + number_text(m(1)) + " < " + number_text(m(2)),
+               "the inertia matrix breaks the triangle inequality: " + moments + ", and " + ten_digits(m(0)) +
+                   " + " + ten_digits(m(1)) + " < " + ten_digits(m(2)),
                "no rigid body has a principal moment larger than the sum of the other two (a flat plate has "
                "I3 = I1 + I2)");
 }
@@ -241,7 +241,7 @@ void read_dynamics(const Json& value, Joint& joint, const Context& ctx, int inde
   if (value.contains("mass")) {
     joint.mass = number(value["mass"], ctx, index, "mass");
     if (joint.mass < 0)
-      ctx.refuse(index, "mass", "mass " + number_text(joint.mass) + " is negative", "a mass is >= 0 (kg)");
+      ctx.refuse(index, "mass", "mass " + ten_digits(joint.mass) + " is negative", "a mass is >= 0 (kg)");
     joint.has_inertia = true;
   }
   if (value.contains("com")) {

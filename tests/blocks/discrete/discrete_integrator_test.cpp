@@ -7,24 +7,16 @@
 #include "blocks/library.hpp"
 #include "engine/resolve.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 
 namespace {
 
-Eigen::MatrixXd col(std::initializer_list<double> v) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(v.size()), 1);
-  Eigen::Index i = 0;
-  for (double x : v) m(i++, 0) = x;
-  return m;
-}
-Eigen::MatrixXd scalar(double x) { return Eigen::MatrixXd::Constant(1, 1, x); }
+using blockrun::test::col;
+using blockrun::test::scalar;
+using blockrun::test::expect_equal;
 
-void expect_equal(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const char* what) {
-  ASSERT_EQ(actual.rows(), expected.rows()) << what;
-  ASSERT_EQ(actual.cols(), expected.cols()) << what;
-  for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual(i), expected(i)) << what << " element " << i;
-}
 
 // Feeds the inputs one step each and checks the outputs phase 1 gives.
 void run(BlockHarness& h, const std::vector<double>& inputs, const std::vector<double>& outputs) {
@@ -37,7 +29,7 @@ void run(BlockHarness& h, const std::vector<double>& inputs, const std::vector<d
 }
 
 // A size context whose input is not known yet: a block in a feedback loop.
-class NotReady final : public SizeContext {
+class IntegratorInputNotReady final : public SizeContext {
  public:
   Size input(int) const override { throw SizeNotReady{}; }
   bool input_known(int) const override { return false; }
@@ -140,7 +132,7 @@ TEST(DiscreteIntegrator, ScalarInitialIsExpandedToTheInputsSize) {
 
 TEST(DiscreteIntegrator, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
   auto block = make("DiscreteIntegrator", {{"initial", {1, 2, 3}}});
-  NotReady sizes;
+  IntegratorInputNotReady sizes;
   EXPECT_NO_THROW(block->infer_sizes(sizes));  // it does not ask for the unknown input
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{3, 1}));

@@ -5,22 +5,14 @@
 #include "blocks/library.hpp"
 #include "engine/resolve.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 
 namespace {
-Eigen::MatrixXd col(std::initializer_list<double> v) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(v.size()), 1);
-  Eigen::Index i = 0;
-  for (double x : v) m(i++, 0) = x;
-  return m;
-}
-void expect_equal(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const char* what) {
-  ASSERT_EQ(actual.rows(), expected.rows()) << what;
-  ASSERT_EQ(actual.cols(), expected.cols()) << what;
-  for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual(i), expected(i)) << what << " element " << i;
-}
-class NotReady final : public SizeContext {
+using blockrun::test::col;
+using blockrun::test::expect_equal;
+class UnitDelayInputNotReady final : public SizeContext {
  public:
   Size input(int) const override { throw SizeNotReady{}; }
   bool input_known(int) const override { return false; }
@@ -63,7 +55,7 @@ TEST(UnitDelay, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
   const Registry registry = standard_registry();
   const BlockInfo& info = registry.get("UnitDelay");
   auto block = info.make(resolve_params(info, {{"initial", {0, 0, 0, 0}}}, "test", {}, ResolveContext{}));
-  NotReady sizes;
+  UnitDelayInputNotReady sizes;
   EXPECT_NO_THROW(block->infer_sizes(sizes));  // it does not ask for the unknown input
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{4, 1}));

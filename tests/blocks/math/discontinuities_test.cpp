@@ -6,12 +6,13 @@
 #include <limits>
 
 #include "tests/blocks/common_test_support.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 using namespace blockrun::test;
 
 namespace {
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
+using blockrun::test::kNaN;
 }
 
 TEST(MinMax, OneInputIsOverItsElements) {

@@ -7,14 +7,13 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
 namespace {
-const Registry& registry() {
-  static const Registry r = standard_registry();
-  return r;
-}
+using blockrun::test::registry;
 Eigen::MatrixXd apply(const std::string& function, std::initializer_list<double> values) {
   Eigen::MatrixXd u(values.size(), 1);
   int i = 0;
@@ -23,7 +22,7 @@ Eigen::MatrixXd apply(const std::string& function, std::initializer_list<double>
   h.set_input(0, u);
   return h.output();
 }
-constexpr double inf = std::numeric_limits<double>::infinity();
+using blockrun::test::inf;
 }  // namespace
 
 TEST(MathFunction, Abs) {

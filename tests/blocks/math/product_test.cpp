@@ -7,14 +7,12 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
 namespace {
-const Registry& registry() {
-  static const Registry r = standard_registry();
-  return r;
-}
+using blockrun::test::registry;
 Eigen::MatrixXd mat(int rows, int cols, std::initializer_list<double> row_major) {
   Eigen::MatrixXd m(rows, cols);
   auto it = row_major.begin();
@@ -22,13 +20,13 @@ Eigen::MatrixXd mat(int rows, int cols, std::initializer_list<double> row_major)
     for (int c = 0; c < cols; ++c) m(r, c) = *it++;
   return m;
 }
-void expect_near(const Eigen::MatrixXd& got, const Eigen::MatrixXd& expected, double tol = 1e-14) {
+void expect_close(const Eigen::MatrixXd& got, const Eigen::MatrixXd& expected, double tol = 1e-14) {
   ASSERT_EQ(got.rows(), expected.rows());
   ASSERT_EQ(got.cols(), expected.cols());
   for (Eigen::Index i = 0; i < got.size(); ++i)
     EXPECT_NEAR(got.data()[i], expected.data()[i], tol) << "element " << i << "\ngot\n" << got << "\nexpected\n" << expected;
 }
-Error refusal(const Json& params, std::vector<Size> sizes) {
+Error product_refusal(const Json& params, std::vector<Size> sizes) {
   try {
     BlockHarness h(registry(), "Product", params, std::move(sizes));
   } catch (const Error& e) {
@@ -96,7 +94,7 @@ TEST(Product, ElementwiseSingleInputMultipliesItsElements) {
 }
 
 TEST(Product, ElementwiseSizeMismatchNamesPortsAndSizes) {
-  const Error e = refusal({{"ops", "**"}}, {{3, 1}, {2, 1}});
+  const Error e = product_refusal({{"ops", "**"}}, {{3, 1}, {2, 1}});
   EXPECT_EQ(e.where().port, "in2") << e.what();
   const std::string what = e.what();
   EXPECT_NE(what.find("2x1"), std::string::npos) << what;
@@ -105,14 +103,14 @@ TEST(Product, ElementwiseSizeMismatchNamesPortsAndSizes) {
 }
 
 TEST(Product, BadOpsAreRefusedWithWhatWasMeant) {
-  Error e = refusal({{"ops", "*x"}}, {{1, 1}, {1, 1}});
+  Error e = product_refusal({{"ops", "*x"}}, {{1, 1}, {1, 1}});
   EXPECT_EQ(e.where().parameter, "ops");
   EXPECT_NE(std::string(e.what()).find("\"**\""), std::string::npos) << e.what();
-  e = refusal({{"ops", "+-"}}, {{1, 1}, {1, 1}});
+  e = product_refusal({{"ops", "+-"}}, {{1, 1}, {1, 1}});
   EXPECT_NE(std::string(e.what()).find("Sum"), std::string::npos) << e.what();
-  e = refusal({{"ops", ""}}, {});
+  e = product_refusal({{"ops", ""}}, {});
   EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
-  e = refusal({{"ops", "**"}, {"multiplication", "matrixx"}}, {{1, 1}, {1, 1}});
+  e = product_refusal({{"ops", "**"}, {"multiplication", "matrixx"}}, {{1, 1}, {1, 1}});
   EXPECT_NE(std::string(e.what()).find("matrix"), std::string::npos) << e.what();
 }
 
@@ -122,7 +120,7 @@ TEST(Product, MatrixModeMultipliesInOrder) {
   BlockHarness h(registry(), "Product", matrix_ops("**"), {{2, 2}, {2, 2}});
   h.set_input(0, A);
   h.set_input(1, B);
-  expect_near(h.output(), mat(2, 2, {5, 8, 10, 14}), 0);
+  expect_close(h.output(), mat(2, 2, {5, 8, 10, 14}), 0);
 }
 
 TEST(Product, MatrixModeChainsNonSquareSizes) {
@@ -139,13 +137,13 @@ TEST(Product, MatrixLeadingDivideSolves) {
   BlockHarness h(registry(), "Product", matrix_ops("/*"), {{2, 2}, {2, 2}});
   h.set_input(0, A);
   h.set_input(1, B);
-  expect_near(h.output(), mat(2, 2, {0, 0.4, 1, 1.2}));
+  expect_close(h.output(), mat(2, 2, {0, 0.4, 1, 1.2}));
 
   BlockHarness v(registry(), "Product", matrix_ops("/*"), {{2, 2}, {2, 1}});
   EXPECT_EQ(v.output_size(), (Size{2, 1}));
   v.set_input(0, A);
   v.set_input(1, Eigen::Vector2d(1, 2));
-  expect_near(v.output(), Eigen::Vector2d(0.2, 0.6));
+  expect_close(v.output(), Eigen::Vector2d(0.2, 0.6));
 }
 
 TEST(Product, MatrixTrailingDivideSolvesOnTheTranspose) {
@@ -153,12 +151,12 @@ TEST(Product, MatrixTrailingDivideSolvesOnTheTranspose) {
   BlockHarness h(registry(), "Product", matrix_ops("*/"), {{2, 2}, {2, 2}});
   h.set_input(0, B);
   h.set_input(1, A);
-  expect_near(h.output(), mat(2, 2, {0.2, 0.6, 1, 1}));
+  expect_close(h.output(), mat(2, 2, {0.2, 0.6, 1, 1}));
 
   BlockHarness row(registry(), "Product", matrix_ops("*/"), {{1, 2}, {2, 2}});
   row.set_input(0, mat(1, 2, {1, 2}));
   row.set_input(1, A);
-  expect_near(row.output(), mat(1, 2, {0.2, 0.6}));  // [1 2] * inv(A)
+  expect_close(row.output(), mat(1, 2, {0.2, 0.6}));  // [1 2] * inv(A)
 }
 
 TEST(Product, MatrixDivideInTheMiddle) {
@@ -167,7 +165,7 @@ TEST(Product, MatrixDivideInTheMiddle) {
   h.set_input(0, B);
   h.set_input(1, A);
   h.set_input(2, Eigen::Vector2d(1, 1));
-  expect_near(h.output(), Eigen::Vector2d(0.8, 2));
+  expect_close(h.output(), Eigen::Vector2d(0.8, 2));
 }
 
 TEST(Product, MatrixTwoInversesInARow) {
@@ -175,7 +173,7 @@ TEST(Product, MatrixTwoInversesInARow) {
   BlockHarness h(registry(), "Product", matrix_ops("//"), {{2, 2}, {2, 2}});
   h.set_input(0, A);
   h.set_input(1, B);
-  expect_near(h.output(), mat(2, 2, {-1.5, 0.7, 1, -0.4}));
+  expect_close(h.output(), mat(2, 2, {-1.5, 0.7, 1, -0.4}));
 }
 
 TEST(Product, MatrixSingleInput) {
@@ -188,7 +186,7 @@ TEST(Product, MatrixSingleInput) {
   BlockHarness inverse(registry(), "Product", matrix_ops("/"), {{2, 2}});
   EXPECT_EQ(inverse.output_size(), (Size{2, 2}));
   inverse.set_input(0, A);
-  expect_near(inverse.output(), mat(2, 2, {0.6, -0.2, -0.2, 0.4}));
+  expect_close(inverse.output(), mat(2, 2, {0.6, -0.2, -0.2, 0.4}));
 }
 
 TEST(Product, MatrixSingularStopsTheRunNamingBlockStepAndTime) {
@@ -234,24 +232,24 @@ TEST(Product, SingularToWorkingPrecisionByConditionNumber) {
   // ... while rcond ~ 2.5e-11 is ill-conditioned but regular: inv = [[1+d,-1],[-1,1]]/d.
   const double ok = 1.0 / 1024 / 1024 / 1024 / 32;  // 2^-35, so 1+ok is exact
   h.set_input(0, mat(2, 2, {1, 1, 1, 1 + ok}));
-  expect_near(h.output() * ok, mat(2, 2, {1 + ok, -1, -1, 1}), 1e-9);
+  expect_close(h.output() * ok, mat(2, 2, {1 + ok, -1, -1, 1}), 1e-9);
 }
 
 TEST(Product, MatrixSizesMustChain) {
-  const Error e = refusal(matrix_ops("**"), {{2, 3}, {2, 2}});
+  const Error e = product_refusal(matrix_ops("**"), {{2, 3}, {2, 2}});
   EXPECT_EQ(e.where().port, "in2") << e.what();
   const std::string what = e.what();
   EXPECT_NE(what.find("2x2"), std::string::npos) << what;
   EXPECT_NE(what.find("2x3"), std::string::npos) << what;
   EXPECT_NE(what.find("in1"), std::string::npos) << what;
 
-  const Error later = refusal(matrix_ops("*/*"), {{2, 2}, {2, 2}, {3, 1}});
+  const Error later = product_refusal(matrix_ops("*/*"), {{2, 2}, {2, 2}, {3, 1}});
   EXPECT_EQ(later.where().port, "in3") << later.what();
   EXPECT_NE(std::string(later.what()).find("in1*inv(in2)"), std::string::npos) << later.what();
 }
 
 TEST(Product, MatrixDivideNeedsASquareInput) {
-  const Error e = refusal(matrix_ops("/*"), {{2, 3}, {3, 1}});
+  const Error e = product_refusal(matrix_ops("/*"), {{2, 3}, {3, 1}});
   EXPECT_EQ(e.where().port, "in1") << e.what();
   EXPECT_NE(std::string(e.what()).find("2x3"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("square"), std::string::npos) << e.what();
@@ -262,12 +260,12 @@ TEST(Product, MatrixDivideWithRowPivoting) {
   BlockHarness trail(registry(), "Product", matrix_ops("*/"), {{2, 2}, {2, 2}});
   trail.set_input(0, A);
   trail.set_input(1, B);
-  expect_near(trail.output(), mat(2, 2, {-2.5, 1.5, 2.5, -0.5}));  // A * inv(B)
+  expect_close(trail.output(), mat(2, 2, {-2.5, 1.5, 2.5, -0.5}));  // A * inv(B)
 
   BlockHarness lead(registry(), "Product", matrix_ops("/*"), {{2, 2}, {2, 2}});
   lead.set_input(0, B);
   lead.set_input(1, A);
-  expect_near(lead.output(), mat(2, 2, {-3, 1, 2.5, 0}));  // inv(B) * A
+  expect_close(lead.output(), mat(2, 2, {-3, 1, 2.5, 0}));  // inv(B) * A
 }
 
 TEST(Product, MatrixTrailingDivideMatchesTheInverseOnARectangularLeftFactor) {
@@ -281,5 +279,5 @@ TEST(Product, MatrixTrailingDivideMatchesTheInverseOnARectangularLeftFactor) {
   EXPECT_EQ(h.output_size(), (Size{2, 3}));
   h.set_input(0, left);
   h.set_input(1, c);
-  expect_near(h.output(), left * inv_c, 1e-13);
+  expect_close(h.output(), left * inv_c, 1e-13);
 }

@@ -12,6 +12,7 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 using blockrun::blocks::regularity::kClearlyRegular;
@@ -36,10 +37,7 @@ Eigen::MatrixXd with_condition(int n, double condition, std::mt19937& rng) {
   for (int i = 0; i < n; ++i) s(i) = n == 1 ? 1 : std::pow(condition, -static_cast<double>(i) / (n - 1));
   return orthogonal() * s.asDiagonal() * orthogonal();
 }
-const Registry& registry() {
-  static const Registry r = standard_registry();
-  return r;
-}
+using blockrun::test::registry;
 }  // namespace
 
 TEST(Regularity, BoundWorkedByHand) {

@@ -9,15 +9,13 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
 namespace {
-const Registry& registry() {
-  static const Registry r = standard_registry();
-  return r;
-}
-std::string refusal(const Json& params, std::vector<Size> sizes, Where* where = nullptr) {
+using blockrun::test::registry;
+std::string sum_refusal(const Json& params, std::vector<Size> sizes, Where* where = nullptr) {
   try {
     BlockHarness h(registry(), "Sum", params, std::move(sizes));
   } catch (const Error& e) {
@@ -113,7 +111,7 @@ TEST(Sum, SingleInputSumsItsElements) {
 
 TEST(Sum, SizeMismatchNamesBothPortsAndSizes) {
   Where where;
-  const std::string what = refusal({{"signs", "++"}}, {{3, 1}, {2, 1}}, &where);
+  const std::string what = sum_refusal({{"signs", "++"}}, {{3, 1}, {2, 1}}, &where);
   EXPECT_EQ(where.port, "in2") << what;
   EXPECT_NE(what.find("2x1"), std::string::npos) << what;
   EXPECT_NE(what.find("3x1"), std::string::npos) << what;
@@ -123,17 +121,17 @@ TEST(Sum, SizeMismatchNamesBothPortsAndSizes) {
 
 TEST(Sum, BadSignsAreRefusedWithWhatWasMeant) {
   Where where;
-  std::string what = refusal({{"signs", "+*"}}, {{1, 1}, {1, 1}}, &where);
+  std::string what = sum_refusal({{"signs", "+*"}}, {{1, 1}, {1, 1}}, &where);
   EXPECT_EQ(where.parameter, "signs") << what;
   EXPECT_NE(what.find("'*'"), std::string::npos) << what;
   EXPECT_NE(what.find("Product"), std::string::npos) << what;
 
-  what = refusal({{"signs", "3"}}, {{1, 1}});
+  what = sum_refusal({{"signs", "3"}}, {{1, 1}});
   EXPECT_NE(what.find("\"+++\""), std::string::npos) << what;
 
-  what = refusal({{"signs", "|+-"}}, {{1, 1}});
+  what = sum_refusal({{"signs", "|+-"}}, {{1, 1}});
   EXPECT_NE(what.find("\"+-\""), std::string::npos) << what;
 
-  what = refusal({{"signs", ""}}, {});
+  what = sum_refusal({{"signs", ""}}, {});
   EXPECT_NE(what.find("empty"), std::string::npos) << what;
 }

@@ -8,14 +8,12 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
 namespace {
-const Registry& registry() {
-  static const Registry r = standard_registry();
-  return r;
-}
+using blockrun::test::registry;
 // A planar 2-link arm, standard DH: a1 = 1, a2 = 0.5.
 const Json planar2 = Json::parse(R"({"name": "planar2", "convention": "standard", "joints": [
     {"type": "revolute", "a": 1, "alpha": 0, "d": 0},

@@ -7,13 +7,14 @@
 #include <random>
 
 #include "robotics_test_support.hpp"
+#include "tests/support.hpp"
 
 using namespace robotics_test;
 using blockrun::Size;
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
+using blockrun::test::kPi;
 
 Eigen::Matrix4d homogeneous(const Eigen::Quaterniond& q, const Eigen::Vector3d& p) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();

@@ -7,6 +7,7 @@
 #include "blocks/robotics/model/kinematics.hpp"
 #include "blocks/robotics/robot_cache.hpp"
 #include "robotics_test_support.hpp"
+#include "tests/support.hpp"
 
 using namespace robotics_test;
 using blockrun::Size;
@@ -14,7 +15,7 @@ namespace rb = blockrun::robot;
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
+using blockrun::test::kPi;
 
 // The SCARA of the project: a1 = a2 = 0.5, base z = 1, z = 1 - q3, phi = q1 + q2 + q4.
 Eigen::Vector4d scara_hand_x(const Eigen::Vector4d& q) {

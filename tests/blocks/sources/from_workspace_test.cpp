@@ -7,23 +7,15 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 namespace fs = std::filesystem;
 
 namespace {
 
-Eigen::MatrixXd col(std::initializer_list<double> v) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(v.size()), 1);
-  Eigen::Index i = 0;
-  for (double x : v) m(i++, 0) = x;
-  return m;
-}
-void expect_equal(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const std::string& what) {
-  ASSERT_EQ(actual.rows(), expected.rows()) << what;
-  ASSERT_EQ(actual.cols(), expected.cols()) << what;
-  for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual(i), expected(i)) << what << " element " << i;
-}
+using blockrun::test::col;
+using blockrun::test::expect_equal;
 
 // Samples at t = 0, 1, 3 of two signals: a = 0, 2, 6 and b = 10, 20, 0.
 Json inline_samples(const std::string& interpolation, const std::string& after_final) {

@@ -5,16 +5,12 @@
 
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 
 namespace {
-Eigen::MatrixXd col(std::initializer_list<double> v) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(v.size()), 1);
-  Eigen::Index i = 0;
-  for (double x : v) m(i++, 0) = x;
-  return m;
-}
+using blockrun::test::col;
 void expect_near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const std::string& what,
                  double tol = 0) {
   ASSERT_EQ(actual.rows(), expected.rows()) << what;

@@ -6,6 +6,7 @@
 
 #include "engine/error.hpp"
 #include "model_test_support.hpp"
+#include "tests/support.hpp"
 
 namespace blockrun::robot {
 namespace {
@@ -13,7 +14,7 @@ namespace {
 using testing::shipped_robot;
 
 constexpr double kExact = 1e-12;
-constexpr double kPi = M_PI;
+using blockrun::test::kPi;
 
 Eigen::Matrix3d rotz(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 

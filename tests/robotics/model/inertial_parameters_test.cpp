@@ -31,7 +31,7 @@ class MassScope final : public ExpressionScope {
   double m_;
 };
 
-std::string refusal(const std::string& text, const ExpressionScope& scope = empty_scope()) {
+std::string inertia_refusal(const std::string& text, const ExpressionScope& scope = empty_scope()) {
   try {
     robot_from_json(Json::parse(text), "arm", "arm.json", scope);
   } catch (const Error& e) {
@@ -44,7 +44,7 @@ std::string refusal(const std::string& text, const ExpressionScope& scope = empt
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(InertialParameters, ANegativeMassFromAnExpressionIsRefused) {
-  const std::string what = refusal(R"({ "joints": [ { "type": "revolute", "a": 1, "mass": "1 - 2.5" } ] })");
+  const std::string what = inertia_refusal(R"({ "joints": [ { "type": "revolute", "a": 1, "mass": "1 - 2.5" } ] })");
   EXPECT_TRUE(contains(what, "robot 'arm', joint 1, field 'mass'")) << what;
   EXPECT_TRUE(contains(what, "mass -1.5 is negative")) << what;
 }
@@ -53,7 +53,7 @@ TEST(InertialParameters, ANegativeMassFromAParameterIsRefused) {
   const std::string text = R"({ "joints": [ { "type": "revolute", "a": 1 },
                                              { "type": "revolute", "a": 1, "mass": "$m" } ] })";
   const MassScope negative(-3), positive(3);
-  const std::string what = refusal(text, negative);
+  const std::string what = inertia_refusal(text, negative);
   EXPECT_TRUE(contains(what, "robot 'arm', joint 2, field 'mass'")) << what;
   EXPECT_TRUE(contains(what, "negative")) << what;
   const Robot ok = robot_from_json(Json::parse(text), "arm", "arm.json", positive);
@@ -72,7 +72,7 @@ TEST(InertialParameters, TheInertiaIsCheckedWhateverTheKeyOrder) {
   EXPECT_DOUBLE_EQ(rod.joints[0].inertia(1, 1), 1.0);
   // ... and a negative mass is refused at the mass, not blamed on the inertia.
   const std::string what =
-      refusal(R"({ "joints": [ { "type": "revolute", "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "mass": -2 } ] })");
+      inertia_refusal(R"({ "joints": [ { "type": "revolute", "inertia": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "mass": -2 } ] })");
   EXPECT_TRUE(contains(what, "field 'mass'")) << what;
 }
 
@@ -99,7 +99,7 @@ TEST(InertialParameters, AZeroMassWithZeroInertiaIsAMasslessLink) {
 }
 
 TEST(InertialParameters, AnAsymmetricInertiaIsRefusedWithItsTwoEntries) {
-  const std::string what = refusal(R"({ "joints": [
+  const std::string what = inertia_refusal(R"({ "joints": [
       { "type": "revolute", "mass": 1 },
       { "type": "revolute", "mass": 1, "inertia": [[1, 0, 0], [0, 1, 0.25], [0, 0.5, 1]] } ] })");
   EXPECT_TRUE(contains(what, "robot 'arm', joint 2, field 'inertia'")) << what;
@@ -109,7 +109,7 @@ TEST(InertialParameters, AnAsymmetricInertiaIsRefusedWithItsTwoEntries) {
 TEST(InertialParameters, ANegativePrincipalMomentIsRefusedWithTheMoments) {
   // Symmetric with a positive diagonal, but its eigenvalues are -1, 0.5, 3 (the diagonal alone
   // would not show it): [[1, 2], [2, 1]] has 3 and -1.
-  const std::string what = refusal(R"({ "joints": [
+  const std::string what = inertia_refusal(R"({ "joints": [
       { "type": "revolute", "mass": 1, "inertia": [[1, 2, 0], [2, 1, 0], [0, 0, 0.5]] } ] })");
   EXPECT_TRUE(contains(what, "robot 'arm', joint 1, field 'inertia'")) << what;
   EXPECT_TRUE(contains(what, "negative principal moment: principal moments (eigenvalues) -1, 0.5, 3")) << what;
@@ -121,7 +121,7 @@ TEST(InertialParameters, ATriangleInequalityViolationIsRefusedWithTheSum) {
   // diagonal 1, 3, 3, which would pass (1 + 3 >= 3).
   const std::string text = R"({ "joints": [ { "type": "revolute", "mass": 1,
                                 "inertia": [[1, 0, 0], [0, 3, -1], [0, -1, 3]] } ] })";
-  const std::string what = refusal(text);
+  const std::string what = inertia_refusal(text);
   EXPECT_TRUE(contains(what, "robot 'arm', joint 1, field 'inertia'")) << what;
   EXPECT_TRUE(contains(what, "triangle inequality")) << what;
   EXPECT_TRUE(contains(what, "principal moments (eigenvalues) 1, 2, 4")) << what;
@@ -133,20 +133,20 @@ TEST(InertialParameters, ATriangleInequalityViolationIsRefusedWithTheSum) {
                      "inertia": [[0.1234567, 0, 0], [0, 0.7654321, 0], [0, 0, 0.8888889]] } ] })"),
       "arm", "arm.json"));
   // Just beyond the tolerance (1e-6 of the largest entry) it is refused.
-  EXPECT_TRUE(contains(refusal(R"({ "joints": [ { "type": "revolute", "mass": 1,
+  EXPECT_TRUE(contains(inertia_refusal(R"({ "joints": [ { "type": "revolute", "mass": 1,
                      "inertia": [[0.1234567, 0, 0], [0, 0.7654321, 0], [0, 0, 0.8888910]] } ] })"),
                        "triangle inequality"));
 }
 
 TEST(InertialParameters, NonSymmetricAndIndefiniteInertiasNameTheirJoint) {
-  std::string what = refusal(R"({ "joints": [
+  std::string what = inertia_refusal(R"({ "joints": [
       { "type": "revolute", "mass": 1, "inertia": [[1, 0, 0.3], [0, 1, 0], [0.2, 0, 1]] },
       { "type": "revolute", "mass": 1 } ] })");
   EXPECT_TRUE(contains(what, "robot 'arm', joint 1, field 'inertia'")) << what;
   EXPECT_TRUE(contains(what, "not symmetric")) << what;
   // Symmetric, positive diagonal, but indefinite (eigenvalues 3, 0.5, -1): the diagonal alone
   // would not catch it.
-  what = refusal(R"({ "joints": [
+  what = inertia_refusal(R"({ "joints": [
       { "type": "revolute", "mass": 1 },
       { "type": "revolute", "mass": 1, "inertia": [[1, 2, 0], [2, 1, 0], [0, 0, 0.5]] } ] })");
   EXPECT_TRUE(contains(what, "robot 'arm', joint 2, field 'inertia'")) << what;

@@ -6,6 +6,7 @@
 
 #include "engine/error.hpp"
 #include "model_test_support.hpp"
+#include "tests/support.hpp"
 
 namespace blockrun::robot {
 namespace {
@@ -19,7 +20,7 @@ Eigen::MatrixXd inverse_of(const Eigen::MatrixXd& J, double damping = 0) {
   return Jinv;
 }
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+using blockrun::test::max_abs;
 
 TEST(PseudoInverse, SquareRegularIsTheInverse) {
   std::srand(1);

@@ -8,6 +8,7 @@
 #include <kdl/jntarray.hpp>
 
 #include "model_test_support.hpp"
+#include "tests/support.hpp"
 
 namespace blockrun::robot {
 namespace {
@@ -19,7 +20,7 @@ constexpr double kDifferenceTolerance = 1e-8;
 constexpr double kKdlTolerance = 1e-12;
 constexpr int kRandomConfigurations = 200;
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+using blockrun::test::max_abs;
 
 std::vector<Robot> arms() {
   return {shipped_robot("scara"), shipped_robot("planar3"), shipped_robot("arm4"), testing::modified_dh_arm(),

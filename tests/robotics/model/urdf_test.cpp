@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
@@ -20,6 +21,7 @@
 #include "blocks/robotics/model/kinematics.hpp"
 #include "blocks/robotics/model/robot.hpp"
 #include "engine/error.hpp"
+#include "tests/support.hpp"
 
 namespace blockrun::robot {
 namespace {
@@ -29,7 +31,7 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 constexpr int kConfigurations = 200;
-constexpr double kPi = 3.14159265358979323846;
+using blockrun::test::kPi;
 
 std::string source_path(const std::string& relative) { return std::string(BLOCKRUN_SOURCE_DIR) + "/" + relative; }
 
@@ -74,7 +76,10 @@ std::string urdf_text(const std::string& root, const std::vector<UJoint>& joints
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("blockrun_urdf_test_" + name + ".urdf");
+  // ctest runs each test in its own process, several at once: the file name carries the process
+  // id so that two tests writing "bad" never share a file.
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("blockrun_urdf_test_" + std::to_string(::getpid()) + "_" + name + ".urdf");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -336,7 +341,7 @@ TEST(Urdf, Arm4UrdfEqualsDh) {
 // ---------------------------------------------------------------------------------------------
 // Refusals: each names the file, the joint or link, and the line where it is written.
 
-Error refusal(const std::string& text, const std::string& base = "", const std::string& tip = "") {
+Error urdf_refusal(const std::string& text, const std::string& base = "", const std::string& tip = "") {
   const std::string path = write_temp("bad", text);
   try {
     robot_from_urdf(path, "bad", base, tip);
@@ -357,14 +362,14 @@ std::string one_joint(const std::string& type, const std::string& extra = "") {
 }
 
 TEST(UrdfRefusals, MalformedXmlNamesTheLine) {
-  const Error e = refusal(std::string(kHeader) + "  <joint name=\"j1\" type=\"revolute\">\n    <parent link=\"base\">\n</robot>\n");
+  const Error e = urdf_refusal(std::string(kHeader) + "  <joint name=\"j1\" type=\"revolute\">\n    <parent link=\"base\">\n</robot>\n");
   EXPECT_NE(e.message().find("not well-formed XML"), std::string::npos) << e.what();
   EXPECT_GE(e.where().line, 5) << e.what();
 }
 
 TEST(UrdfRefusals, UrdfdomErrorNamesTheJointAndItsLine) {
   // A revolute joint without <limit>: urdfdom refuses it, naming the joint, and we add its line.
-  const Error e = refusal(one_joint("revolute"));
+  const Error e = urdf_refusal(one_joint("revolute"));
   EXPECT_NE(e.message().find("urdfdom"), std::string::npos) << e.what();
   EXPECT_EQ(e.where().line, 5) << e.what();
   EXPECT_NE(e.where().field.find("joint 'j1'"), std::string::npos) << e.what();
@@ -372,7 +377,7 @@ TEST(UrdfRefusals, UrdfdomErrorNamesTheJointAndItsLine) {
 
 TEST(UrdfRefusals, FloatingPlanarAndMimicJoints) {
   for (const std::string type : {"floating", "planar"}) {
-    const Error e = refusal(one_joint(type));
+    const Error e = urdf_refusal(one_joint(type));
     EXPECT_NE(e.message().find(type), std::string::npos) << e.what();
     EXPECT_NE(e.where().field.find("joint 'j1'"), std::string::npos) << e.what();
     EXPECT_EQ(e.where().line, 5) << e.what();
@@ -382,30 +387,30 @@ TEST(UrdfRefusals, FloatingPlanarAndMimicJoints) {
                             "  <joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"l1\"/></joint>\n"
                             "  <joint name=\"finger\" type=\"continuous\"><parent link=\"l1\"/><child link=\"l2\"/>\n"
                             "    <mimic joint=\"j1\" multiplier=\"2\"/></joint>\n</robot>\n";
-  const Error e = refusal(mimic);
+  const Error e = urdf_refusal(mimic);
   EXPECT_NE(e.message().find("mimic"), std::string::npos) << e.what();
   EXPECT_NE(e.where().field.find("joint 'finger'"), std::string::npos) << e.what();
   EXPECT_EQ(e.where().line, 7) << e.what();
 }
 
 TEST(UrdfRefusals, BranchingTreeNeedsTipLink) {
-  const Error e = refusal(urdf_text("base_link", tree()));
+  const Error e = urdf_refusal(urdf_text("base_link", tree()));
   EXPECT_NE(e.message().find("branches at link 'a'"), std::string::npos) << e.what();
   EXPECT_NE(e.hint().find("tip_c"), std::string::npos) << e.what();
   EXPECT_NE(e.hint().find("e"), std::string::npos) << e.what();
 }
 
 TEST(UrdfRefusals, UnknownLinkWithTheNearName) {
-  const Error e = refusal(urdf_text("base_link", tree()), "", "tip_d");
+  const Error e = urdf_refusal(urdf_text("base_link", tree()), "", "tip_d");
   EXPECT_NE(e.message().find("unknown link 'tip_d'"), std::string::npos) << e.what();
   EXPECT_NE(e.hint().find("tip_c"), std::string::npos) << e.what();
   EXPECT_NE(e.where().field.find("tip_link"), std::string::npos) << e.what();
-  const Error b = refusal(urdf_text("base_link", tree()), "bse_link", "tip_c");
+  const Error b = urdf_refusal(urdf_text("base_link", tree()), "bse_link", "tip_c");
   EXPECT_NE(b.hint().find("base_link"), std::string::npos) << b.what();
 }
 
 TEST(UrdfRefusals, ChainWithoutMovingJoint) {
-  const Error e = refusal(urdf_text("base_link", tree()), "c", "tip_c");
+  const Error e = urdf_refusal(urdf_text("base_link", tree()), "c", "tip_c");
   EXPECT_NE(e.message().find("no moving joint"), std::string::npos) << e.what();
   EXPECT_NE(e.message().find("jtip"), std::string::npos) << e.what();
   EXPECT_NE(e.where().field.find("joint 'jtip'"), std::string::npos) << e.what();
@@ -413,7 +418,7 @@ TEST(UrdfRefusals, ChainWithoutMovingJoint) {
 }
 
 TEST(UrdfRefusals, TipNotBelowBase) {
-  const Error e = refusal(urdf_text("base_link", tree()), "d", "tip_c");
+  const Error e = urdf_refusal(urdf_text("base_link", tree()), "d", "tip_c");
   EXPECT_NE(e.message().find("not below base_link 'd'"), std::string::npos) << e.what();
 }
 
