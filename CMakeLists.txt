@@ -12,19 +12,19 @@ endif()
 option(BLOCKRUN_TESTS "Build the tests" ON)
 option(BLOCKRUN_BENCHMARKS "Build the benchmarks (benchmarks/README.md)" OFF)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
-option(BLOCKRUN_FUZZ "Build the libFuzzer targets of fuzz/ (clang only, a build dir of its own: fuzz/README.md)" OFF)
-
-if(BLOCKRUN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+option(BLOCKRUN_FUZZ "Also build the libFuzzer targets of fuzz/ (clang only; implies BLOCKRUN_SANITIZE; fuzz/README.md)" OFF)
 
 if(BLOCKRUN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "BLOCKRUN_FUZZ needs clang: CXX=clang++ cmake -S . -B build-fuzz -DBLOCKRUN_FUZZ=ON")
+    message(FATAL_ERROR "BLOCKRUN_FUZZ needs clang: CXX=clang++ cmake -S . -B build-asan -DBLOCKRUN_FUZZ=ON")
   endif()
-  # Every library gets libFuzzer's coverage instrumentation and the sanitizers; fuzz/ links the main.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  set(BLOCKRUN_SANITIZE ON)
+  # libFuzzer's coverage instrumentation in every library; fuzz/ links libFuzzer's main. The test
+  # programs link the same libraries: the sanitizer runtime answers the coverage hooks there.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(BLOCKRUN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -11,8 +11,11 @@ runs=${1:-20000}
 [ $# -gt 0 ] && shift
 build=${BLOCKRUN_FUZZ_BUILD:-build-fuzz}
 
-CXX=clang++ cmake -S . -B "$build" -DBLOCKRUN_FUZZ=ON -DBLOCKRUN_TESTS=OFF -DBLOCKRUN_BENCHMARKS=OFF \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" >/dev/null
+# A build directory configured already (CI's sanitizer build, with the tests) is used as it is.
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  CXX=clang++ cmake -S . -B "$build" -DBLOCKRUN_FUZZ=ON -DBLOCKRUN_TESTS=OFF -DBLOCKRUN_BENCHMARKS=OFF \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" >/dev/null
+fi
 cmake --build "$build" -j2 --target fuzzers
 
 # The seeds: the shipped diagrams, the catalogue of bad diagrams, robot files and CSV files (each

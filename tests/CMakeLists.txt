@@ -1,9 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# For the test code that must step aside under the sanitizers (the malloc counter, ulimit -v):
+# clang has no __SANITIZE_ADDRESS__.
+if(BLOCKRUN_SANITIZE)
+  add_compile_definitions(BLOCKRUN_SANITIZE=1)
+endif()
+
 # One test program per area, each globbing its folder, so areas build (and fail) apart.
+# BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer build: engine_tests;blocks_tests;cli_tests).
+set(BLOCKRUN_TEST_PROGRAMS "all" CACHE STRING "The test programs to build: all, or a list such as engine_tests;cli_tests")
 function(blockrun_test_program target)
   cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
+  if(NOT BLOCKRUN_TEST_PROGRAMS STREQUAL "all" AND NOT target IN_LIST BLOCKRUN_TEST_PROGRAMS)
+    return()
+  endif()
   set(sources)
   foreach(dir IN LISTS ARG_DIRS)
     file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -64,8 +75,15 @@ blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
 # Part 1 page measured (canvases drawn, a block's panel, the slider moving the arm and the plots'
 # cursor, two screenshots), and every shipped diagram's page free of console errors. The C++ side
 # runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer build skips these.
+# The second opens every shipped diagram's page (four minutes): a slow check, registered only with
+# -DBLOCKRUN_SLOW_TESTS=ON (README, "Slow checks").
+option(BLOCKRUN_SLOW_TESTS "Also register the slow checks (every shipped diagram's report page in the browser)" OFF)
+set(report_modes scara)
+if(BLOCKRUN_SLOW_TESTS)
+  list(APPEND report_modes all)
+endif()
 if(NOT BLOCKRUN_SANITIZE)
-  foreach(mode scara all)
+  foreach(mode IN LISTS report_modes)
     add_test(NAME report_browser_${mode}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py $<TARGET_FILE:blockrun>
               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_${mode} ${mode})

@@ -19,7 +19,7 @@ namespace {
 
 const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(BLOCKRUN_SANITIZE) || defined(__SANITIZE_ADDRESS__)
 constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: no ulimit -v
 #else
 constexpr bool kSanitized = false;

@@ -35,7 +35,8 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+// BLOCKRUN_SANITIZE: the sanitizer builds (CMake defines it; clang has no __SANITIZE_ADDRESS__).
+#if defined(__GLIBC__) && !defined(BLOCKRUN_SANITIZE) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define BLOCKRUN_COUNTS_MALLOC 1
 #else
 #define BLOCKRUN_COUNTS_MALLOC 0
