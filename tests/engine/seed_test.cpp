@@ -15,7 +15,7 @@ class SeedProbe final : public Block {
   void start(RunSetup& setup) override { seen_seed = setup.seed; }
 };
 
-const Registry& probe_registry() {
+const Registry& seed_probe_registry() {
   static Registry registry = [] {
     Registry r = standard_registry();
     r.add<SeedProbe>();
@@ -31,7 +31,7 @@ std::string with_seed(const std::string& seed) {
 
 std::uint64_t seed_of_run(const std::string& text, const CompileOptions& options = {}) {
   seen_seed = 12345;
-  Simulator sim(compile_text(text, options, "test.json", probe_registry()));
+  Simulator sim(compile_text(text, options, "test.json", seed_probe_registry()));
   EXPECT_TRUE(sim.run().completed);
   return seen_seed;
 }
@@ -41,7 +41,7 @@ TEST(Seed, DefaultsToZeroAndReachesTheBlocks) {
   EXPECT_EQ(seed_of_run(with_seed("42")), 42u);
   EXPECT_EQ(seed_of_run(with_seed("3.0")), 3u);  // a whole number written as a float
   EXPECT_EQ(seed_of_run(with_seed("18446744073709551615")), 18446744073709551615ULL);  // 2^64 - 1
-  EXPECT_EQ(compile_text(with_seed("7"), {}, "test.json", probe_registry()).seed(), 7u);
+  EXPECT_EQ(compile_text(with_seed("7"), {}, "test.json", seed_probe_registry()).seed(), 7u);
 }
 
 TEST(Seed, TheCompileOptionReplacesTheDiagramsSeed) {
@@ -56,7 +56,7 @@ TEST(Seed, TheCompileOptionReplacesTheDiagramsSeed) {
 TEST(Seed, NegativeFractionalOrNonNumericSeedsAreRefusedWhereTheyAreWritten) {
   for (const char* bad : {"-1", "2.5", "\"3\"", "true", "1e30", "-0.5"}) {
     SCOPED_TRACE(bad);
-    const Error e = expect_error([&] { load_diagram_text(with_seed(bad), "test.json", probe_registry()); });
+    const Error e = expect_error([&] { load_diagram_text(with_seed(bad), "test.json", seed_probe_registry()); });
     EXPECT_EQ(e.where().file, "test.json");
     EXPECT_GT(e.where().line, 0);
     EXPECT_NE(e.message().find("simulation.seed must be a whole number >= 0"), std::string::npos) << e.message();

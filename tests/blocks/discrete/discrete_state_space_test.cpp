@@ -7,23 +7,19 @@
 #include "blocks/library.hpp"
 #include "engine/resolve.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 
 namespace {
-Eigen::MatrixXd col(std::initializer_list<double> v) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(v.size()), 1);
-  Eigen::Index i = 0;
-  for (double x : v) m(i++, 0) = x;
-  return m;
-}
-void expect_near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const std::string& what) {
+using blockrun::test::col;
+void expect_ss_near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, const std::string& what) {
   ASSERT_EQ(actual.rows(), expected.rows()) << what;
   ASSERT_EQ(actual.cols(), expected.cols()) << what;
   for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_NEAR(actual(i), expected(i), 1e-14) << what << " element " << i;
 }
 // The refusal of constructing a DiscreteStateSpace with `params`: "parameter: message (hint)".
-std::string refusal(const Json& params, std::vector<Size> inputs = {{1, 1}}) {
+std::string dss_refusal(const Json& params, std::vector<Size> inputs = {{1, 1}}) {
   try {
     BlockHarness h(standard_registry(), "DiscreteStateSpace", params, std::move(inputs));
   } catch (const Error& e) {
@@ -32,7 +28,7 @@ std::string refusal(const Json& params, std::vector<Size> inputs = {{1, 1}}) {
   }
   return "accepted";
 }
-class NotReady final : public SizeContext {
+class StateSpaceInputNotReady final : public SizeContext {
  public:
   Size input(int) const override { throw SizeNotReady{}; }
   bool input_known(int) const override { return false; }
@@ -52,10 +48,10 @@ TEST(DiscreteStateSpace, StepsByHand) {
   EXPECT_FALSE(h.block().input_port(0).feedthrough);  // D = 0 (left out)
   EXPECT_TRUE(h.block().has_state());
   EXPECT_EQ(h.output_size(), (Size{1, 1}));
-  expect_near(h.out(), col({1}), "before the first hit: C x_0");
+  expect_ss_near(h.out(), col({1}), "before the first hit: C x_0");
   h.set_input(0, col({1}));
   const double expected[] = {1, 1.2, 1.41, 1.63};
-  for (double y : expected) expect_near(h.step(), col({y}), "y");
+  for (double y : expected) expect_ss_near(h.step(), col({y}), "y");
 }
 
 TEST(DiscreteStateSpace, ANonZeroDMakesItDirectFeedthrough) {
@@ -66,7 +62,7 @@ TEST(DiscreteStateSpace, ANonZeroDMakesItDirectFeedthrough) {
   const double u[] = {1, 2, -1}, y[] = {3, 8, 2};
   for (int k = 0; k < 3; ++k) {
     h.set_input(0, col({u[k]}));
-    expect_near(h.step(), col({y[k]}), "y_" + std::to_string(k));
+    expect_ss_near(h.step(), col({y[k]}), "y_" + std::to_string(k));
   }
 }
 
@@ -81,10 +77,10 @@ TEST(DiscreteStateSpace, MimoWithTwoStates) {
   EXPECT_EQ(h.output_size(), (Size{3, 1}));
   EXPECT_FALSE(h.block().input_port(0).feedthrough);
   h.set_input(0, col({1, 1}));
-  expect_near(h.step(), col({0, -1, 2}), "y_0");
+  expect_ss_near(h.step(), col({0, -1, 2}), "y_0");
   h.set_input(0, col({2, 0}));
-  expect_near(h.step(), col({0.5, 0.5, 0}), "y_1");
-  expect_near(h.step(), col({3, 0.5, 5}), "y_2");
+  expect_ss_near(h.step(), col({0.5, 0.5, 0}), "y_1");
+  expect_ss_near(h.step(), col({3, 0.5, 5}), "y_2");
 }
 
 TEST(DiscreteStateSpace, AStaticGainHasNoStateAndABCAreRequired) {
@@ -93,11 +89,11 @@ TEST(DiscreteStateSpace, AStaticGainHasNoStateAndABCAreRequired) {
                  {{"A", Json::array()}, {"B", Json::array()}, {"C", Json::array()}, {"D", 2}}, {{1, 1}});
   EXPECT_TRUE(h.block().input_port(0).feedthrough);
   h.set_input(0, col({1.5}));
-  expect_near(h.step(), col({3}), "D u");
+  expect_ss_near(h.step(), col({3}), "D u");
   for (const char* left_out : {"A", "B", "C"}) {
     Json params = {{"A", 0.5}, {"B", 1}, {"C", 2}};
     params.erase(left_out);
-    const std::string m = refusal(params);
+    const std::string m = dss_refusal(params);
     EXPECT_EQ(m.rfind(std::string(left_out) + ": ", 0), 0u) << m;
     EXPECT_NE(m.find("missing"), std::string::npos) << m;
   }
@@ -106,7 +102,7 @@ TEST(DiscreteStateSpace, AStaticGainHasNoStateAndABCAreRequired) {
 TEST(DiscreteStateSpace, AScalarInitialFillsEveryState) {
   BlockHarness h(standard_registry(), "DiscreteStateSpace", {{"A", {{1, 0}, {0, 1}}}, {"B", {0, 0}}, {"C", {{1, 2}}}, {"initial", 3}},
                  {{1, 1}});
-  expect_near(h.out(), col({9}), "C x_0 with x_0 = [3; 3]");
+  expect_ss_near(h.out(), col({9}), "C x_0 with x_0 = [3; 3]");
 }
 
 TEST(DiscreteStateSpace, OutputSizeIsKnownBeforeTheInputs) {
@@ -114,7 +110,7 @@ TEST(DiscreteStateSpace, OutputSizeIsKnownBeforeTheInputs) {
   const BlockInfo& info = registry.get("DiscreteStateSpace");
   auto block = info.make(
       resolve_params(info, {{"A", {{1, 0}, {0, 1}}}, {"B", {1, 1}}, {"C", {{1, 0}, {0, 1}}}}, "test", {}, ResolveContext{}));
-  NotReady sizes;
+  StateSpaceInputNotReady sizes;
   EXPECT_THROW(block->infer_sizes(sizes), SizeNotReady);
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{2, 1}));
@@ -122,25 +118,25 @@ TEST(DiscreteStateSpace, OutputSizeIsKnownBeforeTheInputs) {
 
 TEST(DiscreteStateSpace, InconsistentSizesAreRefusedNamingTheMatrixAndBothSizes) {
   const Json A = {{1, 0}, {0, 1}}, B = {0, 1}, C = {{1, 0}};
-  std::string m = refusal({{"A", A}, {"B", {1, 2, 3}}, {"C", C}});
+  std::string m = dss_refusal({{"A", A}, {"B", {1, 2, 3}}, {"C", C}});
   EXPECT_EQ(m.rfind("B: is 3x1 but must be n x m = 2x1: n = 2 from 'A' (which is 2x2)", 0), 0u) << m;
-  m = refusal({{"A", A}, {"B", B}, {"C", {1, 0}}});  // a column where a row was meant
+  m = dss_refusal({{"A", A}, {"B", B}, {"C", {1, 0}}});  // a column where a row was meant
   EXPECT_EQ(m.rfind("C: is 2x1 but must be p x n = 2x2: n = 2 from 'A' (which is 2x2)", 0), 0u) << m;
-  m = refusal({{"A", A}, {"B", B}, {"C", {1, 0, 0}}});
+  m = dss_refusal({{"A", A}, {"B", B}, {"C", {1, 0, 0}}});
   EXPECT_NE(m.find("C: is 3x1"), std::string::npos) << m;
-  m = refusal({{"A", A}, {"B", {1, 1}}, {"C", {{1, 1}}}, {"D", {{1, 1}}}});
+  m = dss_refusal({{"A", A}, {"B", {1, 1}}, {"C", {{1, 1}}}, {"D", {{1, 1}}}});
   EXPECT_EQ(m.rfind("D: is 1x2 but must be p x m = 1x1: m = 1 from 'B' (which is 2x1)", 0), 0u) << m;
-  m = refusal({{"A", A}, {"B", {1, 1}}, {"C", {{1, 1}}}, {"D", {1, 1}}});
+  m = dss_refusal({{"A", A}, {"B", {1, 1}}, {"C", {{1, 1}}}, {"D", {1, 1}}});
   EXPECT_EQ(m.rfind("D: is 2x1 but must be p x m = 1x1: p = 1 from 'C' (which is 1x2)", 0), 0u) << m;
-  m = refusal({{"A", {{1, 2, 3}, {4, 5, 6}}}, {"B", B}, {"C", C}});
+  m = dss_refusal({{"A", {{1, 2, 3}, {4, 5, 6}}}, {"B", B}, {"C", C}});
   EXPECT_EQ(m.rfind("A: is 2x3 but must be square", 0), 0u) << m;
-  m = refusal({{"A", A}, {"B", B}, {"C", C}, {"initial", {1, 2, 3}}});
+  m = dss_refusal({{"A", A}, {"B", B}, {"C", C}, {"initial", {1, 2, 3}}});
   EXPECT_EQ(m.rfind("initial: is 3x1 but the system has n = 2 states", 0), 0u) << m;
-  m = refusal({{"A", 1}, {"B", {{1, 2}}}, {"C", 1}}, {{1, 1}});  // m = 2 from B, the input is 1x1
+  m = dss_refusal({{"A", 1}, {"B", {{1, 2}}}, {"C", 1}}, {{1, 1}});  // m = 2 from B, the input is 1x1
   EXPECT_EQ(m.rfind("port u: is 1x1, expected 2x1", 0), 0u) << m;
   // The transpose hint, where the transpose would fit.
-  EXPECT_NE(refusal({{"A", A}, {"B", B}, {"C", {1, 0}}}).find("a row is written [[a, b]]"), std::string::npos);
-  EXPECT_EQ(refusal({{"A", {{1}}}, {"B", 1}, {"C", {{1}, {2}}}, {"D", {{1, 2}}}}).find("transpose"), std::string::npos);
-  EXPECT_NE(refusal({{"A", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"B", {0, 0, 1}}, {"C", {1, 0, 0}}}).find("transpose"),
+  EXPECT_NE(dss_refusal({{"A", A}, {"B", B}, {"C", {1, 0}}}).find("a row is written [[a, b]]"), std::string::npos);
+  EXPECT_EQ(dss_refusal({{"A", {{1}}}, {"B", 1}, {"C", {{1}, {2}}}, {"D", {{1, 2}}}}).find("transpose"), std::string::npos);
+  EXPECT_NE(dss_refusal({{"A", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"B", {0, 0, 1}}, {"C", {1, 0, 0}}}).find("transpose"),
             std::string::npos);
 }

@@ -11,13 +11,14 @@
 #include "blocks/linear_system.hpp"
 #include "blocks/library.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 
 namespace {
-Eigen::MatrixXd scalar(double x) { return Eigen::MatrixXd::Constant(1, 1, x); }
+using blockrun::test::scalar;
 // The outputs for the inputs `u`, one hit each.
-std::vector<double> respond(const Json& params, const std::vector<double>& u, const std::string& type = "DiscreteTransferFunction") {
+std::vector<double> dtf_respond(const Json& params, const std::vector<double>& u, const std::string& type = "DiscreteTransferFunction") {
   BlockHarness h(standard_registry(), type, params, {{1, 1}});
   std::vector<double> y;
   for (double x : u) {
@@ -26,7 +27,7 @@ std::vector<double> respond(const Json& params, const std::vector<double>& u, co
   }
   return y;
 }
-std::string refusal(const Json& params, Size input = {1, 1}) {
+std::string dtf_refusal(const Json& params, Size input = {1, 1}) {
   try {
     BlockHarness h(standard_registry(), "DiscreteTransferFunction", params, {input});
   } catch (const Error& e) {
@@ -66,17 +67,17 @@ TEST(DiscreteTransferFunction, BiproperIsFeedthroughAndDividesByA0) {
 TEST(DiscreteTransferFunction, SecondOrderImpulseResponseByHand) {
   // (z + 0.5)/(z^2 - 1.5z + 0.7): y_k = 1.5 y_{k-1} - 0.7 y_{k-2} + u_{k-1} + 0.5 u_{k-2}.
   // Impulse: y_0 = 0, y_1 = 1, y_2 = 1.5 + 0.5 = 2, y_3 = 3 - 0.7 = 2.3, y_4 = 3.45 - 1.4 = 2.05.
-  const auto y = respond({{"numerator", {1, 0.5}}, {"denominator", {1, -1.5, 0.7}}}, {1, 0, 0, 0, 0});
+  const auto y = dtf_respond({{"numerator", {1, 0.5}}, {"denominator", {1, -1.5, 0.7}}}, {1, 0, 0, 0, 0});
   const double expected[] = {0, 1, 2, 2.3, 2.05};
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(y[k], expected[k], 1e-15) << k;
 }
 
 TEST(DiscreteTransferFunction, ADegreeZeroDenominatorIsAGain) {
-  const auto y = respond({{"numerator", 3}, {"denominator", 2}}, {1, -2, 4});
+  const auto y = dtf_respond({{"numerator", 3}, {"denominator", 2}}, {1, -2, 4});
   EXPECT_EQ(y, (std::vector<double>{1.5, -3, 6}));
   // and the numerator's leading zeros change nothing: [0, 0, 1]/[1, -0.5] is 1/(z - 0.5)
-  EXPECT_EQ(respond({{"numerator", {0, 0, 1}}, {"denominator", {1, -0.5}}}, {1, 1, 1}),
-            respond({{"numerator", 1}, {"denominator", {1, -0.5}}}, {1, 1, 1}));
+  EXPECT_EQ(dtf_respond({{"numerator", {0, 0, 1}}, {"denominator", {1, -0.5}}}, {1, 1, 1}),
+            dtf_respond({{"numerator", 1}, {"denominator", {1, -0.5}}}, {1, 1, 1}));
 }
 
 TEST(DiscreteTransferFunction, EqualsADiscreteStateSpaceOfTheSameSystemStepByStep) {
@@ -87,8 +88,8 @@ TEST(DiscreteTransferFunction, EqualsADiscreteStateSpaceOfTheSameSystemStepBySte
   const Json tf = {{"numerator", {2, -0.4, 0.3, 0.1}}, {"denominator", {2, -1.2, 0.5, -0.1}}};
   const Json ss = {{"A", {{0.6, -0.25, 0.05}, {1, 0, 0}, {0, 1, 0}}}, {"B", {1, 0, 0}}, {"C", {{0.4, -0.1, 0.1}}}, {"D", 1}};
   const auto u = test_input(200);
-  const auto y_tf = respond(tf, u);
-  const auto y_ss = respond(ss, u, "DiscreteStateSpace");
+  const auto y_tf = dtf_respond(tf, u);
+  const auto y_ss = dtf_respond(ss, u, "DiscreteStateSpace");
   double largest = 0;
   for (std::size_t k = 0; k < u.size(); ++k) {
     EXPECT_NEAR(y_tf[k], y_ss[k], 1e-12 * (1 + std::abs(y_ss[k]))) << "k = " << k;
@@ -113,22 +114,22 @@ TEST(DiscreteTransferFunction, EqualsADiscreteStateSpaceOfTheSameSystemStepBySte
     }
     return rows;
   };
-  const auto y_lag = respond(lag, u);
-  const auto y_real = respond({{"A", to_json(r.A)}, {"B", to_json(r.B)}, {"C", to_json(r.C)}, {"D", to_json(r.D)}}, u,
+  const auto y_lag = dtf_respond(lag, u);
+  const auto y_real = dtf_respond({{"A", to_json(r.A)}, {"B", to_json(r.B)}, {"C", to_json(r.C)}, {"D", to_json(r.D)}}, u,
                               "DiscreteStateSpace");
   for (std::size_t k = 0; k < u.size(); ++k) EXPECT_NEAR(y_lag[k], y_real[k], 1e-12 * (1 + std::abs(y_real[k]))) << k;
 }
 
 TEST(DiscreteTransferFunction, BadCoefficientsAreRefusedAtTheParameter) {
-  std::string m = refusal({{"numerator", 1}, {"denominator", {0, 1, 2}}});
+  std::string m = dtf_refusal({{"numerator", 1}, {"denominator", {0, 1, 2}}});
   EXPECT_EQ(m.rfind("denominator: starts with 0", 0), 0u) << m;
-  m = refusal({{"numerator", {1, 2, 3}}, {"denominator", {1, 2}}});
+  m = dtf_refusal({{"numerator", {1, 2, 3}}, {"denominator", {1, 2}}});
   EXPECT_EQ(m.rfind("numerator: has degree 2, above the denominator's 1: the transfer function is not proper", 0), 0u) << m;
-  EXPECT_EQ(refusal({{"numerator", {0, 1, 2}}, {"denominator", {1, 2}}}), "accepted");
-  m = refusal({{"numerator", Json::array()}, {"denominator", {1, 2}}});
+  EXPECT_EQ(dtf_refusal({{"numerator", {0, 1, 2}}, {"denominator", {1, 2}}}), "accepted");
+  m = dtf_refusal({{"numerator", Json::array()}, {"denominator", {1, 2}}});
   EXPECT_EQ(m.rfind("numerator: ", 0), 0u) << m;  // refused as empty, here or while resolving
-  m = refusal({{"denominator", {1, 2}}});
+  m = dtf_refusal({{"denominator", {1, 2}}});
   EXPECT_NE(m.find("numerator"), std::string::npos) << m;
-  m = refusal({{"numerator", 1}, {"denominator", {1, 2}}}, {2, 1});
+  m = dtf_refusal({{"numerator", 1}, {"denominator", {1, 2}}}, {2, 1});
   EXPECT_EQ(m.rfind("port u: is 2x1 but a DiscreteTransferFunction is SISO", 0), 0u) << m;
 }
