@@ -26,6 +26,10 @@ function(blockrun_test_program target)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest_main GTest::gmock)
   target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH} <gtest/gtest.h>)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # In a unity batch a fixture in a file's anonymous namespace is "used by" the batch file.
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
   target_compile_definitions(${target} PRIVATE
     BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BLOCKRUN_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -16,4 +16,12 @@ double normal(std::uint64_t key, std::uint64_t j, std::uint64_t element) {
   return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(two_pi * u2);
 }
 
+std::uint64_t block_seed(const Params& params) {
+  const long seed = params.integer("seed");
+  if (seed < 0)
+    throw params.error("seed", "must be a whole number >= 0, found " + std::to_string(seed),
+                       "did you mean " + std::to_string(-seed) + "?");
+  return static_cast<std::uint64_t>(seed);
+}
+
 }  // namespace blockrun::blocks::counter_random

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "engine/params.hpp"
+
 namespace blockrun::blocks::counter_random {
 
 // SplitMix64's output function on the state x + gamma (one SplitMix64 step from state x).
@@ -46,5 +48,18 @@ double uniform(std::uint64_t key, std::uint64_t j, std::uint64_t element, double
 
 // Standard normal by Box-Muller from draws 2e and 2e+1: sqrt(-2 ln(1 - u1)) * cos(2 pi u2).
 double normal(std::uint64_t key, std::uint64_t j, std::uint64_t element);
+
+// The random sources' shared parameter `seed` and the sentence their descriptions share.
+inline ParamSpec seed_param() {
+  return ParamSpec::integer("seed", 0, "the block's seed (a whole number >= 0), combined with the run's seed");
+}
+// The block's `seed`, refused when negative.
+std::uint64_t block_seed(const Params& params);
+inline constexpr const char* kStreamText =
+    "A new draw at each hit (a discrete block: its period is dt unless it has a sample_time), held between "
+    "hits; before its first hit it shows hit 0's draw. Vector parameters give a vector of independent draws; "
+    "a scalar applies to every element. The draw at hit j is a pure function of simulation.seed (or --seed), "
+    "the block's seed, its path and j (the counter-based generator of docs/semantics.md), so a rerun is "
+    "bit-identical and two blocks with the same seed but different names draw independently.";
 
 }  // namespace blockrun::blocks::counter_random

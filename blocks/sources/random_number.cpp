@@ -7,16 +7,11 @@ namespace blockrun::blocks {
 
 BlockInfo RandomNumber::info() {
   return BlockInfo("RandomNumber", "sources",
-                   "Normally distributed random numbers: y = mean + std*z, z standard normal. A new draw at "
-                   "each hit (a discrete block: its period is dt unless it has a sample_time), held between "
-                   "hits; before its first hit it shows hit 0's draw. Vector parameters give a vector of "
-                   "independent draws; a scalar applies to every element. The draw at hit j is a pure "
-                   "function of simulation.seed (or --seed), the block's seed, its path and j (the "
-                   "counter-based generator of docs/semantics.md), so a rerun is bit-identical and two "
-                   "blocks with the same seed but different names draw independently.")
+                   "Normally distributed random numbers: y = mean + std*z, z standard normal. " +
+                       std::string(counter_random::kStreamText))
       .param(ParamSpec::vector("mean", 0, "the mean(s)"))
       .param(ParamSpec::vector("std", 1, "the standard deviation(s), >= 0"))
-      .param(ParamSpec::integer("seed", 0, "the block's seed (a whole number >= 0), combined with the run's seed"))
+      .param(counter_random::seed_param())
       .output("out", "n x 1, n the length of the longest parameter");
 }
 
@@ -29,11 +24,7 @@ RandomNumber::RandomNumber(const Params& params) : Block(params) {
       throw params.error("std", "must be >= 0, found " + number_text(std_(i)) +
                                     (std_.size() > 1 ? " (element " + std::to_string(i + 1) + ")" : ""),
                          "a standard deviation is not negative: did you mean " + number_text(-std_(i)) + "?");
-  const long seed = params.integer("seed");
-  if (seed < 0)
-    throw params.error("seed", "must be a whole number >= 0, found " + std::to_string(seed),
-                       "did you mean " + std::to_string(-seed) + "?");
-  block_seed_ = static_cast<std::uint64_t>(seed);
+  block_seed_ = counter_random::block_seed(params);
   key_ = counter_random::key(0, block_seed_, path());
   add_output("out");
   declare_state();  // discrete: its draw is its state, renewed at each hit

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,19 @@ inline Error refusal(const std::string& type, const Json& params, std::vector<Si
   ADD_FAILURE() << type << " " << params.dump() << ": not refused";
   return Error("(not refused)");
 }
+
+// A size context whose input is not known yet: a block in a feedback loop, asked before its
+// source. It records the output sizes the block sets anyway.
+class InputNotReady final : public SizeContext {
+ public:
+  Size input(int) const override { throw SizeNotReady{}; }
+  bool input_known(int) const override { return false; }
+  void set_output(int i, Size s) override { set[i] = s; }
+  std::string source_of(int) const override { return "'loop.out'"; }
+  Error input_error(int, const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
+  Error error(const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
+  std::map<int, Size> set;
+};
 
 // The whole message (what, where, hint) as the user sees it.
 inline std::string text(const Error& e) { return e.what(); }

@@ -75,7 +75,7 @@ TEST(StateSpace, WithoutDItIsNotFeedthroughAndItsSizesAreChecked) {
     FAIL() << "accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.where().parameter, "C");
-    EXPECT_NE(e.message().find("is 1x3 but must be 1x2"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("is 1x3 but must be p x n = 1x2"), std::string::npos) << e.what();
   }
   EXPECT_THROW(BlockHarness(standard_registry(), "StateSpace", {{"A", -1}, {"B", 2}, {"C", 3}}, {{2, 1}}), Error);
 }

@@ -8,6 +8,7 @@
 #include "engine/resolve.hpp"
 #include "engine/testing.hpp"
 #include "tests/support.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
@@ -28,17 +29,7 @@ void run(BlockHarness& h, const std::vector<double>& inputs, const std::vector<d
   }
 }
 
-// A size context whose input is not known yet: a block in a feedback loop.
-class IntegratorInputNotReady final : public SizeContext {
- public:
-  Size input(int) const override { throw SizeNotReady{}; }
-  bool input_known(int) const override { return false; }
-  void set_output(int i, Size s) override { set[i] = s; }
-  std::string source_of(int) const override { return "'loop.out'"; }
-  Error input_error(int, const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
-  Error error(const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
-  std::map<int, Size> set;
-};
+using blockrun::test::InputNotReady;
 
 std::unique_ptr<Block> make(const std::string& type, const Json& params) {
   const Registry registry = standard_registry();
@@ -132,7 +123,7 @@ TEST(DiscreteIntegrator, ScalarInitialIsExpandedToTheInputsSize) {
 
 TEST(DiscreteIntegrator, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
   auto block = make("DiscreteIntegrator", {{"initial", {1, 2, 3}}});
-  IntegratorInputNotReady sizes;
+  InputNotReady sizes;
   EXPECT_NO_THROW(block->infer_sizes(sizes));  // it does not ask for the unknown input
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{3, 1}));

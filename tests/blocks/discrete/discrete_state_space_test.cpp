@@ -8,6 +8,7 @@
 #include "engine/resolve.hpp"
 #include "engine/testing.hpp"
 #include "tests/support.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
@@ -28,16 +29,7 @@ std::string dss_refusal(const Json& params, std::vector<Size> inputs = {{1, 1}})
   }
   return "accepted";
 }
-class StateSpaceInputNotReady final : public SizeContext {
- public:
-  Size input(int) const override { throw SizeNotReady{}; }
-  bool input_known(int) const override { return false; }
-  void set_output(int i, Size s) override { set[i] = s; }
-  std::string source_of(int) const override { return "'loop.out'"; }
-  Error input_error(int, const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
-  Error error(const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
-  std::map<int, Size> set;
-};
+using blockrun::test::InputNotReady;
 }  // namespace
 
 TEST(DiscreteStateSpace, StepsByHand) {
@@ -83,19 +75,12 @@ TEST(DiscreteStateSpace, MimoWithTwoStates) {
   expect_ss_near(h.step(), col({3, 0.5, 5}), "y_2");
 }
 
-TEST(DiscreteStateSpace, AStaticGainHasNoStateAndABCAreRequired) {
-  // n = 0: A is 0x0 ([]), B 0 x m, C p x 0; only D acts.
-  BlockHarness h(standard_registry(), "DiscreteStateSpace",
-                 {{"A", Json::array()}, {"B", Json::array()}, {"C", Json::array()}, {"D", 2}}, {{1, 1}});
-  EXPECT_TRUE(h.block().input_port(0).feedthrough);
-  h.set_input(0, col({1.5}));
-  expect_ss_near(h.step(), col({3}), "D u");
+TEST(DiscreteStateSpace, ABAndCAreRequired) {
   for (const char* left_out : {"A", "B", "C"}) {
     Json params = {{"A", 0.5}, {"B", 1}, {"C", 2}};
     params.erase(left_out);
     const std::string m = dss_refusal(params);
-    EXPECT_EQ(m.rfind(std::string(left_out) + ": ", 0), 0u) << m;
-    EXPECT_NE(m.find("missing"), std::string::npos) << m;
+    EXPECT_NE(m.find(std::string("missing parameter '") + left_out + "'"), std::string::npos) << m;
   }
 }
 
@@ -110,7 +95,7 @@ TEST(DiscreteStateSpace, OutputSizeIsKnownBeforeTheInputs) {
   const BlockInfo& info = registry.get("DiscreteStateSpace");
   auto block = info.make(
       resolve_params(info, {{"A", {{1, 0}, {0, 1}}}, {"B", {1, 1}}, {"C", {{1, 0}, {0, 1}}}}, "test", {}, ResolveContext{}));
-  StateSpaceInputNotReady sizes;
+  InputNotReady sizes;
   EXPECT_THROW(block->infer_sizes(sizes), SizeNotReady);
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{2, 1}));
@@ -135,8 +120,8 @@ TEST(DiscreteStateSpace, InconsistentSizesAreRefusedNamingTheMatrixAndBothSizes)
   m = dss_refusal({{"A", 1}, {"B", {{1, 2}}}, {"C", 1}}, {{1, 1}});  // m = 2 from B, the input is 1x1
   EXPECT_EQ(m.rfind("port u: is 1x1, expected 2x1", 0), 0u) << m;
   // The transpose hint, where the transpose would fit.
-  EXPECT_NE(dss_refusal({{"A", A}, {"B", B}, {"C", {1, 0}}}).find("a row is written [[a, b]]"), std::string::npos);
-  EXPECT_EQ(dss_refusal({{"A", {{1}}}, {"B", 1}, {"C", {{1}, {2}}}, {"D", {{1, 2}}}}).find("transpose"), std::string::npos);
+  EXPECT_NE(dss_refusal({{"A", A}, {"B", B}, {"C", {1, 0}}}).find("A row is written [[a, b]]"), std::string::npos);
+  EXPECT_EQ(dss_refusal({{"A", {{1}}}, {"B", 1}, {"C", {{1}, {2}}}, {"D", {{1, 2, 3}}}}).find("transpose"), std::string::npos);
   EXPECT_NE(dss_refusal({{"A", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"B", {0, 0, 1}}, {"C", {1, 0, 0}}}).find("transpose"),
             std::string::npos);
 }

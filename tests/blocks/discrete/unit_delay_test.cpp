@@ -6,22 +6,14 @@
 #include "engine/resolve.hpp"
 #include "engine/testing.hpp"
 #include "tests/support.hpp"
+#include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;
 
 namespace {
 using blockrun::test::col;
 using blockrun::test::expect_equal;
-class UnitDelayInputNotReady final : public SizeContext {
- public:
-  Size input(int) const override { throw SizeNotReady{}; }
-  bool input_known(int) const override { return false; }
-  void set_output(int i, Size s) override { set[i] = s; }
-  std::string source_of(int) const override { return "'loop.out'"; }
-  Error input_error(int, const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
-  Error error(const std::string& m, const std::string& h) const override { return Error(m, {}, h); }
-  std::map<int, Size> set;
-};
+using blockrun::test::InputNotReady;
 }  // namespace
 
 TEST(UnitDelay, OutputsTheInitialValueThenThePreviousInput) {
@@ -55,7 +47,7 @@ TEST(UnitDelay, VectorInitialSetsTheOutputSizeBeforeTheInputIsKnown) {
   const Registry registry = standard_registry();
   const BlockInfo& info = registry.get("UnitDelay");
   auto block = info.make(resolve_params(info, {{"initial", {0, 0, 0, 0}}}, "test", {}, ResolveContext{}));
-  UnitDelayInputNotReady sizes;
+  InputNotReady sizes;
   EXPECT_NO_THROW(block->infer_sizes(sizes));  // it does not ask for the unknown input
   ASSERT_EQ(sizes.set.count(0), 1u);
   EXPECT_EQ(sizes.set[0], (Size{4, 1}));
