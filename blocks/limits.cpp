@@ -64,4 +64,25 @@ std::pair<Size, const char*> common_size(const Params& params,
   return {size, sized};
 }
 
+void infer_state_size(SizeContext& sizes, const Eigen::MatrixXd& initial,
+                      std::initializer_list<const Eigen::MatrixXd*> others, const std::string& initial_note,
+                      const std::string& others_note) {
+  Size size = Size::of(initial);
+  bool known = initial.size() > 1;
+  for (const Eigen::MatrixXd* m : others)
+    if (!known && m->size() > 1) size = Size::of(*m), known = true;
+  if (known) sizes.set_output(0, size);
+  if (!sizes.input_known(0)) return;  // asked early, around a loop: asked again with the input
+  const Size u = sizes.input(0);
+  if (!known) {
+    sizes.set_output(0, u);
+    return;
+  }
+  if (u != size)
+    throw sizes.input_error(0,
+                            "is " + u.str() + " but the integrator's state is " + size.str() +
+                                (initial.size() > 1 ? initial_note : others_note),
+                            "the input is the state's rate: give it the state's size");
+}
+
 }  // namespace blockrun::blocks

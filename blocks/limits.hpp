@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <utility>
 
+#include "engine/block.hpp"
 #include "engine/params.hpp"
 #include "engine/signal.hpp"
 
@@ -30,5 +31,13 @@ Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size);
 // that set it (nullptr when all are scalars). Refuses, at the parameter, one of another size.
 std::pair<Size, const char*> common_size(const Params& params,
                                          std::initializer_list<std::pair<const char*, const Eigen::MatrixXd*>> named);
+
+// An integrator's state size (Integrator, DiscreteIntegrator): a non-scalar `initial`, else the
+// first non-scalar of `others` (gain, limits), fixes it before the input is known, so the block
+// can close a feedback loop; when all are scalars it is the input's. An input of another size is
+// refused, the message ending with `initial_note` or `others_note` (what set the size).
+void infer_state_size(SizeContext& sizes, const Eigen::MatrixXd& initial,
+                      std::initializer_list<const Eigen::MatrixXd*> others, const std::string& initial_note = "",
+                      const std::string& others_note = "");
 
 }  // namespace blockrun::blocks

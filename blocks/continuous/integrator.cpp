@@ -42,22 +42,7 @@ Integrator::Integrator(const Params& params) : Block(params), initial_(params.ma
   declare_continuous_state();
 }
 
-void Integrator::infer_sizes(SizeContext& sizes) {
-  Size size = Size::of(initial_);
-  bool known = initial_.size() > 1;
-  for (const Eigen::MatrixXd* m : {&lower_, &upper_})
-    if (!known && m->size() > 1) size = Size::of(*m), known = true;
-  if (known) sizes.set_output(0, size);
-  if (!sizes.input_known(0)) return;  // asked early, around a loop: asked again with the input
-  const Size u = sizes.input(0);
-  if (!known) {
-    sizes.set_output(0, u);
-    return;
-  }
-  if (u != size)
-    throw sizes.input_error(0, "is " + u.str() + " but the integrator's state is " + size.str(),
-                            "the input is the state's rate: give it the state's size");
-}
+void Integrator::infer_sizes(SizeContext& sizes) { infer_state_size(sizes, initial_, {&lower_, &upper_}); }
 
 void Integrator::initialize() {
   const Size size = output_size(0);

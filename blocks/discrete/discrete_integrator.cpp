@@ -46,23 +46,8 @@ DiscreteIntegrator::DiscreteIntegrator(const Params& params)
 }
 
 void DiscreteIntegrator::infer_sizes(SizeContext& sizes) {
-  // A non-scalar initial (or gain or limit) fixes the size without the input: set it first, so
-  // that the block can sit in a feedback loop whose other sizes follow from this one.
-  Size size = Size::of(initial_);
-  bool known = initial_.size() > 1;
-  for (const Eigen::MatrixXd* m : {&gain_, &lower_, &upper_})
-    if (!known && m->size() > 1) size = Size::of(*m), known = true;
-  if (known) sizes.set_output(0, size);
-  if (!sizes.input_known(0)) return;  // asked early, around a loop: asked again with the input
-  const Size u = sizes.input(0);
-  if (!known) {
-    sizes.set_output(0, u);
-    return;
-  }
-  if (u != size)
-    throw sizes.input_error(0, "is " + u.str() + " but the integrator's state is " + size.str() +
-                                   (initial_.size() > 1 ? " (the size of 'initial')" : " (the size of its gain or limits)"),
-                            "the input is the state's rate: give it the state's size");
+  infer_state_size(sizes, initial_, {&gain_, &lower_, &upper_}, " (the size of 'initial')",
+                   " (the size of its gain or limits)");
 }
 
 void DiscreteIntegrator::initialize() {

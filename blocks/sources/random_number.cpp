@@ -15,7 +15,7 @@ BlockInfo RandomNumber::info() {
       .output("out", "n x 1, n the length of the longest parameter");
 }
 
-RandomNumber::RandomNumber(const Params& params) : Block(params) {
+RandomNumber::RandomNumber(const Params& params) : RandomSource(params) {
   auto v = elementwise_vectors(params, {"mean", "std"});
   mean_ = std::move(v[0]);
   std_ = std::move(v[1]);
@@ -24,32 +24,15 @@ RandomNumber::RandomNumber(const Params& params) : Block(params) {
       throw params.error("std", "must be >= 0, found " + number_text(std_(i)) +
                                     (std_.size() > 1 ? " (element " + std::to_string(i + 1) + ")" : ""),
                          "a standard deviation is not negative: did you mean " + number_text(-std_(i)) + "?");
-  block_seed_ = counter_random::block_seed(params);
-  key_ = counter_random::key(0, block_seed_, path());
-  add_output("out");
-  declare_state();  // discrete: its draw is its state, renewed at each hit
+  finish_construction(params);
 }
 
 void RandomNumber::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {static_cast<int>(mean_.size()), 1}); }
 
-void RandomNumber::draw() {
+void RandomNumber::draw(std::uint64_t key, std::uint64_t hit) {
   auto y = out(0);
   for (Eigen::Index e = 0; e < mean_.size(); ++e)
-    y(e, 0) = mean_(e) + std_(e) * counter_random::normal(key_, hit_, static_cast<std::uint64_t>(e));
+    y(e, 0) = mean_(e) + std_(e) * counter_random::normal(key, hit, static_cast<std::uint64_t>(e));
 }
-
-void RandomNumber::initialize() {
-  hit_ = 0;
-  draw();
-}
-
-void RandomNumber::start(RunSetup& setup) {
-  key_ = counter_random::key(setup.seed, block_seed_, path());
-  draw();
-}
-
-void RandomNumber::output(const Step&) { draw(); }
-
-void RandomNumber::update(const Step&) { ++hit_; }
 
 }  // namespace blockrun::blocks

@@ -17,7 +17,7 @@ BlockInfo UniformRandomNumber::info() {
       .output("out", "n x 1, n the length of the longest parameter");
 }
 
-UniformRandomNumber::UniformRandomNumber(const Params& params) : Block(params) {
+UniformRandomNumber::UniformRandomNumber(const Params& params) : RandomSource(params) {
   auto v = elementwise_vectors(params, {"min", "max"});
   min_ = std::move(v[0]);
   max_ = std::move(v[1]);
@@ -31,34 +31,17 @@ UniformRandomNumber::UniformRandomNumber(const Params& params) : Block(params) {
       throw params.error("max", "minus min overflows: max - min = " + number_text(max_(i) - min_(i)) +
                                     (min_.size() > 1 ? " (element " + std::to_string(i + 1) + ")" : ""),
                          "give bounds whose difference is a finite number");
-  block_seed_ = counter_random::block_seed(params);
-  key_ = counter_random::key(0, block_seed_, path());
-  add_output("out");
-  declare_state();  // discrete: its draw is its state, renewed at each hit
+  finish_construction(params);
 }
 
 void UniformRandomNumber::infer_sizes(SizeContext& sizes) {
   sizes.set_output(0, {static_cast<int>(min_.size()), 1});
 }
 
-void UniformRandomNumber::draw() {
+void UniformRandomNumber::draw(std::uint64_t key, std::uint64_t hit) {
   auto y = out(0);
   for (Eigen::Index e = 0; e < min_.size(); ++e)
-    y(e, 0) = counter_random::uniform(key_, hit_, static_cast<std::uint64_t>(e), min_(e), max_(e));
+    y(e, 0) = counter_random::uniform(key, hit, static_cast<std::uint64_t>(e), min_(e), max_(e));
 }
-
-void UniformRandomNumber::initialize() {
-  hit_ = 0;
-  draw();
-}
-
-void UniformRandomNumber::start(RunSetup& setup) {
-  key_ = counter_random::key(setup.seed, block_seed_, path());
-  draw();
-}
-
-void UniformRandomNumber::output(const Step&) { draw(); }
-
-void UniformRandomNumber::update(const Step&) { ++hit_; }
 
 }  // namespace blockrun::blocks
