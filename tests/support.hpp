@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
+#include <system_error>
 
 namespace blockrun::test {
 
@@ -35,5 +39,35 @@ inline void expect_equal(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& e
   ASSERT_EQ(actual.cols(), expected.cols()) << what;
   for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual(i), expected(i)) << what << " element " << i;
 }
+
+// A fresh folder under the system's temp folder, removed with everything in it when the object
+// goes. Its name is random: ctest runs tests at once.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() / ("blockrun_test_" + std::to_string(rd()) + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  // Writes `text` to the file `name` (its folders made as needed), byte for byte; returns its path.
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace blockrun::test

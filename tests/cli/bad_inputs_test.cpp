@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -42,22 +44,7 @@ std::string quote(const std::string& s) {
   return out + "'";
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("blockrun_cli_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using blockrun::test::TempDir;
 
 struct Outcome {
   int status = -1;     // the exit status, or -1

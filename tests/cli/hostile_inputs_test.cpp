@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -25,26 +27,7 @@ constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: 
 constexpr bool kSanitized = false;
 #endif
 
-class Scratch {
- public:
-  Scratch() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("blockrun_hostile_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name, std::ios::binary) << text;
-    return path_ / name;
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using Scratch = blockrun::test::TempDir;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);

@@ -13,34 +13,13 @@
 #include <vector>
 
 #include "blockrun.hpp"
+#include "tests/support.hpp"
 
 namespace blockrun::testing {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temp dir, removed when the object goes.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("blockrun_engine_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  fs::path path_;
-};
+using blockrun::test::TempDir;
 
 inline std::string read_text(const fs::path& p) {
   std::ifstream in(p);

@@ -16,29 +16,14 @@
 #include "blockrun.hpp"
 #include "engine/matfile.hpp"
 #include "engine/testing.hpp"
+#include "tests/support.hpp"
 
 using namespace blockrun;
 namespace fs = std::filesystem;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("blockrun_matfile_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using blockrun::test::TempDir;
 
 // ---- The test's own MAT-file writer: matio called directly, not through engine/matfile. ----
 
