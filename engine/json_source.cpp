@@ -33,6 +33,24 @@ std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
   return k;
 }
 
+std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string_view token) const {
+  const Node& n = nodes[node];
+  if (n.is_array) {
+    std::size_t index = 0;
+    const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), index);
+    if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || index >= n.count) return {};
+    return children[n.first + index];
+  }
+  if (n.count > kIndexedObject) {
+    const auto it = members.find(member_key(node, token));
+    if (it == members.end()) return {};
+    return it->second;
+  }
+  for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
+    if (nodes[children[i]].key == token) return children[i];
+  return {};
+}
+
 Where JsonDocument::where(const std::string& pointer) const {
   Where w;
   w.file = file;
@@ -55,20 +73,9 @@ Where JsonDocument::where(const std::string& pointer) const {
       }
     }
     at = end;
-    const Node& n = nodes[node];
-    std::uint32_t next = 0;
-    if (n.is_array) {
-      std::size_t index = 0;
-      const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), index);
-      if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || index >= n.items.size())
-        return w;
-      next = n.items[index];
-    } else {
-      const auto it = members.find(member_key(node, token));
-      if (it == members.end()) return w;
-      next = it->second;
-    }
-    node = next;
+    const std::optional<std::uint32_t> next = child(node, token);
+    if (!next) return w;
+    node = *next;
     w.line = nodes[node].line;
     w.column = nodes[node].column;
   }
@@ -133,26 +140,23 @@ class PositionedBuilder {
   bool number_integer(number_integer_t v) { return add(Json(v)); }
   bool number_unsigned(number_unsigned_t v) { return add(Json(v)); }
   bool number_float(number_float_t v, const string_t&) { return add(Json(v)); }
-  bool string(string_t& v) { return add(Json(v)); }
+  bool string(string_t& v) { return add(Json(std::move(v))); }  // the lexer clears its buffer before the next token
   bool binary(binary_t&) { return add(Json()); }
   bool start_object(std::size_t) { return open(Json::object(), false); }
   bool end_object() { return close(); }
   bool start_array(std::size_t) { return open(Json::array(), true); }
   bool end_array() { return close(); }
   bool key(string_t& k) {
-    Frame& top = stack_.back();
-    // A set per open object: the ordered object's own lookup is linear, so checking through it
-    // would make an object of n keys cost n^2.
-    if (!top.keys.insert(k).second) {
+    Frame& top = stack_[depth_ - 1];
+    if (is_duplicate(top, k)) {
       Where w;
       w.file = doc_.file;
       w.line = cursor_.line;
       w.column = cursor_.column;
       throw Error("duplicate key '" + k + "' (JSON would silently keep only the last)", w);
     }
-    key_ = k;
+    key_ = std::move(k);
     member_ = new_node();
-    doc_.members.emplace(JsonDocument::member_key(top.node, k), member_);
     return true;
   }
   bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& ex) {
@@ -209,37 +213,55 @@ class PositionedBuilder {
     return i + 1;
   }
 
+  // An open array or object. Frames are reused from one container to the next at the same
+  // depth, so their buffers stop allocating once the parser has seen each depth once.
   struct Frame {
-    Json* value;
-    std::uint32_t node;
-    std::unordered_set<std::string> keys;  // an object's keys so far
+    Json* value = nullptr;
+    std::uint32_t node = 0;
+    std::vector<std::uint32_t> children;   // its children's nodes so far
+    std::unordered_set<std::string> keys;  // an object's keys, once it has more than kIndexedObject
   };
+
+  // A set per big object: the ordered object's own lookup is linear, so checking through it
+  // would make an object of n keys cost n^2; a small one is searched in place.
+  bool is_duplicate(Frame& top, const std::string& k) {
+    const auto& members = top.value->get_ref<const Json::object_t&>();
+    if (members.size() < JsonDocument::kIndexedObject) {
+      for (const auto& member : members)
+        if (member.first == k) return true;
+      return false;
+    }
+    if (top.keys.empty())
+      for (const auto& member : members) top.keys.insert(member.first);
+    return !top.keys.insert(k).second;
+  }
 
   std::uint32_t new_node() {
     JsonDocument::Node n;
     n.line = cursor_.line;
     n.column = cursor_.column;
-    doc_.nodes.push_back(std::move(n));
+    doc_.nodes.push_back(n);
     return static_cast<std::uint32_t>(doc_.nodes.size() - 1);
   }
 
   // Puts a value where the parser is: the root, an array's next element or the member whose
   // key was just read. Returns the value and its position node.
   std::pair<Json*, std::uint32_t> place(Json v) {
-    if (stack_.empty()) {
+    if (depth_ == 0) {
       doc_.root = std::move(v);
       return {&doc_.root, new_node()};
     }
-    Frame& top = stack_.back();
+    Frame& top = stack_[depth_ - 1];
     if (top.value->is_array()) {
       top.value->push_back(std::move(v));
       const std::uint32_t node = new_node();
-      doc_.nodes[top.node].items.push_back(node);
+      top.children.push_back(node);
       return {&top.value->back(), node};
     }
     // Appended without the ordered object's linear search: the key is new (key() checked).
     auto& members = static_cast<Json::object_t::Container&>(top.value->get_ref<Json::object_t&>());
     members.emplace_back(std::move(key_), std::move(v));
+    top.children.push_back(member_);
     return {&members.back().second, member_};
   }
   bool add(Json v) {
@@ -247,7 +269,7 @@ class PositionedBuilder {
     return true;
   }
   bool open(Json container, bool is_array) {
-    if (stack_.size() >= static_cast<std::size_t>(kMaxJsonDepth)) {
+    if (depth_ >= static_cast<std::size_t>(kMaxJsonDepth)) {
       Where w;
       w.file = doc_.file;
       w.line = cursor_.line;
@@ -257,18 +279,39 @@ class PositionedBuilder {
     }
     const auto [value, node] = place(std::move(container));
     doc_.nodes[node].is_array = is_array;
-    stack_.push_back({value, node, {}});
+    if (depth_ == stack_.size()) stack_.emplace_back();
+    Frame& frame = stack_[depth_++];
+    frame.value = value;
+    frame.node = node;
+    frame.children.clear();
+    frame.keys.clear();
     return true;
   }
+  // The container is complete: its children go into the document, and (an object's) their keys,
+  // which stay where they are from now on (nlohmann keeps a container behind a pointer, so moving
+  // the value that holds it moves no key).
   bool close() {
-    stack_.pop_back();
+    Frame& frame = stack_[--depth_];
+    JsonDocument::Node& node = doc_.nodes[frame.node];
+    node.first = static_cast<std::uint32_t>(doc_.children.size());
+    node.count = static_cast<std::uint32_t>(frame.children.size());
+    doc_.children.insert(doc_.children.end(), frame.children.begin(), frame.children.end());
+    if (!node.is_array) {
+      const auto& members = static_cast<const Json::object_t::Container&>(frame.value->get_ref<const Json::object_t&>());
+      const bool indexed = node.count > JsonDocument::kIndexedObject;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        doc_.nodes[frame.children[i]].key = members[i].first;
+        if (indexed) doc_.members.emplace(JsonDocument::member_key(frame.node, members[i].first), frame.children[i]);
+      }
+    }
     return true;
   }
 
   JsonDocument& doc_;
   const Cursor& cursor_;
   const std::string& text_;
-  std::vector<Frame> stack_;
+  std::vector<Frame> stack_;  // stack_[0 .. depth_) are open
+  std::size_t depth_ = 0;
   std::string key_;          // the key just read
   std::uint32_t member_ = 0;  // its position node
 };

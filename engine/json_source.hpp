@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -26,16 +27,24 @@ struct JsonDocument {
   Where where(const std::string& pointer) const;
 
   // Where each value starts: one node per value (so memory is linear in the file, whatever its
-  // depth), an array's elements by index, an object's members by (node, key).
+  // depth). A container's children are nodes children[first .. first + count), in the order
+  // written; a member's node also holds its key. Objects of more than kIndexedObject members
+  // have their keys in `members` too, so that finding one stays constant time.
   struct Node {
     int line = 0;
     int column = 0;
     bool is_array = false;
-    std::vector<std::uint32_t> items;  // an array's elements
+    std::uint32_t first = 0;  // into children
+    std::uint32_t count = 0;
+    std::string_view key;     // a member's key (into root, which owns it)
   };
-  std::vector<Node> nodes;                                  // nodes[0] is the root
-  std::unordered_map<std::string, std::uint32_t> members;  // member_key(node, key) -> node
+  static constexpr std::uint32_t kIndexedObject = 16;
+  std::vector<Node> nodes;                 // nodes[0] is the root
+  std::vector<std::uint32_t> children;     // every container's children, container by container
+  std::unordered_map<std::string, std::uint32_t> members;  // member_key(node, key) -> node, big objects only
   static std::string member_key(std::uint32_t node, std::string_view key);
+  // The child of a container: an array's element by index, an object's member by key.
+  std::optional<std::uint32_t> child(std::uint32_t node, std::string_view token) const;
 };
 
 // Parses a file. Refuses a missing file, malformed JSON (with line and column), duplicate keys
