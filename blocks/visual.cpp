@@ -391,8 +391,8 @@ bool is_number(const std::string& s) {
 }
 
 std::string port_name_of(const BlockModel& b) {
-  if (b.params.is_object() && b.params.contains("port") && b.params["port"].is_string())
-    return b.params["port"].get<std::string>();
+  if (b.params->is_object() && b.params->contains("port") && (*b.params)["port"].is_string())
+    return (*b.params)["port"].get<std::string>();
   return b.name;
 }
 

@@ -136,7 +136,7 @@ class Flattener {
   void subsystem(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
                  std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     check_param_names(info, b, model, path);
-    const Json passed_values = b.params.value("parameters", Json::object());
+    const Json passed_values = b.params->value("parameters", Json::object());
     if (!passed_values.is_object()) {
       Where w = model.where(b.pointer + "/params/parameters");
       w.block = path;
@@ -196,7 +196,7 @@ class Flattener {
     context.locate = [&model, &b](const std::string& param) { return model.where(b.pointer + "/params/" + param); };
     FlatBlock flat;
     try {
-      Params params = resolve_params(info, b.params, path, where, context);
+      Params params = resolve_params(info, *b.params, path, where, context);
       flat.block = info.make(params);
     } catch (const Error& e) {
       throw e.with_where(where);
@@ -217,17 +217,17 @@ class Flattener {
   }
 
   static std::string port_name_of(const BlockModel& b) {
-    if (b.params.is_object() && b.params.contains("port") && b.params["port"].is_string())
-      return b.params["port"].get<std::string>();
+    if (b.params->is_object() && b.params->contains("port") && (*b.params)["port"].is_string())
+      return (*b.params)["port"].get<std::string>();
     return b.name;
   }
 
   static void check_param_names(const BlockInfo& info, const BlockModel& b, const DiagramModel& model,
                                 const std::string& path) {
-    if (b.params.is_null()) return;
+    if (b.params->is_null()) return;
     Where w = block_where(model, b, path);
-    if (!b.params.is_object()) throw Error("'params' must be an object of name: value", w);
-    for (const auto& [name, value] : b.params.items()) {
+    if (!b.params->is_object()) throw Error("'params' must be an object of name: value", w);
+    for (const auto& [name, value] : b.params->items()) {
       Where pw = model.where(b.pointer + "/params/" + name);
       pw.block = path;
       pw.type = b.type;

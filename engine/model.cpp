@@ -272,7 +272,7 @@ class Loader {
       throw Error("unknown block type '" + m.type + "'", w, did_you_mean(m.type, registry_.types()));
     }
     if (b.contains("comment")) m.comment = text(d, b, "comment", pointer);
-    if (b.contains("params")) m.params = b["params"];
+    if (b.contains("params")) m.params = &b["params"];
     if (b.contains("sample_time")) m.sample_time = b["sample_time"];
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m);
     d.block_index.emplace(m.name, d.blocks.size());
@@ -283,9 +283,9 @@ class Loader {
     Where w = d.where(pointer_join(m.pointer, "params"));
     w.block = m.name;
     w.type = m.type;
-    if (!m.params.is_object() || !m.params.contains("diagram"))
+    if (!m.params->is_object() || !m.params->contains("diagram"))
       throw Error("missing parameter 'diagram' (a path or an inline diagram object)", w);
-    const Json& diagram = m.params["diagram"];
+    const Json& diagram = (*m.params)["diagram"];
     const std::string pointer = m.pointer + "/params/diagram";
     try {
       if (diagram.is_string()) {

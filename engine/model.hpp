@@ -17,11 +17,18 @@ namespace blockrun {
 
 struct DiagramModel;
 
+inline const Json& null_json() {
+  static const Json null;
+  return null;
+}
+
 struct BlockModel {
   std::string name;
   std::string type;
   std::string comment;
-  Json params;                       // as written (an object, or null when absent)
+  // As written (an object, or null when absent): a view into the diagram's document, which the
+  // DiagramModel keeps alive, so loading copies no parameter.
+  const Json* params = &null_json();
   std::optional<Json> sample_time;   // as written
   std::string pointer;               // the block's JSON pointer in its document
   std::shared_ptr<const DiagramModel> subsystem;  // a Subsystem's inner diagram

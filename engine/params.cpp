@@ -51,21 +51,29 @@ ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, 
   return spec;
 }
 
-Params::Params(std::string block, std::string type, Where where)
-    : block_(std::move(block)), type_(std::move(type)), where_(std::move(where)) {
-  where_.block = block_;
-  where_.type = type_;
+Params::Params(std::string block, std::string type, Where where) {
+  Data& d = *data_;
+  d.block = std::move(block);
+  d.type = std::move(type);
+  d.where = std::move(where);
+  d.where.block = d.block;
+  d.where.type = d.type;
 }
 
-bool Params::has(const std::string& name) const { return entries_.count(name) > 0; }
+Params::Data& Params::mutable_data() {
+  if (data_.use_count() > 1) data_ = std::make_shared<Data>(*data_);
+  return *data_;
+}
+
+bool Params::has(const std::string& name) const { return data_->entries.count(name) > 0; }
 bool Params::given(const std::string& name) const {
-  auto it = entries_.find(name);
-  return it != entries_.end() && it->second.given;
+  auto it = data_->entries.find(name);
+  return it != data_->entries.end() && it->second.given;
 }
 
 const Params::Entry& Params::entry(const std::string& name) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end()) throw error(name, "has no value and no default");
+  auto it = data_->entries.find(name);
+  if (it == data_->entries.end()) throw error(name, "has no value and no default");
   return it->second;
 }
 
@@ -98,28 +106,28 @@ const RobotRef& Params::robot(const std::string& name) const { return get<RobotR
 const Json& Params::json(const std::string& name) const { return get<Json>(name, "JSON"); }
 
 Error Params::error(const std::string& name, std::string message, std::string hint) const {
-  Where w = where_;
-  auto it = entries_.find(name);
-  if (it != entries_.end() && it->second.where.line > 0) {
-    w.line = it->second.where.line;
-    w.column = it->second.where.column;
+  Where w = data_->where;
+  auto it = data_->entries.find(name);
+  if (it != data_->entries.end() && it->second.line > 0) {
+    w.line = it->second.line;
+    w.column = it->second.column;
   }
   w.parameter = name;
   return Error(std::move(message), w, std::move(hint));
 }
 
 Error Params::block_error(std::string message, std::string hint) const {
-  return Error(std::move(message), where_, std::move(hint));
+  return Error(std::move(message), data_->where, std::move(hint));
 }
 
 std::string Params::resolve_path(const std::string& path) const {
   std::filesystem::path p(path);
-  if (p.is_absolute() || base_dir_.empty()) return p.lexically_normal().string();
-  return (std::filesystem::path(base_dir_) / p).lexically_normal().string();
+  if (p.is_absolute() || data_->base_dir.empty()) return p.lexically_normal().string();
+  return (std::filesystem::path(data_->base_dir) / p).lexically_normal().string();
 }
 
-void Params::set(const std::string& name, Value value, bool given, Where where) {
-  entries_[name] = Entry{std::move(value), given, std::move(where)};
+void Params::set(const std::string& name, Value value, bool given, const Where& where) {
+  mutable_data().entries[name] = Entry{std::move(value), given, where.line, where.column};
 }
 
 }  // namespace blockrun
@@ -135,7 +143,7 @@ Json number_json(double v) {
 
 Json Params::to_json() const {
   Json out = Json::object();
-  for (const auto& [name, e] : entries_) {
+  for (const auto& [name, e] : data_->entries) {
     Json value;
     if (const auto* m = std::get_if<Eigen::MatrixXd>(&e.value)) {
       if (m->size() == 1) {

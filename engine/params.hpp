@@ -98,32 +98,38 @@ class Params {
   // A path written in the diagram, resolved against the diagram file's folder.
   std::string resolve_path(const std::string& path) const;
 
-  const std::string& block() const { return block_; }
-  const std::string& type() const { return type_; }
-  const Where& where() const { return where_; }
+  const std::string& block() const { return data_->block; }
+  const std::string& type() const { return data_->type; }
+  const Where& where() const { return data_->where; }
   // Every parameter as JSON, by name: {"value": ..., "given": bool} (a robot as its name and
   // source, a matrix as nested arrays or a number).
   Json to_json() const;
 
   // Filled by the engine while it resolves a block's parameters.
-  void set(const std::string& name, Value value, bool given, Where where);
-  void set_base_dir(std::string dir) { base_dir_ = std::move(dir); }
+  void set(const std::string& name, Value value, bool given, const Where& where);
+  void set_base_dir(std::string dir) { mutable_data().base_dir = std::move(dir); }
 
  private:
   struct Entry {
     Value value;
     bool given = false;
-    Where where;
+    int line = 0, column = 0;  // where it is written (the block's own place gives the rest)
   };
+  // Shared by copies (a block keeps its parameters, the engine its own), and copied only when
+  // one of them is changed, so a copy costs a count, not a map.
+  struct Data {
+    std::string block;
+    std::string type;
+    Where where;
+    std::string base_dir;
+    std::map<std::string, Entry> entries;
+  };
+  Data& mutable_data();
   const Entry& entry(const std::string& name) const;
   template <class T>
   const T& get(const std::string& name, const char* what) const;
 
-  std::string block_;
-  std::string type_;
-  Where where_;
-  std::string base_dir_;
-  std::map<std::string, Entry> entries_;
+  std::shared_ptr<Data> data_ = std::make_shared<Data>();
 };
 
 }  // namespace blockrun
