@@ -156,8 +156,17 @@ std::function<void(long, long)> progress_bar() {
   };
 }
 
+// What a run builds, left to the end of the process: the OS takes a process's memory back at once,
+// whereas freeing a large diagram's document, model and program piece by piece took a sixth of
+// loading and compiling it. Reachable from here, so leak checkers say nothing.
+struct KeptUntilExit {
+  std::shared_ptr<const DiagramModel> model;
+  std::unique_ptr<Simulator> simulator;
+};
+KeptUntilExit* const kept = new KeptUntilExit;
+
 int run(const Options& o, const Registry& registry) {
-  auto model = load_diagram(o.diagram, registry);
+  auto model = kept->model = load_diagram(o.diagram, registry);
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
     std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
@@ -167,7 +176,8 @@ int run(const Options& o, const Registry& registry) {
     return kOk;
   }
   const fs::path out = o.out.value_or(fs::path("out") / model->name);
-  Simulator simulator(std::move(program));
+  kept->simulator = std::make_unique<Simulator>(std::move(program));
+  Simulator& simulator = *kept->simulator;
   RunOptions run_options;
   run_options.out_dir = out;
   run_options.log_format = o.format;
