@@ -1,5 +1,6 @@
 #include "blocks/limits.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace blockrun::blocks {
@@ -48,6 +49,16 @@ Limits Limits::read(const Params& params) {
 Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size) {
   if (value.size() == 1) return Eigen::MatrixXd::Constant(size.rows, size.cols, value(0, 0));
   return value;
+}
+
+void expand_into(double* out, const Eigen::MatrixXd& value, Size size) {
+  if (value.size() == 1) std::fill_n(out, size.count(), value(0, 0));
+  else std::copy_n(value.data(), size.count(), out);
+}
+
+void expand_into(Eigen::MatrixXd& out, const Eigen::MatrixXd& value, Size size) {
+  out.resize(size.rows, size.cols);
+  expand_into(out.data(), value, size);
 }
 
 std::pair<Size, const char*> common_size(const Params& params,

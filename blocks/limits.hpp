@@ -26,6 +26,11 @@ struct Limits {
 
 // `value` as a matrix of `size`: a scalar is expanded, anything else must have that size already.
 Eigen::MatrixXd expanded(const Eigen::MatrixXd& value, Size size);
+// The same, written into `out` (size.count() values, column by column) or into a matrix resized
+// to `size`: no allocation when it has that size already, as in a block initialised again during
+// the run (an enabled subsystem's reset, engine/block.hpp).
+void expand_into(double* out, const Eigen::MatrixXd& value, Size size);
+void expand_into(Eigen::MatrixXd& out, const Eigen::MatrixXd& value, Size size);
 
 // Every non-scalar among the named parameter values must have one size; returns it and the name
 // that set it (nullptr when all are scalars). Refuses, at the parameter, one of another size.

@@ -47,9 +47,11 @@ void Integrator::infer_sizes(SizeContext& sizes) { infer_state_size(sizes, initi
 void Integrator::initialize() {
   const Size size = output_size(0);
   auto x = continuous_state();
-  x = expanded(initial_, size).reshaped();
-  lo_ = expanded(lower_, size).reshaped();
-  hi_ = expanded(upper_, size).reshaped();
+  expand_into(x.data(), initial_, size);
+  lo_.resize(size.count());
+  hi_.resize(size.count());
+  expand_into(lo_.data(), lower_, size);
+  expand_into(hi_.data(), upper_, size);
   out(0).reshaped() = x;
 }
 

@@ -54,10 +54,11 @@ void DiscreteIntegrator::initialize() {
   const Size size = output_size(0);
   const double T = period();
   const double factor = method_ == Method::Trapezoidal ? T / 2 : T;
-  h_ = expanded(gain_, size) * factor;
-  lo_ = expanded(lower_, size);
-  hi_ = expanded(upper_, size);
-  x_ = expanded(initial_, size);
+  expand_into(h_, gain_, size);
+  h_ *= factor;
+  expand_into(lo_, lower_, size);
+  expand_into(hi_, upper_, size);
+  expand_into(x_, initial_, size);
   if (limited_) x_ = x_.cwiseMax(lo_).cwiseMin(hi_);
   out(0) = x_;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "blocks/limits.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo RateLimiter::info() {
@@ -41,7 +43,7 @@ void RateLimiter::infer_sizes(SizeContext& sizes) {
 
 void RateLimiter::initialize() {
   const Size s = output_size(0);
-  previous_ = initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, initial_(0, 0)) : initial_;
+  expand_into(previous_, initial_, s);
   out(0) = previous_;  // before the first hit (a sample_time with an offset) the output is y_{-1}
 }
 
