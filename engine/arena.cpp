@@ -1,5 +1,7 @@
 #include "engine/arena.hpp"
 
+#include <algorithm>
+
 namespace blockrun {
 
 void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& program) {
@@ -56,6 +58,27 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
     for (const auto& [src, port] : f.sources) pb.sources.emplace_back(position[src], port);
     pb.block = std::move(f.block);
     program.blocks_.push_back(std::move(pb));
+  }
+  // The enabled subsystems, consecutive in the order (engine/sort.cpp), listed by where they start.
+  const auto state_at = [&](int p) {
+    return p < static_cast<int>(program.blocks_.size()) ? program.blocks_[p].state_offset : state_offset;
+  };
+  std::vector<int> by_start(diagram.groups.size());
+  for (std::size_t g = 0; g < by_start.size(); ++g) by_start[g] = static_cast<int>(g);
+  std::sort(by_start.begin(), by_start.end(),
+            [&](int a, int b) { return position[diagram.groups[a].gate] < position[diagram.groups[b].gate]; });
+  std::vector<int> index_of(by_start.size());
+  for (std::size_t i = 0; i < by_start.size(); ++i) index_of[by_start[i]] = static_cast<int>(i);
+  for (int g : by_start) {
+    const FlatGroup& fg = diagram.groups[g];
+    ProgramGroup pg;
+    pg.begin = position[fg.gate];
+    pg.end = pg.begin + (fg.end - fg.gate);
+    pg.parent = fg.parent < 0 ? -1 : index_of[fg.parent];
+    pg.reset = fg.reset;
+    pg.state_begin = state_at(pg.begin);
+    pg.state_end = state_at(pg.end);
+    program.groups_.push_back(pg);
   }
 }
 

@@ -98,7 +98,10 @@ class Block {
   // loop, possibly once before: see SizeNotReady).
   virtual void infer_sizes(SizeContext& sizes) = 0;
   // Before step 0 (and before every new run): set x_0, and the outputs a block with state shows
-  // before its first hit. Outputs are zero when this is called.
+  // before its first hit. Outputs are zero when this is called before step 0. A block with state
+  // (discrete or continuous) inside an enabled subsystem with `on_enable: "reset"` is initialised
+  // again during the run, each time the subsystem is enabled again: its outputs then hold their
+  // last values, and the call must not allocate (every size is what it was the first time).
   virtual void initialize() {}
   // Phase 1: outputs at step k from the state x_k and the inputs at k. Not called on a block
   // without output ports (a sink's work is `record`, a stateful block's `update`).
@@ -127,6 +130,7 @@ class Block {
   bool is_sink() const { return is_sink_; }
   bool has_continuous_state() const { return has_continuous_state_; }
   bool is_piecewise_constant() const { return piecewise_constant_; }
+  bool has_continuous_form() const { return continuous_form_; }
   const std::string& path() const { return path_; }
   const std::string& type() const { return type_; }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
@@ -147,6 +151,13 @@ class Block {
   // Outputs that change only at grid times (Step, a zero-order-hold FromWorkspace): inside an
   // integration they hold their value at t_k, so no discontinuity falls inside a solver's step.
   void declare_piecewise_constant() { piecewise_constant_ = true; }
+  // A block with a discrete and a continuous form (PID, TransportDelay; spec 4.8): without a
+  // sample_time (its own or its subsystem's) under a solver other than `discrete` it is
+  // continuous-rate, recomputed at the solver's times, though it declared state; otherwise it is
+  // discrete. `continuous_rate()` says which, from `infer_sizes` on (continuous state, if the
+  // continuous form has any, is then sized by continuous_state_size()).
+  void declare_continuous_form() { continuous_form_ = true; }
+  bool continuous_rate() const { return continuous_rate_; }
 
   // The signals, valid from `initialize` on.
   ConstSignal in(int i) const {
@@ -202,6 +213,8 @@ class Block {
   bool is_sink_ = false;
   bool has_continuous_state_ = false;
   bool piecewise_constant_ = false;
+  bool continuous_form_ = false;
+  bool continuous_rate_ = false;
   std::string path_;
   std::string type_;
   Params params_;
@@ -216,6 +229,7 @@ struct BlockAccess {
     b.outputs_[i].used = used;
   }
   static void set_period(Block& b, double period) { b.period_ = period; }
+  static void set_continuous_rate(Block& b, bool continuous) { b.continuous_rate_ = continuous; }
   static void bind_continuous_state(Block& b, double* x, double* dx, int size) { b.continuous_ = {x, dx, size}; }
   static const double* output_data(const Block& b, int i) { return b.outputs_[i].buffer.data; }
   static int output_elements(const Block& b, int i) { return b.outputs_[i].buffer.rows * b.outputs_[i].buffer.cols; }

@@ -27,8 +27,8 @@ Program compile(const DiagramModel& model, const Registry& registry, const Compi
 
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
   const std::vector<int> order = sort_by_feedthrough(diagram);  // loops first: they also leave sizes undecidable
+  assign_rates(diagram, sim, program);  // before sizes: a block with two forms sizes the one it runs
   infer_sizes(diagram);
-  assign_rates(diagram, sim, program);
   allocate(diagram, order, program);
   return program;
 }

@@ -37,8 +37,19 @@ struct FlatBlock {
   std::vector<Size> output_sizes;            // set by the sizes pass
 };
 
+// An enabled subsystem (spec 4.8): the flat blocks [gate, end), its EnableGate first, then the
+// blocks inside it (nested subsystems' too), then its HeldOutports (engine/enabled.hpp). The sort
+// keeps them consecutive, so that the step loop skips them with one test.
+struct FlatGroup {
+  int gate = -1;
+  int end = 0;
+  int parent = -1;     // the enclosing enabled subsystem's group, or -1
+  bool reset = false;  // on_enable: "reset" (states back to their initial values when enabled again)
+};
+
 struct FlatDiagram {
   std::vector<FlatBlock> blocks;  // in listing order, subsystems' blocks where the subsystem is listed
+  std::vector<FlatGroup> groups;  // enclosing ones before the ones they hold
 };
 
 }  // namespace blockrun

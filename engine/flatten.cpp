@@ -6,6 +6,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "engine/enabled.hpp"
 #include "engine/resolve.hpp"
 #include "engine/sample_time.hpp"
 #include "engine/scope.hpp"
@@ -40,6 +41,8 @@ class Flattener {
     int flat = -1;         // Real: index into flat_.blocks
     int child = -1;        // Subsystem: its instance
     int port_number = -1;  // Inport / Outport: the port's position on the subsystem
+    int gate = -1;             // an enabled Subsystem: its EnableGate (flat), fed by its last input
+    std::vector<int> held;     // an enabled Subsystem: its HeldOutports (flat), one per output
     std::vector<std::string> inputs, outputs;
     std::vector<Feed> feeds;  // one per input, filled by the instance's links
     const BlockModel* model = nullptr;
@@ -162,10 +165,84 @@ class Flattener {
     passed_with_where["block"] = path;
     passed_with_where["pointer"] = b.pointer + "/params/parameters";
     pass_origin_ = {&model, path};
+    const std::optional<bool> reset = enabled_subsystem(model, b, path);
+    const int group = reset ? static_cast<int>(flat_.groups.size()) : -1;
+    if (reset) {
+      // The gate opens the group: its blocks follow it in the flat list, the HeldOutports close it.
+      flat_.groups.push_back({static_cast<int>(flat_.blocks.size()), 0, group_, *reset});
+      local.gate = engine_block(std::make_unique<EnableGate>(Params(path, b.type, local.where)), path, b.type,
+                                local.where, sample);
+    }
+    const int enclosing = group_;
+    if (group >= 0) group_ = group;
     instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &passed_with_where);
+    group_ = enclosing;
     const Instance& child = instances_[local.child];
     for (int in : child.inports) local.inputs.push_back(port_name_of(*child.blocks[in].model));
     for (int out : child.outports) local.outputs.push_back(port_name_of(*child.blocks[out].model));
+    if (group < 0) return;
+    for (int out : child.outports) {
+      const Local& port = child.blocks[out];
+      local.held.push_back(engine_block(std::make_unique<HeldOutport>(Params(port.path, "Outport", port.where)), port.path,
+                                        "Outport", port.where, sample));
+    }
+    flat_.groups[group].end = static_cast<int>(flat_.blocks.size());
+    for (int in : child.inports)
+      if (port_name_of(*child.blocks[in].model) == "enable")
+        throw Error("the Inport names its port 'enable', which the enabled subsystem's enable port takes",
+                    child.blocks[in].where, "give the Inport another \"port\" name");
+    local.inputs.push_back("enable");
+  }
+
+  // A Subsystem's `enable` (true: an enabled subsystem, spec 4.8) and `on_enable` ("held", the
+  // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
+  // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
+  static std::optional<bool> enabled_subsystem(const DiagramModel& model, const BlockModel& b, const std::string& path) {
+    if (!b.params.is_object()) return std::nullopt;
+    auto where = [&](const char* name) {
+      Where w = model.where(b.pointer + "/params/" + name);
+      w.block = path;
+      w.type = b.type;
+      w.parameter = name;
+      return w;
+    };
+    bool enabled = false;
+    if (b.params.contains("enable")) {
+      const Json& v = b.params["enable"];
+      if (!v.is_boolean())
+        throw Error("expected true or false; found " + v.dump(), where("enable"),
+                    "\"enable\": true gives the subsystem an input port 'enable'");
+      enabled = v.get<bool>();
+    }
+    if (!b.params.contains("on_enable")) return enabled ? std::optional<bool>(false) : std::nullopt;
+    const Json& v = b.params["on_enable"];
+    if (!enabled)
+      throw Error("'on_enable' says what an enabled subsystem's states do when it is enabled again, and this "
+                  "subsystem has no \"enable\": true",
+                  where("on_enable"), "add \"enable\": true to its params, or remove 'on_enable'");
+    const std::vector<std::string> choices = {"held", "reset"};
+    if (!v.is_string()) throw Error("expected one of: held, reset; found " + v.dump(), where("on_enable"));
+    const std::string text = v.get<std::string>();
+    if (text != "held" && text != "reset")
+      throw Error("'" + text + "' is not a choice (held, reset)", where("on_enable"), did_you_mean(text, choices));
+    return text == "reset";
+  }
+
+  // A block the engine adds (engine/enabled.hpp), at the end of the flat list.
+  int engine_block(std::unique_ptr<Block> block, const std::string& path, const std::string& type, const Where& where,
+                   std::optional<SampleTime> sample) {
+    FlatBlock flat;
+    flat.block = std::move(block);
+    flat.path = path;
+    flat.type = type;
+    flat.where = where;
+    flat.sample = sample.value_or(SampleTime{});
+    flat.sample_given = sample.has_value();
+    BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
+    flat.sources.assign(flat.block->input_count(), {-1, -1});
+    flat.output_sizes.assign(flat.block->output_count(), Size{});
+    flat_.blocks.push_back(std::move(flat));
+    return static_cast<int>(flat_.blocks.size()) - 1;
   }
 
   void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
@@ -357,6 +434,7 @@ class Flattener {
       case Kind::Real:
         return {local.flat, port};
       case Kind::Subsystem: {
+        if (!local.held.empty()) return {local.held[port], 0};
         const Instance& child = instances_[local.child];
         const Local& outport = child.blocks[child.outports[port]];
         const Feed& feed = outport.feeds[0];
@@ -395,6 +473,16 @@ class Flattener {
         }
         if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, feed.block, feed.port);
       }
+      if (local.gate < 0) continue;
+      const Feed& enable = local.feeds.back();
+      flat_.blocks[local.gate].sources[0] = driver(index, enable.block, enable.port);
+      const Instance& child = instances_[local.child];
+      for (std::size_t o = 0; o < local.held.size(); ++o) {
+        const Local& outport = child.blocks[child.outports[o]];
+        const Feed& feed = outport.feeds[0];
+        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where);
+        flat_.blocks[local.held[o]].sources[0] = driver(local.child, feed.block, feed.port);
+      }
     }
   }
 
@@ -402,6 +490,7 @@ class Flattener {
   const CompileOptions& options_;
   const double dt_;
   FlatDiagram flat_;
+  int group_ = -1;  // the enabled subsystem being instantiated (FlatDiagram::groups), or -1
   std::deque<Instance> instances_;
   std::pair<const DiagramModel*, std::string> pass_origin_;
   std::map<const std::vector<std::string>*, std::unordered_map<std::string, int>> port_index_;

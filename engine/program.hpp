@@ -42,6 +42,15 @@ struct ProgramBlock {
   std::vector<std::pair<int, int>> sources;
 };
 
+// An enabled subsystem (spec 4.8, engine/enabled.hpp): the blocks [begin, end) of the execution
+// order, its EnableGate at begin, and the continuous states [state_begin, state_end) they hold.
+struct ProgramGroup {
+  int begin = 0, end = 0;
+  int parent = -1;  // the enclosing enabled subsystem (index into Program::groups), or -1
+  bool reset = false;
+  int state_begin = 0, state_end = 0;
+};
+
 class Program {
  public:
   double dt() const { return dt_; }
@@ -53,6 +62,8 @@ class Program {
 
   const std::vector<ProgramBlock>& blocks() const { return blocks_; }
   std::vector<ProgramBlock>& blocks() { return blocks_; }
+  // The enabled subsystems, in execution order (an enclosing one before those it holds).
+  const std::vector<ProgramGroup>& groups() const { return groups_; }
   std::vector<double>& arena() { return arena_; }
   // The solver ("discrete" when the diagram has no continuous state) and its tolerances.
   const SolverOptions& solver() const { return solver_; }
@@ -76,6 +87,7 @@ class Program {
   long steps_ = 0;
   std::uint64_t seed_ = 0;
   std::vector<ProgramBlock> blocks_;
+  std::vector<ProgramGroup> groups_;
   std::vector<double> arena_;  // every output's values
   std::vector<double> continuous_state_, state_derivatives_;
   SolverOptions solver_;

@@ -25,8 +25,11 @@ void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Progr
   solver.atol = simulation.atol.value_or(1e-8);
   solver.max_step = simulation.max_step.value_or(simulation.dt);
   if (solver.name == "discrete") return;
-  for (FlatBlock& f : diagram.blocks)
-    f.continuous_rate = !f.sample_given && !f.block->is_sink() && !f.block->has_state();
+  for (FlatBlock& f : diagram.blocks) {
+    f.continuous_rate =
+        !f.sample_given && !f.block->is_sink() && (!f.block->has_state() || f.block->has_continuous_form());
+    BlockAccess::set_continuous_rate(*f.block, f.continuous_rate);
+  }
 }
 
 }  // namespace blockrun

@@ -8,6 +8,29 @@
 
 namespace blockrun {
 
+namespace {
+
+// Runs f(i) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled
+// subsystem; gate(g) says whether subsystem g runs (phase 1 evaluates its enable there), and
+// skipped(g) is told of each subsystem passed over.
+template <class Phase, class Gate, class Skipped, class F>
+inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped, F&& f) {
+  const int* const blocks = phase.blocks.data();
+  const std::size_t runs = phase.runs.size();
+  for (std::size_t r = 0; r < runs;) {
+    const auto& run = phase.runs[r];
+    if (run.group >= 0 && !gate(run.group)) {
+      skipped(run.group);
+      r = static_cast<std::size_t>(run.skip_to);
+      continue;
+    }
+    for (int j = run.begin; j < run.end; ++j) f(blocks[j]);
+    ++r;
+  }
+}
+
+}  // namespace
+
 // Phase 4 (spec 3.1): the continuous blocks as the solver sees them. x' at (tau, xi): the
 // continuous-rate blocks that the derivatives depend on recompute their outputs at tau in the
 // sorted order, then every block with continuous state writes its x'. Every other output holds
@@ -19,10 +42,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
     const auto& blocks = sim.program_.blocks();
     const int n = static_cast<int>(blocks.size());
     std::vector<char> needed(n, 0);
-    std::vector<int> pending;
+    std::vector<int> pending, recomputed, integrated;
     for (int b = 0; b < n; ++b) {
       if (blocks[b].state_size == 0) continue;
-      integrated_.push_back(b);
+      integrated.push_back(b);
       for (const auto& [src, port] : blocks[b].sources) pending.push_back(src);
     }
     // Back from the derivatives' inputs along feedthrough paths, through continuous-rate blocks.
@@ -36,11 +59,15 @@ class Simulator::ContinuousPart final : public OdeSystem {
         if (pb.block->input_port(i).feedthrough) pending.push_back(pb.sources[i].first);
     }
     for (int b = 0; b < n; ++b)
-      if (needed[b] && blocks[b].block->output_count() > 0) recomputed_.push_back(b);
+      if (needed[b] && blocks[b].block->output_count() > 0) recomputed.push_back(b);
     // The held outputs that the recomputed and integrated blocks read.
     std::vector<char> seen(n, 0);
-    auto hold = [&](int b) {
-      for (const auto& [src, port] : blocks[b].sources) {
+    // (A recomputed block reads only its feedthrough inputs at tau: a TransportDelay's records
+    // change at every grid time, but not its output's continuity, so they are not held values.)
+    auto hold = [&](int b, bool feedthrough_only) {
+      for (int i = 0; i < blocks[b].block->input_count(); ++i) {
+        const auto [src, port] = blocks[b].sources[i];
+        if (feedthrough_only && !blocks[b].block->input_port(i).feedthrough) continue;
         if (needed[src] || seen[src]) continue;
         seen[src] = 1;
         for (int o = 0; o < blocks[src].block->output_count(); ++o) {
@@ -49,8 +76,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
         }
       }
     };
-    for (int b : recomputed_) hold(b);
-    for (int b : integrated_) hold(b);
+    for (int b : recomputed) hold(b, true);
+    for (int b : integrated) hold(b, false);
+    recomputed_ = sim.phase(recomputed);
+    integrated_ = sim.phase(integrated);
     std::size_t total = 0;
     for (const auto& h : held_) total += static_cast<std::size_t>(h.second);
     held_values_.assign(total, 0.0);
@@ -71,19 +100,25 @@ class Simulator::ContinuousPart final : public OdeSystem {
     if (x != state) std::copy(x, x + n, state);
     const Step step{k_, t};
     Node* const nodes = sim_.nodes_.data();
-    for (int i : recomputed_) {
+    const Group* const groups = sim_.groups_.data();
+    const auto running = [groups](int g) { return groups[g].active; };
+    for_each_running(recomputed_, running, [](int) {}, [&](int i) {
       sim_.current_ = &nodes[i];
       nodes[i].block->output(step);
-    }
+    });
     const auto& blocks = sim_.program_.blocks();
-    const double* dx = sim_.program_.state_derivatives().data();
-    for (int i : integrated_) {
+    double* const dx = sim_.program_.state_derivatives().data();
+    // A disabled subsystem's continuous states are frozen: x' = 0.
+    const auto frozen = [groups, dx](int g) {
+      std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
+    };
+    for_each_running(integrated_, running, frozen, [&](int i) {
       sim_.current_ = &nodes[i];
       nodes[i].block->derivatives(step);
       const ProgramBlock& b = blocks[i];
       for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j)
         if (!std::isfinite(dx[j])) not_finite(step, b, j - b.state_offset, dx[j]);
-    }
+    });
     sim_.current_ = nullptr;  // a solver's own failure names no block
     if (xdot != dx) std::copy(dx, dx + n, xdot);
   }
@@ -104,9 +139,12 @@ class Simulator::ContinuousPart final : public OdeSystem {
     solver_->advance(t, t_next, changed);
     bool moved = false;
     Node* const nodes = sim_.nodes_.data();
-    for (int i : integrated_) moved = nodes[i].block->project_state() || moved;
+    for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
     restart_ = moved;
   }
+
+  // An enabled subsystem opened or closed (or reset its states): x' jumps, so the solver restarts.
+  void restart() { restart_ = true; }
 
   long evaluations() const { return solver_->evaluations(); }
 
@@ -120,8 +158,8 @@ class Simulator::ContinuousPart final : public OdeSystem {
   }
 
   Simulator& sim_;
-  std::vector<int> recomputed_;   // in the sorted order
-  std::vector<int> integrated_;   // the blocks with continuous state
+  Phase recomputed_;   // in the sorted order
+  Phase integrated_;   // the blocks with continuous state
   std::vector<std::pair<const double*, int>> held_;  // held outputs the continuous part reads
   std::vector<double> held_values_;                  // their values at the last interval
   std::unique_ptr<Solver> solver_;
@@ -132,15 +170,93 @@ class Simulator::ContinuousPart final : public OdeSystem {
 Simulator::~Simulator() = default;
 
 Simulator::Simulator(Program program) : program_(std::move(program)) {
+  const auto& spans = program_.groups();
+  for (std::size_t g = 0; g < spans.size(); ++g) {
+    std::size_t last = g;
+    while (last + 1 < spans.size() && spans[last + 1].begin < spans[g].end) ++last;
+    const auto* gate = dynamic_cast<const EnableGate*>(program_.blocks()[spans[g].begin].block.get());
+    groups_.push_back({spans[g], gate, static_cast<int>(last), false});
+  }
+  std::vector<int> producers, sinks, stateful;
   for (auto& b : program_.blocks()) {
     const int index = static_cast<int>(nodes_.size());
     nodes_.push_back({b.block.get(), b.period_steps, b.offset_steps, false});
-    if (b.block->output_count() > 0) producers_.push_back(index);
-    if (b.block->is_sink()) sinks_.push_back(index);
-    if (b.block->has_state()) stateful_.push_back(index);
+    if (b.block->output_count() > 0) producers.push_back(index);
+    if (b.block->is_sink()) sinks.push_back(index);
+    if (b.block->has_state()) stateful.push_back(index);
     if (b.period_steps != 1) all_base_rate_ = false;
   }
+  producers_ = phase(producers);
+  sinks_ = phase(sinks);
+  stateful_ = phase(stateful);
   if (!program_.continuous_state().empty()) continuous_ = std::make_unique<ContinuousPart>(*this);
+}
+
+// Cuts a phase's blocks where each enabled subsystem starts and ends (groups_ are listed by start,
+// so where one ends the enclosing one goes on).
+Simulator::Phase Simulator::phase(const std::vector<int>& blocks) const {
+  Phase p;
+  p.blocks = blocks;
+  struct Edge {
+    int position, group;
+    bool start;
+  };
+  std::vector<Edge> edges;
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    edges.push_back({groups_[g].span.begin, static_cast<int>(g), true});
+    edges.push_back({groups_[g].span.end, static_cast<int>(g), false});
+  }
+  // By position; where several meet, ends before starts and inner ends (later groups) first.
+  std::stable_sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
+    if (a.position != b.position) return a.position < b.position;
+    if (a.start != b.start) return !a.start;
+    return a.start ? a.group < b.group : a.group > b.group;
+  });
+  std::vector<int> first_run(groups_.size(), -1);
+  int begin = 0, next = 0, open = -1;
+  const int n = static_cast<int>(blocks.size());
+  auto close = [&](int position) {
+    while (next < n && blocks[next] < position) ++next;
+    p.runs.push_back({begin, next, open, -1});
+    begin = next;
+  };
+  for (const Edge& e : edges) {
+    close(e.position);
+    if (e.start) {
+      open = e.group;
+      first_run[e.group] = static_cast<int>(p.runs.size());
+    } else {
+      open = -1;
+      p.runs[first_run[e.group]].skip_to = static_cast<int>(p.runs.size());
+    }
+  }
+  close(static_cast<int>(nodes_.size()) + 1);
+  return p;
+}
+
+// At phase 1, where enabled subsystem g starts in the order: at its hits, its enable decides
+// whether it runs; a subsystem enabled again with on_enable "reset" initialises its states again
+// (nested subsystems' too), and one disabled leaves the subsystems inside it disabled, so that they
+// too are enabled again (and reset) when it is.
+bool Simulator::open_gate(int g) {
+  Group& group = groups_[g];
+  if (!all_base_rate_ && !nodes_[group.span.begin].hit) return group.active;
+  const bool open = group.gate->open();
+  if (open == group.active) return open;
+  group.active = open;
+  if (open && group.span.reset) {
+    for (int i = group.span.begin; i < group.span.end; ++i) {
+      const ProgramBlock& b = program_.blocks()[i];
+      if (b.block->has_state() || b.state_size > 0) {
+        current_ = &nodes_[i];
+        b.block->initialize();
+      }
+    }
+  }
+  if (!open)
+    for (int h = g + 1; h <= group.last_nested; ++h) groups_[h].active = false;
+  if (continuous_) continuous_->restart();
+  return open;
 }
 
 void Simulator::prepare(const RunOptions& options) {
@@ -172,6 +288,7 @@ void Simulator::prepare(const RunOptions& options) {
       throw e.with_where(b.where);
     }
   }
+  for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
   if (continuous_) continuous_->reset(program_.t_start());
 }
 
@@ -184,38 +301,44 @@ void Simulator::loop(long& k) {
   long next_progress = report_progress ? 0 : n + 1;
   Node* const nodes = nodes_.data();
   const std::size_t count = nodes_.size();
+  // Phase 1 decides, where each enabled subsystem starts, whether it runs this step; phases 2, 3
+  // and 4 follow that decision.
+  const auto gate = [this](int g) { return open_gate(g); };
+  const Group* const groups = groups_.data();
+  const auto running = [groups](int g) { return groups[g].active; };
+  const auto nothing = [](int) {};
 
   for (; k <= n; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
     // 1. outputs, in execution order
     if (all_base_rate_) {
-      for (int i : producers_) {
+      for_each_running(producers_, gate, nothing, [&](int i) {
         current_ = &nodes[i];
         nodes[i].block->output(step);
-      }
+      });
     } else {
       for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
         Node& node = nodes[i];
         node.hit = node.countdown == 0;
         node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
       }
-      for (int i : producers_) {
+      for_each_running(producers_, gate, nothing, [&](int i) {
         current_ = &nodes[i];
         if (nodes[i].hit) nodes[i].block->output(step);
-      }
+      });
     }
     // 2. logging
-    for (int i : sinks_) {
+    for_each_running(sinks_, running, nothing, [&](int i) {
       current_ = &nodes[i];
       if (all_base_rate_ || nodes[i].hit) nodes[i].block->record(step);
-    }
+    });
     logged_through_ = k;
     // 3. update (the last step runs phases 1 and 2 only)
     if (k < n) {
-      for (int i : stateful_) {
+      for_each_running(stateful_, running, nothing, [&](int i) {
         current_ = &nodes[i];
         if (all_base_rate_ || nodes[i].hit) nodes[i].block->update(step);
-      }
+      });
       // 4. integration over [t_k, t_{k+1}] (continuous time)
       if (continuous_) continuous_->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);
     }

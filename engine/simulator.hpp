@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "engine/enabled.hpp"
 #include "engine/log.hpp"
 #include "engine/program.hpp"
 
@@ -53,6 +54,28 @@ class Simulator {
     long countdown;
     bool hit;
   };
+  // A phase's blocks (indices into nodes_, in execution order) cut into runs where enabled
+  // subsystems start and end: a run whose `group` is >= 0 starts that subsystem, and while it is
+  // disabled the loop jumps to run `skip_to`, past every block inside it, with that one test. A
+  // diagram without enabled subsystems has one run per phase.
+  struct Run {
+    int begin, end;  // into Phase::blocks
+    int group;
+    int skip_to;
+  };
+  struct Phase {
+    std::vector<int> blocks;
+    std::vector<Run> runs;
+  };
+  // An enabled subsystem while the run goes.
+  struct Group {
+    ProgramGroup span;
+    const EnableGate* gate;
+    int last_nested;  // the groups g+1..last_nested are inside this one
+    bool active;      // enabled at its last hit
+  };
+  Phase phase(const std::vector<int>& blocks) const;
+  bool open_gate(int g);
   void prepare(const RunOptions& options);
   void finish(RunResult& result, long last_step, const RunOptions& options);
   void loop(long& k);
@@ -61,9 +84,10 @@ class Simulator {
   Program program_;
   LogBook logs_;
   std::vector<Node> nodes_;
-  std::vector<int> producers_;  // blocks with output ports: phase 1 (a block without any has nothing to show)
-  std::vector<int> sinks_;
-  std::vector<int> stateful_;
+  Phase producers_;  // blocks with output ports: phase 1 (a block without any has nothing to show)
+  Phase sinks_;
+  Phase stateful_;
+  std::vector<Group> groups_;
   bool all_base_rate_ = true;
   const Node* current_ = nullptr;
   long logged_through_ = -1;  // the last step whose phases 1 and 2 ran

@@ -3,16 +3,20 @@
 #include <algorithm>
 #include <limits>
 
+#include "blocks/limits.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo PID::info() {
   return BlockInfo("PID", "discrete",
                    "A PID controller with a filtered derivative and clamping anti-windup, element by element on "
-                   "e. Discrete form (period T): u_raw = P e_k + I x_k + D N (e_k - z_k), u = min(max(u_raw, "
-                   "lower), upper), x_{k+1} = x_k + T e_k, z_{k+1} = z_k + T N (e_k - z_k); while u_raw is "
-                   "outside the limits and I*e has the sign that drives it further out, the integrator holds "
-                   "(x_{k+1} = x_k). Direct feedthrough. With D != 0 the filter needs T*N <= 2 to be stable "
-                   "(refused otherwise).")
+                   "e. Continuous form (no sample_time, under a continuous solver): states x, z with x' = e, z' = "
+                   "N (e - z), u_raw = P e + I x + D N (e - z), evaluated at every time the solver asks. Discrete "
+                   "form (a sample_time, or the solver discrete; period T): u_raw = P e_k + I x_k + D N (e_k - "
+                   "z_k), x_{k+1} = x_k + T e_k, z_{k+1} = z_k + T N (e_k - z_k). In both u = min(max(u_raw, "
+                   "lower), upper), and while u_raw is outside the limits and I*e has the sign that drives it "
+                   "further out, the integrator holds (x' = 0, x_{k+1} = x_k). Direct feedthrough. With D != 0 "
+                   "the discrete filter needs T*N <= 2 to be stable (refused otherwise).")
       .param(ParamSpec::number("P", 1, "the proportional gain"))
       .param(ParamSpec::number("I", 0, "the integral gain"))
       .param(ParamSpec::number("D", 0, "the derivative gain"))
@@ -52,11 +56,12 @@ PID::PID(const Params& params)
   add_input("e");
   add_output("u");
   declare_state();
+  declare_continuous_form();
 }
 
 void PID::infer_sizes(SizeContext& sizes) {
   const double T = period();
-  if (d_ != 0 && T * n_ > 2)
+  if (!continuous_rate() && d_ != 0 && T * n_ > 2)
     throw sizes.error("the derivative filter z_{k+1} = z_k + T N (e_k - z_k) is unstable: T*N = " + number_text(T) +
                           " * " + number_text(n_) + " = " + number_text(T * n_) + " > 2",
                       "lower N to at most " + number_text(2 / T) + ", or run the PID with a smaller step");
@@ -67,33 +72,45 @@ void PID::infer_sizes(SizeContext& sizes) {
       throw sizes.input_error(0, "is " + e.str() + " but '" + std::string(name) + "' is " + Size::of(*m).str(),
                               "give a scalar, which applies to every element, or e's size");
   sizes.set_output(0, e);
+  count_ = e.count();
 }
 
 void PID::initialize() {
+  if (continuous_rate()) {
+    x_ = continuous_state().data();
+  } else {
+    states_.resize(count_, 2);
+    x_ = states_.data();
+  }
+  z_ = x_ + count_;
   const Size s = output_size(0);
-  x_ = initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, initial_(0, 0)) : initial_;
-  z_ = filter_initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, filter_initial_(0, 0)) : filter_initial_;
+  expand_into(x_, initial_, s);
+  expand_into(z_, filter_initial_, s);
 }
 
 void PID::output(const Step&) {
   double* u = out(0).data();
   const double* e = in(0).data();
-  const Eigen::Index n = x_.size();
-  for (Eigen::Index i = 0; i < n; ++i) u[i] = std::min(std::max(raw(i, e[i]), lower_), upper_);
+  for (int i = 0; i < count_; ++i) u[i] = std::min(std::max(raw(i, e[i]), lower_), upper_);
 }
 
 void PID::update(const Step&) {
+  if (continuous_rate()) return;  // the solver advances x and z
   const double T = period();
   const double* e = in(0).data();
-  double* x = x_.data();
-  double* z = z_.data();
-  const Eigen::Index n = x_.size();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double u_raw = raw(i, e[i]);
-    const double push = i_ * e[i];
-    const bool hold = (u_raw > upper_ && push > 0) || (u_raw < lower_ && push < 0);
-    if (!hold) x[i] += T * e[i];
-    z[i] += T * n_ * (e[i] - z[i]);
+  for (int i = 0; i < count_; ++i) {
+    if (!clamped(i, e[i])) x_[i] += T * e[i];
+    z_[i] += T * n_ * (e[i] - z_[i]);
+  }
+}
+
+void PID::derivatives(const Step&) {
+  double* dx = state_derivative().data();
+  double* dz = dx + count_;
+  const double* e = in(0).data();
+  for (int i = 0; i < count_; ++i) {
+    dx[i] = clamped(i, e[i]) ? 0.0 : e[i];
+    dz[i] = n_ * (e[i] - z_[i]);
   }
 }
 

@@ -5,15 +5,17 @@
 
 namespace blockrun::blocks {
 
-// PID (e -> u), spec 4.8, the discrete form (a `sample_time`, or a discrete-only diagram: every
-// diagram the engine runs today), with T the block's period, element by element on e:
-//   u_raw,k = P e_k + I x_k + D N (e_k - z_k),   u_k = min(max(u_raw,k, lower), upper)
-//   x_{k+1} = x_k + T e_k   (held, x_{k+1} = x_k, while u_raw is outside the limits and I*e_k
-//                            drives it further out: clamping anti-windup)
-//   z_{k+1} = z_k + T N (e_k - z_k)
+// PID (e -> u), spec 4.8, element by element on e, in one of two forms:
+// - discrete (a `sample_time`, or the solver `discrete`), T the block's period:
+//     u_raw,k = P e_k + I x_k + D N (e_k - z_k),   u_k = min(max(u_raw,k, lower), upper)
+//     x_{k+1} = x_k + T e_k   (held, x_{k+1} = x_k, while u_raw is outside the limits and I*e_k
+//                              drives it further out: clamping anti-windup)
+//     z_{k+1} = z_k + T N (e_k - z_k)
+// - continuous (no sample_time under a continuous solver): the same output equation at every
+//   time the solver asks, with continuous state [x; z] (2 values per element of e):
+//     x' = e (0 while clamped, as above),   z' = N (e - z)
 // x is the integrator's state (x_0 = initial), z the derivative filter's (z_0 = filter_initial).
-// Direct feedthrough. The continuous form (x' = e, z' = N (e - z)) is the same output equation
-// with these two updates replaced by derivatives; it belongs to the continuous-time engine.
+// Direct feedthrough.
 class PID final : public Block {
  public:
   static BlockInfo info();
@@ -23,17 +25,25 @@ class PID final : public Block {
   void initialize() override;
   void output(const Step&) override;
   void update(const Step&) override;
+  int continuous_state_size() const override { return continuous_rate() ? 2 * count_ : 0; }
+  void derivatives(const Step&) override;
 
  private:
-  double raw(Eigen::Index e, double error) const {
-    return p_ * error + i_ * x_.data()[e] + d_ * n_ * (error - z_.data()[e]);
+  double raw(int e, double error) const { return p_ * error + i_ * x_[e] + d_ * n_ * (error - z_[e]); }
+  // Clamping: the integrator holds while u_raw is outside the limits and I*e pushes it further.
+  bool clamped(int e, double error) const {
+    const double u_raw = raw(e, error);
+    const double push = i_ * error;
+    return (u_raw > upper_ && push > 0) || (u_raw < lower_ && push < 0);
   }
   double p_, i_, d_, n_;
   double lower_, upper_;
   Eigen::MatrixXd initial_;
   Eigen::MatrixXd filter_initial_;
-  Eigen::MatrixXd x_;  // the integrator's state
-  Eigen::MatrixXd z_;  // the derivative filter's state
+  int count_ = 0;           // e's elements
+  Eigen::MatrixXd states_;  // the discrete form's x and z, one column each
+  double* x_ = nullptr;     // the integrator's state: in states_, or the continuous state
+  double* z_ = nullptr;     // the derivative filter's state, beside it
 };
 
 }  // namespace blockrun::blocks

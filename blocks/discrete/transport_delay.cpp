@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "blocks/limits.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo TransportDelay::info() {
@@ -13,7 +15,9 @@ BlockInfo TransportDelay::info() {
                    "tau_d) is the linear interpolation of the two records around t - tau_d, kept in a ring of "
                    "ceil(tau_d/T) + 2 records sized before the run (T: dt, or the block's sample_time). tau_d >= "
                    "T, so it is not direct feedthrough. A tau_d/T within 1e-9 (relative) of a whole number is "
-                   "taken as that number of steps exactly.")
+                   "taken as that number of steps exactly. Without a sample_time under a continuous solver it is "
+                   "continuous-rate: inside an integration its output at the solver's time t is the same "
+                   "interpolation at t - tau_d (records are made at every grid time).")
       .param(ParamSpec::number("delay", nullptr, "tau_d in seconds, >= dt (>= the block's period)").required())
       .param(ParamSpec::matrix("initial", 0, "the output until t - tau_d reaches the first record: a scalar "
                                              "(expanded) or the input's size"))
@@ -30,6 +34,7 @@ TransportDelay::TransportDelay(const Params& params)
   add_input("in", /*feedthrough=*/false);
   add_output("out");
   declare_state();
+  declare_continuous_form();
 }
 
 void TransportDelay::infer_sizes(SizeContext& sizes) {
@@ -58,13 +63,22 @@ void TransportDelay::infer_sizes(SizeContext& sizes) {
 
 void TransportDelay::initialize() {
   const Size s = output_size(0);
-  initial_full_ = initial_.size() == 1 ? Eigen::MatrixXd::Constant(s.rows, s.cols, initial_(0, 0)) : initial_;
+  expand_into(initial_full_, initial_, s);
   ring_.setZero(s.count(), whole_ + 2);
   hits_ = 0;
   out(0) = initial_full_;
 }
 
-void TransportDelay::output(const Step&) {
+void TransportDelay::start(RunSetup& setup) {
+  t_start_ = setup.t_start;
+  dt_ = setup.dt;
+}
+
+void TransportDelay::output(const Step& step) {
+  if (continuous_rate()) {
+    output_at(step);
+    return;
+  }
   const long j = hits_;
   const long capacity = whole_ + 2;
   const Eigen::Index count = ring_.rows();
@@ -81,6 +95,27 @@ void TransportDelay::output(const Step&) {
   }
   const double* b = ring_.col((j - whole_ - 1) % capacity).data();
   const double f = fraction_;
+  for (Eigen::Index e = 0; e < count; ++e) y[e] = (1 - f) * a[e] + f * b[e];
+}
+
+void TransportDelay::output_at(const Step& step) {
+  const Eigen::Index count = ring_.rows();
+  double* y = out(0).data();
+  const double t_k = t_start_ + static_cast<double>(step.k) * dt_;  // as the simulator computes it
+  const double q = static_cast<double>(step.k - whole_) - fraction_ + (step.t - t_k) / dt_;
+  if (q < 0) {
+    std::copy_n(initial_full_.data(), count, y);
+    return;
+  }
+  const long capacity = whole_ + 2;
+  const long first = std::min(static_cast<long>(std::floor(q)), hits_ - 1);  // (rounding at t_{k+1})
+  const double f = q - static_cast<double>(first);
+  const double* a = ring_.col(first % capacity).data();
+  if (f <= 0 || first + 1 >= hits_) {
+    std::copy_n(a, count, y);
+    return;
+  }
+  const double* b = ring_.col((first + 1) % capacity).data();
   for (Eigen::Index e = 0; e < count; ++e) y[e] = (1 - f) * a[e] + f * b[e];
 }
 

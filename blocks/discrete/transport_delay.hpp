@@ -12,6 +12,10 @@ namespace blockrun::blocks {
 // hit j, y_j = (1 - f) u_{j-n} + f u_{j-n-1}. tau_d >= T (T = dt at the base rate), so only past
 // records are read: not direct feedthrough. A d within 1e-9 (relative) of a whole number is taken
 // as that number, so that tau_d = 0.3 with dt = 0.1 is exactly three steps.
+// Without a sample_time under a continuous solver it is continuous-rate (spec 4.8): the records
+// are still made at every grid time, and at a time t of the solver's (t_k <= t <= t_{k+1}) the
+// output is the same interpolation at grid position q = k + (t - t_k)/dt - d, a line between
+// the records floor(q) and floor(q) + 1 (at most record k, made before the integration).
 class TransportDelay final : public Block {
  public:
   static BlockInfo info();
@@ -21,8 +25,11 @@ class TransportDelay final : public Block {
   void initialize() override;
   void output(const Step&) override;
   void update(const Step&) override;
+  void start(RunSetup& setup) override;
 
  private:
+  void output_at(const Step& step);  // the continuous form
+
   double delay_;
   Eigen::MatrixXd initial_;
   Eigen::MatrixXd initial_full_;  // initial, expanded to the output's size
@@ -30,6 +37,7 @@ class TransportDelay final : public Block {
   double fraction_ = 0;           // f
   Eigen::MatrixXd ring_;          // count x (n + 2): record j in column j mod (n + 2)
   long hits_ = 0;                 // the records made so far: the current hit's index j
+  double t_start_ = 0, dt_ = 0;   // the grid, for the continuous form
 };
 
 }  // namespace blockrun::blocks

@@ -13,11 +13,21 @@ void add_structure_blocks(Registry& registry) {
                 "down are evaluated here and must name a parameter the inner diagram declares); robots are looked "
                 "up outwards. A `sample_time` on the Subsystem is taken by every block inside that has none. "
                 "Flattened before sorting: blocks inside are named by path (`jac/inv`), and a loop broken by a "
-                "UnitDelay inside a subsystem is not an algebraic loop.")
+                "UnitDelay inside a subsystem is not an algebraic loop. With `enable: true` it is an enabled "
+                "subsystem: an extra input `enable` (direct feedthrough, any size) lets its blocks run, all "
+                "phases, only at the steps where some element of enable is > 0; while disabled its outputs hold "
+                "the values of its last enabled step (zeros before the first) and its states, continuous ones "
+                "included, are frozen, or with `on_enable: \"reset\"` go back to their initial values when it "
+                "is enabled again. An enabled subsystem runs as one block in the execution order.")
           .param(ParamSpec::json("diagram", nullptr, "a path to a diagram file, or an inline diagram object "
                                                      "(without 'simulation')"))
           .param(ParamSpec::json("parameters", Json::object(), "values for the inner diagram's parameters"))
+          .param(ParamSpec::boolean("enable", false, "true: an enabled subsystem, with an input port 'enable'"))
+          .param(ParamSpec::choice("on_enable", {"held", "reset"}, "held",
+                                   "an enabled subsystem's states when it is enabled again: held, or reset to "
+                                   "their initial values (needs enable: true)"))
           .input("<Inport names>", "one input per Inport block inside, in listing order")
+          .input("enable", "with enable: true, after the others: the subsystem runs while an element is > 0")
           .output("<Outport names>", "one output per Outport block inside, in listing order")
           .structure(StructureRole::Subsystem));
   registry.add(BlockInfo("Inport", "structure",

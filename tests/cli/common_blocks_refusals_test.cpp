@@ -1,4 +1,5 @@
-// The real `blockrun` binary on spec 4.8's bad inputs (issue 16's list): each is refused with exit
+// The real `blockrun` binary on spec 4.8's bad inputs (issue 16's list, and enabled subsystems'
+// enable / on_enable): each is refused with exit
 // status 2, naming the block, the parameter or port, and what was probably meant; a Fcn whose
 // result is not finite stops the run with exit 1, naming the block and the time.
 #include <gtest/gtest.h>
@@ -55,6 +56,25 @@ Json diagram(const Json& source_value, const std::string& type, const Json& para
           {"links", {{{"from", "src"}, {"to", "blk"}}, {{"from", "blk"}, {"to", "log"}}}}};
 }
 
+// c -> sub (a Subsystem with `params` besides its diagram: u -> Gain -> y) -> log, c also on
+// sub.enable when `enable_link` (or sub.y on it when `feedback`).
+Json subsystem_diagram(Json params, bool enable_link, bool feedback = false) {
+  params["diagram"] = {{"blocks",
+                        {{{"name", "u"}, {"type", "Inport"}},
+                         {{"name", "g"}, {"type", "Gain"}},
+                         {{"name", "y"}, {"type", "Outport"}}}},
+                       {"links", {{{"from", "u"}, {"to", "g"}}, {{"from", "g"}, {"to", "y"}}}}};
+  Json links = {{{"from", "c"}, {"to", enable_link && !feedback ? Json({"sub.u", "sub.enable"}) : Json("sub.u")}},
+                {{"from", "sub.y"}, {"to", feedback ? Json({"log", "sub.enable"}) : Json("log")}}};
+  return {{"blockrun", 1},
+          {"simulation", {{"dt", 0.1}, {"t_final", 1}}},
+          {"blocks",
+           {{{"name", "c"}, {"type", "Constant"}, {"params", {{"value", 1}}}},
+            {{"name", "sub"}, {"type", "Subsystem"}, {"params", params}},
+            {{"name", "log"}, {"type", "ToWorkspace"}}}},
+          {"links", links}};
+}
+
 struct Case {
   std::string name;
   Json diagram;
@@ -108,6 +128,16 @@ const std::vector<Case>& catalogue() {
        2,
        {"block 'sw' (Switch)", "parameter 'criterion'", "'u2 >= treshold' is not a choice",
         "did you mean 'u2 >= threshold'?"}},
+      {"on_enable_without_enable", subsystem_diagram({{"on_enable", "reset"}}, false), 2,
+       {"bad.json:", "block 'sub' (Subsystem)", "parameter 'on_enable'", "no \"enable\": true"}},
+      {"on_enable_unknown", subsystem_diagram({{"enable", true}, {"on_enable", "rest"}}, true), 2,
+       {"block 'sub' (Subsystem)", "parameter 'on_enable'", "'rest' is not a choice", "did you mean 'reset'?"}},
+      {"enable_not_boolean", subsystem_diagram({{"enable", 1}}, true), 2,
+       {"block 'sub' (Subsystem)", "parameter 'enable'", "expected true or false"}},
+      {"enable_not_connected", subsystem_diagram({{"enable", true}}, false), 2,
+       {"block 'sub' (Subsystem)", "port 'enable'", "input is not connected"}},
+      {"enable_from_its_own_output", subsystem_diagram({{"enable", true}}, true, true), 2,
+       {"block 'sub' (Subsystem)", "algebraic loop", "the enable port of 'sub' is fed by 'sub/y'"}},
       {"fcn_not_finite_at_run_time",
        {{"blockrun", 1},
         {"simulation", {{"dt", 0.1}, {"t_final", 1}}},

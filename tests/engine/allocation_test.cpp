@@ -156,3 +156,64 @@ TEST(Allocation, NoneInTheStepLoopWithTheDiscreteBlocksAndRandomSources) {
 
 }  // namespace
 }  // namespace blockrun::testing
+
+namespace blockrun::testing {
+namespace {
+
+// Issue 16: an enabled subsystem switched on and off every 50 ms (with on_enable "reset" its
+// blocks are initialised again at each enabling) around the stateful blocks, the continuous PID
+// and TransportDelay, an Integrator with a limit and a sink inside, with each solver.
+std::string enabled_allocation_diagram(const std::string& solver, const std::string& on_enable) {
+  return diagram(R"(
+    {"name": "pulse", "type": "PulseGenerator", "params": {"period": 0.1}},
+    {"name": "u", "type": "Sine", "params": {"frequency": 7}},
+    {"name": "sub", "type": "Subsystem", "params": {"enable": true, "on_enable": ")" + on_enable + R"(", "diagram": {
+      "blocks": [
+        {"name": "u", "type": "Inport"},
+        {"name": "ud", "type": "UnitDelay"},
+        {"name": "di", "type": "DiscreteIntegrator", "params": {"initial": 0.5, "upper": 2}},
+        {"name": "dl", "type": "Delay", "params": {"length": 3, "initial": 1}},
+        {"name": "td", "type": "TransportDelay", "params": {"delay": 0.0025, "initial": 2}},
+        {"name": "pid", "type": "PID", "params": {"P": 1, "I": 2, "D": 0.1, "upper": 1, "initial": 0.2}},
+        {"name": "x", "type": "Integrator", "params": {"initial": 0.1, "upper": 5}},
+        {"name": "rl", "type": "RateLimiter", "params": {"initial": 0.3}},
+        {"name": "relay", "type": "Relay", "params": {"on_point": 0.2, "off_point": 0.1, "initial": "on"}},
+        {"name": "dss", "type": "DiscreteStateSpace", "params": {"A": [[0.9]], "B": [1], "C": [[1]], "initial": [1]}},
+        {"name": "dtf", "type": "DiscreteTransferFunction", "params": {"numerator": [0.5], "denominator": [1, -0.5]}},
+        {"name": "dd", "type": "DiscreteDerivative"},
+        {"name": "noise", "type": "RandomNumber"},
+        {"name": "inner", "type": "ToWorkspace"},
+        {"name": "y", "type": "Outport"}
+      ],
+      "links": [{"from": "u", "to": "ud"}, {"from": "ud", "to": "di"}, {"from": "di", "to": "dl"}, {"from": "dl", "to": "td"},
+                {"from": "td", "to": "pid"}, {"from": "pid", "to": "x"}, {"from": "x", "to": "rl"}, {"from": "rl", "to": "relay"},
+                {"from": "relay", "to": "dss"}, {"from": "dss", "to": "dtf"}, {"from": "dtf", "to": "dd"}, {"from": "dd", "to": "y"},
+                {"from": "noise", "to": "inner"}]}}},
+    {"name": "log", "type": "ToWorkspace"})",
+                 R"({"from": "pulse", "to": "sub.enable"}, {"from": "u", "to": "sub.u"}, {"from": "sub", "to": "log"})",
+                 R"({"dt": 0.001, "t_final": 1, "solver": ")" + solver + "\"}");
+}
+
+TEST(Allocation, NoneInTheStepLoopWithAnEnabledSubsystemSwitchedOnAndOff) {
+  for (const char* solver : {"ode4", "ode45", "cvode"}) {
+    for (const char* mode : {"held", "reset"}) {
+      SCOPED_TRACE(std::string(solver) + ", " + mode);
+      Simulator sim(compile_text(enabled_allocation_diagram(solver, mode)));
+      EXPECT_TRUE(sim.program().find("sub/pid")->continuous_rate);
+      EXPECT_TRUE(sim.program().find("sub/td")->continuous_rate);
+      for (int run = 0; run < 2; ++run) {
+        const Counts c = run_counting(sim, {});
+        ASSERT_GE(c.at_first, 0);
+        ASSERT_GE(c.at_last, 0);
+        EXPECT_EQ(c.at_last - c.at_first, 0) << "allocations between step " << c.first_k << " and the last step";
+      }
+      EXPECT_EQ(sim.log("log").rows(), 1001);
+      const Eigen::Index inner = sim.log("sub.inner").rows();  // enabled about half the time
+      EXPECT_GT(inner, 450);
+      EXPECT_LT(inner, 550);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace blockrun::testing
