@@ -165,3 +165,24 @@ TEST(GainScheduling, TheScheduleKeepsTheStepResponsesAlike) {
   }
   EXPECT_LT(worst, 1e-9);
 }
+
+// control/enabled_sample_and_hold.json: enabled for t mod 1 < 0.5 (the steps 100 n .. 100 n + 49),
+// `track` follows u = sin(pi t) and then holds sin(pi (n + 0.49)); `window` (reset) integrates u
+// from zero over [n, n + 0.5] and holds its value at the last enabled step,
+// (cos(pi n) - cos(pi (n + 0.49)))/pi, RK4 at h = 0.01 (error ~1e-11).
+TEST(EnabledSampleAndHold, HoldsTheLastEnabledValueAndResetsTheWindowIntegral) {
+  const DiagramRun run = run_diagram("control/enabled_sample_and_hold.json");
+  ASSERT_TRUE(run.result.completed);
+  const Eigen::MatrixXd m = run.log("log");
+  ASSERT_EQ(m.rows(), 401);
+  const double pi = std::acos(-1.0);
+  for (Eigen::Index k = 0; k < m.rows(); ++k) {
+    const double t = m(k, 0);
+    const long n = k / 100;
+    const bool enabled = k % 100 < 50;
+    EXPECT_EQ(m(k, 2), enabled ? 1.0 : 0.0) << "t = " << t;
+    const double last = enabled ? t : static_cast<double>(n) + 0.49;  // the last enabled step
+    EXPECT_NEAR(m(k, 3), std::sin(pi * last), 1e-12) << "t = " << t;
+    EXPECT_NEAR(m(k, 4), (std::cos(pi * static_cast<double>(n)) - std::cos(pi * last)) / pi, 1e-9) << "t = " << t;
+  }
+}
