@@ -506,11 +506,19 @@ class DiagramDrawer {
     if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
   }
 
+  // An enabled subsystem (spec 4.8) is drawn with a node for its enable port inside its cluster.
+  static bool enabled(const BlockModel& b) {
+    return b.params.is_object() && b.params.contains("enable") && b.params["enable"].is_boolean() &&
+           b.params["enable"].get<bool>();
+  }
+  static std::string enable_node(const std::string& path) { return path + "/:enable"; }  // no block is named so
+
   // The node and record field a link end attaches to. A subsystem's port is its Inport or Outport
   // block inside the cluster.
   std::string endpoint(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
     const BlockModel* b = model.find_block(ref.block);
     const std::string path = prefix + ref.block;
+    if (b && b->subsystem && input && ref.port == "enable" && enabled(*b)) return dot_quoted(enable_node(path)) + ":w";
     if (b && b->subsystem) {
       const StructureRole want = input ? StructureRole::Inport : StructureRole::Outport;
       std::vector<const BlockModel*> candidates;
@@ -544,6 +552,9 @@ class DiagramDrawer {
              << indent << "  label=" << dot_quoted(b.name + " (Subsystem)") << "; style=\"rounded,filled\"; fillcolor=\"#f6f6f6\"; "
              << "color=\"#909090\"; fontsize=11;\n";
         diagram(*b.subsystem, path + "/", indent + "  ");
+        if (enabled(b))
+          out_ << indent << "  " << dot_quoted(enable_node(path)) << " [label=" << dot_quoted("enable\\n(Enable port)")
+               << ", fillcolor=\"#d9d9d9\", style=\"rounded,filled\"];\n";
         out_ << indent << "}\n";
         continue;
       }
