@@ -158,6 +158,29 @@ TEST(EnabledSubsystem, NestedOnesRunOnlyWhileBothAreEnabled) {
   }
 }
 
+// With a sample_time of 2 steps (dt = 1) the enable is read at the subsystem's hits only, the even
+// steps: on at the odd steps only, it never runs; on from t = 1.5, it runs at t = 2, 4, 6, its
+// counter (forward Euler, T = 2, from 10) showing 10, 12, 14 and holding them between hits.
+Eigen::VectorXd enabled_sampled(const std::string& expression) {
+  Simulator sim(compile_text(diagram(R"J(
+    {"name": "clk", "type": "Clock"},
+    {"name": "en", "type": "Fcn", "params": {"expression": ")J" + expression + R"J("}},
+    {"name": "sub", "type": "Subsystem", "sample_time": 2, "params": {"enable": true, "diagram": {"blocks": [
+       {"name": "one", "type": "Constant", "params": {"value": 1}},
+       {"name": "count", "type": "DiscreteIntegrator", "params": {"initial": 10}}, {"name": "y", "type": "Outport"}],
+       "links": [{"from": "one", "to": "count"}, {"from": "count", "to": "y"}]}}},
+    {"name": "log", "type": "ToWorkspace"})J",
+                                     R"({"from": "clk", "to": "en"}, {"from": "en", "to": "sub.enable"}, {"from": "sub", "to": "log"})",
+                                     R"({"dt": 1, "t_final": 7})")));
+  EXPECT_TRUE(sim.run().completed);
+  return sim.log("log").col(1);
+}
+
+TEST(EnabledSubsystem, WithASampleTimeItsEnableIsReadAtItsHits) {
+  EXPECT_EQ(enabled_sampled("u1 - 2*floor(u1/2) > 0.5"), vec({0, 0, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(enabled_sampled("u1 > 1.5"), vec({0, 0, 10, 10, 12, 12, 14, 14}));
+}
+
 // A vector enable: the subsystem runs when any element is > 0 (Simulink's rule); NaN is not.
 double enabled_by(const std::string& enable) {
   Simulator sim(compile_text(diagram(R"(
