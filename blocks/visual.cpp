@@ -508,8 +508,9 @@ class DiagramDrawer {
 
   // An enabled subsystem (spec 4.8) is drawn with a node for its enable port inside its cluster.
   static bool enabled(const BlockModel& b) {
-    return b.params.is_object() && b.params.contains("enable") && b.params["enable"].is_boolean() &&
-           b.params["enable"].get<bool>();
+    const Json& params = *b.params;
+    return params.is_object() && params.contains("enable") && params["enable"].is_boolean() &&
+           params["enable"].get<bool>();
   }
   static std::string enable_node(const std::string& path) { return path + "/:enable"; }  // no block is named so
 

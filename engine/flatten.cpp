@@ -198,7 +198,8 @@ class Flattener {
   // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
   // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
   static std::optional<bool> enabled_subsystem(const DiagramModel& model, const BlockModel& b, const std::string& path) {
-    if (!b.params.is_object()) return std::nullopt;
+    const Json& params = *b.params;
+    if (!params.is_object()) return std::nullopt;
     auto where = [&](const char* name) {
       Where w = model.where(b.pointer + "/params/" + name);
       w.block = path;
@@ -207,15 +208,15 @@ class Flattener {
       return w;
     };
     bool enabled = false;
-    if (b.params.contains("enable")) {
-      const Json& v = b.params["enable"];
+    if (params.contains("enable")) {
+      const Json& v = params["enable"];
       if (!v.is_boolean())
         throw Error("expected true or false; found " + v.dump(), where("enable"),
                     "\"enable\": true gives the subsystem an input port 'enable'");
       enabled = v.get<bool>();
     }
-    if (!b.params.contains("on_enable")) return enabled ? std::optional<bool>(false) : std::nullopt;
-    const Json& v = b.params["on_enable"];
+    if (!params.contains("on_enable")) return enabled ? std::optional<bool>(false) : std::nullopt;
+    const Json& v = params["on_enable"];
     if (!enabled)
       throw Error("'on_enable' says what an enabled subsystem's states do when it is enabled again, and this "
                   "subsystem has no \"enable\": true",
