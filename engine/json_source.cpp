@@ -219,13 +219,16 @@ class PositionedBuilder {
     Json* value = nullptr;
     std::uint32_t node = 0;
     std::vector<std::uint32_t> children;   // its children's nodes so far
+    // An object's members so far, moved into it when it closes: the ordered object's own vector
+    // holds pairs with a const key, which it copies (subtrees and all) each time it grows.
+    std::vector<std::pair<std::string, Json>> members;
     std::unordered_set<std::string> keys;  // an object's keys, once it has more than kIndexedObject
   };
 
   // A set per big object: the ordered object's own lookup is linear, so checking through it
   // would make an object of n keys cost n^2; a small one is searched in place.
   bool is_duplicate(Frame& top, const std::string& k) {
-    const auto& members = top.value->get_ref<const Json::object_t&>();
+    const auto& members = top.members;
     if (members.size() < JsonDocument::kIndexedObject) {
       for (const auto& member : members)
         if (member.first == k) return true;
@@ -258,11 +261,9 @@ class PositionedBuilder {
       top.children.push_back(node);
       return {&top.value->back(), node};
     }
-    // Appended without the ordered object's linear search: the key is new (key() checked).
-    auto& members = static_cast<Json::object_t::Container&>(top.value->get_ref<Json::object_t&>());
-    members.emplace_back(std::move(key_), std::move(v));
+    top.members.emplace_back(std::move(key_), std::move(v));  // the key is new (key() checked)
     top.children.push_back(member_);
-    return {&members.back().second, member_};
+    return {&top.members.back().second, member_};
   }
   bool add(Json v) {
     place(std::move(v));
@@ -284,6 +285,7 @@ class PositionedBuilder {
     frame.value = value;
     frame.node = node;
     frame.children.clear();
+    frame.members.clear();
     frame.keys.clear();
     return true;
   }
@@ -297,7 +299,11 @@ class PositionedBuilder {
     node.count = static_cast<std::uint32_t>(frame.children.size());
     doc_.children.insert(doc_.children.end(), frame.children.begin(), frame.children.end());
     if (!node.is_array) {
-      const auto& members = static_cast<const Json::object_t::Container&>(frame.value->get_ref<const Json::object_t&>());
+      // Moved in once, at their final size: appended without the ordered object's linear search.
+      auto& members = static_cast<Json::object_t::Container&>(frame.value->get_ref<Json::object_t&>());
+      members.reserve(frame.members.size());
+      for (auto& [key, value] : frame.members) members.emplace_back(std::move(key), std::move(value));
+      frame.members.clear();
       const bool indexed = node.count > JsonDocument::kIndexedObject;
       for (std::size_t i = 0; i < members.size(); ++i) {
         doc_.nodes[frame.children[i]].key = members[i].first;
