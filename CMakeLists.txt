@@ -91,6 +91,11 @@ target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # kinematics.cpp alone takes a minute to compile: in a batch it would be the build's long pole.
 set_target_properties(blockrun_robot PROPERTIES UNITY_BUILD OFF)
+# The pictures of a run and of a diagram (pictures/): plots (gnuplot), the arm's animation (drawn
+# here: FreeType for its text, Debian's libfreetype-dev), the diagram drawing (Graphviz) and the
+# report page. Knows the engine's types, no block.
+find_package(Freetype REQUIRED)
+blockrun_library(blockrun_pictures DIRS pictures LINK blockrun_engine Freetype::Freetype)
 # The block library, a folder per family.
 file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
 list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")
@@ -99,7 +104,7 @@ target_include_directories(blockrun_blocks PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
 target_compile_options(blockrun_blocks PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot)
+target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot blockrun_pictures)
 target_precompile_headers(blockrun_blocks PRIVATE ${BLOCKRUN_PCH})
 set_target_properties(blockrun_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The report page's scripts, styles and vendored libraries (tools/report/), embedded as string
@@ -113,7 +118,7 @@ add_custom_command(OUTPUT ${REPORT_ASSETS_CPP}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
   DEPENDS ${REPORT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding the report page's files" VERBATIM)
-target_sources(blockrun_blocks PRIVATE ${REPORT_ASSETS_CPP})
+target_sources(blockrun_pictures PRIVATE ${REPORT_ASSETS_CPP})
 set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
   COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 

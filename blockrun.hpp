@@ -10,8 +10,6 @@
 #pragma once
 
 #include "blocks/library.hpp"
-#include "blocks/report/report.hpp"
-#include "blocks/visual.hpp"
 #include "engine/block.hpp"
 #include "engine/describe.hpp"
 #include "engine/error.hpp"
@@ -21,3 +19,8 @@
 #include "engine/program.hpp"
 #include "engine/registry.hpp"
 #include "engine/simulator.hpp"
+#include "pictures/diagram_drawing.hpp"
+#include "pictures/plot.hpp"
+#include "pictures/programs.hpp"
+#include "pictures/report.hpp"
+#include "pictures/thinning.hpp"

@@ -2,11 +2,11 @@
 # as the source tree) and a package config, so another project can find_package(blockrun).
 include(CMakePackageConfigHelpers)
 
-install(TARGETS blockrun_engine blockrun_robot blockrun_blocks EXPORT blockrunTargets
+install(TARGETS blockrun_engine blockrun_robot blockrun_pictures blockrun_blocks EXPORT blockrunTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS blockrun RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(dir engine blocks)
+foreach(dir engine pictures blocks)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/blockrun/${dir}
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()

@@ -14,7 +14,8 @@ libmatio-dev
 liborocos-kdl-dev
 liburdfdom-dev libtinyxml2-dev
 gnuplot-nox graphviz
-imagemagick fonts-dejavu-core
+libfreetype-dev fonts-dejavu-core
+imagemagick
 python3 python3-jsonschema python3-scipy
 clang libclang-rt-14-dev
 chromium
@@ -24,9 +25,10 @@ chromium
 # variable-step ODE solvers (ode45, cvode). libmatio-dev: MAT-files (levels 5, 7, 7.3 through
 # HDF5). liborocos-kdl-dev: the independent kinematics and dynamics reference in tests.
 # liburdfdom-dev, libtinyxml2-dev: URDF robots (the parser ROS uses; tinyxml2 for the lines).
-# gnuplot-nox, graphviz: Scope pictures and --draw. imagemagick, fonts-dejavu-core: the picture
-# tests. python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write
-# MAT-files with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
+# gnuplot-nox, graphviz: Scope pictures and --draw. libfreetype-dev, fonts-dejavu-core: the text
+# of the arm's animation, which blockrun draws itself. imagemagick: the picture tests.
+# python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write MAT-files
+# with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
 # chromium: the report page's test, in a real browser, headless.
 missing=""
 for p in $packages; do

@@ -8,8 +8,10 @@
 
 #include "blocks/robotics/model/robot.hpp"
 #include "engine/error.hpp"
-#include "blocks/report/report.hpp"
-#include "blocks/visual.hpp"
+#include "pictures/animation.hpp"
+#include "pictures/programs.hpp"
+#include "pictures/raster.hpp"
+#include "pictures/report.hpp"
 
 namespace fs = std::filesystem;
 
@@ -27,7 +29,7 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 // The desired path: the named columns (x, y, z) of a CSV file with a header row.
-std::vector<double> read_desired(const Params& params, const std::string& file,
+std::vector<Eigen::Vector3d> read_desired(const Params& params, const std::string& file,
                                  const std::vector<std::string>& columns) {
   if (columns.size() != 3)
     throw params.error("desired_columns", "names " + std::to_string(columns.size()) + " columns, expected 3 (x, y, z)");
@@ -43,12 +45,13 @@ std::vector<double> read_desired(const Params& params, const std::string& file,
       throw params.error("desired_columns", "'" + file + "' has no column '" + c + "'", did_you_mean(c, header));
     index.push_back(static_cast<std::size_t>(it - header.begin()));
   }
-  std::vector<double> out;
+  std::vector<Eigen::Vector3d> out;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
     if (trim(line).empty()) continue;
     const auto cells = split(line);
+    Eigen::Vector3d p;
     for (std::size_t k = 0; k < 3; ++k) {
       double v = 0;
       std::size_t used = 0;
@@ -67,8 +70,9 @@ std::vector<double> read_desired(const Params& params, const std::string& file,
         w.column = static_cast<int>(index[k]) + 1;
         throw Error("column '" + columns[k] + "' is not a finite number", w);
       }
-      out.push_back(v);
+      p[static_cast<Eigen::Index>(k)] = v;
     }
+    out.push_back(p);
   }
   return out;
 }
@@ -84,10 +88,11 @@ long ArmAnimation::frame_count(double duration, double fps, long max_frames) {
 
 BlockInfo ArmAnimation::info() {
   BlockInfo info("ArmAnimation", "sinks",
-                 "The arm of `robot` moving through the joint values q, drawn in 3-D by gnuplot (package "
-                 "gnuplot-nox) when the run ends, also after a failed run: DIR/<name>.<format>. Formats offered by "
+                 "The arm of `robot` moving through the joint values q, drawn in 3-D by blockrun itself (text in "
+                 "DejaVu Sans, package fonts-dejavu-core) when the run ends, also after a failed run: "
+                 "DIR/<name>.<format>. Formats offered by "
                  "this build: gif (default), mp4 (needs ffmpeg, package ffmpeg) and html (a self-contained page, the arm "
-                 "in 3-D with three.js: play, pause, time slider, speed, orbit, zoom; needs no gnuplot). Drawn: the "
+                 "in 3-D with three.js: play, pause, time slider, speed, orbit, zoom). Drawn: the "
                  "base column, the links through the DH frame origins (base, frame 1..n, tool), the joints "
                  "(circles revolute, squares prismatic), the floor z = 0 as a grid, the end effector's path so far "
                  "(`trace`) and the desired path (`desired`); fixed axes with equal scales over the whole run. One "
@@ -107,7 +112,7 @@ BlockInfo ArmAnimation::info() {
                                 "the desired file's columns for x, y, z"))
       .param(ParamSpec::vector("size", Json::array({640, 540}), "the picture's width and height in pixels"))
       .param(ParamSpec::vector("view", Json::array({60, 30}),
-                               "gnuplot's view: rotation about the screen x axis, then about the z axis, degrees"))
+                               "the view (as gnuplot's `set view`): rotation about the screen x axis, then about the z axis, degrees"))
       .input("q", "the joint values, n x 1 for a robot of n joints");
   return info;
 }
@@ -156,8 +161,8 @@ void ArmAnimation::start(RunSetup& setup) {
   recorded_ = 0;
   frames_ = 0;
   if (!out_dir_) return;
-  if (format_ != "html") gnuplot_ = visual::require_program("gnuplot", "gnuplot-nox", "the ArmAnimation '" + setup.log_name + "'");
-  if (format_ == "mp4") ffmpeg_ = visual::require_program("ffmpeg", "ffmpeg", "the ArmAnimation '" + setup.log_name + "' as mp4");
+  if (format_ != "html") pictures::require_sans_font("the ArmAnimation '" + setup.log_name + "'");
+  if (format_ == "mp4") ffmpeg_ = pictures::require_program("ffmpeg", "ffmpeg", "the ArmAnimation '" + setup.log_name + "' as mp4");
   const double duration = static_cast<double>(setup.steps) * setup.dt;
   frames_ = frame_count(duration, fps_, max_frames_);
   t_start_ = setup.t_start;
@@ -182,237 +187,65 @@ void ArmAnimation::record(const Step& step) {
 
 void ArmAnimation::finish(const RunEnd& end) {
   if (!out_dir_ || recorded_ == 0) return;
-  render(*out_dir_, end.files_written);
+  const fs::path file = *out_dir_ / (log_name_ + "." + format_);
+  if (end.files_written) end.files_written->push_back(file);
+  fs::create_directories(*out_dir_);
+  pictures::AnimationStyle style;
+  style.width = width_;
+  style.height = height_;
+  style.view_rot_x = view_rot_x_;
+  style.view_rot_z = view_rot_z_;
+  const pictures::ArmMotion motion = arm_motion();
+  if (format_ == "html") report::write_arm_viewer(motion, file);
+  else if (format_ == "mp4") pictures::write_mp4(motion, style, ffmpeg_, file);
+  else pictures::write_gif(motion, style, file);
 }
 
-void ArmAnimation::pose(robot::Kinematics& kin, const Eigen::VectorXd& q, std::vector<Eigen::Vector3d>& path,
-                        std::vector<std::pair<Eigen::Vector3d, int>>& joints) const {
+// The arm: base frame, then each joint's elbow (where the DH transform turns a corner) and frame
+// origin, then the tool.
+pictures::ArmPose ArmAnimation::pose(robot::Kinematics& kin, double t, const Eigen::VectorXd& q) const {
   const int n = robot_.dof();
   const bool modified = robot_.convention != robot::Convention::Standard;  // axis joints too: on frame i
   kin.update(q);
-  // The arm: base frame, then each joint's elbow (where the DH transform turns a corner) and
-  // frame origin, then the tool.
-  path.assign(1, kin.frame(0).translation());
-  joints.clear();
+  pictures::ArmPose pose;
+  pose.t = t;
+  pose.q.assign(q.data(), q.data() + n);
+  pose.links.push_back(kin.frame(0).translation());
   for (int i = 1; i <= n; ++i) {
     const auto& prev = kin.frame(i - 1);
     const robot::Joint& joint = robot_.joints[i - 1];
-    const int marker = joint.type == robot::JointType::Prismatic ? 5 : 7;
+    const bool elbow = std::abs(robot::joint_d(joint, q[i - 1])) > 1e-12 && std::abs(joint.a) > 1e-12;
     if (!modified) {
-      joints.emplace_back(prev.translation(), marker);
-      const double d = robot::joint_d(joint, q[i - 1]);
-      if (std::abs(d) > 1e-12 && std::abs(joint.a) > 1e-12)
-        path.push_back(prev.translation() + d * prev.linear().col(2));
+      pose.joints.push_back(prev.translation());
+      if (elbow) pose.links.push_back(prev.translation() + robot::joint_d(joint, q[i - 1]) * prev.linear().col(2));
     } else {
-      if (std::abs(joint.a) > 1e-12 && std::abs(robot::joint_d(joint, q[i - 1])) > 1e-12)
-        path.push_back(prev.translation() + joint.a * prev.linear().col(0));
-      joints.emplace_back(kin.frame(i).translation(), marker);
+      if (elbow) pose.links.push_back(prev.translation() + joint.a * prev.linear().col(0));
+      pose.joints.push_back(kin.frame(i).translation());
     }
-    path.push_back(kin.frame(i).translation());
+    pose.links.push_back(kin.frame(i).translation());
   }
-  path.push_back(kin.frame(n + 1).translation());
+  pose.end_effector = kin.frame(n + 1).translation();
+  pose.links.push_back(pose.end_effector);
+  return pose;
 }
 
-Json ArmAnimation::viewer_data() const {
-  if (recorded_ == 0) return nullptr;
+pictures::ArmMotion ArmAnimation::arm_motion() const {
+  pictures::ArmMotion motion;
+  motion.name = log_name_;
+  motion.block = name_;
+  motion.robot = robot_.name;
+  motion.fps = fps_;
+  motion.trace = trace_;
+  for (const auto& joint : robot_.joints) motion.prismatic.push_back(joint.type == robot::JointType::Prismatic);
+  const Eigen::Vector3d b = robot_.base.translation();
+  motion.base = b;
+  motion.base_foot = Eigen::Vector3d(b.x(), b.y(), 0.0);
+  motion.desired = desired_;
   const int n = robot_.dof();
   robot::Kinematics kin(robot_);
-  // Positions to 0.01 mm, joint values to 6 digits: the page stays small, the picture exact.
-  auto mm = [](double v) { return std::round(v * 1e5) / 1e5; };
-  auto put = [&](Json& list, const Eigen::Vector3d& p) {
-    for (int k = 0; k < 3; ++k) list.push_back(mm(p[k]));
-  };
-  Json t = Json::array(), q = Json::array(), links = Json::array(), joints = Json::array(), ee = Json::array();
-  std::vector<Eigen::Vector3d> path;
-  std::vector<std::pair<Eigen::Vector3d, int>> marks;
-  Eigen::VectorXd qj(n);
-  for (long j = 0; j < recorded_; ++j) {
-    for (int i = 0; i < n; ++i) qj[i] = q_[j * n + i];
-    pose(kin, qj, path, marks);
-    t.push_back(std::round(t_[j] * 1e6) / 1e6);
-    Json qrow = Json::array();
-    for (int i = 0; i < n; ++i) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.6g", qj[i]);
-      qrow.push_back(std::strtod(buf, nullptr));
-    }
-    q.push_back(std::move(qrow));
-    Json l = Json::array(), m = Json::array();
-    for (const auto& p : path) put(l, p);
-    for (const auto& [p, marker] : marks) put(m, p);
-    links.push_back(std::move(l));
-    joints.push_back(std::move(m));
-    put(ee, kin.frame(n + 1).translation());
-  }
-  Json types = Json::array();
-  for (const auto& joint : robot_.joints) types.push_back(joint.type == robot::JointType::Prismatic ? "prismatic" : "revolute");
-  Json base = Json::array();
-  const Eigen::Vector3d b = robot_.base.translation();
-  put(base, Eigen::Vector3d(b.x(), b.y(), 0.0));
-  put(base, b);
-  Json desired = Json::array();
-  const std::size_t rows = desired_.size() / 3;
-  const std::size_t stride = std::max<std::size_t>(1, (rows + 1999) / 2000);
-  for (std::size_t k = 0; k < rows; k += stride) put(desired, Eigen::Vector3d(desired_[3 * k], desired_[3 * k + 1], desired_[3 * k + 2]));
-  if (rows > 0 && (rows - 1) % stride != 0)
-    put(desired, Eigen::Vector3d(desired_[3 * rows - 3], desired_[3 * rows - 2], desired_[3 * rows - 1]));
-  return Json{{"name", log_name_},     {"robot", robot_.name}, {"fps", fps_},       {"trace", trace_},
-              {"joint_types", types},  {"t", t},               {"q", q},            {"links", links},
-              {"joints", joints},      {"ee", ee},             {"base", base},      {"desired", desired}};
-}
-
-void ArmAnimation::render(const fs::path& out_dir, std::vector<fs::path>* written) const {
-  const int n = robot_.dof();
-  if (format_ == "html") {
-    const fs::path file = out_dir / (log_name_ + ".html");
-    report::write_arm_viewer(viewer_data(), file);
-    if (written) written->push_back(file);
-    return;
-  }
-  robot::Kinematics kin(robot_);
-  visual::TempDir tmp;
-  fs::create_directories(out_dir);
-
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  auto grow = [&](const Eigen::Vector3d& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  };
-
-  std::ofstream arm(tmp.path() / "arm.dat"), ee(tmp.path() / "ee.dat"), base(tmp.path() / "base.dat");
-  arm.precision(9);
-  ee.precision(9);
-  auto put = [](std::ofstream& f, const Eigen::Vector3d& p) { f << p.x() << ' ' << p.y() << ' ' << p.z(); };
-  bool has_revolute = false, has_prismatic = false;
-  for (const auto& joint : robot_.joints) (joint.type == robot::JointType::Prismatic ? has_prismatic : has_revolute) = true;
-  const int blocks_per_frame = 1 + has_revolute + has_prismatic;
-  Eigen::VectorXd q(n);
-  for (long j = 0; j < recorded_; ++j) {
-    for (int i = 0; i < n; ++i) q[i] = q_[j * n + i];
-    std::vector<Eigen::Vector3d> path;
-    std::vector<std::pair<Eigen::Vector3d, int>> joints;
-    pose(kin, q, path, joints);
-    for (const auto& p : path) {
-      put(arm, p);
-      arm << '\n';
-      grow(p);
-    }
-    arm << "\n\n";
-    // Then a block of revolute joints and one of prismatic joints, each only if the robot has any
-    // (gnuplot reads several blank lines as one separator, so an empty block would shift indices).
-    for (const int kind : {7, 5}) {
-      if (!(kind == 7 ? has_revolute : has_prismatic)) continue;
-      for (const auto& [p, marker] : joints)
-        if (marker == kind) {
-          put(arm, p);
-          arm << '\n';
-        }
-      arm << "\n\n";
-    }
-    put(ee, kin.frame(n + 1).translation());
-    ee << '\n';
-  }
-  // The base column: from the floor under the base frame up to it.
-  const Eigen::Vector3d b = robot_.base.translation();
-  const Eigen::Vector3d foot(b.x(), b.y(), 0.0);
-  put(base, foot);
-  base << '\n';
-  put(base, b);
-  base << '\n';
-  grow(foot);
-  grow(b);
-  arm.close();
-  ee.close();
-  base.close();
-  {
-    std::ofstream desired(tmp.path() / "desired.dat");
-    desired.precision(9);
-    // Redrawn in every frame: at most ~600 points (the last one kept), the path's shape stays.
-    const std::size_t rows = desired_.size() / 3;
-    const std::size_t stride = std::max<std::size_t>(1, (rows + 599) / 600);
-    std::vector<std::size_t> keep;
-    for (std::size_t k = 0; k < rows; k += stride) keep.push_back(k);
-    if (rows > 0 && keep.back() != rows - 1) keep.push_back(rows - 1);
-    for (const std::size_t k : keep) {
-      const std::size_t r = 3 * k;
-      const Eigen::Vector3d p(desired_[r], desired_[r + 1], desired_[r + 2]);
-      put(desired, p);
-      desired << '\n';
-      grow(p);
-    }
-  }
-  // Fixed, equal ranges around everything drawn, the floor included.
-  const Eigen::Vector3d centre = (lo + hi) / 2;
-  const double half = std::max(0.25, 0.55 * (hi - lo).maxCoeff());
-  Eigen::Vector3d rlo = centre.array() - half, rhi = centre.array() + half;
-  const double zlo = std::min(0.0, lo.z()) - 0.05 * half;  // the floor sits at the bottom, or inside
-  rhi.z() = std::max(hi.z() + 0.05 * half, zlo + 0.5 * half);  // flat for a planar arm
-  rlo.z() = zlo;
-  {
-    std::ofstream floor(tmp.path() / "floor.dat");
-    const int lines = 8;
-    for (int i = 0; i <= lines; ++i) {
-      const double x = rlo.x() + (rhi.x() - rlo.x()) * i / lines;
-      floor << x << ' ' << rlo.y() << " 0\n" << x << ' ' << rhi.y() << " 0\n\n\n";
-      const double y = rlo.y() + (rhi.y() - rlo.y()) * i / lines;
-      floor << rlo.x() << ' ' << y << " 0\n" << rhi.x() << ' ' << y << " 0\n\n\n";
-    }
-  }
-
-  const fs::path target = fs::absolute(out_dir / (log_name_ + "." + format_));
-  std::ofstream script(tmp.path() / "anim.gp");
-  script << "# drawn by blockrun for " << log_name_ << "\n";
-  if (format_ == "gif") {
-    const int delay = std::max(1, static_cast<int>(std::lround(100.0 / fps_)));
-    script << "set terminal gif animate delay " << delay << " loop 0 size " << width_ << "," << height_
-           << " font 'DejaVuSans,10' noenhanced\n";
-    script << "set output " << visual::gnuplot_string(target.string()) << "\n";
-  } else {
-    script << "set terminal pngcairo size " << width_ << "," << height_ << " font 'DejaVu Sans,10' noenhanced\n";
-  }
-  script << "set view " << view_rot_x_ << "," << view_rot_z_ << "\nset view equal xyz\n"
-         << "set xrange [" << rlo.x() << ":" << rhi.x() << "]\nset yrange [" << rlo.y() << ":" << rhi.y() << "]\n"
-         << "set zrange [" << rlo.z() << ":" << rhi.z() << "]\nset xyplane at " << rlo.z() << "\n"
-         << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
-         << "set xtics 0.5 offset 0,-0.5\nset ytics 0.5\nset ztics 0.5\nset tics font ',9'\n"
-         << "set key at screen 0.01, 0.99 left top Left reverse samplen 2 spacing 0.9 font ',8'\nset border 4095 lc rgb '#b0b0b0'\n";
-  const std::string robot_name = robot_.name.empty() ? "arm" : robot_.name;
-  for (long j = 0; j < recorded_; ++j) {
-    if (format_ != "gif") {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame%05ld.png", j);
-      script << "set output '" << name << "'\n";
-    }
-    char title[160];
-    std::snprintf(title, sizeof title, "%s (%s)   t = %.2f s", name_.c_str(), robot_name.c_str(), t_[j]);
-    script << "set title " << visual::gnuplot_string(title) << "\n";
-    script << "splot 'floor.dat' with lines lc rgb '#d0d0d0' lw 1 notitle"
-           << ", 'base.dat' with lines lc rgb '#707070' lw 10 title 'base'";
-    if (!desired_.empty()) script << ", 'desired.dat' with lines dt 2 lw 2 lc rgb '#2ca02c' title 'desired path'";
-    if (trace_ && j > 0)
-      script << ", 'ee.dat' every ::0::" << j << " with lines lw 2 lc rgb '#d62728' title 'end-effector path'";
-    long index = blocks_per_frame * j;
-    script << ", 'arm.dat' index " << index++ << " with lines lw 5 lc rgb '#1f4e9a' title 'links'";
-    if (has_revolute)
-      script << ", 'arm.dat' index " << index++ << " with points pt 7 ps 1.6 lc rgb '#000000' title 'revolute joints'";
-    if (has_prismatic)
-      script << ", 'arm.dat' index " << index++ << " with points pt 5 ps 1.6 lc rgb '#000000' title 'prismatic joints'";
-    script << ", 'ee.dat' every ::" << j << "::" << j << " with points pt 6 ps 2 lc rgb '#d62728' notitle\n";
-  }
-  script << "unset output\n";
-  script.close();
-  const std::string what = "the ArmAnimation '" + log_name_ + "'";
-  visual::run_program(gnuplot_, {"anim.gp"}, tmp.path(), what);
-  if (format_ == "mp4") {
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g", fps_);
-    visual::run_program(ffmpeg_,
-                        {"-y", "-loglevel", "error", "-framerate", rate, "-i", "frame%05d.png", "-vf",
-                         "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p", target.string()},
-                        tmp.path(), what);
-  }
-  if (written) written->push_back(out_dir / (log_name_ + "." + format_));
+  for (long j = 0; j < recorded_; ++j)
+    motion.poses.push_back(pose(kin, t_[j], Eigen::Map<const Eigen::VectorXd>(q_.data() + j * n, n)));
+  return motion;
 }
 
 }  // namespace blockrun::blocks

@@ -7,12 +7,15 @@
 #include "blocks/robotics/model/kinematics.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
+#include "pictures/animation.hpp"
 
 namespace blockrun::blocks {
 
 // ArmAnimation (q ->), spec 4.4: the arm of `robot` moving through the logged joint values, drawn
-// in 3-D by gnuplot when the run ends (also after a failed run, for what was recorded):
-// DIR/<name>.gif (or .mp4 through ffmpeg; or .html, the 3-D viewer of blocks/report, no gnuplot).
+// in 3-D when the run ends (also after a failed run, for what was recorded): DIR/<name>.gif
+// (pictures/animation draws it), or .mp4 through ffmpeg, or .html (the 3-D viewer of
+// pictures/report). The block records the joint values and turns them into points in space
+// (arm_motion); the picture makers draw those.
 //   Drawn: the base column from the floor up to the base frame, the links as segments through the
 //   DH frame origins (base, frame 1..n, tool; a link with both d and a goes through its elbow
 //   p_{i-1} + d_i z_{i-1}), the joints marked (circles revolute, squares prismatic), the floor
@@ -25,7 +28,7 @@ namespace blockrun::blocks {
 //   than real time). q is kept only at frame times, in a buffer sized before the run: memory and
 //   file size follow the frame count, not the step count. GIF frame delays are whole hundredths
 //   of a second, so 30 fps plays at 100/3 fps.
-class ArmAnimation : public Block {
+class ArmAnimation : public Block, public pictures::ArmMotionSource {
  public:
   static BlockInfo info();
   explicit ArmAnimation(const Params& params);
@@ -39,15 +42,13 @@ class ArmAnimation : public Block {
   static std::vector<std::string> formats();
   // Frames of a run of `duration` seconds at `fps`, capped at `max_frames`.
   static long frame_count(double duration, double fps, long max_frames);
-  // The recorded frames for the 3-D viewer (blocks/report): per frame t, q, the links' polyline
-  // and the joints' positions (flat x, y, z lists, the points render() draws), the end effector;
-  // the base column and the desired path. null before a run with an out dir has recorded.
-  Json viewer_data() const;
+  // The recorded frames in space: per frame t, q, the links' polyline through the DH frame
+  // origins, the joints' positions, the end effector; the base column and the desired path. No
+  // poses before a run with an out dir has recorded.
+  pictures::ArmMotion arm_motion() const override;
 
  private:
-  void pose(robot::Kinematics& kin, const Eigen::VectorXd& q, std::vector<Eigen::Vector3d>& path,
-            std::vector<std::pair<Eigen::Vector3d, int>>& joints) const;
-  void render(const std::filesystem::path& out_dir, std::vector<std::filesystem::path>* written) const;
+  pictures::ArmPose pose(robot::Kinematics& kin, double t, const Eigen::VectorXd& q) const;
 
   robot::Robot robot_;
   double fps_;
@@ -56,13 +57,13 @@ class ArmAnimation : public Block {
   long max_frames_;
   int width_ = 640, height_ = 540;
   double view_rot_x_ = 60, view_rot_z_ = 30;
-  std::vector<double> desired_;  // x, y, z per row
+  std::vector<Eigen::Vector3d> desired_;
   std::string name_;
 
   // Per run
   std::string log_name_;
   std::optional<std::filesystem::path> out_dir_;
-  std::filesystem::path gnuplot_, ffmpeg_;
+  std::filesystem::path ffmpeg_;
   long frames_ = 0;      // frames planned
   long recorded_ = 0;    // frames recorded so far
   double t_start_ = 0, frame_period_ = 0, tolerance_ = 0;

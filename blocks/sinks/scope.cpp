@@ -26,41 +26,41 @@ Scope::Scope(const Params& params)
   title_ = params.has("title") ? params.string("title") : params.block().substr(params.block().rfind('/') + 1);
   layout_json_ = params.json("layout");
   try {
-    layout_ = visual::layout_from_json(layout_json_, 0);
+    layout_ = pictures::layout_from_json(layout_json_, 0);
   } catch (const Error& e) {
     throw params.error("layout", e.message(), e.hint());
   }
 }
 
-Scope::~Scope() { visual::forget_drawn(log()); }
+Scope::~Scope() { pictures::forget_drawn(log()); }
 
 void Scope::infer_sizes(SizeContext& sizes) {
   ToWorkspace::infer_sizes(sizes);
   try {
-    layout_ = visual::layout_from_json(layout_json_, static_cast<int>(labels().size()));
+    layout_ = pictures::layout_from_json(layout_json_, static_cast<int>(labels().size()));
   } catch (const Error& e) {
     throw params_.error("layout", e.message(), e.hint());
   }
 }
 
 void Scope::start(RunSetup& setup) {
-  visual::forget_drawn(log());
+  pictures::forget_drawn(log());
   log_name_ = setup.log_name;
   out_dir_ = setup.out_dir;
-  if (out_dir_) visual::require_program("gnuplot", "gnuplot-nox", "the Scope '" + setup.log_name + "'");
+  if (out_dir_) pictures::require_program("gnuplot", "gnuplot-nox", "the Scope '" + setup.log_name + "'");
   ToWorkspace::start(setup);
 }
 
 void Scope::finish(const RunEnd& end) {
   ToWorkspace::finish(end);
   if (!out_dir_ || !log()) return;
-  visual::PlotStyle style;
+  pictures::PlotStyle style;
   style.title = title_;
   style.labels = labels();
   style.layout = layout_;
   style.log_scale = log_scale_;
-  const auto files = visual::draw_plot(log()->matrix(), style, *out_dir_, log_name_);
-  visual::note_drawn(log());
+  const auto files = pictures::draw_plot(log()->matrix(), style, *out_dir_, log_name_);
+  pictures::note_drawn(log());
   if (end.files_written) end.files_written->insert(end.files_written->end(), files.begin(), files.end());
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 
 #include "blocks/sinks/to_workspace.hpp"
-#include "blocks/visual.hpp"
+#include "pictures/plot.hpp"
+#include "pictures/programs.hpp"
 
 namespace blockrun::blocks {
 
@@ -34,7 +35,7 @@ class Scope : public ToWorkspace {
   std::optional<std::filesystem::path> out_dir_;
   std::string title_;
   nlohmann::ordered_json layout_json_;
-  visual::Layout layout_;
+  pictures::Layout layout_;
   bool log_scale_ = false;
   Where layout_where_;
   Params params_;

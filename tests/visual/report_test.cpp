@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "blockrun.hpp"
-#include "blocks/report/report.hpp"
+#include "pictures/report.hpp"
 
 namespace fs = std::filesystem;
 using namespace blockrun;

@@ -1,5 +1,6 @@
-// Pictures (issue 5): each one is made and is not blank. Decoded with ImageMagick's identify:
-// "%w %h %k" gives width, height and the number of colours, one line per GIF frame.
+// Pictures (issue 5): each one is made and is not blank. Decoded with ImageMagick: "%w %h %k"
+// gives width, height and the number of colours, one line per GIF frame as it shows on screen
+// (coalesced: a frame stores only what changed).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -24,7 +25,7 @@ struct Picture {
 };
 
 std::vector<Picture> identify(const fs::path& file) {
-  const std::string command = "identify -format '%w %h %k\\n' '" + file.string() + "' 2>/dev/null";
+  const std::string command = "convert '" + file.string() + "' -coalesce -format '%w %h %k\\n' info: 2>/dev/null";
   std::vector<Picture> frames;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return frames;
@@ -55,7 +56,7 @@ const char* const kScara = R"({
 class Visual : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!have("gnuplot") || !have("dot") || !have("identify")) GTEST_SKIP() << "gnuplot, dot or identify missing";
+    if (!have("gnuplot") || !have("dot") || !have("convert")) GTEST_SKIP() << "gnuplot, dot or ImageMagick missing";
     dir_ = fs::temp_directory_path() / ("blockrun-visual-" + std::to_string(::getpid()) + "-" +
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
@@ -182,14 +183,14 @@ TEST_F(Visual, ThinningKeepsSpikesAndFewPoints) {
   Eigen::VectorXd y = Eigen::VectorXd::Zero(1000000);
   y[123457] = 5;
   y[777777] = -3;
-  const auto keep = visual::thin_indices(y, 4000);
+  const auto keep = pictures::thin_indices(y, 4000);
   EXPECT_LE(keep.size(), 4002u);
   EXPECT_NE(std::find(keep.begin(), keep.end(), 123457), keep.end());
   EXPECT_NE(std::find(keep.begin(), keep.end(), 777777), keep.end());
   EXPECT_EQ(keep.front(), 0);
   EXPECT_EQ(keep.back(), 999999);
   EXPECT_TRUE(std::is_sorted(keep.begin(), keep.end()));
-  EXPECT_EQ(visual::thin_indices(y.head(100), 4000).size(), 100u);
+  EXPECT_EQ(pictures::thin_indices(y.head(100), 4000).size(), 100u);
 }
 
 const char* const kArmQ =
@@ -345,7 +346,7 @@ TEST_F(NoPath, DrawAndPlotNameTheirPrograms) {
 
 TEST_F(NoPath, AnMp4NeedsFfmpeg) {
   ::setenv("PATH", saved_.c_str(), 1);
-  const auto gnuplot = visual::require_program("gnuplot", "gnuplot-nox", "a test");
+  const auto gnuplot = pictures::require_program("gnuplot", "gnuplot-nox", "a test");
   // Only gnuplot on PATH: the folder of a link to it.
   const fs::path bin = dir_ / "bin";
   fs::create_directories(bin);

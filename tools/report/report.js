@@ -1,4 +1,4 @@
-// blockrun's report page (blocks/report): reads the run's data from #blockrun-data and builds the
+// blockrun's report page (pictures/report): reads the run's data from #blockrun-data and builds the
 // diagram with clickable blocks, the logs as uPlot charts and the arms in 3-D with three.js, all
 // sharing one time cursor. Plain ES2017 in one classic script: the page works from file://.
 (function () {

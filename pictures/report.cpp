@@ -1,4 +1,4 @@
-#include "blocks/report/report.hpp"
+#include "pictures/report.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,10 +7,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "blocks/sinks/arm_animation.hpp"
-#include "blocks/visual.hpp"
 #include "engine/error.hpp"
 #include "engine/program.hpp"
+#include "pictures/diagram_drawing.hpp"
+#include "pictures/thinning.hpp"
 
 namespace fs = std::filesystem;
 
@@ -32,28 +32,6 @@ std::string dotted(std::string path) {
 }
 
 Json size_json(Size s) { return Json::array({s.rows, s.cols}); }
-
-// The Graphviz picture of the diagram as inline SVG, or "" when dot is not installed.
-std::string diagram_svg(const DiagramModel& model, const Registry& registry, const Program& program) {
-  fs::path dot;
-  try {
-    dot = visual::require_program("dot", "graphviz", "the report's diagram");
-  } catch (const Error&) {
-    return "";  // the page lists the blocks instead
-  }
-  visual::TempDir tmp;
-  {
-    std::ofstream file(tmp.path() / "diagram.dot");
-    file << diagram_dot(model, registry, &program);
-  }
-  visual::run_program(dot, {"-Tsvg", "-o", "diagram.svg", "diagram.dot"}, tmp.path(), "the report's diagram");
-  std::ifstream in(tmp.path() / "diagram.svg");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string svg = ss.str();
-  const auto start = svg.find("<svg");  // without the XML prolog and doctype: inline SVG
-  return start == std::string::npos ? "" : svg.substr(start);
-}
 
 Json block_json(const ProgramBlock& pb, const Program& program, const Registry& registry, const LogBook& logs) {
   const Block& b = *pb.block;
@@ -116,7 +94,7 @@ Json thinned_log(const Eigen::MatrixXd& log, bool log_scale, long max_points) {
       }
   std::vector<long> keep;
   for (long c = 0; c < cols; ++c) {
-    const auto idx = visual::thin_indices(y.col(c), max_points);
+    const auto idx = pictures::thin_indices(y.col(c), max_points);
     keep.insert(keep.end(), idx.begin(), idx.end());
   }
   if (cols == 0)
@@ -132,6 +110,40 @@ Json thinned_log(const Eigen::MatrixXd& log, bool log_scale, long max_points) {
     series.push_back(std::move(s));
   }
   return Json{{"t", std::move(t)}, {"y", std::move(series)}};
+}
+
+Json arm_json(const pictures::ArmMotion& motion) {
+  // Positions to 0.01 mm, joint values to 6 digits: the page stays small, the picture exact.
+  auto mm = [](double v) { return std::round(v * 1e5) / 1e5; };
+  auto put = [&](Json& list, const Eigen::Vector3d& p) {
+    for (int k = 0; k < 3; ++k) list.push_back(mm(p[k]));
+  };
+  Json t = Json::array(), q = Json::array(), links = Json::array(), joints = Json::array(), ee = Json::array();
+  for (const pictures::ArmPose& pose : motion.poses) {
+    t.push_back(std::round(pose.t * 1e6) / 1e6);
+    Json row = Json::array();
+    for (double v : pose.q) row.push_back(short_number(v));
+    q.push_back(std::move(row));
+    Json l = Json::array(), m = Json::array();
+    for (const auto& p : pose.links) put(l, p);
+    for (const auto& p : pose.joints) put(m, p);
+    links.push_back(std::move(l));
+    joints.push_back(std::move(m));
+    put(ee, pose.end_effector);
+  }
+  Json types = Json::array();
+  for (bool prismatic : motion.prismatic) types.push_back(prismatic ? "prismatic" : "revolute");
+  Json base = Json::array();
+  put(base, motion.base_foot);
+  put(base, motion.base);
+  Json desired = Json::array();
+  const std::size_t rows = motion.desired.size();
+  const std::size_t stride = std::max<std::size_t>(1, (rows + 1999) / 2000);
+  for (std::size_t k = 0; k < rows; k += stride) put(desired, motion.desired[k]);
+  if (rows > 0 && (rows - 1) % stride != 0) put(desired, motion.desired.back());
+  return Json{{"name", motion.name},     {"robot", motion.robot}, {"fps", motion.fps},       {"trace", motion.trace},
+              {"joint_types", types},    {"t", t},                {"q", q},                  {"links", links},
+              {"joints", joints},        {"ee", ee},              {"base", base},            {"desired", desired}};
 }
 
 Json report_data(const DiagramModel& model, const Registry& registry, const Simulator& simulator,
@@ -159,9 +171,10 @@ Json report_data(const DiagramModel& model, const Registry& registry, const Simu
   Json arms = Json::array();
   for (const ProgramBlock& pb : program.blocks()) {
     blocks.push_back(block_json(pb, program, registry, logs));
-    if (const auto* arm = dynamic_cast<const blocks::ArmAnimation*>(pb.block.get())) {
-      Json a = arm->viewer_data();
-      if (!a.is_null()) {
+    if (const auto* source = dynamic_cast<const pictures::ArmMotionSource*>(pb.block.get())) {
+      const pictures::ArmMotion motion = source->arm_motion();
+      if (!motion.poses.empty()) {
+        Json a = arm_json(motion);
         a["block"] = pb.path;
         arms.push_back(std::move(a));
       }
@@ -254,7 +267,8 @@ fs::path write_report(const DiagramModel& model, const Registry& registry, const
   return file;
 }
 
-void write_arm_viewer(const Json& arm, const fs::path& file) {
+void write_arm_viewer(const pictures::ArmMotion& motion, const fs::path& file) {
+  const Json arm = arm_json(motion);
   Json data;
   data["kind"] = "arm";
   data["name"] = arm.value("name", std::string("arm"));

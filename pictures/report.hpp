@@ -17,6 +17,7 @@
 #include "engine/params.hpp"
 #include "engine/registry.hpp"
 #include "engine/simulator.hpp"
+#include "pictures/animation.hpp"
 
 namespace blockrun::report {
 
@@ -27,7 +28,7 @@ std::string_view asset(const char* name);
 constexpr long kMaxPoints = 2000;
 
 // A log (rows [t, values...]) for the page: {"t": [...], "y": [[...] per column]}, thinned to
-// about max_points per series with visual::thin_indices (the union over the columns, so all
+// about max_points per series with pictures::thin_indices (the union over the columns, so all
 // series share one time axis), numbers to 6 significant digits, non-finite values as null.
 // log_scale: |u| is what is thinned and written, and zeros are null (gaps on a log axis).
 Json thinned_log(const Eigen::MatrixXd& log, bool log_scale, long max_points = kMaxPoints);
@@ -44,7 +45,11 @@ std::string page(const std::string& title, const Json& data, bool plots);
 std::filesystem::path write_report(const DiagramModel& model, const Registry& registry, const Simulator& simulator,
                                    const RunResult& result, const std::filesystem::path& out_dir);
 
-// Writes an ArmAnimation's 3-D viewer alone (`format: "html"`) to `file`; `arm` is its viewer data.
-void write_arm_viewer(const Json& arm, const std::filesystem::path& file);
+// An arm's motion for the page's 3-D viewer: per frame t, q, the links' polyline and the joints'
+// positions (flat x, y, z lists), the end effector; the base column and the desired path.
+Json arm_json(const pictures::ArmMotion& motion);
+
+// Writes an ArmAnimation's 3-D viewer alone (`format: "html"`) to `file`.
+void write_arm_viewer(const pictures::ArmMotion& motion, const std::filesystem::path& file);
 
 }  // namespace blockrun::report
