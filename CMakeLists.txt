@@ -84,7 +84,9 @@ function(blockrun_library target)
 endfunction()
 
 # The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
-blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS})
+# Threads: the pictures a run's sinks draw at its end are made side by side (engine/simulator.cpp).
+find_package(Threads REQUIRED)
+blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS} Threads::Threads)
 # Only engine/matfile.cpp includes matio.h: consumers link it, its headers stay private.
 target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.

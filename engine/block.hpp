@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +81,15 @@ struct RunEnd {
   long last_step = 0;                              // the last step that ran phases 1 and 2
   std::optional<std::filesystem::path> out_dir;
   std::vector<std::filesystem::path>* files_written = nullptr;  // a block adds what it wrote
+  // Slow work a block's finish hands on (a picture: a gnuplot run, the arm's GIF). The simulator
+  // runs it after every block's finish, on all processors beside the other blocks' such work, and
+  // returns when it is all done; an Error it throws counts as the block's. Without a simulator
+  // (defer empty) `later` does the work at once.
+  std::function<void(std::function<void()>)> defer;
+  void later(std::function<void()> work) const {
+    if (defer) defer(std::move(work));
+    else work();
+  }
 };
 
 struct PortDecl {

@@ -1,10 +1,12 @@
 #include "engine/simulator.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 namespace blockrun {
 
@@ -251,13 +253,48 @@ RunResult Simulator::run(const RunOptions& options) {
   return result;
 }
 
+namespace {
+
+struct DeferredWork {
+  const ProgramBlock* block;
+  std::function<void()> work;
+  std::optional<Error> failure;
+};
+
+// Each piece of work once, on as many threads as there are processors (and pieces).
+void run_side_by_side(std::vector<DeferredWork>& deferred) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < deferred.size(); i = next++) {
+      try {
+        deferred[i].work();
+      } catch (const Error& e) {
+        deferred[i].failure = e;
+      } catch (const std::exception& e) {
+        deferred[i].failure = Error(e.what());
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(deferred.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
 void Simulator::finish(RunResult& result, long last_step, const RunOptions& options) {
   RunEnd end;
   end.completed = result.completed;
   end.last_step = last_step;
   end.out_dir = options.out_dir;
   end.files_written = &result.files;
+  std::vector<DeferredWork> deferred;
+  const ProgramBlock* finishing = nullptr;
+  end.defer = [&](std::function<void()> work) { deferred.push_back({finishing, std::move(work), {}}); };
   for (auto& b : program_.blocks()) {
+    finishing = &b;
     try {
       b.block->finish(end);
     } catch (const Error& e) {
@@ -265,6 +302,12 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
       result.completed = false;
     }
   }
+  run_side_by_side(deferred);
+  for (const DeferredWork& d : deferred)
+    if (d.failure) {
+      if (!result.failure) result.failure = d.failure->with_where(d.block->where);
+      result.completed = false;
+    }
   for (const auto& name : logs_.names()) {
     const Log& log = logs_.get(name);
     if (log.file()) result.files.push_back(*log.file());

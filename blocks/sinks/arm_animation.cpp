@@ -195,10 +195,12 @@ void ArmAnimation::finish(const RunEnd& end) {
   style.height = height_;
   style.view_rot_x = view_rot_x_;
   style.view_rot_z = view_rot_z_;
-  const pictures::ArmMotion motion = arm_motion();
-  if (format_ == "html") report::write_arm_viewer(motion, file);
-  else if (format_ == "mp4") pictures::write_mp4(motion, style, ffmpeg_, file);
-  else pictures::write_gif(motion, style, file);
+  // Drawn after the run, beside the other pictures.
+  end.later([motion = arm_motion(), style, file, format = format_, ffmpeg = ffmpeg_] {
+    if (format == "html") report::write_arm_viewer(motion, file);
+    else if (format == "mp4") pictures::write_mp4(motion, style, ffmpeg, file);
+    else pictures::write_gif(motion, style, file);
+  });
 }
 
 // The arm: base frame, then each joint's elbow (where the DH transform turns a corner) and frame

@@ -59,9 +59,11 @@ void Scope::finish(const RunEnd& end) {
   style.labels = labels();
   style.layout = layout_;
   style.log_scale = log_scale_;
-  const auto files = pictures::draw_plot(log()->matrix(), style, *out_dir_, log_name_);
   pictures::note_drawn(log());
-  if (end.files_written) end.files_written->insert(end.files_written->end(), files.begin(), files.end());
+  if (end.files_written)
+    for (const char* type : {".png", ".svg"}) end.files_written->push_back(*out_dir_ / (log_name_ + type));
+  // gnuplot runs after the run, beside the other pictures.
+  end.later([matrix = log()->matrix(), style, dir = *out_dir_, stem = log_name_] { pictures::draw_plot(matrix, style, dir, stem); });
 }
 
 }  // namespace blockrun::blocks
