@@ -261,7 +261,8 @@ struct DeferredWork {
   std::optional<Error> failure;
 };
 
-// Each piece of work once, on as many threads as there are processors (and pieces).
+// Each piece of work once, side by side: a thread per piece, up to two per processor (much of it
+// is waiting for gnuplot, whose processes then share the processors).
 void run_side_by_side(std::vector<DeferredWork>& deferred) {
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
@@ -275,7 +276,7 @@ void run_side_by_side(std::vector<DeferredWork>& deferred) {
       }
     }
   };
-  const std::size_t threads = std::min<std::size_t>(deferred.size(), std::max(1u, std::thread::hardware_concurrency()));
+  const std::size_t threads = std::min<std::size_t>(deferred.size(), 2 * std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

@@ -136,10 +136,40 @@ class ArmScene {
   // Frame j: the end effector's path up to pose j, the arm at pose j and its time. Frames come
   // in order.
   Canvas frame(std::size_t j) {
-    if (motion_.trace && j > 0)
-      layer_.line(project_(motion_.poses[j - 1].end_effector), project_(motion_.poses[j].end_effector), kPathWidth, kTrace);
+    add_path_segment(j);
     Canvas canvas = layer_;
     canvas.forget_drawn();
+    draw_moving_parts(canvas, j);
+    return canvas;
+  }
+
+  // The same frame in the palette's colours. Only what changed since the frame before (the
+  // path's new segment, the arm, the title) is drawn again and looked up in the palette.
+  const IndexedFrame& indexed_frame(std::size_t j, Palette& palette) {
+    if (layer_indexed_.empty()) {
+      layer_indexed_ = palette.indexed(layer_);
+      layer_.forget_drawn();
+      scratch_ = layer_;
+    }
+    add_path_segment(j);
+    palette.index_drawn(layer_, layer_indexed_);
+    scratch_.restore(layer_, scratch_.drawn());  // the frame before's arm and title wiped out
+    scratch_.restore(layer_, layer_.drawn());
+    layer_.forget_drawn();
+    scratch_.forget_drawn();
+    draw_moving_parts(scratch_, j);
+    frame_indexed_ = layer_indexed_;
+    palette.index_drawn(scratch_, frame_indexed_);
+    return frame_indexed_;
+  }
+
+ private:
+  void add_path_segment(std::size_t j) {
+    if (motion_.trace && j > 0)
+      layer_.line(project_(motion_.poses[j - 1].end_effector), project_(motion_.poses[j].end_effector), kPathWidth, kTrace);
+  }
+
+  void draw_moving_parts(Canvas& canvas, std::size_t j) {
     const ArmPose& pose = motion_.poses[j];
     canvas.polyline(project_(pose.links), kLinkWidth, kLinks);
     for (std::size_t i = 0; i < pose.joints.size(); ++i) {
@@ -152,25 +182,8 @@ class ArmScene {
     std::snprintf(title, sizeof title, "%s (%s)   t = %.2f s", motion_.block.c_str(),
                   motion_.robot.empty() ? "arm" : motion_.robot.c_str(), pose.t);
     title_font_.draw(canvas, canvas.width() / 2.0, 22, title, kText, Font::Align::Centre);
-    return canvas;
   }
 
-  // The same frame in the palette's colours. Only what changed since the frame before (the
-  // path's new segment, the arm, the title) is looked up in the palette.
-  const IndexedFrame& indexed_frame(std::size_t j, Palette& palette) {
-    if (layer_indexed_.empty()) {
-      layer_indexed_ = palette.indexed(layer_);
-      layer_.forget_drawn();
-    }
-    const Canvas canvas = frame(j);
-    palette.index_drawn(layer_, layer_indexed_);
-    layer_.forget_drawn();
-    frame_indexed_ = layer_indexed_;
-    palette.index_drawn(canvas, frame_indexed_);
-    return frame_indexed_;
-  }
-
- private:
   Eigen::Vector3d corner(int x, int y, int z) const {
     return {(x ? box_.hi : box_.lo).x(), (y ? box_.hi : box_.lo).y(), (z ? box_.hi : box_.lo).z()};
   }
@@ -268,6 +281,7 @@ class ArmScene {
   fs::path font_file_;
   Font small_, normal_, title_font_;
   Canvas layer_;  // what does not move, and the end effector's path so far
+  Canvas scratch_ = layer_;  // the frame being drawn: the layer plus the moving parts
   IndexedFrame layer_indexed_, frame_indexed_;
 };
 

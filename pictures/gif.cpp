@@ -1,6 +1,7 @@
 #include "pictures/gif.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "engine/error.hpp"
 
@@ -87,6 +88,7 @@ std::array<int, 4> changed_rectangle(const IndexedFrame& frame, const IndexedFra
   for (int y = 0; y < height; ++y) {
     const std::uint8_t* a = frame.data() + static_cast<std::size_t>(y) * width;
     const std::uint8_t* b = before.data() + static_cast<std::size_t>(y) * width;
+    if (std::memcmp(a, b, static_cast<std::size_t>(width)) == 0) continue;  // most rows
     int first = 0;
     while (first < width && a[first] == b[first]) ++first;
     if (first == width) continue;

@@ -96,7 +96,8 @@ std::string axis_label(const std::string& label, bool log_scale) {
 }
 
 std::string label_of(const PlotStyle& style, int signal) {
-  return signal < static_cast<int>(style.labels.size()) ? style.labels[signal] : "y" + std::to_string(signal + 1);
+  if (signal < static_cast<int>(style.labels.size())) return style.labels[signal];
+  return std::string("y") + std::to_string(signal + 1);
 }
 
 // The data file: one block per signal (gnuplot's `index i`), thinned for drawing, |u| with

@@ -41,6 +41,13 @@ void Canvas::blend(int x, int y, double coverage, Rgb ink) {
   p = {mix(p.r, ink.r), mix(p.g, ink.g), mix(p.b, ink.b)};
 }
 
+void Canvas::restore(const Canvas& other, Area area) {
+  for (int y = area.y0; y <= area.y1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * width_;
+    std::copy(other.pixels_.begin() + row + area.x0, other.pixels_.begin() + row + area.x1 + 1, pixels_.begin() + row + area.x0);
+  }
+}
+
 namespace {
 
 // Calls paint(x, y, d) for each pixel within `reach` of the box [lo, hi], d being what

@@ -42,6 +42,8 @@ class Canvas {
   };
   const Area& drawn() const { return drawn_; }
   void forget_drawn() { drawn_ = Area{width_, height_, -1, -1}; }
+  // Copies `area` from `other` (a canvas of the same size); not counted as drawn.
+  void restore(const Canvas& other, Area area);
 
  private:
   int width_, height_;
