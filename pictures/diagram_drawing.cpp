@@ -11,11 +11,12 @@
 #include "pictures/programs.hpp"
 
 namespace fs = std::filesystem;
-using blockrun::pictures::require_program;
-using blockrun::pictures::run_program;
-using blockrun::pictures::TempDir;
 
 namespace blockrun {
+
+using pictures::require_program;
+using pictures::run_program;
+using pictures::TempDir;
 
 namespace {
 
