@@ -102,8 +102,12 @@ void TransportDelay::output_at(const Step& step) {
   const Eigen::Index count = ring_.rows();
   double* y = out(0).data();
   const double t_k = t_start_ + static_cast<double>(step.k) * dt_;  // as the simulator computes it
-  const double q = static_cast<double>(step.k - whole_) - fraction_ + (step.t - t_k) / dt_;
-  if (q < 0) {
+  // This step in the block's own clock: the run's step, less the steps before its first record
+  // and those it was held through (none in a plain run, where it is step.k itself).
+  const long held = std::max(0L, step.k - last_record_k_ - 1);
+  const long k = step.k - k_shift_ - held;
+  const double q = static_cast<double>(k - whole_) - fraction_ + (step.t - t_k) / dt_;
+  if (hits_ == 0 || q < 0) {
     std::copy_n(initial_full_.data(), count, y);
     return;
   }
@@ -119,7 +123,10 @@ void TransportDelay::output_at(const Step& step) {
   for (Eigen::Index e = 0; e < count; ++e) y[e] = (1 - f) * a[e] + f * b[e];
 }
 
-void TransportDelay::update(const Step&) {
+void TransportDelay::update(const Step& step) {
+  if (hits_ == 0) k_shift_ = step.k;                                   // the first record
+  else k_shift_ += std::max(0L, step.k - last_record_k_ - 1);         // steps it was held through
+  last_record_k_ = step.k;
   std::copy_n(in(0).data(), ring_.rows(), ring_.col(hits_ % (whole_ + 2)).data());
   ++hits_;
 }

@@ -38,6 +38,11 @@ class TransportDelay final : public Block {
   Eigen::MatrixXd ring_;          // count x (n + 2): record j in column j mod (n + 2)
   long hits_ = 0;                 // the records made so far: the current hit's index j
   double t_start_ = 0, dt_ = 0;   // the grid, for the continuous form
+  // The continuous form's own clock, in grid steps: record j was made at step j + k_shift_ of
+  // the run's time, counting only the steps at which the block ran (inside an enabled subsystem
+  // it may be reset, or held for a while), and the step of the latest record.
+  long k_shift_ = 0;
+  long last_record_k_ = 0;
 };
 
 }  // namespace blockrun::blocks

@@ -265,5 +265,34 @@ TEST(EnabledSubsystem, Refusals) {
   }
 }
 
+// A continuous-rate TransportDelay (tau_d = 2 steps) inside, fed the clock, enabled at t = 2, 3
+// and from 6 on: its clock counts only the steps it ran (as the discrete form counts hits). Held,
+// its records 2, 3, 6, 7 come out two running steps later, at t = 6, 7, 8, 9; reset at t = 6, it
+// starts again empty and gives `initial` until its new records 6, 7 come out at t = 8, 9.
+std::string enabled_transport_delay(const std::string& on_enable) {
+  return diagram(R"J(
+    {"name": "clk", "type": "Clock"},
+    {"name": "en", "type": "Fcn", "params": {"expression": "(u1 > 1.5)*(u1 < 3.5) + (u1 > 5.5)"}},
+    {"name": "sub", "type": "Subsystem", "params": {"enable": true, "on_enable": ")J" + on_enable + R"J(", "diagram": {
+      "blocks": [
+        {"name": "u", "type": "Inport"},
+        {"name": "delay", "type": "TransportDelay", "params": {"delay": 2}},
+        {"name": "y", "type": "Outport"}
+      ],
+      "links": [{"from": "u", "to": "delay"}, {"from": "delay", "to": "y"}]}}},
+    {"name": "ylog", "type": "ToWorkspace"})J",
+                 R"({"from": "clk", "to": ["en", "sub.u"]}, {"from": "en", "to": "sub.enable"}, {"from": "sub", "to": "ylog"})",
+                 R"({"dt": 1, "t_final": 9, "solver": "ode4"})");
+}
+
+TEST(EnabledSubsystem, AContinuousTransportDelayCountsOnlyItsRunningSteps) {
+  Simulator held(compile_text(enabled_transport_delay("held")));
+  ASSERT_TRUE(held.run().completed);
+  EXPECT_EQ(enabled_column(held.log("ylog"), 1), vec({0, 0, 0, 0, 0, 0, 2, 3, 6, 7}));
+  Simulator reset(compile_text(enabled_transport_delay("reset")));
+  ASSERT_TRUE(reset.run().completed);
+  EXPECT_EQ(enabled_column(reset.log("ylog"), 1), vec({0, 0, 0, 0, 0, 0, 0, 0, 6, 7}));
+}
+
 }  // namespace
 }  // namespace blockrun::testing
