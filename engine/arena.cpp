@@ -8,28 +8,30 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
   std::vector<FlatBlock>& blocks = diagram.blocks;
   std::vector<int> position(blocks.size());
   for (std::size_t i = 0; i < order.size(); ++i) position[order[i]] = static_cast<int>(i);
-  std::vector<std::vector<std::size_t>> offsets(blocks.size());
-  std::vector<std::vector<char>> used(blocks.size());
+  // Every output port numbered block by block: block b's outputs are first_output[b] onwards.
+  std::vector<std::size_t> first_output(blocks.size() + 1, 0);
+  for (std::size_t b = 0; b < blocks.size(); ++b) first_output[b + 1] = first_output[b] + blocks[b].output_sizes.size();
+  std::vector<std::size_t> offset(first_output.back());  // each output's place in the arena
+  std::vector<char> used(first_output.back(), 0);        // whether any input reads it
   std::size_t total = 0;
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    used[b].assign(blocks[b].output_sizes.size(), 0);
-    for (const Size& s : blocks[b].output_sizes) {
-      offsets[b].push_back(total);
-      total += static_cast<std::size_t>(s.count());
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for (std::size_t o = 0; o < blocks[b].output_sizes.size(); ++o) {
+      offset[first_output[b] + o] = total;
+      total += static_cast<std::size_t>(blocks[b].output_sizes[o].count());
     }
-  }
   for (const FlatBlock& f : blocks)
-    for (const auto& [src, port] : f.sources) used[src][port] = 1;
+    for (const auto& [src, port] : f.sources) used[first_output[src] + port] = 1;
   program.arena_.assign(total, 0.0);
   double* arena = program.arena_.data();
 
   for (int b : order) {
     FlatBlock& f = blocks[b];
     for (int o = 0; o < f.block->output_count(); ++o)
-      BlockAccess::bind_output(*f.block, o, arena + offsets[b][o], f.output_sizes[o], used[b][o] != 0);
+      BlockAccess::bind_output(*f.block, o, arena + offset[first_output[b] + o], f.output_sizes[o],
+                               used[first_output[b] + o] != 0);
     for (int i = 0; i < f.block->input_count(); ++i) {
       const auto [src, port] = f.sources[i];
-      BlockAccess::bind_input(*f.block, i, arena + offsets[src][port], blocks[src].output_sizes[port]);
+      BlockAccess::bind_input(*f.block, i, arena + offset[first_output[src] + port], blocks[src].output_sizes[port]);
     }
   }
   // Continuous state, once the blocks know their sizes: one slice each, in execution order.

@@ -59,11 +59,6 @@ class Flattener {
     std::vector<Local> blocks;           // as model->blocks lists them
     std::vector<int> inports, outports;  // the Inport / Outport blocks, in port order
     std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
-
-    // A block named in a link (the loader checked that it exists).
-    int find(const std::string& name) const {
-      return static_cast<int>(model->find_block(name) - model->blocks.data());
-    }
   };
 
   static std::string path_of(const std::string& prefix, const std::string& name) {
@@ -406,10 +401,10 @@ class Flattener {
 
   void add_link(int index, const LinkModel& link) {
     Instance& inst = instances_[index];
-    const int from_block = inst.find(link.from.block);
+    const int from_block = static_cast<int>(link.from.block_index);  // the loader found it
     const int from_port = resolve_port(inst, from_block, link.from, false);
     for (const PortRef& to : link.to) {
-      const int to_block = inst.find(to.block);
+      const int to_block = static_cast<int>(to.block_index);
       const int to_port = resolve_port(inst, to_block, to, true);
       Local& local = inst.blocks[to_block];
       Feed& feed = local.feeds[to_port];

@@ -312,8 +312,10 @@ class Loader {
     if (dot != std::string::npos) p.port = p.text.substr(dot + 1);
     if (p.block.empty() || (dot != std::string::npos && p.port.empty()))
       throw Error("malformed link end \"" + p.text + "\"", d.where(pointer), "write \"block\" or \"block.port\"");
-    if (!d.find_block(p.block))
+    const BlockModel* block = d.find_block(p.block);
+    if (!block)
       throw Error("link names an unknown block '" + p.block + "'", d.where(pointer), did_you_mean(p.block, d.block_names()));
+    p.block_index = static_cast<std::size_t>(block - d.blocks.data());
     return p;
   }
 

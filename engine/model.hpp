@@ -36,6 +36,7 @@ struct BlockModel {
 
 struct PortRef {
   std::string block;
+  std::size_t block_index = 0;  // the block's position in its diagram's blocks (set by the loader)
   std::string port;  // a name, a 1-based number, or "" for the block's only port on that side
   std::string text;  // as written: "err.in2"
   std::string pointer;
