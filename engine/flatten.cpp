@@ -173,8 +173,8 @@ class Flattener {
     instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &passed_with_where);
     group_ = enclosing;
     const Instance& child = instances_[local.child];
-    for (int in : child.inports) local.inputs.push_back(port_name_of(*child.blocks[in].model));
-    for (int out : child.outports) local.outputs.push_back(port_name_of(*child.blocks[out].model));
+    for (int in : child.inports) local.inputs.push_back(child.blocks[in].model->port_name());
+    for (int out : child.outports) local.outputs.push_back(child.blocks[out].model->port_name());
     if (group < 0) return;
     for (int out : child.outports) {
       const Local& port = child.blocks[out];
@@ -183,7 +183,7 @@ class Flattener {
     }
     flat_.groups[group].end = static_cast<int>(flat_.blocks.size());
     for (int in : child.inports)
-      if (port_name_of(*child.blocks[in].model) == "enable")
+      if (child.blocks[in].model->port_name() == "enable")
         throw Error("the Inport names its port 'enable', which the enabled subsystem's enable port takes",
                     child.blocks[in].where, "give the Inport another \"port\" name");
     local.inputs.push_back("enable");
@@ -250,7 +250,7 @@ class Flattener {
                   "the top-level diagram has no ports; use a source or a sink");
     const bool is_in = info.role == StructureRole::Inport;
     local.kind = is_in ? Kind::Inport : Kind::Outport;
-    const std::string name = port_name_of(b);
+    const std::string name = b.port_name();
     if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
       throw Error("two " + b.type + " blocks name the port '" + name + "'", where);
     std::vector<int>& ports = is_in ? inst.inports : inst.outports;
@@ -287,12 +287,6 @@ class Flattener {
     local.kind = Kind::Real;
     local.flat = static_cast<int>(flat_.blocks.size());
     flat_.blocks.push_back(std::move(flat));
-  }
-
-  static std::string port_name_of(const BlockModel& b) {
-    if (b.params->is_object() && b.params->contains("port") && (*b.params)["port"].is_string())
-      return (*b.params)["port"].get<std::string>();
-    return b.name;
   }
 
   static void check_param_names(const BlockInfo& info, const BlockModel& b, const DiagramModel& model,

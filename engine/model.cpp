@@ -28,6 +28,12 @@ const BlockModel* DiagramModel::find_block(const std::string& block_name) const 
   return nullptr;
 }
 
+std::string BlockModel::port_name() const {
+  if (params->is_object() && params->contains("port") && (*params)["port"].is_string())
+    return (*params)["port"].get<std::string>();
+  return name;
+}
+
 std::vector<std::string> DiagramModel::block_names() const {
   std::vector<std::string> names;
   for (const auto& b : blocks) names.push_back(b.name);

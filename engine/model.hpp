@@ -32,6 +32,9 @@ struct BlockModel {
   std::optional<Json> sample_time;   // as written
   std::string pointer;               // the block's JSON pointer in its document
   std::shared_ptr<const DiagramModel> subsystem;  // a Subsystem's inner diagram
+
+  // An Inport's or Outport's port name on its subsystem: its `port` parameter, or its own name.
+  std::string port_name() const;
 };
 
 struct PortRef {

@@ -32,12 +32,6 @@ bool is_number(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
-std::string port_name_of(const BlockModel& b) {
-  if (b.params->is_object() && b.params->contains("port") && (*b.params)["port"].is_string())
-    return (*b.params)["port"].get<std::string>();
-  return b.name;
-}
-
 // A record field's text: Graphviz record labels treat {}|<> and quotes specially.
 std::string record_text(const std::string& s) {
   std::string out;
@@ -175,7 +169,7 @@ class DiagramDrawer {
         hit = candidates[std::stoul(ref.port) - 1];
       else
         for (const BlockModel* c : candidates)
-          if (port_name_of(*c) == ref.port) hit = c;
+          if (c->port_name() == ref.port) hit = c;
       if (hit) return dot_quoted(path + "/" + hit->name) + (input ? ":w" : ":e");
       return dot_quoted(path);
     }
@@ -217,7 +211,7 @@ class DiagramDrawer {
     const Ports& p = ports_[path];
     std::string label = "{";
     if (role != StructureRole::Inport && !p.in.empty()) label += "{" + port_fields(p.in, 'i') + "}|";
-    const std::string type = port_block ? b.type + " '" + port_name_of(b) + "'" : b.type;
+    const std::string type = port_block ? b.type + " '" + b.port_name() + "'" : b.type;
     label += record_text(b.name) + "\\n" + record_text("(" + type + ")");
     if (role != StructureRole::Outport && !p.out.empty()) label += "|{" + port_fields(p.out, 'o') + "}";
     label += "}";

@@ -166,7 +166,8 @@ struct KeptUntilExit {
 KeptUntilExit* const kept = new KeptUntilExit;
 
 int run(const Options& o, const Registry& registry) {
-  auto model = kept->model = load_diagram(o.diagram, registry);
+  kept->model = load_diagram(o.diagram, registry);
+  const std::shared_ptr<const DiagramModel>& model = kept->model;
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
     std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
