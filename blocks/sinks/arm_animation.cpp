@@ -8,6 +8,7 @@
 
 #include "blocks/robotics/model/robot.hpp"
 #include "engine/error.hpp"
+#include "engine/file_cache.hpp"
 #include "pictures/animation.hpp"
 #include "pictures/programs.hpp"
 #include "pictures/raster.hpp"
@@ -146,7 +147,9 @@ ArmAnimation::ArmAnimation(const Params& params)
   view_rot_x_ = std::clamp(view[0], 0.0, 180.0);
   view_rot_z_ = std::fmod(std::fmod(view[1], 360.0) + 360.0, 360.0);
   if (params.has("desired"))
-    desired_ = read_desired(params, params.resolve_path(params.string("desired")), params.strings("desired_columns"));
+    desired_ = *read_cached<std::vector<Eigen::Vector3d>>(  // once per sweep, not once per case
+        params.resolve_path(params.string("desired")), join(params.strings("desired_columns"), "\n"),
+        [&] { return read_desired(params, params.resolve_path(params.string("desired")), params.strings("desired_columns")); });
   add_input("q", true);
   declare_sink();
 }
@@ -157,7 +160,7 @@ void ArmAnimation::infer_sizes(SizeContext& sizes) {
 
 void ArmAnimation::start(RunSetup& setup) {
   log_name_ = setup.log_name;
-  out_dir_ = setup.out_dir;
+  out_dir_ = setup.pictures ? setup.out_dir : std::nullopt;
   recorded_ = 0;
   frames_ = 0;
   if (!out_dir_) return;

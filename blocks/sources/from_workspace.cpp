@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "engine/error.hpp"
+#include "engine/file_cache.hpp"
 #include "engine/matfile.hpp"
 
 namespace blockrun::blocks {
@@ -142,8 +143,20 @@ FromWorkspace::FromWorkspace(const Params& params) : Block(params) {
                        file ? "the file '" + params.string("file") + "' is read as CSV; a MAT-file's name ends in .mat"
                             : "give a MAT-file as 'file', or leave 'variable' out");
   if (file) {
-    if (is_mat_file(params.string("file"))) read_mat(params);
-    else read_csv(params);
+    // Read and checked once while the file is unchanged: a sweep compiles the diagram once per case.
+    struct Samples {
+      std::vector<double> times;
+      Eigen::MatrixXd values;
+    };
+    const std::string variant = (params.given("variable") ? params.string("variable") : std::string()) + '\n' +
+                                (params.given("columns") ? params.json("columns").dump() : std::string());
+    const auto samples = read_cached<Samples>(params.resolve_path(params.string("file")), variant, [&] {
+      if (is_mat_file(params.string("file"))) read_mat(params);
+      else read_csv(params);
+      return Samples{times_, values_};
+    });
+    times_ = samples->times;
+    values_ = samples->values;
   } else {
     if (!time) throw params.error("data", "is given without 'time'", "inline data needs a 'time' vector, one per row");
     if (!data) throw params.error("time", "is given without 'data'", "inline samples need 'data', one row per time");
