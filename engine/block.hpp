@@ -73,6 +73,7 @@ struct RunSetup {
   LogBook* logs = nullptr;
   bool keep_logs_in_memory = true;
   std::optional<LogFormat> log_format;             // `--format`: overrides every sink's own format
+  bool pictures = true;  // false: sinks that draw (Scope, ArmAnimation) only log, even with an out dir
 };
 
 // Handed to a block after the run, also after a failure midway (the logs are still written).

@@ -284,6 +284,7 @@ void Simulator::prepare(const RunOptions& options) {
     setup.logs = &logs_;
     setup.keep_logs_in_memory = options.keep_logs_in_memory.value_or(!options.out_dir);
     setup.log_format = options.log_format;
+    setup.pictures = options.pictures;
     try {
       b.block->start(setup);
     } catch (const Error& e) {
@@ -349,6 +350,13 @@ void Simulator::loop(long& k) {
       next_progress += progress_every;
     }
   }
+}
+
+const LogBook& Simulator::open_logs() {
+  RunOptions in_memory;
+  in_memory.keep_logs_in_memory = true;
+  prepare(in_memory);
+  return logs_;
 }
 
 RunResult Simulator::run(const RunOptions& options) {

@@ -20,6 +20,9 @@ struct RunOptions {
   std::optional<bool> keep_logs_in_memory;
   // Every sink's log format (blockrun --format csv|mat); unset: each sink's own `format`.
   std::optional<LogFormat> log_format;
+  // false: the sinks that draw (Scope, ArmAnimation) only log, even with an out_dir (a sweep
+  // keeps each case's logs, not its pictures).
+  bool pictures = true;
   // Called about 200 times along the run with (k, N).
   std::function<void(long, long)> progress;
 };
@@ -43,6 +46,9 @@ class Simulator {
   RunResult run(const RunOptions& options = {});
 
   const LogBook& logs() const { return logs_; }
+  // Opens every sink's log in memory, as a run does before step 0, and runs no step: the logs'
+  // names and column labels before anything runs (a sweep checks its metrics against them).
+  const LogBook& open_logs();
   // A sink's log as rows of [t, values...] (its name: the block's path joined by dots).
   Eigen::MatrixXd log(const std::string& name) const { return logs_.get(name).matrix(); }
   const Program& program() const { return program_; }

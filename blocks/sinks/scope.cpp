@@ -46,7 +46,7 @@ void Scope::infer_sizes(SizeContext& sizes) {
 void Scope::start(RunSetup& setup) {
   pictures::forget_drawn(log());
   log_name_ = setup.log_name;
-  out_dir_ = setup.out_dir;
+  out_dir_ = setup.pictures ? setup.out_dir : std::nullopt;
   if (out_dir_) pictures::require_program("gnuplot", "gnuplot-nox", "the Scope '" + setup.log_name + "'");
   ToWorkspace::start(setup);
 }
