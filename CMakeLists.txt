@@ -124,9 +124,24 @@ target_sources(blockrun_pictures PRIVATE ${REPORT_ASSETS_CPP})
 set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
   COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 
-add_executable(blockrun tools/blockrun.cpp)
+add_executable(blockrun tools/blockrun.cpp tools/sweep_command.cpp)
 target_link_libraries(blockrun PRIVATE blockrun_blocks)
 target_compile_options(blockrun PRIVATE -Wall -Wextra -Wpedantic)
+# Sweeps across machines (`mpirun -np P blockrun sweep`, spec 7): Debian's Open MPI
+# (libopenmpi-dev, openmpi-bin), because it is what clusters run. Only blockrun and mpi/ link it;
+# a plain `blockrun` or `blockrun sweep` never initialises it. -DBLOCKRUN_MPI=OFF builds without.
+option(BLOCKRUN_MPI "Build blockrun sweep with MPI (mpirun -np P blockrun sweep ...)" ON)
+if(BLOCKRUN_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # MPI's C API from C++, without the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    blockrun_library(blockrun_mpi DIRS mpi LINK blockrun_engine MPI::MPI_CXX)
+    target_link_libraries(blockrun PRIVATE blockrun_mpi)
+    target_compile_definitions(blockrun PRIVATE BLOCKRUN_HAVE_MPI=1)
+  else()
+    message(WARNING "MPI not found: blockrun sweep runs on one machine only (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+endif()
 
 if(BLOCKRUN_TESTS)
   enable_testing()

@@ -74,6 +74,19 @@ if(NOT BLOCKRUN_SANITIZE)
   set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
 endif()
 blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
+# Sweeps (spec 7): the library's cases, reductions, results and refusals, and `blockrun sweep`
+# itself (so the program is built first). CI also runs these under ThreadSanitizer.
+blockrun_test_program(sweep_tests DIRS sweep LINK blockrun_blocks)
+if(TARGET sweep_tests)
+  add_dependencies(sweep_tests blockrun)
+endif()
+# mpirun -np 3 on this machine against one process, always under a timeout.
+if(TARGET blockrun_mpi AND MPIEXEC_EXECUTABLE)
+  add_test(NAME sweep_mpirun
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep/mpi_test.sh $<TARGET_FILE:blockrun> ${MPIEXEC_EXECUTABLE}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sweep/data/scara_K.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpirun)
+  set_tests_properties(sweep_mpirun PROPERTIES TIMEOUT 300)
+endif()
 
 # The report page (blockrun --report) in a real browser, Debian's chromium headless: the SCARA
 # Part 1 page measured (canvases drawn, a block's panel, the slider moving the arm and the plots'

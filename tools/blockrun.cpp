@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "blockrun.hpp"
+#include "tools/sweep_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace blockrun;
@@ -28,6 +29,9 @@ const char* const kUsage = R"(usage:
   blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
+  blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--plot] [--quiet]
+  mpirun -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N]
+  blockrun merge DIR... --out DIR
   blockrun --list-blocks
   blockrun --describe TYPE
   blockrun --schema
@@ -45,13 +49,19 @@ const char* const kUsage = R"(usage:
   --check           validate the diagram and print its execution order, without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
   --quiet           no progress bar and no summary
-exit status: 0 success, 1 a failure during the run (logs up to that step are written),
-             2 a diagram or command line that is refused
+  sweep             run a sweep file's cases (docs/sweeps.md): DIR/results.csv, one row per case
+  --jobs N          sweep: threads (default: the machine's cores, shared among mpirun's processes)
+  --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
+  merge             join the --out folders of a sweep's shards into DIR/results.csv
+exit status: 0 success, 1 a failure during the run (logs up to that step are written) or a
+             sweep with failed cases, 2 a diagram, sweep file or command line that is refused
 )";
 
 struct Options {
-  std::string mode = "run";  // run, check, draw, list, describe, schema, help
-  std::string diagram;
+  std::string mode = "run";  // run, check, draw, list, describe, schema, help, sweep, merge
+  std::string diagram;       // or the sweep file
+  std::vector<fs::path> merge_dirs;
+  cli::SweepCommand sweep;
   std::string describe_type;
   std::optional<fs::path> out;
   CompileOptions compile;
@@ -69,16 +79,47 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
 
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
-                                          "--describe", "--schema", "--quiet", "--help"};
+                                          "--describe", "--schema", "--quiet", "--help", "--jobs", "--shard"};
   Options o;
+  int first = 1;
+  if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
+    o.mode = argv[1];
+    first = 2;
+  }
+  const bool sweep = o.mode == "sweep";
+  const auto only_for = [&](const std::string& flag, bool allowed, const std::string& where) {
+    if (!allowed) throw usage_error(flag + " " + where);
+  };
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw usage_error(flag + " needs a value");
     return argv[++i];
   };
-  for (int i = 1; i < argc; ++i) {
+  for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") o.mode = "help";
     else if (a == "--out") o.out = value_of(i, a);
+    else if (a == "--jobs") {
+      only_for(a, sweep, "is for blockrun sweep");
+      const std::string s = value_of(i, a);
+      char* end = nullptr;
+      const long jobs = std::strtol(s.c_str(), &end, 10);
+      if (s.empty() || *end != '\0' || jobs < 1 || jobs > 4096)
+        throw usage_error("--jobs: '" + s + "' is not a number of threads", "--jobs 1, --jobs 8 (default: the machine's cores)");
+      o.sweep.jobs = static_cast<int>(jobs);
+    } else if (a == "--shard") {
+      only_for(a, sweep, "is for blockrun sweep");
+      const std::string s = value_of(i, a);
+      const auto slash = s.find('/');
+      char* end1 = nullptr;
+      char* end2 = nullptr;
+      const std::string is = s.substr(0, slash), ms = slash == std::string::npos ? "" : s.substr(slash + 1);
+      const long shard = std::strtol(is.c_str(), &end1, 10), shards = std::strtol(ms.c_str(), &end2, 10);
+      if (slash == std::string::npos || is.empty() || ms.empty() || *end1 || *end2 || shards < 1 || shard < 0 || shard >= shards)
+        throw usage_error("--shard: '" + s + "' is not I/M with 0 <= I < M",
+                          "--shard 0/4 runs the cases 0, 4, 8, ...; a Slurm job array: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+      o.sweep.shard = shard;
+      o.sweep.shards = shards;
+    }
     else if (a == "--set") {
       const std::string s = value_of(i, a);
       const auto eq = s.find('=');
@@ -127,6 +168,8 @@ Options parse_arguments(int argc, char** argv) {
       o.describe_type = value_of(i, a);
     } else if (a.rfind("-", 0) == 0) {
       throw usage_error("unknown option '" + a + "'", did_you_mean(a, known));
+    } else if (o.mode == "merge") {
+      o.merge_dirs.emplace_back(a);
     } else if (o.diagram.empty()) {
       o.diagram = a;
     } else {
@@ -135,6 +178,20 @@ Options parse_arguments(int argc, char** argv) {
   }
   if ((o.mode == "run" || o.mode == "check" || o.mode == "draw") && o.diagram.empty())
     throw usage_error("no diagram given", "blockrun DIAGRAM.json, or blockrun --help");
+  if (sweep) {
+    if (o.diagram.empty()) throw usage_error("no sweep file given", "blockrun sweep SWEEP.json --out DIR");
+    if (!o.compile.overrides.empty() || o.compile.t_final || o.compile.seed || o.format || o.report)
+      throw usage_error("--set, --t-final, --seed, --format and --report are for one run, not a sweep",
+                        "a sweep's parameters go in its grid or random section; rerun one case with blockrun DIAGRAM.json --seed S --set ...");
+    o.sweep.sweep_file = o.diagram;
+    o.sweep.out = o.out;
+    o.sweep.plot = o.plot;
+    o.sweep.quiet = o.quiet;
+  }
+  if (o.mode == "merge") {
+    if (o.merge_dirs.empty()) throw usage_error("nothing to merge", "blockrun merge DIR_0 DIR_1 ... --out DIR");
+    if (!o.out) throw usage_error("merge needs --out DIR", "blockrun merge DIR_0 DIR_1 ... --out DIR");
+  }
   return o;
 }
 
@@ -216,6 +273,7 @@ int run(const Options& o, const Registry& registry) {
 int main(int argc, char** argv) {
   try {
     const Options o = parse_arguments(argc, argv);
+    if (o.mode == "merge") return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
     Registry registry = standard_registry();
     if (o.mode == "help") {
       std::cout << kUsage;
@@ -240,6 +298,7 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << picture.string() << "\n";
       return kOk;
     }
+    if (o.mode == "sweep") return cli::run_sweep_command(o.sweep, registry, argc, argv);
     return run(o, registry);
   } catch (const Error& e) {
     print_error(e);
