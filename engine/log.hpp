@@ -39,6 +39,13 @@ class Log {
   const std::optional<std::filesystem::path>& file() const { return csv_; }
   // The log as rows of [t, values...]: from memory, or read back from the CSV file.
   Eigen::MatrixXd matrix() const;
+  // The in-memory rows [t, values...] where they are, without a copy (row-major; 0 rows when
+  // the log is not kept in memory).
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::Map<const RowMajor> rows_in_memory() const {
+    return {memory_.data(), keep_ ? rows_ : 0, static_cast<Eigen::Index>(values_ + 1)};
+  }
+  bool kept_in_memory() const { return keep_; }
   // Gives up the in-memory storage (for the next run's log); the log keeps its CSV file.
   std::vector<double> release_memory();
 

@@ -83,7 +83,8 @@ std::vector<int> metric_columns(const SweepMetric& m, const Log& log) {
   return index;
 }
 
-double reduce_rows(Reduction r, const Eigen::MatrixXd& rows, const std::vector<int>& columns) {
+template <class Rows>
+double reduce_rows(Reduction r, const Rows& rows, const std::vector<int>& columns) {
   const Eigen::Index n = rows.rows();
   if (n == 0) return std::nan("");
   const bool norms = r == Reduction::FinalNorm || r == Reduction::MaxNorm || r == Reduction::RmsNorm;
@@ -425,7 +426,9 @@ std::vector<double> Sweep::reduce(const LogBook& logs) const {
   for (const SweepMetric& m : metrics_) {
     const Log* log = logs.find(m.log);
     if (!log) throw Error("metric '" + m.name + "': this case's diagram has no log '" + m.log + "'", m.where);
-    values.push_back(reduce_rows(m.reduce, log->matrix(), metric_columns(m, *log)));
+    const std::vector<int> columns = metric_columns(m, *log);
+    values.push_back(log->kept_in_memory() ? reduce_rows(m.reduce, log->rows_in_memory(), columns)
+                                           : reduce_rows(m.reduce, log->matrix(), columns));
   }
   return values;
 }
