@@ -73,12 +73,14 @@ void BM_ScaraStepLoop(benchmark::State& state) {
 }
 BENCHMARK(BM_ScaraStepLoop)->Unit(benchmark::kMicrosecond);
 
-// A whole case: compile with its overrides, run, reduce (Sweep::run_case).
+// A whole case as a sweep's thread runs it: compile with its overrides, run (in the log memory of
+// the thread's previous case), reduce.
 void BM_ScaraCase(benchmark::State& state) {
   const Sweep& sweep = sweep_of(400);
   long i = 0;
+  LogBook logs;
   for (auto _ : state) {
-    CaseResult r = sweep.run_case(i++ % sweep.cases());
+    CaseResult r = sweep.run_case(i++ % sweep.cases(), {}, logs);
     if (!r.ok) state.SkipWithError(r.message.c_str());
   }
 }

@@ -46,6 +46,11 @@ class Simulator {
   RunResult run(const RunOptions& options = {});
 
   const LogBook& logs() const { return logs_; }
+  // Hands the logs over, memory and all, and takes another simulator's: a simulator of the same
+  // diagram that adopts the logs of the one before fills their memory instead of faulting in
+  // fresh pages (a sweep's thread runs case after case this way).
+  LogBook release_logs() { return std::move(logs_); }
+  void adopt_logs(LogBook&& logs) { logs_ = std::move(logs); }
   // Opens every sink's log in memory, as a run does before step 0, and runs no step: the logs'
   // names and column labels before anything runs (a sweep checks its metrics against them).
   const LogBook& open_logs();

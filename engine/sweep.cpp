@@ -434,6 +434,11 @@ std::vector<double> Sweep::reduce(const LogBook& logs) const {
 }
 
 CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir) const {
+  LogBook logs;
+  return run_case(i, logs_dir, logs);
+}
+
+CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogBook& logs) const {
   const auto started = std::chrono::steady_clock::now();
   CaseResult result;
   result.index = i;
@@ -443,6 +448,12 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir) cons
     options.overrides = c.parameters;
     options.seed = c.seed;
     Simulator simulator(compile(*diagram_, *registry_, options));
+    simulator.adopt_logs(std::move(logs));
+    struct GiveBack {  // the logs go back to the thread whatever happens
+      Simulator& simulator;
+      LogBook& logs;
+      ~GiveBack() { logs = simulator.release_logs(); }
+    } give_back{simulator, logs};
     RunOptions run;
     run.out_dir = logs_dir;
     run.keep_logs_in_memory = true;
@@ -523,13 +534,14 @@ void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
   std::exception_ptr failure;
   std::atomic<bool> stop{false};
   const auto work = [&](int thread) {
+    LogBook logs;  // this thread's, case after case
     try {
       while (!stop) {
         const long i = next();
         if (i < 0) return;
         std::optional<fs::path> logs_dir;
         if (logs_root) logs_dir = *logs_root / ("case_" + std::to_string(i));
-        CaseResult r = sweep.run_case(i, logs_dir);
+        CaseResult r = sweep.run_case(i, logs_dir, logs);
         r.worker = std::to_string(thread);
         std::lock_guard<std::mutex> guard(lock);
         done(std::move(r));

@@ -106,6 +106,9 @@ class Sweep {
   // and under logs_dir too when given) and reduces the logs. Thread-safe: cases may run side by
   // side. A case that fails (refused parameters, a failure midway) is a result, not an exception.
   CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir = {}) const;
+  // The same, with `logs` the logs of the thread's previous case: their memory is reused, and
+  // this case's logs are left there for the next.
+  CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir, LogBook& logs) const;
 
   // results.csv: `case,seed,<parameters>,<metrics>,status,message`.
   std::vector<std::string> parameter_columns() const;  // a vector parameter as <name>_1..<name>_n
