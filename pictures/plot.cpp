@@ -153,7 +153,7 @@ std::string common_settings(const Eigen::MatrixXd& log, const PlotStyle& style) 
   std::ostringstream out;
   if (t1 > t0) out << "set xrange [" << number(t0) << ":" << number(t1) << "]\n";
   else out << "set xrange [" << number(t0 - 0.5) << ":" << number(t0 + 0.5) << "]\n";
-  out << "set grid lc rgb '#d8d8d8'\nset border lc rgb '#404040'\nset key outside right top box lc rgb '#c0c0c0'\n";
+  out << plot_look();
   // The legend sits right of the plot, never over the data; a fixed margin keeps panels aligned.
   std::size_t longest = 4;
   for (const auto& l : style.labels) longest = std::max(longest, l.size());
@@ -226,18 +226,6 @@ std::string panel_commands(const PlotStyle& style, const Figure& figure, int sig
   return out.str();
 }
 
-// The script: the same figure drawn twice, to the PNG and to the SVG.
-void write_plot_script(const fs::path& file, const std::string& stem, const Figure& figure, const std::string& body,
-                       const fs::path& png, const fs::path& svg) {
-  std::ofstream script(file);
-  script << "# drawn by blockrun for " << stem << "\nset encoding utf8\n";
-  script << "set terminal pngcairo noenhanced size " << figure.width << "," << figure.height << " font 'DejaVu Sans,10'\n";
-  script << "set output " << gnuplot_string(fs::absolute(png).string()) << "\n" << body << "unset output\n";
-  script << "reset\nset terminal svg noenhanced size " << figure.width << "," << figure.height
-         << " dynamic font 'DejaVu Sans,10' background '#ffffff'\n";
-  script << "set output " << gnuplot_string(fs::absolute(svg).string()) << "\n" << body << "unset output\n";
-}
-
 }  // namespace
 
 std::vector<fs::path> draw_plot(const Eigen::MatrixXd& log, const PlotStyle& style, const fs::path& out_dir,
@@ -252,10 +240,28 @@ std::vector<fs::path> draw_plot(const Eigen::MatrixXd& log, const PlotStyle& sty
   const std::string lines = line_style(log);
   const std::string body = common_settings(log, style) + (figure.overlay ? overlay_commands(style, signals, has_points, lines)
                                                                           : panel_commands(style, figure, signals, has_points, lines));
+  return render_gnuplot(gnuplot, tmp.path(), body, figure.width, figure.height, out_dir, stem, what);
+}
+
+std::string plot_look() {
+  return "set grid lc rgb '#d8d8d8'\nset border lc rgb '#404040'\nset key outside right top box lc rgb '#c0c0c0'\n";
+}
+
+// The script: the same figure drawn twice, to the PNG and to the SVG.
+std::vector<fs::path> render_gnuplot(const fs::path& gnuplot, const fs::path& work_dir, const std::string& body, int width,
+                                     int height, const fs::path& out_dir, const std::string& stem, const std::string& what) {
   const fs::path png = out_dir / (stem + ".png");
   const fs::path svg = out_dir / (stem + ".svg");
-  write_plot_script(tmp.path() / "plot.gp", stem, figure, body, png, svg);
-  run_program(gnuplot, {"plot.gp"}, tmp.path(), what);
+  {
+    std::ofstream script(work_dir / "plot.gp");
+    script << "# drawn by blockrun for " << stem << "\nset encoding utf8\n";
+    script << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'DejaVu Sans,10'\n";
+    script << "set output " << gnuplot_string(fs::absolute(png).string()) << "\n" << body << "unset output\n";
+    script << "reset\nset terminal svg noenhanced size " << width << "," << height
+           << " dynamic font 'DejaVu Sans,10' background '#ffffff'\n";
+    script << "set output " << gnuplot_string(fs::absolute(svg).string()) << "\n" << body << "unset output\n";
+  }
+  run_program(gnuplot, {"plot.gp"}, work_dir, what);
   return {png, svg};
 }
 

@@ -40,6 +40,18 @@ struct PlotStyle {
 std::vector<std::filesystem::path> draw_plot(const Eigen::MatrixXd& log, const PlotStyle& style,
                                              const std::filesystem::path& out_dir, const std::string& stem);
 
+// Runs `gnuplot` (a path from require_program) on `body`, commands that read their data from files
+// in `work_dir` (a TempDir's), twice: to out_dir/<stem>.png and out_dir/<stem>.svg, width x height
+// pixels, with the script left in work_dir as plot.gp. Returns both files.
+std::vector<std::filesystem::path> render_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::path& work_dir,
+                                                  const std::string& body, int width, int height,
+                                                  const std::filesystem::path& out_dir, const std::string& stem,
+                                                  const std::string& what);
+
+// The look every plot shares, as gnuplot commands: a light grid, a dark border, the legend in a
+// box right of the plot.
+std::string plot_look();
+
 // 'text' as a gnuplot single-quoted string.
 std::string gnuplot_string(const std::string& text);
 
