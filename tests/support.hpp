@@ -12,8 +12,10 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <system_error>
+#include <cstdlib>
 
 namespace blockrun::test {
 
@@ -38,6 +40,19 @@ inline void expect_equal(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& e
   ASSERT_EQ(actual.rows(), expected.rows()) << what;
   ASSERT_EQ(actual.cols(), expected.cols()) << what;
   for (Eigen::Index i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual(i), expected(i)) << what << " element " << i;
+}
+
+// The whole of a file, byte for byte ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Whether `program` is on PATH (a test that needs it skips without it).
+inline bool have_program(const std::string& program) {
+  return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
 }
 
 // A fresh folder under the system's temp folder, removed with everything in it when the object

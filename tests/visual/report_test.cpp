@@ -12,6 +12,7 @@
 
 #include "blockrun.hpp"
 #include "pictures/report.hpp"
+#include "tests/support.hpp"
 
 namespace fs = std::filesystem;
 using namespace blockrun;
@@ -29,12 +30,7 @@ class Report : public ::testing::Test {
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
-  std::string read(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  static std::string read(const fs::path& file) { return test::read_text(file); }
   fs::path dir_;
 };
 

@@ -13,6 +13,7 @@
 
 #include "blockrun.hpp"
 #include "blocks/sinks/arm_animation.hpp"
+#include "tests/support.hpp"
 
 namespace fs = std::filesystem;
 using namespace blockrun;
@@ -38,13 +39,6 @@ std::vector<Picture> identify(const fs::path& file) {
   return frames;
 }
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 const char* const kScara = R"({
   "name": "scara", "base": { "translation": [0, 0, 1] },
   "joints": [
@@ -66,7 +60,7 @@ class Visual : public ::testing::Test {
     if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_);
   }
   static bool have(const std::string& program) {
-    return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
+    return test::have_program(program);
   }
 
   // A diagram with `blocks` and `links` (JSON text) run to t_final with out dir `dir_`.
@@ -105,7 +99,7 @@ TEST_F(Visual, ScopeDrawsOnePanelPerComponentToPngAndSvg) {
   EXPECT_GE(png[0].height, 600);  // three stacked panels
   EXPECT_LE(png[0].height, 1000);
   EXPECT_GT(png[0].colours, 8);   // lines, text, grid: not a blank page
-  const std::string svg = read(dir_ / "sc.svg");
+  const std::string svg = test::read_text(dir_ / "sc.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("phi [rad]"), std::string::npos);
   EXPECT_NE(svg.find("t [s]"), std::string::npos);
@@ -130,7 +124,7 @@ TEST_F(Visual, ScopeLogScaleOverlayAndGridLayouts) {
   }
   EXPECT_LE(identify(dir_ / "ov.png")[0].height, 600);   // one panel
   EXPECT_GE(identify(dir_ / "grid.png")[0].width, 900);  // two columns
-  const std::string svg = read(dir_ / "err.svg");
+  const std::string svg = test::read_text(dir_ / "err.svg");
   EXPECT_NE(svg.find("|ex| [m]"), std::string::npos);
   EXPECT_NE(svg.find("tracking error"), std::string::npos);
   EXPECT_NE(svg.find("nothing to draw"), std::string::npos);
@@ -276,7 +270,7 @@ TEST_F(Visual, DrawShowsEveryBlockPortAndSubsystem) {
   auto model = load_diagram_text(text, (dir_ / "drawn.json").string(), registry_);
   const fs::path svg = draw_diagram(*model, registry_, dir_);
   EXPECT_EQ(svg, dir_ / "drawn.svg");
-  const std::string s = read(svg);
+  const std::string s = test::read_text(svg);
   for (const char* name : {"src", "inner", "twice", "add", "logged", "Inport", "Outport", "Subsystem", "in1", "in2", "Sum", "Gain"})
     EXPECT_NE(s.find(name), std::string::npos) << name;
   EXPECT_NE(s.find("cluster"), std::string::npos);
