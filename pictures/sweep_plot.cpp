@@ -311,28 +311,46 @@ SweepFigure metric_against(const Cases& cases, const SweepPlotColumns& columns, 
   return f;
 }
 
-// The bins of a histogram of `values` (finite): about 2 n^(1/3) of them (Rice's rule, n the
-// largest count of one series), log-spaced on a log axis.
-std::vector<double> bin_edges(const std::vector<double>& values, long largest, bool log_axis) {
-  const int bins = std::clamp(static_cast<int>(std::ceil(2 * std::cbrt(static_cast<double>(largest)))), 3, 50);
-  if (values.empty()) return {0.0, 1.0};
-  const auto [min, max] = std::minmax_element(values.begin(), values.end());
+// Rice's rule: about 2 n^(1/3) bins for n values.
+int rice_bins(std::size_t n) { return static_cast<int>(std::ceil(2 * std::cbrt(static_cast<double>(n)))); }
+
+// The bins shared by a figure's histograms (`groups`: each grid point's finite values), equal on
+// the metric's axis (log-spaced on a log axis) from the least value to the greatest: as many as
+// give each group at least Rice's count across its own spread, so that grid points whose values
+// lie far apart (the point of a sweep) keep their shapes; at least 3, at most 100.
+std::vector<double> bin_edges(const std::vector<std::vector<double>>& groups, bool log_axis) {
   auto scale = [&](double v) { return log_axis ? std::log10(v) : v; };
-  double lo = scale(*min), hi = scale(*max);
-  const bool one_value = hi == lo;
-  if (one_value) {
-    const double pad = lo == 0 ? 0.5 : std::abs(lo) * 0.05;
-    lo -= pad;
-    hi += pad;
+  double lo = INFINITY, hi = -INFINITY;
+  int bins = 3;
+  for (const auto& g : groups) {
+    if (g.empty()) continue;
+    const auto [min, max] = std::minmax_element(g.begin(), g.end());
+    lo = std::min(lo, *min);
+    hi = std::max(hi, *max);
+  }
+  if (!(lo <= hi)) return {0.0, 1.0};  // nothing finite
+  const double range = scale(hi) - scale(lo);
+  for (const auto& g : groups) {
+    if (g.size() < 2) continue;
+    const auto [min, max] = std::minmax_element(g.begin(), g.end());
+    const double spread = scale(*max) - scale(*min);
+    if (spread > 0) bins = std::max(bins, static_cast<int>(std::min(100.0, std::ceil(range / (spread / rice_bins(g.size()))))));
+  }
+  bins = std::min(bins, 100);
+  double a = scale(lo), b = scale(hi);
+  if (b == a) {  // one value: a bin around it
+    const double pad = a == 0 ? 0.5 : std::abs(a) * 0.05;
+    a -= pad;
+    b += pad;
   }
   std::vector<double> edges;
   for (int i = 0; i <= bins; ++i) {
-    const double e = lo + (hi - lo) * i / bins;
+    const double e = a + (b - a) * i / bins;
     edges.push_back(log_axis ? std::pow(10.0, e) : e);
   }
-  if (!one_value) {  // exactly the extremes, whatever the rounding of the steps
-    edges.front() = *min;
-    edges.back() = *max;
+  if (hi > lo) {  // exactly the extremes, whatever the rounding of the steps
+    edges.front() = lo;
+    edges.back() = hi;
   }
   return edges;
 }
@@ -359,10 +377,10 @@ SweepFigure histogram_of(const Cases& cases, const SweepPlotColumns& columns, st
     values.push_back(v);
   }
   f.series = by_label.take();
-  long largest = 0;
-  for (const SweepSeries& s : f.series) largest = std::max(largest, static_cast<long>(s.y.size()));
+  std::vector<std::vector<double>> groups;
+  for (const SweepSeries& s : f.series) groups.push_back(s.y);
   f.log_axis = spans_decades(values);
-  f.edges = bin_edges(values, largest, f.log_axis);
+  f.edges = bin_edges(groups, f.log_axis);
   const std::size_t bins = f.edges.size() - 1;
   for (SweepSeries& s : f.series) {
     std::vector<double> counts(bins, 0.0);
@@ -412,6 +430,15 @@ void write_sweep_data(const SweepFigure& f, const fs::path& file) {
   }
 }
 
+// A whole, round step between a histogram's count tics: 1, 2, 5, 10, 20, 50, ... for about 8 tics.
+long count_step(double most) {
+  long step = 1;
+  for (long decade = 1; step * 8 < most; decade *= 10)
+    for (long m : {1, 2, 5})
+      if (step * 8 < most) step = m * decade;
+  return step;
+}
+
 std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns) {
   std::ostringstream out;
   out << plot_look();
@@ -454,12 +481,12 @@ std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns
     for (const SweepSeries& series : f.series)
       for (double c : series.y) most = std::max(most, c);
     out << "set xlabel " << gnuplot_string(f.metric) << "\nset ylabel 'cases'\nset yrange [0:*]\n";
-    out << "set ytics 0, " << std::ceil(most / 8) << "\n";  // whole numbers of cases
+    out << "set ytics 0, " << count_step(most) << "\n";
     out << "set xrange [" << number_text(f.edges.front()) << ":" << number_text(f.edges.back()) << "]\n";
     out << "set offsets 0, 0, graph 0.05, 0\n";
   } else {
     out << "set xlabel " << gnuplot_string(f.parameter) << "\nset ylabel " << gnuplot_string(f.metric) << "\n";
-    out << "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
+    out << "set autoscale xfix\nset offsets graph 0.04, graph 0.04, graph 0.05, graph 0.05\n";
   }
   if (parts.empty()) {
     out << "set xrange [0:1]\nset yrange [" << (f.log_axis ? "1e-16:1" : "0:1") << "]\n";

@@ -58,6 +58,14 @@ void expect_values(const std::vector<double>& actual, const std::vector<double>&
   for (std::size_t i = 0; i < actual.size(); ++i) EXPECT_DOUBLE_EQ(actual[i], expected[i]) << what << " [" << i << "]";
 }
 
+// The bins of a histogram that hold cases.
+std::vector<double> nonzero_bins(const SweepSeries& s) {
+  std::vector<double> bins;
+  for (std::size_t b = 0; b < s.y.size(); ++b)
+    if (s.y[b] != 0) bins.push_back(static_cast<double>(b));
+  return bins;
+}
+
 }  // namespace
 
 TEST(SweepPlot, MetricAgainstAGridParameterHasEveryFiniteDrawAndTheMeans) {
@@ -96,32 +104,56 @@ TEST(SweepPlot, HistogramsPerGridPointShareTheirBins) {
   blockrun::test::TempDir dir;
   const auto figures = sweep_plot_series(dir.write("results.csv", kResults), columns());
 
+  // The bins: equal from the least value to the greatest, as many as give each grid point at
+  // least Rice's ceil(2 n^(1/3)) across its own spread: K=100's 1 .. 1.3 (n = 4, 4 bins of 0.075)
+  // over 1 .. 3.3 asks for ceil(2.3 / 0.075) = 31.
   const SweepFigure& q = figure(figures, "sweep_q4_last_histogram");
   EXPECT_TRUE(q.histogram);
   EXPECT_FALSE(q.log_axis);
-  // 4 draws per grid point: ceil(2 * 4^(1/3)) = 4 bins over [1, 3.3].
-  expect_values(q.edges, {1, 1.575, 2.15, 2.725, 3.3}, "edges");
+  ASSERT_EQ(q.edges.size(), 32u);
+  EXPECT_DOUBLE_EQ(q.edges.front(), 1);
+  EXPECT_DOUBLE_EQ(q.edges.back(), 3.3);
+  EXPECT_DOUBLE_EQ(q.edges[1], 1 + 2.3 / 31);
   ASSERT_EQ(q.series.size(), 3u);
   EXPECT_EQ(q.series[0].label, "K=100");
   EXPECT_EQ(q.series[1].label, "K=200");
   EXPECT_EQ(q.series[2].label, "K=400");
-  expect_values(q.series[0].x, {1.2875, 1.8625, 2.4375, 3.0125}, "centres");
-  expect_values(q.series[0].y, {4, 0, 0, 0}, "K=100");
-  expect_values(q.series[1].y, {0, 1, 2, 0}, "K=200");  // 2, 2.2, 2.4 (case 5 failed)
-  expect_values(q.series[2].y, {0, 0, 0, 4}, "K=400");
+  EXPECT_DOUBLE_EQ(q.series[0].x[0], 1 + 2.3 / 62);  // the bins' centres
+  expect_values(nonzero_bins(q.series[0]), {0, 1, 2, 4}, "K=100");     // 1, 1.1, 1.2, 1.3
+  expect_values(nonzero_bins(q.series[1]), {13, 16, 18}, "K=200");     // 2, 2.2, 2.4 (case 5 failed)
+  expect_values(nonzero_bins(q.series[2]), {26, 28, 29, 30}, "K=400"); // 3 .. 3.3, the last in the last bin
+  for (const auto& s : q.series)
+    for (double c : s.y) EXPECT_TRUE(c == 0 || c == 1) << s.label;
   EXPECT_NE(q.title.find("over 4 random cases per grid point"), std::string::npos) << q.title;
 
-  // e_max: log-spaced bins from 0.005 to 70; the inf left out and counted.
+  // e_max: log-spaced bins from 0.005 to 70 (K=200's and K=400's spreads, log10 1.4 over 3
+  // bins, ask for 86 across log10(70/0.005) = 4.15); the inf left out and counted.
   const SweepFigure& e = figure(figures, "sweep_e_max_histogram");
   EXPECT_TRUE(e.log_axis);
   EXPECT_EQ(e.non_finite, 1);
-  ASSERT_EQ(e.edges.size(), 5u);
+  ASSERT_EQ(e.edges.size(), 87u);
   EXPECT_DOUBLE_EQ(e.edges.front(), 0.005);
   EXPECT_DOUBLE_EQ(e.edges.back(), 70);
-  EXPECT_NEAR(e.edges[2], std::sqrt(0.005 * 70), 1e-12);
-  expect_values(e.series[0].y, {4, 0, 0, 0}, "K=100");
-  expect_values(e.series[1].y, {3, 0, 0, 0}, "K=200");
-  expect_values(e.series[2].y, {0, 0, 0, 3}, "K=400");
+  EXPECT_NEAR(e.edges[43], std::sqrt(0.005 * 70), 1e-12);
+  EXPECT_NEAR(e.series[0].x[0], std::sqrt(e.edges[0] * e.edges[1]), 1e-15);  // geometric centres
+  expect_values(nonzero_bins(e.series[0]), {6, 12, 16, 18}, "K=100");
+  expect_values(nonzero_bins(e.series[1]), {0, 1, 3}, "K=200");
+  expect_values(nonzero_bins(e.series[2]), {82, 84, 85}, "K=400");
+}
+
+TEST(SweepPlot, AHistogramOfWidelyDifferentGridPointsIsCappedAt100Bins) {
+  blockrun::test::TempDir dir;
+  std::string text = "case,seed,k0,d,status,message\n";
+  for (int i = 0; i < 8; ++i) text += std::to_string(i) + ",0,0," + std::to_string(0.1 * i) + ",ok,\n";
+  for (int i = 0; i < 8; ++i) text += std::to_string(8 + i) + ",0,1," + std::to_string(6 + 1e-6 * i) + ",ok,\n";
+  SweepPlotColumns c;
+  c.grid = {"k0"};
+  c.metrics = {"d"};
+  c.random_cases = 8;
+  const SweepFigure& f = figure(sweep_plot_series(dir.write("results.csv", text), c), "sweep_d_histogram");
+  EXPECT_EQ(f.edges.size(), 101u);
+  ASSERT_EQ(f.series[1].y.size(), 100u);
+  EXPECT_EQ(f.series[1].y[99], 8);  // k0=1's spread of 7e-6 in one bin: the cap, not 10^7 bins
 }
 
 TEST(SweepPlot, SeveralGridParametersGiveALinePerCombinationOfTheOthers) {
