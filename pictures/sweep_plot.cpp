@@ -442,9 +442,6 @@ long count_step(double most) {
 std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns) {
   std::ostringstream out;
   out << plot_look();
-  std::size_t longest = 8;
-  for (const auto& s : f.series) longest = std::max(longest, s.label.size() + 7);
-  out << "set rmargin " << std::min<std::size_t>(40, longest + 9) << "\n";
   out << "set title " << gnuplot_string(f.title);
   if (!f.notes.empty()) out << ".\"\\n\"." << gnuplot_string(f.notes);  // a second line
   out << " font ',13'\n";
@@ -452,6 +449,11 @@ std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns
   if (f.log_axis) out << "set logscale " << axis << "\nset format " << axis << " '%.0e'\n";
   else out << "set format " << axis << " '%g'\n";
   std::vector<std::string> parts;
+  std::size_t longest = 8;  // the longest legend, for the right margin
+  auto titled = [&](const std::string& legend) {
+    longest = std::max(longest, legend.size());
+    return " title " + gnuplot_string(legend);
+  };
   const bool random = columns.random_cases > 1;
   for (std::size_t s = 0; s < f.series.size(); ++s) {
     const SweepSeries& series = f.series[s];
@@ -460,7 +462,7 @@ std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns
       if (std::all_of(series.y.begin(), series.y.end(), [](double c) { return c == 0; })) continue;
       const std::string data = "'data.dat' index " + std::to_string(s) + " using 1:2";
       parts.push_back(data + " with filledcurves y=0 fs transparent solid 0.2 noborder" + colour + " notitle");
-      parts.push_back(data + " with lines lw 1.5" + colour + " title " + gnuplot_string(series.label));
+      parts.push_back(data + " with lines lw 1.5" + colour + titled(series.label));
       continue;
     }
     if (series.x.empty()) continue;
@@ -468,12 +470,12 @@ std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns
     const bool alone = f.series.size() == 1;
     if (random) {
       parts.push_back(data + std::to_string(2 * s) + " using 1:2 with points pt 7 ps 0.5" + colour +
-                      (alone ? " title 'every case'" : " notitle"));
+                      (alone ? titled("every case") : " notitle"));
       parts.push_back(data + std::to_string(2 * s + 1) + " using 1:2 with linespoints pt 5 ps 0.9 lw 2" + colour +
-                      " title " + gnuplot_string(alone ? "mean over the draws" : series.label + " (mean)"));
+                      titled(alone ? "mean over the draws" : series.label + " (mean)"));
     } else {
       parts.push_back(data + std::to_string(2 * s) + " using 1:2 with linespoints pt 7 ps 0.8 lw 1.5" + colour +
-                      " title " + gnuplot_string(series.label));
+                      titled(series.label));
     }
   }
   if (f.histogram) {
@@ -486,8 +488,10 @@ std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns
     out << "set offsets 0, 0, graph 0.05, 0\n";
   } else {
     out << "set xlabel " << gnuplot_string(f.parameter) << "\nset ylabel " << gnuplot_string(f.metric) << "\n";
-    out << "set autoscale xfix\nset offsets graph 0.04, graph 0.04, graph 0.05, graph 0.05\n";
+    out << "set autoscale fix\nset offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06\n";
   }
+  // The legend sits right of the plot, never over the data (as the Scope plots' does).
+  out << "set rmargin " << std::min<std::size_t>(44, longest + 12) << "\n";
   if (parts.empty()) {
     out << "set xrange [0:1]\nset yrange [" << (f.log_axis ? "1e-16:1" : "0:1") << "]\n";
     out << "set label 1 'no finite values to draw' at graph 0.5, graph 0.5 center\nplot 1/0 notitle\n";
