@@ -163,7 +163,7 @@ TEST(SweepPlot, SeveralGridParametersGiveALinePerCombinationOfTheOthers) {
                                  "0,0,100,0,1,2,10,ok,\n"
                                  "1,0,100,5,1,2,11,ok,\n"
                                  "2,0,200,0,1,2,20,ok,\n"
-                                 "3,0,200,5,1,2,-inf,ok,\n");
+                                 "3,0,200,5,1,2,-nan,ok,\n");
   SweepPlotColumns c;
   c.grid = {"K", "k0", "v"};  // v, a vector, is no x axis but tells the lines apart
   c.metrics = {"m"};
@@ -175,10 +175,10 @@ TEST(SweepPlot, SeveralGridParametersGiveALinePerCombinationOfTheOthers) {
   EXPECT_EQ(k.series[1].label, "k0=5, v=(1, 2)");
   expect_values(k.series[0].x, {100, 200}, "k0=0 x");
   expect_values(k.series[0].y, {10, 20}, "k0=0 y");
-  expect_values(k.series[1].y, {11}, "k0=5 y");  // -inf left out
+  expect_values(k.series[1].y, {11}, "k0=5 y");  // -nan (as the sweep writes it) left out
   EXPECT_TRUE(k.series[0].mean_x.empty());
   EXPECT_EQ(k.non_finite, 1);
-  EXPECT_FALSE(k.log_axis);  // -inf left out, but 10 .. 20 is one decade
+  EXPECT_FALSE(k.log_axis);  // 10 .. 20 is one decade
   EXPECT_EQ(k.title, "m vs K");
   EXPECT_EQ(k.notes, "1 non-finite value left out");
   const SweepFigure& k0 = figure(figures, "sweep_m_vs_k0");
