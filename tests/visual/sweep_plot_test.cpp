@@ -265,3 +265,27 @@ TEST(SweepPlot, DrawsEachPictureToPngAndSvg) {
   EXPECT_NE(blockrun::test::read_text(out / "sweep_e_max_histogram.svg").find("K=200"), std::string::npos);
   EXPECT_NE(blockrun::test::read_text(out / "sweep_e_max_vs_K.svg").find("mean over the draws"), std::string::npos);
 }
+
+TEST(SweepPlot, ASweepWithNothingFiniteStillDrawsAndSaysSo) {
+  if (!blockrun::test::have_program("gnuplot")) GTEST_SKIP() << "gnuplot missing";
+  blockrun::test::TempDir dir;
+  const fs::path csv = dir.write("results.csv",
+                                 "case,seed,K,e_max,status,message\n"
+                                 "0,1,100,inf,ok,\n"
+                                 "1,2,100,-nan,ok,\n"
+                                 "2,3,200,,failed,\"the run stopped, \"\"q\"\" not finite\"\n"
+                                 "3,4,200,nan,ok,\n");
+  SweepPlotColumns c;
+  c.grid = {"K"};
+  c.metrics = {"e_max"};
+  c.random_cases = 2;
+  const auto figures = sweep_plot_series(csv, c);
+  ASSERT_EQ(figures.size(), 2u);
+  EXPECT_EQ(figures[0].notes, "1 failed case left out, 3 non-finite values left out");
+  EXPECT_FALSE(figures[1].log_axis);
+  const auto files = plot_sweep(csv, c, dir / "out");
+  ASSERT_EQ(files.size(), 4u);
+  for (const auto& f : files) EXPECT_GT(fs::file_size(f), 500u) << f;
+  EXPECT_NE(blockrun::test::read_text(dir / "out" / "sweep_e_max_histogram.svg").find("no finite values to draw"),
+            std::string::npos);
+}
