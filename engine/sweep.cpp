@@ -41,8 +41,9 @@ std::vector<std::string> reduction_names() {
 // The size of a grid value or a distribution's bound: -1 for a scalar, n for an array of n numbers.
 long value_size(const Json& v) { return v.is_array() ? static_cast<long>(v.size()) : -1; }
 
-// A number with 17 significant digits: reads back as the same double.
+// A number with 17 significant digits: reads back as the same double. NaN is "nan", whatever its sign bit.
 std::string number17(double x) {
+  if (std::isnan(x)) return "nan";
   char buffer[32];
   return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, 17).ptr);
 }

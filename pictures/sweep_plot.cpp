@@ -236,11 +236,11 @@ class SeriesByLabel {
   std::vector<SweepSeries> series_;
 };
 
-// Positive and spanning more than 3 decades: drawn on a log axis.
+// Positive and spanning more than 2 decades: drawn on a log axis.
 bool spans_decades(const std::vector<double>& values) {
   if (values.empty()) return false;
   const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-  return *lo > 0 && *hi > *lo * 1e3;
+  return *lo > 0 && *hi > *lo * 1e2;
 }
 
 std::string plural(long n, const std::string& one, const std::string& many) {

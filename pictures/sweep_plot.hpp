@@ -23,7 +23,7 @@ struct SweepPlotColumns {
 //    cases per grid point the points of every draw plus a line through their means;
 //  - sweep_<metric>_histogram (only with random_cases > 1): the metric's distribution over the
 //    random cases, one histogram per grid point when there is a grid (legend "param=value").
-// A log axis when a metric spans more than 3 decades and is positive. Refuses nothing silently:
+// A log axis when a metric spans more than 2 decades and is positive. Refuses nothing silently:
 // a results.csv that cannot be read throws blockrun::Error with the file and line.
 std::vector<std::filesystem::path> plot_sweep(const std::filesystem::path& results_csv,
                                               const SweepPlotColumns& columns,

@@ -10,6 +10,7 @@
 
 #include "engine/sweep.hpp"
 #include "engine/sweep_results.hpp"
+#include "pictures/sweep_plot.hpp"
 #ifdef BLOCKRUN_HAVE_MPI
 #include "mpi/sweep_mpi.hpp"
 #endif
@@ -54,10 +55,12 @@ void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, d
                    const fs::path& out, const std::vector<fs::path>& files) {
   long failed = 0;
   for (const CaseResult& r : results) failed += r.ok ? 0 : 1;
+  const auto precision = std::cout.precision(3);
   std::cout << sweep.name() << ": " << results.size() << " case" << (results.size() == 1 ? "" : "s") << ", " << failed
             << " failed, in " << seconds << " s on " << jobs << " thread" << (jobs == 1 ? "" : "s");
   if (processes > 1) std::cout << " in each of " << processes << " processes";
   std::cout << " (" << (seconds > 0 ? static_cast<double>(results.size()) / seconds : 0.0) << " cases/s)\n";
+  std::cout.precision(precision);
   int listed = 0;
   for (const CaseResult& r : results) {
     if (r.ok) continue;
@@ -115,7 +118,16 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (rank != 0) return 0;
-    const std::vector<fs::path> files = write_sweep_results(sweep, results, out, command.shard, command.shards);
+    std::vector<fs::path> files = write_sweep_results(sweep, results, out, command.shard, command.shards);
+    if (command.plot) {
+      pictures::SweepPlotColumns columns;
+      columns.title = sweep.name();
+      for (const SweepGridParameter& g : sweep.grid()) columns.grid.push_back(g.name);
+      for (const SweepMetric& m : sweep.metrics()) columns.metrics.push_back(m.name);
+      columns.random_cases = sweep.random().empty() ? 0 : sweep.draws_per_point();
+      const std::vector<fs::path> pictures = pictures::plot_sweep(files[0], columns, out);
+      files.insert(files.end(), pictures.begin(), pictures.end());
+    }
     long failed = 0;
     for (const CaseResult& r : results) failed += r.ok ? 0 : 1;
     if (!command.quiet || failed) print_summary(sweep, results, seconds, std::min<long>(jobs, std::max<std::size_t>(1, cases.size())), processes, out, files);

@@ -82,7 +82,7 @@ TEST(SweepPlot, MetricAgainstAGridParameterHasEveryFiniteDrawAndTheMeans) {
   EXPECT_EQ(e.parameter, "K");
   EXPECT_EQ(e.failed, 1);      // case 5
   EXPECT_EQ(e.non_finite, 1);  // case 9's inf
-  EXPECT_TRUE(e.log_axis);     // 0.005 .. 70: more than 3 decades, positive
+  EXPECT_TRUE(e.log_axis);     // 0.005 .. 70: more than 2 decades, positive
   EXPECT_NE(e.title.find("scara_K: e_max vs K"), std::string::npos) << e.title;
   EXPECT_EQ(e.notes, "1 failed case left out, 1 non-finite value left out");
   ASSERT_EQ(e.series.size(), 1u);
