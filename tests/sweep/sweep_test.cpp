@@ -152,6 +152,28 @@ TEST(Sweep, ResultsAreTheSameBytesWhateverTheThreadsAndShards) {
   for (const auto& [name, t] : text) EXPECT_EQ(t, text["jobs1"]) << name;
 }
 
+// The robotics blocks side by side: the robot model cache, the shared kinematic chains and the
+// data-file cache (circle.csv, read by FromWorkspace and ArmAnimation) are used by every thread at
+// once (CI runs this under ThreadSanitizer), and the figures do not depend on how many.
+TEST(Sweep, TheScaraDiagramGivesTheSameFiguresOnOneThreadAndOnFour) {
+  const std::string file = std::string(BLOCKRUN_SOURCE_DIR) + "/tests/sweep/data/scara_K.json";
+  const Sweep sweep = Sweep::load(file, registry());
+  ASSERT_EQ(sweep.cases(), 12);
+  SweepOptions one, four;
+  one.jobs = 1;
+  four.jobs = 4;
+  const std::vector<CaseResult> a = run_sweep(sweep, one), b = run_sweep(sweep, four);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_TRUE(a[i].ok && b[i].ok) << a[i].message << b[i].message;
+    EXPECT_EQ(a[i].metrics, b[i].metrics) << "case " << i;
+    EXPECT_EQ(sweep.row(a[i]), sweep.row(b[i]));
+  }
+  // K = 100, 250, 400 from starts near the path's: a tracking error that falls as K grows.
+  EXPECT_GT(a[0].metrics[1], a[4].metrics[1]);
+  EXPECT_GT(a[4].metrics[1], a[8].metrics[1]);
+}
+
 TEST(Sweep, RerunningACaseFromItsRowGivesItsMetricsBitForBit) {
   TempDir dir;
   dir.write("toy.json", kToyDiagram);
