@@ -19,6 +19,7 @@ imagemagick
 python3 python3-jsonschema python3-scipy
 clang libclang-rt-14-dev
 chromium
+libopenmpi-dev openmpi-bin
 "
 # libeigen3-dev: all linear algebra. nlohmann-json3-dev: parsing. libmuparser-dev: expressions.
 # libgtest-dev, libgmock-dev: tests. libbenchmark-dev: benchmarks. libsundials-dev: the
@@ -30,6 +31,7 @@ chromium
 # python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write MAT-files
 # with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
 # chromium: the report page's test, in a real browser, headless.
+# libopenmpi-dev, openmpi-bin: parameter sweeps across machines (`mpirun -np P blockrun sweep`).
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
