@@ -13,7 +13,15 @@ option(BLOCKRUN_TESTS "Build the tests" ON)
 option(BLOCKRUN_BENCHMARKS "Build the benchmarks (benchmarks/README.md)" OFF)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKRUN_FUZZ "Also build the libFuzzer targets of fuzz/ (clang only; implies BLOCKRUN_SANITIZE; fuzz/README.md)" OFF)
+option(BLOCKRUN_SANITIZE_THREAD "Build with -fsanitize=thread (clang or gcc; not with BLOCKRUN_SANITIZE or BLOCKRUN_FUZZ)" OFF)
 
+# ThreadSanitizer and AddressSanitizer cannot share a program (each owns malloc and the address
+# space), and libFuzzer's hooks come with ASan here: a TSan build is a build directory of its own.
+if(BLOCKRUN_SANITIZE_THREAD AND (BLOCKRUN_SANITIZE OR BLOCKRUN_FUZZ))
+  message(FATAL_ERROR "BLOCKRUN_SANITIZE_THREAD cannot be combined with BLOCKRUN_SANITIZE or BLOCKRUN_FUZZ "
+    "(ThreadSanitizer and AddressSanitizer cannot share a program): configure a build directory of its own, "
+    "CXX=clang++ cmake -S . -B build-tsan -DBLOCKRUN_SANITIZE_THREAD=ON, with BLOCKRUN_SANITIZE and BLOCKRUN_FUZZ OFF")
+endif()
 if(BLOCKRUN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "BLOCKRUN_FUZZ needs clang: CXX=clang++ cmake -S . -B build-asan -DBLOCKRUN_FUZZ=ON")
@@ -26,6 +34,16 @@ endif()
 if(BLOCKRUN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(BLOCKRUN_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+# Any sanitizer: what tests/ and fuzz/ step aside for (the malloc counter, ulimit -v, installing).
+if(BLOCKRUN_SANITIZE OR BLOCKRUN_SANITIZE_THREAD)
+  set(BLOCKRUN_SANITIZED ON)
+else()
+  set(BLOCKRUN_SANITIZED OFF)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,9 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# For the test code that must step aside under the sanitizers (the malloc counter, ulimit -v):
-# clang has no __SANITIZE_ADDRESS__.
-if(BLOCKRUN_SANITIZE)
+# For the test code that must step aside under the sanitizers (the malloc counter, ulimit -v),
+# ASan's build and TSan's alike: clang has neither __SANITIZE_ADDRESS__ nor __SANITIZE_THREAD__.
+if(BLOCKRUN_SANITIZED)
   add_compile_definitions(BLOCKRUN_SANITIZE=1)
 endif()
 
@@ -68,7 +68,7 @@ add_test(NAME schema_check
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
 # (Not in the sanitizer build: its installed libraries need the sanitizer runtime, which a plain
 # find_package consumer does not link; the normal build runs it.)
-if(NOT BLOCKRUN_SANITIZE)
+if(NOT BLOCKRUN_SANITIZED)
   add_test(NAME embed_install
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
@@ -78,7 +78,7 @@ blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
 # The report page (blockrun --report) in a real browser, Debian's chromium headless: the SCARA
 # Part 1 page measured (canvases drawn, a block's panel, the slider moving the arm and the plots'
 # cursor, two screenshots), and every shipped diagram's page free of console errors. The C++ side
-# runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer build skips these.
+# runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer builds skip these.
 # The second opens every shipped diagram's page (four minutes): a slow check, registered only with
 # -DBLOCKRUN_SLOW_TESTS=ON (README, "Slow checks").
 option(BLOCKRUN_SLOW_TESTS "Also register the slow checks (every shipped diagram's report page in the browser)" OFF)
@@ -86,7 +86,7 @@ set(report_modes scara)
 if(BLOCKRUN_SLOW_TESTS)
   list(APPEND report_modes all)
 endif()
-if(NOT BLOCKRUN_SANITIZE)
+if(NOT BLOCKRUN_SANITIZED)
   foreach(mode IN LISTS report_modes)
     add_test(NAME report_browser_${mode}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py $<TARGET_FILE:blockrun>

@@ -22,7 +22,7 @@ namespace {
 const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
 
 #if defined(BLOCKRUN_SANITIZE) || defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan reserves terabytes of address space: no ulimit -v
+constexpr bool kSanitized = true;  // ASan and TSan reserve terabytes of address space: no ulimit -v
 #else
 constexpr bool kSanitized = false;
 #endif
