@@ -7,13 +7,22 @@ set(BLOCKRUN_FUZZ_TARGETS diagram robot csv)
 set(fuzz_diagram_LINK blockrun_blocks)
 set(fuzz_robot_LINK blockrun_robot)
 set(fuzz_csv_LINK blockrun_blocks)
+# The replays count as one of the test programs BLOCKRUN_TEST_PROGRAMS picks (tests/CMakeLists.txt),
+# named fuzz_replay: built with "all" or when the list names it. CI's ThreadSanitizer build lists
+# sweep_tests alone: the replays run on one thread, and the plain build runs them.
+set(BLOCKRUN_FUZZ_REPLAY OFF)
+if(NOT BLOCKRUN_FUZZ AND BLOCKRUN_TESTS)
+  if(BLOCKRUN_TEST_PROGRAMS STREQUAL "all" OR "fuzz_replay" IN_LIST BLOCKRUN_TEST_PROGRAMS)
+    set(BLOCKRUN_FUZZ_REPLAY ON)
+  endif()
+endif()
 
 foreach(name IN LISTS BLOCKRUN_FUZZ_TARGETS)
   set(target fuzz_${name})
   if(BLOCKRUN_FUZZ)
     add_executable(${target} ${target}.cpp)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
-  elseif(BLOCKRUN_TESTS)
+  elseif(BLOCKRUN_FUZZ_REPLAY)
     set(target fuzz_${name}_replay)
     add_executable(${target} fuzz_${name}.cpp replay_main.cpp)
   else()
@@ -26,7 +35,7 @@ endforeach()
 
 if(BLOCKRUN_FUZZ)
   add_custom_target(fuzzers DEPENDS fuzz_diagram fuzz_robot fuzz_csv)
-elseif(BLOCKRUN_TESTS)
+elseif(BLOCKRUN_FUZZ_REPLAY)
   # The seeds (fuzz/seeds.sh lists them) and every kept crash, once each.
   set(src ${PROJECT_SOURCE_DIR})
   add_test(NAME fuzz_replay_diagram COMMAND fuzz_diagram_replay

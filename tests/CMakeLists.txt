@@ -8,7 +8,8 @@ if(BLOCKRUN_SANITIZED)
 endif()
 
 # One test program per area, each globbing its folder, so areas build (and fail) apart.
-# BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer build: engine_tests;blocks_tests;cli_tests).
+# BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer builds: engine_tests;blocks_tests;cli_tests
+# with ASan, sweep_tests with TSan); fuzz_replay names the fuzz targets' replays (fuzz/CMakeLists.txt).
 set(BLOCKRUN_TEST_PROGRAMS "all" CACHE STRING "The test programs to build: all, or a list such as engine_tests;cli_tests")
 function(blockrun_test_program target)
   cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
