@@ -12,6 +12,7 @@ namespace blockrun::testing {
 namespace {
 
 TEST(Allocation, CountersSeeAllocations) {
+  BLOCKRUN_SKIP_UNLESS_COUNTING_NEW();
   const long before = allocation_counter::total();
   auto* p = new std::vector<double>(100);
   delete p;

@@ -14,6 +14,12 @@
 // BLOCKRUN_SKIP_UNLESS_COUNTING_MALLOC(). Where both are counted, one operator new counts twice
 // (itself and the malloc it calls): compare counts with zero or "more than", not exactly.
 //
+// Under ThreadSanitizer nothing is counted (BLOCKRUN_COUNTS_NEW is 0 too): clang links its runtime
+// whole, and that defines every operator new and delete, so a second definition fails to link
+// (and clang 14's runtime does not call __sanitizer_install_malloc_and_free_hooks' hooks). The
+// count stays 0 there: a "nothing per step" test passes, TSan watching it for races only; a test
+// that the counter sees allocations starts with BLOCKRUN_SKIP_UNLESS_COUNTING_NEW().
+//
 // The count only ever goes up, from every thread (an atomic): read it before and after with
 // allocation_counter::total(), or count the allocations of one call with
 // allocation_counter::count_in(f).
@@ -35,16 +41,36 @@
 #include <cstdlib>
 #include <new>
 
+// ThreadSanitizer: gcc says __SANITIZE_THREAD__, clang __has_feature(thread_sanitizer).
+#if defined(__SANITIZE_THREAD__)
+#define BLOCKRUN_ALLOCATION_COUNTER_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define BLOCKRUN_ALLOCATION_COUNTER_TSAN 1
+#endif
+#endif
+#ifndef BLOCKRUN_ALLOCATION_COUNTER_TSAN
+#define BLOCKRUN_ALLOCATION_COUNTER_TSAN 0
+#endif
+
 // BLOCKRUN_SANITIZE: the sanitizer builds (CMake defines it; clang has no __SANITIZE_ADDRESS__).
-#if defined(__GLIBC__) && !defined(BLOCKRUN_SANITIZE) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(__GLIBC__) && !defined(BLOCKRUN_SANITIZE) && !defined(__SANITIZE_ADDRESS__) && !BLOCKRUN_ALLOCATION_COUNTER_TSAN
 #define BLOCKRUN_COUNTS_MALLOC 1
 #else
 #define BLOCKRUN_COUNTS_MALLOC 0
+#endif
+#if BLOCKRUN_ALLOCATION_COUNTER_TSAN
+#define BLOCKRUN_COUNTS_NEW 0
+#else
+#define BLOCKRUN_COUNTS_NEW 1
 #endif
 
 #define BLOCKRUN_SKIP_UNLESS_COUNTING_MALLOC() \
   if (!BLOCKRUN_COUNTS_MALLOC)                 \
   GTEST_SKIP() << "malloc counting needs glibc and no AddressSanitizer or ThreadSanitizer"
+#define BLOCKRUN_SKIP_UNLESS_COUNTING_NEW() \
+  if (!BLOCKRUN_COUNTS_NEW)                 \
+  GTEST_SKIP() << "no allocation counting under ThreadSanitizer"
 
 #if defined(BLOCKRUN_ALLOCATION_COUNTER_MALLOC_ONLY) && defined(BLOCKRUN_ALLOCATION_COUNTER_ALIGNED_NEW)
 #error "BLOCKRUN_ALLOCATION_COUNTER_ALIGNED_NEW replaces operator new, which MALLOC_ONLY leaves alone"
@@ -68,7 +94,7 @@ long count_in(F&& f) {
 }
 }  // namespace allocation_counter
 
-#ifndef BLOCKRUN_ALLOCATION_COUNTER_MALLOC_ONLY
+#if !defined(BLOCKRUN_ALLOCATION_COUNTER_MALLOC_ONLY) && !BLOCKRUN_ALLOCATION_COUNTER_TSAN
 void* operator new(std::size_t n) {
   allocation_counter::detail::note();
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -86,7 +112,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 #endif
 
-#ifdef BLOCKRUN_ALLOCATION_COUNTER_ALIGNED_NEW
+#if defined(BLOCKRUN_ALLOCATION_COUNTER_ALIGNED_NEW) && !BLOCKRUN_ALLOCATION_COUNTER_TSAN
 void* operator new(std::size_t n, std::align_val_t a) {
   allocation_counter::detail::note();
   const std::size_t align = static_cast<std::size_t>(a);

@@ -32,6 +32,7 @@ Eigen::MatrixXd input_for(Size s, int i) {
 }  // namespace
 
 TEST(MathAllocations, TheCounterSeesOperatorNewAndEigen) {
+  BLOCKRUN_SKIP_UNLESS_COUNTING_NEW();
   EXPECT_GT(count_in([] {
               auto* v = new std::vector<double>(100);
               escape(v->data());
