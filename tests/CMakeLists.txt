@@ -53,9 +53,14 @@ blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks)
 # MAT-files: the test writes its own files with matio directly (levels 5 and 7.3), and SciPy
 # (Debian's python3-scipy) writes levels 5 and 7 and reads blockrun's MAT logs back.
 blockrun_test_program(matfile_tests DIRS matfile LINK blockrun_blocks PkgConfig::MATIO)
-add_test(NAME matfile_scipy
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/matfile/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
-set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
+# (These two scripts run blockrun one diagram at a time, on one thread: the ASan build runs them
+# under its sanitizers, the TSan build, with nothing to watch there, leaves them out; under TSan
+# matfile_scipy is its slowest test.)
+if(NOT BLOCKRUN_SANITIZE_THREAD)
+  add_test(NAME matfile_scipy
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/matfile/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
+endif()
 
 # The real blockrun binary on a catalogue of bad inputs (tests/cli/bad), a schema check of the
 # shipped diagrams, and an install + find_package build of examples/embed.
@@ -65,8 +70,10 @@ if(TARGET cli_tests)
   # Each file is a catalogue with its own Case and Outcome: compiled one by one.
   set_target_properties(cli_tests PROPERTIES UNITY_BUILD OFF)
 endif()
-add_test(NAME schema_check
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+if(NOT BLOCKRUN_SANITIZE_THREAD)
+  add_test(NAME schema_check
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+endif()
 # (Not in the sanitizer build: its installed libraries need the sanitizer runtime, which a plain
 # find_package consumer does not link; the normal build runs it.)
 if(NOT BLOCKRUN_SANITIZED)
