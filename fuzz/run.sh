@@ -3,7 +3,7 @@
 # on its seeds for RUNS inputs (default 20000; -1 for ever), with any further arguments passed to
 # libFuzzer. New inputs that reach new code go to build-fuzz/corpus/<target>/; a crash is written
 # to build-fuzz/crash-<target>-* and the script exits non-zero. See fuzz/README.md.
-#   fuzz/run.sh                 # what CI runs
+#   fuzz/run.sh                 # 20000 per target (CI runs 10000, in build-asan)
 #   fuzz/run.sh -1 -max_total_time=3600 -jobs=2 -workers=2    # an hour on two cores
 set -e
 cd "$(dirname "$0")/.."
