@@ -1,14 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# For the test code that must step aside under the sanitizers (the malloc counter, ulimit -v):
-# clang has no __SANITIZE_ADDRESS__.
-if(BLOCKRUN_SANITIZE)
+# For the test code that must step aside under the sanitizers (the malloc counter, ulimit -v),
+# ASan's build and TSan's alike: clang has neither __SANITIZE_ADDRESS__ nor __SANITIZE_THREAD__.
+if(BLOCKRUN_SANITIZED)
   add_compile_definitions(BLOCKRUN_SANITIZE=1)
 endif()
 
 # One test program per area, each globbing its folder, so areas build (and fail) apart.
-# BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer build: engine_tests;blocks_tests;cli_tests).
+# BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer builds: engine_tests;blocks_tests;cli_tests
+# with ASan, sweep_tests with TSan); fuzz_replay names the fuzz targets' replays (fuzz/CMakeLists.txt).
 set(BLOCKRUN_TEST_PROGRAMS "all" CACHE STRING "The test programs to build: all, or a list such as engine_tests;cli_tests")
 function(blockrun_test_program target)
   cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
@@ -52,9 +53,14 @@ blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks)
 # MAT-files: the test writes its own files with matio directly (levels 5 and 7.3), and SciPy
 # (Debian's python3-scipy) writes levels 5 and 7 and reads blockrun's MAT logs back.
 blockrun_test_program(matfile_tests DIRS matfile LINK blockrun_blocks PkgConfig::MATIO)
-add_test(NAME matfile_scipy
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/matfile/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
-set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
+# (These two scripts run blockrun one diagram at a time, on one thread: the ASan build runs them
+# under its sanitizers, the TSan build, with nothing to watch there, leaves them out; under TSan
+# matfile_scipy is its slowest test.)
+if(NOT BLOCKRUN_SANITIZE_THREAD)
+  add_test(NAME matfile_scipy
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/matfile/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
+endif()
 
 # The real blockrun binary on a catalogue of bad inputs (tests/cli/bad), a schema check of the
 # shipped diagrams, and an install + find_package build of examples/embed.
@@ -64,11 +70,13 @@ if(TARGET cli_tests)
   # Each file is a catalogue with its own Case and Outcome: compiled one by one.
   set_target_properties(cli_tests PROPERTIES UNITY_BUILD OFF)
 endif()
-add_test(NAME schema_check
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+if(NOT BLOCKRUN_SANITIZE_THREAD)
+  add_test(NAME schema_check
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+endif()
 # (Not in the sanitizer build: its installed libraries need the sanitizer runtime, which a plain
 # find_package consumer does not link; the normal build runs it.)
-if(NOT BLOCKRUN_SANITIZE)
+if(NOT BLOCKRUN_SANITIZED)
   add_test(NAME embed_install
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
@@ -91,7 +99,7 @@ endif()
 # The report page (blockrun --report) in a real browser, Debian's chromium headless: the SCARA
 # Part 1 page measured (canvases drawn, a block's panel, the slider moving the arm and the plots'
 # cursor, two screenshots), and every shipped diagram's page free of console errors. The C++ side
-# runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer build skips these.
+# runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer builds skip these.
 # The second opens every shipped diagram's page (four minutes): a slow check, registered only with
 # -DBLOCKRUN_SLOW_TESTS=ON (README, "Slow checks").
 option(BLOCKRUN_SLOW_TESTS "Also register the slow checks (every shipped diagram's report page in the browser)" OFF)
@@ -99,7 +107,7 @@ set(report_modes scara)
 if(BLOCKRUN_SLOW_TESTS)
   list(APPEND report_modes all)
 endif()
-if(NOT BLOCKRUN_SANITIZE)
+if(NOT BLOCKRUN_SANITIZED)
   foreach(mode IN LISTS report_modes)
     add_test(NAME report_browser_${mode}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py $<TARGET_FILE:blockrun>
