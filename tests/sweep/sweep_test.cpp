@@ -2,7 +2,9 @@
 // results.csv's bytes whatever the threads, reruns from a row, failing cases and refusals.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <ostream>
 #include <cstring>
 #include <map>
 
@@ -226,6 +228,13 @@ struct Refusal {
   const char* sweep;
   const char* wanted;
 };
+
+// In test names: the expected message's first words, as an identifier.
+void PrintTo(const Refusal& r, std::ostream* os) {
+  std::string name;
+  for (const char* c = r.wanted; *c && name.size() < 48; ++c) name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+  *os << name;
+}
 
 class SweepRefusal : public ::testing::TestWithParam<Refusal> {};
 
