@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot_cache.hpp"
 #include "engine/error.hpp"
 #include "engine/file_cache.hpp"
 #include "pictures/animation.hpp"
@@ -127,7 +128,7 @@ ArmAnimation::ArmAnimation(const Params& params)
   name_ = params.block().substr(params.block().rfind('/') + 1);
   const RobotRef& ref = params.robot("robot");
   try {
-    robot_ = robot::robot_from_json(ref.definition, ref.name, ref.source);
+    robot_ = *robot_model(ref);  // parsed once per robot definition (a sweep compiles once per case)
   } catch (const Error& e) {
     throw params.error("robot", e.message(), e.hint());
   }
