@@ -87,8 +87,15 @@ endfunction()
 # Threads: the pictures a run's sinks draw at its end are made side by side (engine/simulator.cpp).
 find_package(Threads REQUIRED)
 blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS} Threads::Threads)
-# Only engine/matfile.cpp includes matio.h: consumers link it, its headers stay private.
-target_link_libraries(blockrun_engine PRIVATE PkgConfig::MATIO)
+# Only engine/matfile.cpp includes matio.h, and it opens the library itself (dlopen) the first
+# time a MAT-file is read or written: linked, matio and HDF5's forty libraries were loaded by every
+# run. Its headers stay private; the path is that of the library pkg-config found.
+find_library(BLOCKRUN_MATIO_LIBRARY NAMES matio HINTS ${MATIO_LIBRARY_DIRS} REQUIRED)
+get_filename_component(BLOCKRUN_MATIO_LIBRARY_REAL "${BLOCKRUN_MATIO_LIBRARY}" REALPATH)
+target_include_directories(blockrun_engine PRIVATE ${MATIO_INCLUDE_DIRS})
+set_property(SOURCE engine/matfile.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             BLOCKRUN_MATIO_LIBRARY="${BLOCKRUN_MATIO_LIBRARY_REAL}")
+target_link_libraries(blockrun_engine PRIVATE ${CMAKE_DL_LIBS})
 # The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
 blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # kinematics.cpp alone takes a minute to compile: in a batch it would be the build's long pole.

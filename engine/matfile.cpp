@@ -2,12 +2,71 @@
 
 #include <matio.h>
 
+#include <dlfcn.h>
+
 #include <cstring>
 #include <mutex>
 
 #include "engine/error.hpp"
 
 namespace blockrun::matfile {
+
+namespace {
+
+// matio is opened when a MAT-file is first read or written, not linked: through HDF5 it brings
+// some forty libraries (curl, TLS, Kerberos...), whose loading and relocation took 12 ms of every
+// run, a tenth of loading and compiling a diagram of 10,000 blocks that writes no MAT-file.
+struct Matio {
+  decltype(&Mat_Close) Close;
+  decltype(&Mat_CreateVer) CreateVer;
+  decltype(&Mat_GetDir) GetDir;
+  decltype(&Mat_GetVersion) GetVersion;
+  decltype(&Mat_LogInitFunc) LogInitFunc;
+  decltype(&Mat_Open) Open;
+  decltype(&Mat_VarCreate) VarCreate;
+  decltype(&Mat_VarCreateStruct) VarCreateStruct;
+  decltype(&Mat_VarFree) VarFree;
+  decltype(&Mat_VarGetNumberOfFields) VarGetNumberOfFields;
+  decltype(&Mat_VarGetStructFieldByIndex) VarGetStructFieldByIndex;
+  decltype(&Mat_VarGetStructFieldnames) VarGetStructFieldnames;
+  decltype(&Mat_VarRead) VarRead;
+  decltype(&Mat_VarSetStructFieldByName) VarSetStructFieldByName;
+  decltype(&Mat_VarWrite) VarWrite;
+};
+
+const Matio& matio() {
+  static const Matio m = [] {
+    Matio m{};
+    void* const library = dlopen(BLOCKRUN_MATIO_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+    if (!library)
+      throw Error(std::string("cannot load matio, the MAT-file library: ") + dlerror(), Where{},
+                  "install it (tools/install-deps.sh: libmatio-dev)");
+    const auto bind = [library](auto& function, const char* name) {
+      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(library, name));
+      if (!function) throw Error(std::string("matio lacks ") + name, Where{});
+    };
+    bind(m.Close, "Mat_Close");
+    bind(m.CreateVer, "Mat_CreateVer");
+    bind(m.GetDir, "Mat_GetDir");
+    bind(m.GetVersion, "Mat_GetVersion");
+    bind(m.LogInitFunc, "Mat_LogInitFunc");
+    bind(m.Open, "Mat_Open");
+    bind(m.VarCreate, "Mat_VarCreate");
+    bind(m.VarCreateStruct, "Mat_VarCreateStruct");
+    bind(m.VarFree, "Mat_VarFree");
+    bind(m.VarGetNumberOfFields, "Mat_VarGetNumberOfFields");
+    bind(m.VarGetStructFieldByIndex, "Mat_VarGetStructFieldByIndex");
+    bind(m.VarGetStructFieldnames, "Mat_VarGetStructFieldnames");
+    bind(m.VarRead, "Mat_VarRead");
+    bind(m.VarSetStructFieldByName, "Mat_VarSetStructFieldByName");
+    bind(m.VarWrite, "Mat_VarWrite");
+    return m;
+  }();
+  return m;
+}
+
+}  // namespace
+
 
 namespace {
 
@@ -22,7 +81,7 @@ void capture(int level, char* message) {
 
 void quiet_matio() {
   static std::once_flag once;
-  std::call_once(once, [] { Mat_LogInitFunc("blockrun", capture); });
+  std::call_once(once, [] { matio().LogInitFunc("blockrun", capture); });
   last_message.clear();
 }
 
@@ -72,11 +131,11 @@ Value convert(matvar_t* v) {
     out.what = "a " + dims + " struct" + (count == 1 ? "" : " array");
     if (count != 1) return out;
     out.kind = Value::Kind::Struct;
-    const unsigned n = Mat_VarGetNumberOfFields(v);
-    char* const* names = Mat_VarGetStructFieldnames(v);
+    const unsigned n = matio().VarGetNumberOfFields(v);
+    char* const* names = matio().VarGetStructFieldnames(v);
     for (unsigned i = 0; i < n; ++i) {
       out.field_names.push_back(names && names[i] ? names[i] : "");
-      out.fields.push_back(convert(Mat_VarGetStructFieldByIndex(v, i, 0)));
+      out.fields.push_back(convert(matio().VarGetStructFieldByIndex(v, i, 0)));
     }
     return out;
   }
@@ -115,15 +174,15 @@ Reader::Reader(const std::filesystem::path& path) : path_(path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw Error("cannot open the MAT-file", Where::in_file(path.string()), "the path is relative to the diagram's folder");
   if (size == 0) throw Error("is empty, not a MAT-file", Where::in_file(path.string()), "save the data from MATLAB or Octave with save('file.mat', 'name')");
-  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  mat_t* mat = matio().Open(path.c_str(), MAT_ACC_RDONLY);
   if (!mat)
     throw Error("is not a MAT-file" + matio_says(), Where::in_file(path.string()),
                 "a file ending in .mat is read as a MATLAB MAT-file (levels 5, 7, 7.3); a CSV file should end in .csv");
   mat_ = mat;
   std::size_t n = 0;
-  char** dir = Mat_GetDir(mat, &n);
+  char** dir = matio().GetDir(mat, &n);
   if (!dir && n != 0) {
-    Mat_Close(mat);
+    matio().Close(mat);
     mat_ = nullptr;
     throw Error("cannot list the variables of the MAT-file" + matio_says(), Where::in_file(path.string()));
   }
@@ -131,11 +190,11 @@ Reader::Reader(const std::filesystem::path& path) : path_(path) {
 }
 
 Reader::~Reader() {
-  if (mat_) Mat_Close(static_cast<mat_t*>(mat_));
+  if (mat_) matio().Close(static_cast<mat_t*>(mat_));
 }
 
 std::string Reader::level() const {
-  switch (Mat_GetVersion(static_cast<mat_t*>(mat_))) {
+  switch (matio().GetVersion(static_cast<mat_t*>(mat_))) {
     case MAT_FT_MAT73: return "7.3";
     case MAT_FT_MAT5: return "5";
     case MAT_FT_MAT4: return "4";
@@ -145,11 +204,11 @@ std::string Reader::level() const {
 
 Value Reader::read(const std::string& name) const {
   quiet_matio();
-  matvar_t* v = Mat_VarRead(static_cast<mat_t*>(mat_), name.c_str());
+  matvar_t* v = matio().VarRead(static_cast<mat_t*>(mat_), name.c_str());
   if (!v)
     throw Error("cannot read the variable '" + name + "'" + matio_says(), Where::in_file(path_.string()));
   Value out = convert(v);
-  Mat_VarFree(v);
+  matio().VarFree(v);
   return out;
 }
 
@@ -173,7 +232,7 @@ struct Var {
     if (!v) throw Error("matio could not create a variable" + matio_says());
   }
   ~Var() {
-    if (v) Mat_VarFree(v);
+    if (v) matio().VarFree(v);
   }
   Var(const Var&) = delete;
   Var& operator=(const Var&) = delete;
@@ -186,17 +245,17 @@ struct Var {
 
 matvar_t* char_var(const char* name, const std::string& text) {
   std::size_t dims[2] = {1, text.size()};
-  return Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, const_cast<char*>(text.data()), 0);
+  return matio().VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, const_cast<char*>(text.data()), 0);
 }
 
 // A double matrix over `data` (column-major, rows x cols), not copied: `data` outlives the write.
 matvar_t* double_var(const char* name, const double* data, std::size_t rows, std::size_t cols) {
   std::size_t dims[2] = {rows, cols};
-  return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data), MAT_F_DONT_COPY_DATA);
+  return matio().VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data), MAT_F_DONT_COPY_DATA);
 }
 
 void set_field(matvar_t* s, const char* name, Var& field) {
-  Mat_VarSetStructFieldByName(s, name, 0, field.release());
+  matio().VarSetStructFieldByName(s, name, 0, field.release());
 }
 
 }  // namespace
@@ -213,31 +272,31 @@ void write_structure_with_time(const std::filesystem::path& path, const std::str
 
   std::size_t one[2] = {1, 1};
   const char* signal_fields[] = {"values", "dimensions", "labels"};
-  Var signals(Mat_VarCreateStruct("signals", 2, one, signal_fields, 3));
+  Var signals(matio().VarCreateStruct("signals", 2, one, signal_fields, 3));
   Var values(double_var("values", rows ? log.data() + rows : nullptr, rows, n));
   set_field(signals.v, "values", values);
   const double width = static_cast<double>(n);
   std::size_t scalar[2] = {1, 1};
-  Var dimensions(Mat_VarCreate("dimensions", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, scalar, const_cast<double*>(&width), 0));
+  Var dimensions(matio().VarCreate("dimensions", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, scalar, const_cast<double*>(&width), 0));
   set_field(signals.v, "dimensions", dimensions);
   std::vector<matvar_t*> cells;
   for (const auto& label : labels) cells.push_back(char_var(nullptr, label));
   std::size_t cell_dims[2] = {1, n};
-  Var cell(Mat_VarCreate("labels", MAT_C_CELL, MAT_T_CELL, 2, cell_dims, cells.data(), 0));
+  Var cell(matio().VarCreate("labels", MAT_C_CELL, MAT_T_CELL, 2, cell_dims, cells.data(), 0));
   set_field(signals.v, "labels", cell);
 
   const char* top_fields[] = {"time", "signals", "blockName"};
-  Var top(Mat_VarCreateStruct(variable.c_str(), 2, one, top_fields, 3));
+  Var top(matio().VarCreateStruct(variable.c_str(), 2, one, top_fields, 3));
   Var time(double_var("time", rows ? log.data() : nullptr, rows, 1));
   set_field(top.v, "time", time);
   set_field(top.v, "signals", signals);
   Var name(char_var("blockName", block_name));
   set_field(top.v, "blockName", name);
 
-  mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  mat_t* mat = matio().CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
   if (!mat) throw Error("cannot write the MAT-file" + matio_says(), Where::in_file(path.string()));
-  const int status = Mat_VarWrite(mat, top.v, MAT_COMPRESSION_NONE);
-  const int closed = Mat_Close(mat);
+  const int status = matio().VarWrite(mat, top.v, MAT_COMPRESSION_NONE);
+  const int closed = matio().Close(mat);
   if (status != 0 || closed != 0)
     throw Error("cannot write the MAT-file" + matio_says(), Where::in_file(path.string()));
 }
