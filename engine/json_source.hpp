@@ -51,6 +51,10 @@ struct JsonDocument {
 // and nesting deeper than kMaxJsonDepth.
 std::shared_ptr<const JsonDocument> parse_json_file(const std::string& path);
 std::shared_ptr<const JsonDocument> parse_json_text(const std::string& text, const std::string& file);
+// The same through nlohmann's reader alone: parse_json_text's quick reader hands it every text it
+// does not take (any malformed one among them), so that refusals say what they always have. Public
+// for the test that both readers build the same document.
+std::shared_ptr<const JsonDocument> parse_json_text_by_nlohmann(const std::string& text, const std::string& file);
 
 // "/blocks/2" + "params" -> "/blocks/2/params" (escaping ~ and /).
 std::string pointer_join(const std::string& pointer, const std::string& key);
