@@ -1,7 +1,12 @@
 // blockrun: run a diagram, check it, or print the block library's documentation (spec section 6).
 // A thin program over the engine library: every decision is the library's.
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#endif
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -222,7 +227,35 @@ struct KeptUntilExit {
 };
 KeptUntilExit* const kept = new KeptUntilExit;
 
+// Loading and compiling a diagram makes about 50 bytes of small objects for each byte of its file:
+// page by page, the kernel's page faults were a third of the time at 10,000 blocks. The heap is
+// grown once by that much instead, in huge pages where the kernel has them (as glibc's tunable
+// glibc.malloc.hugetlb=1 would): memory is still only taken as it is touched.
+void grow_heap_for(const fs::path& diagram) {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(diagram, ec);
+  if (ec) return;
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const std::size_t pad = std::clamp<std::uintmax_t>(64 * size, 32 * kHuge, std::uintmax_t{8} << 30);
+  mallopt(M_TOP_PAD, static_cast<int>(std::min<std::size_t>(pad, 1u << 30)));
+  char* const start = static_cast<char*>(sbrk(0));
+  void* held[8];
+  int n = 0;
+  while (n < 8 && static_cast<char*>(sbrk(0)) == start) held[n++] = std::malloc(64 << 10);  // below mmap's threshold
+  char* const end = static_cast<char*>(sbrk(0));
+  const auto up = [&](char* p) { return reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1)); };
+  char* const from = up(start);
+  char* const to = reinterpret_cast<char*>(reinterpret_cast<std::uintptr_t>(end) & ~(kHuge - 1));
+  if (to > from) madvise(from, static_cast<std::size_t>(to - from), MADV_HUGEPAGE);
+  for (int i = 0; i < n; ++i) std::free(held[i]);
+#else
+  (void)diagram;
+#endif
+}
+
 int run(const Options& o, const Registry& registry) {
+  grow_heap_for(o.diagram);
   kept->model = load_diagram(o.diagram, registry);
   const std::shared_ptr<const DiagramModel>& model = kept->model;
   Program program = compile(*model, registry, o.compile);
