@@ -538,9 +538,22 @@ std::shared_ptr<const JsonDocument> parse_json_file(const std::string& path) {
     w.file = path;
     throw Error("cannot open file", w, "check the path; paths in a diagram are relative to the diagram's folder");
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_json_text(buffer.str(), path);
+  // Read at its size in one go (a stringstream copied a 10 MB diagram twice).
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), size);
+    text.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  if (size < 0 || !in) {  // not a plain file (a pipe): read as it comes
+    in.clear();
+    in.seekg(0, std::ios::beg);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return parse_json_text(text, path);
 }
 
 }  // namespace blockrun

@@ -95,7 +95,10 @@ class Loader {
     if (root.contains("robots")) robots(*d, root["robots"]);
     if (!root.contains("blocks") || !root["blocks"].is_array())
       throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
-    for (std::size_t i = 0; i < root["blocks"].size(); ++i) block(*d, root["blocks"][i], pointer_join("/blocks", i));
+    const Json& blocks = root["blocks"];
+    d->blocks.reserve(blocks.size());
+    d->block_index.reserve(blocks.size());  // grown once: rehashing 100,000 names moved each several times
+    for (std::size_t i = 0; i < blocks.size(); ++i) block(*d, blocks[i], pointer_join("/blocks", i));
     if (root.contains("links")) {
       if (!root["links"].is_array()) throw Error("'links' must be an array of links", d->where("/links"));
       for (std::size_t i = 0; i < root["links"].size(); ++i) link(*d, root["links"][i], pointer_join("/links", i));
