@@ -47,14 +47,6 @@ const Sweep& sweep_of(long cases) {
   return sweeps.at(cases);
 }
 
-CompileOptions options_of(const Sweep& sweep, long i) {
-  const SweepCase c = sweep.case_at(i);
-  CompileOptions options;
-  options.overrides = c.parameters;
-  options.seed = c.seed;
-  return options;
-}
-
 RunOptions in_memory() {
   RunOptions run;
   run.keep_logs_in_memory = true;
@@ -65,7 +57,7 @@ RunOptions in_memory() {
 // The step loop alone: one compiled program run again and again.
 void BM_ScaraStepLoop(benchmark::State& state) {
   const Sweep& sweep = sweep_of(400);
-  Simulator simulator(compile(sweep.diagram(), registry(), options_of(sweep, 0)));
+  Simulator simulator(compile(sweep.diagram(), registry(), sweep.compile_options(0)));
   for (auto _ : state) {
     RunResult r = simulator.run(in_memory());
     benchmark::DoNotOptimize(r.steps_run);
@@ -91,7 +83,7 @@ void BM_ScaraCompile(benchmark::State& state) {
   const Sweep& sweep = sweep_of(400);
   long i = 0;
   for (auto _ : state) {
-    Simulator simulator(compile(sweep.diagram(), registry(), options_of(sweep, i++ % sweep.cases())));
+    Simulator simulator(compile(sweep.diagram(), registry(), sweep.compile_options(i++ % sweep.cases())));
     benchmark::DoNotOptimize(&simulator);
   }
 }
@@ -99,7 +91,7 @@ BENCHMARK(BM_ScaraCompile)->Unit(benchmark::kMicrosecond);
 
 void BM_ScaraReduce(benchmark::State& state) {
   const Sweep& sweep = sweep_of(400);
-  Simulator simulator(compile(sweep.diagram(), registry(), options_of(sweep, 0)));
+  Simulator simulator(compile(sweep.diagram(), registry(), sweep.compile_options(0)));
   simulator.run(in_memory());
   for (auto _ : state) benchmark::DoNotOptimize(sweep.reduce(simulator.logs()));
 }
@@ -119,7 +111,7 @@ BENCHMARK(BM_ScaraSweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseReal
 // 10,000 cases on every core, against cases x (the step loop's median time) / cores.
 void BM_ScaraSweep10k(benchmark::State& state) {
   const Sweep& sweep = sweep_of(10000);
-  Simulator simulator(compile(sweep.diagram(), registry(), options_of(sweep, 0)));
+  Simulator simulator(compile(sweep.diagram(), registry(), sweep.compile_options(0)));
   std::vector<double> loops;
   for (int k = 0; k < 41; ++k) loops.push_back(simulator.run(in_memory()).seconds);
   std::nth_element(loops.begin(), loops.begin() + 20, loops.end());

@@ -16,22 +16,16 @@ namespace {
 // matio is opened when a MAT-file is first read or written, not linked: through HDF5 it brings
 // some forty libraries (curl, TLS, Kerberos...), whose loading and relocation took 12 ms of every
 // run, a tenth of loading and compiling a diagram of 10,000 blocks that writes no MAT-file.
+// The functions used, named once for the table's members and for binding them.
+#define BLOCKRUN_MATIO_FUNCTIONS(X)                                                                  \
+  X(Close) X(CreateVer) X(GetDir) X(GetVersion) X(LogInitFunc) X(Open) X(VarCreate) X(VarCreateStruct) \
+  X(VarFree) X(VarGetNumberOfFields) X(VarGetStructFieldByIndex) X(VarGetStructFieldnames) X(VarRead)   \
+  X(VarSetStructFieldByName) X(VarWrite)
+
 struct Matio {
-  decltype(&Mat_Close) Close;
-  decltype(&Mat_CreateVer) CreateVer;
-  decltype(&Mat_GetDir) GetDir;
-  decltype(&Mat_GetVersion) GetVersion;
-  decltype(&Mat_LogInitFunc) LogInitFunc;
-  decltype(&Mat_Open) Open;
-  decltype(&Mat_VarCreate) VarCreate;
-  decltype(&Mat_VarCreateStruct) VarCreateStruct;
-  decltype(&Mat_VarFree) VarFree;
-  decltype(&Mat_VarGetNumberOfFields) VarGetNumberOfFields;
-  decltype(&Mat_VarGetStructFieldByIndex) VarGetStructFieldByIndex;
-  decltype(&Mat_VarGetStructFieldnames) VarGetStructFieldnames;
-  decltype(&Mat_VarRead) VarRead;
-  decltype(&Mat_VarSetStructFieldByName) VarSetStructFieldByName;
-  decltype(&Mat_VarWrite) VarWrite;
+#define BLOCKRUN_MATIO_MEMBER(name) decltype(&Mat_##name) name;
+  BLOCKRUN_MATIO_FUNCTIONS(BLOCKRUN_MATIO_MEMBER)
+#undef BLOCKRUN_MATIO_MEMBER
 };
 
 const Matio& matio() {
@@ -45,30 +39,14 @@ const Matio& matio() {
       function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(library, name));
       if (!function) throw Error(std::string("matio lacks ") + name, Where{});
     };
-    bind(m.Close, "Mat_Close");
-    bind(m.CreateVer, "Mat_CreateVer");
-    bind(m.GetDir, "Mat_GetDir");
-    bind(m.GetVersion, "Mat_GetVersion");
-    bind(m.LogInitFunc, "Mat_LogInitFunc");
-    bind(m.Open, "Mat_Open");
-    bind(m.VarCreate, "Mat_VarCreate");
-    bind(m.VarCreateStruct, "Mat_VarCreateStruct");
-    bind(m.VarFree, "Mat_VarFree");
-    bind(m.VarGetNumberOfFields, "Mat_VarGetNumberOfFields");
-    bind(m.VarGetStructFieldByIndex, "Mat_VarGetStructFieldByIndex");
-    bind(m.VarGetStructFieldnames, "Mat_VarGetStructFieldnames");
-    bind(m.VarRead, "Mat_VarRead");
-    bind(m.VarSetStructFieldByName, "Mat_VarSetStructFieldByName");
-    bind(m.VarWrite, "Mat_VarWrite");
+#define BLOCKRUN_MATIO_BIND(name) bind(m.name, "Mat_" #name);
+    BLOCKRUN_MATIO_FUNCTIONS(BLOCKRUN_MATIO_BIND)
+#undef BLOCKRUN_MATIO_BIND
     return m;
   }();
   return m;
 }
-
-}  // namespace
-
-
-namespace {
+#undef BLOCKRUN_MATIO_FUNCTIONS
 
 // matio reports through a log function (by default printed on stderr): caught here, the last
 // message of this thread goes into the Error.

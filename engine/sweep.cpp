@@ -61,6 +61,15 @@ std::string one_line(std::string text) {
   return text;
 }
 
+// The log `m` names, or an Error naming the logs there are.
+const Log& metric_log(const SweepMetric& m, const LogBook& logs) {
+  if (const Log* log = logs.find(m.log)) return *log;
+  const std::vector<std::string> names = logs.names();
+  throw Error("metric '" + m.name + "' names no sink's log: '" + m.log + "'", m.where,
+              names.empty() ? "the diagram has no sink (ToWorkspace, Scope) to take figures from"
+                            : did_you_mean(m.log, names));
+}
+
 // The columns `m` chooses in `log`: their positions in a row of [t, values...].
 std::vector<int> metric_columns(const SweepMetric& m, const Log& log) {
   const std::vector<std::string>& labels = log.labels();
@@ -88,17 +97,20 @@ template <class Rows>
 double reduce_rows(Reduction r, const Rows& rows, const std::vector<int>& columns) {
   const Eigen::Index n = rows.rows();
   if (n == 0) return std::nan("");
-  const bool norms = r == Reduction::FinalNorm || r == Reduction::MaxNorm || r == Reduction::RmsNorm;
+  const auto norm_of_row = [&](Eigen::Index k) {
+    double s = 0;
+    for (int c : columns) s += rows(k, c) * rows(k, c);
+    return std::sqrt(s);
+  };
   if (r == Reduction::Final) return rows(n - 1, columns[0]);
+  if (r == Reduction::FinalNorm) return norm_of_row(n - 1);
+  const bool norms = r == Reduction::MaxNorm || r == Reduction::RmsNorm;
   double acc = r == Reduction::Max || r == Reduction::MaxNorm ? -INFINITY : r == Reduction::Min ? INFINITY : 0.0;
   long count = 0;
   for (Eigen::Index k = 0; k < n; ++k) {
     if (norms) {
-      double s = 0;
-      for (int c : columns) s += rows(k, c) * rows(k, c);
-      const double norm = std::sqrt(s);
-      if (r == Reduction::FinalNorm) acc = norm;
-      else if (r == Reduction::MaxNorm) acc = norm > acc || std::isnan(norm) ? norm : acc;  // NaN stays
+      const double norm = norm_of_row(k);
+      if (r == Reduction::MaxNorm) acc = norm > acc || std::isnan(norm) ? norm : acc;  // NaN stays
       else acc += norm * norm;
       ++count;
       continue;
@@ -138,9 +150,7 @@ class Sweep::Reader {
     if (!root.is_object())
       fail("", std::string("a sweep file must be a JSON object, found ") + root.type_name(),
            "a sweep looks like {\"blockrun_sweep\": 1, \"diagram\": \"d.json\", \"grid\": {...}, \"metrics\": {...}}");
-    for (const auto& [key, v] : root.items())
-      if (std::find(kSweepKeys.begin(), kSweepKeys.end(), key) == kSweepKeys.end())
-        fail("/" + key, "unknown key '" + key + "' in the sweep file", did_you_mean(key, kSweepKeys));
+    check_keys(root, "", kSweepKeys, "the sweep file");
     if (!root.contains("blockrun_sweep"))
       fail("", "missing \"blockrun_sweep\": 1 (the sweep format's version)");
     if (!root["blockrun_sweep"].is_number_integer() || root["blockrun_sweep"].get<long>() != 1)
@@ -174,6 +184,14 @@ class Sweep::Reader {
     throw Error(message, where(pointer), hint);
   }
   Where where(const std::string& pointer) const { return doc_->where(pointer); }
+
+  // Refuses a key of `object` (at `pointer`) that is not in `allowed`.
+  void check_keys(const Json& object, const std::string& pointer, const std::vector<std::string>& allowed,
+                  const std::string& what) const {
+    for (const auto& [key, v] : object.items())
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(pointer_join(pointer, key), "unknown key '" + key + "' in " + what, did_you_mean(key, allowed));
+  }
 
   // A parameter name the diagram declares, once in the sweep.
   void parameter_name(const std::string& name, const std::string& pointer) {
@@ -226,10 +244,7 @@ class Sweep::Reader {
 
   void random(const Json& r) {
     if (!r.is_object()) fail("/random", "'random' must be an object with cases, seed and params");
-    for (const auto& [key, v] : r.items())
-      if (std::find(kRandomKeys.begin(), kRandomKeys.end(), key) == kRandomKeys.end())
-        fail(pointer_join("/random", key), "unknown key '" + key + "' in 'random'", did_you_mean(key, kRandomKeys));
-    std::uint64_t seed = 0;  // random.seed's default
+    check_keys(r, "/random", kRandomKeys, "'random'");
     if (r.contains("cases")) {
       const Json& c = r["cases"];
       if (!c.is_number_integer() || c.get<long>() < 1)
@@ -240,9 +255,8 @@ class Sweep::Reader {
       const Json& v = r["seed"];
       if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long>() >= 0))
         fail("/random/seed", "random.seed must be a whole number >= 0, found " + v.dump());
-      seed = v.get<std::uint64_t>();
+      s_.seed_ = v.get<std::uint64_t>();
     }
-    s_.seed_ = seed;
     if (!r.contains("params") || !r["params"].is_object() || r["params"].empty())
       fail(r.contains("params") ? "/random/params" : "/random", "random.params must be an object of parameter: distribution",
            "\"params\": {\"q0\": {\"uniform\": [[0.5, -1.2], [1.2, -0.7]]}}");
@@ -302,9 +316,7 @@ class Sweep::Reader {
       if (name.empty() || std::find(kFixedColumns.begin(), kFixedColumns.end(), name) != kFixedColumns.end())
         fail(p, "a metric cannot be named '" + name + "'", "results.csv has columns case, seed, status and message of its own");
       if (!spec.is_object()) fail(p, "a metric is {\"log\": SINK, \"reduce\": REDUCTION, \"columns\": [labels]}");
-      for (const auto& [key, v] : spec.items())
-        if (std::find(kMetricKeys.begin(), kMetricKeys.end(), key) == kMetricKeys.end())
-          fail(pointer_join(p, key), "unknown key '" + key + "' in metric '" + name + "'", did_you_mean(key, kMetricKeys));
+      check_keys(spec, p, kMetricKeys, "metric '" + name + "'");
       SweepMetric metric;
       metric.name = name;
       metric.where = where(p);
@@ -361,13 +373,7 @@ Sweep Sweep::load(const std::string& path, const Registry& registry) {
   // The metrics against the logs the diagram opens with case 0's parameters (what runs first), or
   // with the diagram's own when those do not compile (case 0 then fails as a case).
   const auto compiled = [&](bool case0) {
-    CompileOptions options;
-    if (case0) {
-      const SweepCase c = s.case_at(0);
-      options.overrides = c.parameters;
-      options.seed = c.seed;
-    }
-    return std::make_unique<Simulator>(compile(*s.diagram_, registry, options));
+    return std::make_unique<Simulator>(compile(*s.diagram_, registry, case0 ? s.compile_options(0) : CompileOptions{}));
   };
   std::unique_ptr<Simulator> probe;
   try {
@@ -379,17 +385,7 @@ Sweep Sweep::load(const std::string& path, const Registry& registry) {
       throw case0;
     }
   }
-  const LogBook& logs = probe->open_logs();
-  for (const SweepMetric& m : s.metrics_) {
-    const Log* log = logs.find(m.log);
-    if (!log) {
-      const std::vector<std::string> names = logs.names();
-      throw Error("metric '" + m.name + "' names no sink's log: '" + m.log + "'", m.where,
-                  names.empty() ? "the diagram has no sink (ToWorkspace, Scope) to take figures from"
-                                : did_you_mean(m.log, names));
-    }
-    (void)metric_columns(m, *log);
-  }
+  (void)s.reduce(probe->open_logs());  // refuses a metric without its log or columns (the logs have no rows yet)
   return s;
 }
 
@@ -421,15 +417,22 @@ SweepCase Sweep::case_at(long i) const {
   return c;
 }
 
+CompileOptions Sweep::compile_options(long i) const {
+  SweepCase c = case_at(i);
+  CompileOptions options;
+  options.overrides = std::move(c.parameters);
+  options.seed = c.seed;
+  return options;
+}
+
 std::vector<double> Sweep::reduce(const LogBook& logs) const {
   std::vector<double> values;
   values.reserve(metrics_.size());
   for (const SweepMetric& m : metrics_) {
-    const Log* log = logs.find(m.log);
-    if (!log) throw Error("metric '" + m.name + "': this case's diagram has no log '" + m.log + "'", m.where);
-    const std::vector<int> columns = metric_columns(m, *log);
-    values.push_back(log->kept_in_memory() ? reduce_rows(m.reduce, log->rows_in_memory(), columns)
-                                           : reduce_rows(m.reduce, log->matrix(), columns));
+    const Log& log = metric_log(m, logs);
+    const std::vector<int> columns = metric_columns(m, log);
+    values.push_back(log.kept_in_memory() ? reduce_rows(m.reduce, log.rows_in_memory(), columns)
+                                          : reduce_rows(m.reduce, log.matrix(), columns));
   }
   return values;
 }
@@ -444,11 +447,7 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogB
   CaseResult result;
   result.index = i;
   try {
-    const SweepCase c = case_at(i);
-    CompileOptions options;
-    options.overrides = c.parameters;
-    options.seed = c.seed;
-    Simulator simulator(compile(*diagram_, *registry_, options));
+    Simulator simulator(compile(*diagram_, *registry_, compile_options(i)));
     simulator.adopt_logs(std::move(logs));
     struct GiveBack {  // the logs go back to the thread whatever happens
       Simulator& simulator;
@@ -468,7 +467,6 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogB
     }
   } catch (const std::exception& e) {  // refused parameters, a missing log: this case fails, not the sweep
     result.message = one_line(e.what());
-    result.metrics.clear();
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
@@ -560,27 +558,33 @@ void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
   if (failure) std::rethrow_exception(failure);
 }
 
+SweepQueue::SweepQueue(std::vector<long> cases, std::function<void(long, long, long)> progress)
+    : cases_(std::move(cases)), progress_(std::move(progress)), results_(cases_.size()) {
+  for (std::size_t k = 0; k < cases_.size(); ++k) position_.emplace(cases_[k], k);
+}
+
+long SweepQueue::next() {
+  const std::size_t k = next_++;
+  return k < cases_.size() ? cases_[k] : -1;
+}
+
+void SweepQueue::done(CaseResult&& r) {
+  std::lock_guard<std::mutex> guard(lock_);
+  ++finished_;
+  if (!r.ok) ++failed_;
+  results_[position_.at(r.index)] = std::move(r);
+  if (progress_) progress_(finished_, static_cast<long>(cases_.size()), failed_);
+}
+
 std::vector<CaseResult> run_sweep(const Sweep& sweep, const SweepOptions& options) {
-  const std::vector<long> cases = shard_cases(sweep.cases(), options.shard, options.shards);
-  std::vector<CaseResult> results(cases.size());
-  std::atomic<std::size_t> next{0};
-  long finished = 0, failed = 0;
-  const int jobs = options.jobs > 0 ? options.jobs : machine_cores();
+  std::vector<long> cases = shard_cases(sweep.cases(), options.shard, options.shards);
+  const long threads = std::min<long>(options.jobs > 0 ? options.jobs : machine_cores(),
+                                      std::max<long>(1, static_cast<long>(cases.size())));
+  SweepQueue queue(std::move(cases), options.progress);
   run_cases(
-      sweep, std::min<long>(jobs, std::max<long>(1, static_cast<long>(cases.size()))),
-      [&]() -> long {
-        const std::size_t k = next++;
-        return k < cases.size() ? cases[k] : -1;
-      },
-      [&](CaseResult&& r) {
-        ++finished;
-        if (!r.ok) ++failed;
-        const std::size_t k = static_cast<std::size_t>((r.index - options.shard) / options.shards);
-        results[k] = std::move(r);
-        if (options.progress) options.progress(finished, static_cast<long>(cases.size()), failed);
-      },
+      sweep, static_cast<int>(threads), [&] { return queue.next(); }, [&](CaseResult&& r) { queue.done(std::move(r)); },
       options.logs_root);
-  return results;
+  return std::move(queue).results();
 }
 
 }  // namespace blockrun

@@ -11,18 +11,22 @@
 // i, so results do not depend on how many threads, shards or processes share the work.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "engine/error.hpp"
 #include "engine/model.hpp"
 #include "engine/params.hpp"
+#include "engine/program.hpp"
 #include "engine/registry.hpp"
 
 namespace blockrun {
@@ -101,6 +105,8 @@ class Sweep {
 
   // Case i's parameters and seed.
   SweepCase case_at(long i) const;
+  // What `blockrun DIAGRAM.json --seed <seed> --set ...` compiles case i with.
+  CompileOptions compile_options(long i) const;
 
   // Runs case i: compiles the diagram with its parameters and seed, runs it (its logs in memory,
   // and under logs_dir too when given) and reduces the logs. Thread-safe: cases may run side by
@@ -147,6 +153,29 @@ std::vector<long> shard_cases(long cases, long shard, long shards);
 void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
                const std::function<void(CaseResult&&)>& done,
                const std::optional<std::filesystem::path>& logs_root = {});
+
+// The cases still to run and the results that came back, for any number of threads at once (and,
+// under MPI, for the other processes: mpi/sweep_mpi.cpp serves them from the same queue).
+class SweepQueue {
+ public:
+  // `progress`, if any, is called after each result with (cases done, cases in all, cases failed).
+  explicit SweepQueue(std::vector<long> cases, std::function<void(long, long, long)> progress = {});
+  // The next case to run, or -1 when none is left.
+  long next();
+  // Keeps a result in its case's place.
+  void done(CaseResult&& result);
+  // Every result, in the order of the cases.
+  std::vector<CaseResult> results() && { return std::move(results_); }
+
+ private:
+  std::vector<long> cases_;
+  std::function<void(long, long, long)> progress_;
+  std::atomic<std::size_t> next_{0};
+  std::mutex lock_;
+  std::unordered_map<long, std::size_t> position_;  // case number -> index into cases_
+  std::vector<CaseResult> results_;
+  long finished_ = 0, failed_ = 0;
+};
 
 struct SweepOptions {
   int jobs = 0;            // threads; 0: the machine's cores

@@ -92,6 +92,24 @@ Shard read_shard(const fs::path& dir) {
   return s;
 }
 
+// A folder's three files: results.csv, timings.csv, and shard.json saying which cases of how many
+// it holds.
+std::vector<fs::path> write_folder(const fs::path& dir, const std::string& table, const std::string& timings,
+                                   const std::string& sweep_file, long cases, long shard, long shards) {
+  fs::create_directories(dir);
+  Json info = Json::object();
+  info["blockrun_sweep_shard"] = 1;
+  info["sweep"] = sweep_file;
+  info["cases"] = cases;
+  info["shard"] = shard;
+  info["shards"] = shards;
+  const std::vector<fs::path> files = {dir / "results.csv", dir / "timings.csv", dir / "shard.json"};
+  write_file(files[0], table);
+  write_file(files[1], timings);
+  write_file(files[2], info.dump(2) + "\n");
+  return files;
+}
+
 std::string ranges_text(const std::vector<long>& cases) {
   std::string text;
   const std::size_t shown = std::min<std::size_t>(cases.size(), 10);
@@ -131,24 +149,13 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 
 std::vector<fs::path> write_sweep_results(const Sweep& sweep, const std::vector<CaseResult>& results,
                                           const fs::path& dir, long shard, long shards) {
-  fs::create_directories(dir);
   std::string table = sweep.header();
   std::string timings = "case,seconds,worker\n";
   for (const CaseResult& r : results) {
     table += sweep.row(r);
     timings += std::to_string(r.index) + "," + seconds_text(r.seconds) + "," + csv_field(r.worker) + "\n";
   }
-  Json info = Json::object();
-  info["blockrun_sweep_shard"] = 1;
-  info["sweep"] = sweep.file();
-  info["cases"] = sweep.cases();
-  info["shard"] = shard;
-  info["shards"] = shards;
-  const std::vector<fs::path> files = {dir / "results.csv", dir / "timings.csv", dir / "shard.json"};
-  write_file(files[0], table);
-  write_file(files[1], timings);
-  write_file(files[2], info.dump(2) + "\n");
-  return files;
+  return write_folder(dir, table, timings, sweep.file(), sweep.cases(), shard, shards);
 }
 
 MergeSummary merge_sweep_results(const std::vector<fs::path>& dirs, const fs::path& out) {
@@ -190,17 +197,7 @@ MergeSummary merge_sweep_results(const std::vector<fs::path>& dirs, const fs::pa
     if (fields.size() >= 2 && fields[fields.size() - 2] != "ok") ++summary.failed;
     if (const auto t = shard->timings.find(i); t != shard->timings.end()) timings += t->second + "\n";
   }
-  fs::create_directories(out);
-  Json info = Json::object();
-  info["blockrun_sweep_shard"] = 1;
-  info["sweep"] = first.sweep;
-  info["cases"] = first.cases;
-  info["shard"] = 0;
-  info["shards"] = 1;
-  summary.files = {out / "results.csv", out / "timings.csv", out / "shard.json"};
-  write_file(summary.files[0], table);
-  write_file(summary.files[1], timings);
-  write_file(summary.files[2], info.dump(2) + "\n");
+  summary.files = write_folder(out, table, timings, first.sweep, first.cases, 0, 1);
   return summary;
 }
 

@@ -11,7 +11,6 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include <unordered_map>
 
 namespace blockrun::mpi {
 
@@ -106,31 +105,15 @@ CaseResult decode(const std::vector<char>& data) {
 std::vector<CaseResult> coordinate(const Session& session, const Sweep& sweep, const std::vector<long>& cases, int jobs,
                                    const std::optional<std::filesystem::path>& logs_root,
                                    const std::function<void(long, long, long)>& progress) {
-  std::atomic<std::size_t> next{0};
-  const auto take = [&]() -> long {
-    const std::size_t k = next++;
-    return k < cases.size() ? cases[k] : -1;
-  };
-  std::unordered_map<long, std::size_t> position;
-  for (std::size_t k = 0; k < cases.size(); ++k) position.emplace(cases[k], k);
-  std::vector<CaseResult> results(cases.size());
-  std::mutex lock;
-  long finished = 0, failed = 0;
-  const auto store = [&](CaseResult&& r) {
-    std::lock_guard<std::mutex> guard(lock);
-    ++finished;
-    if (!r.ok) ++failed;
-    results[position.at(r.index)] = std::move(r);
-    if (progress) progress(finished, static_cast<long>(cases.size()), failed);
-  };
+  SweepQueue queue(cases, progress);
   std::exception_ptr local_failure;
   std::thread local([&] {
     try {
       run_cases(
-          sweep, jobs, take,
+          sweep, jobs, [&] { return queue.next(); },
           [&](CaseResult&& r) {
             r.worker = "0." + r.worker;
-            store(std::move(r));
+            queue.done(std::move(r));
           },
           logs_root);
     } catch (...) {
@@ -151,13 +134,13 @@ std::vector<CaseResult> coordinate(const Session& session, const Sweep& sweep, c
       MPI_Get_count(&status, MPI_BYTE, &count);
       std::vector<char> data(static_cast<std::size_t>(count));
       MPI_Recv(data.data(), count, MPI_BYTE, from, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      store(decode(data));
+      queue.done(decode(data));
       continue;
     }
     int unused = 0;
     MPI_Recv(&unused, 1, MPI_INT, from, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (status.MPI_TAG == kAsk) {
-      long long i = take();
+      long long i = queue.next();
       MPI_Send(&i, 1, MPI_LONG_LONG, from, kCase, MPI_COMM_WORLD);
     } else if (status.MPI_TAG == kDone) {
       ++done;
@@ -165,7 +148,7 @@ std::vector<CaseResult> coordinate(const Session& session, const Sweep& sweep, c
   }
   local.join();
   if (local_failure) std::rethrow_exception(local_failure);
-  return results;
+  return std::move(queue).results();
 }
 
 // The other processes: their threads ask process 0 for cases and send it what they gave, taking

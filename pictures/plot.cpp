@@ -195,9 +195,7 @@ std::string overlay_commands(const PlotStyle& style, int signals, const std::vec
     out << "plot 1/0 notitle\n";
     return out.str();
   }
-  out << "plot ";
-  for (std::size_t i = 0; i < parts.size(); ++i) out << (i ? ", \\\n     " : "") << parts[i];
-  out << "\n";
+  out << plot_command(parts);
   return out.str();
 }
 
@@ -241,6 +239,12 @@ std::vector<fs::path> draw_plot(const Eigen::MatrixXd& log, const PlotStyle& sty
   const std::string body = common_settings(log, style) + (figure.overlay ? overlay_commands(style, signals, has_points, lines)
                                                                           : panel_commands(style, figure, signals, has_points, lines));
   return render_gnuplot(gnuplot, tmp.path(), body, figure.width, figure.height, out_dir, stem, what);
+}
+
+std::string plot_command(const std::vector<std::string>& parts) {
+  std::string command = "plot ";
+  for (std::size_t i = 0; i < parts.size(); ++i) command += (i ? ", \\\n     " : "") + parts[i];
+  return command + "\n";
 }
 
 std::string plot_look() {

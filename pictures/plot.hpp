@@ -52,6 +52,9 @@ std::vector<std::filesystem::path> render_gnuplot(const std::filesystem::path& g
 // box right of the plot.
 std::string plot_look();
 
+// gnuplot's plot command over `parts` ("'data.dat' index 0 using 1:2 ..."), one a line.
+std::string plot_command(const std::vector<std::string>& parts);
+
 // 'text' as a gnuplot single-quoted string.
 std::string gnuplot_string(const std::string& text);
 

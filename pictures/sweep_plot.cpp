@@ -497,9 +497,7 @@ std::string sweep_commands(const SweepFigure& f, const SweepPlotColumns& columns
     out << "set label 1 'no finite values to draw' at graph 0.5, graph 0.5 center\nplot 1/0 notitle\n";
     return out.str();
   }
-  out << "plot ";
-  for (std::size_t i = 0; i < parts.size(); ++i) out << (i ? ", \\\n     " : "") << parts[i];
-  out << "\n";
+  out << plot_command(parts);
   return out.str();
 }
 

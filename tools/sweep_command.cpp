@@ -51,10 +51,8 @@ std::string parameters_text(const SweepCase& c) {
   return text;
 }
 
-void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, double seconds, int jobs, int processes,
-                   const fs::path& out, const std::vector<fs::path>& files) {
-  long failed = 0;
-  for (const CaseResult& r : results) failed += r.ok ? 0 : 1;
+void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, long failed, double seconds, int jobs,
+                   int processes, const fs::path& out, const std::vector<fs::path>& files) {
   const auto precision = std::cout.precision(3);
   std::cout << sweep.name() << ": " << results.size() << " case" << (results.size() == 1 ? "" : "s") << ", " << failed
             << " failed, in " << seconds << " s on " << jobs << " thread" << (jobs == 1 ? "" : "s");
@@ -130,7 +128,8 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     }
     long failed = 0;
     for (const CaseResult& r : results) failed += r.ok ? 0 : 1;
-    if (!command.quiet || failed) print_summary(sweep, results, seconds, std::min<long>(jobs, std::max<std::size_t>(1, cases.size())), processes, out, files);
+    const int threads = static_cast<int>(std::min<long>(jobs, std::max<long>(1, static_cast<long>(cases.size()))));
+    if (!command.quiet || failed) print_summary(sweep, results, failed, seconds, threads, processes, out, files);
     return failed ? 1 : 0;
   } catch (const Error&) {
     if (rank != 0) return 2;  // every process refuses the same sweep file: process 0 says why
