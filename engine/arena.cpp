@@ -54,7 +54,6 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
     state_offset += n;
     pb.path = std::move(f.path);
     pb.type = std::move(f.type);
-    pb.where = std::move(f.where);
     pb.period_steps = f.sample.period;
     pb.offset_steps = f.sample.offset;
     for (const auto& [src, port] : f.sources) pb.sources.emplace_back(position[src], port);

@@ -29,12 +29,14 @@ struct FlatBlock {
   std::unique_ptr<Block> block;
   std::string path;  // "jac/inv"
   std::string type;
-  Where where;
   SampleTime sample;
   bool sample_given = false;     // a sample_time of its own or from an enclosing Subsystem
   bool continuous_rate = false;  // set by the rates pass
   std::vector<std::pair<int, int>> sources;  // per input: (flat block, its output port)
   std::vector<Size> output_sizes;            // set by the sizes pass
+
+  // Where the block is written: its parameters keep it (one copy per block, not one per pass).
+  const Where& where() const { return block->params().where(); }
 };
 
 // An enabled subsystem (spec 4.8): the flat blocks [gate, end), its EnableGate first, then the

@@ -4,6 +4,8 @@
 #include <deque>
 #include <map>
 #include <set>
+#include <span>
+#include <string_view>
 #include <unordered_map>
 
 #include "engine/enabled.hpp"
@@ -21,6 +23,7 @@ class Flattener {
       : registry_(registry), options_(options), dt_(dt) {}
 
   FlatDiagram run(const DiagramModel& model) {
+    flat_.blocks.reserve(blocks_within(model));  // grown once: a FlatBlock is some 350 bytes
     instantiate(model, "", -1, -1, std::nullopt, nullptr);
     for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
     return std::move(flat_);
@@ -43,11 +46,15 @@ class Flattener {
     int port_number = -1;  // Inport / Outport: the port's position on the subsystem
     int gate = -1;             // an enabled Subsystem: its EnableGate (flat), fed by its last input
     std::vector<int> held;     // an enabled Subsystem: its HeldOutports (flat), one per output
-    std::vector<std::string> inputs, outputs;
-    std::vector<Feed> feeds;  // one per input, filled by the instance's links
+    // Its inputs (names and feeds, filled by the instance's links) and its outputs' names, in the
+    // Flattener's inputs_ and outputs_: two lists for every block rather than three per block.
+    std::uint32_t first_input = 0, input_count = 0;
+    std::uint32_t first_output = 0, output_count = 0;
+    const DiagramModel* diagram = nullptr;
     const BlockModel* model = nullptr;
     std::string path;
-    Where where;
+    // Where the block is written, for messages (made when needed: a Where is a dozen strings).
+    Where where() const { return block_where(*diagram, *model, path); }
   };
   // One instance of a diagram: the top level, or a subsystem where it is used.
   struct Instance {
@@ -61,12 +68,44 @@ class Flattener {
     std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
   };
 
+  // A Local's port names (which outlive the flattening: a block's own, a port block's, or
+  // literals) and its inputs' feeds, beside its names.
+  std::span<const std::string_view> inputs(const Local& l) const {
+    return {input_names_.data() + l.first_input, l.input_count};
+  }
+  std::span<const std::string_view> outputs(const Local& l) const {
+    return {output_names_.data() + l.first_output, l.output_count};
+  }
+  std::span<Feed> feeds(const Local& l) { return {feeds_.data() + l.first_input, l.input_count}; }
+  std::span<const Feed> feeds(const Local& l) const { return {feeds_.data() + l.first_input, l.input_count}; }
+  // Appends a port; each Local's ports are appended together, so they stay consecutive.
+  void add_input(Local& l, std::string_view name) {
+    if (l.input_count == 0) l.first_input = static_cast<std::uint32_t>(input_names_.size());
+    input_names_.push_back(name);
+    feeds_.emplace_back();
+    ++l.input_count;
+  }
+  void add_output(Local& l, std::string_view name) {
+    if (l.output_count == 0) l.first_output = static_cast<std::uint32_t>(output_names_.size());
+    output_names_.push_back(name);
+    ++l.output_count;
+  }
+
+  // Every block of the diagram and of its subsystems' diagrams, each time it is used: at least
+  // the flat diagram's size (the engine's own blocks aside).
+  static std::size_t blocks_within(const DiagramModel& model) {
+    std::size_t n = model.blocks.size();
+    for (const BlockModel& b : model.blocks)
+      if (b.subsystem) n += blocks_within(*b.subsystem);
+    return n;
+  }
+
   static std::string path_of(const std::string& prefix, const std::string& name) {
     return prefix.empty() ? name : prefix + "/" + name;
   }
 
   static Where block_where(const DiagramModel& model, const BlockModel& b, const std::string& path) {
-    Where w = model.where(b.pointer);
+    Where w = model.where_of(b.node);
     w.block = path;
     w.type = b.type;
     return w;
@@ -100,12 +139,12 @@ class Flattener {
       const Where where = block_where(model, b, path);
       const BlockInfo& info = registry_.get(b.type);
       Local local;
+      local.diagram = &model;
       local.model = &b;
       local.path = path;
-      local.where = where;
       std::optional<SampleTime> sample = inherited;
       if (b.sample_time) {
-        Where w = model.where(b.pointer + "/sample_time");
+        Where w = model.where_of(b.node, {"sample_time"});
         w.block = path;
         w.type = b.type;
         w.field = "sample_time";
@@ -124,7 +163,6 @@ class Flattener {
           real_block(model, b, index, path, where, sample, info, local);
           break;
       }
-      local.feeds.assign(local.inputs.size(), Feed{});
       instances_[index].blocks.push_back(std::move(local));
     }
 
@@ -136,14 +174,14 @@ class Flattener {
     check_param_names(info, b, model, path);
     const Json passed_values = b.params->value("parameters", Json::object());
     if (!passed_values.is_object()) {
-      Where w = model.where(b.pointer + "/params/parameters");
+      Where w = model.where_of(b.node, {"params", "parameters"});
       w.block = path;
       w.parameter = "parameters";
       throw Error("'parameters' must be an object of name: value", w);
     }
     Json evaluated = Json::object();
     for (const auto& [name, value] : passed_values.items()) {
-      Where w = model.where(b.pointer + "/params/parameters/" + name);
+      Where w = model.where_of(b.node, {"params", "parameters", name});
       w.block = path;
       w.type = b.type;
       w.parameter = "parameters." + name;
@@ -155,38 +193,33 @@ class Flattener {
     }
     local.kind = Kind::Subsystem;
     local.child = static_cast<int>(instances_.size());
-    Json passed_with_where = Json::object();
-    passed_with_where["values"] = evaluated;
-    passed_with_where["block"] = path;
-    passed_with_where["pointer"] = b.pointer + "/params/parameters";
-    pass_origin_ = {&model, path};
+    pass_origin_ = {&model, path, &b};
     const std::optional<bool> reset = enabled_subsystem(model, b, path);
     const int group = reset ? static_cast<int>(flat_.groups.size()) : -1;
     if (reset) {
       // The gate opens the group: its blocks follow it in the flat list, the HeldOutports close it.
       flat_.groups.push_back({static_cast<int>(flat_.blocks.size()), 0, group_, *reset});
-      local.gate = engine_block(std::make_unique<EnableGate>(Params(path, b.type, local.where)), path, b.type,
-                                local.where, sample);
+      local.gate = engine_block(std::make_unique<EnableGate>(Params(path, b.type, local.where())), path, b.type, sample);
     }
     const int enclosing = group_;
     if (group >= 0) group_ = group;
-    instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &passed_with_where);
+    instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &evaluated);
     group_ = enclosing;
     const Instance& child = instances_[local.child];
-    for (int in : child.inports) local.inputs.push_back(child.blocks[in].model->port_name());
-    for (int out : child.outports) local.outputs.push_back(child.blocks[out].model->port_name());
+    for (int in : child.inports) add_input(local, child.blocks[in].model->port_name());
+    for (int out : child.outports) add_output(local, child.blocks[out].model->port_name());
     if (group < 0) return;
     for (int out : child.outports) {
       const Local& port = child.blocks[out];
-      local.held.push_back(engine_block(std::make_unique<HeldOutport>(Params(port.path, "Outport", port.where)), port.path,
-                                        "Outport", port.where, sample));
+      local.held.push_back(engine_block(std::make_unique<HeldOutport>(Params(port.path, "Outport", port.where())), port.path,
+                                        "Outport", sample));
     }
     flat_.groups[group].end = static_cast<int>(flat_.blocks.size());
     for (int in : child.inports)
       if (child.blocks[in].model->port_name() == "enable")
         throw Error("the Inport names its port 'enable', which the enabled subsystem's enable port takes",
-                    child.blocks[in].where, "give the Inport another \"port\" name");
-    local.inputs.push_back("enable");
+                    child.blocks[in].where(), "give the Inport another \"port\" name");
+    add_input(local, "enable");
   }
 
   // A Subsystem's `enable` (true: an enabled subsystem, spec 4.8) and `on_enable` ("held", the
@@ -196,7 +229,7 @@ class Flattener {
     const Json& params = *b.params;
     if (!params.is_object()) return std::nullopt;
     auto where = [&](const char* name) {
-      Where w = model.where(b.pointer + "/params/" + name);
+      Where w = model.where_of(b.node, {"params", name});
       w.block = path;
       w.type = b.type;
       w.parameter = name;
@@ -225,13 +258,12 @@ class Flattener {
   }
 
   // A block the engine adds (engine/enabled.hpp), at the end of the flat list.
-  int engine_block(std::unique_ptr<Block> block, const std::string& path, const std::string& type, const Where& where,
+  int engine_block(std::unique_ptr<Block> block, const std::string& path, const std::string& type,
                    std::optional<SampleTime> sample) {
     FlatBlock flat;
     flat.block = std::move(block);
     flat.path = path;
     flat.type = type;
-    flat.where = where;
     flat.sample = sample.value_or(SampleTime{});
     flat.sample_given = sample.has_value();
     BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
@@ -250,14 +282,14 @@ class Flattener {
                   "the top-level diagram has no ports; use a source or a sink");
     const bool is_in = info.role == StructureRole::Inport;
     local.kind = is_in ? Kind::Inport : Kind::Outport;
-    const std::string name = b.port_name();
+    const std::string& name = b.port_name();
     if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
       throw Error("two " + b.type + " blocks name the port '" + name + "'", where);
     std::vector<int>& ports = is_in ? inst.inports : inst.outports;
     local.port_number = static_cast<int>(ports.size());
     ports.push_back(static_cast<int>(inst.blocks.size()));
-    if (is_in) local.outputs = {"out"};
-    else local.inputs = {"in"};
+    if (is_in) add_output(local, "out");
+    else add_input(local, "in");
   }
 
   void real_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
@@ -266,7 +298,13 @@ class Flattener {
     context.scope = instances_[index].scope.get();
     context.base_dir = model.base_dir;
     context.robot = [this, index](const std::string& name) { return find_robot(index, name); };
-    context.locate = [&model, &b](const std::string& param) { return model.where(b.pointer + "/params/" + param); };
+    context.position = [&model, &b](const std::string& param) {
+      const JsonDocument* doc = model.document.get();
+      if (!doc) return std::pair<int, int>{0, 0};
+      const std::optional<std::uint32_t> node = doc->child(doc->child(b.node, "params").value_or(JsonDocument::kNoNode), param);
+      if (!node) return std::pair<int, int>{0, 0};
+      return std::pair<int, int>{doc->nodes[*node].line, doc->nodes[*node].column};
+    };
     FlatBlock flat;
     try {
       Params params = resolve_params(info, *b.params, path, where, context);
@@ -276,12 +314,11 @@ class Flattener {
     }
     flat.path = path;
     flat.type = b.type;
-    flat.where = where;
     flat.sample = sample.value_or(SampleTime{});
     flat.sample_given = sample.has_value();
     BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
-    for (int i = 0; i < flat.block->input_count(); ++i) local.inputs.push_back(flat.block->input_port(i).name);
-    for (int i = 0; i < flat.block->output_count(); ++i) local.outputs.push_back(flat.block->output_port(i).name);
+    for (int i = 0; i < flat.block->input_count(); ++i) add_input(local, flat.block->input_port(i).name);
+    for (int i = 0; i < flat.block->output_count(); ++i) add_output(local, flat.block->output_port(i).name);
     flat.sources.assign(flat.block->input_count(), {-1, -1});
     flat.output_sizes.assign(flat.block->output_count(), Size{});
     local.kind = Kind::Real;
@@ -295,7 +332,7 @@ class Flattener {
     Where w = block_where(model, b, path);
     if (!b.params->is_object()) throw Error("'params' must be an object of name: value", w);
     for (const auto& [name, value] : b.params->items()) {
-      Where pw = model.where(b.pointer + "/params/" + name);
+      Where pw = model.where_of(b.node, {"params", name});
       pw.block = path;
       pw.type = b.type;
       pw.parameter = name;
@@ -317,11 +354,12 @@ class Flattener {
     }
   }
 
+  // The values a Subsystem block passes to its diagram's parameters (evaluated in its parent).
   void pass_down(Instance& inst, const Json& passed) {
-    const auto& [parent_model, block_path] = pass_origin_;
-    for (const auto& [name, value] : passed["values"].items()) {
-      Where w = parent_model->where(passed["pointer"].get<std::string>() + "/" + name);
-      w.block = block_path;
+    const PassOrigin& origin = pass_origin_;
+    for (const auto& [name, value] : passed.items()) {
+      Where w = origin.model->where_of(origin.block->node, {"params", "parameters", name});
+      w.block = origin.path;
       w.type = "Subsystem";
       w.parameter = "parameters." + name;
       if (!inst.scope->contains(name))
@@ -351,19 +389,19 @@ class Flattener {
   // 1-based number, or the only one when the end names none.
   int resolve_port(const Instance& inst, int block, const PortRef& ref, bool input) {
     const Local& local = inst.blocks[block];
-    const std::vector<std::string>& names = input ? local.inputs : local.outputs;
+    const std::span<const std::string_view> names = input ? inputs(local) : outputs(local);
     if (!ref.port.empty())
       if (const int found = find_port(names, ref.port); found >= 0) return found;
     if (ref.port.empty() && names.size() == 1) return 0;
     // Refused: where, and what was meant.
     const std::string side = input ? "input" : "output";
-    Where w = inst.model->where(ref.pointer);
+    Where w = inst.model->where_of(ref.node);
     w.block = local.path;
     w.type = local.model->type;
     if (ref.port.empty()) {
       if (names.empty()) throw Error("block has no " + side + "s, so \"" + ref.text + "\" cannot be a link's " + (input ? "'to'" : "'from'"), w);
       std::vector<std::string> full;
-      for (const auto& n : names) full.push_back(ref.block + "." + n);
+      for (const auto& n : names) full.push_back(ref.block + "." + std::string(n));
       throw Error("block has " + std::to_string(names.size()) + " " + side + "s; name one in \"" + ref.text + "\"", w,
                   "write one of: " + join(full));
     }
@@ -375,18 +413,19 @@ class Flattener {
     }
     w.port = ref.port;
     throw Error("unknown " + side + " port '" + ref.port + "'", w,
-                names.empty() ? "the block has no " + side + "s" : did_you_mean(ref.port, names));
+                names.empty() ? "the block has no " + side + "s"
+                              : did_you_mean(ref.port, std::vector<std::string>(names.begin(), names.end())));
   }
 
   // A block with many ports (a Mux of hundreds of inputs) gets an index, so that linking each
   // of them stays constant time; a few are searched in place.
-  int find_port(const std::vector<std::string>& names, const std::string& port) {
+  int find_port(std::span<const std::string_view> names, const std::string& port) {
     if (names.size() <= 16) {
       for (std::size_t i = 0; i < names.size(); ++i)
         if (names[i] == port) return static_cast<int>(i);
       return -1;
     }
-    auto& index = port_index_[&names];
+    auto& index = port_index_[names.data()];
     if (index.empty())
       for (std::size_t i = 0; i < names.size(); ++i) index.emplace(names[i], static_cast<int>(i));
     const auto it = index.find(port);
@@ -401,14 +440,14 @@ class Flattener {
       const int to_block = static_cast<int>(to.block_index);
       const int to_port = resolve_port(inst, to_block, to, true);
       Local& local = inst.blocks[to_block];
-      Feed& feed = local.feeds[to_port];
+      Feed& feed = feeds(local)[to_port];
       if (feed.block >= 0) {
-        Where w = inst.model->where(to.pointer);
+        Where w = inst.model->where_of(to.node);
         w.block = local.path;
         w.type = local.model->type;
-        w.port = local.inputs[to_port];
+        w.port = std::string(inputs(local)[to_port]);
         throw Error("input has two sources: '" + feed.from->block + "' (line " +
-                        std::to_string(inst.model->where(feed.to->pointer).line) + ") and '" + link.from.text + "'",
+                        std::to_string(inst.model->where_of(feed.to->node).line) + ") and '" + link.from.text + "'",
                     w, "an input has exactly one source; an output may feed many inputs");
       }
       feed = Feed{from_block, from_port, &link.from, &to};
@@ -427,17 +466,17 @@ class Flattener {
         if (!local.held.empty()) return {local.held[port], 0};
         const Instance& child = instances_[local.child];
         const Local& outport = child.blocks[child.outports[port]];
-        const Feed& feed = outport.feeds[0];
-        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where);
+        const Feed& feed = feeds(outport)[0];
+        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where());
         return driver(local.child, feed.block, feed.port, depth + 1);
       }
       case Kind::Inport: {
         const Instance& parent = instances_[inst.parent];
         const Local& subsystem = parent.blocks[inst.index_in_parent];
-        const Feed& feed = subsystem.feeds[local.port_number];
+        const Feed& feed = feeds(subsystem)[local.port_number];
         if (feed.block < 0) {
-          Where w = subsystem.where;
-          w.port = subsystem.inputs[local.port_number];
+          Where w = subsystem.where();
+          w.port = std::string(inputs(subsystem)[local.port_number]);
           throw Error("input is not connected", w, "connect it with a link {\"from\": ..., \"to\": \"" +
                                                        subsystem.model->name + "." + w.port + "\"}");
         }
@@ -446,31 +485,31 @@ class Flattener {
       case Kind::Outport:
         break;
     }
-    throw Error("an Outport has no output inside its diagram", local.where);
+    throw Error("an Outport has no output inside its diagram", local.where());
   }
 
   void connect(int index) {
     const Instance& inst = instances_[index];
     for (int b = 0; b < static_cast<int>(inst.blocks.size()); ++b) {
       const Local& local = inst.blocks[b];
-      for (std::size_t i = 0; i < local.inputs.size(); ++i) {
-        const Feed& feed = local.feeds[i];
+      for (std::size_t i = 0; i < local.input_count; ++i) {
+        const Feed& feed = feeds(local)[i];
         if (feed.block < 0) {
-          Where w = local.where;
-          w.port = local.inputs[i];
+          Where w = local.where();
+          w.port = std::string(inputs(local)[i]);
           throw Error("input is not connected", w,
-                      "connect it with a link {\"from\": ..., \"to\": \"" + local.model->name + "." + local.inputs[i] + "\"}");
+                      "connect it with a link {\"from\": ..., \"to\": \"" + local.model->name + "." + std::string(inputs(local)[i]) + "\"}");
         }
         if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, feed.block, feed.port);
       }
       if (local.gate < 0) continue;
-      const Feed& enable = local.feeds.back();
+      const Feed& enable = feeds(local).back();
       flat_.blocks[local.gate].sources[0] = driver(index, enable.block, enable.port);
       const Instance& child = instances_[local.child];
       for (std::size_t o = 0; o < local.held.size(); ++o) {
         const Local& outport = child.blocks[child.outports[o]];
-        const Feed& feed = outport.feeds[0];
-        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where);
+        const Feed& feed = feeds(outport)[0];
+        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where());
         flat_.blocks[local.held[o]].sources[0] = driver(local.child, feed.block, feed.port);
       }
     }
@@ -482,8 +521,17 @@ class Flattener {
   FlatDiagram flat_;
   int group_ = -1;  // the enabled subsystem being instantiated (FlatDiagram::groups), or -1
   std::deque<Instance> instances_;
-  std::pair<const DiagramModel*, std::string> pass_origin_;
-  std::map<const std::vector<std::string>*, std::unordered_map<std::string, int>> port_index_;
+  // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
+  struct PassOrigin {
+    const DiagramModel* model = nullptr;
+    std::string path;
+    const BlockModel* block = nullptr;
+  };
+  PassOrigin pass_origin_;
+  std::map<const std::string_view*, std::unordered_map<std::string_view, int>> port_index_;
+  // Every Local's port names and feeds (Local::first_input ... and first_output ...).
+  std::vector<std::string_view> input_names_, output_names_;
+  std::vector<Feed> feeds_;
 };
 
 }  // namespace

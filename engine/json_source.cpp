@@ -34,6 +34,7 @@ std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
 }
 
 std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string_view token) const {
+  if (node >= nodes.size()) return {};
   const Node& n = nodes[node];
   if (n.is_array) {
     std::size_t index = 0;
@@ -49,6 +50,16 @@ std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string
   for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
     if (nodes[children[i]].key == token) return children[i];
   return {};
+}
+
+Where JsonDocument::where_of(std::uint32_t node) const {
+  Where w;
+  w.file = file;
+  if (node < nodes.size()) {
+    w.line = nodes[node].line;
+    w.column = nodes[node].column;
+  }
+  return w;
 }
 
 Where JsonDocument::where(const std::string& pointer) const {

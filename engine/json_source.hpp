@@ -45,6 +45,17 @@ struct JsonDocument {
   static std::string member_key(std::uint32_t node, std::string_view key);
   // The child of a container: an array's element by index, an object's member by key.
   std::optional<std::uint32_t> child(std::uint32_t node, std::string_view token) const;
+
+  // A node that is not in the document (a value built in memory, or one that is absent).
+  static constexpr std::uint32_t kNoNode = 0xFFFFFFFFu;
+  // Where the value of a node is written (the file alone for kNoNode): what `where(pointer)`
+  // gives, without building and walking a pointer, for the loader's hot paths.
+  Where where_of(std::uint32_t node) const;
+  // A container's element or member by position (in the order written), or kNoNode.
+  std::uint32_t element(std::uint32_t node, std::size_t index) const {
+    if (node >= nodes.size() || index >= nodes[node].count) return kNoNode;
+    return children[nodes[node].first + index];
+  }
 };
 
 // Parses a file. Refuses a missing file, malformed JSON (with line and column), duplicate keys

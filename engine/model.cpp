@@ -18,19 +18,31 @@ Where DiagramModel::where(const std::string& relative_pointer) const {
   return w;
 }
 
+Where DiagramModel::where_of(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
+  if (!document) return Where::in_file(file);
+  for (std::string_view key : keys) {
+    const std::optional<std::uint32_t> next = document->child(node, key);
+    if (!next) break;
+    node = *next;
+  }
+  Where w = document->where_of(node);
+  if (w.file.empty()) w.file = file;
+  return w;
+}
+
 const BlockModel* DiagramModel::find_block(const std::string& block_name) const {
   if (block_index.size() == blocks.size()) {
-    const auto it = block_index.find(block_name);
-    return it == block_index.end() ? nullptr : &blocks[it->second];
+    const auto at = block_index.find(block_name, [this](std::size_t i) -> std::string_view { return blocks[i].name; });
+    return at ? &blocks[*at] : nullptr;
   }
   for (const auto& b : blocks)  // a model built by hand, without the index
     if (b.name == block_name) return &b;
   return nullptr;
 }
 
-std::string BlockModel::port_name() const {
+const std::string& BlockModel::port_name() const {
   if (params->is_object() && params->contains("port") && (*params)["port"].is_string())
-    return (*params)["port"].get<std::string>();
+    return (*params)["port"].get_ref<const std::string&>();
   return name;
 }
 
@@ -52,18 +64,19 @@ class Loader {
  public:
   explicit Loader(const Registry& registry) : registry_(registry) {}
 
-  std::shared_ptr<DiagramModel> load(std::shared_ptr<const JsonDocument> doc, const std::string& pointer,
-                                     const std::string& base_dir, bool top) {
+  // The diagram `root`, at `pointer` and `node` in `doc` (the document's root for a file).
+  std::shared_ptr<DiagramModel> load(std::shared_ptr<const JsonDocument> doc, const Json& root, const std::string& pointer,
+                                     std::uint32_t node, const std::string& base_dir, bool top) {
     auto d = std::make_shared<DiagramModel>();
     d->document = doc;
     d->pointer = pointer;
+    d->node = node;
     d->file = doc->file;
     d->base_dir = base_dir;
-    const Json& root = pointer.empty() ? doc->root : doc->root.at(Json::json_pointer(pointer));
     if (!root.is_object())
       throw Error(std::string("a diagram must be a JSON object, found ") + root.type_name(), d->where(),
                   "a diagram looks like {\"blockrun\": 1, \"simulation\": {...}, \"blocks\": [...], \"links\": [...]}");
-    check_keys(*d, root, "", kTopKeys, top ? "the diagram" : "the subsystem's diagram");
+    check_keys(*d, root, node, kTopKeys, top ? "the diagram" : "the subsystem's diagram");
 
     if (root.contains("blockrun")) {
       const Json& v = root["blockrun"];
@@ -73,9 +86,9 @@ class Loader {
     } else if (top) {
       throw Error("missing \"blockrun\": 1 (the format version)", d->where());
     }
-    d->name = root.contains("name") ? text(*d, root, "name")
+    d->name = root.contains("name") ? text(*d, root, "name", node)
                                     : fs::path(doc->file).stem().string();
-    if (root.contains("description")) d->description = text(*d, root, "description");
+    if (root.contains("description")) d->description = text(*d, root, "description", node);
 
     if (root.contains("simulation")) {
       if (!top)
@@ -96,12 +109,16 @@ class Loader {
     if (!root.contains("blocks") || !root["blocks"].is_array())
       throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
     const Json& blocks = root["blocks"];
+    const std::uint32_t blocks_node = doc->child(node, "blocks").value_or(JsonDocument::kNoNode);
     d->blocks.reserve(blocks.size());
     d->block_index.reserve(blocks.size());  // grown once: rehashing 100,000 names moved each several times
-    for (std::size_t i = 0; i < blocks.size(); ++i) block(*d, blocks[i], pointer_join("/blocks", i));
+    for (std::size_t i = 0; i < blocks.size(); ++i) block(*d, blocks[i], i, doc->element(blocks_node, i));
     if (root.contains("links")) {
-      if (!root["links"].is_array()) throw Error("'links' must be an array of links", d->where("/links"));
-      for (std::size_t i = 0; i < root["links"].size(); ++i) link(*d, root["links"][i], pointer_join("/links", i));
+      const Json& links = root["links"];
+      if (!links.is_array()) throw Error("'links' must be an array of links", d->where("/links"));
+      const std::uint32_t links_node = doc->child(node, "links").value_or(JsonDocument::kNoNode);
+      d->links.reserve(links.size());
+      for (std::size_t i = 0; i < links.size(); ++i) link(*d, links[i], doc->element(links_node, i));
     }
     return d;
   }
@@ -112,37 +129,48 @@ class Loader {
       throw Error("subsystem file includes itself", Where::in_file(path), "a chain of subsystems must end");
     open_.push_back(canonical);
     auto doc = parse_json_file(path);
-    auto d = load(doc, "", fs::path(path).parent_path().string(), top);
+    auto d = load(doc, doc->root, "", 0, fs::path(path).parent_path().string(), top);
     open_.pop_back();
     return d;
   }
 
  private:
-  static void check_keys(const DiagramModel& d, const Json& object, const std::string& pointer,
-                         const std::vector<std::string>& allowed, const std::string& what) {
-    for (const auto& [key, value] : object.items()) {
+  static void check_keys(const DiagramModel& d, const Json& object, std::uint32_t node,
+                         const std::vector<std::string>& allowed, const char* what) {
+    for (const auto& [key, value] : object.get_ref<const Json::object_t&>()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      throw Error("unknown key '" + key + "' in " + what, d.where(pointer_join(pointer, key)),
-                  did_you_mean(key, allowed));
+      throw Error("unknown key '" + key + "' in " + what, d.where_of(node, {key}), did_you_mean(key, allowed));
     }
   }
 
-  static std::string text(const DiagramModel& d, const Json& object, const std::string& key,
-                          const std::string& pointer = "") {
+  static std::string text(const DiagramModel& d, const Json& object, const char* key,
+                          std::uint32_t node) {
     const Json& v = object[key];
     if (!v.is_string())
-      throw Error("'" + key + "' must be a string, found " + v.dump(), d.where(pointer_join(pointer, key)));
+      throw Error(std::string("'") + key + "' must be a string, found " + v.dump(), d.where_of(node, {key}));
     return v.get<std::string>();
   }
 
+  // A name, checked: at `node` in the document (a block's name), or at `pointer` (a key).
+  static void check_name(const DiagramModel& d, const std::string& name, std::uint32_t node,
+                         const std::string& what) {
+    if (is_name(name)) return;
+    refuse_name(name, d.where_of(node), what);
+  }
   static void check_name(const DiagramModel& d, const std::string& name, const std::string& pointer,
                          const std::string& what) {
+    if (is_name(name)) return;
+    refuse_name(name, d.where(pointer), what);
+  }
+  static bool is_name(const std::string& name) {
+    return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return is_name_char(c); });
+  }
+  [[noreturn]] static void refuse_name(const std::string& name, const Where& where, const std::string& what) {
     // [A-Za-z0-9_]+, by hand: std::regex recurses per character and overflows on a long name.
-    if (!name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return is_name_char(c); })) return;
     std::string fixed = name;
     for (char& c : fixed)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
-    throw Error(what + " name '" + name + "' may use only letters, digits and _", d.where(pointer),
+    throw Error(what + " name '" + name + "' may use only letters, digits and _", where,
                 fixed.empty() ? std::string() : "did you mean '" + fixed + "'?");
   }
 
@@ -169,7 +197,9 @@ class Loader {
 
   static SimulationModel simulation(const DiagramModel& d, const Json& sim) {
     if (!sim.is_object()) throw Error("'simulation' must be an object with dt and t_final", d.where("/simulation"));
-    check_keys(d, sim, "/simulation", kSimulationKeys, "'simulation'");
+    const std::uint32_t sim_node = d.document ? d.document->child(d.node, "simulation").value_or(JsonDocument::kNoNode)
+                                              : JsonDocument::kNoNode;
+    check_keys(d, sim, sim_node, kSimulationKeys, "'simulation'");
     SimulationModel s;
     for (const char* key : {"dt", "t_final"})
       if (!sim.contains(key))
@@ -180,7 +210,7 @@ class Loader {
     if (sim.contains("seed")) s.seed = seed_value(d, sim["seed"]);
     s.solver_where = d.where(sim.contains("solver") ? "/simulation/solver" : "/simulation");
     if (sim.contains("solver")) {
-      s.solver = text(d, sim, "solver", "/simulation");
+      s.solver = text(d, sim, "solver", sim_node);
       if (std::find(solver_names().begin(), solver_names().end(), s.solver) == solver_names().end())
         throw Error("unknown solver '" + s.solver + "'", s.solver_where, did_you_mean(s.solver, solver_names()));
     }
@@ -254,55 +284,59 @@ class Loader {
     }
   }
 
-  void block(DiagramModel& d, const Json& b, const std::string& pointer) {
-    if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where(pointer));
+  void block(DiagramModel& d, const Json& b, std::size_t index, std::uint32_t node) {
+    if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where_of(node));
     try {
-      check_keys(d, b, pointer, kBlockKeys, "a block");
+      check_keys(d, b, node, kBlockKeys, "a block");
     } catch (const Error& e) {
       if (b.contains("name") && b["name"].is_string()) throw e.with_block(b["name"].get<std::string>(), b.value("type", ""));
       throw;
     }
     BlockModel m;
-    m.pointer = pointer;
-    if (!b.contains("name")) throw Error("block without a 'name'", d.where(pointer));
-    if (!b.contains("type")) throw Error("block without a 'type'", d.where(pointer));
-    m.name = text(d, b, "name", pointer);
-    check_name(d, m.name, pointer_join(pointer, "name"), "block");
+    m.node = node;
+    if (!b.contains("name")) throw Error("block without a 'name'", d.where_of(node));
+    if (!b.contains("type")) throw Error("block without a 'type'", d.where_of(node));
+    m.name = text(d, b, "name", node);
+    check_name(d, m.name, d.document->child(node, "name").value_or(node), "block");
     if (const BlockModel* other = d.find_block(m.name)) {
-      const Where first = d.where(other->pointer);
+      const Where first = d.where_of(other->node);
       throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
-                  d.where(pointer_join(pointer, "name")), "block names must be unique within a diagram");
+                  d.where_of(node, {"name"}), "block names must be unique within a diagram");
     }
-    m.type = text(d, b, "type", pointer);
+    m.type = text(d, b, "type", node);
     const BlockInfo* info = registry_.find(m.type);
     if (!info) {
-      Where w = d.where(pointer_join(pointer, "type"));
+      Where w = d.where_of(node, {"type"});
       w.block = m.name;
       throw Error("unknown block type '" + m.type + "'", w, did_you_mean(m.type, registry_.types()));
     }
-    if (b.contains("comment")) m.comment = text(d, b, "comment", pointer);
+    if (b.contains("comment")) m.comment = text(d, b, "comment", node);
     if (b.contains("params")) m.params = &b["params"];
     if (b.contains("sample_time")) m.sample_time = b["sample_time"];
-    if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m);
-    d.block_index.emplace(m.name, d.blocks.size());
+    if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m, pointer_join("/blocks", index));
+    d.block_index.insert(m.name, d.blocks.size());
     d.blocks.push_back(std::move(m));
   }
 
-  std::shared_ptr<const DiagramModel> subsystem(const DiagramModel& d, const BlockModel& m) {
-    Where w = d.where(pointer_join(m.pointer, "params"));
+  // A Subsystem's diagram: a file, or inline in its params (the block at `pointer` in d).
+  std::shared_ptr<const DiagramModel> subsystem(const DiagramModel& d, const BlockModel& m, const std::string& pointer) {
+    Where w = d.where_of(m.node, {"params"});
     w.block = m.name;
     w.type = m.type;
     if (!m.params->is_object() || !m.params->contains("diagram"))
       throw Error("missing parameter 'diagram' (a path or an inline diagram object)", w);
     const Json& diagram = (*m.params)["diagram"];
-    const std::string pointer = m.pointer + "/params/diagram";
     try {
       if (diagram.is_string()) {
         const std::string path = (fs::path(d.base_dir) / diagram.get<std::string>()).lexically_normal().string();
-        if (!fs::exists(path)) throw Error("subsystem file not found: " + path, d.where(pointer));
+        if (!fs::exists(path)) throw Error("subsystem file not found: " + path, d.where_of(m.node, {"params", "diagram"}));
         return load_file(path, false);
       }
-      if (diagram.is_object()) return load(d.document, d.pointer + pointer, d.base_dir, false);
+      if (diagram.is_object()) {
+        const std::uint32_t node = d.document->child(d.document->child(m.node, "params").value_or(JsonDocument::kNoNode),
+                                                     "diagram").value_or(JsonDocument::kNoNode);
+        return load(d.document, diagram, d.pointer + pointer + "/params/diagram", node, d.base_dir, false);
+      }
     } catch (const Error& e) {
       throw e.with_block(m.name, m.type);
     }
@@ -310,37 +344,41 @@ class Loader {
     throw Error("'diagram' must be a path or an inline diagram object", w);
   }
 
-  static PortRef port_ref(const DiagramModel& d, const Json& v, const std::string& pointer) {
+  static PortRef port_ref(const DiagramModel& d, const Json& v, std::uint32_t node) {
     if (!v.is_string())
-      throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where(pointer));
+      throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where_of(node));
     PortRef p;
     p.text = v.get<std::string>();
-    p.pointer = pointer;
+    p.node = node;
     const auto dot = p.text.find('.');
     p.block = p.text.substr(0, dot);
     if (dot != std::string::npos) p.port = p.text.substr(dot + 1);
     if (p.block.empty() || (dot != std::string::npos && p.port.empty()))
-      throw Error("malformed link end \"" + p.text + "\"", d.where(pointer), "write \"block\" or \"block.port\"");
+      throw Error("malformed link end \"" + p.text + "\"", d.where_of(node), "write \"block\" or \"block.port\"");
     const BlockModel* block = d.find_block(p.block);
     if (!block)
-      throw Error("link names an unknown block '" + p.block + "'", d.where(pointer), did_you_mean(p.block, d.block_names()));
+      throw Error("link names an unknown block '" + p.block + "'", d.where_of(node), did_you_mean(p.block, d.block_names()));
     p.block_index = static_cast<std::size_t>(block - d.blocks.data());
     return p;
   }
 
-  static void link(DiagramModel& d, const Json& l, const std::string& pointer) {
-    if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where(pointer));
-    check_keys(d, l, pointer, kLinkKeys, "a link");
-    if (!l.contains("from") || !l.contains("to")) throw Error("a link needs 'from' and 'to'", d.where(pointer));
+  static void link(DiagramModel& d, const Json& l, std::uint32_t node) {
+    if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
+    check_keys(d, l, node, kLinkKeys, "a link");
+    const auto from = l.find("from");
+    const auto to = l.find("to");
+    if (from == l.end() || to == l.end()) throw Error("a link needs 'from' and 'to'", d.where_of(node));
     LinkModel m;
-    m.pointer = pointer;
-    m.from = port_ref(d, l["from"], pointer + "/from");
-    const Json& to = l["to"];
-    if (to.is_array()) {
-      if (to.empty()) throw Error("a link's 'to' is empty", d.where(pointer + "/to"));
-      for (std::size_t i = 0; i < to.size(); ++i) m.to.push_back(port_ref(d, to[i], pointer_join(pointer + "/to", i)));
+    m.node = node;
+    const JsonDocument& doc = *d.document;
+    m.from = port_ref(d, *from, doc.child(node, "from").value_or(JsonDocument::kNoNode));
+    const std::uint32_t to_node = doc.child(node, "to").value_or(JsonDocument::kNoNode);
+    if (to->is_array()) {
+      if (to->empty()) throw Error("a link's 'to' is empty", d.where_of(to_node));
+      m.to.reserve(to->size());
+      for (std::size_t i = 0; i < to->size(); ++i) m.to.push_back(port_ref(d, (*to)[i], doc.element(to_node, i)));
     } else {
-      m.to.push_back(port_ref(d, to, pointer + "/to"));
+      m.to.push_back(port_ref(d, *to, to_node));
     }
     d.links.push_back(std::move(m));
   }
@@ -359,7 +397,8 @@ std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const 
 std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
                                                       const Registry& registry) {
   Loader loader(registry);
-  return loader.load(parse_json_text(text, file), "", fs::path(file).parent_path().string(), true);
+  const std::shared_ptr<const JsonDocument> doc = parse_json_text(text, file);
+  return loader.load(doc, doc->root, "", 0, fs::path(file).parent_path().string(), true);
 }
 
 }  // namespace blockrun

@@ -3,13 +3,16 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
 #include "engine/json_source.hpp"
+#include "engine/name_index.hpp"
 #include "engine/params.hpp"
 #include "engine/registry.hpp"
 
@@ -30,11 +33,11 @@ struct BlockModel {
   // DiagramModel keeps alive, so loading copies no parameter.
   const Json* params = &null_json();
   std::optional<Json> sample_time;   // as written
-  std::string pointer;               // the block's JSON pointer in its document
+  std::uint32_t node = JsonDocument::kNoNode;  // the block object's node in its document (for messages)
   std::shared_ptr<const DiagramModel> subsystem;  // a Subsystem's inner diagram
 
   // An Inport's or Outport's port name on its subsystem: its `port` parameter, or its own name.
-  std::string port_name() const;
+  const std::string& port_name() const;
 };
 
 struct PortRef {
@@ -42,13 +45,13 @@ struct PortRef {
   std::size_t block_index = 0;  // the block's position in its diagram's blocks (set by the loader)
   std::string port;  // a name, a 1-based number, or "" for the block's only port on that side
   std::string text;  // as written: "err.in2"
-  std::string pointer;
+  std::uint32_t node = JsonDocument::kNoNode;  // where it is written
 };
 
 struct LinkModel {
   PortRef from;
   std::vector<PortRef> to;
-  std::string pointer;
+  std::uint32_t node = JsonDocument::kNoNode;
 };
 
 struct SimulationModel {
@@ -70,6 +73,7 @@ struct RobotModel {
 struct DiagramModel {
   std::shared_ptr<const JsonDocument> document;  // the file this diagram is written in
   std::string pointer;                            // the diagram object's pointer ("" at the top)
+  std::uint32_t node = JsonDocument::kNoNode;     // and its node
   std::string file;                               // the file, for messages
   std::string base_dir;                           // relative paths resolve from here
   std::string name;
@@ -79,10 +83,14 @@ struct DiagramModel {
   std::vector<RobotModel> robots;
   std::vector<BlockModel> blocks;
   std::vector<LinkModel> links;
-  std::unordered_map<std::string, std::size_t> block_index;  // name -> position in blocks
+  NameIndex block_index;  // name -> position in blocks (filled by the loader)
 
   // Where something at a pointer relative to this diagram is written.
   Where where(const std::string& relative_pointer = "") const;
+  // Where the value at a node of this diagram's document is written; with keys, where its member
+  // (or element) keys[0] is, that one's keys[1], and so on, as far as they exist. Constant time
+  // per key, so the loader and the compiler can say where each block is without building pointers.
+  Where where_of(std::uint32_t node, std::initializer_list<std::string_view> keys = {}) const;
   // The block of that name, or null (constant time through block_index once it is filled).
   const BlockModel* find_block(const std::string& name) const;
   std::vector<std::string> block_names() const;

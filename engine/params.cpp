@@ -53,11 +53,9 @@ ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, 
 
 Params::Params(std::string block, std::string type, Where where) {
   Data& d = *data_;
-  d.block = std::move(block);
-  d.type = std::move(type);
   d.where = std::move(where);
-  d.where.block = d.block;
-  d.where.type = d.type;
+  d.where.block = std::move(block);
+  d.where.type = std::move(type);
 }
 
 Params::Data& Params::mutable_data() {
@@ -127,7 +125,11 @@ std::string Params::resolve_path(const std::string& path) const {
 }
 
 void Params::set(const std::string& name, Value value, bool given, const Where& where) {
-  mutable_data().entries[name] = Entry{std::move(value), given, where.line, where.column};
+  set(name, std::move(value), given, where.line, where.column);
+}
+
+void Params::set(const std::string& name, Value value, bool given, int line, int column) {
+  mutable_data().entries.insert_or_assign(name, Entry{std::move(value), given, line, column});
 }
 
 }  // namespace blockrun

@@ -98,8 +98,8 @@ class Params {
   // A path written in the diagram, resolved against the diagram file's folder.
   std::string resolve_path(const std::string& path) const;
 
-  const std::string& block() const { return data_->block; }
-  const std::string& type() const { return data_->type; }
+  const std::string& block() const { return data_->where.block; }
+  const std::string& type() const { return data_->where.type; }
   const Where& where() const { return data_->where; }
   // Every parameter as JSON, by name: {"value": ..., "given": bool} (a robot as its name and
   // source, a matrix as nested arrays or a number).
@@ -107,6 +107,7 @@ class Params {
 
   // Filled by the engine while it resolves a block's parameters.
   void set(const std::string& name, Value value, bool given, const Where& where);
+  void set(const std::string& name, Value value, bool given, int line, int column);
   void set_base_dir(std::string dir) { mutable_data().base_dir = std::move(dir); }
 
  private:
@@ -118,9 +119,7 @@ class Params {
   // Shared by copies (a block keeps its parameters, the engine its own), and copied only when
   // one of them is changed, so a copy costs a count, not a map.
   struct Data {
-    std::string block;
-    std::string type;
-    Where where;
+    Where where;  // the block's: its path and type too
     std::string base_dir;
     std::map<std::string, Entry> entries;
   };

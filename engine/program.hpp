@@ -32,7 +32,6 @@ struct ProgramBlock {
   std::unique_ptr<Block> block;
   std::string path;         // "jac/inv"
   std::string type;
-  Where where;              // where the block is written
   long period_steps = 1;    // p = period / dt
   long offset_steps = 0;    // o = offset / dt
   bool continuous_rate = false;  // recomputed at the solver's times (spec 3.1)
@@ -40,6 +39,9 @@ struct ProgramBlock {
   int state_size = 0;
   // For each input: the source block (index into Program::blocks) and its output port.
   std::vector<std::pair<int, int>> sources;
+
+  // Where the block is written (its parameters keep it).
+  const Where& where() const { return block->params().where(); }
 };
 
 // An enabled subsystem (spec 4.8, engine/enabled.hpp): the blocks [begin, end) of the execution

@@ -8,7 +8,7 @@ void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Progr
     if (!f.block->has_continuous_state()) continue;
     if (!continuous) continuous = &f;
     if (f.sample_given)
-      throw Error("block has continuous state, so it cannot take a sample_time (its own or its subsystem's)", f.where,
+      throw Error("block has continuous state, so it cannot take a sample_time (its own or its subsystem's)", f.where(),
                   f.type == "Integrator" ? "for a sampled integrator use DiscreteIntegrator" : "take it out of the sampled subsystem");
   }
   SolverOptions& solver = program.solver_;

@@ -1,7 +1,9 @@
 #include "engine/resolve.hpp"
 
 #include <cmath>
-#include <regex>
+#include <tuple>
+
+#include "engine/names.hpp"
 
 namespace blockrun {
 
@@ -10,9 +12,12 @@ Params::Value convert(const ParamSpec& spec, const Json& written, const Json& va
                       const ParameterScope& scope, const ResolveContext& context);
 }
 
-Params::Value convert_param(const ParamSpec& spec, const Json& written, const ResolveContext& context) {
+namespace {
+// convert_param with the scope given apart from the context (a default names no parameters).
+Params::Value convert_in_scope(const ParamSpec& spec, const Json& written, const ParameterScope* scope_or_none,
+                               const ResolveContext& context) {
   static const ParameterScope no_parameters;
-  const ParameterScope& scope = context.scope ? *context.scope : no_parameters;
+  const ParameterScope& scope = scope_or_none ? *scope_or_none : no_parameters;
   std::string ref;
   if (!is_reference(written, &ref)) return convert(spec, written, written, "", scope, context);
   const Json& value = scope.value(ref);
@@ -22,6 +27,11 @@ Params::Value convert_param(const ParamSpec& spec, const Json& written, const Re
     if (e.message().find("$" + ref) != std::string::npos) throw;
     throw Error(e.message() + " (the value of $" + ref + ")", e.where(), e.hint());
   }
+}
+}  // namespace
+
+Params::Value convert_param(const ParamSpec& spec, const Json& written, const ResolveContext& context) {
+  return convert_in_scope(spec, written, context.scope, context);
 }
 
 namespace {
@@ -91,7 +101,6 @@ namespace {
 // block refuses it, since only it knows whether its strings are expressions.
 void record_expression_scope(const BlockInfo& info, const Json& given, const ResolveContext& context,
                              Params& params) {
-  static const std::regex dollar_name(R"(\$([A-Za-z_][A-Za-z0-9_]*))");
   if (!given.is_object() || !context.scope) return;
   Json values = Json::object();
   bool any = false;
@@ -104,9 +113,14 @@ void record_expression_scope(const BlockInfo& info, const Json& given, const Res
       for (const auto& e : value)
         if (e.is_string()) texts.push_back(e.get<std::string>());
     for (const std::string& text : texts)
-      for (std::sregex_iterator it(text.begin(), text.end(), dollar_name), end; it != end; ++it) {
+      for (std::size_t at = text.find('$'); at != std::string::npos; at = text.find('$', at + 1)) {
+        // $NAME: [A-Za-z_][A-Za-z0-9_]* (scanned by hand: a regex per string cost more than the block)
+        std::size_t end = at + 1;
+        if (end == text.size() || !is_name_start(text[end])) continue;
+        while (end < text.size() && is_name_char(text[end])) ++end;
         any = true;
-        const std::string name = (*it)[1].str();
+        const std::string name = text.substr(at + 1, end - at - 1);
+        at = end - 1;
         try {
           if (const std::optional<double> v = context.scope->scalar(name)) values[name] = *v;
         } catch (const Error&) {
@@ -123,9 +137,14 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
                       const Where& block_where, const ResolveContext& context) {
   Params params(block_path, info.type, block_where);
   params.set_base_dir(context.base_dir);
-  auto located = [&](const std::string& name) {
-    Where w = context.locate ? context.locate(name) : Where{};
-    w.file = w.file.empty() ? block_where.file : w.file;
+  // Where a given parameter is written: its line and column, the block's file. Built only for
+  // a message; a value keeps just its line and column.
+  const auto position = [&](const std::string& name) {
+    return context.position ? context.position(name) : std::pair<int, int>{0, 0};
+  };
+  const auto located = [&](const std::string& name) {
+    Where w = block_where;
+    std::tie(w.line, w.column) = position(name);
     w.block = block_path;
     w.type = info.type;
     w.parameter = name;
@@ -138,28 +157,26 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
     throw Error("'params' must be an object of name: value", w);
   }
   if (given.is_object()) {
-    for (const auto& [name, value] : given.items()) {
-      const ParamSpec* spec = info.find_param(name);
-      if (!spec) {
-        Where w = located(name);
-        throw Error("unknown parameter '" + name + "' for " + info.type, w, did_you_mean(name, info.param_names()));
-      }
+    for (const auto& [name, value] : given.get_ref<const Json::object_t&>()) {
+      if (!info.find_param(name))
+        throw Error("unknown parameter '" + name + "' for " + info.type, located(name), did_you_mean(name, info.param_names()));
     }
   }
   for (const ParamSpec& spec : info.params) {
-    const bool is_given = given.is_object() && given.contains(spec.name);
+    const auto found = given.is_object() ? given.find(spec.name) : given.end();
+    const bool is_given = given.is_object() && found != given.end();
     if (!is_given && !spec.default_value) {
       if (spec.optional) continue;
       throw Error("missing parameter '" + spec.name + "' (" + spec.doc + ")", block_where);
     }
-    const Json& value = is_given ? given.at(spec.name) : *spec.default_value;
-    Where w = is_given ? located(spec.name) : block_where;
+    const Json& value = is_given ? *found : *spec.default_value;
     try {
-      ResolveContext ctx = context;
-      if (!is_given) ctx.scope = nullptr;  // defaults name no parameters
-      params.set(spec.name, convert_param(spec, value, ctx), is_given, w);
+      // A default names no parameters, so it is converted without the scope.
+      Params::Value converted = convert_in_scope(spec, value, is_given ? context.scope : nullptr, context);
+      const auto [line, column] = is_given ? position(spec.name) : std::pair<int, int>{block_where.line, block_where.column};
+      params.set(spec.name, std::move(converted), is_given, line, column);
     } catch (const Error& e) {
-      Where here = w;
+      Where here = is_given ? located(spec.name) : block_where;
       here.parameter = spec.name;
       throw e.with_where(here);
     }

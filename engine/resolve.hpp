@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "engine/params.hpp"
 #include "engine/registry.hpp"
@@ -14,8 +15,9 @@ struct ResolveContext {
   const ParameterScope* scope = nullptr;
   // The robot a block names, looked up outwards through the enclosing diagrams.
   std::function<RobotRef(const std::string& name)> robot;
-  // Where a parameter's value is written (file, line, column), for messages.
-  std::function<Where(const std::string& param)> locate;
+  // The line and column where a parameter's value is written (in the block's file), for messages;
+  // {0, 0} when unknown.
+  std::function<std::pair<int, int>(const std::string& param)> position;
   std::string base_dir;  // the diagram file's folder
 };
 

@@ -155,7 +155,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     char text[160];
     std::snprintf(text, sizeof text, "the derivative of state %d is %s at step %ld (t = %.17g)", element + 1,
                   std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf", step.k, step.t);
-    Where where = b.where;
+    Where where = b.where();
     throw run_error(std::string(text) + ": not finite", where);
   }
 
@@ -288,7 +288,7 @@ void Simulator::prepare(const RunOptions& options) {
     try {
       b.block->start(setup);
     } catch (const Error& e) {
-      throw e.with_where(b.where);
+      throw e.with_where(b.where());
     }
   }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
@@ -371,11 +371,11 @@ RunResult Simulator::run(const RunOptions& options) {
     result.completed = true;
   } catch (const Error& e) {
     // A block's run_failure names the block, the step and the time; add where it is written.
-    result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where) : e;
+    result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
   } catch (const std::exception& e) {
     result.failure = run_error(std::string(e.what()) + " at step " + std::to_string(k) + " (t = " +
                                    std::to_string(program_.time(k)) + ")",
-                               current_ ? program_.blocks()[current_ - nodes_.data()].where : Where{});
+                               current_ ? program_.blocks()[current_ - nodes_.data()].where() : Where{});
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   result.steps_run = result.completed ? program_.steps() + 1 : logged_through_ + 1;
@@ -430,14 +430,14 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
     try {
       b.block->finish(end);
     } catch (const Error& e) {
-      if (!result.failure) result.failure = e.with_where(b.where);
+      if (!result.failure) result.failure = e.with_where(b.where());
       result.completed = false;
     }
   }
   run_side_by_side(deferred);
   for (const DeferredWork& d : deferred)
     if (d.failure) {
-      if (!result.failure) result.failure = d.failure->with_where(d.block->where);
+      if (!result.failure) result.failure = d.failure->with_where(d.block->where());
       result.completed = false;
     }
   for (const auto& name : logs_.names()) {

@@ -32,7 +32,7 @@ class SizeInference {
       const std::optional<Revision> revision = attempt_once();
       if (!revision) return;
       if (attempt > 2 * candidates_.size() + 2)
-        throw Error("signal sizes do not settle around a loop", blocks_[revision->block].where,
+        throw Error("signal sizes do not settle around a loop", blocks_[revision->block].where(),
                     "give a UnitDelay or DiscreteIntegrator in the loop an 'initial' of the right size");
       guesses_[{revision->block, revision->port}] = revision->size;
     }
@@ -63,14 +63,14 @@ class SizeInference {
       return "'" + s_.blocks_[src].path + "." + s_.blocks_[src].block->output_port(port).name + "'";
     }
     Error input_error(int i, const std::string& message, const std::string& hint = {}) const override {
-      Where w = s_.blocks_[b_].where;
+      Where w = s_.blocks_[b_].where();
       w.port = s_.blocks_[b_].block->input_port(i).name;
       std::string m = message;
       if (m.find("(from ") == std::string::npos) m = "from " + source_of(i) + ": " + m;
       return Error(m, w, hint);
     }
     Error error(const std::string& message, const std::string& hint = {}) const override {
-      return Error(message, s_.blocks_[b_].where, hint);
+      return Error(message, s_.blocks_[b_].where(), hint);
     }
 
    private:
@@ -95,7 +95,7 @@ class SizeInference {
   void set_output(int b, int o, Size size) {
     FlatBlock& f = blocks_[b];
     if (size.rows < 1 || size.cols < 1)
-      throw Error("output '" + f.block->output_port(o).name + "' would be " + size.str(), f.where);
+      throw Error("output '" + f.block->output_port(o).name + "' would be " + size.str(), f.where());
     const int s = slot(b, o);
     if (known_[s]) {
       if (f.output_sizes[o] == size) return;
@@ -105,7 +105,7 @@ class SizeInference {
       }
       throw Error("output '" + f.block->output_port(o).name + "' is " + f.output_sizes[o].str() + " and " + size.str() +
                       " at once",
-                  f.where);
+                  f.where());
     }
     f.output_sizes[o] = size;
     known_[s] = 1;
@@ -122,7 +122,7 @@ class SizeInference {
       blocks_[b].block->infer_sizes(context);
     } catch (const SizeNotReady&) {
       if (early) return;  // a block that needs its inputs first: it is asked again with them
-      throw Error("block asked for an input's size outside its inputs", blocks_[b].where, "a bug in the block type");
+      throw Error("block asked for an input's size outside its inputs", blocks_[b].where(), "a bug in the block type");
     } catch (const Error&) {
       if (revision_) return;  // the error may come from the wrong assumption
       throw;
@@ -131,7 +131,7 @@ class SizeInference {
     for (int o = 0; o < blocks_[b].block->output_count(); ++o)
       if (!known_[slot(b, o)])
         throw Error("block did not say the size of its output '" + blocks_[b].block->output_port(o).name + "'",
-                    blocks_[b].where, "a bug in the block type");
+                    blocks_[b].where(), "a bug in the block type");
     done_[b] = 1;
     ++done_count_;
   }
@@ -196,7 +196,7 @@ class SizeInference {
     }
     if (count > 10) names.push_back("and " + std::to_string(count - 10) + " more");
     throw Error("cannot work out the signal sizes of: " + join(names) + " (each waits for another's size, around a loop)",
-                blocks_[first].where, "give a UnitDelay or DiscreteIntegrator in the loop an 'initial' of the right size");
+                blocks_[first].where(), "give a UnitDelay or DiscreteIntegrator in the loop an 'initial' of the right size");
   }
 
   std::vector<FlatBlock>& blocks_;

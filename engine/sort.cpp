@@ -75,7 +75,7 @@ class Sorter {
   std::string name(int u) const {
     return u < n_ ? blocks_[u].path : blocks_[gate_of(u - n_)].path + " (an enabled subsystem, run as one block)";
   }
-  const Where& where(int u) const { return blocks_[u < n_ ? u : gate_of(u - n_)].where; }
+  const Where& where(int u) const { return blocks_[u < n_ ? u : gate_of(u - n_)].where(); }
 
   // The enable port is direct feedthrough to everything inside: fed from the subsystem's own
   // outputs, with nothing outside between, it waits on itself.
@@ -84,7 +84,7 @@ class Sorter {
     if (!inside(src, g)) return;
     throw Error("algebraic loop: the enable port of '" + blocks_[groups_[g].gate].path + "' is fed by '" +
                     blocks_[src].path + "', an output of the same enabled subsystem",
-                blocks_[groups_[g].gate].where,
+                blocks_[groups_[g].gate].where(),
                 "an enabled subsystem runs as one block after its enable signal: feed it back through a UnitDelay");
   }
 

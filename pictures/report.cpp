@@ -40,8 +40,8 @@ Json block_json(const ProgramBlock& pb, const Program& program, const Registry& 
   j["type"] = pb.type;
   const BlockInfo* info = registry.find(pb.type);
   j["family"] = info ? info->family : "";
-  if (!pb.where.file.empty())
-    j["where"] = pb.where.file + (pb.where.line > 0 ? ":" + std::to_string(pb.where.line) : "");
+  if (!pb.where().file.empty())
+    j["where"] = pb.where().file + (pb.where().line > 0 ? ":" + std::to_string(pb.where().line) : "");
   // Parameters in the order the type declares them, with their one-line docs.
   const Json resolved = b.params().to_json();
   Json params = Json::array();
