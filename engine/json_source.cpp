@@ -48,7 +48,7 @@ std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string
     return it->second;
   }
   for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
-    if (nodes[children[i]].key == token) return children[i];
+    if (nodes[children[i]].key() == token) return children[i];
   return {};
 }
 
@@ -317,7 +317,7 @@ class PositionedBuilder {
       frame.members.clear();
       const bool indexed = node.count > JsonDocument::kIndexedObject;
       for (std::size_t i = 0; i < members.size(); ++i) {
-        doc_.nodes[frame.children[i]].key = members[i].first;
+        doc_.nodes[frame.children[i]].key_text = &members[i].first;
         if (indexed) doc_.members.emplace(JsonDocument::member_key(frame.node, members[i].first), frame.children[i]);
       }
     }

@@ -30,13 +30,15 @@ struct JsonDocument {
   // depth). A container's children are nodes children[first .. first + count), in the order
   // written; a member's node also holds its key. Objects of more than kIndexedObject members
   // have their keys in `members` too, so that finding one stays constant time.
+  // 24 bytes: a diagram of 100,000 blocks has about a million of them.
   struct Node {
     int line = 0;
     int column = 0;
-    bool is_array = false;
     std::uint32_t first = 0;  // into children
-    std::uint32_t count = 0;
-    std::string_view key;     // a member's key (into root, which owns it)
+    std::uint32_t count : 31 = 0;
+    std::uint32_t is_array : 1 = 0;
+    const std::string* key_text = nullptr;  // a member's key (in root, which owns it)
+    std::string_view key() const { return key_text ? std::string_view(*key_text) : std::string_view(); }
   };
   static constexpr std::uint32_t kIndexedObject = 16;
   std::vector<Node> nodes;                 // nodes[0] is the root

@@ -32,7 +32,7 @@ Where DiagramModel::where_of(std::uint32_t node, std::initializer_list<std::stri
 
 const BlockModel* DiagramModel::find_block(const std::string& block_name) const {
   if (block_index.size() == blocks.size()) {
-    const auto at = block_index.find(block_name, [this](std::size_t i) -> std::string_view { return blocks[i].name; });
+    const auto at = block_index.find(block_name);
     return at ? &blocks[*at] : nullptr;
   }
   for (const auto& b : blocks)  // a model built by hand, without the index
@@ -86,9 +86,9 @@ class Loader {
     } else if (top) {
       throw Error("missing \"blockrun\": 1 (the format version)", d->where());
     }
-    d->name = root.contains("name") ? text(*d, root, "name", node)
+    d->name = root.contains("name") ? text(*d, root["name"], "name", node)
                                     : fs::path(doc->file).stem().string();
-    if (root.contains("description")) d->description = text(*d, root, "description", node);
+    if (root.contains("description")) d->description = text(*d, root["description"], "description", node);
 
     if (root.contains("simulation")) {
       if (!top)
@@ -143,9 +143,8 @@ class Loader {
     }
   }
 
-  static std::string text(const DiagramModel& d, const Json& object, const char* key,
-                          std::uint32_t node) {
-    const Json& v = object[key];
+  // The string `v`, written as member `key` of the object at `node`.
+  static std::string text(const DiagramModel& d, const Json& v, const char* key, std::uint32_t node) {
     if (!v.is_string())
       throw Error(std::string("'") + key + "' must be a string, found " + v.dump(), d.where_of(node, {key}));
     return v.get<std::string>();
@@ -210,7 +209,7 @@ class Loader {
     if (sim.contains("seed")) s.seed = seed_value(d, sim["seed"]);
     s.solver_where = d.where(sim.contains("solver") ? "/simulation/solver" : "/simulation");
     if (sim.contains("solver")) {
-      s.solver = text(d, sim, "solver", sim_node);
+      s.solver = text(d, sim["solver"], "solver", sim_node);
       if (std::find(solver_names().begin(), solver_names().end(), s.solver) == solver_names().end())
         throw Error("unknown solver '" + s.solver + "'", s.solver_where, did_you_mean(s.solver, solver_names()));
     }
@@ -286,36 +285,54 @@ class Loader {
 
   void block(DiagramModel& d, const Json& b, std::size_t index, std::uint32_t node) {
     if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where_of(node));
-    try {
-      check_keys(d, b, node, kBlockKeys, "a block");
-    } catch (const Error& e) {
-      if (b.contains("name") && b["name"].is_string()) throw e.with_block(b["name"].get<std::string>(), b.value("type", ""));
-      throw;
+    // One pass over the members (a lookup per key compared every key with every other): each
+    // known key taken, the first unknown one refused, naming the block when it has a name.
+    const Json* name = nullptr;
+    const Json* type = nullptr;
+    const Json* params = nullptr;
+    const Json* sample_time = nullptr;
+    const Json* comment = nullptr;
+    for (const auto& [key, value] : b.get_ref<const Json::object_t&>()) {
+      if (key == "name") name = &value;
+      else if (key == "type") type = &value;
+      else if (key == "params") params = &value;
+      else if (key == "sample_time") sample_time = &value;
+      else if (key == "comment") comment = &value;
+      else refuse_block_key(d, b, node, key);
     }
     BlockModel m;
     m.node = node;
-    if (!b.contains("name")) throw Error("block without a 'name'", d.where_of(node));
-    if (!b.contains("type")) throw Error("block without a 'type'", d.where_of(node));
-    m.name = text(d, b, "name", node);
+    if (!name) throw Error("block without a 'name'", d.where_of(node));
+    if (!type) throw Error("block without a 'type'", d.where_of(node));
+    m.name = text(d, *name, "name", node);
     check_name(d, m.name, d.document->child(node, "name").value_or(node), "block");
     if (const BlockModel* other = d.find_block(m.name)) {
       const Where first = d.where_of(other->node);
       throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
                   d.where_of(node, {"name"}), "block names must be unique within a diagram");
     }
-    m.type = text(d, b, "type", node);
+    m.type = text(d, *type, "type", node);
     const BlockInfo* info = registry_.find(m.type);
     if (!info) {
       Where w = d.where_of(node, {"type"});
       w.block = m.name;
       throw Error("unknown block type '" + m.type + "'", w, did_you_mean(m.type, registry_.types()));
     }
-    if (b.contains("comment")) m.comment = text(d, b, "comment", node);
-    if (b.contains("params")) m.params = &b["params"];
-    if (b.contains("sample_time")) m.sample_time = b["sample_time"];
+    if (comment) m.comment = text(d, *comment, "comment", node);
+    if (params) m.params = params;
+    if (sample_time) m.sample_time = *sample_time;
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m, pointer_join("/blocks", index));
     d.block_index.insert(m.name, d.blocks.size());
     d.blocks.push_back(std::move(m));
+  }
+
+  [[noreturn]] static void refuse_block_key(const DiagramModel& d, const Json& b, std::uint32_t node, const std::string& key) {
+    const Error e("unknown key '" + key + "' in a block", d.where_of(node, {key}), did_you_mean(key, kBlockKeys));
+    const auto name = b.find("name");
+    const auto type = b.find("type");
+    if (name != b.end() && name->is_string())
+      throw e.with_block(name->get<std::string>(), type != b.end() && type->is_string() ? type->get<std::string>() : "");
+    throw e;
   }
 
   // A Subsystem's diagram: a file, or inline in its params (the block at `pointer` in d).
@@ -364,10 +381,14 @@ class Loader {
 
   static void link(DiagramModel& d, const Json& l, std::uint32_t node) {
     if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
-    check_keys(d, l, node, kLinkKeys, "a link");
-    const auto from = l.find("from");
-    const auto to = l.find("to");
-    if (from == l.end() || to == l.end()) throw Error("a link needs 'from' and 'to'", d.where_of(node));
+    const Json* from = nullptr;
+    const Json* to = nullptr;
+    for (const auto& [key, value] : l.get_ref<const Json::object_t&>()) {
+      if (key == "from") from = &value;
+      else if (key == "to") to = &value;
+      else throw Error("unknown key '" + key + "' in a link", d.where_of(node, {key}), did_you_mean(key, kLinkKeys));
+    }
+    if (!from || !to) throw Error("a link needs 'from' and 'to'", d.where_of(node));
     LinkModel m;
     m.node = node;
     const JsonDocument& doc = *d.document;

@@ -1,12 +1,14 @@
-// Names to positions in a list whose elements carry those names (a diagram's blocks): an
-// open-addressing table of (hash, position) slots. A lookup reads one 8-byte slot, and the named
-// element only when the hashes agree; a node-based map read two or three scattered nodes per
-// lookup, which was most of linking 100,000 blocks.
+// Names to positions (a diagram's blocks by name): an open-addressing table whose slots hold each
+// name's hash, position and place in one text of all the names. A lookup reads a slot and, when
+// the hashes agree, that name in the text, which stays small enough to be in cache: a node-based
+// map read two or three scattered nodes per lookup, and reading the block itself to compare its
+// name missed the cache once more; together they were most of linking 100,000 blocks.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -21,20 +23,23 @@ class NameIndex {
     if (2 * n > slots_.size()) rehash(capacity_for(n));
   }
 
-  // The position of `name`, or none; name_of(position) gives a position's name.
-  template <class NameOf>
-  std::optional<std::size_t> find(std::string_view name, const NameOf& name_of) const {
+  // The position given with `name`, or none.
+  std::optional<std::size_t> find(std::string_view name) const {
     if (slots_.empty()) return std::nullopt;
     const std::uint32_t h = hash(name);
-    for (std::size_t i = h & mask(); slots_[i].position != 0; i = (i + 1) & mask())
-      if (slots_[i].hash == h && name_of(slots_[i].position - 1) == name) return slots_[i].position - 1;
+    for (std::size_t i = h & mask(); slots_[i].position != 0; i = (i + 1) & mask()) {
+      const Slot& s = slots_[i];
+      if (s.hash == h && std::string_view(text_.data() + s.offset, s.length) == name) return s.position - 1;
+    }
     return std::nullopt;
   }
 
   // Adds a name that is not in the index yet.
   void insert(std::string_view name, std::size_t position) {
     if (2 * (size_ + 1) > slots_.size()) rehash(capacity_for(size_ + 1));
-    place({hash(name), static_cast<std::uint32_t>(position + 1)});
+    place({hash(name), static_cast<std::uint32_t>(position + 1), static_cast<std::uint32_t>(text_.size()),
+           static_cast<std::uint32_t>(name.size())});
+    text_.append(name);
     ++size_;
   }
 
@@ -42,6 +47,8 @@ class NameIndex {
   struct Slot {
     std::uint32_t hash = 0;
     std::uint32_t position = 0;  // position + 1; 0: empty
+    std::uint32_t offset = 0;    // the name in text_
+    std::uint32_t length = 0;
   };
   static std::uint32_t hash(std::string_view name) {
     const std::size_t h = std::hash<std::string_view>{}(name);
@@ -53,7 +60,7 @@ class NameIndex {
     return c;
   }
   std::size_t mask() const { return slots_.size() - 1; }
-  void place(Slot s) {
+  void place(const Slot& s) {
     std::size_t i = s.hash & mask();
     while (slots_[i].position != 0) i = (i + 1) & mask();
     slots_[i] = s;
@@ -66,6 +73,7 @@ class NameIndex {
   }
 
   std::vector<Slot> slots_;  // a power of two, at most half full
+  std::string text_;         // every name, one after another
   std::size_t size_ = 0;
 };
 

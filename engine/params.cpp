@@ -1,5 +1,6 @@
 #include "engine/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -63,16 +64,29 @@ Params::Data& Params::mutable_data() {
   return *data_;
 }
 
-bool Params::has(const std::string& name) const { return data_->entries.count(name) > 0; }
+namespace {
+template <class Entries>
+auto entry_at(Entries& entries, const std::string& name) {
+  return std::lower_bound(entries.begin(), entries.end(), name,
+                          [](const auto& entry, const std::string& n) { return entry.first < n; });
+}
+}  // namespace
+
+const Params::Entry* Params::Data::find(const std::string& name) const {
+  const auto it = entry_at(entries, name);
+  return it != entries.end() && it->first == name ? &it->second : nullptr;
+}
+
+bool Params::has(const std::string& name) const { return data_->find(name) != nullptr; }
 bool Params::given(const std::string& name) const {
-  auto it = data_->entries.find(name);
-  return it != data_->entries.end() && it->second.given;
+  const Entry* e = data_->find(name);
+  return e && e->given;
 }
 
 const Params::Entry& Params::entry(const std::string& name) const {
-  auto it = data_->entries.find(name);
-  if (it == data_->entries.end()) throw error(name, "has no value and no default");
-  return it->second;
+  const Entry* e = data_->find(name);
+  if (!e) throw error(name, "has no value and no default");
+  return *e;
 }
 
 template <class T>
@@ -105,10 +119,9 @@ const Json& Params::json(const std::string& name) const { return get<Json>(name,
 
 Error Params::error(const std::string& name, std::string message, std::string hint) const {
   Where w = data_->where;
-  auto it = data_->entries.find(name);
-  if (it != data_->entries.end() && it->second.line > 0) {
-    w.line = it->second.line;
-    w.column = it->second.column;
+  if (const Entry* e = data_->find(name); e && e->line > 0) {
+    w.line = e->line;
+    w.column = e->column;
   }
   w.parameter = name;
   return Error(std::move(message), w, std::move(hint));
@@ -129,7 +142,11 @@ void Params::set(const std::string& name, Value value, bool given, const Where& 
 }
 
 void Params::set(const std::string& name, Value value, bool given, int line, int column) {
-  mutable_data().entries.insert_or_assign(name, Entry{std::move(value), given, line, column});
+  auto& entries = mutable_data().entries;
+  Entry entry{std::move(value), given, line, column};
+  const auto it = entry_at(entries, name);
+  if (it != entries.end() && it->first == name) it->second = std::move(entry);
+  else entries.emplace(it, name, std::move(entry));
 }
 
 }  // namespace blockrun

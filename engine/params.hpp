@@ -109,6 +109,7 @@ class Params {
   void set(const std::string& name, Value value, bool given, const Where& where);
   void set(const std::string& name, Value value, bool given, int line, int column);
   void set_base_dir(std::string dir) { mutable_data().base_dir = std::move(dir); }
+  void reserve(std::size_t count) { mutable_data().entries.reserve(count); }  // room for `count` set()s
 
  private:
   struct Entry {
@@ -121,7 +122,10 @@ class Params {
   struct Data {
     Where where;  // the block's: its path and type too
     std::string base_dir;
-    std::map<std::string, Entry> entries;
+    // By name, sorted: a block has a handful, so one vector rather than a tree node (and an
+    // allocation) per parameter.
+    std::vector<std::pair<std::string, Entry>> entries;
+    const Entry* find(const std::string& name) const;
   };
   Data& mutable_data();
   const Entry& entry(const std::string& name) const;

@@ -137,6 +137,7 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
                       const Where& block_where, const ResolveContext& context) {
   Params params(block_path, info.type, block_where);
   params.set_base_dir(context.base_dir);
+  params.reserve(info.params.size());
   // Where a given parameter is written: its line and column, the block's file. Built only for
   // a message; a value keeps just its line and column.
   const auto position = [&](const std::string& name) {

@@ -25,10 +25,10 @@ void expect_same(const std::string& text, const std::string& name) {
     const auto &a = quick->nodes[i], &b = slow->nodes[i];
     EXPECT_EQ(a.line, b.line) << "node " << i;
     EXPECT_EQ(a.column, b.column) << "node " << i;
-    EXPECT_EQ(a.is_array, b.is_array) << "node " << i;
+    EXPECT_EQ(bool(a.is_array), bool(b.is_array)) << "node " << i;
     EXPECT_EQ(a.first, b.first) << "node " << i;
-    EXPECT_EQ(a.count, b.count) << "node " << i;
-    EXPECT_EQ(a.key, b.key) << "node " << i;
+    EXPECT_EQ(std::uint32_t(a.count), std::uint32_t(b.count)) << "node " << i;
+    EXPECT_EQ(a.key(), b.key()) << "node " << i;
   }
   EXPECT_EQ(quick->children, slow->children);
   EXPECT_EQ(quick->members.size(), slow->members.size());

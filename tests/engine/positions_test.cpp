@@ -166,16 +166,15 @@ TEST(NameIndex, FindsEveryNameItHoldsAndNoOther) {
     names.push_back("b" + std::to_string(i * 7919 % 100003));
     index.insert(names.back(), names.size() - 1);
   }
-  const auto name_of = [&](std::size_t i) -> std::string_view { return names[i]; };
   EXPECT_EQ(index.size(), names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const auto at = index.find(names[i], name_of);
+    const auto at = index.find(names[i]);
     ASSERT_TRUE(at.has_value()) << names[i];
     EXPECT_EQ(*at, i);
   }
-  EXPECT_FALSE(index.find("b", name_of).has_value());
-  EXPECT_FALSE(index.find("nope", name_of).has_value());
-  EXPECT_FALSE(NameIndex().find("b0", name_of).has_value());
+  EXPECT_FALSE(index.find("b").has_value());
+  EXPECT_FALSE(index.find("nope").has_value());
+  EXPECT_FALSE(NameIndex().find("b0").has_value());
 }
 
 TEST(NameIndex, ReservedOnceItHoldsTheSame) {
@@ -183,6 +182,5 @@ TEST(NameIndex, ReservedOnceItHoldsTheSame) {
   NameIndex index;
   index.reserve(names.size());
   for (std::size_t i = 0; i < names.size(); ++i) index.insert(names[i], i);
-  const auto name_of = [&](std::size_t i) -> std::string_view { return names[i]; };
-  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(index.find(names[i], name_of), i);
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(index.find(names[i]), i);
 }
