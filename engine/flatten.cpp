@@ -390,36 +390,36 @@ class Flattener {
   int resolve_port(const Instance& inst, int block, const PortRef& ref, bool input) {
     const Local& local = inst.blocks[block];
     const std::span<const std::string_view> names = input ? inputs(local) : outputs(local);
-    if (!ref.port.empty())
-      if (const int found = find_port(names, ref.port); found >= 0) return found;
-    if (ref.port.empty() && names.size() == 1) return 0;
+    const std::string_view port = ref.port();
+    if (!port.empty())
+      if (const int found = find_port(names, port); found >= 0) return found;
+    if (port.empty() && names.size() == 1) return 0;
     // Refused: where, and what was meant.
     const std::string side = input ? "input" : "output";
     Where w = inst.model->where_of(ref.node);
     w.block = local.path;
     w.type = local.model->type;
-    if (ref.port.empty()) {
+    if (port.empty()) {
       if (names.empty()) throw Error("block has no " + side + "s, so \"" + ref.text + "\" cannot be a link's " + (input ? "'to'" : "'from'"), w);
       std::vector<std::string> full;
-      for (const auto& n : names) full.push_back(ref.block + "." + std::string(n));
+      for (const auto& n : names) full.push_back(std::string(ref.block()) + "." + std::string(n));
       throw Error("block has " + std::to_string(names.size()) + " " + side + "s; name one in \"" + ref.text + "\"", w,
                   "write one of: " + join(full));
     }
-    if (std::all_of(ref.port.begin(), ref.port.end(), ::isdigit)) {
-      const long n = ref.port.size() > 9 ? -1 : std::stol(ref.port);
+    w.port = std::string(port);
+    if (std::all_of(port.begin(), port.end(), ::isdigit)) {
+      const long n = port.size() > 9 ? -1 : std::stol(w.port);
       if (n >= 1 && n <= static_cast<long>(names.size())) return static_cast<int>(n - 1);
-      w.port = ref.port;
-      throw Error("no " + side + " number " + ref.port + " (the block has " + std::to_string(names.size()) + ")", w);
+      throw Error("no " + side + " number " + w.port + " (the block has " + std::to_string(names.size()) + ")", w);
     }
-    w.port = ref.port;
-    throw Error("unknown " + side + " port '" + ref.port + "'", w,
+    throw Error("unknown " + side + " port '" + w.port + "'", w,
                 names.empty() ? "the block has no " + side + "s"
-                              : did_you_mean(ref.port, std::vector<std::string>(names.begin(), names.end())));
+                              : did_you_mean(port, std::vector<std::string>(names.begin(), names.end())));
   }
 
   // A block with many ports (a Mux of hundreds of inputs) gets an index, so that linking each
   // of them stays constant time; a few are searched in place.
-  int find_port(std::span<const std::string_view> names, const std::string& port) {
+  int find_port(std::span<const std::string_view> names, std::string_view port) {
     if (names.size() <= 16) {
       for (std::size_t i = 0; i < names.size(); ++i)
         if (names[i] == port) return static_cast<int>(i);
@@ -446,7 +446,7 @@ class Flattener {
         w.block = local.path;
         w.type = local.model->type;
         w.port = std::string(inputs(local)[to_port]);
-        throw Error("input has two sources: '" + feed.from->block + "' (line " +
+        throw Error("input has two sources: '" + std::string(feed.from->block()) + "' (line " +
                         std::to_string(inst.model->where_of(feed.to->node).line) + ") and '" + link.from.text + "'",
                     w, "an input has exactly one source; an output may feed many inputs");
       }

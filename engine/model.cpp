@@ -30,7 +30,7 @@ Where DiagramModel::where_of(std::uint32_t node, std::initializer_list<std::stri
   return w;
 }
 
-const BlockModel* DiagramModel::find_block(const std::string& block_name) const {
+const BlockModel* DiagramModel::find_block(std::string_view block_name) const {
   if (block_index.size() == blocks.size()) {
     const auto at = block_index.find(block_name);
     return at ? &blocks[*at] : nullptr;
@@ -368,13 +368,13 @@ class Loader {
     p.text = v.get<std::string>();
     p.node = node;
     const auto dot = p.text.find('.');
-    p.block = p.text.substr(0, dot);
-    if (dot != std::string::npos) p.port = p.text.substr(dot + 1);
-    if (p.block.empty() || (dot != std::string::npos && p.port.empty()))
+    p.block_length = static_cast<std::uint32_t>(std::min(dot, p.text.size()));
+    if (p.block().empty() || (dot != std::string::npos && p.port().empty()))
       throw Error("malformed link end \"" + p.text + "\"", d.where_of(node), "write \"block\" or \"block.port\"");
-    const BlockModel* block = d.find_block(p.block);
+    const BlockModel* block = d.find_block(p.block());
     if (!block)
-      throw Error("link names an unknown block '" + p.block + "'", d.where_of(node), did_you_mean(p.block, d.block_names()));
+      throw Error("link names an unknown block '" + std::string(p.block()) + "'", d.where_of(node),
+                  did_you_mean(p.block(), d.block_names()));
     p.block_index = static_cast<std::size_t>(block - d.blocks.data());
     return p;
   }

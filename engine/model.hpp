@@ -41,11 +41,16 @@ struct BlockModel {
 };
 
 struct PortRef {
-  std::string block;
-  std::size_t block_index = 0;  // the block's position in its diagram's blocks (set by the loader)
-  std::string port;  // a name, a 1-based number, or "" for the block's only port on that side
   std::string text;  // as written: "err.in2"
+  std::size_t block_index = 0;  // the block's position in its diagram's blocks (set by the loader)
   std::uint32_t node = JsonDocument::kNoNode;  // where it is written
+  std::uint32_t block_length = 0;              // "err": text up to the dot, or all of it
+
+  std::string_view block() const { return std::string_view(text).substr(0, block_length); }
+  // A name, a 1-based number, or "" for the block's only port on that side.
+  std::string_view port() const {
+    return block_length < text.size() ? std::string_view(text).substr(block_length + 1) : std::string_view();
+  }
 };
 
 struct LinkModel {
@@ -92,7 +97,7 @@ struct DiagramModel {
   // per key, so the loader and the compiler can say where each block is without building pointers.
   Where where_of(std::uint32_t node, std::initializer_list<std::string_view> keys = {}) const;
   // The block of that name, or null (constant time through block_index once it is filled).
-  const BlockModel* find_block(const std::string& name) const;
+  const BlockModel* find_block(std::string_view name) const;
   std::vector<std::string> block_names() const;
 };
 

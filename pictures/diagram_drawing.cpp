@@ -134,10 +134,10 @@ class DiagramDrawer {
   }
 
   void add_ref(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
-    const BlockModel* b = model.find_block(ref.block);
+    const BlockModel* b = model.find_block(ref.block());
     if (!b || b->subsystem) return;
-    const std::string path = prefix + ref.block;
-    const std::string name = resolve(path, ref.port, input);
+    const std::string path = prefix + std::string(ref.block());
+    const std::string name = resolve(path, std::string(ref.port()), input);
     auto& list = input ? ports_[path].in : ports_[path].out;
     if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
   }
@@ -153,9 +153,10 @@ class DiagramDrawer {
   // The node and record field a link end attaches to. A subsystem's port is its Inport or Outport
   // block inside the cluster.
   std::string endpoint(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
-    const BlockModel* b = model.find_block(ref.block);
-    const std::string path = prefix + ref.block;
-    if (b && b->subsystem && input && ref.port == "enable" && enabled(*b)) return dot_quoted(enable_node(path)) + ":w";
+    const BlockModel* b = model.find_block(ref.block());
+    const std::string path = prefix + std::string(ref.block());
+    const std::string port(ref.port());
+    if (b && b->subsystem && input && port == "enable" && enabled(*b)) return dot_quoted(enable_node(path)) + ":w";
     if (b && b->subsystem) {
       const StructureRole want = input ? StructureRole::Inport : StructureRole::Outport;
       std::vector<const BlockModel*> candidates;
@@ -164,16 +165,16 @@ class DiagramDrawer {
         if (info && info->role == want) candidates.push_back(&inner);
       }
       const BlockModel* hit = nullptr;
-      if (ref.port.empty() && !candidates.empty()) hit = candidates.front();
-      else if (is_number(ref.port) && std::stoul(ref.port) >= 1 && std::stoul(ref.port) <= candidates.size())
-        hit = candidates[std::stoul(ref.port) - 1];
+      if (port.empty() && !candidates.empty()) hit = candidates.front();
+      else if (is_number(port) && std::stoul(port) >= 1 && std::stoul(port) <= candidates.size())
+        hit = candidates[std::stoul(port) - 1];
       else
         for (const BlockModel* c : candidates)
-          if (c->port_name() == ref.port) hit = c;
+          if (c->port_name() == port) hit = c;
       if (hit) return dot_quoted(path + "/" + hit->name) + (input ? ":w" : ":e");
       return dot_quoted(path);
     }
-    const std::string name = resolve(path, ref.port, input);
+    const std::string name = resolve(path, port, input);
     const auto& list = input ? ports_[path].in : ports_[path].out;
     const auto it = std::find(list.begin(), list.end(), name);
     if (it == list.end()) return dot_quoted(path);
