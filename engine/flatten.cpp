@@ -136,7 +136,6 @@ class Flattener {
 
     for (const BlockModel& b : model.blocks) {
       const std::string path = path_of(prefix, b.name);
-      const Where where = block_where(model, b, path);
       const BlockInfo& info = registry_.get(b.type);
       Local local;
       local.diagram = &model;
@@ -157,10 +156,10 @@ class Flattener {
           break;
         case StructureRole::Inport:
         case StructureRole::Outport:
-          port_block(model, b, index, path, where, info, local);
+          port_block(model, b, index, path, info, local);
           break;
         case StructureRole::None:
-          real_block(model, b, index, path, where, sample, info, local);
+          real_block(model, b, index, path, sample, info, local);
           break;
       }
       instances_[index].blocks.push_back(std::move(local));
@@ -273,18 +272,18 @@ class Flattener {
     return static_cast<int>(flat_.blocks.size()) - 1;
   }
 
-  void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
+  void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
                   const BlockInfo& info, Local& local) {
     check_param_names(info, b, model, path);
     Instance& inst = instances_[index];
     if (inst.parent < 0)
-      throw Error(b.type + " belongs inside a subsystem's diagram", where,
+      throw Error(b.type + " belongs inside a subsystem's diagram", block_where(model, b, path),
                   "the top-level diagram has no ports; use a source or a sink");
     const bool is_in = info.role == StructureRole::Inport;
     local.kind = is_in ? Kind::Inport : Kind::Outport;
     const std::string& name = b.port_name();
     if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
-      throw Error("two " + b.type + " blocks name the port '" + name + "'", where);
+      throw Error("two " + b.type + " blocks name the port '" + name + "'", block_where(model, b, path));
     std::vector<int>& ports = is_in ? inst.inports : inst.outports;
     local.port_number = static_cast<int>(ports.size());
     ports.push_back(static_cast<int>(inst.blocks.size()));
@@ -292,7 +291,7 @@ class Flattener {
     else add_input(local, "in");
   }
 
-  void real_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path, const Where& where,
+  void real_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
                   std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     ResolveContext context;
     context.scope = instances_[index].scope.get();
@@ -307,10 +306,10 @@ class Flattener {
     };
     FlatBlock flat;
     try {
-      Params params = resolve_params(info, *b.params, path, where, context);
+      Params params = resolve_params(info, *b.params, path, block_where(model, b, path), context);
       flat.block = info.make(params);
     } catch (const Error& e) {
-      throw e.with_where(where);
+      throw e.with_where(block_where(model, b, path));
     }
     flat.path = path;
     flat.type = b.type;

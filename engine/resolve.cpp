@@ -134,8 +134,10 @@ void record_expression_scope(const BlockInfo& info, const Json& given, const Res
 }  // namespace
 
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
-                      const Where& block_where, const ResolveContext& context) {
-  Params params(block_path, info.type, block_where);
+                      Where where, const ResolveContext& context) {
+  Params params(block_path, info.type, std::move(where));
+  // The block's place, with its path and type (params is unshared here, so this stays valid).
+  const Where& block_where = params.where();
   params.set_base_dir(context.base_dir);
   params.reserve(info.params.size());
   // Where a given parameter is written: its line and column, the block's file. Built only for

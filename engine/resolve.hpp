@@ -24,7 +24,7 @@ struct ResolveContext {
 // Checks every given parameter against the type's declaration (unknown names are refused with
 // the nearest one), fills defaults, and converts each value to its kind.
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
-                      const Where& block_where, const ResolveContext& context);
+                      Where block_where, const ResolveContext& context);
 
 // The hidden entry of Params that holds the scalar values of the `$NAME`s written inside a block's
 // string parameters (for blocks whose strings are run-time expressions, such as Fcn):
