@@ -299,10 +299,9 @@ class Flattener {
     context.robot = [this, index](const std::string& name) { return find_robot(index, name); };
     context.position = [&model, &b](const std::string& param) {
       const JsonDocument* doc = model.document.get();
-      if (!doc) return std::pair<int, int>{0, 0};
-      const std::optional<std::uint32_t> node = doc->child(doc->child(b.node, "params").value_or(JsonDocument::kNoNode), param);
-      if (!node) return std::pair<int, int>{0, 0};
-      return std::pair<int, int>{doc->nodes[*node].line, doc->nodes[*node].column};
+      const std::uint32_t node = doc ? doc->descendant(b.node, {"params", param}) : JsonDocument::kNoNode;
+      if (node == JsonDocument::kNoNode) return std::pair<int, int>{0, 0};
+      return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
     };
     FlatBlock flat;
     try {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,12 @@ struct JsonDocument {
   // Where the value of a node is written (the file alone for kNoNode): what `where(pointer)`
   // gives, without building and walking a pointer, for the loader's hot paths.
   Where where_of(std::uint32_t node) const;
+  // The node `keys` lead to from `node`, one member (or element) per key, or kNoNode if one of
+  // them is not there.
+  std::uint32_t descendant(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
+    for (std::string_view key : keys) node = child(node, key).value_or(kNoNode);
+    return node;
+  }
   // A container's element or member by position (in the order written), or kNoNode.
   std::uint32_t element(std::uint32_t node, std::size_t index) const {
     if (node >= nodes.size() || index >= nodes[node].count) return kNoNode;

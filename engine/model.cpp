@@ -109,14 +109,14 @@ class Loader {
     if (!root.contains("blocks") || !root["blocks"].is_array())
       throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
     const Json& blocks = root["blocks"];
-    const std::uint32_t blocks_node = doc->child(node, "blocks").value_or(JsonDocument::kNoNode);
+    const std::uint32_t blocks_node = doc->descendant(node, {"blocks"});
     d->blocks.reserve(blocks.size());
     d->block_index.reserve(blocks.size());  // grown once: rehashing 100,000 names moved each several times
     for (std::size_t i = 0; i < blocks.size(); ++i) block(*d, blocks[i], i, doc->element(blocks_node, i));
     if (root.contains("links")) {
       const Json& links = root["links"];
       if (!links.is_array()) throw Error("'links' must be an array of links", d->where("/links"));
-      const std::uint32_t links_node = doc->child(node, "links").value_or(JsonDocument::kNoNode);
+      const std::uint32_t links_node = doc->descendant(node, {"links"});
       d->links.reserve(links.size());
       for (std::size_t i = 0; i < links.size(); ++i) link(*d, links[i], doc->element(links_node, i));
     }
@@ -196,8 +196,7 @@ class Loader {
 
   static SimulationModel simulation(const DiagramModel& d, const Json& sim) {
     if (!sim.is_object()) throw Error("'simulation' must be an object with dt and t_final", d.where("/simulation"));
-    const std::uint32_t sim_node = d.document ? d.document->child(d.node, "simulation").value_or(JsonDocument::kNoNode)
-                                              : JsonDocument::kNoNode;
+    const std::uint32_t sim_node = d.document->descendant(d.node, {"simulation"});
     check_keys(d, sim, sim_node, kSimulationKeys, "'simulation'");
     SimulationModel s;
     for (const char* key : {"dt", "t_final"})
@@ -305,7 +304,7 @@ class Loader {
     if (!name) throw Error("block without a 'name'", d.where_of(node));
     if (!type) throw Error("block without a 'type'", d.where_of(node));
     m.name = text(d, *name, "name", node);
-    check_name(d, m.name, d.document->child(node, "name").value_or(node), "block");
+    check_name(d, m.name, d.document->descendant(node, {"name"}), "block");
     if (const BlockModel* other = d.find_block(m.name)) {
       const Where first = d.where_of(other->node);
       throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
@@ -350,9 +349,8 @@ class Loader {
         return load_file(path, false);
       }
       if (diagram.is_object()) {
-        const std::uint32_t node = d.document->child(d.document->child(m.node, "params").value_or(JsonDocument::kNoNode),
-                                                     "diagram").value_or(JsonDocument::kNoNode);
-        return load(d.document, diagram, d.pointer + pointer + "/params/diagram", node, d.base_dir, false);
+        return load(d.document, diagram, d.pointer + pointer + "/params/diagram",
+                    d.document->descendant(m.node, {"params", "diagram"}), d.base_dir, false);
       }
     } catch (const Error& e) {
       throw e.with_block(m.name, m.type);
@@ -392,8 +390,8 @@ class Loader {
     LinkModel m;
     m.node = node;
     const JsonDocument& doc = *d.document;
-    m.from = port_ref(d, *from, doc.child(node, "from").value_or(JsonDocument::kNoNode));
-    const std::uint32_t to_node = doc.child(node, "to").value_or(JsonDocument::kNoNode);
+    m.from = port_ref(d, *from, doc.descendant(node, {"from"}));
+    const std::uint32_t to_node = doc.descendant(node, {"to"});
     if (to->is_array()) {
       if (to->empty()) throw Error("a link's 'to' is empty", d.where_of(to_node));
       m.to.reserve(to->size());

@@ -102,18 +102,15 @@ TEST_F(SweepCommand, ARefusedSweepExitsTwoBeforeAnyCaseRuns) {
 
 TEST_F(SweepCommand, MergeRefusesAMissingShardAndTheCommandLineIsChecked) {
   ASSERT_EQ(blockrun_in(dir.path(), "sweep s.json --out s0 --shard 0/2 --quiet").status, 0);
-  const Ran missing = blockrun_in(dir.path(), "merge s0 --out merged");
-  EXPECT_EQ(missing.status, 2);
-  EXPECT_NE(missing.err.find("3 of the sweep's 6 cases are in none of the folders: 1, 3, 5"), std::string::npos) << missing.err;
-  const Ran jobs = blockrun_in(dir.path(), "sweep s.json --jobs 0");
-  EXPECT_EQ(jobs.status, 2);
-  EXPECT_NE(jobs.err.find("--jobs: '0' is not a number of threads"), std::string::npos) << jobs.err;
-  const Ran shard = blockrun_in(dir.path(), "sweep s.json --shard 2/2");
-  EXPECT_EQ(shard.status, 2);
-  EXPECT_NE(shard.err.find("--shard: '2/2' is not I/M with 0 <= I < M"), std::string::npos) << shard.err;
-  const Ran set = blockrun_in(dir.path(), "sweep s.json --set g=1");
-  EXPECT_EQ(set.status, 2);
-  EXPECT_NE(set.err.find("are for one run, not a sweep"), std::string::npos) << set.err;
+  const auto expect_refused = [&](const std::string& command, const std::string& words) {
+    const Ran r = blockrun_in(dir.path(), command);
+    EXPECT_EQ(r.status, 2) << command;
+    EXPECT_NE(r.err.find(words), std::string::npos) << command << ": " << r.err;
+  };
+  expect_refused("merge s0 --out merged", "3 of the sweep's 6 cases are in none of the folders: 1, 3, 5");
+  expect_refused("sweep s.json --jobs 0", "--jobs: '0' is not a number of threads");
+  expect_refused("sweep s.json --shard 2/2", "--shard: '2/2' is not I/M with 0 <= I < M");
+  expect_refused("sweep s.json --set g=1", "are for one run, not a sweep");
 }
 
 }  // namespace
