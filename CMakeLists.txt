@@ -13,6 +13,7 @@ option(BLOCKRUN_TESTS "Build the tests" ON)
 option(BLOCKRUN_BENCHMARKS "Build the benchmarks (benchmarks/README.md)" OFF)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKRUN_FUZZ "Also build the libFuzzer targets of fuzz/ (clang only; implies BLOCKRUN_SANITIZE; fuzz/README.md)" OFF)
+option(BLOCKRUN_MPI "Build blockrun sweep with MPI (mpirun -np P blockrun sweep ...)" ON)
 option(BLOCKRUN_SANITIZE_THREAD "Build with -fsanitize=thread (clang or gcc; not with BLOCKRUN_SANITIZE or BLOCKRUN_FUZZ)" OFF)
 
 # ThreadSanitizer and AddressSanitizer cannot share a program (each owns malloc and the address
@@ -77,96 +78,49 @@ endif()
 # Precompiled headers: Eigen and nlohmann-json dominate compile times on a 2-core machine.
 set(BLOCKRUN_PCH <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp> <string> <vector> <map> <memory> <functional>)
 
-# Every library source sits next to its header; the include root is the repository root
-# ("engine/block.hpp", "blocks/math/gain.hpp"), and the same layout is installed under
-# include/blockrun/.
+# One folder, one library: a folder's CMakeLists.txt calls blockrun_library(NAME LINK ...) for
+# the .cpp files in that folder (not its subfolders, which are libraries of their own), and links
+# only libraries below it (docs/architecture.md draws the graph). The include root is the
+# repository root ("engine/block.hpp", "blocks/math/gain.hpp"), and the same layout is installed
+# under include/blockrun/.
+set(BLOCKRUN_LIBRARIES "" CACHE INTERNAL "every library blockrun_library made, for install()")
 function(blockrun_library target)
-  cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
-  set(sources)
-  foreach(dir IN LISTS ARG_DIRS)
-    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-    list(APPEND sources ${found})
-  endforeach()
-  if(NOT sources)  # a library whose folder is still empty
-    set(sources ${CMAKE_CURRENT_BINARY_DIR}/${target}_empty.cpp)
-    file(WRITE ${sources} "")
-  endif()
-  add_library(${target} STATIC ${sources})
+  cmake_parse_arguments(ARG "" "" "LINK;SOURCES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(${target} STATIC ${sources} ${ARG_SOURCES})
   target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   target_link_libraries(${target} PUBLIC ${ARG_LINK})
-  target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH})
+  # One precompiled header for every library (they share their flags): compiling Eigen and
+  # nlohmann-json's headers once, not once per library.
+  if(target STREQUAL "blockrun_engine")
+    target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH})
+  else()
+    target_precompile_headers(${target} REUSE_FROM blockrun_engine)
+  endif()
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${target})
+  set(BLOCKRUN_LIBRARIES ${BLOCKRUN_LIBRARIES} ${target} CACHE INTERNAL "")
 endfunction()
 
-# The engine: signals, blocks, registry, loading, compiling, running, logging. Knows no block.
-# Threads: the pictures a run's sinks draw at its end are made side by side (engine/simulator.cpp).
 find_package(Threads REQUIRED)
-blockrun_library(blockrun_engine DIRS engine LINK Eigen3::Eigen nlohmann_json::nlohmann_json muparser::muparser ${BLOCKRUN_SUNDIALS} Threads::Threads)
-# Only engine/matfile.cpp includes matio.h, and it opens the library itself (dlopen) the first
-# time a MAT-file is read or written: linked, matio and HDF5's forty libraries were loaded by every
-# run. Its headers stay private; the path is that of the library pkg-config found.
-find_library(BLOCKRUN_MATIO_LIBRARY NAMES matio HINTS ${MATIO_LIBRARY_DIRS} REQUIRED)
-get_filename_component(BLOCKRUN_MATIO_LIBRARY_REAL "${BLOCKRUN_MATIO_LIBRARY}" REALPATH)
-target_include_directories(blockrun_engine PRIVATE ${MATIO_INCLUDE_DIRS})
-set_property(SOURCE engine/matfile.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             BLOCKRUN_MATIO_LIBRARY="${BLOCKRUN_MATIO_LIBRARY_REAL}")
-target_link_libraries(blockrun_engine PRIVATE ${CMAKE_DL_LIBS})
-# The robot model and its algorithms (DH, kinematics, dynamics): a plain library, no blocks.
-blockrun_library(blockrun_robot DIRS blocks/robotics/model LINK blockrun_engine urdfdom::urdfdom_model tinyxml2::tinyxml2)
-# kinematics.cpp alone takes a minute to compile: in a batch it would be the build's long pole.
-set_target_properties(blockrun_robot PROPERTIES UNITY_BUILD OFF)
-# The pictures of a run and of a diagram (pictures/): plots (gnuplot), the arm's animation (drawn
-# here: FreeType for its text, Debian's libfreetype-dev), the diagram drawing (Graphviz) and the
-# report page. Knows the engine's types, no block.
+# The text of the arm's animation, which blockrun draws itself: Debian's libfreetype-dev.
 find_package(Freetype REQUIRED)
-blockrun_library(blockrun_pictures DIRS pictures LINK blockrun_engine Freetype::Freetype)
-# The block library, a folder per family.
-file(GLOB_RECURSE BLOCK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blocks/*.cpp)
-list(FILTER BLOCK_SOURCES EXCLUDE REGEX "/blocks/robotics/model/")
-add_library(blockrun_blocks STATIC ${BLOCK_SOURCES})
-target_include_directories(blockrun_blocks PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/blockrun>)
-target_compile_options(blockrun_blocks PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(blockrun_blocks PUBLIC blockrun_engine blockrun_robot blockrun_pictures)
-target_precompile_headers(blockrun_blocks PRIVATE ${BLOCKRUN_PCH})
-set_target_properties(blockrun_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The report page's scripts, styles and vendored libraries (tools/report/), embedded as string
-# literals so blockrun writes a self-contained page without files or Node at run time.
-set(REPORT_FILES vendor/three.min.js vendor/uPlot.iife.min.js vendor/uPlot.min.css report.js report.css)
-list(TRANSFORM REPORT_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report/)
-string(REPLACE ";" "|" REPORT_FILES_ARG "${REPORT_FILES}")
-set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
-add_custom_command(OUTPUT ${REPORT_ASSETS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DFILES=${REPORT_FILES_ARG} -DOUTPUT=${REPORT_ASSETS_CPP}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${REPORT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding the report page's files" VERBATIM)
-target_sources(blockrun_pictures PRIVATE ${REPORT_ASSETS_CPP})
-set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
-  COMPILE_OPTIONS "-Wno-overlength-strings" SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
-
-add_executable(blockrun tools/blockrun.cpp tools/sweep_command.cpp)
-target_link_libraries(blockrun PRIVATE blockrun_blocks)
-target_compile_options(blockrun PRIVATE -Wall -Wextra -Wpedantic)
-# Sweeps across machines (`mpirun -np P blockrun sweep`, spec 7): Debian's Open MPI
-# (libopenmpi-dev, openmpi-bin), because it is what clusters run. Only blockrun and mpi/ link it;
-# a plain `blockrun` or `blockrun sweep` never initialises it. -DBLOCKRUN_MPI=OFF builds without.
-option(BLOCKRUN_MPI "Build blockrun sweep with MPI (mpirun -np P blockrun sweep ...)" ON)
+# Sweeps across machines (`mpirun -np P blockrun sweep`): Debian's Open MPI (libopenmpi-dev,
+# openmpi-bin), because it is what clusters run. -DBLOCKRUN_MPI=OFF builds without.
 if(BLOCKRUN_MPI)
   set(MPI_CXX_SKIP_MPICXX ON)  # MPI's C API from C++, without the deprecated C++ bindings
   find_package(MPI COMPONENTS CXX)
-  if(MPI_CXX_FOUND)
-    blockrun_library(blockrun_mpi DIRS mpi LINK blockrun_engine MPI::MPI_CXX)
-    target_link_libraries(blockrun PRIVATE blockrun_mpi)
-    target_compile_definitions(blockrun PRIVATE BLOCKRUN_HAVE_MPI=1)
-  else()
+  if(NOT MPI_CXX_FOUND)
     message(WARNING "MPI not found: blockrun sweep runs on one machine only (apt-get install libopenmpi-dev openmpi-bin)")
   endif()
 endif()
+# The libraries, lowest first: the engine (which knows no block and no robot), the block library
+# with the robot library and the pictures, then the program.
+add_subdirectory(engine)
+add_subdirectory(blocks)
+add_subdirectory(tools)
 
 if(BLOCKRUN_TESTS)
   enable_testing()
@@ -179,4 +133,4 @@ endif()
 # crashes as a ctest test.
 add_subdirectory(fuzz)
 
-include(cmake/install.cmake)
+include(tools/cmake/install.cmake)

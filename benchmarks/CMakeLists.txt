@@ -4,7 +4,7 @@ file(GLOB BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benc
 foreach(source IN LISTS BENCHMARK_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE blockrun_blocks benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE blockrun_blocks blockrun_analysis blockrun_testing benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 # It writes its MAT-files with matio directly.

@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "blockrun.hpp"
-#include "blocks/robotics/model/dynamics.hpp"
-#include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/robot/robot.hpp"
 
 using namespace blockrun;
 

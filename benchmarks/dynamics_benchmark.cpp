@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "blocks/robotics/model/dynamics.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
 
 namespace {
 

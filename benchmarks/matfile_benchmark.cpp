@@ -14,7 +14,7 @@
 #include <string>
 
 #include "blockrun.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 
 using namespace blockrun;
 namespace fs = std::filesystem;

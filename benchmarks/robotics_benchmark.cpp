@@ -29,10 +29,10 @@
 #include <vector>
 
 #include "blocks/library.hpp"
-#include "blocks/robotics/model/kinematics.hpp"
-#include "engine/model.hpp"
-#include "engine/program.hpp"
-#include "engine/simulator.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/program.hpp"
+#include "engine/run/simulator.hpp"
 
 namespace {
 
@@ -155,7 +155,7 @@ void put_row(std::vector<double>& log, long k, double t, const Eigen::Vector4d& 
 // preallocated buffers. Not inlined, so that a profiler sees one run as one call.
 // kCheckRegular: also make the regularity test the Product block makes every step (spec 4.2: a
 // singular matrix stops the run), rcond = 1 / (||J||_1 ||inv(J)||_1) >= eps, by the block's own
-// method (blocks/math/regularity.hpp).
+// method (blocks/common/regularity.hpp).
 template <bool kCheckRegular>
 [[gnu::noinline]] bool run_hand_loop(const Table& table, HandLogs& logs) {
   const double dt = 0.001, K = 1000;

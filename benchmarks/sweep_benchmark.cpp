@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "blockrun.hpp"
-#include "engine/sweep.hpp"
+#include "engine/analysis/sweep.hpp"
 
 using namespace blockrun;
 namespace fs = std::filesystem;

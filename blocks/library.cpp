@@ -1,5 +1,15 @@
 #include "blocks/library.hpp"
 
+#include "blocks/sources/sources.hpp"
+#include "blocks/math/math.hpp"
+#include "blocks/discrete/discrete.hpp"
+#include "blocks/continuous/continuous.hpp"
+#include "blocks/logic/logic.hpp"
+#include "blocks/lookup/lookup.hpp"
+#include "blocks/sinks/sinks.hpp"
+#include "blocks/structure/structure.hpp"
+#include "blocks/robotics/robotics.hpp"
+
 namespace blockrun {
 
 void add_standard_blocks(Registry& registry) {

@@ -1,22 +1,12 @@
-// The standard block library (spec section 4), a folder per family.
+// The standard block library (docs/diagram-format.md#4-the-block-library): every family's
+// registration, a folder per family (blocks/<family>/<family>.hpp).
 #pragma once
 
 #include "engine/registry.hpp"
 
 namespace blockrun {
 
-void add_source_blocks(Registry& registry);     // blocks/sources/sources.cpp
-void add_math_blocks(Registry& registry);       // blocks/math/math.cpp
-void add_discrete_blocks(Registry& registry);   // blocks/discrete/discrete.cpp
-void add_continuous_blocks(Registry& registry); // blocks/continuous/continuous.cpp
-void add_logic_blocks(Registry& registry);      // blocks/logic/logic.cpp
-void add_lookup_blocks(Registry& registry);     // blocks/lookup/lookup.cpp
-void add_sink_blocks(Registry& registry);       // blocks/sinks/sinks.cpp
-void add_structure_blocks(Registry& registry);  // blocks/structure/structure.cpp
-void add_robotics_blocks(Registry& registry);   // blocks/robotics/robotics.cpp
-void add_dynamics_blocks(Registry& registry);   // blocks/robotics/dynamics_blocks.cpp
-
-// Every family above.
+// Every family.
 void add_standard_blocks(Registry& registry);
 // A registry holding the standard library.
 Registry standard_registry();

@@ -28,7 +28,7 @@ struct Step {
 
 // Thrown by SizeContext::input when asked for an input whose size is not known yet. The engine
 // asks a block for its sizes once all its inputs' sizes are known, except that, around a loop
-// whose sizes wait on each other, it asks a block with state once before (engine/sizes.hpp):
+// whose sizes wait on each other, it asks a block with state once before (engine/compile/sizes.hpp):
 // such a block sets what it knows without its inputs (a vector `initial`) and returns when
 // `input_known` says an input is not there yet. A block that asks anyway is asked again later.
 struct SizeNotReady {};

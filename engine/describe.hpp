@@ -1,6 +1,5 @@
-// Documentation generated from the same declarations the engine uses: `--list-blocks`,
-// `--describe TYPE`, and `--schema` (a JSON Schema of the diagram format with each block type's
-// parameters, so an editor validates and completes a diagram while it is typed).
+// Documentation generated from the same declarations the engine uses: `--list-blocks` and
+// `--describe TYPE` (engine/load/schema.hpp makes `--schema` from them too).
 #pragma once
 
 #include <string>
@@ -12,6 +11,5 @@ namespace blockrun {
 
 std::string list_blocks(const Registry& registry);
 std::string describe_block(const BlockInfo& info);
-Json diagram_schema(const Registry& registry);
 
 }  // namespace blockrun

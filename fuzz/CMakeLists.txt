@@ -6,10 +6,10 @@
 set(BLOCKRUN_FUZZ_TARGETS diagram robot csv)
 set(fuzz_diagram_LINK blockrun_blocks)
 set(fuzz_robot_LINK blockrun_robot)
-set(fuzz_csv_LINK blockrun_blocks)
+set(fuzz_csv_LINK blockrun_blocks blockrun_testing)
 # The replays count as one of the test programs BLOCKRUN_TEST_PROGRAMS picks (tests/CMakeLists.txt),
 # named fuzz_replay: built with "all" or when the list names it. CI's ThreadSanitizer build lists
-# sweep_tests alone: the replays run on one thread, and the plain build runs them.
+# analysis_tests and cli_tests: the replays run on one thread, and the plain build runs them.
 set(BLOCKRUN_FUZZ_REPLAY OFF)
 if(NOT BLOCKRUN_FUZZ AND BLOCKRUN_TESTS)
   if(BLOCKRUN_TEST_PROGRAMS STREQUAL "all" OR "fuzz_replay" IN_LIST BLOCKRUN_TEST_PROGRAMS)

@@ -11,7 +11,7 @@
 
 #include "blocks/library.hpp"
 #include "engine/error.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const blockrun::Registry registry = blockrun::standard_registry();

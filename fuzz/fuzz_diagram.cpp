@@ -9,8 +9,8 @@
 
 #include "blocks/library.hpp"
 #include "engine/error.hpp"
-#include "engine/model.hpp"
-#include "engine/program.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/program.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const blockrun::Registry registry = blockrun::standard_registry();

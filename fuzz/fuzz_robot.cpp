@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <string>
 
-#include "blocks/robotics/model/dynamics.hpp"
-#include "blocks/robotics/model/kinematics.hpp"
-#include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
+#include "blocks/robotics/robot/robot.hpp"
 #include "engine/error.hpp"
-#include "engine/json_source.hpp"
+#include "engine/load/json_source.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -7,9 +7,12 @@ if(BLOCKRUN_SANITIZED)
   add_compile_definitions(BLOCKRUN_SANITIZE=1)
 endif()
 
-# One test program per area, each globbing its folder, so areas build (and fail) apart.
-# BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer builds: engine_tests;blocks_tests;cli_tests
-# with ASan, sweep_tests with TSan); fuzz_replay names the fuzz targets' replays (fuzz/CMakeLists.txt).
+# tests/ mirrors the sources: tests/engine/load/ tests engine/load/, tests/blocks/math/ blocks/math/;
+# tests/diagrams/ (the shipped diagrams' claims) and tests/cli/ (the real program) are system tests.
+# One test program per area, made of its folders' own .cpp files (DIRS, not their subfolders), so
+# areas build (and fail) apart. BLOCKRUN_TEST_PROGRAMS picks some of them (CI's sanitizer builds:
+# engine_tests;blocks_tests;cli_tests with ASan, analysis_tests;cli_tests with TSan); fuzz_replay
+# names the fuzz targets' replays (fuzz/CMakeLists.txt).
 set(BLOCKRUN_TEST_PROGRAMS "all" CACHE STRING "The test programs to build: all, or a list such as engine_tests;cli_tests")
 function(blockrun_test_program target)
   cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
@@ -18,7 +21,7 @@ function(blockrun_test_program target)
   endif()
   set(sources)
   foreach(dir IN LISTS ARG_DIRS)
-    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
     list(APPEND sources ${found})
   endforeach()
   if(NOT sources)
@@ -26,7 +29,14 @@ function(blockrun_test_program target)
   endif()
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest_main GTest::gmock)
-  target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH} <gtest/gtest.h>)
+  # One precompiled header for every test program, as for the libraries.
+  get_property(pch_owner GLOBAL PROPERTY BLOCKRUN_TEST_PCH)
+  if(pch_owner)
+    target_precompile_headers(${target} REUSE_FROM ${pch_owner})
+  else()
+    target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH} <gtest/gtest.h>)
+    set_property(GLOBAL PROPERTY BLOCKRUN_TEST_PCH ${target})
+  endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # In a unity batch a fixture in a file's anonymous namespace is "used by" the batch file.
     target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
@@ -37,34 +47,55 @@ function(blockrun_test_program target)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-# Orocos KDL is the independent reference for kinematics and dynamics: a test-only dependency.
+# The engine: its core, loading, compiling, running and the solvers; files (io) and sweeps
+# (analysis) are programs of their own.
+blockrun_test_program(engine_tests DIRS engine engine/load engine/compile engine/run engine/solvers
+  LINK blockrun_blocks blockrun_testing)
+# MAT-files and CSV: the test writes its own MAT-files with matio directly (levels 5 and 7.3),
+# and SciPy (Debian's python3-scipy) writes levels 5 and 7 and reads blockrun's MAT logs back.
+blockrun_test_program(io_tests DIRS engine/io LINK blockrun_blocks blockrun_testing PkgConfig::MATIO)
+# (This script runs blockrun one diagram at a time, on one thread: the ASan build runs it under
+# its sanitizers, the TSan build, with nothing to watch there, leaves it out; under TSan it was
+# the slowest test.)
+if(NOT BLOCKRUN_SANITIZE_THREAD)
+  add_test(NAME matfile_scipy
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/engine/io/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
+endif()
+# Sweeps: the library's cases, reductions, results and refusals. CI also runs these under
+# ThreadSanitizer.
+blockrun_test_program(analysis_tests DIRS engine/analysis LINK blockrun_blocks blockrun_analysis)
+# mpirun -np 3 on this machine against one process, always under a timeout.
+if(TARGET blockrun_mpi AND MPIEXEC_EXECUTABLE)
+  add_test(NAME sweep_mpirun
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/engine/analysis/mpi/mpi_test.sh $<TARGET_FILE:blockrun> ${MPIEXEC_EXECUTABLE}
+            ${CMAKE_CURRENT_SOURCE_DIR}/engine/analysis/data/scara_K.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpirun)
+  set_tests_properties(sweep_mpirun PROPERTIES TIMEOUT 300)
+endif()
+
+# Every block's equations against hand-worked values, family by family.
+blockrun_test_program(blocks_tests
+  DIRS blocks/sources blocks/math blocks/discrete blocks/continuous blocks/logic blocks/lookup blocks/robotics
+  LINK blockrun_blocks blockrun_testing)
+# The robot library, against hand-worked values, closed forms and Orocos KDL, the independent
+# reference for kinematics and dynamics (a test-only dependency).
 find_package(orocos_kdl QUIET)
 set(KDL_LINK)
 if(orocos_kdl_FOUND)
   set(KDL_LINK ${orocos_kdl_LIBRARIES})
   include_directories(${orocos_kdl_INCLUDE_DIRS})
 endif()
+blockrun_test_program(robot_tests DIRS blocks/robotics/robot LINK blockrun_robot ${KDL_LINK})
+# The pictures: plots, the GIF encoder, the report page's content, sweep plots.
+blockrun_test_program(pictures_tests DIRS blocks/pictures LINK blockrun_blocks)
 
-blockrun_test_program(robot_model_tests DIRS robotics/model LINK blockrun_robot ${KDL_LINK})
-blockrun_test_program(dynamics_tests DIRS dynamics LINK blockrun_robot ${KDL_LINK})
-blockrun_test_program(engine_tests DIRS engine LINK blockrun_blocks)
-blockrun_test_program(blocks_tests DIRS blocks LINK blockrun_blocks)
-blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks)
-# MAT-files: the test writes its own files with matio directly (levels 5 and 7.3), and SciPy
-# (Debian's python3-scipy) writes levels 5 and 7 and reads blockrun's MAT logs back.
-blockrun_test_program(matfile_tests DIRS matfile LINK blockrun_blocks PkgConfig::MATIO)
-# (These two scripts run blockrun one diagram at a time, on one thread: the ASan build runs them
-# under its sanitizers, the TSan build, with nothing to watch there, leaves them out; under TSan
-# matfile_scipy is its slowest test.)
-if(NOT BLOCKRUN_SANITIZE_THREAD)
-  add_test(NAME matfile_scipy
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/matfile/matfile_test.py $<TARGET_FILE:blockrun> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(matfile_scipy PROPERTIES TIMEOUT 300)
-endif()
+# The seeds' claims measured on the shipped diagrams.
+blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks blockrun_testing)
 
-# The real blockrun binary on a catalogue of bad inputs (tests/cli/bad), a schema check of the
-# shipped diagrams, and an install + find_package build of examples/embed.
-blockrun_test_program(cli_tests DIRS cli LINK blockrun_blocks)
+# The real blockrun program: a catalogue of bad inputs (tests/cli/bad), `blockrun sweep` and
+# `merge`, a schema check of the shipped diagrams, and an install + find_package build of
+# examples/embed.
+blockrun_test_program(cli_tests DIRS cli LINK blockrun_blocks blockrun_analysis)
 if(TARGET cli_tests)
   add_dependencies(cli_tests blockrun)
   # Each file is a catalogue with its own Case and Outcome: compiled one by one.
@@ -78,28 +109,14 @@ endif()
 # find_package consumer does not link; the normal build runs it.)
 if(NOT BLOCKRUN_SANITIZED)
   add_test(NAME embed_install
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/embed_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(embed_install PROPERTIES TIMEOUT 900)
-endif()
-blockrun_test_program(visual_tests DIRS visual LINK blockrun_blocks)
-# Sweeps (spec 7): the library's cases, reductions, results and refusals, and `blockrun sweep`
-# itself (so the program is built first). CI also runs these under ThreadSanitizer.
-blockrun_test_program(sweep_tests DIRS sweep LINK blockrun_blocks)
-if(TARGET sweep_tests)
-  add_dependencies(sweep_tests blockrun)
-endif()
-# mpirun -np 3 on this machine against one process, always under a timeout.
-if(TARGET blockrun_mpi AND MPIEXEC_EXECUTABLE)
-  add_test(NAME sweep_mpirun
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep/mpi_test.sh $<TARGET_FILE:blockrun> ${MPIEXEC_EXECUTABLE}
-            ${CMAKE_CURRENT_SOURCE_DIR}/sweep/data/scara_K.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpirun)
-  set_tests_properties(sweep_mpirun PROPERTIES TIMEOUT 300)
 endif()
 
 # The report page (blockrun --report) in a real browser, Debian's chromium headless: the SCARA
 # Part 1 page measured (canvases drawn, a block's panel, the slider moving the arm and the plots'
 # cursor, two screenshots), and every shipped diagram's page free of console errors. The C++ side
-# runs under the sanitizers in visual_tests (report_test.cpp), so the sanitizer builds skip these.
+# runs under the sanitizers in pictures_tests (report_test.cpp), so the sanitizer builds skip these.
 # The second opens every shipped diagram's page (four minutes): a slow check, registered only with
 # -DBLOCKRUN_SLOW_TESTS=ON (README, "Slow checks").
 option(BLOCKRUN_SLOW_TESTS "Also register the slow checks (every shipped diagram's report page in the browser)" OFF)
@@ -110,7 +127,7 @@ endif()
 if(NOT BLOCKRUN_SANITIZED)
   foreach(mode IN LISTS report_modes)
     add_test(NAME report_browser_${mode}
-      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.py $<TARGET_FILE:blockrun>
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blocks/pictures/report/browser_test.py $<TARGET_FILE:blockrun>
               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_${mode} ${mode})
     set_tests_properties(report_browser_${mode} PROPERTIES TIMEOUT 900)
   endforeach()

@@ -1,6 +1,6 @@
 #include "blocks/continuous/integrator.hpp"
 #include "blocks/continuous/state_space.hpp"
-#include "blocks/library.hpp"
+#include "blocks/continuous/continuous.hpp"
 
 namespace blockrun {
 

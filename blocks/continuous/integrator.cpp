@@ -1,6 +1,6 @@
 #include "blocks/continuous/integrator.hpp"
 
-#include "blocks/limits.hpp"
+#include "blocks/common/limits.hpp"
 
 namespace blockrun::blocks {
 

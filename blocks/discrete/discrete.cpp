@@ -7,7 +7,7 @@
 #include "blocks/discrete/transport_delay.hpp"
 #include "blocks/discrete/unit_delay.hpp"
 #include "blocks/discrete/zero_order_hold.hpp"
-#include "blocks/library.hpp"
+#include "blocks/discrete/discrete.hpp"
 
 namespace blockrun {
 

@@ -1,6 +1,6 @@
 #include "blocks/discrete/discrete_integrator.hpp"
 
-#include "blocks/limits.hpp"
+#include "blocks/common/limits.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "blocks/linear_system.hpp"
+#include "blocks/common/linear_system.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "blocks/limits.hpp"
+#include "blocks/common/limits.hpp"
 
 namespace blockrun::blocks {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "blocks/limits.hpp"
+#include "blocks/common/limits.hpp"
 
 namespace blockrun::blocks {
 

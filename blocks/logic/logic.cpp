@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/logic/logic.hpp"
 #include "blocks/logic/logical_operator.hpp"
 #include "blocks/logic/relational_operator.hpp"
 #include "blocks/logic/switch.hpp"

@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/lookup/lookup.hpp"
 #include "blocks/lookup/lookup_1d.hpp"
 #include "blocks/lookup/lookup_2d.hpp"
 

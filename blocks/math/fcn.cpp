@@ -2,7 +2,7 @@
 
 #include <muParser.h>
 
-#include "engine/resolve.hpp"
+#include "engine/compile/resolve.hpp"
 
 #include <algorithm>
 #include <cctype>

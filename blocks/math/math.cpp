@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/math/math.hpp"
 #include "blocks/math/dead_zone.hpp"
 #include "blocks/math/demux.hpp"
 #include "blocks/math/fcn.hpp"

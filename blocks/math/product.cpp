@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "blocks/math/regularity.hpp"
+#include "blocks/common/regularity.hpp"
 
 namespace blockrun::blocks {
 

@@ -34,7 +34,7 @@ namespace blockrun::blocks {
 //   is below machine epsilon (2.2e-16): MATLAB's "singular to working precision". It stops the
 //   run with an error naming the block, the input, the step and the time. (An input with inf or
 //   nan elements is not tested: its result is IEEE's nan/inf.) A cheap lower bound of rcond
-//   (Hadamard's inequality, blocks/math/regularity.hpp) settles the clearly regular matrices;
+//   (Hadamard's inequality, blocks/common/regularity.hpp) settles the clearly regular matrices;
 //   below 1e-6 rcond is computed exactly from inv(u), itself from the LU (one more n x n solve).
 //   Either way the decision is the exact test's.
 //

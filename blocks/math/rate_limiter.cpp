@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "blocks/limits.hpp"
+#include "blocks/common/limits.hpp"
 
 namespace blockrun::blocks {
 

@@ -2,7 +2,7 @@
 
 #include <memory>
 
-#include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
 #include "blocks/robotics/robot_cache.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"

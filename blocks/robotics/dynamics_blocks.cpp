@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/robotics/robotics.hpp"
 #include "blocks/robotics/forward_dynamics.hpp"
 #include "blocks/robotics/inverse_dynamics.hpp"
 #include "blocks/robotics/manipulator_dynamics.hpp"

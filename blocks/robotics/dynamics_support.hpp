@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot/robot.hpp"
 #include "engine/block.hpp"
 #include "engine/params.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "blocks/robotics/model/dynamics.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 

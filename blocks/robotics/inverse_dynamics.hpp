@@ -1,6 +1,6 @@
 #pragma once
 
-#include "blocks/robotics/model/dynamics.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <optional>
 
-#include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 

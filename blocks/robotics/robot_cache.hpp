@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "blocks/robotics/model/kinematics.hpp"
-#include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
+#include "blocks/robotics/robot/robot.hpp"
 #include "engine/block.hpp"
 #include "engine/params.hpp"
 

@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/robotics/robotics.hpp"
 #include "blocks/robotics/direct_kinematics.hpp"
 #include "blocks/robotics/jacobian_subsystem.hpp"
 #include "blocks/robotics/manipulability.hpp"

@@ -6,14 +6,14 @@
 #include <limits>
 #include <sstream>
 
-#include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot/robot.hpp"
 #include "blocks/robotics/robot_cache.hpp"
 #include "engine/error.hpp"
-#include "engine/file_cache.hpp"
-#include "pictures/animation.hpp"
-#include "pictures/programs.hpp"
-#include "pictures/raster.hpp"
-#include "pictures/report.hpp"
+#include "engine/io/file_cache.hpp"
+#include "blocks/pictures/animation.hpp"
+#include "blocks/pictures/external_programs.hpp"
+#include "blocks/pictures/raster.hpp"
+#include "blocks/pictures/report.hpp"
 
 namespace fs = std::filesystem;
 

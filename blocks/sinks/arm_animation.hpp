@@ -4,17 +4,17 @@
 #include <string>
 #include <vector>
 
-#include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
-#include "pictures/animation.hpp"
+#include "blocks/pictures/animation.hpp"
 
 namespace blockrun::blocks {
 
 // ArmAnimation (q ->), spec 4.4: the arm of `robot` moving through the logged joint values, drawn
 // in 3-D when the run ends (also after a failed run, for what was recorded): DIR/<name>.gif
-// (pictures/animation draws it), or .mp4 through ffmpeg, or .html (the 3-D viewer of
-// pictures/report). The block records the joint values and turns them into points in space
+// (blocks/pictures/animation draws it), or .mp4 through ffmpeg, or .html (the 3-D viewer of
+// blocks/pictures/report). The block records the joint values and turns them into points in space
 // (arm_motion); the picture makers draw those.
 //   Drawn: the base column from the floor up to the base frame, the links as segments through the
 //   DH frame origins (base, frame 1..n, tool; a link with both d and a goes through its elbow

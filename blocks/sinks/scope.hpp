@@ -1,8 +1,8 @@
 #pragma once
 
 #include "blocks/sinks/to_workspace.hpp"
-#include "pictures/plot.hpp"
-#include "pictures/programs.hpp"
+#include "blocks/pictures/plot.hpp"
+#include "blocks/pictures/external_programs.hpp"
 
 namespace blockrun::blocks {
 

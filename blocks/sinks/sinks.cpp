@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/sinks/sinks.hpp"
 #include "blocks/sinks/arm_animation.hpp"
 #include "blocks/sinks/scope.hpp"
 #include "blocks/sinks/terminator.hpp"

@@ -1,6 +1,6 @@
 #include "blocks/sinks/to_workspace.hpp"
 
-#include "engine/matfile.hpp"
+#include "engine/io/matfile.hpp"
 
 namespace blockrun::blocks {
 

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "engine/block.hpp"
-#include "engine/log.hpp"
+#include "engine/run/log.hpp"
 #include "engine/registry.hpp"
 
 namespace blockrun::blocks {
@@ -12,7 +12,7 @@ namespace blockrun::blocks {
 // the same log over as an Eigen matrix. Default labels: <name>_1 ... <name>_n for a column
 // vector; a signal with more than one column is written row by row as <name>_r_c.
 // format "mat" (or RunSetup::log_format): the log is kept in memory and written when the run ends
-// to DIR/<name>.mat, Simulink's structure with time (engine/matfile.hpp), variable
+// to DIR/<name>.mat, Simulink's structure with time (engine/io/matfile.hpp), variable
 // matfile::variable_name(<name>).
 class ToWorkspace : public Block {
  public:

@@ -12,8 +12,8 @@
 #include <unordered_map>
 
 #include "engine/error.hpp"
-#include "engine/file_cache.hpp"
-#include "engine/matfile.hpp"
+#include "engine/io/file_cache.hpp"
+#include "engine/io/matfile.hpp"
 
 namespace blockrun::blocks {
 

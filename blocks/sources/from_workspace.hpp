@@ -12,7 +12,7 @@ namespace blockrun::blocks {
 // FromWorkspace (-> out), spec 4.1. Samples (t_i, v_i), i = 0..n-1, t strictly increasing, from a
 // CSV `file` (header row of names, first column time) or from inline `time` + `data` (one row
 // per sample) or a MAT-file (`file` *.mat: `variable`, a [t, u] matrix or Simulink's structure
-// with time, read through engine/matfile.hpp). The output is the selected `columns` as a column vector:
+// with time, read through engine/io/matfile.hpp). The output is the selected `columns` as a column vector:
 //   t < t_0:               v_0                                    (before the first sample)
 //   t_i <= t < t_{i+1}:    linear: v_i + (t - t_i)/(t_{i+1} - t_i) * (v_{i+1} - v_i)
 //                          zoh:    v_i   (the last sample at or before t)

@@ -1,4 +1,4 @@
-#include "blocks/library.hpp"
+#include "blocks/sources/sources.hpp"
 #include "blocks/sources/clock.hpp"
 #include "blocks/sources/constant.hpp"
 #include "blocks/sources/cubic_trajectory.hpp"

@@ -1,7 +1,7 @@
 // Subsystem, Inport and Outport (spec 4.6) are structure: the engine flattens them before
 // sorting, so they cost nothing at run time. They are declared here for the docs, the schema and
 // the parameter checks.
-#include "blocks/library.hpp"
+#include "blocks/structure/structure.hpp"
 
 namespace blockrun {
 

@@ -1,5 +1,5 @@
 // Helpers shared by the block tests: the registry and refusals (col, scalar and the constants
-// are in tests/support.hpp).
+// are in tests/support/support.hpp).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 
 namespace blockrun::test {
 

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "tests/support.hpp"
+#include "tests/support/support.hpp"
 
 namespace fs = std::filesystem;
 

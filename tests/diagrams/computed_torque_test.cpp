@@ -28,11 +28,11 @@
 #include <vector>
 
 #include "blocks/library.hpp"
-#include "blocks/robotics/model/dynamics.hpp"
-#include "blocks/robotics/model/robot.hpp"
-#include "engine/model.hpp"
-#include "engine/program.hpp"
-#include "engine/simulator.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/robot/robot.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/program.hpp"
+#include "engine/run/simulator.hpp"
 
 namespace computed_torque_test {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "robotics_diagram_support.hpp"
-#include "tests/support.hpp"
+#include "tests/support/support.hpp"
 
 using namespace robotics_diagrams;
 

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "blocks/library.hpp"
-#include "blocks/robotics/model/robot.hpp"
-#include "engine/model.hpp"
-#include "engine/program.hpp"
-#include "engine/simulator.hpp"
+#include "blocks/robotics/robot/robot.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/program.hpp"
+#include "engine/run/simulator.hpp"
 
 namespace robotics_diagrams {
 

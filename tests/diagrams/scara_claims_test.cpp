@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
 #include "robotics_diagram_support.hpp"
 
 using namespace robotics_diagrams;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "blockrun.hpp"
-#include "tests/support.hpp"
+#include "tests/support/support.hpp"
 
 namespace blockrun::testing {
 

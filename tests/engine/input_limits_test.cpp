@@ -10,9 +10,9 @@
 #include "blocks/library.hpp"
 #include "engine/error.hpp"
 #include "engine/expression.hpp"
-#include "engine/json_source.hpp"
-#include "engine/model.hpp"
-#include "engine/scope.hpp"
+#include "engine/load/json_source.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/parameter_scope.hpp"
 
 using namespace blockrun;
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "blockrun.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 
 namespace blockrun {
 namespace {

@@ -1,13 +1,13 @@
-// DiscreteStateSpace and the shared state-space checks (blocks/linear_system.hpp, shared with StateSpace):
+// DiscreteStateSpace and the shared state-space checks (blocks/common/linear_system.hpp, shared with StateSpace):
 // hand-worked steps, the feedthrough rule, D's default, and every size refusal.
 #include "blocks/discrete/discrete_state_space.hpp"
 
 #include <gtest/gtest.h>
 
 #include "blocks/library.hpp"
-#include "engine/resolve.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/compile/resolve.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "blocks/linear_system.hpp"
+#include "blocks/common/linear_system.hpp"
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 
 using namespace blockrun;
 

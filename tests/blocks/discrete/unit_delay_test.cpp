@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "blocks/library.hpp"
-#include "engine/resolve.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/compile/resolve.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

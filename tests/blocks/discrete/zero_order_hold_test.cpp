@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/engine/engine_helpers.hpp"
 
 using namespace blockrun;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 using namespace blockrun;

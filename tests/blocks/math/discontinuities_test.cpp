@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "tests/blocks/common_test_support.hpp"
-#include "tests/support.hpp"
+#include "tests/support/support.hpp"
 
 using namespace blockrun;
 using namespace blockrun::test;

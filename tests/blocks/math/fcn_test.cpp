@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/scope.hpp"
+#include "engine/compile/parameter_scope.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

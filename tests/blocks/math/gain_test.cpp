@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 
 using namespace blockrun;
 

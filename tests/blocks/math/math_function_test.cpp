@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

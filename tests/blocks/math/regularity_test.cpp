@@ -1,7 +1,7 @@
-// The Product block's regularity test (blocks/math/regularity.hpp): the Hadamard lower bound of
+// The Product block's regularity test (blocks/common/regularity.hpp): the Hadamard lower bound of
 // rcond against the exact rcond, and the block's decision near eps on both of its paths (the
 // fixed-size "/*" solve up to 6x6, the general LU beyond).
-#include "blocks/math/regularity.hpp"
+#include "blocks/common/regularity.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <random>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

@@ -6,7 +6,7 @@
 #include "blocks/math/mux.hpp"
 #include "blocks/math/selector.hpp"
 #include "blocks/math/transpose.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "blocks/library.hpp"
-#include "blocks/robotics/model/dynamics.hpp"
-#include "blocks/robotics/model/robot.hpp"
+#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/robot/robot.hpp"
 #include "engine/error.hpp"
-#include "engine/model.hpp"
-#include "engine/program.hpp"
-#include "engine/simulator.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/program.hpp"
+#include "engine/run/simulator.hpp"
 
 namespace dynamics_blocks_test {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/blocks/common_test_support.hpp"
 
 using namespace blockrun;

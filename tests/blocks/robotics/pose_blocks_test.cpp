@@ -7,7 +7,7 @@
 #include <random>
 
 #include "robotics_test_support.hpp"
-#include "tests/support.hpp"
+#include "tests/support/support.hpp"
 
 using namespace robotics_test;
 using blockrun::Size;

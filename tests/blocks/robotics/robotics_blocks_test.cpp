@@ -4,10 +4,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "blocks/robotics/model/kinematics.hpp"
+#include "blocks/robotics/robot/kinematics.hpp"
 #include "blocks/robotics/robot_cache.hpp"
 #include "robotics_test_support.hpp"
-#include "tests/support.hpp"
+#include "tests/support/support.hpp"
 
 using namespace robotics_test;
 using blockrun::Size;

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 
 using namespace blockrun;
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 
 #include "blocks/library.hpp"
 #include "blocks/sources/counter_random.hpp"
-#include "engine/testing.hpp"
+#include "engine/testing/block_harness.hpp"
 #include "tests/engine/engine_helpers.hpp"
 
 using namespace blockrun;

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "blocks/library.hpp"
-#include "engine/testing.hpp"
-#include "tests/support.hpp"
+#include "engine/testing/block_harness.hpp"
+#include "tests/support/support.hpp"
 
 using namespace blockrun;
 

@@ -1,0 +1,10 @@
+// The logic family's registration: adds its block types to a registry.
+#pragma once
+
+#include "engine/registry.hpp"
+
+namespace blockrun {
+
+void add_logic_blocks(Registry& registry);
+
+}  // namespace blockrun

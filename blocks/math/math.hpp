@@ -1,0 +1,10 @@
+// The math family's registration: adds its block types to a registry.
+#pragma once
+
+#include "engine/registry.hpp"
+
+namespace blockrun {
+
+void add_math_blocks(Registry& registry);
+
+}  // namespace blockrun

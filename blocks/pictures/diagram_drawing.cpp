@@ -1,0 +1,312 @@
+#include "blocks/pictures/diagram_drawing.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "engine/error.hpp"
+#include "engine/compile/program.hpp"
+#include "blocks/pictures/external_programs.hpp"
+
+namespace fs = std::filesystem;
+
+namespace blockrun {
+
+using pictures::require_program;
+using pictures::run_program;
+using pictures::TempDir;
+
+namespace {
+
+struct Ports {
+  std::vector<std::string> in, out;
+};
+
+bool is_rule(const std::string& name) {
+  return name.find("..") != std::string::npos || name.find('<') != std::string::npos || name.find(' ') != std::string::npos;
+}
+
+bool is_number(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+// A record field's text: Graphviz record labels treat {}|<> and quotes specially.
+std::string record_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::string("{}|<>\"\\").find(c) != std::string::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string dot_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {  // backslashes stay: record labels and \n line breaks are made by the caller
+    if (c == '"') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string family_colour(const std::string& family) {
+  static const std::map<std::string, std::string> colours = {
+      {"sources", "#e3f4e1"}, {"math", "#ffffff"},     {"discrete", "#fff4d6"},
+      {"sinks", "#e1ecf8"},   {"robotics", "#fde3cf"}, {"structure", "#eeeeee"}};
+  const auto it = colours.find(family);
+  return it == colours.end() ? "#ffffff" : it->second;
+}
+
+// A long line broken at spaces into lines of about `width` characters, joined by Graphviz's \n.
+std::string wrapped(const std::string& text, std::size_t width) {
+  std::string out, line, word;
+  std::stringstream words(text);
+  while (words >> word) {
+    for (char& c : word)
+      if (c == '\\' || c == '"') c = ' ';
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += (out.empty() ? "" : "\\n") + line;
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty()) out += (out.empty() ? "" : "\\n") + line;
+  return out;
+}
+
+class DiagramDrawer {
+ public:
+  DiagramDrawer(const Registry& registry, const Program* program) : registry_(registry), program_(program) {}
+
+  std::string dot(const DiagramModel& model) {
+    out_ << "digraph " << dot_quoted(model.name) << " {\n"
+         << "  rankdir=LR; newrank=true; nodesep=0.25; ranksep=0.5; bgcolor=white;\n"
+         << "  label=" << dot_quoted(model.name + (model.description.empty() ? "" : "\\n" + wrapped(model.description, 110)))
+         << "; labelloc=t; fontname=\"DejaVu Sans\"; fontsize=14;\n"
+         << "  node [shape=record, fontname=\"DejaVu Sans\", fontsize=10, style=filled, fillcolor=white];\n"
+         << "  edge [fontname=\"DejaVu Sans\", fontsize=9, arrowsize=0.7, color=\"#404040\"];\n";
+    collect(model, "");
+    diagram(model, "", "  ");
+    out_ << "}\n";
+    return out_.str();
+  }
+
+ private:
+  // Which ports each block has: the compiled block's own (when the diagram compiles), else the
+  // type's fixed port names, plus every port the links name.
+  void collect(const DiagramModel& model, const std::string& prefix) {
+    for (const auto& b : model.blocks) {
+      const std::string path = prefix + b.name;
+      if (b.subsystem) {
+        collect(*b.subsystem, path + "/");
+        continue;
+      }
+      Ports& p = ports_[path];
+      const ProgramBlock* compiled = program_ ? program_->find(path) : nullptr;
+      if (compiled) {
+        for (int i = 0; i < compiled->block->input_count(); ++i) p.in.push_back(compiled->block->input_port(i).name);
+        for (int i = 0; i < compiled->block->output_count(); ++i) p.out.push_back(compiled->block->output_port(i).name);
+      } else if (const BlockInfo* info = registry_.find(b.type)) {
+        for (const auto& d : info->inputs)
+          if (!is_rule(d.name)) p.in.push_back(d.name);
+        for (const auto& d : info->outputs)
+          if (!is_rule(d.name)) p.out.push_back(d.name);
+      }
+    }
+    for (const auto& link : model.links) {
+      add_ref(model, prefix, link.from, false);
+      for (const auto& to : link.to) add_ref(model, prefix, to, true);
+    }
+  }
+
+  // The port a reference names on a plain block ("" = the only one, "2" = the second).
+  std::string resolve(const std::string& path, const std::string& port, bool input) {
+    auto& list = input ? ports_[path].in : ports_[path].out;
+    if (port.empty()) return list.empty() ? (input ? "in" : "out") : list.front();
+    if (is_number(port)) {
+      const std::size_t i = std::stoul(port);
+      if (i >= 1 && i <= list.size()) return list[i - 1];
+      return (input ? "in" : "out") + port;
+    }
+    return port;
+  }
+
+  void add_ref(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
+    const BlockModel* b = model.find_block(ref.block());
+    if (!b || b->subsystem) return;
+    const std::string path = prefix + std::string(ref.block());
+    const std::string name = resolve(path, std::string(ref.port()), input);
+    auto& list = input ? ports_[path].in : ports_[path].out;
+    if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
+  }
+
+  // An enabled subsystem (spec 4.8) is drawn with a node for its enable port inside its cluster.
+  static bool enabled(const BlockModel& b) {
+    const Json& params = *b.params;
+    return params.is_object() && params.contains("enable") && params["enable"].is_boolean() &&
+           params["enable"].get<bool>();
+  }
+  static std::string enable_node(const std::string& path) { return path + "/:enable"; }  // no block is named so
+
+  // The node and record field a link end attaches to. A subsystem's port is its Inport or Outport
+  // block inside the cluster.
+  std::string endpoint(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
+    const BlockModel* b = model.find_block(ref.block());
+    const std::string path = prefix + std::string(ref.block());
+    const std::string port(ref.port());
+    if (b && b->subsystem && input && port == "enable" && enabled(*b)) return dot_quoted(enable_node(path)) + ":w";
+    if (b && b->subsystem) {
+      const StructureRole want = input ? StructureRole::Inport : StructureRole::Outport;
+      std::vector<const BlockModel*> candidates;
+      for (const auto& inner : b->subsystem->blocks) {
+        const BlockInfo* info = registry_.find(inner.type);
+        if (info && info->role == want) candidates.push_back(&inner);
+      }
+      const BlockModel* hit = nullptr;
+      if (port.empty() && !candidates.empty()) hit = candidates.front();
+      else if (is_number(port) && std::stoul(port) >= 1 && std::stoul(port) <= candidates.size())
+        hit = candidates[std::stoul(port) - 1];
+      else
+        for (const BlockModel* c : candidates)
+          if (c->port_name() == port) hit = c;
+      if (hit) return dot_quoted(path + "/" + hit->name) + (input ? ":w" : ":e");
+      return dot_quoted(path);
+    }
+    const std::string name = resolve(path, port, input);
+    const auto& list = input ? ports_[path].in : ports_[path].out;
+    const auto it = std::find(list.begin(), list.end(), name);
+    if (it == list.end()) return dot_quoted(path);
+    return dot_quoted(path) + ":" + (input ? "i" : "o") + std::to_string(it - list.begin()) + (input ? ":w" : ":e");
+  }
+
+  void diagram(const DiagramModel& model, const std::string& prefix, const std::string& indent) {
+    for (const auto& b : model.blocks) {
+      if (b.subsystem) subsystem_cluster(b, prefix + b.name, indent);
+      else block_node(b, prefix + b.name, indent);
+    }
+    for (const auto& link : model.links) {
+      const std::string from = endpoint(model, prefix, link.from, false);
+      for (const auto& to : link.to) out_ << indent << from << " -> " << endpoint(model, prefix, to, true) << ";\n";
+    }
+  }
+
+  void subsystem_cluster(const BlockModel& b, const std::string& path, const std::string& indent) {
+    out_ << indent << "subgraph " << dot_quoted("cluster_" + path) << " {\n"
+         << indent << "  label=" << dot_quoted(b.name + " (Subsystem)") << "; style=\"rounded,filled\"; fillcolor=\"#f6f6f6\"; "
+         << "color=\"#909090\"; fontsize=11;\n";
+    diagram(*b.subsystem, path + "/", indent + "  ");
+    if (enabled(b))
+      out_ << indent << "  " << dot_quoted(enable_node(path)) << " [label=" << dot_quoted("enable\\n(Enable port)")
+           << ", fillcolor=\"#d9d9d9\", style=\"rounded,filled\"];\n";
+    out_ << indent << "}\n";
+  }
+
+  // A block as a record: its inputs on the left, name and type in the middle, outputs on the
+  // right. An Inport shows no inputs, an Outport no outputs.
+  void block_node(const BlockModel& b, const std::string& path, const std::string& indent) {
+    const BlockInfo* info = registry_.find(b.type);
+    const StructureRole role = info ? info->role : StructureRole::None;
+    const bool port_block = role == StructureRole::Inport || role == StructureRole::Outport;
+    const Ports& p = ports_[path];
+    std::string label = "{";
+    if (role != StructureRole::Inport && !p.in.empty()) label += "{" + port_fields(p.in, 'i') + "}|";
+    const std::string type = port_block ? b.type + " '" + b.port_name() + "'" : b.type;
+    label += record_text(b.name) + "\\n" + record_text("(" + type + ")");
+    if (role != StructureRole::Outport && !p.out.empty()) label += "|{" + port_fields(p.out, 'o') + "}";
+    label += "}";
+    const std::string colour = port_block ? "#d9d9d9" : family_colour(info ? info->family : "");
+    out_ << indent << dot_quoted(path) << " [label=" << dot_quoted(label) << ", fillcolor=" << dot_quoted(colour);
+    if (port_block) out_ << ", style=\"rounded,filled\"";
+    out_ << "];\n";
+  }
+
+  // "<i0> u|<i1> v": one record field per port, named i0, i1, ... (o0, o1, ... for outputs).
+  static std::string port_fields(const std::vector<std::string>& ports, char side) {
+    std::string fields;
+    for (std::size_t i = 0; i < ports.size(); ++i) {
+      if (i) fields += '|';
+      fields += '<';
+      fields += side;
+      fields += std::to_string(i) + "> " + record_text(ports[i]);
+    }
+    return fields;
+  }
+
+  const Registry& registry_;
+  const Program* program_;
+  std::map<std::string, Ports> ports_;
+  std::ostringstream out_;
+};
+
+}  // namespace
+
+std::string diagram_dot(const DiagramModel& model, const Registry& registry, const Program* program) {
+  DiagramDrawer drawer(registry, program);
+  return drawer.dot(model);
+}
+
+namespace {
+
+// The compiled diagram knows every block's exact ports; a diagram that does not compile is still
+// drawn, with the ports its links name.
+std::optional<Program> compiled_or_none(const DiagramModel& model, const Registry& registry) {
+  try {
+    if (model.simulation) return compile(model, registry);
+  } catch (const Error&) {
+  }
+  return std::nullopt;
+}
+
+// Writes the dot text into a fresh folder and runs dot there with `args` (file names relative
+// to that folder or absolute); `then` reads what it wrote before the folder goes.
+template <class Then>
+void run_dot(const fs::path& dot, const std::string& text, const std::vector<std::vector<std::string>>& runs,
+             const std::string& what, Then then) {
+  TempDir tmp;
+  {
+    std::ofstream file(tmp.path() / "diagram.dot");
+    file << text;
+  }
+  for (auto args : runs) {
+    args.push_back("diagram.dot");
+    run_program(dot, args, tmp.path(), what);
+  }
+  then(tmp.path());
+}
+
+}  // namespace
+
+fs::path draw_diagram(const DiagramModel& model, const Registry& registry, const fs::path& out_dir) {
+  const fs::path dot = require_program("dot", "graphviz", "--draw");
+  const std::optional<Program> program = compiled_or_none(model, registry);
+  fs::create_directories(out_dir);
+  const fs::path svg = fs::absolute(out_dir / (model.name + ".svg"));
+  const fs::path png = fs::absolute(out_dir / (model.name + ".png"));
+  run_dot(dot, diagram_dot(model, registry, program ? &*program : nullptr),
+          {{"-Tsvg", "-o", svg.string()}, {"-Tpng", "-Gdpi=96", "-o", png.string()}}, "the diagram '" + model.name + "'",
+          [](const fs::path&) {});
+  return out_dir / (model.name + ".svg");
+}
+
+std::string diagram_svg(const DiagramModel& model, const Registry& registry, const Program& program) {
+  fs::path dot;
+  try {
+    dot = require_program("dot", "graphviz", "the report's diagram");
+  } catch (const Error&) {
+    return "";  // the page lists the blocks instead
+  }
+  std::string svg;
+  run_dot(dot, diagram_dot(model, registry, &program), {{"-Tsvg", "-o", "diagram.svg"}}, "the report's diagram",
+          [&](const fs::path& dir) {
+            std::ifstream in(dir / "diagram.svg");
+            std::stringstream ss;
+            ss << in.rdbuf();
+            svg = ss.str();
+          });
+  const auto start = svg.find("<svg");  // without the XML prolog and doctype: inline SVG
+  return start == std::string::npos ? "" : svg.substr(start);
+}
+
+}  // namespace blockrun

@@ -1,0 +1,541 @@
+#include "engine/compile/flatten.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <set>
+#include <span>
+#include <string_view>
+#include <unordered_map>
+
+#include "engine/compile/enabled.hpp"
+#include "engine/compile/resolve.hpp"
+#include "engine/compile/sample_time.hpp"
+#include "engine/compile/parameter_scope.hpp"
+
+namespace blockrun {
+
+namespace {
+
+class Flattener {
+ public:
+  Flattener(const Registry& registry, const CompileOptions& options, double dt)
+      : registry_(registry), options_(options), dt_(dt) {}
+
+  FlatDiagram run(const DiagramModel& model) {
+    flat_.blocks.reserve(blocks_within(model));  // grown once: a FlatBlock is some 350 bytes
+    instantiate(model, "", -1, -1, std::nullopt, nullptr);
+    for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
+    return std::move(flat_);
+  }
+
+ private:
+  enum class Kind { Real, Subsystem, Inport, Outport };
+  // An input's source within its instance: a block there (index) and its output port.
+  struct Feed {
+    int block = -1;
+    int port = 0;
+    const PortRef* from = nullptr;  // the link's ends as written, for messages
+    const PortRef* to = nullptr;
+  };
+  // A block of one subsystem instance as the links see it: its port names, and what it is.
+  struct Local {
+    Kind kind = Kind::Real;
+    int flat = -1;         // Real: index into flat_.blocks
+    int child = -1;        // Subsystem: its instance
+    int port_number = -1;  // Inport / Outport: the port's position on the subsystem
+    int gate = -1;             // an enabled Subsystem: its EnableGate (flat), fed by its last input
+    std::vector<int> held;     // an enabled Subsystem: its HeldOutports (flat), one per output
+    // Its inputs (names and feeds, filled by the instance's links) and its outputs' names, in the
+    // Flattener's inputs_ and outputs_: two lists for every block rather than three per block.
+    std::uint32_t first_input = 0, input_count = 0;
+    std::uint32_t first_output = 0, output_count = 0;
+    const DiagramModel* diagram = nullptr;
+    const BlockModel* model = nullptr;
+    std::string path;
+    // Where the block is written, for messages (made when needed: a Where is a dozen strings).
+    Where where() const { return block_where(*diagram, *model, path); }
+  };
+  // One instance of a diagram: the top level, or a subsystem where it is used.
+  struct Instance {
+    const DiagramModel* model = nullptr;
+    std::string prefix;
+    int parent = -1;
+    int index_in_parent = -1;  // this subsystem's block in the parent instance
+    std::unique_ptr<ParameterScope> scope;
+    std::vector<Local> blocks;           // as model->blocks lists them
+    std::vector<int> inports, outports;  // the Inport / Outport blocks, in port order
+    std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
+  };
+
+  // A Local's port names (which outlive the flattening: a block's own, a port block's, or
+  // literals) and its inputs' feeds, beside its names.
+  std::span<const std::string_view> inputs(const Local& l) const {
+    return {input_names_.data() + l.first_input, l.input_count};
+  }
+  std::span<const std::string_view> outputs(const Local& l) const {
+    return {output_names_.data() + l.first_output, l.output_count};
+  }
+  std::span<Feed> feeds(const Local& l) { return {feeds_.data() + l.first_input, l.input_count}; }
+  std::span<const Feed> feeds(const Local& l) const { return {feeds_.data() + l.first_input, l.input_count}; }
+  // Appends a port; each Local's ports are appended together, so they stay consecutive.
+  void add_input(Local& l, std::string_view name) {
+    if (l.input_count == 0) l.first_input = static_cast<std::uint32_t>(input_names_.size());
+    input_names_.push_back(name);
+    feeds_.emplace_back();
+    ++l.input_count;
+  }
+  void add_output(Local& l, std::string_view name) {
+    if (l.output_count == 0) l.first_output = static_cast<std::uint32_t>(output_names_.size());
+    output_names_.push_back(name);
+    ++l.output_count;
+  }
+
+  // Every block of the diagram and of its subsystems' diagrams, each time it is used: at least
+  // the flat diagram's size (the engine's own blocks aside).
+  static std::size_t blocks_within(const DiagramModel& model) {
+    std::size_t n = model.blocks.size();
+    for (const BlockModel& b : model.blocks)
+      if (b.subsystem) n += blocks_within(*b.subsystem);
+    return n;
+  }
+
+  static std::string path_of(const std::string& prefix, const std::string& name) {
+    return prefix.empty() ? name : prefix + "/" + name;
+  }
+
+  static Where block_where(const DiagramModel& model, const BlockModel& b, const std::string& path) {
+    Where w = model.where_of(b.node);
+    w.block = path;
+    w.type = b.type;
+    return w;
+  }
+
+  void instantiate(const DiagramModel& model, const std::string& prefix, int parent, int index_in_parent,
+                   std::optional<SampleTime> inherited, const Json* passed) {
+    const int index = static_cast<int>(instances_.size());
+    instances_.emplace_back();
+    {
+      Instance& inst = instances_.back();
+      inst.model = &model;
+      inst.prefix = prefix;
+      inst.parent = parent;
+      inst.index_in_parent = index_in_parent;
+      inst.blocks.reserve(model.blocks.size());
+      inst.scope = std::make_unique<ParameterScope>();
+      for (const auto& [name, value] : model.parameters.items()) {
+        Where w = model.where("/parameters/" + name);
+        w.field = "parameter '" + name + "'";
+        inst.scope->declare(name, value, w);
+      }
+      if (parent < 0) apply_overrides(inst);
+      if (passed) pass_down(inst, *passed);
+      if (registry_.robot_check())
+        for (const auto& robot : model.robots) registry_.robot_check()(robot.ref);
+    }
+
+    for (const BlockModel& b : model.blocks) {
+      const std::string path = path_of(prefix, b.name);
+      const BlockInfo& info = registry_.get(b.type);
+      Local local;
+      local.diagram = &model;
+      local.model = &b;
+      local.path = path;
+      std::optional<SampleTime> sample = inherited;
+      if (b.sample_time) {
+        Where w = model.where_of(b.node, {"sample_time"});
+        w.block = path;
+        w.type = b.type;
+        w.field = "sample_time";
+        sample = sample_time_in_steps(*b.sample_time, *instances_[index].scope, dt_, w);
+      }
+
+      switch (info.role) {
+        case StructureRole::Subsystem:
+          subsystem(model, b, index, path, sample, info, local);
+          break;
+        case StructureRole::Inport:
+        case StructureRole::Outport:
+          port_block(model, b, index, path, info, local);
+          break;
+        case StructureRole::None:
+          real_block(model, b, index, path, sample, info, local);
+          break;
+      }
+      instances_[index].blocks.push_back(std::move(local));
+    }
+
+    for (const LinkModel& link : model.links) add_link(index, link);
+  }
+
+  void subsystem(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+                 std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
+    check_param_names(info, b, model, path);
+    const Json passed_values = b.params->value("parameters", Json::object());
+    if (!passed_values.is_object()) {
+      Where w = model.where_of(b.node, {"params", "parameters"});
+      w.block = path;
+      w.parameter = "parameters";
+      throw Error("'parameters' must be an object of name: value", w);
+    }
+    Json evaluated = Json::object();
+    for (const auto& [name, value] : passed_values.items()) {
+      Where w = model.where_of(b.node, {"params", "parameters", name});
+      w.block = path;
+      w.type = b.type;
+      w.parameter = "parameters." + name;
+      try {
+        evaluated[name] = instances_[index].scope->evaluate(value, w);
+      } catch (const Error& e) {
+        throw e.with_where(w);
+      }
+    }
+    local.kind = Kind::Subsystem;
+    local.child = static_cast<int>(instances_.size());
+    pass_origin_ = {&model, path, &b};
+    const std::optional<bool> reset = enabled_subsystem(model, b, path);
+    const int group = reset ? static_cast<int>(flat_.groups.size()) : -1;
+    if (reset) {
+      // The gate opens the group: its blocks follow it in the flat list, the HeldOutports close it.
+      flat_.groups.push_back({static_cast<int>(flat_.blocks.size()), 0, group_, *reset});
+      local.gate = engine_block(std::make_unique<EnableGate>(Params(path, b.type, local.where())), path, b.type, sample);
+    }
+    const int enclosing = group_;
+    if (group >= 0) group_ = group;
+    instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &evaluated);
+    group_ = enclosing;
+    const Instance& child = instances_[local.child];
+    for (int in : child.inports) add_input(local, child.blocks[in].model->port_name());
+    for (int out : child.outports) add_output(local, child.blocks[out].model->port_name());
+    if (group < 0) return;
+    for (int out : child.outports) {
+      const Local& port = child.blocks[out];
+      local.held.push_back(engine_block(std::make_unique<HeldOutport>(Params(port.path, "Outport", port.where())), port.path,
+                                        "Outport", sample));
+    }
+    flat_.groups[group].end = static_cast<int>(flat_.blocks.size());
+    for (int in : child.inports)
+      if (child.blocks[in].model->port_name() == "enable")
+        throw Error("the Inport names its port 'enable', which the enabled subsystem's enable port takes",
+                    child.blocks[in].where(), "give the Inport another \"port\" name");
+    add_input(local, "enable");
+  }
+
+  // A Subsystem's `enable` (true: an enabled subsystem, spec 4.8) and `on_enable` ("held", the
+  // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
+  // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
+  static std::optional<bool> enabled_subsystem(const DiagramModel& model, const BlockModel& b, const std::string& path) {
+    const Json& params = *b.params;
+    if (!params.is_object()) return std::nullopt;
+    auto where = [&](const char* name) {
+      Where w = model.where_of(b.node, {"params", name});
+      w.block = path;
+      w.type = b.type;
+      w.parameter = name;
+      return w;
+    };
+    bool enabled = false;
+    if (params.contains("enable")) {
+      const Json& v = params["enable"];
+      if (!v.is_boolean())
+        throw Error("expected true or false; found " + v.dump(), where("enable"),
+                    "\"enable\": true gives the subsystem an input port 'enable'");
+      enabled = v.get<bool>();
+    }
+    if (!params.contains("on_enable")) return enabled ? std::optional<bool>(false) : std::nullopt;
+    const Json& v = params["on_enable"];
+    if (!enabled)
+      throw Error("'on_enable' says what an enabled subsystem's states do when it is enabled again, and this "
+                  "subsystem has no \"enable\": true",
+                  where("on_enable"), "add \"enable\": true to its params, or remove 'on_enable'");
+    const std::vector<std::string> choices = {"held", "reset"};
+    if (!v.is_string()) throw Error("expected one of: held, reset; found " + v.dump(), where("on_enable"));
+    const std::string text = v.get<std::string>();
+    if (text != "held" && text != "reset")
+      throw Error("'" + text + "' is not a choice (held, reset)", where("on_enable"), did_you_mean(text, choices));
+    return text == "reset";
+  }
+
+  // A block the engine adds (engine/compile/enabled.hpp), at the end of the flat list.
+  int engine_block(std::unique_ptr<Block> block, const std::string& path, const std::string& type,
+                   std::optional<SampleTime> sample) {
+    FlatBlock flat;
+    flat.block = std::move(block);
+    flat.path = path;
+    flat.type = type;
+    flat.sample = sample.value_or(SampleTime{});
+    flat.sample_given = sample.has_value();
+    BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
+    flat.sources.assign(flat.block->input_count(), {-1, -1});
+    flat.output_sizes.assign(flat.block->output_count(), Size{});
+    flat_.blocks.push_back(std::move(flat));
+    return static_cast<int>(flat_.blocks.size()) - 1;
+  }
+
+  void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+                  const BlockInfo& info, Local& local) {
+    check_param_names(info, b, model, path);
+    Instance& inst = instances_[index];
+    if (inst.parent < 0)
+      throw Error(b.type + " belongs inside a subsystem's diagram", block_where(model, b, path),
+                  "the top-level diagram has no ports; use a source or a sink");
+    const bool is_in = info.role == StructureRole::Inport;
+    local.kind = is_in ? Kind::Inport : Kind::Outport;
+    const std::string& name = b.port_name();
+    if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
+      throw Error("two " + b.type + " blocks name the port '" + name + "'", block_where(model, b, path));
+    std::vector<int>& ports = is_in ? inst.inports : inst.outports;
+    local.port_number = static_cast<int>(ports.size());
+    ports.push_back(static_cast<int>(inst.blocks.size()));
+    if (is_in) add_output(local, "out");
+    else add_input(local, "in");
+  }
+
+  void real_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+                  std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
+    ResolveContext context;
+    context.scope = instances_[index].scope.get();
+    context.base_dir = model.base_dir;
+    context.robot = [this, index](const std::string& name) { return find_robot(index, name); };
+    context.position = [&model, &b](const std::string& param) {
+      const JsonDocument* doc = model.document.get();
+      const std::uint32_t node = doc ? doc->descendant(b.node, {"params", param}) : JsonDocument::kNoNode;
+      if (node == JsonDocument::kNoNode) return std::pair<int, int>{0, 0};
+      return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
+    };
+    FlatBlock flat;
+    try {
+      Params params = resolve_params(info, *b.params, path, block_where(model, b, path), context);
+      flat.block = info.make(params);
+    } catch (const Error& e) {
+      throw e.with_where(block_where(model, b, path));
+    }
+    flat.path = path;
+    flat.type = b.type;
+    flat.sample = sample.value_or(SampleTime{});
+    flat.sample_given = sample.has_value();
+    BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
+    for (int i = 0; i < flat.block->input_count(); ++i) add_input(local, flat.block->input_port(i).name);
+    for (int i = 0; i < flat.block->output_count(); ++i) add_output(local, flat.block->output_port(i).name);
+    flat.sources.assign(flat.block->input_count(), {-1, -1});
+    flat.output_sizes.assign(flat.block->output_count(), Size{});
+    local.kind = Kind::Real;
+    local.flat = static_cast<int>(flat_.blocks.size());
+    flat_.blocks.push_back(std::move(flat));
+  }
+
+  static void check_param_names(const BlockInfo& info, const BlockModel& b, const DiagramModel& model,
+                                const std::string& path) {
+    if (b.params->is_null()) return;
+    Where w = block_where(model, b, path);
+    if (!b.params->is_object()) throw Error("'params' must be an object of name: value", w);
+    for (const auto& [name, value] : b.params->items()) {
+      Where pw = model.where_of(b.node, {"params", name});
+      pw.block = path;
+      pw.type = b.type;
+      pw.parameter = name;
+      if (!info.find_param(name))
+        throw Error("unknown parameter '" + name + "' for " + info.type, pw, did_you_mean(name, info.param_names()));
+      if (name == "port" && !value.is_string()) throw Error("expected the port's name, a string", pw);
+    }
+  }
+
+  void apply_overrides(Instance& inst) {
+    for (const auto& [name, value] : options_.overrides) {
+      Where w;
+      w.field = "--set " + name;
+      if (!inst.scope->contains(name))
+        throw Error("--set names an unknown parameter '" + name + "'", w,
+                    inst.scope->names().empty() ? "the diagram declares no parameters"
+                                                : did_you_mean(name, inst.scope->names()));
+      inst.scope->override_value(name, inst.scope->evaluate(value, w), w);
+    }
+  }
+
+  // The values a Subsystem block passes to its diagram's parameters (evaluated in its parent).
+  void pass_down(Instance& inst, const Json& passed) {
+    const PassOrigin& origin = pass_origin_;
+    for (const auto& [name, value] : passed.items()) {
+      Where w = origin.model->where_of(origin.block->node, {"params", "parameters", name});
+      w.block = origin.path;
+      w.type = "Subsystem";
+      w.parameter = "parameters." + name;
+      if (!inst.scope->contains(name))
+        throw Error("the subsystem's diagram declares no parameter '" + name + "'", w,
+                    inst.scope->names().empty() ? "declare it in the subsystem's \"parameters\""
+                                                : did_you_mean(name, inst.scope->names()));
+      inst.scope->override_value(name, value, w);
+    }
+  }
+
+  RobotRef find_robot(int index, const std::string& name) const {
+    std::vector<std::string> visible;
+    for (int i = index; i >= 0; i = instances_[i].parent) {
+      for (const auto& r : instances_[i].model->robots) {
+        if (r.name == name) return r.ref;
+        visible.push_back(r.name);
+      }
+    }
+    throw Error("unknown robot '" + name + "'", {},
+                visible.empty() ? "the diagram defines no robots: add \"robots\": {\"" + name + "\": \"robots/" + name + ".json\"}"
+                                : did_you_mean(name, visible));
+  }
+
+  // ---- links -----------------------------------------------------------------------------
+
+  // The position of the port a link end names among the block's inputs or outputs: by name, by
+  // 1-based number, or the only one when the end names none.
+  int resolve_port(const Instance& inst, int block, const PortRef& ref, bool input) {
+    const Local& local = inst.blocks[block];
+    const std::span<const std::string_view> names = input ? inputs(local) : outputs(local);
+    const std::string_view port = ref.port();
+    if (!port.empty())
+      if (const int found = find_port(names, port); found >= 0) return found;
+    if (port.empty() && names.size() == 1) return 0;
+    // Refused: where, and what was meant.
+    const std::string side = input ? "input" : "output";
+    Where w = inst.model->where_of(ref.node);
+    w.block = local.path;
+    w.type = local.model->type;
+    if (port.empty()) {
+      if (names.empty()) throw Error("block has no " + side + "s, so \"" + ref.text + "\" cannot be a link's " + (input ? "'to'" : "'from'"), w);
+      std::vector<std::string> full;
+      for (const auto& n : names) full.push_back(std::string(ref.block()) + "." + std::string(n));
+      throw Error("block has " + std::to_string(names.size()) + " " + side + "s; name one in \"" + ref.text + "\"", w,
+                  "write one of: " + join(full));
+    }
+    w.port = std::string(port);
+    if (std::all_of(port.begin(), port.end(), ::isdigit)) {
+      const long n = port.size() > 9 ? -1 : std::stol(w.port);
+      if (n >= 1 && n <= static_cast<long>(names.size())) return static_cast<int>(n - 1);
+      throw Error("no " + side + " number " + w.port + " (the block has " + std::to_string(names.size()) + ")", w);
+    }
+    throw Error("unknown " + side + " port '" + w.port + "'", w,
+                names.empty() ? "the block has no " + side + "s"
+                              : did_you_mean(port, std::vector<std::string>(names.begin(), names.end())));
+  }
+
+  // A block with many ports (a Mux of hundreds of inputs) gets an index, so that linking each
+  // of them stays constant time; a few are searched in place.
+  int find_port(std::span<const std::string_view> names, std::string_view port) {
+    if (names.size() <= 16) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == port) return static_cast<int>(i);
+      return -1;
+    }
+    auto& index = port_index_[names.data()];
+    if (index.empty())
+      for (std::size_t i = 0; i < names.size(); ++i) index.emplace(names[i], static_cast<int>(i));
+    const auto it = index.find(port);
+    return it == index.end() ? -1 : it->second;
+  }
+
+  void add_link(int index, const LinkModel& link) {
+    Instance& inst = instances_[index];
+    const int from_block = static_cast<int>(link.from.block_index);  // the loader found it
+    const int from_port = resolve_port(inst, from_block, link.from, false);
+    for (const PortRef& to : link.to) {
+      const int to_block = static_cast<int>(to.block_index);
+      const int to_port = resolve_port(inst, to_block, to, true);
+      Local& local = inst.blocks[to_block];
+      Feed& feed = feeds(local)[to_port];
+      if (feed.block >= 0) {
+        Where w = inst.model->where_of(to.node);
+        w.block = local.path;
+        w.type = local.model->type;
+        w.port = std::string(inputs(local)[to_port]);
+        throw Error("input has two sources: '" + std::string(feed.from->block()) + "' (line " +
+                        std::to_string(inst.model->where_of(feed.to->node).line) + ") and '" + link.from.text + "'",
+                    w, "an input has exactly one source; an output may feed many inputs");
+      }
+      feed = Feed{from_block, from_port, &link.from, &to};
+    }
+  }
+
+  // The real block output that drives (instance, block, output port), through subsystem ports.
+  std::pair<int, int> driver(int index, int block, int port, int depth = 0) const {
+    if (depth > 1000) throw Error("subsystem ports form a cycle");
+    const Instance& inst = instances_[index];
+    const Local& local = inst.blocks[block];
+    switch (local.kind) {
+      case Kind::Real:
+        return {local.flat, port};
+      case Kind::Subsystem: {
+        if (!local.held.empty()) return {local.held[port], 0};
+        const Instance& child = instances_[local.child];
+        const Local& outport = child.blocks[child.outports[port]];
+        const Feed& feed = feeds(outport)[0];
+        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where());
+        return driver(local.child, feed.block, feed.port, depth + 1);
+      }
+      case Kind::Inport: {
+        const Instance& parent = instances_[inst.parent];
+        const Local& subsystem = parent.blocks[inst.index_in_parent];
+        const Feed& feed = feeds(subsystem)[local.port_number];
+        if (feed.block < 0) {
+          Where w = subsystem.where();
+          w.port = std::string(inputs(subsystem)[local.port_number]);
+          throw Error("input is not connected", w, "connect it with a link {\"from\": ..., \"to\": \"" +
+                                                       subsystem.model->name + "." + w.port + "\"}");
+        }
+        return driver(inst.parent, feed.block, feed.port, depth + 1);
+      }
+      case Kind::Outport:
+        break;
+    }
+    throw Error("an Outport has no output inside its diagram", local.where());
+  }
+
+  void connect(int index) {
+    const Instance& inst = instances_[index];
+    for (int b = 0; b < static_cast<int>(inst.blocks.size()); ++b) {
+      const Local& local = inst.blocks[b];
+      for (std::size_t i = 0; i < local.input_count; ++i) {
+        const Feed& feed = feeds(local)[i];
+        if (feed.block < 0) {
+          Where w = local.where();
+          w.port = std::string(inputs(local)[i]);
+          throw Error("input is not connected", w,
+                      "connect it with a link {\"from\": ..., \"to\": \"" + local.model->name + "." + std::string(inputs(local)[i]) + "\"}");
+        }
+        if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, feed.block, feed.port);
+      }
+      if (local.gate < 0) continue;
+      const Feed& enable = feeds(local).back();
+      flat_.blocks[local.gate].sources[0] = driver(index, enable.block, enable.port);
+      const Instance& child = instances_[local.child];
+      for (std::size_t o = 0; o < local.held.size(); ++o) {
+        const Local& outport = child.blocks[child.outports[o]];
+        const Feed& feed = feeds(outport)[0];
+        if (feed.block < 0) throw Error("the Outport is not connected inside the subsystem", outport.where());
+        flat_.blocks[local.held[o]].sources[0] = driver(local.child, feed.block, feed.port);
+      }
+    }
+  }
+
+  const Registry& registry_;
+  const CompileOptions& options_;
+  const double dt_;
+  FlatDiagram flat_;
+  int group_ = -1;  // the enabled subsystem being instantiated (FlatDiagram::groups), or -1
+  std::deque<Instance> instances_;
+  // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
+  struct PassOrigin {
+    const DiagramModel* model = nullptr;
+    std::string path;
+    const BlockModel* block = nullptr;
+  };
+  PassOrigin pass_origin_;
+  std::map<const std::string_view*, std::unordered_map<std::string_view, int>> port_index_;
+  // Every Local's port names and feeds (Local::first_input ... and first_output ...).
+  std::vector<std::string_view> input_names_, output_names_;
+  std::vector<Feed> feeds_;
+};
+
+}  // namespace
+
+FlatDiagram flatten(const DiagramModel& model, const Registry& registry, const CompileOptions& options, double dt) {
+  return Flattener(registry, options, dt).run(model);
+}
+
+}  // namespace blockrun

@@ -1,0 +1,102 @@
+// Compiling: a Model to a Program, everything decided before the first step (architecture:
+// load, compile, run). A Program is the flat, sorted, sized diagram with every buffer in place.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/block.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/registry.hpp"
+#include "engine/solvers/solver.hpp"
+
+namespace blockrun {
+
+struct FlatDiagram;
+class Program;
+struct CompileOptions {
+  // `--set NAME=VALUE`: values for the top-level diagram's parameters (JSON).
+  std::vector<std::pair<std::string, Json>> overrides;
+  // `--t-final T`: replaces simulation.t_final.
+  std::optional<double> t_final;
+  // `--seed S`: replaces simulation.seed.
+  std::optional<std::uint64_t> seed;
+};
+
+// One block of the flat diagram, in execution order.
+struct ProgramBlock {
+  std::unique_ptr<Block> block;
+  std::string path;         // "jac/inv"
+  std::string type;
+  long period_steps = 1;    // p = period / dt
+  long offset_steps = 0;    // o = offset / dt
+  bool continuous_rate = false;  // recomputed at the solver's times (spec 3.1)
+  int state_offset = 0;     // its continuous state in Program::continuous_state()
+  int state_size = 0;
+  // For each input: the source block (index into Program::blocks) and its output port.
+  std::vector<std::pair<int, int>> sources;
+
+  // Where the block is written (its parameters keep it).
+  const Where& where() const { return block->params().where(); }
+};
+
+// An enabled subsystem (spec 4.8, engine/compile/enabled.hpp): the blocks [begin, end) of the execution
+// order, its EnableGate at begin, and the continuous states [state_begin, state_end) they hold.
+struct ProgramGroup {
+  int begin = 0, end = 0;
+  int parent = -1;  // the enclosing enabled subsystem (index into Program::groups), or -1
+  bool reset = false;
+  int state_begin = 0, state_end = 0;
+};
+
+class Program {
+ public:
+  double dt() const { return dt_; }
+  double t_start() const { return t_start_; }
+  double t_final() const { return t_final_; }
+  long steps() const { return steps_; }  // N: the run has steps 0..N
+  std::uint64_t seed() const { return seed_; }  // the run's seed for random sources
+  double time(long k) const { return t_start_ + static_cast<double>(k) * dt_; }
+
+  const std::vector<ProgramBlock>& blocks() const { return blocks_; }
+  std::vector<ProgramBlock>& blocks() { return blocks_; }
+  // The enabled subsystems, in execution order (an enclosing one before those it holds).
+  const std::vector<ProgramGroup>& groups() const { return groups_; }
+  std::vector<double>& arena() { return arena_; }
+  // The solver ("discrete" when the diagram has no continuous state) and its tolerances.
+  const SolverOptions& solver() const { return solver_; }
+  // Every continuous state, block after block, and the derivatives beside it.
+  std::vector<double>& continuous_state() { return continuous_state_; }
+  std::vector<double>& state_derivatives() { return state_derivatives_; }
+  const std::string& name() const { return name_; }
+  const std::string& file() const { return file_; }
+
+  // The execution order, one line per block: "3. jac/inv (Product)  in1 <- jac/J.J ..."
+  std::vector<std::string> execution_order() const;
+  const ProgramBlock* find(const std::string& path) const;
+
+ private:
+  friend Program compile(const DiagramModel&, const Registry&, const CompileOptions&);
+  friend void allocate(FlatDiagram&, const std::vector<int>&, Program&);
+  friend void assign_rates(FlatDiagram&, const SimulationModel&, Program&);
+  std::string name_;
+  std::string file_;
+  double dt_ = 0, t_start_ = 0, t_final_ = 0;
+  long steps_ = 0;
+  std::uint64_t seed_ = 0;
+  std::vector<ProgramBlock> blocks_;
+  std::vector<ProgramGroup> groups_;
+  std::vector<double> arena_;  // every output's values
+  std::vector<double> continuous_state_, state_derivatives_;
+  SolverOptions solver_;
+};
+
+// Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing
+// algebraic loops), works out sample hits and allocates every buffer.
+Program compile(const DiagramModel& model, const Registry& registry, const CompileOptions& options = {});
+
+}  // namespace blockrun

@@ -1,0 +1,35 @@
+#include "engine/compile/rates.hpp"
+
+namespace blockrun {
+
+void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Program& program) {
+  const FlatBlock* continuous = nullptr;
+  for (const FlatBlock& f : diagram.blocks) {
+    if (!f.block->has_continuous_state()) continue;
+    if (!continuous) continuous = &f;
+    if (f.sample_given)
+      throw Error("block has continuous state, so it cannot take a sample_time (its own or its subsystem's)", f.where(),
+                  f.type == "Integrator" ? "for a sampled integrator use DiscreteIntegrator" : "take it out of the sampled subsystem");
+  }
+  SolverOptions& solver = program.solver_;
+  solver.name = simulation.solver;
+  if (solver.name == "auto") solver.name = continuous ? "ode45" : "discrete";
+  if (continuous && solver.name == "discrete")
+    throw Error("'" + continuous->path + "' (" + continuous->type + ") has continuous state, which the solver 'discrete' "
+                "cannot integrate",
+                simulation.solver_where, "choose one of the solvers ode1, ode2, ode4 (fixed step), ode45 or cvode (variable step)");
+  if (!continuous && solver.name == "discrete" && (simulation.rtol || simulation.atol || simulation.max_step))
+    throw Error("rtol, atol and max_step have no use: the diagram has no continuous state", simulation.tolerance_where,
+                "remove them");
+  solver.rtol = simulation.rtol.value_or(1e-6);
+  solver.atol = simulation.atol.value_or(1e-8);
+  solver.max_step = simulation.max_step.value_or(simulation.dt);
+  if (solver.name == "discrete") return;
+  for (FlatBlock& f : diagram.blocks) {
+    f.continuous_rate =
+        !f.sample_given && !f.block->is_sink() && (!f.block->has_state() || f.block->has_continuous_form());
+    BlockAccess::set_continuous_rate(*f.block, f.continuous_rate);
+  }
+}
+
+}  // namespace blockrun

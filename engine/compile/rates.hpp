@@ -1,0 +1,19 @@
+// The rates pass (spec 3.1): the solver a diagram runs with, and which blocks are
+// continuous-rate: with a solver other than `discrete`, every block without a sample_time (of
+// its own or from an enclosing Subsystem) that is not a sink and has no discrete state. Their
+// outputs are recomputed at the solver's times; every other block is discrete (spec 3) and holds
+// its outputs between its hits.
+#pragma once
+
+#include "engine/compile/flat_diagram.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/compile/program.hpp"
+
+namespace blockrun {
+
+// Resolves `auto` (ode45 with continuous state, else discrete) into program's solver, marks the
+// continuous-rate blocks, and refuses: continuous state under `discrete`, a continuous block with
+// a sample_time, and tolerances given to a diagram that turns out to have no continuous state.
+void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Program& program);
+
+}  // namespace blockrun

@@ -1,0 +1,37 @@
+// From a block's `params` as written to the typed values its constructor reads.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+
+#include "engine/params.hpp"
+#include "engine/registry.hpp"
+#include "engine/compile/parameter_scope.hpp"
+
+namespace blockrun {
+
+struct ResolveContext {
+  const ParameterScope* scope = nullptr;
+  // The robot a block names, looked up outwards through the enclosing diagrams.
+  std::function<RobotRef(const std::string& name)> robot;
+  // The line and column where a parameter's value is written (in the block's file), for messages;
+  // {0, 0} when unknown.
+  std::function<std::pair<int, int>(const std::string& param)> position;
+  std::string base_dir;  // the diagram file's folder
+};
+
+// Checks every given parameter against the type's declaration (unknown names are refused with
+// the nearest one), fills defaults, and converts each value to its kind.
+Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
+                      Where block_where, const ResolveContext& context);
+
+// The hidden entry of Params that holds the scalar values of the `$NAME`s written inside a block's
+// string parameters (for blocks whose strings are run-time expressions, such as Fcn):
+// {"values": {NAME: value}, "names": [the scope's names]}; absent when no string names one.
+inline constexpr const char* kExpressionScope = "$expression_scope";
+
+// Converts one value to a spec's kind (used for parameters and for their defaults).
+Params::Value convert_param(const ParamSpec& spec, const Json& value, const ResolveContext& context);
+
+}  // namespace blockrun

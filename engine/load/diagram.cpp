@@ -1,0 +1,423 @@
+#include "engine/load/diagram.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "engine/expression.hpp"
+#include "engine/names.hpp"
+#include "engine/solvers/solver.hpp"
+
+namespace fs = std::filesystem;
+
+namespace blockrun {
+
+Where DiagramModel::where(const std::string& relative_pointer) const {
+  Where w = document ? document->where(pointer + relative_pointer) : Where{};
+  if (w.file.empty()) w.file = file;
+  return w;
+}
+
+Where DiagramModel::where_of(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
+  if (!document) return Where::in_file(file);
+  for (std::string_view key : keys) {
+    const std::optional<std::uint32_t> next = document->child(node, key);
+    if (!next) break;
+    node = *next;
+  }
+  Where w = document->where_of(node);
+  if (w.file.empty()) w.file = file;
+  return w;
+}
+
+const BlockModel* DiagramModel::find_block(std::string_view block_name) const {
+  if (block_index.size() == blocks.size()) {
+    const auto at = block_index.find(block_name);
+    return at ? &blocks[*at] : nullptr;
+  }
+  for (const auto& b : blocks)  // a model built by hand, without the index
+    if (b.name == block_name) return &b;
+  return nullptr;
+}
+
+const std::string& BlockModel::port_name() const {
+  if (params->is_object() && params->contains("port") && (*params)["port"].is_string())
+    return (*params)["port"].get_ref<const std::string&>();
+  return name;
+}
+
+std::vector<std::string> DiagramModel::block_names() const {
+  std::vector<std::string> names;
+  for (const auto& b : blocks) names.push_back(b.name);
+  return names;
+}
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
+                                           "parameters", "robots", "blocks", "links"};
+const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed", "solver", "rtol", "atol", "max_step"};
+const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
+const std::vector<std::string> kLinkKeys = {"from", "to"};
+
+class Loader {
+ public:
+  explicit Loader(const Registry& registry) : registry_(registry) {}
+
+  // The diagram `root`, at `pointer` and `node` in `doc` (the document's root for a file).
+  std::shared_ptr<DiagramModel> load(std::shared_ptr<const JsonDocument> doc, const Json& root, const std::string& pointer,
+                                     std::uint32_t node, const std::string& base_dir, bool top) {
+    auto d = std::make_shared<DiagramModel>();
+    d->document = doc;
+    d->pointer = pointer;
+    d->node = node;
+    d->file = doc->file;
+    d->base_dir = base_dir;
+    if (!root.is_object())
+      throw Error(std::string("a diagram must be a JSON object, found ") + root.type_name(), d->where(),
+                  "a diagram looks like {\"blockrun\": 1, \"simulation\": {...}, \"blocks\": [...], \"links\": [...]}");
+    check_keys(*d, root, node, kTopKeys, top ? "the diagram" : "the subsystem's diagram");
+
+    if (root.contains("blockrun")) {
+      const Json& v = root["blockrun"];
+      if (!v.is_number_integer() || v.get<long>() != 1)
+        throw Error("unsupported format version " + v.dump(), d->where("/blockrun"),
+                    "this blockrun reads format version 1: \"blockrun\": 1");
+    } else if (top) {
+      throw Error("missing \"blockrun\": 1 (the format version)", d->where());
+    }
+    d->name = root.contains("name") ? text(*d, root["name"], "name", node)
+                                    : fs::path(doc->file).stem().string();
+    if (root.contains("description")) d->description = text(*d, root["description"], "description", node);
+
+    if (root.contains("simulation")) {
+      if (!top)
+        throw Error("a subsystem has no 'simulation' of its own", d->where("/simulation"),
+                    "it runs at its parent's dt; remove 'simulation'");
+      d->simulation = simulation(*d, root["simulation"]);
+    } else if (top) {
+      throw Error("missing 'simulation' (with dt and t_final)", d->where(),
+                  "add \"simulation\": {\"dt\": 0.001, \"t_final\": 1}");
+    }
+    if (root.contains("parameters")) {
+      if (!root["parameters"].is_object())
+        throw Error("'parameters' must be an object of name: value", d->where("/parameters"));
+      for (const auto& [name, value] : root["parameters"].items()) check_name(*d, name, "/parameters/" + name, "parameter");
+      d->parameters = root["parameters"];
+    }
+    if (root.contains("robots")) robots(*d, root["robots"]);
+    if (!root.contains("blocks") || !root["blocks"].is_array())
+      throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
+    const Json& blocks = root["blocks"];
+    const std::uint32_t blocks_node = doc->descendant(node, {"blocks"});
+    d->blocks.reserve(blocks.size());
+    d->block_index.reserve(blocks.size());  // grown once: rehashing 100,000 names moved each several times
+    for (std::size_t i = 0; i < blocks.size(); ++i) block(*d, blocks[i], i, doc->element(blocks_node, i));
+    if (root.contains("links")) {
+      const Json& links = root["links"];
+      if (!links.is_array()) throw Error("'links' must be an array of links", d->where("/links"));
+      const std::uint32_t links_node = doc->descendant(node, {"links"});
+      d->links.reserve(links.size());
+      for (std::size_t i = 0; i < links.size(); ++i) link(*d, links[i], doc->element(links_node, i));
+    }
+    return d;
+  }
+
+  std::shared_ptr<DiagramModel> load_file(const std::string& path, bool top) {
+    const std::string canonical = fs::weakly_canonical(path).string();
+    if (std::find(open_.begin(), open_.end(), canonical) != open_.end())
+      throw Error("subsystem file includes itself", Where::in_file(path), "a chain of subsystems must end");
+    open_.push_back(canonical);
+    auto doc = parse_json_file(path);
+    auto d = load(doc, doc->root, "", 0, fs::path(path).parent_path().string(), top);
+    open_.pop_back();
+    return d;
+  }
+
+ private:
+  static void check_keys(const DiagramModel& d, const Json& object, std::uint32_t node,
+                         const std::vector<std::string>& allowed, const char* what) {
+    for (const auto& [key, value] : object.get_ref<const Json::object_t&>()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      throw Error("unknown key '" + key + "' in " + what, d.where_of(node, {key}), did_you_mean(key, allowed));
+    }
+  }
+
+  // The string `v`, written as member `key` of the object at `node`.
+  static std::string text(const DiagramModel& d, const Json& v, const char* key, std::uint32_t node) {
+    if (!v.is_string())
+      throw Error(std::string("'") + key + "' must be a string, found " + v.dump(), d.where_of(node, {key}));
+    return v.get<std::string>();
+  }
+
+  // A name, checked: at `node` in the document (a block's name), or at `pointer` (a key).
+  static void check_name(const DiagramModel& d, const std::string& name, std::uint32_t node,
+                         const std::string& what) {
+    if (is_name(name)) return;
+    refuse_name(name, d.where_of(node), what);
+  }
+  static void check_name(const DiagramModel& d, const std::string& name, const std::string& pointer,
+                         const std::string& what) {
+    if (is_name(name)) return;
+    refuse_name(name, d.where(pointer), what);
+  }
+  static bool is_name(const std::string& name) {
+    return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return is_name_char(c); });
+  }
+  [[noreturn]] static void refuse_name(const std::string& name, const Where& where, const std::string& what) {
+    // [A-Za-z0-9_]+, by hand: std::regex recurses per character and overflows on a long name.
+    std::string fixed = name;
+    for (char& c : fixed)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+    throw Error(what + " name '" + name + "' may use only letters, digits and _", where,
+                fixed.empty() ? std::string() : "did you mean '" + fixed + "'?");
+  }
+
+  static double time_value(const DiagramModel& d, const Json& sim, const std::string& key) {
+    const Json& v = sim[key];
+    const Where w = d.where("/simulation/" + key);
+    try {
+      if (v.is_number()) return v.get<double>();
+      if (v.is_string()) return evaluate_expression(v.get<std::string>());
+    } catch (const Error& e) {
+      throw e.with_where(w);
+    }
+    throw Error("simulation." + key + " must be a number, found " + v.dump(), w);
+  }
+
+  // simulation.seed: a whole number >= 0 (a JSON integer, or a float with a whole value below 2^64).
+  static std::uint64_t seed_value(const DiagramModel& d, const Json& v) {
+    if (v.is_number_unsigned()) return v.get<std::uint64_t>();
+    const double x = v.is_number() ? v.get<double>() : -1;
+    if (v.is_number() && x >= 0 && x == std::floor(x) && x < 18446744073709551616.0) return static_cast<std::uint64_t>(x);
+    throw Error("simulation.seed must be a whole number >= 0, found " + v.dump(), d.where("/simulation/seed"),
+                "the run's seed for random sources: 0, 1, 2, ... (blockrun --seed S overrides it)");
+  }
+
+  static SimulationModel simulation(const DiagramModel& d, const Json& sim) {
+    if (!sim.is_object()) throw Error("'simulation' must be an object with dt and t_final", d.where("/simulation"));
+    const std::uint32_t sim_node = d.document->descendant(d.node, {"simulation"});
+    check_keys(d, sim, sim_node, kSimulationKeys, "'simulation'");
+    SimulationModel s;
+    for (const char* key : {"dt", "t_final"})
+      if (!sim.contains(key))
+        throw Error(std::string("missing simulation.") + key, d.where("/simulation"));
+    s.dt = time_value(d, sim, "dt");
+    s.t_final = time_value(d, sim, "t_final");
+    if (sim.contains("t_start")) s.t_start = time_value(d, sim, "t_start");
+    if (sim.contains("seed")) s.seed = seed_value(d, sim["seed"]);
+    s.solver_where = d.where(sim.contains("solver") ? "/simulation/solver" : "/simulation");
+    if (sim.contains("solver")) {
+      s.solver = text(d, sim["solver"], "solver", sim_node);
+      if (std::find(solver_names().begin(), solver_names().end(), s.solver) == solver_names().end())
+        throw Error("unknown solver '" + s.solver + "'", s.solver_where, did_you_mean(s.solver, solver_names()));
+    }
+    for (const char* key : {"rtol", "atol", "max_step"}) {
+      if (!sim.contains(key)) continue;
+      const double v = time_value(d, sim, key);
+      if (!(v > 0) || !std::isfinite(v))
+        throw Error(std::string("simulation.") + key + " must be a number > 0, found " + sim[key].dump(),
+                    d.where(std::string("/simulation/") + key));
+      (std::string(key) == "rtol" ? s.rtol : std::string(key) == "atol" ? s.atol : s.max_step) = v;
+      if (s.tolerance_where.file.empty()) s.tolerance_where = d.where(std::string("/simulation/") + key);
+      if (s.solver == "discrete" || is_fixed_step(s.solver))
+        throw Error(std::string("simulation.") + key + " has no use with the solver '" + s.solver + "'",
+                    d.where(std::string("/simulation/") + key),
+                    "only the variable-step solvers (ode45, cvode) take rtol, atol and max_step; remove it, or "
+                    "choose one of them");
+    }
+    if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
+    if (s.t_final < 0)
+      throw Error("simulation.t_final must be >= 0, found " + sim["t_final"].dump(), d.where("/simulation/t_final"));
+    if (s.t_final < s.t_start)
+      throw Error("simulation.t_final (" + sim["t_final"].dump() + ") is before t_start (" +
+                      (sim.contains("t_start") ? sim["t_start"].dump() : "0") + ")",
+                  d.where("/simulation/t_final"));
+    return s;
+  }
+
+  void robots(DiagramModel& d, const Json& robots) {
+    if (!robots.is_object())
+      throw Error("'robots' must be an object of name: robot (an inline robot or a file path)", d.where("/robots"));
+    for (const auto& [name, value] : robots.items()) {
+      const std::string pointer = pointer_join("/robots", name);
+      check_name(d, name, pointer, "robot");
+      RobotModel r;
+      r.name = name;
+      r.pointer = pointer;
+      r.ref.name = name;
+      const auto is_urdf = [](const std::string& p) {
+        std::string ext = fs::path(p).extension().string();
+        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        return ext == ".urdf";
+      };
+      if (value.is_string() && is_urdf(value.get<std::string>())) {
+        // A URDF robot (spec 5.1): the robotics library reads the file; its path made absolute here.
+        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
+        r.ref.definition = Json{{"urdf", path}};
+        r.ref.source = path;
+      } else if (value.is_string()) {
+        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
+        std::shared_ptr<const JsonDocument> doc;
+        try {
+          doc = parse_json_file(path);
+        } catch (const Error& e) {
+          Where w = d.where(pointer);
+          w.field = "robot '" + name + "'";
+          throw Error(e.message() + ": " + path, w, e.hint());
+        }
+        r.ref.definition = doc->root;
+        r.ref.source = path;
+      } else if (value.is_object()) {
+        r.ref.definition = value;
+        if (value.contains("urdf") && value["urdf"].is_string())  // relative to the diagram, as a file robot
+          r.ref.definition["urdf"] =
+              (fs::path(d.base_dir) / value["urdf"].get<std::string>()).lexically_normal().string();
+        const Where w = d.where(pointer);
+        r.ref.source = w.file + (w.line ? ":" + std::to_string(w.line) : "") + " (robots." + name + ")";
+      } else {
+        throw Error("robot '" + name + "' must be an object or the path of a robot file", d.where(pointer));
+      }
+      d.robots.push_back(std::move(r));
+    }
+  }
+
+  void block(DiagramModel& d, const Json& b, std::size_t index, std::uint32_t node) {
+    if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where_of(node));
+    // One pass over the members (a lookup per key compared every key with every other): each
+    // known key taken, the first unknown one refused, naming the block when it has a name.
+    const Json* name = nullptr;
+    const Json* type = nullptr;
+    const Json* params = nullptr;
+    const Json* sample_time = nullptr;
+    const Json* comment = nullptr;
+    for (const auto& [key, value] : b.get_ref<const Json::object_t&>()) {
+      if (key == "name") name = &value;
+      else if (key == "type") type = &value;
+      else if (key == "params") params = &value;
+      else if (key == "sample_time") sample_time = &value;
+      else if (key == "comment") comment = &value;
+      else refuse_block_key(d, b, node, key);
+    }
+    BlockModel m;
+    m.node = node;
+    if (!name) throw Error("block without a 'name'", d.where_of(node));
+    if (!type) throw Error("block without a 'type'", d.where_of(node));
+    m.name = text(d, *name, "name", node);
+    check_name(d, m.name, d.document->descendant(node, {"name"}), "block");
+    if (const BlockModel* other = d.find_block(m.name)) {
+      const Where first = d.where_of(other->node);
+      throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
+                  d.where_of(node, {"name"}), "block names must be unique within a diagram");
+    }
+    m.type = text(d, *type, "type", node);
+    const BlockInfo* info = registry_.find(m.type);
+    if (!info) {
+      Where w = d.where_of(node, {"type"});
+      w.block = m.name;
+      throw Error("unknown block type '" + m.type + "'", w, did_you_mean(m.type, registry_.types()));
+    }
+    if (comment) m.comment = text(d, *comment, "comment", node);
+    if (params) m.params = params;
+    if (sample_time) m.sample_time = *sample_time;
+    if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m, pointer_join("/blocks", index));
+    d.block_index.insert(m.name, d.blocks.size());
+    d.blocks.push_back(std::move(m));
+  }
+
+  [[noreturn]] static void refuse_block_key(const DiagramModel& d, const Json& b, std::uint32_t node, const std::string& key) {
+    const Error e("unknown key '" + key + "' in a block", d.where_of(node, {key}), did_you_mean(key, kBlockKeys));
+    const auto name = b.find("name");
+    const auto type = b.find("type");
+    if (name != b.end() && name->is_string())
+      throw e.with_block(name->get<std::string>(), type != b.end() && type->is_string() ? type->get<std::string>() : "");
+    throw e;
+  }
+
+  // A Subsystem's diagram: a file, or inline in its params (the block at `pointer` in d).
+  std::shared_ptr<const DiagramModel> subsystem(const DiagramModel& d, const BlockModel& m, const std::string& pointer) {
+    Where w = d.where_of(m.node, {"params"});
+    w.block = m.name;
+    w.type = m.type;
+    if (!m.params->is_object() || !m.params->contains("diagram"))
+      throw Error("missing parameter 'diagram' (a path or an inline diagram object)", w);
+    const Json& diagram = (*m.params)["diagram"];
+    try {
+      if (diagram.is_string()) {
+        const std::string path = (fs::path(d.base_dir) / diagram.get<std::string>()).lexically_normal().string();
+        if (!fs::exists(path)) throw Error("subsystem file not found: " + path, d.where_of(m.node, {"params", "diagram"}));
+        return load_file(path, false);
+      }
+      if (diagram.is_object()) {
+        return load(d.document, diagram, d.pointer + pointer + "/params/diagram",
+                    d.document->descendant(m.node, {"params", "diagram"}), d.base_dir, false);
+      }
+    } catch (const Error& e) {
+      throw e.with_block(m.name, m.type);
+    }
+    w.parameter = "diagram";
+    throw Error("'diagram' must be a path or an inline diagram object", w);
+  }
+
+  static PortRef port_ref(const DiagramModel& d, const Json& v, std::uint32_t node) {
+    if (!v.is_string())
+      throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where_of(node));
+    PortRef p;
+    p.text = v.get<std::string>();
+    p.node = node;
+    const auto dot = p.text.find('.');
+    p.block_length = static_cast<std::uint32_t>(std::min(dot, p.text.size()));
+    if (p.block().empty() || (dot != std::string::npos && p.port().empty()))
+      throw Error("malformed link end \"" + p.text + "\"", d.where_of(node), "write \"block\" or \"block.port\"");
+    const BlockModel* block = d.find_block(p.block());
+    if (!block)
+      throw Error("link names an unknown block '" + std::string(p.block()) + "'", d.where_of(node),
+                  did_you_mean(p.block(), d.block_names()));
+    p.block_index = static_cast<std::size_t>(block - d.blocks.data());
+    return p;
+  }
+
+  static void link(DiagramModel& d, const Json& l, std::uint32_t node) {
+    if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
+    const Json* from = nullptr;
+    const Json* to = nullptr;
+    for (const auto& [key, value] : l.get_ref<const Json::object_t&>()) {
+      if (key == "from") from = &value;
+      else if (key == "to") to = &value;
+      else throw Error("unknown key '" + key + "' in a link", d.where_of(node, {key}), did_you_mean(key, kLinkKeys));
+    }
+    if (!from || !to) throw Error("a link needs 'from' and 'to'", d.where_of(node));
+    LinkModel m;
+    m.node = node;
+    const JsonDocument& doc = *d.document;
+    m.from = port_ref(d, *from, doc.descendant(node, {"from"}));
+    const std::uint32_t to_node = doc.descendant(node, {"to"});
+    if (to->is_array()) {
+      if (to->empty()) throw Error("a link's 'to' is empty", d.where_of(to_node));
+      m.to.reserve(to->size());
+      for (std::size_t i = 0; i < to->size(); ++i) m.to.push_back(port_ref(d, (*to)[i], doc.element(to_node, i)));
+    } else {
+      m.to.push_back(port_ref(d, *to, to_node));
+    }
+    d.links.push_back(std::move(m));
+  }
+
+  const Registry& registry_;
+  std::vector<std::string> open_;
+};
+
+}  // namespace
+
+std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const Registry& registry) {
+  Loader loader(registry);
+  return loader.load_file(path, true);
+}
+
+std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
+                                                      const Registry& registry) {
+  Loader loader(registry);
+  const std::shared_ptr<const JsonDocument> doc = parse_json_text(text, file);
+  return loader.load(doc, doc->root, "", 0, fs::path(file).parent_path().string(), true);
+}
+
+}  // namespace blockrun

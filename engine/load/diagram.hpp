@@ -1,0 +1,110 @@
+// Loading: a diagram file to a Model, what the user wrote, checked field by field (spec section 1).
+// Subsystems stay nested here; compiling flattens them.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/load/json_source.hpp"
+#include "engine/load/name_index.hpp"
+#include "engine/params.hpp"
+#include "engine/registry.hpp"
+
+namespace blockrun {
+
+struct DiagramModel;
+
+inline const Json& null_json() {
+  static const Json null;
+  return null;
+}
+
+struct BlockModel {
+  std::string name;
+  std::string type;
+  std::string comment;
+  // As written (an object, or null when absent): a view into the diagram's document, which the
+  // DiagramModel keeps alive, so loading copies no parameter.
+  const Json* params = &null_json();
+  std::optional<Json> sample_time;   // as written
+  std::uint32_t node = JsonDocument::kNoNode;  // the block object's node in its document (for messages)
+  std::shared_ptr<const DiagramModel> subsystem;  // a Subsystem's inner diagram
+
+  // An Inport's or Outport's port name on its subsystem: its `port` parameter, or its own name.
+  const std::string& port_name() const;
+};
+
+struct PortRef {
+  std::string text;  // as written: "err.in2"
+  std::size_t block_index = 0;  // the block's position in its diagram's blocks (set by the loader)
+  std::uint32_t node = JsonDocument::kNoNode;  // where it is written
+  std::uint32_t block_length = 0;              // "err": text up to the dot, or all of it
+
+  std::string_view block() const { return std::string_view(text).substr(0, block_length); }
+  // A name, a 1-based number, or "" for the block's only port on that side.
+  std::string_view port() const {
+    return block_length < text.size() ? std::string_view(text).substr(block_length + 1) : std::string_view();
+  }
+};
+
+struct LinkModel {
+  PortRef from;
+  std::vector<PortRef> to;
+  std::uint32_t node = JsonDocument::kNoNode;
+};
+
+struct SimulationModel {
+  double dt = 0;
+  double t_final = 0;
+  double t_start = 0;
+  std::uint64_t seed = 0;  // the run's seed for random sources (spec 4.1)
+  std::string solver = "auto";    // spec 3.1: auto, discrete, ode1, ode2, ode4, ode45, cvode
+  std::optional<double> rtol, atol, max_step;  // as written (only the variable-step solvers take them)
+  Where solver_where, tolerance_where;         // where they are written, for later refusals
+};
+
+struct RobotModel {
+  std::string name;
+  RobotRef ref;        // the robot's JSON object and where it came from
+  std::string pointer;
+};
+
+struct DiagramModel {
+  std::shared_ptr<const JsonDocument> document;  // the file this diagram is written in
+  std::string pointer;                            // the diagram object's pointer ("" at the top)
+  std::uint32_t node = JsonDocument::kNoNode;     // and its node
+  std::string file;                               // the file, for messages
+  std::string base_dir;                           // relative paths resolve from here
+  std::string name;
+  std::string description;
+  std::optional<SimulationModel> simulation;      // the top-level diagram only
+  Json parameters = Json::object();               // name -> value as written (in order)
+  std::vector<RobotModel> robots;
+  std::vector<BlockModel> blocks;
+  std::vector<LinkModel> links;
+  NameIndex block_index;  // name -> position in blocks (filled by the loader)
+
+  // Where something at a pointer relative to this diagram is written.
+  Where where(const std::string& relative_pointer = "") const;
+  // Where the value at a node of this diagram's document is written; with keys, where its member
+  // (or element) keys[0] is, that one's keys[1], and so on, as far as they exist. Constant time
+  // per key, so the loader and the compiler can say where each block is without building pointers.
+  Where where_of(std::uint32_t node, std::initializer_list<std::string_view> keys = {}) const;
+  // The block of that name, or null (constant time through block_index once it is filled).
+  const BlockModel* find_block(std::string_view name) const;
+  std::vector<std::string> block_names() const;
+};
+
+// Loads and checks a top-level diagram file (and every subsystem it holds, inline or by path).
+std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const Registry& registry);
+// The same from text already in memory (`file` names it in messages and sets the base folder).
+std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
+                                                      const Registry& registry);
+
+}  // namespace blockrun

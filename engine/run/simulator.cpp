@@ -1,0 +1,450 @@
+#include "engine/run/simulator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+namespace blockrun {
+
+namespace {
+
+// Runs f(i) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled
+// subsystem; gate(g) says whether subsystem g runs (phase 1 evaluates its enable there), and
+// skipped(g) is told of each subsystem passed over.
+template <class Phase, class Gate, class Skipped, class F>
+inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped, F&& f) {
+  const int* const blocks = phase.blocks.data();
+  const std::size_t runs = phase.runs.size();
+  for (std::size_t r = 0; r < runs;) {
+    const auto& run = phase.runs[r];
+    if (run.group >= 0 && !gate(run.group)) {
+      skipped(run.group);
+      r = static_cast<std::size_t>(run.skip_to);
+      continue;
+    }
+    for (int j = run.begin; j < run.end; ++j) f(blocks[j]);
+    ++r;
+  }
+}
+
+}  // namespace
+
+// Phase 4 (spec 3.1): the continuous blocks as the solver sees them. x' at (tau, xi): the
+// continuous-rate blocks that the derivatives depend on recompute their outputs at tau in the
+// sorted order, then every block with continuous state writes its x'. Every other output holds
+// its phase-1 value (a zero-order hold), so a solver that carries history restarts wherever one
+// of those held values changed.
+class Simulator::ContinuousPart final : public OdeSystem {
+ public:
+  explicit ContinuousPart(Simulator& sim) : sim_(sim) {
+    const auto& blocks = sim.program_.blocks();
+    const int n = static_cast<int>(blocks.size());
+    std::vector<char> needed(n, 0);
+    std::vector<int> pending, recomputed, integrated;
+    for (int b = 0; b < n; ++b) {
+      if (blocks[b].state_size == 0) continue;
+      integrated.push_back(b);
+      for (const auto& [src, port] : blocks[b].sources) pending.push_back(src);
+    }
+    // Back from the derivatives' inputs along feedthrough paths, through continuous-rate blocks.
+    while (!pending.empty()) {
+      const int b = pending.back();
+      pending.pop_back();
+      const ProgramBlock& pb = blocks[b];
+      if (needed[b] || !pb.continuous_rate || pb.block->is_piecewise_constant()) continue;
+      needed[b] = 1;
+      for (int i = 0; i < pb.block->input_count(); ++i)
+        if (pb.block->input_port(i).feedthrough) pending.push_back(pb.sources[i].first);
+    }
+    for (int b = 0; b < n; ++b)
+      if (needed[b] && blocks[b].block->output_count() > 0) recomputed.push_back(b);
+    // The held outputs that the recomputed and integrated blocks read.
+    std::vector<char> seen(n, 0);
+    // (A recomputed block reads only its feedthrough inputs at tau: a TransportDelay's records
+    // change at every grid time, but not its output's continuity, so they are not held values.)
+    auto hold = [&](int b, bool feedthrough_only) {
+      for (int i = 0; i < blocks[b].block->input_count(); ++i) {
+        const auto [src, port] = blocks[b].sources[i];
+        if (feedthrough_only && !blocks[b].block->input_port(i).feedthrough) continue;
+        if (needed[src] || seen[src]) continue;
+        seen[src] = 1;
+        for (int o = 0; o < blocks[src].block->output_count(); ++o) {
+          held_.emplace_back(BlockAccess::output_data(*blocks[src].block, o),
+                             BlockAccess::output_elements(*blocks[src].block, o));
+        }
+      }
+    };
+    for (int b : recomputed) hold(b, true);
+    for (int b : integrated) hold(b, false);
+    recomputed_ = sim.phase(recomputed);
+    integrated_ = sim.phase(integrated);
+    std::size_t total = 0;
+    for (const auto& h : held_) total += static_cast<std::size_t>(h.second);
+    held_values_.assign(total, 0.0);
+    solver_ = make_solver(sim.program_.solver());
+  }
+
+  int size() const override { return static_cast<int>(sim_.program_.continuous_state().size()); }
+  double* state() override { return sim_.program_.continuous_state().data(); }
+
+  void reset(double t0) {
+    solver_->reset(*this, t0);
+    restart_ = true;
+  }
+
+  void derivatives(double t, const double* x, double* xdot) override {
+    double* const state = this->state();
+    const int n = size();
+    if (x != state) std::copy(x, x + n, state);
+    const Step step{k_, t};
+    Node* const nodes = sim_.nodes_.data();
+    const Group* const groups = sim_.groups_.data();
+    const auto running = [groups](int g) { return groups[g].active; };
+    for_each_running(recomputed_, running, [](int) {}, [&](int i) {
+      sim_.current_ = &nodes[i];
+      nodes[i].block->output(step);
+    });
+    const auto& blocks = sim_.program_.blocks();
+    double* const dx = sim_.program_.state_derivatives().data();
+    // A disabled subsystem's continuous states are frozen: x' = 0.
+    const auto frozen = [groups, dx](int g) {
+      std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
+    };
+    for_each_running(integrated_, running, frozen, [&](int i) {
+      sim_.current_ = &nodes[i];
+      nodes[i].block->derivatives(step);
+      const ProgramBlock& b = blocks[i];
+      for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j)
+        if (!std::isfinite(dx[j])) not_finite(step, b, j - b.state_offset, dx[j]);
+    });
+    sim_.current_ = nullptr;  // a solver's own failure names no block
+    if (xdot != dx) std::copy(dx, dx + n, xdot);
+  }
+
+  // Phase 4 of step k: the continuous states from t_k to t_{k+1}.
+  void advance(long k, double t, double t_next) {
+    k_ = k;
+    bool changed = restart_;
+    double* snapshot = held_values_.data();
+    for (const auto& [data, count] : held_) {
+      if (std::memcmp(snapshot, data, sizeof(double) * static_cast<std::size_t>(count)) != 0) {
+        std::memcpy(snapshot, data, sizeof(double) * static_cast<std::size_t>(count));
+        changed = true;
+      }
+      snapshot += count;
+    }
+    sim_.current_ = nullptr;
+    solver_->advance(t, t_next, changed);
+    bool moved = false;
+    Node* const nodes = sim_.nodes_.data();
+    for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
+    restart_ = moved;
+  }
+
+  // An enabled subsystem opened or closed (or reset its states): x' jumps, so the solver restarts.
+  void restart() { restart_ = true; }
+
+  long evaluations() const { return solver_->evaluations(); }
+
+ private:
+  [[noreturn]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
+    char text[160];
+    std::snprintf(text, sizeof text, "the derivative of state %d is %s at step %ld (t = %.17g)", element + 1,
+                  std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf", step.k, step.t);
+    Where where = b.where();
+    throw run_error(std::string(text) + ": not finite", where);
+  }
+
+  Simulator& sim_;
+  Phase recomputed_;   // in the sorted order
+  Phase integrated_;   // the blocks with continuous state
+  std::vector<std::pair<const double*, int>> held_;  // held outputs the continuous part reads
+  std::vector<double> held_values_;                  // their values at the last interval
+  std::unique_ptr<Solver> solver_;
+  long k_ = 0;
+  bool restart_ = true;
+};
+
+Simulator::~Simulator() = default;
+
+Simulator::Simulator(Program program) : program_(std::move(program)) {
+  const auto& spans = program_.groups();
+  for (std::size_t g = 0; g < spans.size(); ++g) {
+    std::size_t last = g;
+    while (last + 1 < spans.size() && spans[last + 1].begin < spans[g].end) ++last;
+    const auto* gate = dynamic_cast<const EnableGate*>(program_.blocks()[spans[g].begin].block.get());
+    groups_.push_back({spans[g], gate, static_cast<int>(last), false});
+  }
+  std::vector<int> producers, sinks, stateful;
+  for (auto& b : program_.blocks()) {
+    const int index = static_cast<int>(nodes_.size());
+    nodes_.push_back({b.block.get(), b.period_steps, b.offset_steps, false});
+    if (b.block->output_count() > 0) producers.push_back(index);
+    if (b.block->is_sink()) sinks.push_back(index);
+    if (b.block->has_state()) stateful.push_back(index);
+    if (b.period_steps != 1) all_base_rate_ = false;
+  }
+  producers_ = phase(producers);
+  sinks_ = phase(sinks);
+  stateful_ = phase(stateful);
+  if (!program_.continuous_state().empty()) continuous_ = std::make_unique<ContinuousPart>(*this);
+}
+
+// Cuts a phase's blocks where each enabled subsystem starts and ends (groups_ are listed by start,
+// so where one ends the enclosing one goes on).
+Simulator::Phase Simulator::phase(const std::vector<int>& blocks) const {
+  Phase p;
+  p.blocks = blocks;
+  struct Edge {
+    int position, group;
+    bool start;
+  };
+  std::vector<Edge> edges;
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    edges.push_back({groups_[g].span.begin, static_cast<int>(g), true});
+    edges.push_back({groups_[g].span.end, static_cast<int>(g), false});
+  }
+  // By position; where several meet, ends before starts and inner ends (later groups) first.
+  std::stable_sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
+    if (a.position != b.position) return a.position < b.position;
+    if (a.start != b.start) return !a.start;
+    return a.start ? a.group < b.group : a.group > b.group;
+  });
+  std::vector<int> first_run(groups_.size(), -1);
+  int begin = 0, next = 0, open = -1;
+  const int n = static_cast<int>(blocks.size());
+  auto close = [&](int position) {
+    while (next < n && blocks[next] < position) ++next;
+    p.runs.push_back({begin, next, open, -1});
+    begin = next;
+  };
+  for (const Edge& e : edges) {
+    close(e.position);
+    if (e.start) {
+      open = e.group;
+      first_run[e.group] = static_cast<int>(p.runs.size());
+    } else {
+      open = -1;
+      p.runs[first_run[e.group]].skip_to = static_cast<int>(p.runs.size());
+    }
+  }
+  close(static_cast<int>(nodes_.size()) + 1);
+  return p;
+}
+
+// At phase 1, where enabled subsystem g starts in the order: at its hits, its enable decides
+// whether it runs; a subsystem enabled again with on_enable "reset" initialises its states again
+// (nested subsystems' too), and one disabled leaves the subsystems inside it disabled, so that they
+// too are enabled again (and reset) when it is.
+bool Simulator::open_gate(int g) {
+  Group& group = groups_[g];
+  if (!all_base_rate_ && !nodes_[group.span.begin].hit) return group.active;
+  const bool open = group.gate->open();
+  if (open == group.active) return open;
+  group.active = open;
+  if (open && group.span.reset) {
+    for (int i = group.span.begin; i < group.span.end; ++i) {
+      const ProgramBlock& b = program_.blocks()[i];
+      if (b.block->has_state() || b.state_size > 0) {
+        current_ = &nodes_[i];
+        b.block->initialize();
+      }
+    }
+  }
+  if (!open)
+    for (int h = g + 1; h <= group.last_nested; ++h) groups_[h].active = false;
+  if (continuous_) continuous_->restart();
+  return open;
+}
+
+void Simulator::prepare(const RunOptions& options) {
+  logs_.clear();
+  std::fill(program_.arena().begin(), program_.arena().end(), 0.0);
+  std::fill(program_.continuous_state().begin(), program_.continuous_state().end(), 0.0);
+  if (options.out_dir) std::filesystem::create_directories(*options.out_dir);
+  const long n = program_.steps();
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    ProgramBlock& b = program_.blocks()[i];
+    nodes_[i].countdown = b.offset_steps;
+    nodes_[i].hit = false;
+    b.block->initialize();
+    RunSetup setup;
+    setup.log_name = b.path;
+    std::replace(setup.log_name.begin(), setup.log_name.end(), '/', '.');
+    setup.out_dir = options.out_dir;
+    setup.steps = n;
+    setup.hits = n >= b.offset_steps ? (n - b.offset_steps) / b.period_steps + 1 : 0;
+    setup.dt = program_.dt();
+    setup.t_start = program_.t_start();
+    setup.seed = program_.seed();
+    setup.logs = &logs_;
+    setup.keep_logs_in_memory = options.keep_logs_in_memory.value_or(!options.out_dir);
+    setup.log_format = options.log_format;
+    setup.pictures = options.pictures;
+    try {
+      b.block->start(setup);
+    } catch (const Error& e) {
+      throw e.with_where(b.where());
+    }
+  }
+  for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
+  if (continuous_) continuous_->reset(program_.t_start());
+}
+
+void Simulator::loop(long& k) {
+  const long n = program_.steps();
+  const double t_start = program_.t_start();
+  const double dt = program_.dt();
+  const long progress_every = std::max(1L, n / 200);
+  const bool report_progress = static_cast<bool>(progress_);
+  long next_progress = report_progress ? 0 : n + 1;
+  Node* const nodes = nodes_.data();
+  const std::size_t count = nodes_.size();
+  // Phase 1 decides, where each enabled subsystem starts, whether it runs this step; phases 2, 3
+  // and 4 follow that decision.
+  const auto gate = [this](int g) { return open_gate(g); };
+  const Group* const groups = groups_.data();
+  const auto running = [groups](int g) { return groups[g].active; };
+  const auto nothing = [](int) {};
+
+  for (; k <= n; ++k) {
+    const Step step{k, t_start + static_cast<double>(k) * dt};
+    // 1. outputs, in execution order
+    if (all_base_rate_) {
+      for_each_running(producers_, gate, nothing, [&](int i) {
+        current_ = &nodes[i];
+        nodes[i].block->output(step);
+      });
+    } else {
+      for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
+        Node& node = nodes[i];
+        node.hit = node.countdown == 0;
+        node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
+      }
+      for_each_running(producers_, gate, nothing, [&](int i) {
+        current_ = &nodes[i];
+        if (nodes[i].hit) nodes[i].block->output(step);
+      });
+    }
+    // 2. logging
+    for_each_running(sinks_, running, nothing, [&](int i) {
+      current_ = &nodes[i];
+      if (all_base_rate_ || nodes[i].hit) nodes[i].block->record(step);
+    });
+    logged_through_ = k;
+    // 3. update (the last step runs phases 1 and 2 only)
+    if (k < n) {
+      for_each_running(stateful_, running, nothing, [&](int i) {
+        current_ = &nodes[i];
+        if (all_base_rate_ || nodes[i].hit) nodes[i].block->update(step);
+      });
+      // 4. integration over [t_k, t_{k+1}] (continuous time)
+      if (continuous_) continuous_->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);
+    }
+    if (k == next_progress || (k == n && report_progress)) {  // the last step is always reported
+      progress_(k, n);
+      next_progress += progress_every;
+    }
+  }
+}
+
+const LogBook& Simulator::open_logs() {
+  RunOptions in_memory;
+  in_memory.keep_logs_in_memory = true;
+  prepare(in_memory);
+  return logs_;
+}
+
+RunResult Simulator::run(const RunOptions& options) {
+  RunResult result;
+  progress_ = options.progress;
+  prepare(options);
+  long k = 0;
+  logged_through_ = -1;
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    loop(k);
+    result.completed = true;
+  } catch (const Error& e) {
+    // A block's run_failure names the block, the step and the time; add where it is written.
+    result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
+  } catch (const std::exception& e) {
+    result.failure = run_error(std::string(e.what()) + " at step " + std::to_string(k) + " (t = " +
+                                   std::to_string(program_.time(k)) + ")",
+                               current_ ? program_.blocks()[current_ - nodes_.data()].where() : Where{});
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.steps_run = result.completed ? program_.steps() + 1 : logged_through_ + 1;
+  if (continuous_) result.derivative_evaluations = continuous_->evaluations();
+  finish(result, result.completed ? program_.steps() : logged_through_, options);
+  return result;
+}
+
+namespace {
+
+struct DeferredWork {
+  const ProgramBlock* block;
+  std::function<void()> work;
+  std::optional<Error> failure;
+};
+
+// Each piece of work once, side by side: a thread per piece, up to two per processor (much of it
+// is waiting for gnuplot, whose processes then share the processors).
+void run_side_by_side(std::vector<DeferredWork>& deferred) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < deferred.size(); i = next++) {
+      try {
+        deferred[i].work();
+      } catch (const Error& e) {
+        deferred[i].failure = e;
+      } catch (const std::exception& e) {
+        deferred[i].failure = Error(e.what());
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(deferred.size(), 2 * std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+void Simulator::finish(RunResult& result, long last_step, const RunOptions& options) {
+  RunEnd end;
+  end.completed = result.completed;
+  end.last_step = last_step;
+  end.out_dir = options.out_dir;
+  end.files_written = &result.files;
+  std::vector<DeferredWork> deferred;
+  const ProgramBlock* finishing = nullptr;
+  end.defer = [&](std::function<void()> work) { deferred.push_back({finishing, std::move(work), {}}); };
+  for (auto& b : program_.blocks()) {
+    finishing = &b;
+    try {
+      b.block->finish(end);
+    } catch (const Error& e) {
+      if (!result.failure) result.failure = e.with_where(b.where());
+      result.completed = false;
+    }
+  }
+  run_side_by_side(deferred);
+  for (const DeferredWork& d : deferred)
+    if (d.failure) {
+      if (!result.failure) result.failure = d.failure->with_where(d.block->where());
+      result.completed = false;
+    }
+  for (const auto& name : logs_.names()) {
+    const Log& log = logs_.get(name);
+    if (log.file()) result.files.push_back(*log.file());
+  }
+  logs_.close_all();
+}
+
+}  // namespace blockrun

@@ -1,0 +1,109 @@
+// Running a Program: the spec's three phases at every step k = 0..N (section 3).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/compile/enabled.hpp"
+#include "engine/run/log.hpp"
+#include "engine/compile/program.hpp"
+
+namespace blockrun {
+
+struct RunOptions {
+  std::optional<std::filesystem::path> out_dir;  // sinks write DIR/<name>.csv
+  // Keep logs in memory as well (default: yes without out_dir, no with it; a log on file is
+  // read back when asked for as a matrix).
+  std::optional<bool> keep_logs_in_memory;
+  // Every sink's log format (blockrun --format csv|mat); unset: each sink's own `format`.
+  std::optional<LogFormat> log_format;
+  // false: the sinks that draw (Scope, ArmAnimation) only log, even with an out_dir (a sweep
+  // keeps each case's logs, not its pictures).
+  bool pictures = true;
+  // Called about 200 times along the run with (k, N).
+  std::function<void(long, long)> progress;
+};
+
+struct RunResult {
+  bool completed = false;
+  long steps_run = 0;   // steps that ran phases 1 and 2
+  double seconds = 0;   // wall time of the step loop
+  std::vector<std::filesystem::path> files;  // what the sinks wrote
+  std::optional<Error> failure;              // why the run stopped midway
+  long derivative_evaluations = 0;           // continuous time: how often the solver asked for x'
+};
+
+class Simulator {
+ public:
+  explicit Simulator(Program program);
+  ~Simulator();
+
+  // Runs from t_start to t_final. A failure midway stops the run, still writes the logs up to
+  // the failing step, and is returned in RunResult::failure (not thrown).
+  RunResult run(const RunOptions& options = {});
+
+  const LogBook& logs() const { return logs_; }
+  // Hands the logs over, memory and all, and takes another simulator's: a simulator of the same
+  // diagram that adopts the logs of the one before fills their memory instead of faulting in
+  // fresh pages (a sweep's thread runs case after case this way).
+  LogBook release_logs() { return std::move(logs_); }
+  void adopt_logs(LogBook&& logs) { logs_ = std::move(logs); }
+  // Opens every sink's log in memory, as a run does before step 0, and runs no step: the logs'
+  // names and column labels before anything runs (a sweep checks its metrics against them).
+  const LogBook& open_logs();
+  // A sink's log as rows of [t, values...] (its name: the block's path joined by dots).
+  Eigen::MatrixXd log(const std::string& name) const { return logs_.get(name).matrix(); }
+  const Program& program() const { return program_; }
+
+ private:
+  struct Node {
+    Block* block;
+    long period;
+    long countdown;
+    bool hit;
+  };
+  // A phase's blocks (indices into nodes_, in execution order) cut into runs where enabled
+  // subsystems start and end: a run whose `group` is >= 0 starts that subsystem, and while it is
+  // disabled the loop jumps to run `skip_to`, past every block inside it, with that one test. A
+  // diagram without enabled subsystems has one run per phase.
+  struct Run {
+    int begin, end;  // into Phase::blocks
+    int group;
+    int skip_to;
+  };
+  struct Phase {
+    std::vector<int> blocks;
+    std::vector<Run> runs;
+  };
+  // An enabled subsystem while the run goes.
+  struct Group {
+    ProgramGroup span;
+    const EnableGate* gate;
+    int last_nested;  // the groups g+1..last_nested are inside this one
+    bool active;      // enabled at its last hit
+  };
+  Phase phase(const std::vector<int>& blocks) const;
+  bool open_gate(int g);
+  void prepare(const RunOptions& options);
+  void finish(RunResult& result, long last_step, const RunOptions& options);
+  void loop(long& k);
+  class ContinuousPart;  // the continuous blocks as the solver's OdeSystem (phase 4)
+
+  Program program_;
+  LogBook logs_;
+  std::vector<Node> nodes_;
+  Phase producers_;  // blocks with output ports: phase 1 (a block without any has nothing to show)
+  Phase sinks_;
+  Phase stateful_;
+  std::vector<Group> groups_;
+  bool all_base_rate_ = true;
+  const Node* current_ = nullptr;
+  long logged_through_ = -1;  // the last step whose phases 1 and 2 ran
+  std::unique_ptr<ContinuousPart> continuous_;
+  std::function<void(long, long)> progress_;
+};
+
+}  // namespace blockrun

@@ -1,0 +1,70 @@
+// parse_json_text reads plain JSON itself and hands anything else to nlohmann's reader: on every
+// diagram of the repository and on texts made to reach each of its branches, both readers must
+// build the same document, to the line and column of every value.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "engine/load/json_source.hpp"
+
+using namespace blockrun;
+
+namespace {
+
+void expect_same(const std::string& text, const std::string& name) {
+  SCOPED_TRACE(name);
+  const auto quick = parse_json_text(text, name);
+  const auto slow = parse_json_text_by_nlohmann(text, name);
+  ASSERT_EQ(quick->root, slow->root);
+  EXPECT_EQ(quick->root.dump(), slow->root.dump());  // the same types too (unsigned, signed, double)
+  ASSERT_EQ(quick->nodes.size(), slow->nodes.size());
+  for (std::size_t i = 0; i < quick->nodes.size(); ++i) {
+    const auto &a = quick->nodes[i], &b = slow->nodes[i];
+    EXPECT_EQ(a.line, b.line) << "node " << i;
+    EXPECT_EQ(a.column, b.column) << "node " << i;
+    EXPECT_EQ(bool(a.is_array), bool(b.is_array)) << "node " << i;
+    EXPECT_EQ(a.first, b.first) << "node " << i;
+    EXPECT_EQ(std::uint32_t(a.count), std::uint32_t(b.count)) << "node " << i;
+    EXPECT_EQ(a.key(), b.key()) << "node " << i;
+  }
+  EXPECT_EQ(quick->children, slow->children);
+  EXPECT_EQ(quick->members.size(), slow->members.size());
+}
+
+TEST(JsonReaders, SameDocumentOnEveryDiagram) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(BLOCKRUN_SOURCE_DIR)) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".json" || path.find("/build") != std::string::npos) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      parse_json_text_by_nlohmann(text.str(), path);
+    } catch (const Error&) {
+      continue;  // a malformed file of the tests: the refusal tests cover it
+    }
+    expect_same(text.str(), path);
+    ++files;
+  }
+  EXPECT_GT(files, 50);
+}
+
+TEST(JsonReaders, SameDocumentOnEdgeCases) {
+  expect_same("0", "zero");
+  expect_same("  -0 ", "minus zero");
+  expect_same("[1,-1,18446744073709551615,18446744073709551616,-9223372036854775808,-9223372036854775809]", "ints");
+  expect_same("[0.5,-1.5e3,2E-2,1e+2,1e-400,4.9e-324]", "floats (below range: nlohmann's)");
+  EXPECT_THROW(parse_json_text("[1e400]", "over"), Error);  // refused as before: json_errors_test
+  expect_same("{\"a\":\n1\n,\r\n\t\"b\" : [ true ,false,null,{} ,[]],\"c\":\"x\\\"\\\\\\/\\b\\f\\n\\r\\t\"}\n", "mixed");
+  expect_same("{\"u\": \"\\u00e9 \xc3\xa9\"}", "unicode: nlohmann's");
+  std::string wide = "{";
+  for (int i = 0; i < 40; ++i) wide += (i ? ",\"k" : "\"k") + std::to_string(i) + "\": " + std::to_string(i);
+  expect_same(wide + "}", "an indexed object");
+  expect_same("\xef\xbb\xbf{\"bom\": 1}", "a byte order mark: nlohmann's");
+}
+
+}  // namespace

@@ -1,0 +1,186 @@
+// Where refusals point once the loader and the compiler find positions by document node rather
+// than by JSON pointer (issue 10: building and walking a pointer per block and per link end was a
+// fifth of loading 100,000 blocks). The places are the ones the pointers gave, counted by hand on
+// the text below: a member of an object (a key in a block, a parameter, a link's "to") just past
+// its key, at the colon; an element of an array (one of several link ends) just past its value,
+// where the reader stood. Also the name index that links 100,000 blocks by name.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "blocks/library.hpp"
+#include "engine/error.hpp"
+#include "engine/load/diagram.hpp"
+#include "engine/load/name_index.hpp"
+#include "engine/compile/program.hpp"
+
+using namespace blockrun;
+
+namespace positions_test {
+
+// Line numbers on the left are the text's own (the raw string starts on line 1).
+const std::string kDiagram = R"({
+  "blockrun": 1,
+  "simulation": {"dt": 0.1, "t_final": 1},
+  "blocks": [
+    {"name": "src", "type": "Constant", "params": {"value": 1}},
+    {"name": "g", "type": "Gain", "params": {"gain": 2}},
+    {"name": "sub", "type": "Subsystem", "params": {"diagram": {
+      "blocks": [
+        {"name": "u", "type": "Inport"},
+        {"name": "m", "type": "Gain", "params": {"gain": 3}},
+        {"name": "y", "type": "Outport"}],
+      "links": [{"from": "u", "to": "m"},
+                {"from": "m", "to": "y"}]}}},
+    {"name": "sum", "type": "Sum", "params": {"signs": "+-"}},
+    {"name": "out", "type": "ToWorkspace"}
+  ],
+  "links": [
+    {"from": "src", "to": ["g", "sum.in2"]},
+    {"from": "g", "to": "sub"},
+    {"from": "sub", "to": "sum.in1"},
+    {"from": "sum", "to": "out"}
+  ]
+})";
+
+// kDiagram with the first occurrence of `from` replaced by `to`.
+std::string text_with(const std::string& from, const std::string& to) {
+  std::string text = kDiagram;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+const Registry& test_registry() {
+  static const Registry r = standard_registry();
+  return r;
+}
+
+Error place_refusal(const std::string& text) {
+  try {
+    const auto model = load_diagram_text(text, "d.json", test_registry());
+    compile(*model, test_registry());
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "not refused";
+  return Error("");
+}
+
+void expect_place(const Error& e, int line, int column) {
+  EXPECT_EQ(e.where().file, "d.json") << e.what();
+  EXPECT_EQ(e.where().line, line) << e.what();
+  EXPECT_EQ(e.where().column, column) << e.what();
+}
+
+}  // namespace positions_test
+
+using namespace positions_test;
+
+TEST(Positions, TheDiagramCompiles) {
+  const auto model = load_diagram_text(kDiagram, "d.json", test_registry());
+  EXPECT_EQ(compile(*model, test_registry()).blocks().size(), 5u);
+}
+
+TEST(Positions, AnUnknownKeyInABlockIsPointedAtItsValue) {
+  // line 6: `    {"name": "g", "type": "Gain", "params": {"gain": 2}, "colour": 1},`: "colour" is
+  // columns 58 to 65
+  const Error e = place_refusal(text_with(R"("gain": 2}})", R"("gain": 2}, "colour": 1})"));
+  expect_place(e, 6, 66);
+  EXPECT_EQ(e.where().block, "g");
+  EXPECT_NE(std::string(e.what()).find("unknown key 'colour' in a block"), std::string::npos) << e.what();
+}
+
+TEST(Positions, ADuplicateNameIsPointedAtTheSecondNameAndSaysTheFirstLine) {
+  const Error e = place_refusal(text_with(R"("name": "sum")", R"("name": "g")"));
+  expect_place(e, 14, 12);  // `    {"name": "g", ...`: the key "name" is columns 6 to 11
+  EXPECT_NE(std::string(e.what()).find("also at line 6"), std::string::npos) << e.what();
+}
+
+TEST(Positions, AnUnknownBlockInALinkIsPointedAtThatEnd) {
+  // line 18: `    {"from": "src", "to": ["g", "summ.in2"]},`: the second end is columns 33 to 42
+  const Error e = place_refusal(text_with(R"("sum.in2")", R"("summ.in2")"));
+  expect_place(e, 18, 43);
+  EXPECT_NE(std::string(e.what()).find("did you mean 'sum'?"), std::string::npos) << e.what();
+}
+
+TEST(Positions, AnUnknownPortIsPointedAtItsLinkEndAndNamesTheBlockAndPort) {
+  const Error e = place_refusal(text_with(R"("sum.in2")", R"("sum.in3")"));
+  expect_place(e, 18, 42);
+  EXPECT_EQ(e.where().block, "sum");
+  EXPECT_EQ(e.where().type, "Sum");
+  EXPECT_EQ(e.where().port, "in3");
+}
+
+TEST(Positions, AnInputWithTwoSourcesIsPointedAtTheSecondAndSaysTheFirstLine) {
+  // line 20 feeds sum.in2 again, which line 18 feeds: `    {"from": "sub", "to": "sum.in2"},`,
+  // its key "to" is columns 21 to 24
+  const Error e = place_refusal(text_with(R"("to": "sum.in1")", R"("to": "sum.in2")"));
+  expect_place(e, 20, 25);
+  EXPECT_EQ(e.where().port, "in2");
+  EXPECT_NE(std::string(e.what()).find("'src' (line 18)"), std::string::npos) << e.what();
+}
+
+TEST(Positions, AnUnknownParameterIsPointedAtItsValue) {
+  // line 6: `    {"name": "g", "type": "Gain", "params": {"gian": 2}},`: "gian" is columns 46 to 51
+  const Error e = place_refusal(text_with(R"("gain": 2)", R"("gian": 2)"));
+  expect_place(e, 6, 52);
+  EXPECT_EQ(e.where().block, "g");
+  EXPECT_EQ(e.where().parameter, "gian");
+}
+
+TEST(Positions, ABadParameterValueIsPointedAtIt) {
+  const Error e = place_refusal(text_with(R"("gain": 2)", R"("gain": "2 +")"));
+  expect_place(e, 6, 52);
+  EXPECT_EQ(e.where().parameter, "gain");
+}
+
+TEST(Positions, ARefusalInsideAnInlineSubsystemIsPointedInsideIt) {
+  // line 12: `      "links": [{"from": "u", "to": "mm"},`: the key "to" is columns 31 to 34
+  const Error link = place_refusal(text_with(R"("to": "m"})", R"("to": "mm"})"));
+  expect_place(link, 12, 35);
+  // line 10: `        {"name": "m", "type": "Gain", "params": {"gain": "$nope"}},`: "gain" is 50 to 55
+  const Error param = place_refusal(text_with(R"("gain": 3)", R"("gain": "$nope")"));
+  expect_place(param, 10, 56);
+  EXPECT_EQ(param.where().block, "sub/m");
+}
+
+TEST(Positions, ABlockKeepsItsPlaceForRunTimeMessages) {
+  const auto model = load_diagram_text(kDiagram, "d.json", test_registry());
+  const Program program = compile(*model, test_registry());
+  for (const ProgramBlock& b : program.blocks()) {
+    EXPECT_EQ(b.where().file, "d.json");
+    EXPECT_EQ(b.where().block, b.path);
+    EXPECT_EQ(b.where().type, b.type);
+    if (b.path == "sub/m") EXPECT_EQ(b.where().line, 10);
+    if (b.path == "sum") EXPECT_EQ(b.where().line, 14);
+  }
+}
+
+TEST(NameIndex, FindsEveryNameItHoldsAndNoOther) {
+  std::vector<std::string> names;
+  NameIndex index;  // grown as names come, from empty
+  for (int i = 0; i < 5000; ++i) {
+    names.push_back("b" + std::to_string(i * 7919 % 100003));
+    index.insert(names.back(), names.size() - 1);
+  }
+  EXPECT_EQ(index.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto at = index.find(names[i]);
+    ASSERT_TRUE(at.has_value()) << names[i];
+    EXPECT_EQ(*at, i);
+  }
+  EXPECT_FALSE(index.find("b").has_value());
+  EXPECT_FALSE(index.find("nope").has_value());
+  EXPECT_FALSE(NameIndex().find("b0").has_value());
+}
+
+TEST(NameIndex, ReservedOnceItHoldsTheSame) {
+  std::vector<std::string> names = {"a", "b", "gain_1", "", "a_very_long_block_name_beyond_the_small_string"};
+  NameIndex index;
+  index.reserve(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) index.insert(names[i], i);
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(index.find(names[i]), i);
+}

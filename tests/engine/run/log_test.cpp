@@ -1,0 +1,153 @@
+// ToWorkspace logs (spec 4.4): the CSV's header, labels, matrix layout, 17 significant digits,
+// decimation, and the same log as an Eigen matrix with and without --out.
+#include "tests/engine/engine_helpers.hpp"
+
+namespace blockrun::testing {
+namespace {
+
+RunResult run_to(Simulator& sim, const fs::path& dir) {
+  RunOptions options;
+  options.out_dir = dir;
+  return sim.run(options);
+}
+
+TEST(ToWorkspaceCsv, HeaderDefaultLabelsAndSeventeenDigits) {
+  TempDir dir;
+  Simulator sim(compile_text(diagram(
+      R"({"name": "v", "type": "Constant", "params": {"value": [0.1, "1/3", -2e-7]}}, {"name": "pos", "type": "ToWorkspace"})",
+      R"({"from": "v", "to": "pos"})", R"({"dt": 0.1, "t_final": 0.2})")));
+  const RunResult r = run_to(sim, dir.path());
+  ASSERT_TRUE(r.completed);
+  ASSERT_EQ(r.files.size(), 1u);
+  EXPECT_EQ(r.files[0], dir.path() / "pos.csv");
+  const auto lines = read_lines(dir.path() / "pos.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "t,pos_1,pos_2,pos_3");
+  EXPECT_EQ(lines[1], "0,0.10000000000000001,0.33333333333333331,-1.9999999999999999e-07");
+  EXPECT_EQ(lines[2].substr(0, lines[2].find(',')), "0.10000000000000001");
+  EXPECT_EQ(lines[3].substr(0, lines[3].find(',')), "0.20000000000000001");
+}
+
+TEST(ToWorkspaceCsv, MatrixSignalRowByRow) {
+  TempDir dir;
+  Simulator sim(compile_text(diagram(
+      R"({"name": "m", "type": "Constant", "params": {"value": [[1, 2, 3], [4, 5, 6]]}}, {"name": "J", "type": "ToWorkspace"})",
+      R"({"from": "m", "to": "J"})", R"({"dt": 1, "t_final": 0})")));
+  ASSERT_TRUE(run_to(sim, dir.path()).completed);
+  const auto lines = read_lines(dir.path() / "J.csv");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "t,J_1_1,J_1_2,J_1_3,J_2_1,J_2_2,J_2_3");
+  EXPECT_EQ(lines[1], "0,1,2,3,4,5,6");
+  const Eigen::MatrixXd m = sim.log("J");
+  ASSERT_EQ(m.cols(), 7);
+  EXPECT_EQ(m(0, 4), 4.0);
+}
+
+TEST(ToWorkspaceCsv, GivenLabelsAndDecimation) {
+  TempDir dir;
+  Simulator sim(compile_text(diagram(
+      R"({"name": "clk", "type": "Clock"}, {"name": "c", "type": "Constant", "params": {"value": 5}},
+         {"name": "mx", "type": "Mux"},
+         {"name": "log", "type": "ToWorkspace", "params": {"labels": ["time", "five"], "decimation": 3}})",
+      R"({"from": "clk", "to": "mx.in1"}, {"from": "c", "to": "mx.in2"}, {"from": "mx", "to": "log"})",
+      R"({"dt": 0.5, "t_final": 5})")));
+  ASSERT_TRUE(run_to(sim, dir.path()).completed);
+  const auto lines = read_lines(dir.path() / "log.csv");
+  // k = 0..10, every 3rd: k = 0, 3, 6, 9.
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "t,time,five");
+  EXPECT_EQ(lines[1], "0,0,5");
+  EXPECT_EQ(lines[2], "1.5,1.5,5");
+  EXPECT_EQ(lines[3], "3,3,5");
+  EXPECT_EQ(lines[4], "4.5,4.5,5");
+}
+
+TEST(ToWorkspaceCsv, WrongNumberOfLabelsIsRefused) {
+  const Error e = expect_error([] {
+    compile_text(diagram(R"({"name": "v", "type": "Constant", "params": {"value": [1, 2]}},
+                            {"name": "log", "type": "ToWorkspace", "params": {"labels": ["a"]}})",
+                         R"({"from": "v", "to": "log"})"));
+  });
+  EXPECT_EQ(e.where().block, "log");
+  EXPECT_NE(std::string(e.what()).find("labels"), std::string::npos) << e.what();
+}
+
+const std::string kTwoLogs = diagram(
+    R"({"name": "clk", "type": "Clock"}, {"name": "s", "type": "Sine", "params": {"frequency": [1, 2]}},
+       {"name": "a", "type": "ToWorkspace"}, {"name": "b", "type": "ToWorkspace", "params": {"decimation": 7}})",
+    R"({"from": "s", "to": "a"}, {"from": "clk", "to": "b"})",
+    R"({"dt": 0.01, "t_final": 1})");
+
+TEST(LogMatrix, SameWithAndWithoutOut) {
+  Simulator memory(compile_text(kTwoLogs));
+  ASSERT_TRUE(memory.run().completed);
+  const Eigen::MatrixXd a = memory.log("a");
+  ASSERT_EQ(a.rows(), 101);
+  ASSERT_EQ(a.cols(), 3);
+  for (int k = 0; k <= 100; ++k) {
+    EXPECT_EQ(a(k, 0), k * 0.01);
+    EXPECT_DOUBLE_EQ(a(k, 1), std::sin(k * 0.01));
+    EXPECT_DOUBLE_EQ(a(k, 2), std::sin(2 * (k * 0.01)));
+  }
+  EXPECT_EQ(memory.log("b").rows(), 15);  // k = 0, 7, ..., 98
+
+  TempDir dir;
+  Simulator file(compile_text(kTwoLogs));
+  ASSERT_TRUE(run_to(file, dir.path()).completed);
+  EXPECT_TRUE(fs::exists(dir.path() / "a.csv"));
+  // Read back from the CSV: 17 digits make the round trip exact.
+  EXPECT_EQ(file.log("a"), a);
+  EXPECT_EQ(file.log("b"), memory.log("b"));
+
+  // Both at once.
+  TempDir dir2;
+  Simulator both(compile_text(kTwoLogs));
+  RunOptions options;
+  options.out_dir = dir2.path();
+  options.keep_logs_in_memory = true;
+  ASSERT_TRUE(both.run(options).completed);
+  EXPECT_EQ(both.log("a"), a);
+  EXPECT_EQ(read_csv_log(dir2.path() / "a.csv"), a);
+}
+
+TEST(LogMatrix, UnknownLogNameSuggestsTheNearOne) {
+  Simulator sim(compile_text(kTwoLogs));
+  ASSERT_TRUE(sim.run().completed);
+  const Error e = expect_error([&] { sim.log("aa"); });
+  EXPECT_NE(std::string(e.what()).find("did you mean 'a'?"), std::string::npos) << e.what();
+}
+
+// The in-memory log: rows beyond the expected count still go in, and a LogBook cleared for the
+// next run hands the old storage to the next log without its old rows.
+TEST(LogBook, GrowsPastTheExpectedRowsAndReusesMemoryWithoutOldRows) {
+  LogBook book;
+  Log& first = book.open("a", {"u", "v"}, /*expected_rows=*/2, std::nullopt, true);
+  const double rows[4][2] = {{1, 2}, {3, 4}, {5, 6}, {7, 8}};
+  for (int k = 0; k < 4; ++k) first.append(0.5 * k, rows[k]);
+  Eigen::MatrixXd expected(4, 3);
+  expected << 0, 1, 2, 0.5, 3, 4, 1, 5, 6, 1.5, 7, 8;
+  EXPECT_EQ(first.matrix(), expected);
+
+  book.clear();
+  EXPECT_EQ(book.find("a"), nullptr);
+  Log& second = book.open("a", {"u", "v"}, 4, std::nullopt, true);
+  EXPECT_EQ(second.rows(), 0);
+  const double row[2] = {-1, -2};
+  second.append(9, row);
+  Eigen::MatrixXd one(1, 3);
+  one << 9, -1, -2;
+  EXPECT_EQ(second.matrix(), one);
+}
+
+// Run twice, the same Simulator gives the same logs (the second run reuses the first's memory).
+TEST(LogMatrix, SecondRunGivesTheSameLogs) {
+  Simulator sim(compile_text(kTwoLogs));
+  ASSERT_TRUE(sim.run().completed);
+  const Eigen::MatrixXd a = sim.log("a"), b = sim.log("b");
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_EQ(sim.log("a"), a);
+  EXPECT_EQ(sim.log("b"), b);
+}
+
+}  // namespace
+}  // namespace blockrun::testing

@@ -1,0 +1,239 @@
+// The run (spec 1, 3, 6): N = round((t_final - t_start)/dt), t_k = t_start + k*dt from k, N+1
+// rows, the last step without an update; --set and --t-final.
+#include "tests/engine/engine_helpers.hpp"
+
+namespace blockrun::testing {
+namespace {
+
+// A test block that counts the phases it is run in, and has a forward-Euler state x += u*T.
+class Probe final : public Block {
+ public:
+  static BlockInfo info() {
+    return BlockInfo("Probe", "test", "Counts its phases; x_{k+1} = x_k + T*u_k, y_k = x_k.")
+        .input("in", "u")
+        .output("out", "x");
+  }
+  explicit Probe(const Params& p) : Block(p) {
+    add_input("in", false);
+    add_output("out");  // phase 1 runs only on blocks with outputs
+    declare_state();
+    declare_sink();
+  }
+  void infer_sizes(SizeContext& s) override {
+    s.expect_input(0, {1, 1});
+    s.set_output(0, {1, 1});
+  }
+  void initialize() override {
+    x = 0;
+    outputs = records = updates = 0;
+    last_update_k = -1;
+  }
+  void output(const Step&) override {
+    ++outputs;
+    out(0)(0, 0) = x;
+  }
+  void record(const Step& s) override {
+    ++records;
+    times.push_back(s.t);
+  }
+  void update(const Step& s) override {
+    ++updates;
+    last_update_k = s.k;
+    x += period() * in(0)(0, 0);
+  }
+  double x = 0;
+  long outputs = 0, records = 0, updates = 0, last_update_k = -1;
+  std::vector<double> times;
+};
+
+const Registry& probe_registry() {
+  static const Registry r = [] {
+    Registry reg = standard_registry();
+    reg.add<Probe>();
+    return reg;
+  }();
+  return r;
+}
+
+std::string clock_log(const std::string& simulation) {
+  return diagram(R"({"name": "clk", "type": "Clock"}, {"name": "log", "type": "ToWorkspace"})",
+                 R"({"from": "clk", "to": "log"})", simulation);
+}
+
+TEST(Run, StepsAndTimesAreComputedFromK) {
+  Simulator sim(compile_text(clock_log(R"({"dt": 0.1, "t_final": 0.3})")));
+  EXPECT_EQ(sim.program().steps(), 3);
+  const RunResult r = sim.run();
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(r.steps_run, 4);
+  const Eigen::MatrixXd m = sim.log("log");
+  ASSERT_EQ(m.rows(), 4);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(m(k, 0), 0.1 * k) << "k = " << k;  // 3*0.1 = 0.30000000000000004, bit for bit
+    EXPECT_EQ(m(k, 1), 0.1 * k) << "k = " << k;  // the Clock outputs t_k
+  }
+}
+
+TEST(Run, TimesAreNotAccumulated) {
+  // t_start = 0.2, dt = 0.1, t_final = 1.2: (1.2 - 0.2)/0.1 = 10.000000000000002, N = 10.
+  Simulator sim(compile_text(clock_log(R"({"dt": 0.1, "t_start": 0.2, "t_final": 1.2})")));
+  EXPECT_EQ(sim.program().steps(), 10);
+  ASSERT_TRUE(sim.run().completed);
+  const Eigen::MatrixXd m = sim.log("log");
+  ASSERT_EQ(m.rows(), 11);
+  double summed = 0.2;
+  bool differs = false;
+  for (int k = 0; k <= 10; ++k) {
+    EXPECT_EQ(m(k, 0), 0.2 + k * 0.1) << "k = " << k;
+    EXPECT_EQ(sim.program().time(k), 0.2 + k * 0.1);
+    differs = differs || summed != 0.2 + k * 0.1;
+    summed += 0.1;
+  }
+  EXPECT_TRUE(differs) << "the test should pick times where adding dt up drifts";
+}
+
+TEST(Run, StepCountRoundsHalvesAwayFromZero) {
+  // 0.625 / 0.25 = 2.5 exactly: N = 3 (not 2, as round-half-even would give).
+  EXPECT_EQ(compile_text(clock_log(R"({"dt": 0.25, "t_final": 0.625})")).steps(), 3);
+  // 0.3 / 0.1 = 2.9999999999999996: N = 3 (not truncated to 2).
+  EXPECT_EQ(compile_text(clock_log(R"({"dt": 0.1, "t_final": 0.3})")).steps(), 3);
+  // t_final == t_start: one step, k = 0.
+  Simulator sim(compile_text(clock_log(R"({"dt": 0.1, "t_start": 1, "t_final": 1})")));
+  ASSERT_TRUE(sim.run().completed);
+  ASSERT_EQ(sim.log("log").rows(), 1);
+  EXPECT_EQ(sim.log("log")(0, 0), 1.0);
+}
+
+TEST(Run, LastStepRunsOutputsAndLoggingOnly) {
+  const std::string text = diagram(R"({"name": "one", "type": "Constant", "params": {"value": 1}},
+                                      {"name": "p", "type": "Probe"})",
+                                   R"({"from": "one", "to": "p"})", R"({"dt": 0.5, "t_final": 1.5})");
+  auto model = load_diagram_text(text, "probe.json", probe_registry());
+  Simulator sim(compile(*model, probe_registry()));
+  ASSERT_TRUE(sim.run().completed);
+  auto* probe = dynamic_cast<Probe*>(sim.program().find("p")->block.get());
+  ASSERT_NE(probe, nullptr);
+  EXPECT_EQ(probe->outputs, 4);  // k = 0..3
+  EXPECT_EQ(probe->records, 4);
+  EXPECT_EQ(probe->updates, 3);  // k = 0..2: no update at k = N
+  EXPECT_EQ(probe->last_update_k, 2);
+  EXPECT_DOUBLE_EQ(probe->x, 1.5);  // x_3 = 3 * 0.5 * 1, not x_4 = 2
+  EXPECT_EQ(probe->times, (std::vector<double>{0, 0.5, 1.0, 1.5}));
+  // A second run starts again from x_0.
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_EQ(probe->updates, 3);
+  EXPECT_DOUBLE_EQ(probe->x, 1.5);
+}
+
+TEST(Run, FailureMidwayIsReturnedWithBlockStepTimeAndLogsSoFar) {
+  // u = 1 - t at dt 0.25 is exactly 0 at k = 4; Product "/" in matrix mode inverts the 1x1 u.
+  const std::string text = diagram(
+      R"({"name": "clk", "type": "Clock"}, {"name": "one", "type": "Constant", "params": {"value": 1}},
+         {"name": "u", "type": "Sum", "params": {"signs": "+-"}},
+         {"name": "inv", "type": "Product", "params": {"ops": "/", "multiplication": "matrix"}},
+         {"name": "log", "type": "ToWorkspace"})",
+      R"({"from": "one", "to": "u.in1"}, {"from": "clk", "to": "u.in2"}, {"from": "u", "to": "inv"},
+         {"from": "inv", "to": "log"})",
+      R"({"dt": 0.25, "t_final": 2})");
+  Simulator sim(compile_text(text, {}, "fails.json"));
+  const RunResult r = sim.run();
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.steps_run, 4);
+  ASSERT_TRUE(r.failure.has_value());
+  EXPECT_EQ(r.failure->kind(), Error::Kind::RunFailed);
+  EXPECT_EQ(r.failure->where().block, "inv");
+  EXPECT_EQ(r.failure->where().file, "fails.json");
+  EXPECT_EQ(r.failure->where().line, 3);  // where the block is written
+  const std::string what = r.failure->what();
+  EXPECT_NE(what.find("step 4"), std::string::npos) << what;
+  EXPECT_NE(what.find("t = 1"), std::string::npos) << what;
+  const Eigen::MatrixXd m = sim.log("log");
+  ASSERT_EQ(m.rows(), 4);  // k = 0..3
+  EXPECT_DOUBLE_EQ(m(3, 1), 4.0);  // 1 / (1 - 0.75)
+}
+
+const std::string kSetDiagram = diagram(
+    R"({"name": "c", "type": "Constant", "params": {"value": "$q0"}},
+       {"name": "g", "type": "Gain", "params": {"gain": "$K"}},
+       {"name": "log", "type": "ToWorkspace"})",
+    R"({"from": "c", "to": "g"}, {"from": "g", "to": "log"})", R"({"dt": 0.1, "t_final": 1})",
+    R"("parameters": {"K": 2, "q0": [1, 2], "twoK": "2*$K"})");
+
+TEST(Set, ScalarAndVectorOverrides) {
+  {
+    Simulator sim(compile_text(kSetDiagram));
+    ASSERT_TRUE(sim.run().completed);
+    EXPECT_EQ(sim.log("log").row(0), (Eigen::RowVector3d(0, 2, 4)));
+  }
+  CompileOptions options;
+  options.overrides.emplace_back("K", Json(500));
+  options.overrides.emplace_back("q0", Json::parse("[0, 0.5]"));
+  Simulator sim(compile_text(kSetDiagram, options));
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_EQ(sim.log("log").row(0), (Eigen::RowVector3d(0, 0, 250)));
+}
+
+TEST(Set, OverrideReachesParametersDefinedFromIt) {
+  const std::string text = diagram(R"({"name": "c", "type": "Constant", "params": {"value": "$twoK"}},
+                                      {"name": "log", "type": "ToWorkspace"})",
+                                   R"({"from": "c", "to": "log"})", R"({"dt": 0.1, "t_final": 0})",
+                                   R"("parameters": {"K": 2, "twoK": "2*$K"})");
+  CompileOptions options;
+  options.overrides.emplace_back("K", Json("3*pi"));
+  Simulator sim(compile_text(text, options));
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_DOUBLE_EQ(sim.log("log")(0, 1), 6 * M_PI);
+}
+
+TEST(Set, UnknownNameIsRefusedWithDidYouMean) {
+  CompileOptions options;
+  options.overrides.emplace_back("qo", Json::parse("[0, 0]"));
+  const Error e = expect_error([&] { compile_text(kSetDiagram, options); });
+  const std::string what = e.what();
+  EXPECT_NE(what.find("--set"), std::string::npos) << what;
+  EXPECT_NE(what.find("'qo'"), std::string::npos) << what;
+  EXPECT_NE(what.find("did you mean 'q0'?"), std::string::npos) << what;
+}
+
+TEST(Set, WrongSizedVectorIsRefusedAtTheBlock) {
+  CompileOptions options;
+  options.overrides.emplace_back("K", Json::parse("[[1, 2], [3, 4], [5, 6]]"));  // 3x2 gain on a 2x1
+  const Error e = expect_error([&] { compile_text(kSetDiagram, options); });
+  EXPECT_EQ(e.where().block, "g") << e.what();
+}
+
+TEST(TFinal, ReplacesSimulationTFinal) {
+  CompileOptions options;
+  options.t_final = 0.25;
+  Simulator sim(compile_text(clock_log(R"({"dt": 0.05, "t_final": 10})"), options));
+  EXPECT_EQ(sim.program().steps(), 5);
+  EXPECT_DOUBLE_EQ(sim.program().t_final(), 0.25);
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_EQ(sim.log("log").rows(), 6);
+  EXPECT_EQ(sim.log("log")(5, 0), 5 * 0.05);
+
+  options.t_final = -1;  // before t_start
+  const Error e = expect_error([&] { compile_text(clock_log(R"({"dt": 0.05, "t_final": 10})"), options); });
+  EXPECT_NE(std::string(e.what()).find("before t_start"), std::string::npos) << e.what();
+}
+
+TEST(Run, ProgressIsReportedAndReachesTheLastStep) {
+  for (long n : {1000L, 1001L, 7L}) {
+    Simulator sim(compile_text(clock_log(R"({"dt": 1, "t_final": )" + std::to_string(n) + "}")));
+    RunOptions options;
+    std::vector<long> seen;
+    seen.reserve(1000);
+    options.progress = [&](long k, long total) {
+      EXPECT_EQ(total, n);
+      seen.push_back(k);
+    };
+    ASSERT_TRUE(sim.run(options).completed);
+    ASSERT_FALSE(seen.empty());
+    EXPECT_LE(seen.size(), 260u) << "N = " << n;
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_EQ(seen.back(), n) << "the last call should report the last step (N = " << n << ")";
+  }
+}
+
+}  // namespace
+}  // namespace blockrun::testing

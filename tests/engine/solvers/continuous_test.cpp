@@ -1,0 +1,199 @@
+// Continuous time (spec 3.1): the solvers' formulas and orders, the variable-step solvers
+// against closed forms, a stiff system, a continuous plant under a digital controller against
+// its exact zero-order-hold solution, and the refusals and run failures.
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "tests/engine/engine_helpers.hpp"
+
+namespace blockrun::testing {
+namespace {
+
+// x'' = -x as x' = A x (A = [0 1; -1 0]), x(0) = (1, 0): x1 = cos t. The input is an unused 0.
+std::string oscillator(const std::string& solver, double dt, const std::string& extra = "") {
+  return diagram(R"({"name": "zero", "type": "Constant", "params": {"value": 0}},
+                    {"name": "osc", "type": "StateSpace", "params": {"A": [[0, 1], [-1, 0]], "B": [[0], [0]],
+                     "C": [[1, 0]], "initial": [1, 0]}},
+                    {"name": "log", "type": "ToWorkspace"})",
+                 R"({"from": "zero", "to": "osc"}, {"from": "osc", "to": "log"})",
+                 R"({"dt": )" + number_text(dt) + R"(, "t_final": 1, "solver": ")" + solver + "\"" + extra + "}");
+}
+
+Eigen::MatrixXd run_log(const std::string& text, const std::string& log = "log") {
+  Simulator sim(compile_text(text));
+  const RunResult r = sim.run();
+  EXPECT_TRUE(r.completed) << (r.failure ? r.failure->what() : "");
+  return sim.log(log);
+}
+
+double final_error(const std::string& solver, double dt) {
+  const Eigen::MatrixXd log = run_log(oscillator(solver, dt));
+  return std::abs(log(log.rows() - 1, 1) - std::cos(1.0));
+}
+
+TEST(Continuous, FixedStepSolversHaveTheirOrders) {
+  const struct {
+    const char* solver;
+    double ratio;
+  } cases[] = {{"ode1", 2}, {"ode2", 4}, {"ode4", 16}};
+  for (const auto& c : cases) {
+    const double e1 = final_error(c.solver, 0.02), e2 = final_error(c.solver, 0.01);
+    EXPECT_NEAR(e1 / e2, c.ratio, 0.15 * c.ratio) << c.solver << ": " << e1 << " then " << e2;
+  }
+}
+
+TEST(Continuous, Ode4IsTheRungeKuttaRecursion) {
+  const double h = 0.05;
+  const Eigen::MatrixXd log = run_log(oscillator("ode4", h));
+  Eigen::Matrix2d A;
+  A << 0, 1, -1, 0;
+  Eigen::Vector2d x(1, 0);
+  for (Eigen::Index k = 0; k < log.rows(); ++k) {
+    EXPECT_NEAR(log(k, 1), x(0), 1e-15) << "step " << k;
+    const Eigen::Vector2d k1 = A * x, k2 = A * (x + h / 2 * k1), k3 = A * (x + h / 2 * k2), k4 = A * (x + h * k3);
+    x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+}
+
+// A second-order step response, wn^2 / (s^2 + 2 zeta wn s + wn^2), zeta = 0.3, wn = 5.
+std::string second_order(const std::string& solver, const std::string& rtol) {
+  return diagram(R"({"name": "u", "type": "Step", "params": {"time": 0}},
+                    {"name": "tf", "type": "TransferFunction", "params": {"numerator": [25], "denominator": [1, 3, 25]}},
+                    {"name": "log", "type": "ToWorkspace"})",
+                 R"({"from": "u", "to": "tf"}, {"from": "tf", "to": "log"})",
+                 R"({"dt": 0.1, "t_final": 3, "solver": ")" + solver + R"(", "rtol": )" + rtol +
+                     R"(, "atol": 1e-12, "max_step": 1})");
+}
+
+double second_order_error(const std::string& solver, const std::string& rtol) {
+  const Eigen::MatrixXd log = run_log(second_order(solver, rtol));
+  const double zeta = 0.3, wn = 5, wd = wn * std::sqrt(1 - zeta * zeta), phi = std::acos(zeta);
+  double worst = 0;
+  for (Eigen::Index k = 0; k < log.rows(); ++k) {
+    const double t = log(k, 0);
+    const double y = 1 - std::exp(-zeta * wn * t) / std::sqrt(1 - zeta * zeta) * std::sin(wd * t + phi);
+    worst = std::max(worst, std::abs(log(k, 1) - y));
+  }
+  return worst;
+}
+
+TEST(Continuous, VariableStepSolversMeetTightTolerances) {
+  EXPECT_LT(second_order_error("ode45", "1e-10"), 1e-8);
+  EXPECT_LT(second_order_error("cvode", "1e-10"), 1e-7);
+  // and the error follows the tolerance
+  EXPECT_GT(second_order_error("ode45", "1e-5"), 10 * second_order_error("ode45", "1e-10"));
+}
+
+// x' = diag(-1e5, -1) x + (1e5, 1) u, u = 1, x(0) = 0: x1 reaches 1 within 1e-4 s, x2 = 1 - e^-t.
+std::string stiff(const std::string& solver) {
+  return diagram(R"({"name": "u", "type": "Constant", "params": {"value": 1}},
+                    {"name": "sys", "type": "StateSpace", "params": {"A": [[-1e5, 0], [0, -1]], "B": [[1e5], [1]],
+                     "C": [[1, 0], [0, 1]]}},
+                    {"name": "log", "type": "ToWorkspace"})",
+                 R"({"from": "u", "to": "sys"}, {"from": "sys", "to": "log"})",
+                 R"({"dt": 0.1, "t_final": 1, "solver": ")" + solver + R"(", "max_step": 1})");
+}
+
+TEST(Continuous, CvodeSolvesAStiffSystemWithFarFewerEvaluations) {
+  long evaluations[2];
+  int i = 0;
+  for (const std::string solver : {"cvode", "ode45"}) {
+    Simulator sim(compile_text(stiff(solver)));
+    const RunResult r = sim.run();
+    ASSERT_TRUE(r.completed) << (r.failure ? r.failure->what() : "");
+    const Eigen::MatrixXd log = sim.log("log");
+    for (Eigen::Index k = 1; k < log.rows(); ++k) {
+      EXPECT_NEAR(log(k, 1), 1.0, 1e-5) << solver << " t = " << log(k, 0);
+      EXPECT_NEAR(log(k, 2), 1.0 - std::exp(-log(k, 0)), 1e-5) << solver << " t = " << log(k, 0);
+    }
+    evaluations[i++] = r.derivative_evaluations;
+  }
+  EXPECT_LT(10 * evaluations[0], evaluations[1]) << "cvode " << evaluations[0] << ", ode45 " << evaluations[1];
+}
+
+// x' = -x + u under a digital controller u_k = 2 - 3 x_k every 0.1 s: at the controller's hits,
+// x_{k+1} = e^{-T} x_k + (1 - e^{-T}) u_k exactly.
+TEST(Continuous, DigitalControllerOnAContinuousPlantIsTheExactZeroOrderHold) {
+  const std::string text = diagram(
+      R"({"name": "r", "type": "Constant", "params": {"value": 2}},
+         {"name": "u", "type": "Sum", "params": {"signs": "+-"}, "sample_time": 0.1},
+         {"name": "k", "type": "Gain", "params": {"gain": 3}, "sample_time": 0.1},
+         {"name": "plant", "type": "StateSpace", "params": {"A": -1, "B": 1, "C": 1, "initial": 0.5}},
+         {"name": "log", "type": "ToWorkspace"})",
+      R"({"from": "r", "to": "u.in1"}, {"from": "k", "to": "u.in2"}, {"from": "u", "to": "plant"},
+         {"from": "plant", "to": ["k", "log"]})",
+      R"({"dt": 0.1, "t_final": 2, "solver": "ode45", "rtol": 1e-12, "atol": 1e-14})");
+  const Eigen::MatrixXd log = run_log(text);
+  const double a = std::exp(-0.1);
+  double x = 0.5;
+  for (Eigen::Index k = 0; k < log.rows(); ++k) {
+    EXPECT_NEAR(log(k, 1), x, 1e-11) << "t = " << log(k, 0);
+    x = a * x + (1 - a) * (2 - 3 * x);
+  }
+}
+
+TEST(Continuous, IntegratorHoldsAtItsLimit) {
+  const Eigen::MatrixXd log = run_log(diagram(
+      R"({"name": "one", "type": "Constant", "params": {"value": 1}},
+         {"name": "x", "type": "Integrator", "params": {"upper": 0.25}},
+         {"name": "log", "type": "ToWorkspace"})",
+      R"({"from": "one", "to": "x"}, {"from": "x", "to": "log"})", R"({"dt": 0.1, "t_final": 1, "solver": "ode4"})"));
+  for (Eigen::Index k = 0; k < log.rows(); ++k) EXPECT_NEAR(log(k, 1), std::min(0.1 * k, 0.25), 1e-15) << k;
+}
+
+TEST(Continuous, RefusalsSayWhatAndWhere) {
+  const std::string integrator = R"({"name": "one", "type": "Constant", "params": {"value": 1}},
+                                    {"name": "x", "type": "Integrator"})";
+  const std::string link = R"({"from": "one", "to": "x"})";
+  Error e = expect_error([&] { compile_text(diagram(integrator, link, R"({"dt": 0.1, "t_final": 1, "solver": "discrete"})")); });
+  EXPECT_NE(e.message().find("'x' (Integrator) has continuous state"), std::string::npos) << e.what();
+  EXPECT_NE(e.hint().find("ode45"), std::string::npos) << e.what();
+  e = expect_error([&] { compile_text(diagram(integrator, link, R"({"dt": 0.1, "t_final": 1, "solver": "ode455"})")); });
+  EXPECT_NE(e.hint().find("ode45"), std::string::npos) << e.what();
+  e = expect_error([&] { compile_text(diagram(integrator, link, R"({"dt": 0.1, "t_final": 1, "solver": "ode4", "rtol": 1e-3})")); });
+  EXPECT_NE(e.message().find("rtol"), std::string::npos) << e.what();
+  e = expect_error([&] {
+    compile_text(diagram(R"({"name": "one", "type": "Constant", "params": {"value": 1}},
+                            {"name": "x", "type": "Integrator", "params": {"initial": 2, "upper": 1}})",
+                         link));
+  });
+  EXPECT_EQ(e.where().parameter, "initial") << e.what();
+  e = expect_error([&] {
+    compile_text(diagram(R"({"name": "tf", "type": "TransferFunction", "params": {"numerator": [1, 0, 0], "denominator": [1, 1]}})", ""));
+  });
+  EXPECT_NE(e.message().find("not proper"), std::string::npos) << e.what();
+  e = expect_error([&] {
+    compile_text(diagram(R"({"name": "ss", "type": "StateSpace", "params": {"A": [[0, 1], [0, 0]], "B": [[1], [1], [1]], "C": [[1, 0]]}})", ""));
+  });
+  EXPECT_EQ(e.where().parameter, "B") << e.what();
+  EXPECT_NE(e.message().find("3x1"), std::string::npos) << e.what();
+  e = expect_error([&] {
+    compile_text(diagram(R"({"name": "ss", "type": "StateSpace", "params": {"A": -1, "B": 1, "C": 1, "D": 1}},
+                            {"name": "g", "type": "Gain"})",
+                         R"({"from": "ss", "to": "g"}, {"from": "g", "to": "ss"})"));
+  });
+  EXPECT_NE(e.message().find("algebraic loop"), std::string::npos) << e.what();
+}
+
+TEST(Continuous, RunFailuresNameTheBlockAndTime) {
+  // x' = x^2 from x = 1.05 blows up at t = 1/1.05 = 0.952: no step above 1e-12 meets the tolerance.
+  Simulator blowup(compile_text(diagram(
+      R"({"name": "x", "type": "Integrator", "params": {"initial": 1.05}}, {"name": "sq", "type": "Product"})",
+      R"({"from": "x", "to": ["sq.in1", "sq.in2"]}, {"from": "sq", "to": "x"})", R"({"dt": 0.1, "t_final": 2})")));
+  RunResult r = blowup.run();
+  ASSERT_FALSE(r.completed);
+  ASSERT_TRUE(r.failure);
+  EXPECT_NE(std::string(r.failure->what()).find("cannot meet its tolerances"), std::string::npos) << r.failure->what();
+  EXPECT_EQ(r.steps_run, 10);  // t = 0 .. 0.9 ran; the failure is in [0.9, 1.0]
+  // A derivative that is not finite: 1/t at t = 0.
+  Simulator inf(compile_text(diagram(
+      R"({"name": "t", "type": "Clock"}, {"name": "inv", "type": "MathFunction", "params": {"function": "reciprocal"}},
+         {"name": "x", "type": "Integrator"})",
+      R"({"from": "t", "to": "inv"}, {"from": "inv", "to": "x"})", R"({"dt": 0.1, "t_final": 1, "solver": "ode4"})")));
+  r = inf.run();
+  ASSERT_FALSE(r.completed);
+  EXPECT_EQ(r.failure->where().block, "x") << r.failure->what();
+  EXPECT_NE(std::string(r.failure->what()).find("not finite"), std::string::npos) << r.failure->what();
+}
+
+}  // namespace
+}  // namespace blockrun::testing

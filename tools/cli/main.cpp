@@ -1,0 +1,343 @@
+// blockrun: run a diagram, check it, or print the block library's documentation (spec section 6).
+// A thin program over the engine library: every decision is the library's.
+#include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#endif
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "blockrun.hpp"
+#include "tools/cli/sweep_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace blockrun;
+
+namespace {
+
+constexpr int kOk = 0;
+constexpr int kRunFailed = 1;
+constexpr int kRefused = 2;
+
+const char* const kUsage = R"(usage:
+  blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
+  blockrun --check DIAGRAM.json [--set NAME=VALUE]...
+  blockrun --draw DIAGRAM.json [--out DIR]
+  blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--plot] [--quiet]
+  mpirun -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N]
+  blockrun merge DIR... --out DIR
+  blockrun --list-blocks
+  blockrun --describe TYPE
+  blockrun --schema
+
+  --out DIR         where logs (DIR/<sink>.csv) and pictures go (default: out/<diagram name>)
+  --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
+                    --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
+  --t-final T       end the run at T instead of simulation.t_final
+  --seed S          the run's seed for random sources instead of simulation.seed (a whole number >= 0)
+  --format csv|mat  every sink's log format: csv (DIR/<sink>.csv) or mat (DIR/<sink>.mat, a
+                    MAT-file in Simulink's structure with time); default: each sink's `format`
+  --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
+  --report          also write DIR/index.html: the run as one self-contained interactive page
+                    (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
+  --check           validate the diagram and print its execution order, without running
+  --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
+  --quiet           no progress bar and no summary
+  sweep             run a sweep file's cases (docs/sweeps.md): DIR/results.csv, one row per case
+  --jobs N          sweep: threads (default: the machine's cores, shared among mpirun's processes)
+  --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
+  merge             join the --out folders of a sweep's shards into DIR/results.csv
+exit status: 0 success, 1 a failure during the run (logs up to that step are written) or a
+             sweep with failed cases, 2 a diagram, sweep file or command line that is refused
+)";
+
+struct Options {
+  std::string mode = "run";  // run, check, draw, list, describe, schema, help, sweep, merge
+  std::string diagram;       // or the sweep file
+  std::vector<fs::path> merge_dirs;
+  cli::SweepCommand sweep;
+  std::string describe_type;
+  std::optional<fs::path> out;
+  CompileOptions compile;
+  std::optional<LogFormat> format;
+  bool plot = false;
+  bool report = false;
+  bool quiet = false;
+};
+
+Error usage_error(const std::string& message, const std::string& hint = {}) {
+  Where w;
+  w.field = "command line";
+  return Error(message, w, hint.empty() ? "see blockrun --help" : hint);
+}
+
+Options parse_arguments(int argc, char** argv) {
+  const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
+                                          "--describe", "--schema", "--quiet", "--help", "--jobs", "--shard"};
+  Options o;
+  int first = 1;
+  if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
+    o.mode = argv[1];
+    first = 2;
+  }
+  const bool sweep = o.mode == "sweep";
+  const auto only_for = [&](const std::string& flag, bool allowed, const std::string& where) {
+    if (!allowed) throw usage_error(flag + " " + where);
+  };
+  auto value_of = [&](int& i, const std::string& flag) -> std::string {
+    if (i + 1 >= argc) throw usage_error(flag + " needs a value");
+    return argv[++i];
+  };
+  for (int i = first; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") o.mode = "help";
+    else if (a == "--out") o.out = value_of(i, a);
+    else if (a == "--jobs") {
+      only_for(a, sweep, "is for blockrun sweep");
+      const std::string s = value_of(i, a);
+      char* end = nullptr;
+      const long jobs = std::strtol(s.c_str(), &end, 10);
+      if (s.empty() || *end != '\0' || jobs < 1 || jobs > 4096)
+        throw usage_error("--jobs: '" + s + "' is not a number of threads", "--jobs 1, --jobs 8 (default: the machine's cores)");
+      o.sweep.jobs = static_cast<int>(jobs);
+    } else if (a == "--shard") {
+      only_for(a, sweep, "is for blockrun sweep");
+      const std::string s = value_of(i, a);
+      const auto slash = s.find('/');
+      char* end1 = nullptr;
+      char* end2 = nullptr;
+      const std::string is = s.substr(0, slash), ms = slash == std::string::npos ? "" : s.substr(slash + 1);
+      const long shard = std::strtol(is.c_str(), &end1, 10), shards = std::strtol(ms.c_str(), &end2, 10);
+      if (slash == std::string::npos || is.empty() || ms.empty() || *end1 || *end2 || shards < 1 || shard < 0 || shard >= shards)
+        throw usage_error("--shard: '" + s + "' is not I/M with 0 <= I < M",
+                          "--shard 0/4 runs the cases 0, 4, 8, ...; a Slurm job array: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+      o.sweep.shard = shard;
+      o.sweep.shards = shards;
+    }
+    else if (a == "--set") {
+      const std::string s = value_of(i, a);
+      const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0) throw usage_error("--set needs NAME=VALUE, found '" + s + "'");
+      const std::string text = s.substr(eq + 1);
+      Json value = Json::parse(text, nullptr, false);
+      if (value.is_discarded()) {
+        char* end = nullptr;
+        const double number = std::strtod(text.c_str(), &end);
+        if (!text.empty() && *end == '\0' && !std::isfinite(number))
+          throw usage_error("--set " + s.substr(0, eq) + ": " + text + " is not a finite number",
+                            "write infinity as inf, and only where a limit is meant");
+        value = text;  // not JSON: an expression such as 2*pi, or a string such as trapezoidal
+      }
+      o.compile.overrides.emplace_back(s.substr(0, eq), value);
+    } else if (a == "--t-final") {
+      const std::string s = value_of(i, a);
+      try {
+        o.compile.t_final = evaluate_expression(s);
+      } catch (const Error& e) {
+        throw usage_error("--t-final: " + e.message());
+      }
+    } else if (a == "--seed") {
+      const std::string s = value_of(i, a);
+      const bool digits = !s.empty() && s.size() <= 20 && s.find_first_not_of("0123456789") == std::string::npos;
+      errno = 0;
+      const unsigned long long seed = digits ? std::strtoull(s.c_str(), nullptr, 10) : 0;
+      if (!digits || errno == ERANGE)
+        throw usage_error("--seed: '" + s + "' is not a whole number >= 0",
+                          "the run's seed for random sources: --seed 0, --seed 42, ... (below 2^64)");
+      o.compile.seed = static_cast<std::uint64_t>(seed);
+    } else if (a == "--format") {
+      const std::string s = value_of(i, a);
+      if (s == "csv") o.format = LogFormat::Csv;
+      else if (s == "mat") o.format = LogFormat::Mat;
+      else throw usage_error("--format: '" + s + "' is not a log format", did_you_mean(s, {"csv", "mat"}));
+    } else if (a == "--plot") o.plot = true;
+    else if (a == "--report") o.report = true;
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "--check") o.mode = "check";
+    else if (a == "--draw") o.mode = "draw";
+    else if (a == "--list-blocks") o.mode = "list";
+    else if (a == "--schema") o.mode = "schema";
+    else if (a == "--describe") {
+      o.mode = "describe";
+      o.describe_type = value_of(i, a);
+    } else if (a.rfind("-", 0) == 0) {
+      throw usage_error("unknown option '" + a + "'", did_you_mean(a, known));
+    } else if (o.mode == "merge") {
+      o.merge_dirs.emplace_back(a);
+    } else if (o.diagram.empty()) {
+      o.diagram = a;
+    } else {
+      throw usage_error("two diagrams given: '" + o.diagram + "' and '" + a + "'", "run one diagram at a time");
+    }
+  }
+  if ((o.mode == "run" || o.mode == "check" || o.mode == "draw") && o.diagram.empty())
+    throw usage_error("no diagram given", "blockrun DIAGRAM.json, or blockrun --help");
+  if (sweep) {
+    if (o.diagram.empty()) throw usage_error("no sweep file given", "blockrun sweep SWEEP.json --out DIR");
+    if (!o.compile.overrides.empty() || o.compile.t_final || o.compile.seed || o.format || o.report)
+      throw usage_error("--set, --t-final, --seed, --format and --report are for one run, not a sweep",
+                        "a sweep's parameters go in its grid or random section; rerun one case with blockrun DIAGRAM.json --seed S --set ...");
+    o.sweep.sweep_file = o.diagram;
+    o.sweep.out = o.out;
+    o.sweep.plot = o.plot;
+    o.sweep.quiet = o.quiet;
+  }
+  if (o.mode == "merge") {
+    if (o.merge_dirs.empty()) throw usage_error("nothing to merge", "blockrun merge DIR_0 DIR_1 ... --out DIR");
+    if (!o.out) throw usage_error("merge needs --out DIR", "blockrun merge DIR_0 DIR_1 ... --out DIR");
+  }
+  return o;
+}
+
+void print_error(const Error& e) {
+  std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << e.what() << "\n";
+}
+
+// A progress bar on stderr, only when stderr is a terminal.
+std::function<void(long, long)> progress_bar() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](long k, long n) {
+    const int width = 40;
+    const double f = n > 0 ? static_cast<double>(k) / static_cast<double>(n) : 1.0;
+    const int filled = static_cast<int>(f * width);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  step %ld/%ld", filled, "########################################",
+                 width - filled, "", static_cast<int>(f * 100), k, n);
+    if (k >= n) std::fprintf(stderr, "\r%*s\r", width + 40, "");
+    std::fflush(stderr);
+  };
+}
+
+// What a run builds, left to the end of the process: the OS takes a process's memory back at once,
+// whereas freeing a large diagram's document, model and program piece by piece took a sixth of
+// loading and compiling it. Reachable from here, so leak checkers say nothing.
+struct KeptUntilExit {
+  std::shared_ptr<const DiagramModel> model;
+  std::unique_ptr<Simulator> simulator;
+};
+KeptUntilExit* const kept = new KeptUntilExit;
+
+// Loading and compiling a diagram makes about 50 bytes of small objects for each byte of its file:
+// page by page, the kernel's page faults were a third of the time at 10,000 blocks. The heap is
+// grown once by that much instead, in huge pages where the kernel has them (as glibc's tunable
+// glibc.malloc.hugetlb=1 would): memory is still only taken as it is touched.
+void grow_heap_for(const fs::path& diagram) {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(diagram, ec);
+  if (ec) return;
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const std::size_t pad = std::clamp<std::uintmax_t>(64 * size, 32 * kHuge, std::uintmax_t{8} << 30);
+  mallopt(M_TOP_PAD, static_cast<int>(std::min<std::size_t>(pad, 1u << 30)));
+  char* const start = static_cast<char*>(sbrk(0));
+  void* held[8];
+  int n = 0;
+  while (n < 8 && static_cast<char*>(sbrk(0)) == start) held[n++] = std::malloc(64 << 10);  // below mmap's threshold
+  char* const end = static_cast<char*>(sbrk(0));
+  const auto up = [&](char* p) { return reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1)); };
+  char* const from = up(start);
+  char* const to = reinterpret_cast<char*>(reinterpret_cast<std::uintptr_t>(end) & ~(kHuge - 1));
+  if (to > from) madvise(from, static_cast<std::size_t>(to - from), MADV_HUGEPAGE);
+  for (int i = 0; i < n; ++i) std::free(held[i]);
+#else
+  (void)diagram;
+#endif
+}
+
+int run(const Options& o, const Registry& registry) {
+  grow_heap_for(o.diagram);
+  kept->model = load_diagram(o.diagram, registry);
+  const std::shared_ptr<const DiagramModel>& model = kept->model;
+  Program program = compile(*model, registry, o.compile);
+  if (o.mode == "check") {
+    std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
+              << " steps (dt = " << program.dt() << ", t = " << program.t_start() << " .. " << program.t_final()
+              << "); execution order:\n";
+    for (const auto& line : program.execution_order()) std::cout << "  " << line << "\n";
+    return kOk;
+  }
+  const fs::path out = o.out.value_or(fs::path("out") / model->name);
+  kept->simulator = std::make_unique<Simulator>(std::move(program));
+  Simulator& simulator = *kept->simulator;
+  RunOptions run_options;
+  run_options.out_dir = out;
+  run_options.log_format = o.format;
+  if (!o.quiet) run_options.progress = progress_bar();
+  RunResult result = simulator.run(run_options);
+  if (o.plot) {
+    const auto plotted = plot_logs(simulator.logs(), out);
+    result.files.insert(result.files.end(), plotted.begin(), plotted.end());
+  }
+  if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
+  if (!o.quiet || result.failure) {
+    const Program& p = simulator.program();
+    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << p.t_start()
+              << " .. " << p.time(std::max(0L, result.steps_run - 1)) << " s, dt = " << p.dt() << "), "
+              << p.blocks().size() << " blocks, " << result.seconds << " s\n";
+    std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "
+              << out.string() << "/:\n";
+    for (const auto& f : result.files) {
+      std::string line = "  " + f.filename().string();
+      if (const Log* log = simulator.logs().find(f.stem().string()); log && (f.extension() == ".csv" || f.extension() == ".mat"))
+        line += "  (" + std::to_string(log->rows()) + " rows: t, " + join(log->labels()) + ")";
+      if (line.size() > 110) line = line.substr(0, 107) + "...";
+      std::cout << line << "\n";
+    }
+  }
+  if (result.failure) {
+    print_error(*result.failure);
+    return kRunFailed;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Options o = parse_arguments(argc, argv);
+    if (o.mode == "merge") return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
+    Registry registry = standard_registry();
+    if (o.mode == "help") {
+      std::cout << kUsage;
+      return kOk;
+    }
+    if (o.mode == "list") {
+      std::cout << list_blocks(registry);
+      return kOk;
+    }
+    if (o.mode == "describe") {
+      std::cout << describe_block(registry.get(o.describe_type));
+      return kOk;
+    }
+    if (o.mode == "schema") {
+      std::cout << diagram_schema(registry).dump(2) << "\n";
+      return kOk;
+    }
+    if (o.mode == "draw") {
+      auto model = load_diagram(o.diagram, registry);
+      const fs::path out = o.out.value_or(fs::path("out") / model->name);
+      const fs::path picture = draw_diagram(*model, registry, out);
+      std::cout << "wrote " << picture.string() << "\n";
+      return kOk;
+    }
+    if (o.mode == "sweep") return cli::run_sweep_command(o.sweep, registry, argc, argv);
+    return run(o, registry);
+  } catch (const Error& e) {
+    print_error(e);
+    return e.kind() == Error::Kind::RunFailed ? kRunFailed : kRefused;
+  } catch (const std::exception& e) {
+    std::cerr << "blockrun: error: " << e.what() << "\n";
+    return kRefused;
+  }
+}
