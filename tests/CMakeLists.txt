@@ -89,6 +89,10 @@ blockrun_test_program(robot_tests DIRS blocks/robotics/robot LINK blockrun_robot
 # The pictures: plots, the GIF encoder, the report page's content, sweep plots.
 blockrun_test_program(pictures_tests DIRS blocks/pictures LINK blockrun_blocks)
 
+# The layers: every library's includes name only libraries it links (tools/check_layers.py), so
+# the engine knows no block and no library reaches up.
+add_test(NAME layers_check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+
 # The seeds' claims measured on the shipped diagrams.
 blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks blockrun_testing)
 
