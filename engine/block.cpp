@@ -10,20 +10,6 @@ void SizeContext::expect_input(int i, Size expected, const std::string& why) con
   throw input_error(i, "is " + got.str() + ", expected " + expected.str() + (why.empty() ? "" : " (" + why + ")"));
 }
 
-int SizeContext::expect_vector(int i) const {
-  const Size got = input(i);
-  if (got.cols != 1) throw input_error(i, "is " + got.str() + ", expected a column vector");
-  return got.rows;
-}
-
-void SizeContext::expect_same(int i, int j) const {
-  const Size a = input(i);
-  const Size b = input(j);
-  if (a == b) return;
-  throw input_error(j, "is " + b.str() + " (from " + source_of(j) + ") but input " + std::to_string(i + 1) +
-                           " is " + a.str() + " (from " + source_of(i) + ")");
-}
-
 int Block::add_input(std::string name, bool feedthrough) {
   inputs_.push_back({PortDecl{std::move(name), feedthrough}, {}});
   return input_count() - 1;

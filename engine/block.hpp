@@ -51,10 +51,6 @@ class SizeContext {
 
   // Refuses input i unless it has the expected size.
   void expect_input(int i, Size expected, const std::string& why = {}) const;
-  // Refuses input i unless it is a column vector; returns its length.
-  int expect_vector(int i) const;
-  // Refuses inputs i and j unless they have the same size; names both sources and sizes.
-  void expect_same(int i, int j) const;
 };
 
 // How a sink writes its log under the out dir (spec 4.4): DIR/<name>.csv, streamed as the run
@@ -155,7 +151,6 @@ class Block {
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
   int add_output(std::string name);
-  void set_feedthrough(int input, bool feedthrough) { inputs_[input].decl.feedthrough = feedthrough; }
   void declare_state() { has_state_ = true; }
   void declare_sink() { is_sink_ = true; }
   void declare_continuous_state() { has_continuous_state_ = true; }

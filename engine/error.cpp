@@ -45,16 +45,6 @@ std::string Error::compose(const std::string& message, const Where& where, const
   return out;
 }
 
-Error Error::with_file(std::string file, int line, int column) const {
-  Where w = where_;
-  if (w.file.empty()) {
-    w.file = std::move(file);
-    w.line = line;
-    w.column = column;
-  }
-  return Error(message_, w, hint_, kind_);
-}
-
 Error Error::with_block(std::string block, std::string type) const {
   Where w = where_;
   if (w.block.empty()) {

@@ -43,7 +43,6 @@ class Error : public std::runtime_error {
   Kind kind() const { return kind_; }
 
   // Copies with more context filled in where it is still empty (used as an error travels up).
-  Error with_file(std::string file, int line = 0, int column = 0) const;
   Error with_block(std::string block, std::string type) const;
   Error with_where(const Where& outer) const;  // fills every empty field from outer
 

@@ -14,7 +14,6 @@ struct Size {
 
   bool operator==(const Size&) const = default;
   bool is_scalar() const { return rows == 1 && cols == 1; }
-  bool is_vector() const { return cols == 1; }
   int count() const { return rows * cols; }
   std::string str() const { return std::to_string(rows) + "x" + std::to_string(cols); }
   static Size of(const Eigen::MatrixXd& m) { return {static_cast<int>(m.rows()), static_cast<int>(m.cols())}; }

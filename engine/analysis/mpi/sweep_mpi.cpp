@@ -201,11 +201,6 @@ Session::Session(int& argc, char**& argv) {
 
 Session::~Session() { MPI_Finalize(); }
 
-void Session::abort(int status) const {
-  MPI_Abort(MPI_COMM_WORLD, status);
-  std::exit(status);
-}
-
 std::vector<CaseResult> run_sweep(const Session& session, const Sweep& sweep, const std::vector<long>& cases, int jobs,
                                   const std::optional<std::filesystem::path>& logs_root,
                                   const std::function<void(long, long, long)>& progress) {

@@ -34,8 +34,6 @@ class Session {
   int local_size() const { return local_size_; }
   // MPI_THREAD_SERIALIZED was granted: threads other than the main one may call MPI, in turn.
   bool threads() const { return threads_; }
-  // Ends every process at once (after an unexpected failure on one of them).
-  [[noreturn]] void abort(int status) const;
 
  private:
   int rank_ = 0, size_ = 1, local_size_ = 1;
