@@ -1,6 +1,7 @@
 #include "blocks/continuous/integrator.hpp"
 
 #include "blocks/common/limits.hpp"
+#include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
 

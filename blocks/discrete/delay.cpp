@@ -1,5 +1,7 @@
 #include "blocks/discrete/delay.hpp"
 
+#include "blocks/common/state_size.hpp"
+
 #include <algorithm>
 #include <string>
 
@@ -29,16 +31,7 @@ Delay::Delay(const Params& params) : Block(params), length_(params.integer("leng
   declare_state();
 }
 
-void Delay::infer_sizes(SizeContext& sizes) {
-  const bool known = initial_.size() > 1;
-  if (known) sizes.set_output(0, Size::of(initial_));
-  const Size u = sizes.input(0);
-  if (!known) return sizes.set_output(0, u);
-  if (u != Size::of(initial_))
-    throw sizes.input_error(0, "is " + u.str() + " but 'initial' is " + Size::of(initial_).str(),
-                            "the delayed signal has the size of 'initial': give the input the same size, or a "
-                            "scalar initial");
-}
+void Delay::infer_sizes(SizeContext& sizes) { infer_delayed_size(sizes, initial_); }
 
 void Delay::initialize() {
   const Size s = output_size(0);

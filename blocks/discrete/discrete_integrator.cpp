@@ -1,6 +1,7 @@
 #include "blocks/discrete/discrete_integrator.hpp"
 
 #include "blocks/common/limits.hpp"
+#include "blocks/common/state_size.hpp"
 
 #include <charconv>
 #include <cmath>

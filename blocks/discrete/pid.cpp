@@ -1,9 +1,9 @@
 #include "blocks/discrete/pid.hpp"
 
 #include <algorithm>
-#include <limits>
 
 #include "blocks/common/limits.hpp"
+#include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
 
@@ -41,14 +41,9 @@ PID::PID(const Params& params)
       n_(params.number("N")),
       initial_(params.matrix("initial")),
       filter_initial_(params.matrix("filter_initial")) {
-  const double inf = std::numeric_limits<double>::infinity();
-  lower_ = params.given("lower") ? params.number("lower") : -inf;
-  upper_ = params.given("upper") ? params.number("upper") : inf;
-  if (lower_ == inf) throw params.error("lower", "is +inf", "no lower limit is \"-inf\", or leave 'lower' out");
-  if (upper_ == -inf) throw params.error("upper", "is -inf", "no upper limit is \"inf\", or leave 'upper' out");
-  if (lower_ > upper_)
-    throw params.error("lower", "is greater than 'upper' (" + number_text(lower_) + " > " + number_text(upper_) + ")",
-                       "lower and upper may have been swapped");
+  const Limits limits = Limits::read(params);  // numbers: one limit for every element
+  lower_ = limits.lower(0, 0);
+  upper_ = limits.upper(0, 0);
   if (n_ < 0) throw params.error("N", "is " + number_text(n_) + ": the filter coefficient must be >= 0");
   if (initial_.size() == 0) throw params.error("initial", "is empty", "give a number, or one number per element");
   if (filter_initial_.size() == 0)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "blocks/common/limits.hpp"
+#include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
 

@@ -1,5 +1,7 @@
 #include "blocks/discrete/unit_delay.hpp"
 
+#include "blocks/common/state_size.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo UnitDelay::info() {
@@ -20,20 +22,7 @@ UnitDelay::UnitDelay(const Params& params) : Block(params), initial_(params.matr
   declare_state();
 }
 
-void UnitDelay::infer_sizes(SizeContext& sizes) {
-  const bool known = initial_.size() > 1;
-  if (known) sizes.set_output(0, Size::of(initial_));  // before the input: loop-friendly
-  if (!sizes.input_known(0)) return;  // asked early, around a loop: asked again with the input
-  const Size u = sizes.input(0);
-  if (!known) {
-    sizes.set_output(0, u);
-    return;
-  }
-  if (u != Size::of(initial_))
-    throw sizes.input_error(0, "is " + u.str() + " but 'initial' is " + Size::of(initial_).str(),
-                            "the delayed signal has the size of 'initial': give the input the same size, or a "
-                            "scalar initial");
-}
+void UnitDelay::infer_sizes(SizeContext& sizes) { infer_delayed_size(sizes, initial_); }
 
 void UnitDelay::initialize() {
   const Size size = output_size(0);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "blocks/common/limits.hpp"
+#include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
 

@@ -1,7 +1,8 @@
 #include "blocks/math/saturation.hpp"
 
-#include <limits>
 #include <string>
+
+#include "blocks/common/limits.hpp"
 
 namespace blockrun::blocks {
 
@@ -17,29 +18,9 @@ BlockInfo Saturation::info() {
 }
 
 Saturation::Saturation(const Params& params) : Block(params) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  lower_given_ = params.has("lower") ? params.vector("lower") : Eigen::VectorXd::Constant(1, -inf);
-  upper_given_ = params.has("upper") ? params.vector("upper") : Eigen::VectorXd::Constant(1, inf);
-  for (Eigen::Index i = 0; i < lower_given_.size(); ++i)
-    if (lower_given_(i) == inf)
-      throw params.error("lower", "is +inf: every output would be +inf", "did you mean \"-inf\" (no lower limit), or leave it out?");
-  for (Eigen::Index i = 0; i < upper_given_.size(); ++i)
-    if (upper_given_(i) == -inf)
-      throw params.error("upper", "is -inf: every output would be -inf", "did you mean \"inf\" (no upper limit), or leave it out?");
-  const Eigen::Index nl = lower_given_.size();
-  const Eigen::Index nu = upper_given_.size();
-  if (nl > 1 && nu > 1 && nl != nu)
-    throw params.error("upper", "has " + std::to_string(nu) + " elements but `lower` has " + std::to_string(nl),
-                       "vector limits give one value per element of the input; a scalar applies to all");
-  const Eigen::Index n = std::max(nl, nu);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double lo = lower_given_(nl == 1 ? 0 : i);
-    const double hi = upper_given_(nu == 1 ? 0 : i);
-    if (lo > hi)
-      throw params.error("lower", (n > 1 ? "element " + std::to_string(i + 1) + ": " : std::string()) + "lower " +
-                                      number_text(lo) + " is above upper " + number_text(hi),
-                         "lower must be <= upper; were the two swapped?");
-  }
+  const Limits limits = Limits::read(params);  // vectors (a scalar is a 1-vector)
+  lower_given_ = limits.lower.reshaped();
+  upper_given_ = limits.upper.reshaped();
   add_input("in", /*feedthrough=*/true);
   add_output("out");
 }
