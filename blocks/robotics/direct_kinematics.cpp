@@ -27,11 +27,7 @@ BlockInfo DirectKinematics::info() {
 }
 
 DirectKinematics::DirectKinematics(const Params& params)
-    : Block(params),
-      model_(robot_model(params.robot("robot"))),
-      kin_(make_kinematics(params, *model_, task_param(params))),
-      n_(kin_.dof()),
-      m_(kin_.task_size()) {
+    : ChainBlock(params, task_param(params)), m_(kin_.task_size()) {
   add_input("q", /*feedthrough=*/true);
   add_output("x");
   add_output("T");
@@ -41,11 +37,6 @@ void DirectKinematics::infer_sizes(SizeContext& sizes) {
   expect_joint_vector(sizes, 0, kin_.robot());
   sizes.set_output(0, {m_, 1});
   sizes.set_output(1, {4, 4});
-}
-
-void DirectKinematics::initialize() {
-  chain_ = shared_chain(model_.get(), kin_, in(0).data());
-  chain_->invalidate();
 }
 
 void DirectKinematics::output(const Step& step) {

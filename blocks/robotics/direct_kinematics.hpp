@@ -14,21 +14,16 @@ namespace blockrun::blocks {
 //   x    = the task coordinates of T, in `task` order: x, y, z = T(0:2, 3);
 //          phi = sum_i s_i theta_i over the revolute joints (planar arms and SCARAs only).
 // An output nothing reads is not computed; with neither read, the chain is not evaluated.
-class DirectKinematics final : public Block {
+class DirectKinematics final : public ChainBlock {
  public:
   static BlockInfo info();
   explicit DirectKinematics(const Params& params);
 
   void infer_sizes(SizeContext& sizes) override;
-  void initialize() override;
   void output(const Step&) override;
 
  private:
-  std::shared_ptr<const robot::Robot> model_;
-  robot::Kinematics kin_;                // the block's own (checks at construction)
-  std::shared_ptr<SharedChain> chain_;   // shared with blocks of the same robot, task and q
-  int n_;
-  int m_;
+  int m_;  // the task's coordinates
 };
 
 }  // namespace blockrun::blocks

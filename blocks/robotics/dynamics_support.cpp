@@ -16,13 +16,12 @@ std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const s
                      "diagrams/robots/planar2.json is an example");
 }
 
-void expect_joint_input(SizeContext& sizes, int port, const std::string& what, const robot::Robot& robot) {
-  const Size s = sizes.input(port);
-  if (s.rows == robot.dof() && s.cols == 1) return;
-  const std::string n = std::to_string(robot.dof());
-  throw sizes.input_error(port, what + " is " + s.str() + " but robot '" + robot.name + "' has " + n +
-                                    (robot.dof() == 1 ? " joint" : " joints"),
-                          "feed a " + n + "x1 column, one value per joint");
+DynamicsBlock::DynamicsBlock(const Params& params)
+    : Block(params), robot_(dynamics_robot(params)), dyn_(*robot_), n_(robot_->dof()) {}
+
+void DynamicsBlock::expect_joint_inputs(SizeContext& sizes, std::initializer_list<const char*> inputs) const {
+  int port = 0;
+  for (const char* name : inputs) expect_joint_vector(sizes, port++, *robot_, name);
 }
 
 }  // namespace blockrun::blocks

@@ -1,11 +1,13 @@
-// Shared by the dynamics blocks (ManipulatorDynamics, ForwardDynamics, InverseDynamics, spec
-// 4.5): the robot, refused at compile time when it carries no inertial parameters, and the size
-// check of their n x 1 joint inputs.
+// Shared by the dynamics blocks (ManipulatorDynamics, ForwardDynamics, InverseDynamics,
+// ManipulatorEnergy; docs/diagram-format.md#45-robotics): the robot, refused at compile time when
+// it carries no inertial parameters, its Dynamics, and the size check of their n x 1 joint inputs.
 #pragma once
 
+#include <initializer_list>
 #include <memory>
 #include <string>
 
+#include "blocks/robotics/robot/dynamics.hpp"
 #include "blocks/robotics/robot/robot.hpp"
 #include "engine/block.hpp"
 #include "engine/params.hpp"
@@ -17,8 +19,18 @@ namespace blockrun::blocks {
 // zero and no dynamics can be computed.
 std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const std::string& name = "robot");
 
-// Refuses input `port` unless it is n x 1, n the robot's joint count:
-//   "qd is 3x1 but robot 'planar2' has 2 joints".
-void expect_joint_input(SizeContext& sizes, int port, const std::string& what, const robot::Robot& robot);
+// The base of the dynamics blocks: the robot of parameter `robot` (dynamics_robot), its
+// Dynamics and its joint count n.
+class DynamicsBlock : public Block {
+ protected:
+  explicit DynamicsBlock(const Params& params);
+  // Refuses inputs 0, 1, ... (named `inputs`) unless each is n x 1:
+  //   "qd is 3x1 but robot 'planar2' has 2 joints".
+  void expect_joint_inputs(SizeContext& sizes, std::initializer_list<const char*> inputs) const;
+
+  std::shared_ptr<const robot::Robot> robot_;
+  robot::Dynamics dyn_;
+  int n_;
+};
 
 }  // namespace blockrun::blocks

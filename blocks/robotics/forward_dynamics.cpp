@@ -27,10 +27,7 @@ BlockInfo ForwardDynamics::info() {
 }
 
 ForwardDynamics::ForwardDynamics(const Params& params)
-    : Block(params),
-      robot_(dynamics_robot(params)),
-      dyn_(*robot_),
-      n_(robot_->dof()),
+    : DynamicsBlock(params),
       B_(n_, n_),
       h_(n_),
       llt_(n_) {
@@ -41,9 +38,7 @@ ForwardDynamics::ForwardDynamics(const Params& params)
 }
 
 void ForwardDynamics::infer_sizes(SizeContext& sizes) {
-  expect_joint_input(sizes, 0, "q", *robot_);
-  expect_joint_input(sizes, 1, "qd", *robot_);
-  expect_joint_input(sizes, 2, "tau", *robot_);
+  expect_joint_inputs(sizes, {"q", "qd", "tau"});
   sizes.set_output(0, {n_, 1});
 }
 

@@ -2,7 +2,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/dynamics_support.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 
@@ -13,7 +13,7 @@ namespace blockrun::blocks {
 // solved by a Cholesky factorisation of B (never inverted). A B(q) that is not numerically
 // positive definite stops the run with an error naming the block, the step and the time.
 // All three inputs are direct feedthrough: integrate qdd with DiscreteIntegrators to close loops.
-class ForwardDynamics final : public Block {
+class ForwardDynamics final : public DynamicsBlock {
  public:
   static BlockInfo info();
   explicit ForwardDynamics(const Params& params);
@@ -22,9 +22,6 @@ class ForwardDynamics final : public Block {
   void output(const Step& step) override;
 
  private:
-  std::shared_ptr<const robot::Robot> robot_;
-  robot::Dynamics dyn_;
-  int n_;
   Eigen::MatrixXd B_;
   Eigen::VectorXd h_;
   Eigen::LLT<Eigen::MatrixXd> llt_;

@@ -19,7 +19,7 @@ BlockInfo InverseDynamics::info() {
 }
 
 InverseDynamics::InverseDynamics(const Params& params)
-    : Block(params), robot_(dynamics_robot(params)), dyn_(*robot_), n_(robot_->dof()) {
+    : DynamicsBlock(params) {
   add_input("q", /*feedthrough=*/true);
   add_input("qd", /*feedthrough=*/true);
   add_input("qdd", /*feedthrough=*/true);
@@ -27,9 +27,7 @@ InverseDynamics::InverseDynamics(const Params& params)
 }
 
 void InverseDynamics::infer_sizes(SizeContext& sizes) {
-  expect_joint_input(sizes, 0, "q", *robot_);
-  expect_joint_input(sizes, 1, "qd", *robot_);
-  expect_joint_input(sizes, 2, "qdd", *robot_);
+  expect_joint_inputs(sizes, {"q", "qd", "qdd"});
   sizes.set_output(0, {n_, 1});
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/dynamics_support.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 
@@ -10,18 +10,13 @@ namespace blockrun::blocks {
 //   tau = B(q) qdd + C(q, qd) qd + G(q) = B(q) qdd + h(q, qd),
 // by the recursive Newton-Euler algorithm (O(n), B is never formed). All inputs are direct
 // feedthrough.
-class InverseDynamics final : public Block {
+class InverseDynamics final : public DynamicsBlock {
  public:
   static BlockInfo info();
   explicit InverseDynamics(const Params& params);
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step&) override;
-
- private:
-  std::shared_ptr<const robot::Robot> robot_;
-  robot::Dynamics dyn_;
-  int n_;
 };
 
 }  // namespace blockrun::blocks

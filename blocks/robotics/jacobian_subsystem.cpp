@@ -39,12 +39,8 @@ robot::JacobianInverse make_inverse(const Params& params, int rows, int cols) {
 }  // namespace
 
 JacobianSubsystem::JacobianSubsystem(const Params& params)
-    : Block(params),
-      model_(robot_model(params.robot("robot"))),
-      kin_(make_kinematics(params, *model_,
-                           params.boolean("geometric") ? robot::default_task() : task_param(params))),
+    : ChainBlock(params, params.boolean("geometric") ? robot::default_task() : task_param(params)),
       geometric_(params.boolean("geometric")),
-      n_(kin_.dof()),
       rows_(geometric_ ? 6 : kin_.task_size()),
       inverse_(make_inverse(params, rows_, n_)) {
   add_input("q", /*feedthrough=*/true);
@@ -56,11 +52,6 @@ void JacobianSubsystem::infer_sizes(SizeContext& sizes) {
   expect_joint_vector(sizes, 0, kin_.robot());
   sizes.set_output(0, {rows_, n_});
   sizes.set_output(1, {n_, rows_});
-}
-
-void JacobianSubsystem::initialize() {
-  chain_ = shared_chain(model_.get(), kin_, in(0).data());
-  chain_->invalidate();
 }
 
 void JacobianSubsystem::output(const Step& step) {

@@ -20,7 +20,7 @@ BlockInfo ManipulatorDynamics::info() {
 }
 
 ManipulatorDynamics::ManipulatorDynamics(const Params& params)
-    : Block(params), robot_(dynamics_robot(params)), dyn_(*robot_), n_(robot_->dof()) {
+    : DynamicsBlock(params) {
   add_input("q", /*feedthrough=*/true);
   add_input("qd", /*feedthrough=*/true);
   add_output("B");
@@ -28,8 +28,7 @@ ManipulatorDynamics::ManipulatorDynamics(const Params& params)
 }
 
 void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {
-  expect_joint_input(sizes, 0, "q", *robot_);
-  expect_joint_input(sizes, 1, "qd", *robot_);
+  expect_joint_inputs(sizes, {"q", "qd"});
   sizes.set_output(0, {n_, n_});
   sizes.set_output(1, {n_, 1});
 }

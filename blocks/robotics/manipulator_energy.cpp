@@ -20,7 +20,7 @@ BlockInfo ManipulatorEnergy::info() {
 }
 
 ManipulatorEnergy::ManipulatorEnergy(const Params& params)
-    : Block(params), robot_(dynamics_robot(params)), dyn_(*robot_), n_(robot_->dof()) {
+    : DynamicsBlock(params) {
   add_input("q", /*feedthrough=*/true);
   add_input("qd", /*feedthrough=*/true);
   add_output("E");
@@ -29,8 +29,7 @@ ManipulatorEnergy::ManipulatorEnergy(const Params& params)
 }
 
 void ManipulatorEnergy::infer_sizes(SizeContext& sizes) {
-  expect_joint_input(sizes, 0, "q", *robot_);
-  expect_joint_input(sizes, 1, "qd", *robot_);
+  expect_joint_inputs(sizes, {"q", "qd"});
   for (int i = 0; i < 3; ++i) sizes.set_output(i, {1, 1});
 }
 

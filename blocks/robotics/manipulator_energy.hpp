@@ -1,6 +1,6 @@
 #pragma once
 
-#include "blocks/robotics/robot/dynamics.hpp"
+#include "blocks/robotics/dynamics_support.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
 
@@ -9,18 +9,13 @@ namespace blockrun::blocks {
 // ManipulatorEnergy (q, qd -> E, T, U): the arm's mechanical energy, for logging (an addition to
 // spec 4.5): T = 1/2 qd^T B(q) qd from the link velocities, U = -sum_i m_i g . p_ci, E = T + U.
 // Both inputs are direct feedthrough.
-class ManipulatorEnergy final : public Block {
+class ManipulatorEnergy final : public DynamicsBlock {
  public:
   static BlockInfo info();
   explicit ManipulatorEnergy(const Params& params);
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step&) override;
-
- private:
-  std::shared_ptr<const robot::Robot> robot_;
-  robot::Dynamics dyn_;
-  int n_;
 };
 
 }  // namespace blockrun::blocks

@@ -87,12 +87,24 @@ robot::Kinematics make_kinematics(const Params& params, const robot::Robot& robo
   }
 }
 
-void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot) {
+void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot, const std::string& what) {
   const Size q = sizes.input(port);
   if (q.rows == robot.dof() && q.cols == 1) return;
-  throw sizes.input_error(port, "q is " + q.str() + " but robot '" + robot.name + "' has " +
-                                    std::to_string(robot.dof()) + (robot.dof() == 1 ? " joint" : " joints"),
-                          "feed a " + std::to_string(robot.dof()) + "x1 column of joint values");
+  const std::string n = std::to_string(robot.dof());
+  throw sizes.input_error(port, what + " is " + q.str() + " but robot '" + robot.name + "' has " + n +
+                                    (robot.dof() == 1 ? " joint" : " joints"),
+                          "feed a " + n + "x1 column, one value per joint");
+}
+
+ChainBlock::ChainBlock(const Params& params, const robot::Task& task)
+    : Block(params),
+      model_(robot_model(params.robot("robot"))),
+      kin_(make_kinematics(params, *model_, task)),
+      n_(kin_.dof()) {}
+
+void ChainBlock::initialize() {
+  chain_ = shared_chain(model_.get(), kin_, in(0).data());
+  chain_->invalidate();
 }
 
 }  // namespace blockrun::blocks

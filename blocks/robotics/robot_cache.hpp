@@ -57,11 +57,26 @@ class SharedChain {
 std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot::Kinematics& kinematics,
                                           const double* q_buffer);
 
+// The base of the blocks that evaluate a robot's chain at q, their input 0 (DirectKinematics,
+// JacobianSubsystem): the robot of parameter `robot`, the block's own Kinematics for its task (its
+// refusals come at construction), and from initialize() on the chain it shares with the blocks of
+// the same robot, task and q.
+class ChainBlock : public Block {
+ protected:
+  ChainBlock(const Params& params, const robot::Task& task);
+  void initialize() override;
+
+  std::shared_ptr<const robot::Robot> model_;
+  robot::Kinematics kin_;               // the block's own
+  std::shared_ptr<SharedChain> chain_;  // shared with blocks of the same robot, task and q
+  int n_;                               // joints
+};
+
 // The run-time error of a block whose Euler-angle task reached pitch = +-pi/2.
 std::string euler_singularity_message();
 
-// Refuses input `port` unless it is n x 1, n the robot's joint count:
+// Refuses input `port` unless it is n x 1, n the robot's joint count (`what`: the input's name):
 //   "q is 3x1 but robot 'scara' has 4 joints".
-void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot);
+void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot, const std::string& what = "q");
 
 }  // namespace blockrun::blocks

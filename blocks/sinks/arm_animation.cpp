@@ -156,7 +156,7 @@ ArmAnimation::ArmAnimation(const Params& params)
 }
 
 void ArmAnimation::infer_sizes(SizeContext& sizes) {
-  sizes.expect_input(0, {robot_.dof(), 1}, "robot '" + robot_.name + "' has " + std::to_string(robot_.dof()) + " joints");
+  expect_joint_vector(sizes, 0, robot_);
 }
 
 void ArmAnimation::start(RunSetup& setup) {
