@@ -32,7 +32,8 @@ bool mentions_inf(const std::string& text) {
   return false;
 }
 
-// The NAMEs of every $NAME in `text`, in order.
+}  // namespace
+
 std::vector<std::string> dollar_names(const std::string& text) {
   std::vector<std::string> names;
   for (std::size_t at = text.find('$'); at != std::string::npos; at = text.find('$', at + 1)) {
@@ -44,8 +45,6 @@ std::vector<std::string> dollar_names(const std::string& text) {
   }
   return names;
 }
-
-}  // namespace
 
 const ExpressionScope& empty_scope() {
   static const EmptyScope scope;

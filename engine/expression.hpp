@@ -18,6 +18,9 @@ class ExpressionScope {
   virtual std::vector<std::string> names() const = 0;
 };
 
+// The NAMEs of every $NAME in `text`, in order ("2*$a + $b": a, b).
+std::vector<std::string> dollar_names(const std::string& text);
+
 // A scope with no names.
 const ExpressionScope& empty_scope();
 

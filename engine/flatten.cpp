@@ -130,6 +130,7 @@ class Flattener {
       }
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
+      inst.scope->check_references();
       if (registry_.robot_check())
         for (const auto& robot : model.robots) registry_.robot_check()(robot.ref);
     }

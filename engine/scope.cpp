@@ -1,5 +1,6 @@
 #include "engine/scope.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/names.hpp"
@@ -40,19 +41,93 @@ const Json& ParameterScope::value(const std::string& name) const {
                 order_.empty() ? "this diagram declares no parameters" : did_you_mean(name, order_));
   const Entry& e = it->second;
   if (e.done) return e.resolved;
-  if (e.resolving) throw Error("parameter '" + name + "' is defined in terms of itself", e.where);
+  if (e.resolving) {
+    // The cycle: from where `name` started resolving back to it ("a -> b -> a").
+    const auto first = std::find(resolving_.begin(), resolving_.end(), name);
+    std::vector<std::string> cycle(first, resolving_.end());
+    cycle.push_back(name);
+    Where w = e.where;
+    if (w.field.empty()) w.field = "parameter '" + name + "'";
+    throw Error("is defined in terms of itself: " + join(cycle, " -> "), w,
+                "give one of them a value that does not name the others");
+  }
   e.resolving = true;
+  resolving_.push_back(name);
   try {
     e.resolved = evaluate(e.raw, e.where);
   } catch (const Error& error) {
     e.resolving = false;
+    resolving_.pop_back();
     Where w = e.where;
     if (w.field.empty()) w.field = "parameter '" + name + "'";
     throw error.with_where(w);
   }
   e.resolving = false;
+  resolving_.pop_back();
   e.done = true;
   return e.resolved;
+}
+
+namespace {
+// The parameters a value as written names: a "$NAME" reference's, an expression's $NAMEs, and
+// those of an array's elements (objects are not evaluated, so they name none).
+void names_in(const Json& raw, std::vector<std::string>& out) {
+  if (raw.is_string()) {
+    for (std::string& name : dollar_names(raw.get_ref<const std::string&>())) out.push_back(std::move(name));
+  } else if (raw.is_array()) {
+    for (const Json& element : raw) names_in(element, out);
+  }
+}
+}  // namespace
+
+void ParameterScope::check_references() const {
+  // Depth first, with a stack of its own (a chain of many parameters costs no native stack): each
+  // parameter is entered once; one met again while it is on the path closes a cycle.
+  enum class Mark { New, OnPath, Done };
+  std::map<std::string, Mark> marks;
+  struct Visit {
+    std::string name;
+    std::vector<std::string> names;  // the parameters its value names
+    std::size_t next = 0;
+  };
+  std::vector<Visit> path;
+  const auto where_of = [&](const std::string& name) {
+    Where w = entries_.at(name).where;
+    if (w.field.empty()) w.field = "parameter '" + name + "'";
+    return w;
+  };
+  const auto enter = [&](const std::string& name) {
+    marks[name] = Mark::OnPath;
+    Visit visit{name, {}, 0};
+    names_in(entries_.at(name).raw, visit.names);
+    path.push_back(std::move(visit));
+  };
+  for (const std::string& start : order_) {
+    if (marks[start] != Mark::New) continue;
+    enter(start);
+    while (!path.empty()) {
+      Visit& top = path.back();
+      if (top.next == top.names.size()) {
+        marks[top.name] = Mark::Done;
+        path.pop_back();
+        continue;
+      }
+      const std::string named = top.names[top.next++];
+      if (!contains(named))
+        throw Error("unknown parameter '$" + named + "'", where_of(top.name), did_you_mean(named, order_));
+      const Mark mark = marks[named];
+      if (mark == Mark::Done) continue;
+      if (mark == Mark::OnPath) {
+        std::vector<std::string> cycle;
+        auto at = std::find_if(path.begin(), path.end(), [&](const Visit& v) { return v.name == named; });
+        for (; at != path.end(); ++at) cycle.push_back(at->name);
+        cycle.push_back(named);
+        throw Error("is defined in terms of itself: " + join(cycle, " -> "), where_of(named),
+                    "give one of them a value that does not name the others");
+      }
+      enter(named);
+    }
+  }
 }
 
 Json ParameterScope::evaluate(const Json& raw, const Where& where) const {

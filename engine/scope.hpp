@@ -28,6 +28,11 @@ class ParameterScope final : public ExpressionScope {
   // Evaluates a value written in this scope: "$NAME" takes the parameter's value, expression
   // strings become numbers (also inside arrays), other strings, bools and objects stay.
   Json evaluate(const Json& raw, const Where& where = {}) const;
+  // Follows every parameter's `$NAME`s (references and expressions, also inside arrays), so that
+  // one defined from itself (a cycle) or naming a parameter the scope lacks is refused at its own
+  // place, whether a block uses it or not (docs/diagram-format.md#parameters-and-expressions).
+  // Evaluates nothing: what a value evaluates to is checked where it is used.
+  void check_references() const;
 
  private:
   struct Entry {
@@ -39,6 +44,7 @@ class ParameterScope final : public ExpressionScope {
   };
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;
+  mutable std::vector<std::string> resolving_;  // the parameters being resolved, outermost first
 };
 
 // A parameter value is a `$NAME` reference when it is a string that is exactly "$NAME".

@@ -179,6 +179,11 @@ const std::vector<Case>& catalogue() {
       {"urdf_unknown_tip", "{}", 2, {"urdf_tree.urdf", "unknown link 'tip_d'", "tip_link", "did you mean 'tip_c'?"}},
       {"urdf_no_moving_joint", "{}", 2, {"urdf_tree.urdf:12", "joint 'jtip'", "no moving joint"}},
       {"euler_singular", "{}", 1, {"block 'fk' (DirectKinematics)", "t = 1", "pitch = +-pi/2"}},
+      // Parameters are resolved whether a block uses them or not, each refused at its own line.
+      {"param_cycle_unused", "{}", 2,
+       {"param_cycle_unused.json:5:", "parameter 'a': is defined in terms of itself: a -> b -> a"}},
+      {"param_unknown_unused", "{}", 2,
+       {"param_unknown_unused.json:5:", "parameter 'Ki'", "unknown parameter '$Kpp'", "did you mean 'Kp'?"}},
   };
   return cases;
 }
