@@ -7,10 +7,35 @@
 
 namespace blockrun {
 
+namespace {
+
+// Simulink's special sample times: -1 (inherited), 0 (continuous) and inf (constant) are what a
+// block without `sample_time` is here (docs/diagram-format.md#sample-times-and-hits and
+// #which-blocks-are-continuous-rate), so the refusal says to leave it out.
+void refuse_simulink_special(double period, const Where& where) {
+  const char* const without =
+      "leave \"sample_time\" out: a block without one takes its Subsystem's sample_time, else runs at the base "
+      "rate dt, or is continuous-rate under a continuous solver; see docs/diagram-format.md, sections 3 and 3.1";
+  if (period == -1)
+    throw Error("sample_time -1 is Simulink's \"inherited\"; here a block inherits its rate when it has no "
+                "sample_time",
+                where, without);
+  if (period == 0)
+    throw Error("sample_time 0 is Simulink's \"continuous\"; here a block is continuous-rate when it has no "
+                "sample_time and the solver is a continuous one, such as ode45",
+                where, without);
+  if (std::isinf(period) && period > 0)
+    throw Error("sample_time inf is Simulink's \"constant\"; here a block whose output never changes needs no "
+                "sample_time",
+                where, without);
+}
+
+}  // namespace
+
 SampleTime sample_time_in_steps(const Json& written, const ParameterScope& scope, double dt, const Where& where) {
   Eigen::MatrixXd v;
   try {
-    v = json_to_matrix(scope.evaluate(written, where), scope, false);
+    v = json_to_matrix(scope.evaluate(written, where), scope, /*allow_inf=*/true);  // inf: refused below
   } catch (const Error& e) {
     throw e.with_where(where);
   }
@@ -18,6 +43,7 @@ SampleTime sample_time_in_steps(const Json& written, const ParameterScope& scope
     throw Error("sample_time must be a period or [period, offset], found " + written.dump(), where);
   const double period = v(0);
   const double offset = v.rows() == 2 ? v(1) : 0.0;
+  refuse_simulink_special(period, where);
   auto steps_of = [&](double seconds, const char* what) {
     const double ratio = seconds / dt;
     if (!(std::abs(ratio) < 1e15))

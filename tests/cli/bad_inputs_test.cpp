@@ -184,6 +184,13 @@ const std::vector<Case>& catalogue() {
        {"param_cycle_unused.json:5:", "parameter 'a': is defined in terms of itself: a -> b -> a"}},
       {"param_unknown_unused", "{}", 2,
        {"param_unknown_unused.json:5:", "parameter 'Ki'", "unknown parameter '$Kpp'", "did you mean 'Kp'?"}},
+      // Simulink's special sample times: what they mean there, and that here one leaves sample_time out.
+      {"sample_time_inherited", "{}", 2,
+       {"sample_time_inherited.json:6:", "block 'clk' (Clock)", "sample_time -1 is Simulink's \"inherited\"",
+        "leave \"sample_time\" out", "base rate dt"}},
+      {"sample_time_continuous", "{}", 2,
+       {"sample_time_continuous.json:7:", "block 'g' (Gain)", "sample_time 0 is Simulink's \"continuous\"",
+        "continuous-rate when it has no sample_time", "leave \"sample_time\" out"}},
   };
   return cases;
 }

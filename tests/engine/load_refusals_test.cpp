@@ -69,3 +69,41 @@ TEST(UnusedParameters, StringsAndValuesThatResolveAreAccepted) {
   EXPECT_NO_THROW(compile_text(
       with_unused_parameters("\"a1\": \"0.5\", \"a2\": \"2*$a1\", \"q\": [1, \"$a1\"], \"m\": \"trapezoidal\"")));
 }
+
+namespace {
+
+// A Clock with the given sample_time, logged.
+Error sample_time_refusal(const std::string& sample_time) {
+  return expect_error([&] {
+    compile_text(diagram(R"({"name": "clk", "type": "Clock", "sample_time": )" + sample_time + R"(},
+                            {"name": "log", "type": "ToWorkspace"})",
+                         R"({"from": "clk", "to": "log"})", R"({"dt": 0.01, "t_final": 1})",
+                         R"("parameters": {"Ts": -1})"));
+  });
+}
+
+}  // namespace
+
+TEST(SimulinkSampleTimes, MinusOneIsInheritedAndHereOneLeavesSampleTimeOut) {
+  for (const std::string written : {"-1", "[-1, 0]", "\"$Ts\""}) {
+    const Error e = sample_time_refusal(written);
+    EXPECT_NE(e.message().find("sample_time -1 is Simulink's \"inherited\""), std::string::npos) << e.what();
+    EXPECT_NE(e.hint().find("leave \"sample_time\" out"), std::string::npos) << e.what();
+    EXPECT_NE(e.hint().find("base rate dt"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().block, "clk") << e.what();
+    EXPECT_EQ(e.where().line, 1) << e.what();
+  }
+}
+
+TEST(SimulinkSampleTimes, ZeroIsContinuousAndInfConstant) {
+  const Error zero = sample_time_refusal("0");
+  EXPECT_NE(zero.message().find("sample_time 0 is Simulink's \"continuous\""), std::string::npos) << zero.what();
+  EXPECT_NE(zero.message().find("continuous-rate when it has no sample_time and the solver is a continuous one"),
+            std::string::npos)
+      << zero.what();
+  EXPECT_NE(zero.hint().find("continuous-rate under a continuous solver"), std::string::npos) << zero.what();
+  const Error inf = sample_time_refusal("\"inf\"");
+  EXPECT_NE(inf.message().find("sample_time inf is Simulink's \"constant\""), std::string::npos) << inf.what();
+  // Other periods below one step keep their own refusal.
+  EXPECT_NE(sample_time_refusal("-0.5").message().find("must be > 0"), std::string::npos);
+}
