@@ -102,6 +102,16 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 namespace {
 // Names longer than this get no "did you mean": the distance costs |word| x |candidate|.
 constexpr std::size_t kMaxSuggestedLength = 64;
+
+// How many letters are in one word and not in the other (as multisets, case ignored).
+std::size_t letters_apart(std::string_view a, std::string_view b) {
+  int count[256] = {};
+  for (char c : a) ++count[std::tolower(static_cast<unsigned char>(c))];
+  for (char c : b) --count[std::tolower(static_cast<unsigned char>(c))];
+  std::size_t apart = 0;
+  for (int n : count) apart += static_cast<std::size_t>(n < 0 ? -n : n);
+  return apart;
+}
 }  // namespace
 
 std::string nearest(std::string_view word, const std::vector<std::string>& candidates) {
@@ -110,14 +120,18 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   if (word.size() > kMaxSuggestedLength) return {};
   std::string best;
   std::size_t best_distance = std::string::npos;
+  std::size_t best_apart = std::string::npos;
   for (const auto& candidate : candidates) {
     if (candidate.size() > kMaxSuggestedLength) continue;
-    // The lengths' difference is a lower bound of the distance: skip what cannot be nearer.
+    // The lengths' difference is a lower bound of the distance: skip what cannot be as near.
     const std::size_t gap = word.size() > candidate.size() ? word.size() - candidate.size() : candidate.size() - word.size();
-    if (gap >= best_distance) continue;
+    if (gap > best_distance) continue;
     const std::size_t d = edit_distance(word, candidate);
-    if (d < best_distance) {
+    if (d > best_distance) continue;
+    const std::size_t apart = letters_apart(word, candidate);
+    if (d < best_distance || apart < best_apart) {
       best_distance = d;
+      best_apart = apart;
       best = candidate;
     }
   }

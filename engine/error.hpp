@@ -60,10 +60,13 @@ inline Error run_error(std::string message, Where where = {}) {
   return Error(std::move(message), std::move(where), {}, Error::Kind::RunFailed);
 }
 
-// Levenshtein distance, for "did you mean".
+// Optimal string alignment distance, for "did you mean": insertions, deletions, substitutions and
+// swaps of two neighbouring letters ("ode54" -> "ode45") each count one edit; case is ignored.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
-// The candidate nearest to `word` if it is near enough to be a likely typo, else "".
+// The candidate nearest to `word` if it is near enough to be a likely typo, else "". Of candidates
+// at one distance, the one with more of word's letters wins ("ode54": ode45, its letters swapped,
+// rather than ode4, one letter dropped), then the first.
 std::string nearest(std::string_view word, const std::vector<std::string>& candidates);
 
 // "did you mean 'x'?" or, when nothing is near, "expected one of: a, b, c" (empty if no candidates).

@@ -406,6 +406,7 @@ class Flattener {
                   "write one of: " + join(full));
     }
     w.port = std::string(port);
+    refuse_port_beyond_count(local, port, input, w);
     if (std::all_of(port.begin(), port.end(), ::isdigit)) {
       const long n = port.size() > 9 ? -1 : std::stol(w.port);
       if (n >= 1 && n <= static_cast<long>(names.size())) return static_cast<int>(n - 1);
@@ -414,6 +415,43 @@ class Flattener {
     throw Error("unknown " + side + " port '" + w.port + "'", w,
                 names.empty() ? "the block has no " + side + "s"
                               : did_you_mean(port, std::vector<std::string>(names.begin(), names.end())));
+  }
+
+  // A link to port n (by number, or named like the ports, "in3") of a block with fewer ports
+  // than n, whose count a parameter sets: refused naming that parameter and how to add a port.
+  void refuse_port_beyond_count(const Local& local, std::string_view port, bool input, const Where& where) const {
+    if (local.kind != Kind::Real) return;
+    const Block& block = *flat_.blocks[local.flat].block;
+    const PortCount* count = input ? block.input_count_source() : block.output_count_source();
+    const int have = input ? block.input_count() : block.output_count();
+    if (!count || have == 0) return;
+    // The ports are named <stem>1..<stem>N: "in3" asks for the third.
+    const std::string& first = input ? block.input_port(0).name : block.output_port(0).name;
+    const std::string_view stem = std::string_view(first).substr(0, first.find_last_not_of("0123456789") + 1);
+    std::string_view digits = port;
+    if (!stem.empty() && port.substr(0, stem.size()) == stem) digits = port.substr(stem.size());
+    if (digits.empty() || digits.size() > 6 || digits[0] == '0' || !std::all_of(digits.begin(), digits.end(), ::isdigit))
+      return;
+    const int wanted = std::stoi(std::string(digits));
+    if (wanted <= have) return;
+    const std::string side = input ? "input" : "output";
+    const std::string what = ordinal(wanted) + " " + side;
+    std::string hint = count->one_more.empty()
+                           ? "set `" + count->parameter + "` to " + std::to_string(wanted) + " for a " + what
+                           : count->one_more + (wanted == have + 1 ? " for a " + what : " for each " + side + " up to the " + what);
+    throw Error(block.type() + " '" + local.path + "' has " + std::to_string(have) + " " + side + (have == 1 ? "" : "s") +
+                    " (" + count->parameter + ": " + count->value + ")",
+                where, std::move(hint));
+  }
+
+  // "third", "21st".
+  static std::string ordinal(int n) {
+    static const char* const words[] = {"zeroth", "first", "second", "third", "fourth", "fifth", "sixth",
+                                        "seventh", "eighth", "ninth", "tenth", "eleventh", "twelfth"};
+    if (n >= 0 && n <= 12) return words[n];
+    const int tens = n % 100, units = n % 10;
+    const char* suffix = (tens >= 11 && tens <= 13) ? "th" : units == 1 ? "st" : units == 2 ? "nd" : units == 3 ? "rd" : "th";
+    return std::to_string(n) + suffix;
   }
 
   // A block with many ports (a Mux of hundreds of inputs) gets an index, so that linking each

@@ -31,6 +31,13 @@ Demux::Demux(const Params& params) : Block(params) {
   if (!by_count_)
     for (Eigen::Index i = 0; i < v.size(); ++i) widths_.push_back(static_cast<int>(v(i)));
   for (int i = 0; i < n; ++i) add_output("out" + std::to_string(i + 1));
+  if (by_count_) {
+    count_outputs_by({"outputs", std::to_string(n), ""});
+  } else {
+    std::vector<std::string> widths;
+    for (int w : widths_) widths.push_back(std::to_string(w));
+    count_outputs_by({"outputs", "[" + join(widths) + "]", "add a width to `outputs`"});
+  }
   add_input("in", /*feedthrough=*/true);
 }
 

@@ -191,6 +191,11 @@ const std::vector<Case>& catalogue() {
       {"sample_time_continuous", "{}", 2,
        {"sample_time_continuous.json:7:", "block 'g' (Gain)", "sample_time 0 is Simulink's \"continuous\"",
         "continuous-rate when it has no sample_time", "leave \"sample_time\" out"}},
+      // A port beyond the count a parameter sets is refused naming that parameter, not as a typo.
+      {"sum_third_input", "{}", 2,
+       {"sum_third_input.json:11:", "block 'x' (Sum)", "port 'in3'", "Sum 'x' has 2 inputs (signs: \"++\")",
+        "add a '+' or '-' to `signs` for a third input"}},
+      {"solver_swapped_digits", "{}", 2, {"solver_swapped_digits.json:4:", "'ode54'", "did you mean 'ode45'?"}},
   };
   return cases;
 }

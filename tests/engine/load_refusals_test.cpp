@@ -107,3 +107,73 @@ TEST(SimulinkSampleTimes, ZeroIsContinuousAndInfConstant) {
   // Other periods below one step keep their own refusal.
   EXPECT_NE(sample_time_refusal("-0.5").message().find("must be > 0"), std::string::npos);
 }
+
+namespace {
+
+// The refusal of a diagram where `source` feeds the block `type` with `params` at each of the
+// input ports `to` (and, when `from` is given, that output of it feeds a log).
+Error link_refusal(const std::string& type, const std::string& params, const std::string& to,
+                   const std::string& from = "blk") {
+  return expect_error([&] {
+    compile_text(diagram(R"({"name": "c", "type": "Constant", "params": {"value": [1, 2, 3, 4]}},
+                            {"name": "blk", "type": ")" + type + R"(", "params": )" + params + R"(},
+                            {"name": "log", "type": "ToWorkspace"})",
+                         R"({"from": "c", "to": )" + to + R"(}, {"from": ")" + from + R"(", "to": "log"})"));
+  });
+}
+
+}  // namespace
+
+TEST(PortCounts, ASumFedOneInputTooManyPointsAtSigns) {
+  const Error e = link_refusal("Sum", R"({"signs": "++"})", R"(["blk.in1", "blk.in2", "blk.in3"])");
+  EXPECT_EQ(e.message(), "Sum 'blk' has 2 inputs (signs: \"++\")") << e.what();
+  EXPECT_EQ(e.hint(), "add a '+' or '-' to `signs` for a third input") << e.what();
+  EXPECT_EQ(e.where().port, "in3") << e.what();
+  EXPECT_EQ(e.where().block, "blk") << e.what();
+  // By number, and more than one beyond.
+  EXPECT_EQ(link_refusal("Sum", R"({"signs": "+-"})", R"(["blk.1", "blk.2", "blk.3"])").hint(),
+            "add a '+' or '-' to `signs` for a third input");
+  EXPECT_EQ(link_refusal("Sum", R"({"signs": "+-"})", R"(["blk.in1", "blk.in2", "blk.in5"])").hint(),
+            "add a '+' or '-' to `signs` for each input up to the fifth input");
+  // A name that is no port's is still a typo of the nearest.
+  EXPECT_EQ(link_refusal("Sum", R"({"signs": "+-"})", R"(["blk.in1", "blk.inn2"])").hint(), "did you mean 'in2'?");
+}
+
+TEST(PortCounts, EveryBlockWhoseCountAParameterSetsNamesIt) {
+  const Error product = link_refusal("Product", R"({"ops": "*/"})", R"(["blk.in1", "blk.in2", "blk.in3"])");
+  EXPECT_EQ(product.message(), "Product 'blk' has 2 inputs (ops: \"*/\")") << product.what();
+  EXPECT_EQ(product.hint(), "add a '*' or '/' to `ops` for a third input");
+  const Error mux = link_refusal("Mux", "{}", R"(["blk.in1", "blk.in2", "blk.3"])");
+  EXPECT_EQ(mux.message(), "Mux 'blk' has 2 inputs (inputs: 2)") << mux.what();
+  EXPECT_EQ(mux.hint(), "set `inputs` to 3 for a third input");
+  const Error logic = link_refusal("LogicalOperator", "{}", R"(["blk.in1", "blk.in2", "blk.in3"])");
+  EXPECT_EQ(logic.message(), "LogicalOperator 'blk' has 2 inputs (inputs: 2)") << logic.what();
+  EXPECT_EQ(logic.hint(), "set `inputs` to 3 for a third input");
+  const Error negation = link_refusal("LogicalOperator", R"({"operator": "NOT"})", R"(["blk.in1", "blk.in2"])");
+  EXPECT_EQ(negation.message(), "LogicalOperator 'blk' has 1 input (operator: \"NOT\")") << negation.what();
+  EXPECT_NE(negation.hint().find("choose an operator other than NOT"), std::string::npos) << negation.what();
+  const Error min_max = link_refusal("MinMax", "{}", R"(["blk.in1", "blk.in2"])");
+  EXPECT_EQ(min_max.message(), "MinMax 'blk' has 1 input (inputs: 1)") << min_max.what();
+  EXPECT_EQ(min_max.hint(), "set `inputs` to 2 for a second input");
+  const Error demux = link_refusal("Demux", "{}", R"("blk")", "blk.out3");
+  EXPECT_EQ(demux.message(), "Demux 'blk' has 2 outputs (outputs: 2)") << demux.what();
+  EXPECT_EQ(demux.hint(), "set `outputs` to 3 for a third output");
+  EXPECT_EQ(demux.where().port, "out3");
+  const Error widths = link_refusal("Demux", R"({"outputs": [3, 1]})", R"("blk")", "blk.out3");
+  EXPECT_EQ(widths.message(), "Demux 'blk' has 2 outputs (outputs: [3, 1])") << widths.what();
+  EXPECT_EQ(widths.hint(), "add a width to `outputs` for a third output");
+}
+
+TEST(NearNames, ASwapOfTwoNeighbouringLettersIsOneEditAndBeatsADroppedLetter) {
+  EXPECT_EQ(edit_distance("ode54", "ode45"), 1u);
+  EXPECT_EQ(edit_distance("Gian", "Gain"), 1u);
+  EXPECT_EQ(edit_distance("ode54", "ode4"), 1u);
+  // Both are one edit away; ode45 has all of the word's letters.
+  EXPECT_EQ(nearest("ode54", {"auto", "discrete", "ode1", "ode2", "ode4", "ode45", "cvode"}), "ode45");
+  EXPECT_EQ(nearest("ode3", {"ode1", "ode2", "ode4", "ode45"}), "ode1");  // a tie of equals: the first
+  const Error e = expect_error([] {
+    compile_text(diagram(R"({"name": "c", "type": "Constant"}, {"name": "log", "type": "ToWorkspace"})",
+                         R"({"from": "c", "to": "log"})", R"({"dt": 0.1, "t_final": 1, "solver": "ode54"})"));
+  });
+  EXPECT_EQ(e.hint(), "did you mean 'ode45'?") << e.what();
+}
