@@ -73,6 +73,25 @@ std::vector<Name> names_in(const std::string& s) {
   return names;
 }
 
+// MATLAB's `u(i)` as the language writes it: "u(1)" -> "u1" ("" unless the parentheses hold a
+// whole number >= 1). `open` is the position of the '('.
+std::string matlab_index(const std::string& s, std::size_t open) {
+  const std::size_t close = s.find(')', open);
+  if (close == std::string::npos) return {};
+  const std::string inside = trim(s.substr(open + 1, close - open - 1));
+  if (inside.empty() || inside.size() > 9 || inside[0] == '0' ||
+      inside.find_first_not_of("0123456789") != std::string::npos)
+    return {};
+  return "u" + inside;
+}
+
+// The text muparser parses: MATLAB's `~=` is written `!=` there (same length, so the positions
+// of muparser's messages stay those of the expression as written).
+std::string parser_text(std::string text) {
+  for (std::size_t at = text.find("~="); at != std::string::npos; at = text.find("~=", at + 2)) text[at] = '!';
+  return text;
+}
+
 // "u<i>", built by appending (GCC 12 warns falsely, -Wstringop-overflow, on "u" + std::to_string(i)).
 std::string u_name(long i) {
   std::string name = "u";
@@ -105,10 +124,11 @@ BlockInfo Fcn::info() {
                    "Evaluates an expression of its input's elements u1..un (column-major) and the time t: "
                    "`expression` gives a 1x1 output, `expressions` (a list) a column vector, one row each. The "
                    "language: numbers, pi, inf, + - * / ^, parentheses, $NAME parameters, comparisons < <= > >= "
-                   "== != (1 or 0), and abs, sqrt, exp, log (natural), sin, cos, tan, asin, acos, atan, atan2(y, "
-                   "x), sinh, cosh, tanh, min(a, b), max(a, b), sign, floor, ceil, round (halves away from zero). "
-                   "Unknown names and syntax errors are refused at load with their position; a u_i beyond the "
-                   "input's elements when sizes are worked out. A result that is not finite stops the run.")
+                   "== != (1 or 0; ~= is != as in MATLAB), and abs, sqrt, exp, log (natural), sin, cos, tan, asin, "
+                   "acos, atan, atan2(y, x), sinh, cosh, tanh, min(a, b), max(a, b), sign, floor, ceil, round "
+                   "(halves away from zero). MATLAB's u(1) is written u1. Unknown names and syntax errors are "
+                   "refused at load with their position; a u_i beyond the input's elements when sizes are worked "
+                   "out. A result that is not finite stops the run.")
       .param(ParamSpec::string("expression", nullptr, "the expression, e.g. \"u1*sin(t) + $K*u2\" (or give "
                                                       "`expressions`)")
                  .may_be_absent())
@@ -188,6 +208,14 @@ Fcn::Fcn(const Params& params) : Block(params) {
       const auto& functions = function_names();
       const bool is_function = std::find(functions.begin(), functions.end(), n.text) != functions.end();
       if (n.call) {
+        if (n.text == "u") {
+          // MATLAB's indexing: the language names the elements u1..un.
+          const std::string element = matlab_index(text, text.find('(', n.position));
+          const std::string written = element.empty() ? "u(...)" : "u(" + element.substr(1) + ")";
+          throw refuse(n.position, "'" + written + "' is MATLAB's indexing; here the input's elements are u1..un",
+                       element.empty() ? "write u1, u2, ... for MATLAB's u(1), u(2), ..."
+                                       : "write " + element + " for MATLAB's " + written);
+        }
         if (!is_function) throw refuse(n.position, "unknown function '" + n.text + "'", did_you_mean(n.text, functions));
         continue;
       }
@@ -221,7 +249,7 @@ Fcn::Fcn(const Params& params) : Block(params) {
     if (used > highest_u_) highest_u_ = used, highest_text_ = text;
     // Then the syntax, by parsing with every u_i bound to a dummy.
     std::vector<double> dummies(static_cast<std::size_t>(used) + 1, 1.0);
-    auto parser = make_parser(text);
+    auto parser = make_parser(parser_text(text));
     try {
       for (long i = 1; i <= used; ++i) parser->DefineVar(u_name(i), &dummies[i]);
       parser->Eval();

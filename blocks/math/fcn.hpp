@@ -15,7 +15,8 @@ namespace blockrun::blocks {
 
 // Fcn (in -> out), spec 4.8: y = f(u1..un, t) from `expression` (1x1 out) or `expressions` (one
 // row each). The language: numbers, pi, inf, + - * / ^, parentheses, `$NAME` parameters, the
-// input's elements u1..un (column-major), t, comparisons < <= > >= == != (1 or 0), and the
+// input's elements u1..un (column-major; MATLAB's u(1) is refused with that hint), t,
+// comparisons < <= > >= == != (1 or 0; MATLAB's ~= is !=), and the
 // functions abs sqrt exp log sin cos tan asin acos atan atan2 sinh cosh tanh min max sign floor
 // ceil round (log natural, round halves away from zero, min/max of two values).
 // Each expression is checked at load (syntax, unknown names and functions, with the position),

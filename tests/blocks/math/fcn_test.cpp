@@ -65,6 +65,27 @@ TEST(Fcn, ComparisonsGiveOneOrZero) {
   EXPECT_EQ(fcn("(u2 > 1.5)*10 + (u1 > 1.5)", u), 10);
 }
 
+TEST(Fcn, MatlabsTildeEqualsIsNotEqual) {
+  const Eigen::MatrixXd u = col({1, 2});
+  EXPECT_EQ(fcn("u1 ~= 1", u), 0);
+  EXPECT_EQ(fcn("u1 ~= u2", u), 1);
+  EXPECT_EQ(fcn("(u1 ~= 2)*10 + (u2 ~= 2)", u), 10);
+  EXPECT_EQ(fcn("u1~=u1", u), 0);
+  // A syntax error after it is still reported at its place in the expression as written.
+  EXPECT_NE(text(refusal("Fcn", {{"expression", "u1 ~= *2"}}, {{1, 1}})).find("of \"u1 ~= *2\""), std::string::npos);
+}
+
+TEST(Fcn, RefusesMatlabsIndexingSayingWhichElementToWrite) {
+  const Error e = refusal("Fcn", {{"expression", "2*u(1) + u(2)"}}, {{2, 1}});
+  EXPECT_EQ(e.where().parameter, "expression") << text(e);
+  EXPECT_NE(e.message().find("'u(1)' is MATLAB's indexing; here the input's elements are u1..un at position 3"),
+            std::string::npos)
+      << text(e);
+  EXPECT_EQ(e.hint(), "write u1 for MATLAB's u(1)") << text(e);
+  EXPECT_EQ(refusal("Fcn", {{"expression", "u( 12 )"}}, {{12, 1}}).hint(), "write u12 for MATLAB's u(12)");
+  EXPECT_EQ(refusal("Fcn", {{"expression", "u(k)"}}, {{1, 1}}).hint(), "write u1, u2, ... for MATLAB's u(1), u(2), ...");
+}
+
 TEST(Fcn, TimeAndParametersAndSeveralExpressions) {
   ParameterScope scope;
   scope.declare("K", 3, {});
