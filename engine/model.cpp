@@ -251,11 +251,13 @@ class Loader {
         for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
         return ext == ".urdf";
       };
+      const std::uint32_t robot_node = d.document->descendant(d.node, {"robots", name});
       if (value.is_string() && is_urdf(value.get<std::string>())) {
         // A URDF robot (spec 5.1): the robotics library reads the file; its path made absolute here.
         const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
         r.ref.definition = Json{{"urdf", path}};
         r.ref.source = path;
+        r.ref.written["urdf"] = d.where_of(robot_node);
       } else if (value.is_string()) {
         const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
         std::shared_ptr<const JsonDocument> doc;
@@ -268,6 +270,8 @@ class Loader {
         }
         r.ref.definition = doc->root;
         r.ref.source = path;
+        if (doc->root.is_object())
+          for (const auto& [key, member] : doc->root.items()) r.ref.written[key] = doc->where_of(doc->descendant(0, {key}));
       } else if (value.is_object()) {
         r.ref.definition = value;
         if (value.contains("urdf") && value["urdf"].is_string())  // relative to the diagram, as a file robot
@@ -275,6 +279,7 @@ class Loader {
               (fs::path(d.base_dir) / value["urdf"].get<std::string>()).lexically_normal().string();
         const Where w = d.where(pointer);
         r.ref.source = w.file + (w.line ? ":" + std::to_string(w.line) : "") + " (robots." + name + ")";
+        for (const auto& [key, member] : value.items()) r.ref.written[key] = d.where_of(robot_node, {key});
       } else {
         throw Error("robot '" + name + "' must be an object or the path of a robot file", d.where(pointer));
       }

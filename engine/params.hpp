@@ -65,6 +65,9 @@ struct RobotRef {
   std::string name;
   Json definition;      // the robot's JSON object
   std::string source;   // where it was defined, for messages: a file, or "diagram.json: robots.scara"
+  // Where each member of the definition is written (in the diagram, or in the robot file), so that
+  // a refusal of what the definition says ("tip_link": a link the URDF lacks) points there.
+  std::map<std::string, Where> written;
 };
 
 // The values a block instance receives, resolved and typed. Every getter throws an Error that

@@ -34,7 +34,7 @@ std::shared_ptr<const robot::Robot> robot_model(const RobotRef& ref) {
     std::lock_guard<std::mutex> lock(c.mutex);
     if (auto found = c.models.find(key); found != c.models.end()) return found->second;
   }
-  auto model = std::make_shared<const robot::Robot>(robot::robot_from_json(ref.definition, ref.name, ref.source));
+  auto model = std::make_shared<const robot::Robot>(robot::robot_from_json(ref.definition, ref.name, ref.source, empty_scope(), ref.written));
   std::lock_guard<std::mutex> lock(c.mutex);
   if (c.models.size() > 256) c.models.clear();  // a long-lived process editing robots: stay small
   return c.models.emplace(std::move(key), std::move(model)).first->second;

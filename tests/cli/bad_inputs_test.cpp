@@ -176,7 +176,10 @@ const std::vector<Case>& catalogue() {
       {"urdf_floating", "{}", 2, {"urdf_floating.urdf:5", "joint 'j1'", "floating"}},
       {"urdf_planar", "{}", 2, {"urdf_planar.urdf:5", "joint 'j1'", "planar"}},
       {"urdf_branching", "{}", 2, {"urdf_tree.urdf:4", "branches at link 'a'", "tip_link", "tip_c", "d"}},
-      {"urdf_unknown_tip", "{}", 2, {"urdf_tree.urdf", "unknown link 'tip_d'", "tip_link", "did you mean 'tip_c'?"}},
+      // A tip_link the file lacks is the diagram's mistake: refused where the diagram writes it.
+      {"urdf_unknown_tip", "{}", 2,
+       {"urdf_unknown_tip.json:11:", "robot 'r', field 'tip_link'", "unknown link 'tip_d'",
+        "the URDF file urdf_tree.urdf has the links base_link, a, b, c, tip_c, d", "did you mean 'tip_c'?"}},
       {"urdf_no_moving_joint", "{}", 2, {"urdf_tree.urdf:12", "joint 'jtip'", "no moving joint"}},
       {"euler_singular", "{}", 1, {"block 'fk' (DirectKinematics)", "t = 1", "pitch = +-pi/2"}},
       // Parameters are resolved whether a block uses them or not, each refused at its own line.

@@ -301,7 +301,8 @@ bool ends_with_urdf(const std::string& path) {
 }
 
 // { "urdf": path, "base_link", "tip_link", "gravity" } (spec 5.1).
-Robot urdf_robot(const Json& definition, const std::string& name, const Context& ctx) {
+Robot urdf_robot(const Json& definition, const std::string& name, const Context& ctx,
+                 const std::map<std::string, Where>& written) {
   refuse_unknown_keys(definition, kUrdfKeys, ctx, 0, "");
   const auto text = [&](const char* key) -> std::string {
     if (!definition.contains(key)) return "";
@@ -314,16 +315,17 @@ Robot urdf_robot(const Json& definition, const std::string& name, const Context&
   if (definition.contains("gravity")) gravity = vector3(definition["gravity"], ctx, 0, "gravity");
   std::string robot_name = name;
   if (robot_name.empty()) robot_name = text("name");
-  return robot_from_urdf(path, robot_name, text("base_link"), text("tip_link"), gravity);
+  return robot_from_urdf(path, robot_name, text("base_link"), text("tip_link"), gravity, written);
 }
 
 }  // namespace
 
 Robot robot_from_json(const nlohmann::ordered_json& definition, const std::string& name,
-                      const std::string& source, const ExpressionScope& scope) {
+                      const std::string& source, const ExpressionScope& scope,
+                      const std::map<std::string, Where>& written) {
   if (definition.is_object() && definition.contains("urdf")) {
     const std::string label = name.empty() ? "robot" : name;
-    return urdf_robot(definition, name, Context(source, label, scope));
+    return urdf_robot(definition, name, Context(source, label, scope), written);
   }
   Robot robot;
   if (definition.is_object() && definition.contains("name") && definition["name"].is_string())

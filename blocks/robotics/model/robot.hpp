@@ -5,10 +5,12 @@
 
 #include <Eigen/Geometry>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "engine/error.hpp"
 #include "engine/expression.hpp"
 
 namespace blockrun::robot {
@@ -63,8 +65,11 @@ struct Robot {
 // optional "name". Numbers may be expressions ("-pi/2"); `scope` gives their `$NAME`s (none in a
 // robot file). Every location is in Where::field: "robot 'scara', joint 3, field 'limits'".
 // Joint limits are limits of q (not of theta or d); "inf"/"-inf" is accepted there only.
+// `written` says where the definition's members are written (RobotRef::written), when known: a
+// URDF robot's `urdf`, `base_link` and `tip_link` that do not fit the file are refused there.
 Robot robot_from_json(const nlohmann::ordered_json& definition, const std::string& name,
-                      const std::string& source, const ExpressionScope& scope = empty_scope());
+                      const std::string& source, const ExpressionScope& scope = empty_scope(),
+                      const std::map<std::string, Where>& written = {});
 
 // Reads a robot file: a JSON robot, or a URDF file (a name ending in .urdf, see robot_from_urdf).
 // An empty `name` takes the file's "name" (URDF: the robot's name), else the file's stem.
@@ -77,8 +82,12 @@ Robot robot_from_file(const std::string& path, const std::string& name);
 // the inertials of the links they carry fold into the link before them.
 // A robot definition {"urdf": path, "base_link", "tip_link", "gravity"} in robot_from_json reads
 // the file through this function (the path as given: the diagram reader makes it absolute).
+// What is wrong in the file is refused at its line; a `urdf` that cannot be opened, and a
+// `base_link` or `tip_link` that names no link of the file (or a tip not below the base), where
+// `written` says the definition gives them (a diagram's line), else in the file.
 Robot robot_from_urdf(const std::string& path, const std::string& name, const std::string& base_link = {},
                       const std::string& tip_link = {},
-                      const Eigen::Vector3d& gravity = Eigen::Vector3d(0, 0, -9.81));
+                      const Eigen::Vector3d& gravity = Eigen::Vector3d(0, 0, -9.81),
+                      const std::map<std::string, Where>& written = {});
 
 }  // namespace blockrun::robot

@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
@@ -152,10 +153,23 @@ void collect_leaves(const urdf::Link& link, std::vector<std::string>& leaves, st
 }  // namespace
 
 Robot robot_from_urdf(const std::string& path, const std::string& name, const std::string& base_link,
-                      const std::string& tip_link, const Eigen::Vector3d& gravity) {
+                      const std::string& tip_link, const Eigen::Vector3d& gravity,
+                      const std::map<std::string, Where>& written) {
   Reader reader(path, name.empty() ? "robot" : name);
+  // Where the definition gives `key` (its line in the diagram or robot file), if it is known.
+  const auto written_at = [&](const std::string& key) -> std::optional<Where> {
+    const auto found = written.find(key);
+    if (found == written.end() || found->second.file.empty()) return std::nullopt;
+    Where w = found->second;
+    w.field = "robot '" + (name.empty() ? std::string("robot") : name) + "', field '" + key + "'";
+    return w;
+  };
   std::ifstream in(path);
-  if (!in) throw Error("cannot open the URDF file", Where::in_file(path));
+  if (!in) {
+    if (const auto w = written_at("urdf"))
+      throw Error("cannot open the URDF file '" + path + "'", *w, "the path is relative to the folder of the file that names it");
+    throw Error("cannot open the URDF file", Where::in_file(path));
+  }
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
@@ -222,11 +236,27 @@ Robot robot_from_urdf(const std::string& path, const std::string& name, const st
   robot.gravity = gravity;
   const std::vector<std::string> links = link_names(*model);
 
+  // The file's links in the order it writes them, for a message: the first 12, then how many more.
+  const auto links_text = [&] {
+    std::vector<std::string> in_order = links;
+    const auto line_of = [&](const std::string& link) {
+      const auto found = reader.lines.links.find(link);
+      return found == reader.lines.links.end() ? 0 : found->second;
+    };
+    std::stable_sort(in_order.begin(), in_order.end(),
+                     [&](const std::string& a, const std::string& b) { return line_of(a) < line_of(b); });
+    constexpr std::size_t kShown = 12;
+    if (in_order.size() <= kShown) return join(in_order);
+    return join(std::vector<std::string>(in_order.begin(), in_order.begin() + kShown)) + ", ... (" +
+           std::to_string(in_order.size() - kShown) + " more)";
+  };
+  // A link the definition names: a name the file lacks is the definition's mistake, refused where
+  // it is written when that is known.
   const auto find_link = [&](const std::string& link_name, const std::string& field) {
     urdf::LinkConstSharedPtr link = model->getLink(link_name);
     if (!link)
-      throw Error("unknown link '" + link_name + "'", reader.at(0, "field '" + field + "'"),
-                  did_you_mean(link_name, links));
+      throw Error("unknown link '" + link_name + "': the URDF file " + path + " has the links " + links_text(),
+                  written_at(field).value_or(reader.at(0, "field '" + field + "'")), did_you_mean(link_name, links));
     return link;
   };
   urdf::LinkConstSharedPtr base = base_link.empty() ? model->getRoot() : find_link(base_link, "base_link");
@@ -247,7 +277,8 @@ Robot robot_from_urdf(const std::string& path, const std::string& name, const st
   std::vector<urdf::JointConstSharedPtr> chain;
   for (urdf::LinkConstSharedPtr link = tip; link != base;) {
     if (!link->parent_joint)
-      throw Error("link '" + tip->name + "' is not below base_link '" + base->name + "'", reader.at_link(tip->name),
+      throw Error("link '" + tip->name + "' is not below base_link '" + base->name + "' in the URDF file " + path,
+                  written_at(tip_link.empty() ? "base_link" : "tip_link").value_or(reader.at_link(tip->name)),
                   "tip_link must be a descendant of base_link (the root is '" + model->getRoot()->name + "')");
     chain.push_back(link->parent_joint);
     link = model->getLink(link->parent_joint->parent_link_name);

@@ -409,6 +409,44 @@ TEST(UrdfRefusals, UnknownLinkWithTheNearName) {
   EXPECT_NE(b.hint().find("base_link"), std::string::npos) << b.what();
 }
 
+TEST(UrdfRefusals, ALinkTheDefinitionNamesIsRefusedWhereTheDefinitionWritesIt) {
+  const std::string path = write_temp("tree", urdf_text("base_link", tree()));
+  const std::map<std::string, Where> written = {{"urdf", Where::in_file("diagram.json", 9, 15)},
+                                                {"tip_link", Where::in_file("diagram.json", 11, 19)},
+                                                {"base_link", Where::in_file("diagram.json", 10, 20)}};
+  const auto refusal = [&](const std::string& file, const std::string& base, const std::string& tip) {
+    try {
+      robot_from_urdf(file, "arm", base, tip, Eigen::Vector3d(0, 0, -9.81), written);
+    } catch (const Error& e) {
+      return e;
+    }
+    ADD_FAILURE() << "not refused";
+    return Error("");
+  };
+  const Error tip = refusal(path, "", "tip_d");
+  EXPECT_EQ(tip.where().file, "diagram.json") << tip.what();
+  EXPECT_EQ(tip.where().line, 11) << tip.what();
+  EXPECT_EQ(tip.where().field, "robot 'arm', field 'tip_link'") << tip.what();
+  EXPECT_NE(tip.message().find("unknown link 'tip_d': the URDF file " + path + " has the links base_link, a, "),
+            std::string::npos)
+      << tip.what();
+  EXPECT_EQ(tip.hint(), "did you mean 'tip_c'?");
+  const Error base = refusal(path, "bse_link", "tip_c");
+  EXPECT_EQ(base.where().line, 10) << base.what();
+  EXPECT_EQ(base.where().field, "robot 'arm', field 'base_link'") << base.what();
+  const Error below = refusal(path, "d", "tip_c");  // tip_c is on another branch
+  EXPECT_EQ(below.where().line, 11) << below.what();
+  EXPECT_NE(below.message().find("not below base_link 'd'"), std::string::npos) << below.what();
+  const Error missing = refusal(path + ".missing", "", "");
+  EXPECT_EQ(missing.where().line, 9) << missing.what();
+  EXPECT_NE(missing.message().find("cannot open the URDF file '" + path + ".missing'"), std::string::npos)
+      << missing.what();
+  // What is wrong in the file itself stays at the file's line.
+  const Error branching = refusal(path, "", "");
+  EXPECT_EQ(branching.where().file, path) << branching.what();
+  EXPECT_GT(branching.where().line, 0) << branching.what();
+}
+
 TEST(UrdfRefusals, ChainWithoutMovingJoint) {
   const Error e = urdf_refusal(urdf_text("base_link", tree()), "c", "tip_c");
   EXPECT_NE(e.message().find("no moving joint"), std::string::npos) << e.what();
