@@ -270,6 +270,11 @@ class Loader {
         }
         r.ref.definition = doc->root;
         r.ref.source = path;
+        // A robot file's URDF is found from the robot file's folder, as every file a file names
+        // (docs/diagram-format.md#parameters-and-expressions).
+        if (doc->root.is_object() && doc->root.contains("urdf") && doc->root["urdf"].is_string())
+          r.ref.definition["urdf"] =
+              (fs::path(path).parent_path() / doc->root["urdf"].get<std::string>()).lexically_normal().string();
         if (doc->root.is_object())
           for (const auto& [key, member] : doc->root.items()) r.ref.written[key] = doc->where_of(doc->descendant(0, {key}));
       } else if (value.is_object()) {

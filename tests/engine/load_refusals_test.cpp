@@ -177,3 +177,21 @@ TEST(NearNames, ASwapOfTwoNeighbouringLettersIsOneEditAndBeatsADroppedLetter) {
   });
   EXPECT_EQ(e.hint(), "did you mean 'ode45'?") << e.what();
 }
+
+TEST(RobotFiles, ARobotFilesUrdfIsFoundFromTheRobotFilesFolder) {
+  TempDir dir;
+  const std::string urdf = read_text(fs::path(BLOCKRUN_SOURCE_DIR) / "diagrams" / "robots" / "arm4.urdf");
+  dir.write("robots/arm4.urdf", urdf);
+  dir.write("robots/arm.json", R"({"urdf": "arm4.urdf", "gravity": [0, 0, -9.81]})");
+  const fs::path top = dir.write("top.json", diagram(R"({"name": "c", "type": "Constant", "params": {"value": 1}}, {"name": "log", "type": "ToWorkspace"})",
+                                                     R"({"from": "c", "to": "log"})", R"({"dt": 0.1, "t_final": 0.1})",
+                                                     R"("robots": {"arm": "robots/arm.json"})"));
+  const auto model = load_diagram(top.string(), test_registry());
+  ASSERT_EQ(model->robots.size(), 1u);
+  EXPECT_EQ(model->robots[0].ref.definition["urdf"], (dir.path() / "robots" / "arm4.urdf").lexically_normal().string());
+  try {
+    compile(*model, test_registry());  // the robot is read and checked
+  } catch (const Error& e) {
+    ADD_FAILURE() << e.what();
+  }
+}
