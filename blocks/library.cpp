@@ -13,6 +13,7 @@ void add_standard_blocks(Registry& registry) {
   add_structure_blocks(registry);
   add_robotics_blocks(registry);
   add_dynamics_blocks(registry);
+  add_foreign_names(registry);
 }
 
 Registry standard_registry() {

@@ -15,8 +15,11 @@ void add_sink_blocks(Registry& registry);       // blocks/sinks/sinks.cpp
 void add_structure_blocks(Registry& registry);  // blocks/structure/structure.cpp
 void add_robotics_blocks(Registry& registry);   // blocks/robotics/robotics.cpp
 void add_dynamics_blocks(Registry& registry);   // blocks/robotics/dynamics_blocks.cpp
+// Simulink's and bdsim's names for the blocks above, for the refusal of an unknown type
+// (Registry::add_alias_hint); added after the families, whose types they name.
+void add_foreign_names(Registry& registry);     // blocks/foreign_names.cpp
 
-// Every family above.
+// Every family above, and the foreign names.
 void add_standard_blocks(Registry& registry);
 // A registry holding the standard library.
 Registry standard_registry();

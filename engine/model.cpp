@@ -325,7 +325,7 @@ class Loader {
     if (!info) {
       Where w = d.where_of(node, {"type"});
       w.block = m.name;
-      throw Error("unknown block type '" + m.type + "'", w, did_you_mean(m.type, registry_.types()));
+      throw Error("unknown block type '" + m.type + "'", w, registry_.unknown_type_hint(m.type));
     }
     if (comment) m.comment = text(d, *comment, "comment", node);
     if (params) m.params = params;

@@ -43,6 +43,19 @@ struct BlockInfo {
   std::vector<std::string> param_names() const;
 };
 
+// A block's name in another tool (Simulink's "Transfer Fcn", bdsim's FUNCTION) and what it is
+// here, so that writing it as a type gets an answer rather than a near name.
+struct ForeignName {
+  std::string tool;  // "Simulink", "bdsim"
+  std::string name;  // as that tool shows it: "Transfer Fcn", "INTEGRATOR_S"
+  std::string type;  // blockrun's type, or "" when blockrun has none
+  std::string note;  // how to use it here, or what to use instead; may be empty
+
+  // "Simulink's 'Transfer Fcn' is blockrun's TransferFunction", "...; <note>", or
+  // "... has no equivalent in blockrun: <note>".
+  std::string hint() const;
+};
+
 class Registry {
  public:
   // Adds a block type; refuses a type name that is already taken.
@@ -56,8 +69,17 @@ class Registry {
   }
 
   const BlockInfo* find(const std::string& type) const;
-  // The type, or an Error with the nearest name ("did you mean 'Gain'?").
+  // The type, or an Error with unknown_type_hint's hint.
   const BlockInfo& get(const std::string& type) const;
+
+  // Another tool's name for a block (the block library adds Simulink's and bdsim's: blocks/
+  // foreign_names.cpp). Refuses a name given twice, and one that is a type of this registry.
+  void add_alias_hint(std::string tool, std::string name, std::string type, std::string note = {});
+  const std::vector<ForeignName>& alias_hints() const { return aliases_; }
+  // What to say to an unknown type: another tool's name it is (matched as written, then ignoring
+  // case, spaces, '-' and '_': "TransferFcn", "zero-order hold") with what it is here, else the
+  // nearest type ("did you mean 'Gain'?").
+  std::string unknown_type_hint(const std::string& type) const;
   // Type names in the order they were added.
   std::vector<std::string> types() const;
   const std::vector<BlockInfo>& all() const { return infos_; }
@@ -68,6 +90,7 @@ class Registry {
 
  private:
   std::vector<BlockInfo> infos_;
+  std::vector<ForeignName> aliases_;
   std::function<void(const RobotRef&)> robot_check_;
 };
 

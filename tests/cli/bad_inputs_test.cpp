@@ -199,6 +199,17 @@ const std::vector<Case>& catalogue() {
        {"sum_third_input.json:11:", "block 'x' (Sum)", "port 'in3'", "Sum 'x' has 2 inputs (signs: \"++\")",
         "add a '+' or '-' to `signs` for a third input"}},
       {"solver_swapped_digits", "{}", 2, {"solver_swapped_digits.json:4:", "'ode54'", "did you mean 'ode45'?"}},
+      // Names from Simulink and bdsim are answered with blockrun's type.
+      {"unknown_type_simulink", "{}", 2,
+       {"unknown_type_simulink.json:7:", "block 'plant'", "unknown block type 'Transfer Fcn'",
+        "Simulink's 'Transfer Fcn' is blockrun's TransferFunction"}},
+      {"unknown_type_bdsim", "{}", 2,
+       {"unknown_type_bdsim.json:7:", "block 'f'", "unknown block type 'FUNCTION'", "bdsim's FUNCTION is blockrun's Fcn"}},
+      {"unknown_type_bdsim_sampled", "{}", 2,
+       {"unknown_type_bdsim_sampled.json:7:", "unknown block type 'INTEGRATOR_S'",
+        "bdsim's INTEGRATOR_S is blockrun's DiscreteIntegrator"}},
+      {"describe_simulink_name", "--describe 'Discrete-Time Integrator'", 2,
+       {"unknown block type 'Discrete-Time Integrator'", "is blockrun's DiscreteIntegrator"}},
   };
   return cases;
 }

@@ -195,3 +195,57 @@ TEST(RobotFiles, ARobotFilesUrdfIsFoundFromTheRobotFilesFolder) {
     ADD_FAILURE() << e.what();
   }
 }
+
+namespace {
+
+// A registry with one type, Gain, and the other tools' names a test gives it.
+Registry gain_only() {
+  Registry registry;
+  BlockInfo info("Gain", "math", "y = K u");
+  info.make = [](const Params&) -> std::unique_ptr<Block> { return nullptr; };
+  registry.add(std::move(info));
+  return registry;
+}
+
+}  // namespace
+
+TEST(AliasHints, AnotherToolsNameIsAnsweredWithWhatItIsHere) {
+  Registry registry = gain_only();
+  registry.add_alias_hint("Simulink", "Unary Minus", "Gain", "with \"gain\": -1");
+  registry.add_alias_hint("bdsim", "GAIN", "Gain");
+  registry.add_alias_hint("Simulink", "MATLAB Function", "", "a Fcn evaluates an expression");
+  registry.add_alias_hint("bdsim", "WAVE", "Sine");  // a type this registry lacks
+  EXPECT_EQ(registry.unknown_type_hint("Unary Minus"), "Simulink's 'Unary Minus' is blockrun's Gain, with \"gain\": -1");
+  EXPECT_EQ(registry.unknown_type_hint("GAIN"), "bdsim's GAIN is blockrun's Gain");
+  EXPECT_EQ(registry.unknown_type_hint("MATLAB Function"),
+            "Simulink's 'MATLAB Function' has no equivalent in blockrun: a Fcn evaluates an expression");
+  // Written another way: case, spaces, '-' and '_' do not count.
+  EXPECT_EQ(registry.unknown_type_hint("unary-minus"), registry.unknown_type_hint("Unary Minus"));
+  EXPECT_EQ(registry.unknown_type_hint("matlab_function"), registry.unknown_type_hint("MATLAB Function"));
+  // Neither an alias nor near one: the near type names, as before.
+  EXPECT_EQ(registry.unknown_type_hint("Gian"), "did you mean 'Gain'?");
+  EXPECT_EQ(registry.unknown_type_hint("WAVE"), "expected one of: Gain");
+  // Registry::get says the same.
+  const Error e = expect_error([&] { registry.get("Unary Minus"); });
+  EXPECT_EQ(e.message(), "unknown block type 'Unary Minus'");
+  EXPECT_EQ(e.hint(), "Simulink's 'Unary Minus' is blockrun's Gain, with \"gain\": -1");
+}
+
+TEST(AliasHints, ANameGivenTwiceOrThatIsATypeIsRefused) {
+  Registry registry = gain_only();
+  registry.add_alias_hint("bdsim", "GAIN", "Gain");
+  EXPECT_THROW(registry.add_alias_hint("bdsim", "GAIN", "Gain"), Error);
+  EXPECT_THROW(registry.add_alias_hint("Simulink", "Gain", "Gain"), Error);
+  EXPECT_THROW(registry.add_alias_hint("", "X", "Gain"), Error);
+}
+
+TEST(AliasHints, TheLoaderAnswersAnUnknownTypeWithTheAlias) {
+  const Error e = expect_error([] {
+    compile_text(diagram(R"({"name": "c", "type": "Constant", "params": {"value": 1}},
+                            {"name": "h", "type": "Zero-Order Hold"}, {"name": "log", "type": "ToWorkspace"})",
+                         R"({"from": "c", "to": "h"}, {"from": "h", "to": "log"})"));
+  });
+  EXPECT_EQ(e.message(), "unknown block type 'Zero-Order Hold'") << e.what();
+  EXPECT_EQ(e.hint(), "Simulink's 'Zero-Order Hold' is blockrun's ZeroOrderHold") << e.what();
+  EXPECT_EQ(e.where().block, "h");
+}
