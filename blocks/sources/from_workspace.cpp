@@ -52,6 +52,21 @@ std::string unquote(const std::string& s) {
   return s;
 }
 
+// How a sample time stands to the ones before it (docs/diagram-format.md#41-sources): later;
+// equal to the previous one, a jump (the first of the two is the value just before it, the
+// second the value from then on, as in Simulink's From Workspace); equal to the two before it, a
+// third sample at one time, which means nothing; or earlier (NaN counts as earlier).
+enum class TimeStep { Later, Jump, Third, Earlier };
+TimeStep time_step(double t, double previous, const double* before_previous) {
+  if (t > previous) return TimeStep::Later;
+  if (t == previous) return before_previous && *before_previous == previous ? TimeStep::Third : TimeStep::Jump;
+  return TimeStep::Earlier;
+}
+
+const char* const kTimesHint =
+    "times must be increasing; two samples at one time make a jump, the first the value just before it and "
+    "the second the value from then on, but a third at that time is one too many";
+
 bool is_mat_file(const std::string& file) {
   std::string ext = std::filesystem::path(file).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -91,13 +106,16 @@ ColumnChoice column_choice(const Params& params) {
 BlockInfo FromWorkspace::info() {
   return BlockInfo("FromWorkspace", "sources",
                    "Plays back sampled data: from a CSV `file` (a header row of names, the first column time, "
-                   "strictly increasing), from a MATLAB MAT-file (a `file` ending in .mat, levels 5, 7 and 7.3: "
+                   "increasing), from a MATLAB MAT-file (a `file` ending in .mat, levels 5, 7 and 7.3: "
                    "the `variable`, either a real double matrix [t, u] whose first column is time or Simulink's "
                    "structure with time, fields time (N x 1) and signals.values (N x n)) or from inline `time` + "
                    "`data` (one row of data per time). Outputs the selected `columns` as a column vector, "
                    "interpolated linearly (v_i + (t - t_i)/(t_{i+1} - t_i)*(v_{i+1} - v_i)) or held (zoh: the "
                    "last sample at or before t). Before the first sample: the first value. After the last: hold "
-                   "it, extrapolate the last segment (linear only; zoh holds) or zero. Bad data is refused with "
+                   "it, extrapolate the last segment (linear only; zoh holds) or zero. Two samples at one time are "
+                   "a jump, as in Simulink: the first is the value just before that time, the second the value "
+                   "at it and after (data ending in a jump holds after it); three at one time are refused. Bad "
+                   "data is refused with "
                    "the file, line and column (the CSV column, 1-based), or for a MAT-file the file, the "
                    "variable and the row. A MAT-file is read whole when the diagram is compiled: 8 bytes per "
                    "value, as for a CSV file.")
@@ -108,7 +126,7 @@ BlockInfo FromWorkspace::info() {
       .param(ParamSpec::string("variable", nullptr,
                                "the MAT-file's variable to play back (default: the file's only variable)")
                  .may_be_absent())
-      .param(ParamSpec::vector("time", nullptr, "inline sample times, strictly increasing (with data)").may_be_absent())
+      .param(ParamSpec::vector("time", nullptr, "inline sample times, increasing, two at one time a jump (with data)").may_be_absent())
       .param(ParamSpec::matrix("data", nullptr,
                                "inline samples, one row per time (a vector: one value per time)")
                  .may_be_absent())
@@ -165,6 +183,9 @@ FromWorkspace::FromWorkspace(const Params& params) : Block(params) {
                          "with inline data, write only the columns you want in 'data'");
     read_inline(params);
   }
+  const std::size_t n = times_.size();
+  starts_with_jump_ = n > 1 && times_[0] == times_[1];
+  ends_with_jump_ = n > 1 && times_[n - 2] == times_[n - 1];  // no last segment to extrapolate: it holds
   add_output("out");
   if (zoh_) declare_piecewise_constant();  // the last sample at or before t_k, over the whole interval
 }
@@ -181,12 +202,19 @@ void FromWorkspace::read_inline(const Params& params) {
                        "has " + std::to_string(data.rows()) + " rows but 'time' has " + std::to_string(n) + " samples",
                        "give one row of data per time");
   if (data.cols() == 0) throw params.error("data", "has no columns");
-  for (Eigen::Index i = 1; i < n; ++i)
-    if (!(time(i) > time(i - 1)))
+  for (Eigen::Index i = 1; i < n; ++i) {
+    const TimeStep step = time_step(time(i), time(i - 1), i >= 2 ? &time(i - 2) : nullptr);
+    if (step == TimeStep::Earlier)
       throw params.error("time",
-                         "is not strictly increasing: element " + std::to_string(i + 1) + " (" + number_text(time(i)) +
+                         "is not increasing: element " + std::to_string(i + 1) + " (" + number_text(time(i)) +
                              ") follows " + number_text(time(i - 1)),
-                         "sample times must increase from one row to the next");
+                         kTimesHint);
+    if (step == TimeStep::Third)
+      throw params.error("time",
+                         "has three samples at " + number_text(time(i)) + " (elements " + std::to_string(i - 1) + ", " +
+                             std::to_string(i) + " and " + std::to_string(i + 1) + ")",
+                         kTimesHint);
+  }
   times_.assign(time.data(), time.data() + n);
   values_ = data.transpose();
 }
@@ -311,10 +339,16 @@ void FromWorkspace::read_csv(const Params& params) {
                    "NaN and infinity are not data");
       row[j] = x;
     }
-    if (!times_.empty() && !(row[0] > times_.back()))
-      throw fail(line_no, 1,
-                 "time " + fields[0].text + " does not come after the previous row's time " + number_text(times_.back()),
-                 "the first column is time and must be strictly increasing");
+    if (!times_.empty()) {
+      const std::size_t n = times_.size();
+      const TimeStep step = time_step(row[0], times_.back(), n >= 2 ? &times_[n - 2] : nullptr);
+      if (step == TimeStep::Earlier)
+        throw fail(line_no, 1,
+                   "time " + fields[0].text + " does not come after the previous row's time " + number_text(times_.back()),
+                   std::string("the first column is time: ") + kTimesHint);
+      if (step == TimeStep::Third)
+        throw fail(line_no, 1, "time " + fields[0].text + " is the third row at that time", kTimesHint);
+    }
     times_.push_back(row[0]);
     for (std::size_t j : selected) flat.push_back(row[j]);
   }
@@ -449,10 +483,13 @@ void FromWorkspace::read_mat(const Params& params) {
     const std::string at = var + ", row " + std::to_string(i + 1);
     if (!std::isfinite(time(i)))
       throw Error(time_name + " is " + (std::isnan(time(i)) ? std::string("NaN") : number_text(time(i))) + ", not a finite number", where(at), "NaN and infinity are not data");
-    if (i > 0 && !(time(i) > time(i - 1)))
+    const TimeStep step = i == 0 ? TimeStep::Later : time_step(time(i), time(i - 1), i >= 2 ? &time(i - 2) : nullptr);
+    if (step == TimeStep::Earlier)
       throw Error(time_name + " " + number_text(time(i)) + " does not come after the previous row's time " +
                       number_text(time(i - 1)),
-                  where(at), "sample times must be strictly increasing");
+                  where(at), kTimesHint);
+    if (step == TimeStep::Third)
+      throw Error(time_name + " " + number_text(time(i)) + " is the third row at that time", where(at), kTimesHint);
     for (Eigen::Index j = 0; j < data.cols(); ++j)
       if (!std::isfinite(data(i, j)))
         throw Error((from_struct ? "signals.values column " + std::to_string(j + 1)
@@ -493,12 +530,13 @@ void FromWorkspace::output(const Step& step) {
   const double t = step.t;
   const std::size_t n = times_.size();
   if (t <= times_.front()) {
-    y = values_.col(0);
+    // At the time of a jump the second sample holds (docs/diagram-format.md#41-sources).
+    y = values_.col(t == times_.front() && starts_with_jump_ ? 1 : 0);
     return;
   }
   if (t >= times_.back()) {
     if (t == times_.back() || after_final_ == AfterFinal::Hold ||
-        (after_final_ == AfterFinal::Extrapolate && (zoh_ || n < 2))) {
+        (after_final_ == AfterFinal::Extrapolate && (zoh_ || n < 2 || ends_with_jump_))) {
       y = values_.col(static_cast<Eigen::Index>(n - 1));
     } else if (after_final_ == AfterFinal::Zero) {
       y.setZero();

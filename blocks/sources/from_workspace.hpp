@@ -9,7 +9,7 @@
 
 namespace blockrun::blocks {
 
-// FromWorkspace (-> out), spec 4.1. Samples (t_i, v_i), i = 0..n-1, t strictly increasing, from a
+// FromWorkspace (-> out), spec 4.1. Samples (t_i, v_i), i = 0..n-1, t increasing, from a
 // CSV `file` (header row of names, first column time) or from inline `time` + `data` (one row
 // per sample) or a MAT-file (`file` *.mat: `variable`, a [t, u] matrix or Simulink's structure
 // with time, read through engine/matfile.hpp). The output is the selected `columns` as a column vector:
@@ -20,6 +20,10 @@ namespace blockrun::blocks {
 //   t > t_{n-1}:           hold: v_{n-1};  zero: 0;
 //                          extrapolate: the line through the last two samples (linear only;
 //                          with zoh, or a single sample, it holds)
+// Two samples at one time t_i = t_{i+1} are a jump, as in Simulink's From Workspace: the first is
+// the value just before t_i (the segment before ends at it), the second the value at t_i and after
+// (the rules above, with "the last sample at or before t", pick the second); data that ends in a
+// jump holds after it, also with extrapolate. Three samples at one time are refused.
 // The interval is found with a cursor that moves forward (amortised O(1) per step), falling back
 // to a binary search when t goes back or jumps far ahead.
 class FromWorkspace final : public Block {
@@ -43,6 +47,8 @@ class FromWorkspace final : public Block {
   std::vector<double> times_;
   Eigen::MatrixXd values_;  // one column per sample: values_.col(i) is v_i
   bool zoh_ = false;
+  bool starts_with_jump_ = false;  // t_0 == t_1
+  bool ends_with_jump_ = false;    // t_{n-2} == t_{n-1}
   AfterFinal after_final_ = AfterFinal::Hold;
   std::size_t cursor_ = 0;
 };

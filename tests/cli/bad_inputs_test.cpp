@@ -208,6 +208,10 @@ const std::vector<Case>& catalogue() {
       {"unknown_type_bdsim_sampled", "{}", 2,
        {"unknown_type_bdsim_sampled.json:7:", "unknown block type 'INTEGRATOR_S'",
         "bdsim's INTEGRATOR_S is blockrun's DiscreteIntegrator"}},
+      // Two rows at one time are a jump; a third is refused at its line.
+      {"csv_time_three_equal", "{}", 2,
+       {"csv_time_three_equal.csv:5:1", "block 'xd' (FromWorkspace)", "time 0.5 is the third row at that time",
+        "two samples at one time make a jump"}},
       {"describe_simulink_name", "--describe 'Discrete-Time Integrator'", 2,
        {"unknown block type 'Discrete-Time Integrator'", "is blockrun's DiscreteIntegrator"}},
   };

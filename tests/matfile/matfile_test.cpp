@@ -284,12 +284,28 @@ TEST_F(MatRefusal, StructWithoutSignalsAndStructArray) {
 
 TEST_F(MatRefusal, TimeNotIncreasingNamesTheRow) {
   Eigen::MatrixXd m = samples();
-  m(2, 0) = m(1, 0);
+  m(2, 0) = m(0, 0);
   write_mat(dir_ / "t.mat", MAT_FT_MAT5, {double_var("traj", m)});
   const Error e = refusal({{"file", file("t.mat")}});
   EXPECT_EQ(e.where().field, "variable 'traj', row 3") << e.what();
   EXPECT_TRUE(has(e, "does not come after the previous row's time")) << e.what();
   EXPECT_EQ(e.where().file, file("t.mat"));
+}
+
+TEST_F(MatRefusal, TwoRowsAtOneTimeAreAJumpAndAThirdIsRefused) {
+  Eigen::MatrixXd jump(4, 2);
+  jump << 0, 0, 1, 1, 1, 5, 2, 6;
+  write_mat(dir_ / "jump.mat", MAT_FT_MAT5, {double_var("traj", jump)});
+  BlockHarness h = from_workspace({{"file", file("jump.mat")}});
+  EXPECT_EQ(at(h, 0.5)(0), 0.5);
+  EXPECT_EQ(at(h, 1)(0), 5);
+  EXPECT_EQ(at(h, 1.5)(0), 5.5);
+  Eigen::MatrixXd three(4, 2);
+  three << 0, 0, 1, 1, 1, 5, 1, 6;
+  write_mat(dir_ / "three.mat", MAT_FT_MAT73, {double_var("traj", three)});
+  const Error e = refusal({{"file", file("three.mat")}});
+  EXPECT_EQ(e.where().field, "variable 'traj', row 4") << e.what();
+  EXPECT_TRUE(has(e, "time (column 1) 1 is the third row at that time")) << e.what();
 }
 
 TEST_F(MatRefusal, NaNNamesTheRowAndTheColumn) {

@@ -230,7 +230,7 @@ def shipped_circle(tmp):
 def refusals(tmp):
     m = samples()
     bad = m.copy()
-    bad[4, 0] = bad[3, 0]
+    bad[4, 0] = bad[2, 0]
     nan = m.copy()
     nan[6, 2] = np.nan
     sio.savemat(str(tmp / "bad_time.mat"), {"traj": bad})

@@ -156,11 +156,59 @@ TEST(FromWorkspace, InlineTimeAndDataOfDifferentLengthsAreRefused) {
 
 TEST(FromWorkspace, InlineTimeNotIncreasingIsRefused) {
   try {
-    BlockHarness h(standard_registry(), "FromWorkspace", {{"time", {0, 1, 1}}, {"data", {1, 2, 3}}}, {});
+    BlockHarness h(standard_registry(), "FromWorkspace", {{"time", {0, 1, 0.5}}, {"data", {1, 2, 3}}}, {});
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.where().parameter, "time");
     EXPECT_NE(e.message().find("element 3"), std::string::npos) << e.what();
+  }
+}
+
+// Two samples at one time are a jump (Simulink's From Workspace): time [0, 1, 1, 2], data
+// [0, 1, 5, 6]. Linear: 0.5 at t = 0.5, the second sample 5 at t = 1, 5.5 at t = 1.5; zoh: 0 up to
+// t = 1, 5 from it.
+TEST(FromWorkspace, TwoSamplesAtOneTimeAreAJump) {
+  const Json jump = {{"time", {0, 1, 1, 2}}, {"data", {0, 1, 5, 6}}};
+  BlockHarness linear(standard_registry(), "FromWorkspace", jump, {}, 0.5);
+  const double expected_linear[] = {0, 0.5, 5, 5.5, 6};
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(linear.step()(0, 0), expected_linear[k]) << "linear, t = " << 0.5 * k;
+  EXPECT_EQ(at(linear, 0.75)(0, 0), 0.75);  // the first sample is the value just before the jump
+  EXPECT_EQ(at(linear, 1)(0, 0), 5);        // going back, still the second at t = 1
+  Json held = jump;
+  held["interpolation"] = "zoh";
+  BlockHarness zoh(standard_registry(), "FromWorkspace", held, {}, 0.5);
+  const double expected_zoh[] = {0, 0, 5, 5, 6};
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(zoh.step()(0, 0), expected_zoh[k]) << "zoh, t = " << 0.5 * k;
+}
+
+TEST(FromWorkspace, AJumpAtTheFirstOrTheLastTime) {
+  // At the first time: the first value before it, the second at it.
+  BlockHarness first(standard_registry(), "FromWorkspace", {{"time", {0, 0, 1}}, {"data", {3, 5, 6}}}, {});
+  EXPECT_EQ(at(first, -1)(0, 0), 3);
+  EXPECT_EQ(at(first, 0)(0, 0), 5);
+  EXPECT_EQ(at(first, 0.5)(0, 0), 5.5);
+  // At the last time: the second from then on, also with extrapolate (no last segment after it).
+  for (const char* after : {"hold", "extrapolate"}) {
+    BlockHarness last(standard_registry(), "FromWorkspace",
+                      {{"time", {0, 1, 1}}, {"data", {0, 1, 5}}, {"after_final", after}}, {});
+    EXPECT_EQ(at(last, 0.5)(0, 0), 0.5) << after;
+    EXPECT_EQ(at(last, 1)(0, 0), 5) << after;
+    EXPECT_EQ(at(last, 2)(0, 0), 5) << after;
+  }
+  BlockHarness zero(standard_registry(), "FromWorkspace",
+                    {{"time", {0, 1, 1}}, {"data", {0, 1, 5}}, {"after_final", "zero"}}, {});
+  EXPECT_EQ(at(zero, 1)(0, 0), 5);
+  EXPECT_EQ(at(zero, 1.5)(0, 0), 0);
+}
+
+TEST(FromWorkspace, ThreeInlineSamplesAtOneTimeAreRefused) {
+  try {
+    BlockHarness h(standard_registry(), "FromWorkspace", {{"time", {0, 1, 1, 1}}, {"data", {1, 2, 3, 4}}}, {});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().parameter, "time");
+    EXPECT_EQ(e.message(), "has three samples at 1 (elements 2, 3 and 4)") << e.what();
+    EXPECT_NE(e.hint().find("two samples at one time make a jump"), std::string::npos) << e.what();
   }
 }
 
@@ -234,9 +282,14 @@ TEST_F(CsvFiles, TimeNotIncreasingIsRefused) {
   expect_at(e, 4, 1);
 }
 
-TEST_F(CsvFiles, RepeatedTimeIsRefused) {
-  const Error e = refusal("t,x\n0,1\n1,2\n1,3\n");
-  expect_at(e, 4, 1);
+TEST_F(CsvFiles, TwoRowsAtOneTimeAreAJumpAndAThirdIsRefused) {
+  const std::string p = write("jump.csv", "t,x\n0,0\n1,1\n1,5\n2,6\n");
+  BlockHarness h(standard_registry(), "FromWorkspace", {{"file", p}}, {}, 0.5);
+  const double expected[] = {0, 0.5, 5, 5.5, 6};
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(h.step()(0, 0), expected[k]) << "t = " << 0.5 * k;
+  const Error e = refusal("t,x\n0,1\n1,2\n1,3\n1,4\n2,5\n");
+  expect_at(e, 5, 1);
+  EXPECT_EQ(e.message(), "time 1 is the third row at that time") << e.what();
 }
 
 TEST_F(CsvFiles, EmptyFileIsRefused) {
