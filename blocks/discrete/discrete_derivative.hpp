@@ -5,8 +5,9 @@
 
 namespace blockrun::blocks {
 
-// DiscreteDerivative (in -> out), spec 4.3, T the block's period:
-//   y_k = (u_k - u_{k-1}) / T,  with u_{-1} = u_0, so the first hit outputs y_0 = 0.
+// DiscreteDerivative (in -> out), spec 4.3, T the block's period and K its `gain`:
+//   y_k = K (u_k - u_{k-1}) / T,  with u_{-1} = `initial` when it is given (Simulink's previous
+//   input; 0 gives y_0 = K u_0 / T), else u_{-1} = u_0, so the first hit outputs y_0 = 0.
 // Direct feedthrough, with state: the previous input.
 class DiscreteDerivative final : public Block {
  public:
@@ -19,8 +20,11 @@ class DiscreteDerivative final : public Block {
   void update(const Step& step) override;
 
  private:
-  Eigen::MatrixXd previous_;  // u_{k-1}
-  bool first_ = true;         // no hit yet: u_{-1} = u_0
+  double gain_ = 1;              // K
+  bool has_initial_ = false;     // `initial` given: u_{-1} = initial_
+  Eigen::MatrixXd initial_;      // u_{-1} as written (1x1: every element)
+  Eigen::MatrixXd previous_;     // u_{k-1}
+  bool first_ = true;            // no hit yet and no `initial`: u_{-1} = u_0
   double period_ = 0;            // T
 };
 
