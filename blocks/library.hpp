@@ -6,7 +6,11 @@
 
 namespace blockrun {
 
-// Every family.
+// Simulink's and bdsim's names for the standard blocks, for the refusal of an unknown type
+// (Registry::add_alias_hint); added after the families, whose types they name.
+void add_foreign_names(Registry& registry);  // blocks/foreign_names.cpp
+
+// Every family (blocks/<family>/<family>.hpp), and the foreign names.
 void add_standard_blocks(Registry& registry);
 // A registry holding the standard library.
 Registry standard_registry();

@@ -75,7 +75,7 @@ endif()
 
 # Every block's equations against hand-worked values, family by family.
 blockrun_test_program(blocks_tests
-  DIRS blocks/sources blocks/math blocks/discrete blocks/continuous blocks/logic blocks/lookup blocks/robotics
+  DIRS blocks blocks/sources blocks/math blocks/discrete blocks/continuous blocks/logic blocks/lookup blocks/robotics
   LINK blockrun_blocks blockrun_testing)
 # The robot library, against hand-worked values, closed forms and Orocos KDL, the independent
 # reference for kinematics and dynamics (a test-only dependency).

@@ -176,9 +176,44 @@ const std::vector<Case>& catalogue() {
       {"urdf_floating", "{}", 2, {"urdf_floating.urdf:5", "joint 'j1'", "floating"}},
       {"urdf_planar", "{}", 2, {"urdf_planar.urdf:5", "joint 'j1'", "planar"}},
       {"urdf_branching", "{}", 2, {"urdf_tree.urdf:4", "branches at link 'a'", "tip_link", "tip_c", "d"}},
-      {"urdf_unknown_tip", "{}", 2, {"urdf_tree.urdf", "unknown link 'tip_d'", "tip_link", "did you mean 'tip_c'?"}},
+      // A tip_link the file lacks is the diagram's mistake: refused where the diagram writes it.
+      {"urdf_unknown_tip", "{}", 2,
+       {"urdf_unknown_tip.json:11:", "robot 'r', field 'tip_link'", "unknown link 'tip_d'",
+        "the URDF file urdf_tree.urdf has the links base_link, a, b, c, tip_c, d", "did you mean 'tip_c'?"}},
       {"urdf_no_moving_joint", "{}", 2, {"urdf_tree.urdf:12", "joint 'jtip'", "no moving joint"}},
       {"euler_singular", "{}", 1, {"block 'fk' (DirectKinematics)", "t = 1", "pitch = +-pi/2"}},
+      // Parameters are resolved whether a block uses them or not, each refused at its own line.
+      {"param_cycle_unused", "{}", 2,
+       {"param_cycle_unused.json:5:", "parameter 'a': is defined in terms of itself: a -> b -> a"}},
+      {"param_unknown_unused", "{}", 2,
+       {"param_unknown_unused.json:5:", "parameter 'Ki'", "unknown parameter '$Kpp'", "did you mean 'Kp'?"}},
+      // Simulink's special sample times: what they mean there, and that here one leaves sample_time out.
+      {"sample_time_inherited", "{}", 2,
+       {"sample_time_inherited.json:6:", "block 'clk' (Clock)", "sample_time -1 is Simulink's \"inherited\"",
+        "leave \"sample_time\" out", "base rate dt"}},
+      {"sample_time_continuous", "{}", 2,
+       {"sample_time_continuous.json:7:", "block 'g' (Gain)", "sample_time 0 is Simulink's \"continuous\"",
+        "continuous-rate when it has no sample_time", "leave \"sample_time\" out"}},
+      // A port beyond the count a parameter sets is refused naming that parameter, not as a typo.
+      {"sum_third_input", "{}", 2,
+       {"sum_third_input.json:11:", "block 'x' (Sum)", "port 'in3'", "Sum 'x' has 2 inputs (signs: \"++\")",
+        "add a '+' or '-' to `signs` for a third input"}},
+      {"solver_swapped_digits", "{}", 2, {"solver_swapped_digits.json:4:", "'ode54'", "did you mean 'ode45'?"}},
+      // Names from Simulink and bdsim are answered with blockrun's type.
+      {"unknown_type_simulink", "{}", 2,
+       {"unknown_type_simulink.json:7:", "block 'plant'", "unknown block type 'Transfer Fcn'",
+        "Simulink's 'Transfer Fcn' is blockrun's TransferFunction"}},
+      {"unknown_type_bdsim", "{}", 2,
+       {"unknown_type_bdsim.json:7:", "block 'f'", "unknown block type 'FUNCTION'", "bdsim's FUNCTION is blockrun's Fcn"}},
+      {"unknown_type_bdsim_sampled", "{}", 2,
+       {"unknown_type_bdsim_sampled.json:7:", "unknown block type 'INTEGRATOR_S'",
+        "bdsim's INTEGRATOR_S is blockrun's DiscreteIntegrator"}},
+      // Two rows at one time are a jump; a third is refused at its line.
+      {"csv_time_three_equal", "{}", 2,
+       {"csv_time_three_equal.csv:5:1", "block 'xd' (FromWorkspace)", "time 0.5 is the third row at that time",
+        "two samples at one time make a jump"}},
+      {"describe_simulink_name", "--describe 'Discrete-Time Integrator'", 2,
+       {"unknown block type 'Discrete-Time Integrator'", "is blockrun's DiscreteIntegrator"}},
   };
   return cases;
 }

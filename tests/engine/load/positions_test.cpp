@@ -53,15 +53,15 @@ std::string text_with(const std::string& from, const std::string& to) {
   return text;
 }
 
-const Registry& test_registry() {
+const Registry& positions_registry() {
   static const Registry r = standard_registry();
   return r;
 }
 
 Error place_refusal(const std::string& text) {
   try {
-    const auto model = load_diagram_text(text, "d.json", test_registry());
-    compile(*model, test_registry());
+    const auto model = load_diagram_text(text, "d.json", positions_registry());
+    compile(*model, positions_registry());
   } catch (const Error& e) {
     return e;
   }
@@ -80,8 +80,8 @@ void expect_place(const Error& e, int line, int column) {
 using namespace positions_test;
 
 TEST(Positions, TheDiagramCompiles) {
-  const auto model = load_diagram_text(kDiagram, "d.json", test_registry());
-  EXPECT_EQ(compile(*model, test_registry()).blocks().size(), 5u);
+  const auto model = load_diagram_text(kDiagram, "d.json", positions_registry());
+  EXPECT_EQ(compile(*model, positions_registry()).blocks().size(), 5u);
 }
 
 TEST(Positions, AnUnknownKeyInABlockIsPointedAtItsValue) {
@@ -148,8 +148,8 @@ TEST(Positions, ARefusalInsideAnInlineSubsystemIsPointedInsideIt) {
 }
 
 TEST(Positions, ABlockKeepsItsPlaceForRunTimeMessages) {
-  const auto model = load_diagram_text(kDiagram, "d.json", test_registry());
-  const Program program = compile(*model, test_registry());
+  const auto model = load_diagram_text(kDiagram, "d.json", positions_registry());
+  const Program program = compile(*model, positions_registry());
   for (const ProgramBlock& b : program.blocks()) {
     EXPECT_EQ(b.where().file, "d.json");
     EXPECT_EQ(b.where().block, b.path);
