@@ -1,5 +1,8 @@
 // compile(): the passes of engine/flat_diagram.hpp, in order. Each is in a file of its name.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "engine/arena.hpp"
 #include "engine/flatten.hpp"
@@ -9,6 +12,40 @@
 #include "engine/sort.hpp"
 
 namespace blockrun {
+
+namespace {
+
+// The run's step count N = round((t_final - t_start)/dt), refused when the step counter cannot
+// hold it or the times t_start + k*dt cannot be told apart (docs/diagram-format.md#simulation).
+long step_count(const Program& program, const DiagramModel& model, bool t_final_from_command_line) {
+  const double t_start = program.t_start(), t_final = program.t_final(), dt = program.dt();
+  const double steps = (t_final - t_start) / dt;
+  const std::string t_final_text = "t_final = " + number_text(t_final) + (t_final_from_command_line ? " (--t-final)" : "");
+  const std::string from = t_start != 0 ? " from t_start = " + number_text(t_start) : "";
+  // 2^53: every step number is a double exactly, and N + 1 is still a long.
+  constexpr double kMaxSteps = 9007199254740992.0;
+  if (!(steps <= kMaxSteps)) {
+    char count[32];
+    std::snprintf(count, sizeof count, "%.3g", steps);
+    throw Error(t_final_text + " and dt = " + number_text(dt) + " make " + count + " steps" + from +
+                    ", more than the 2^53 (9007199254740992) a run can count",
+                model.where("/simulation"), "use a larger dt or a smaller t_final");
+  }
+  // Near the grid's largest |t| doubles are `spacing` apart; t_start + k*dt rounds to them, by up
+  // to a spacing for the product and the sum together, so a step shorter than 4 spacings could
+  // give two steps the same time (or times out of order).
+  const double largest = std::max(std::abs(t_start), std::abs(t_final));
+  const double spacing = std::nextafter(largest, INFINITY) - largest;
+  if (std::lround(steps) > 0 && dt < 4 * spacing)
+    throw Error("dt = " + number_text(dt) + " is too small for times near t = " + number_text(largest) +
+                    ": doubles there are " + number_text(spacing) + " apart, so the steps' times t_start + k*dt would not " +
+                    "all be distinct",
+                model.where("/simulation"),
+                "use a dt of at least " + number_text(4 * spacing) + " (4 times that spacing), or times nearer 0");
+  return std::lround(steps);
+}
+
+}  // namespace
 
 Program compile(const DiagramModel& model, const Registry& registry, const CompileOptions& options) {
   if (!model.simulation) throw Error("the diagram has no 'simulation'", model.where());
@@ -23,7 +60,7 @@ Program compile(const DiagramModel& model, const Registry& registry, const Compi
   if (program.t_final_ < program.t_start_)
     throw Error("t_final (" + number_text(program.t_final_) + ") is before t_start (" + number_text(program.t_start_) + ")",
                 model.where("/simulation"));
-  program.steps_ = std::lround((program.t_final_ - program.t_start_) / program.dt_);
+  program.steps_ = step_count(program, model, options.t_final.has_value());
 
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
   const std::vector<int> order = sort_by_feedthrough(diagram);  // loops first: they also leave sizes undecidable

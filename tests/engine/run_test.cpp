@@ -104,6 +104,30 @@ TEST(Run, StepCountRoundsHalvesAwayFromZero) {
   EXPECT_EQ(sim.log("log")(0, 0), 1.0);
 }
 
+TEST(Run, AStepCountBeyondTheCounterIsRefusedWithTFinalAndDt) {
+  // (t_final - t_start)/dt = 1e21 does not fit in the step counter (it became LONG_MIN).
+  Error e = expect_error([] { compile_text(clock_log(R"({"dt": 0.1, "t_final": 1e20})")); });
+  EXPECT_EQ(e.kind(), Error::Kind::Refused);
+  EXPECT_EQ(e.where().file, "test.json");
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_NE(e.message().find("t_final = 1e+20 and dt = 0.1 make 1e+21 steps"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("2^53"), std::string::npos) << e.what();
+  EXPECT_NE(e.hint().find("a larger dt or a smaller t_final"), std::string::npos) << e.what();
+  // So does --t-final, and a dt of 1e-300.
+  CompileOptions longer;
+  longer.t_final = 1e300;
+  e = expect_error([&] { compile_text(clock_log(R"({"dt": 1, "t_final": 1})"), longer); });
+  EXPECT_NE(e.message().find("t_final = 1e+300 (--t-final) and dt = 1 make 1e+300 steps"), std::string::npos) << e.what();
+  e = expect_error([] { compile_text(clock_log(R"({"dt": 1e-300, "t_final": 1})")); });
+  EXPECT_NE(e.message().find("make 1e+300 steps"), std::string::npos) << e.what();
+  // A count that fits, but times k*dt that doubles cannot tell apart near t = 1e10 (spaced 1.9e-6).
+  e = expect_error([] { compile_text(clock_log(R"({"dt": 1e-7, "t_start": 1e10, "t_final": 10000000001})")); });
+  EXPECT_NE(e.message().find("dt = 1e-07 is too small for times near t = 10000000001"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("1.9073486328125e-06 apart"), std::string::npos) << e.what();
+  // A billion steps of 1 ms is a long run, not a refusal.
+  EXPECT_EQ(compile_text(clock_log(R"({"dt": 1e-3, "t_final": 1e6})")).steps(), 1000000000L);
+}
+
 TEST(Run, LastStepRunsOutputsAndLoggingOnly) {
   const std::string text = diagram(R"({"name": "one", "type": "Constant", "params": {"value": 1}},
                                       {"name": "p", "type": "Probe"})",

@@ -1,0 +1,110 @@
+// The real `blockrun` binary on what a new user tries in the first hour: a folder instead of a
+// diagram, a run too long to count or too large to keep in memory, an option where a value
+// belongs, --version, what --check says, and the notes and warnings a run prints on stderr. Each
+// answer is a message that says what and where, never a crash or a standard library's text.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tests/support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
+const fs::path kSource = fs::path(BLOCKRUN_SOURCE_DIR);
+
+#if defined(BLOCKRUN_SANITIZE) || defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;  // ASan and TSan reserve terabytes of address space: no ulimit -v
+#else
+constexpr bool kSanitized = false;
+#endif
+
+using Scratch = blockrun::test::TempDir;
+using blockrun::test::read_text;
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+struct Outcome {
+  int status = -1;  // the exit status, or -1 when a signal ended it
+  int signal = 0;
+  std::string out, err;
+};
+
+// `blockrun ARGS` in the folder `where`, after `limits` (shell ulimit commands, or "").
+Outcome run_blockrun(const std::string& args, const fs::path& where, const Scratch& scratch, const std::string& limits = "") {
+  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string command = "cd " + quote(where.string()) + " && " + (limits.empty() ? "" : limits + " && ") + "exec " +
+                              quote(kBinary.string()) + " " + args + " >" + quote(out.string()) + " 2>" +
+                              quote(err.string()) + " </dev/null";
+  const int raw = std::system(command.c_str());
+  Outcome o;
+  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
+  if (raw != -1 && WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
+  o.out = read_text(out);
+  o.err = read_text(err);
+  return o;
+}
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "expected '" << (part) << "' in:\n" << (text)
+#define EXPECT_LACKS(text, part) EXPECT_EQ((text).find(part), std::string::npos) << "did not expect '" << (part) << "' in:\n" << (text)
+
+const char* const kGain = R"({
+  "blockrun": 1,
+  "name": "gain",
+  "simulation": {"dt": 0.1, "t_final": 1},
+  "parameters": {"K": 2},
+  "blocks": [
+    {"name": "c", "type": "Constant", "params": {"value": [1, 2]}},
+    {"name": "g", "type": "Gain", "params": {"gain": "$K"}},
+    {"name": "log", "type": "ToWorkspace"}
+  ],
+  "links": [{"from": "c", "to": "g"}, {"from": "g", "to": "log"}]
+})";
+
+}  // namespace
+
+// 1. A step count that does not fit ------------------------------------------------------------
+
+TEST(StepCount, ARunOfMoreStepsThanCanBeCountedIsRefusedNamingTFinalAndDt) {
+  Scratch s;
+  s.write("gain.json", kGain);
+  for (const char* mode : {"", "--check "}) {
+    SCOPED_TRACE(mode);
+    const Outcome o = run_blockrun(std::string(mode) + "gain.json --t-final 1e20 --out out", s.path(), s);
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_EQ(o.err.rfind("blockrun: error: gain.json:4:", 0), 0u) << o.err;
+    EXPECT_HAS(o.err, "t_final = 1e+20");
+    EXPECT_HAS(o.err, "dt = 0.1");
+    EXPECT_HAS(o.err, "1e+21 steps");
+    EXPECT_HAS(o.err, "a larger dt or a smaller t_final");
+    EXPECT_EQ(o.out, "");  // not "-9223372036854775807 of -9223372036854775807 steps"
+    EXPECT_FALSE(fs::exists(s / "out" / "log.csv"));
+  }
+}
+
+TEST(StepCount, ADtTooSmallToCountIsRefused) {
+  Scratch s;
+  std::string text = kGain;
+  text.replace(text.find("\"dt\": 0.1"), 9, "\"dt\": 1e-300");
+  s.write("tiny_dt.json", text);
+  const Outcome o = run_blockrun("tiny_dt.json --out out", s.path(), s);
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_HAS(o.err, "tiny_dt.json:4:");
+  EXPECT_HAS(o.err, "dt = 1e-300");
+  EXPECT_HAS(o.err, "t_final = 1");
+  EXPECT_HAS(o.err, "1e+300 steps");
+  EXPECT_EQ(o.out, "");
+}
