@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -543,6 +544,10 @@ std::shared_ptr<const JsonDocument> parse_json_text_by_nlohmann(const std::strin
 }
 
 std::shared_ptr<const JsonDocument> parse_json_file(const std::string& path) {
+  // A folder opens as a stream whose size is the largest offset there is.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error("'" + path + "' is a folder, not a JSON file", {}, "name a .json file in it");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     Where w;

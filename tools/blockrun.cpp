@@ -200,6 +200,35 @@ Options parse_arguments(int argc, char** argv) {
   return o;
 }
 
+// A folder given where a diagram (or sweep) file belongs: refused with what the folder holds, the
+// .json files in it, or else its folders.
+void refuse_folder(const std::string& path, const std::string& what, const std::string& command) {
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) return;
+  std::vector<std::string> files, folders;
+  for (const auto& entry : fs::directory_iterator(path, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory(ec)) folders.push_back(name + "/");
+    else if (entry.path().extension() == ".json") files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  std::sort(folders.begin(), folders.end());
+  const auto some = [](std::vector<std::string> names) {
+    const std::size_t all = names.size();
+    if (all > 8) names.resize(8);
+    return join(names) + (all > 8 ? ", ... (" + std::to_string(all) + " in all)" : "");
+  };
+  std::string hint;
+  if (!files.empty())
+    hint = "it holds " + some(files) + ": " + command + " " + (fs::path(path) / files.front()).string();
+  else if (!folders.empty())
+    hint = "it holds no .json file; its folders: " + some(folders) + ": " + command + " " +
+           (fs::path(path) / folders.front()).string() + "<name>.json";
+  else
+    hint = "it holds no .json file";
+  throw usage_error("'" + path + "' is a folder, not a " + what + " file", hint);
+}
+
 void print_error(const Error& e) {
   std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << e.what() << "\n";
 }
@@ -306,6 +335,8 @@ int run(const Options& o, const Registry& registry) {
 int main(int argc, char** argv) {
   try {
     const Options o = parse_arguments(argc, argv);
+    if (o.mode == "run" || o.mode == "check" || o.mode == "draw") refuse_folder(o.diagram, "diagram", "blockrun");
+    if (o.mode == "sweep") refuse_folder(o.diagram, "sweep", "blockrun sweep");
     if (o.mode == "merge") return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
     Registry registry = standard_registry();
     if (o.mode == "help") {

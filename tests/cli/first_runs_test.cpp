@@ -108,3 +108,34 @@ TEST(StepCount, ADtTooSmallToCountIsRefused) {
   EXPECT_HAS(o.err, "1e+300 steps");
   EXPECT_EQ(o.out, "");
 }
+
+// 2. A folder instead of a diagram ---------------------------------------------------------------
+
+TEST(Folder, AFolderIsRefusedWithTheDiagramsInIt) {
+  Scratch s;
+  s.write("diagrams/b.json", kGain);
+  s.write("diagrams/a.json", kGain);
+  s.write("diagrams/notes.txt", "not a diagram");
+  for (const char* args : {"diagrams", "--check diagrams", "--draw diagrams", "sweep diagrams"}) {
+    SCOPED_TRACE(args);
+    const Outcome o = run_blockrun(std::string(args) + " --out out", s.path(), s);
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_EQ(o.err.rfind("blockrun: error: ", 0), 0u) << o.err;
+    EXPECT_HAS(o.err, std::string("'diagrams' is a folder, not a ") + (args[0] == 's' ? "sweep" : "diagram") + " file");
+    EXPECT_HAS(o.err, "a.json, b.json");
+    EXPECT_HAS(o.err, args[0] == 's' ? "blockrun sweep diagrams/a.json" : "blockrun diagrams/a.json");
+    EXPECT_LACKS(o.err, "notes.txt");
+    EXPECT_LACKS(o.err, "bad_alloc");
+  }
+}
+
+TEST(Folder, AFolderOfFoldersNamesItsSubfolders) {
+  Scratch s;
+  s.write("diagrams/control/pi.json", kGain);
+  s.write("diagrams/robots/arm.json", kGain);
+  const Outcome o = run_blockrun("diagrams", s.path(), s);
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_HAS(o.err, "'diagrams' is a folder, not a diagram file");
+  EXPECT_HAS(o.err, "no .json file");
+  EXPECT_HAS(o.err, "control/, robots/");
+}

@@ -76,6 +76,16 @@ TEST(Subsystem, ByPathRelativeToTheDiagramFile) {
   EXPECT_DOUBLE_EQ(sim.log("plog")(0, 1), 2.0);  // the subsystem's own default k = 1
 }
 
+TEST(Subsystem, AFolderForItsFileIsRefusedNamingTheBlock) {
+  // A folder opened as a file read as the largest size there is: std::bad_alloc.
+  TempDir dir;
+  dir.write("parts/gain.json", kGainSub);
+  const fs::path top = dir.write("top.json", diagram(R"({"name": "sub", "type": "Subsystem", "params": {"diagram": "parts"}})", ""));
+  const Error e = expect_error([&] { load_diagram(top.string(), test_registry()); });
+  EXPECT_EQ(e.where().block, "sub") << e.what();
+  EXPECT_NE(e.message().find("parts' is a folder, not a JSON file"), std::string::npos) << e.what();
+}
+
 TEST(Subsystem, InnerBlockCannotSeeParentParameter) {
   const Error e = expect_error([] {
     compile_text(diagram(
