@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <new>
 #include <numeric>
 
 namespace blockrun {
@@ -139,6 +142,39 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
     return "expected one of: " + join(first) + ", ...";
   }
   return "expected one of: " + join(candidates);
+}
+
+std::string exception_text(const std::exception& e) {
+  if (dynamic_cast<const Error*>(&e)) return e.what();
+  if (dynamic_cast<const std::bad_alloc*>(&e)) return "out of memory";
+  if (dynamic_cast<const std::length_error*>(&e)) return "a size beyond what memory can hold";
+  if (const auto* f = dynamic_cast<const std::filesystem::filesystem_error*>(&e)) {
+    // Its what() is "filesystem error: <what was done>: <why> [path]": rebuilt from its parts.
+    std::string what = f->what();
+    const std::string prefix = "filesystem error: ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    const std::string why = ": " + f->code().message();
+    if (const auto at = what.find(why); at != std::string::npos) what = what.substr(0, at);
+    std::string out = what;
+    if (!f->path1().empty()) out += " '" + f->path1().string() + "'";
+    if (!f->path2().empty()) out += " and '" + f->path2().string() + "'";
+    return out + ": " + f->code().message();
+  }
+  // Anything else: its message, without the standard library's names.
+  std::string what = e.what();
+  for (std::size_t at; (at = what.find("std::")) != std::string::npos;) what.erase(at, 5);
+  return what.empty() ? "an unexpected failure" : what;
+}
+
+std::string bytes_text(double bytes) {
+  char text[64];
+  if (bytes >= 1024.0 * 1024 * 1024)
+    std::snprintf(text, sizeof text, "%.0f bytes (%.1f GiB)", bytes, bytes / (1024.0 * 1024 * 1024));
+  else if (bytes >= 1024.0 * 1024)
+    std::snprintf(text, sizeof text, "%.0f bytes (%.1f MiB)", bytes, bytes / (1024.0 * 1024));
+  else
+    std::snprintf(text, sizeof text, "%.0f bytes", bytes);
+  return text;
 }
 
 std::string number_text(double x) {

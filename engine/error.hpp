@@ -1,6 +1,7 @@
 // The one error type of blockrun: what went wrong, where, and what was probably meant.
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -59,6 +60,15 @@ class Error : public std::runtime_error {
 inline Error run_error(std::string message, Where where = {}) {
   return Error(std::move(message), std::move(where), {}, Error::Kind::RunFailed);
 }
+
+// What an exception says, in words for a user: an Error's own text; for the standard library's
+// exceptions what happened without their names ("out of memory" for std::bad_alloc, "cannot
+// create directories 'out/x': Permission denied" for a filesystem error). A caller adds what it
+// was doing.
+std::string exception_text(const std::exception& e);
+
+// "24000000024 bytes (22.4 GiB)": a size in bytes, exactly and roughly.
+std::string bytes_text(double bytes);
 
 // Levenshtein distance, for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <fstream>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/error.hpp"
 
@@ -19,7 +21,7 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
       memory_(std::move(memory)) {
   // Allocated and touched here, before the first step: appending the expected rows only copies.
   if (keep_)
-    memory_.resize(static_cast<std::size_t>(std::max<long>(expected_rows, 0)) * (labels_.size() + 1));
+    reserve_memory(std::max<long>(expected_rows, 0));
   else
     memory_ = {};
   if (csv_) {
@@ -37,6 +39,28 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
 }
 
 Log::~Log() { close(); }
+
+void Log::reserve_memory(long rows) {
+  const std::size_t columns = labels_.size() + 1;
+  const double bytes = static_cast<double>(rows) * static_cast<double>(columns) * sizeof(double);
+  try {
+    if (bytes > static_cast<double>(memory_.max_size()) * sizeof(double)) throw std::bad_alloc();
+    memory_.resize(static_cast<std::size_t>(rows) * columns);
+  } catch (const std::bad_alloc&) {
+    memory_ = {};
+    throw memory_refusal("the log '" + name_ + "'", rows, columns, bytes, "of memory");
+  } catch (const std::length_error&) {
+    memory_ = {};
+    throw memory_refusal("the log '" + name_ + "'", rows, columns, bytes, "of memory");
+  }
+}
+
+Error memory_refusal(const std::string& what, long rows, std::size_t columns, double bytes, const std::string& how) {
+  return Error(what + " needs " + std::to_string(rows) + " rows x " + std::to_string(columns) + " columns, " +
+                   bytes_text(bytes) + " " + how + ", more than there is",
+               {}, "write it as CSV, streamed to its file with no memory per row: --format csv, or the sink's "
+                   "\"format\": \"csv\"; or keep every d-th row with the sink's decimation");
+}
 
 void Log::grow_memory(std::size_t at_least) { memory_.resize(std::max(2 * memory_.size(), at_least)); }
 

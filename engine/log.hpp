@@ -61,6 +61,7 @@ class Log {
     if (i < values_) row[1 + i] = values[i];
   }
   void grow_memory(std::size_t at_least);
+  void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
   void write_row(double t, const double* values);  // one CSV line
 
   std::string name_;
@@ -93,6 +94,11 @@ class LogBook {
   std::vector<std::vector<double>> spare_;  // the memory of the last run's logs, in opening order
   std::size_t next_spare_ = 0;
 };
+
+// The refusal of a log larger than memory: "<what> needs R rows x C columns, B bytes <how>, more
+// than there is", with what to do instead (CSV, decimation).
+class Error;
+Error memory_refusal(const std::string& what, long rows, std::size_t columns, double bytes, const std::string& how);
 
 // Reads a CSV log written by Log (header, then numbers) back into a matrix.
 Eigen::MatrixXd read_csv_log(const std::filesystem::path& file);

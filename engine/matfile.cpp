@@ -239,8 +239,10 @@ void set_field(matvar_t* s, const char* name, Var& field) {
 }  // namespace
 
 void write_structure_with_time(const std::filesystem::path& path, const std::string& variable,
-                               const Eigen::MatrixXd& log, const std::vector<std::string>& labels,
+                               const Eigen::Ref<const Eigen::MatrixXd>& log, const std::vector<std::string>& labels,
                                const std::string& block_name) {
+  if (log.rows() > 0 && log.outerStride() != log.rows())  // time and values are read as one block
+    return write_structure_with_time(path, variable, Eigen::MatrixXd(log), labels, block_name);
   quiet_matio();
   const auto rows = static_cast<std::size_t>(log.rows());
   const std::size_t n = labels.size();

@@ -55,7 +55,7 @@ std::string variable_name(const std::string& log_name);
 //   time (N x 1), signals.values (N x n), signals.dimensions (n), signals.labels (1 x n cell of
 //   char), blockName (char).
 void write_structure_with_time(const std::filesystem::path& path, const std::string& variable,
-                               const Eigen::MatrixXd& log, const std::vector<std::string>& labels,
+                               const Eigen::Ref<const Eigen::MatrixXd>& log, const std::vector<std::string>& labels,
                                const std::string& block_name);
 
 }  // namespace blockrun::matfile

@@ -289,6 +289,8 @@ void Simulator::prepare(const RunOptions& options) {
       b.block->start(setup);
     } catch (const Error& e) {
       throw e.with_where(b.where());
+    } catch (const std::exception& e) {  // out of memory for its buffers, say
+      throw Error(exception_text(e) + " while preparing its run").with_where(b.where());
     }
   }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
@@ -372,9 +374,8 @@ RunResult Simulator::run(const RunOptions& options) {
   } catch (const Error& e) {
     // A block's run_failure names the block, the step and the time; add where it is written.
     result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
-  } catch (const std::exception& e) {
-    result.failure = run_error(std::string(e.what()) + " at step " + std::to_string(k) + " (t = " +
-                                   std::to_string(program_.time(k)) + ")",
+  } catch (const std::exception& e) {  // out of memory, say: in words, at the step and time
+    result.failure = run_error(exception_text(e) + " at step " + std::to_string(k) + " (t = " + number_text(program_.time(k)) + ")",
                                current_ ? program_.blocks()[current_ - nodes_.data()].where() : Where{});
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -403,7 +404,7 @@ void run_side_by_side(std::vector<DeferredWork>& deferred) {
       } catch (const Error& e) {
         deferred[i].failure = e;
       } catch (const std::exception& e) {
-        deferred[i].failure = Error(e.what());
+        deferred[i].failure = run_error(exception_text(e) + " while writing its files");
       }
     }
   };
@@ -431,6 +432,9 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
       b.block->finish(end);
     } catch (const Error& e) {
       if (!result.failure) result.failure = e.with_where(b.where());
+      result.completed = false;
+    } catch (const std::exception& e) {  // out of memory while writing a log, say
+      if (!result.failure) result.failure = run_error(exception_text(e) + " while writing its files").with_where(b.where());
       result.completed = false;
     }
   }

@@ -466,7 +466,7 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogB
       result.ok = true;
     }
   } catch (const std::exception& e) {  // refused parameters, a missing log: this case fails, not the sweep
-    result.message = one_line(e.what());
+    result.message = one_line(exception_text(e));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

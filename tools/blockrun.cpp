@@ -229,6 +229,9 @@ void refuse_folder(const std::string& path, const std::string& what, const std::
   throw usage_error("'" + path + "' is a folder, not a " + what + " file", hint);
 }
 
+// What blockrun is doing, for a failure that is not blockrun's own Error (out of memory).
+const char* doing = "reading the command line";
+
 void print_error(const Error& e) {
   std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << e.what() << "\n";
 }
@@ -285,8 +288,10 @@ void grow_heap_for(const fs::path& diagram) {
 
 int run(const Options& o, const Registry& registry) {
   grow_heap_for(o.diagram);
+  doing = "loading the diagram";
   kept->model = load_diagram(o.diagram, registry);
   const std::shared_ptr<const DiagramModel>& model = kept->model;
+  doing = "compiling the diagram";
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
     std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
@@ -302,7 +307,9 @@ int run(const Options& o, const Registry& registry) {
   run_options.out_dir = out;
   run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
+  doing = "running the diagram";
   RunResult result = simulator.run(run_options);
+  doing = "writing the pictures and the report";
   if (o.plot) {
     const auto plotted = plot_logs(simulator.logs(), out);
     result.files.insert(result.files.end(), plotted.begin(), plotted.end());
@@ -337,7 +344,10 @@ int main(int argc, char** argv) {
     const Options o = parse_arguments(argc, argv);
     if (o.mode == "run" || o.mode == "check" || o.mode == "draw") refuse_folder(o.diagram, "diagram", "blockrun");
     if (o.mode == "sweep") refuse_folder(o.diagram, "sweep", "blockrun sweep");
-    if (o.mode == "merge") return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
+    if (o.mode == "merge") {
+      doing = "merging the sweep's results";
+      return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
+    }
     Registry registry = standard_registry();
     if (o.mode == "help") {
       std::cout << kUsage;
@@ -356,19 +366,24 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (o.mode == "draw") {
+      doing = "loading the diagram";
       auto model = load_diagram(o.diagram, registry);
+      doing = "drawing the diagram";
       const fs::path out = o.out.value_or(fs::path("out") / model->name);
       const fs::path picture = draw_diagram(*model, registry, out);
       std::cout << "wrote " << picture.string() << "\n";
       return kOk;
     }
-    if (o.mode == "sweep") return cli::run_sweep_command(o.sweep, registry, argc, argv);
+    if (o.mode == "sweep") {
+      doing = "running the sweep";
+      return cli::run_sweep_command(o.sweep, registry, argc, argv);
+    }
     return run(o, registry);
   } catch (const Error& e) {
     print_error(e);
     return e.kind() == Error::Kind::RunFailed ? kRunFailed : kRefused;
-  } catch (const std::exception& e) {
-    std::cerr << "blockrun: error: " << e.what() << "\n";
+  } catch (const std::exception& e) {  // out of memory, a folder that cannot be made: in words
+    std::cerr << "blockrun: error: " << exception_text(e) << " while " << doing << "\n";
     return kRefused;
   }
 }

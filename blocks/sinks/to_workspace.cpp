@@ -1,5 +1,7 @@
 #include "blocks/sinks/to_workspace.hpp"
 
+#include <new>
+
 #include "engine/matfile.hpp"
 
 namespace blockrun::blocks {
@@ -29,7 +31,8 @@ BlockInfo ToWorkspace::info() {
                  "character but letters, digits and _ becomes _ (arm.log_q), an x in front of a name that does "
                  "not start with a letter, at most 63 characters. A MAT log is kept in memory, 8 (n + 1) bytes "
                  "per recorded row, and written when the run ends (also after a failed run, up to the failing "
-                 "step); writing it takes as much again for a moment.");
+                 "step); writing it takes as much again. Both are set aside before the first step: a MAT log "
+                 "too large for memory is refused before the run, with its rows and bytes.");
   return add_log_params(info);
 }
 
@@ -73,12 +76,26 @@ void ToWorkspace::start(RunSetup& setup) {
   const long rows = (setup.hits + decimation_ - 1) / decimation_;
   mat_file_.reset();
   if (setup.log_format.value_or(format_) == LogFormat::Mat && setup.out_dir) {
-    // Kept in memory (sized for the whole run before the first step), written by finish().
+    // Kept in memory (sized for the whole run before the first step), written by finish() from a
+    // column-major copy whose memory is set aside here too: a log too large for memory is refused
+    // before the run, not after it (docs/diagram-format.md#mat-file-output).
     mat_file_ = *setup.out_dir / (setup.log_name + ".mat");
     mat_variable_ = matfile::variable_name(setup.log_name);
+    const std::size_t columns = labels_.size() + 1;
+    const double bytes = static_cast<double>(rows) * static_cast<double>(columns) * sizeof(double);
+    try {
+      mat_columns_.clear();
+      if (bytes > static_cast<double>(mat_columns_.max_size()) * sizeof(double)) throw std::bad_alloc();
+      mat_columns_.reserve(static_cast<std::size_t>(rows) * columns);  // address space only, until finish
+    } catch (const std::bad_alloc&) {
+      mat_columns_ = {};
+      throw memory_refusal("the MAT log '" + setup.log_name + "'", rows, columns, bytes,
+                           "kept in memory until the run ends and as much again to write the file");
+    }
     log_ = &setup.logs->open(setup.log_name, labels_, rows, std::nullopt, true);
     return;
   }
+  mat_columns_ = {};
   log_ = &setup.logs->open(setup.log_name, labels_, rows, setup.out_dir, setup.keep_logs_in_memory);
 }
 
@@ -103,7 +120,12 @@ void ToWorkspace::finish(const RunEnd& end) {
   if (!log_) return;
   log_->flush();
   if (mat_file_) {
-    matfile::write_structure_with_time(*mat_file_, mat_variable_, log_->matrix(), labels_, path());
+    // The rows as columns [t, values...] in the memory set aside before the run.
+    const auto rows = log_->rows_in_memory();
+    mat_columns_.resize(static_cast<std::size_t>(rows.size()));
+    Eigen::Map<Eigen::MatrixXd> columns(mat_columns_.data(), rows.rows(), rows.cols());
+    columns = rows;
+    matfile::write_structure_with_time(*mat_file_, mat_variable_, columns, labels_, path());
     if (end.files_written) end.files_written->push_back(*mat_file_);
   }
 }

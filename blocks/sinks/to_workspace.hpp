@@ -41,6 +41,7 @@ class ToWorkspace : public Block {
   LogFormat format_ = LogFormat::Csv;
   std::optional<std::filesystem::path> mat_file_;  // this run's DIR/<name>.mat, when the log goes there
   std::string mat_variable_;
+  std::vector<double> mat_columns_;  // the MAT log column by column for writing, reserved at start
   long to_skip_ = 0;  // hits left before the next recorded one (decimation)
   Log* log_ = nullptr;
   std::vector<double> row_;  // the input row by row, when it has more than one column

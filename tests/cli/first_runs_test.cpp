@@ -139,3 +139,23 @@ TEST(Folder, AFolderOfFoldersNamesItsSubfolders) {
   EXPECT_HAS(o.err, "no .json file");
   EXPECT_HAS(o.err, "control/, robots/");
 }
+
+// 3. A MAT log too large for memory ---------------------------------------------------------------
+
+TEST(MatLog, TooLargeForMemoryIsRefusedBeforeTheRunWithRowsBytesAndWhatToDo) {
+  if (kSanitized) GTEST_SKIP() << "ASan and TSan reserve terabytes of address space: no ulimit -v";
+  Scratch s;
+  s.write("gain.json", kGain);
+  // 10^9 + 1 rows of t and two values: 24 GB, under an address space of 1 GB.
+  const Outcome o = run_blockrun("gain.json --t-final 1e8 --format mat --quiet --out out", s.path(), s, "ulimit -v 1000000");
+  EXPECT_EQ(o.signal, 0);
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(o.err.rfind("blockrun: error: gain.json:", 0), 0u) << o.err;
+  EXPECT_HAS(o.err, "block 'log' (ToWorkspace)");
+  EXPECT_HAS(o.err, "1000000001 rows x 3 columns");
+  EXPECT_HAS(o.err, "24000000024 bytes");
+  EXPECT_HAS(o.err, "CSV");
+  EXPECT_HAS(o.err, "decimation");
+  EXPECT_LACKS(o.err, "std::");
+  EXPECT_LACKS(o.err, "bad_alloc");
+}

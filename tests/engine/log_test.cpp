@@ -1,5 +1,10 @@
 // ToWorkspace logs (spec 4.4): the CSV's header, labels, matrix layout, 17 significant digits,
 // decimation, and the same log as an Eigen matrix with and without --out.
+#include <cmath>
+#include <limits>
+#include <new>
+#include <stdexcept>
+
 #include "engine_helpers.hpp"
 
 namespace blockrun::testing {
@@ -137,6 +142,27 @@ TEST(LogBook, GrowsPastTheExpectedRowsAndReusesMemoryWithoutOldRows) {
   Eigen::MatrixXd one(1, 3);
   one << 9, -1, -2;
   EXPECT_EQ(second.matrix(), one);
+}
+
+#if !defined(BLOCKRUN_SANITIZE) && !defined(__SANITIZE_ADDRESS__)  // ASan ends a process asking for petabytes
+// An in-memory log larger than memory is refused with its size, not std::bad_alloc.
+TEST(LogBook, ALogLargerThanMemoryIsRefusedWithItsSize) {
+  LogBook book;
+  const Error e = expect_error([&] { book.open("big", {"u", "v"}, 1000000000000000L, std::nullopt, true); });
+  EXPECT_NE(e.message().find("the log 'big' needs 1000000000000000 rows x 3 columns, 24000000000000000 bytes"),
+            std::string::npos) << e.what();
+  EXPECT_NE(e.hint().find("decimation"), std::string::npos) << e.what();
+}
+#endif
+
+// What a standard exception says, in words a user reads (no std:: names).
+TEST(ExceptionText, SaysWhatRanOut) {
+  EXPECT_EQ(exception_text(std::bad_alloc()), "out of memory");
+  EXPECT_EQ(exception_text(Error("a blockrun message")), "a blockrun message");
+  const std::filesystem::filesystem_error fs_error("cannot create directories", "out/x",
+                                                   std::make_error_code(std::errc::permission_denied));
+  EXPECT_EQ(exception_text(fs_error), "cannot create directories 'out/x': Permission denied");
+  EXPECT_EQ(exception_text(std::length_error("vector::_M_default_append")), "a size beyond what memory can hold");
 }
 
 // Run twice, the same Simulator gives the same logs (the second run reuses the first's memory).
