@@ -82,6 +82,19 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
   return Error(message, w, hint.empty() ? "see blockrun --help" : hint);
 }
 
+// What an option's value is, as the usage writes it: "DIR" for --out.
+std::string option_value_name(const std::string& flag) {
+  if (flag == "--out") return "DIR";
+  if (flag == "--set") return "NAME=VALUE";
+  if (flag == "--t-final") return "T";
+  if (flag == "--seed") return "S";
+  if (flag == "--format") return "csv|mat";
+  if (flag == "--describe") return "TYPE";
+  if (flag == "--jobs") return "N";
+  if (flag == "--shard") return "I/M";
+  return "VALUE";
+}
+
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
                                           "--describe", "--schema", "--quiet", "--help", "--jobs", "--shard"};
@@ -95,8 +108,15 @@ Options parse_arguments(int argc, char** argv) {
   const auto only_for = [&](const std::string& flag, bool allowed, const std::string& where) {
     if (!allowed) throw usage_error(flag + " " + where);
   };
+  // An option's value; one that is itself an option ("--out --quiet") is refused, so that a
+  // forgotten value does not swallow the next option. A negative number ("--t-final -1") is a value.
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
-    if (i + 1 >= argc) throw usage_error(flag + " needs a value");
+    const std::string usage = flag + " " + option_value_name(flag);
+    if (i + 1 >= argc) throw usage_error(flag + " needs a value", usage);
+    const std::string value = argv[i + 1];
+    if (value.rfind("--", 0) == 0)
+      throw usage_error(flag + " needs a value, found the option '" + value + "'",
+                        usage + (flag == "--out" ? "; a folder whose name starts with -- is written ./" + value : ""));
     return argv[++i];
   };
   for (int i = first; i < argc; ++i) {

@@ -159,3 +159,33 @@ TEST(MatLog, TooLargeForMemoryIsRefusedBeforeTheRunWithRowsBytesAndWhatToDo) {
   EXPECT_LACKS(o.err, "std::");
   EXPECT_LACKS(o.err, "bad_alloc");
 }
+
+// 4. An option where a value belongs -------------------------------------------------------------
+
+TEST(OptionValue, AValueThatIsAnOptionIsRefusedForEveryOptionThatTakesOne) {
+  Scratch s;
+  s.write("gain.json", kGain);
+  for (const char* args : {"gain.json --out --quiet", "gain.json --set --quiet", "gain.json --t-final --quiet",
+                           "gain.json --seed --quiet", "gain.json --format --quiet", "--describe --quiet",
+                           "sweep gain.json --jobs --quiet", "sweep gain.json --shard --quiet", "merge a --out --quiet"}) {
+    SCOPED_TRACE(args);
+    const Outcome o = run_blockrun(args, s.path(), s);
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_EQ(o.err.rfind("blockrun: error: command line: ", 0), 0u) << o.err;
+    EXPECT_HAS(o.err, "needs a value, found the option '--quiet'");
+    EXPECT_FALSE(fs::exists(s / "--quiet"));
+  }
+  const Outcome o = run_blockrun("gain.json --out --quiet", s.path(), s);
+  EXPECT_HAS(o.err, "--out DIR");
+}
+
+TEST(OptionValue, ANegativeNumberIsStillAValue) {
+  Scratch s;
+  s.write("gain.json", kGain);
+  // Refused by what it means (before t_start), not as an option.
+  const Outcome o = run_blockrun("gain.json --t-final -1 --out out", s.path(), s);
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_HAS(o.err, "t_final (-1) is before t_start (0)");
+  const Outcome g = run_blockrun("gain.json --set 'K=-1' --t-final 0.5 --quiet --out out", s.path(), s);
+  EXPECT_EQ(g.status, 0) << g.err;
+}
