@@ -138,7 +138,11 @@ class Simulator::ContinuousPart final : public OdeSystem {
       snapshot += count;
     }
     sim_.current_ = nullptr;
-    solver_->advance(t, t_next, changed);
+    try {
+      solver_->advance(t, t_next, changed);
+    } catch (const ToleranceFailure& failure) {
+      throw name_dominant_states(failure);
+    }
     bool moved = false;
     Node* const nodes = sim_.nodes_.data();
     for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
@@ -157,6 +161,25 @@ class Simulator::ContinuousPart final : public OdeSystem {
                   std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf", step.k, step.t);
     Where where = b.where();
     throw run_error(std::string(text) + ": not finite", where);
+  }
+
+  // The solver's failure with the blocks of the states whose error dominates: where the first is
+  // written, and "state 2 of 'x' (Integrator)" for each (docs/diagram-format.md#the-four-phases-of-a-step).
+  Error name_dominant_states(const ToleranceFailure& failure) const {
+    const auto& blocks = sim_.program_.blocks();
+    std::string named;
+    Where where;
+    for (int j : failure.components) {
+      for (const ProgramBlock& b : blocks) {
+        if (j < b.state_offset || j >= b.state_offset + b.state_size) continue;
+        named += (named.empty() ? "" : ", ") + std::string("state ") + std::to_string(j - b.state_offset + 1) + " of '" +
+                 b.path + "' (" + b.type + ")";
+        if (where.block.empty()) where = b.where();
+        break;
+      }
+    }
+    if (named.empty()) return failure;
+    return Error(failure.message() + ": the error is largest in " + named, where, failure.hint(), Error::Kind::RunFailed);
   }
 
   Simulator& sim_;

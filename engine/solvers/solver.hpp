@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/error.hpp"
+
 namespace blockrun {
 
 class OdeSystem {
@@ -26,6 +28,14 @@ struct SolverOptions {
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0;  // 0: none beyond the grid interval
+};
+
+// A variable-step solver that cannot meet its tolerances: its Error, and the state components
+// whose weighted local error estimates are largest (indices into the state, largest first), for
+// the engine to name the blocks that hold them.
+struct ToleranceFailure : Error {
+  ToleranceFailure(const Error& error, std::vector<int> dominant) : Error(error), components(std::move(dominant)) {}
+  std::vector<int> components;
 };
 
 class Solver {

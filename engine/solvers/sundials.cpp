@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/error.hpp"
 
@@ -159,13 +161,49 @@ void SundialsSolver::advance(double t, double t_next, bool inputs_changed) {
     char* name = method_ == Method::Bdf ? CVodeGetReturnFlagName(flag) : ERKStepGetReturnFlagName(flag);
     const std::string flag_name = name ? name : std::to_string(flag);
     std::free(name);
-    throw Error("the solver " + options_.name + " cannot meet its tolerances (rtol " + number_text(options_.rtol) +
-                    ", atol " + number_text(options_.atol) + ") with a step above " + number_text(min_step) +
-                    " near t = " + number_text(reached) + " (" + flag_name + ")",
-                {}, method_ == Method::Bdf ? "try cvode for a stiff system, or loosen rtol and atol"
-                                           : "try cvode if the system is stiff, or loosen rtol and atol",
-                Error::Kind::RunFailed);
+    const Error failure("the solver " + options_.name + " cannot meet its tolerances (rtol " + number_text(options_.rtol) +
+                            ", atol " + number_text(options_.atol) + ") with a step above " + number_text(min_step) +
+                            " near t = " + number_text(reached) + " (" + flag_name + ")",
+                        {}, method_ == Method::Bdf ? "try cvode for a stiff system, or loosen rtol and atol"
+                                                   : "try cvode if the system is stiff, or loosen rtol and atol",
+                        Error::Kind::RunFailed);
+    throw ToleranceFailure(failure, dominant_components());
   }
+}
+
+// The components whose weighted local error |e_i| w_i, the terms of the error test's norm, is
+// largest at the last step tried: those within a tenth of the largest, at most three, largest
+// first (none when the solver has no estimate).
+std::vector<int> SundialsSolver::dominant_components() const {
+  N_Vector error = N_VClone(vec(y_));
+  N_Vector weight = N_VClone(vec(y_));
+  if (!error || !weight) {
+    if (error) N_VDestroy(error);
+    if (weight) N_VDestroy(weight);
+    return {};
+  }
+  const bool got = method_ == Method::Bdf
+                       ? CVodeGetEstLocalErrors(memory_, error) == 0 && CVodeGetErrWeights(memory_, weight) == 0
+                       : ERKStepGetEstLocalErrors(memory_, error) == 0 && ERKStepGetErrWeights(memory_, weight) == 0;
+  std::vector<std::pair<double, int>> terms;
+  if (got) {
+    const double* e = N_VGetArrayPointer(error);
+    const double* w = N_VGetArrayPointer(weight);
+    const int n = static_cast<int>(N_VGetLength(error));
+    for (int i = 0; i < n; ++i) {
+      const double term = std::abs(e[i] * w[i]);
+      terms.emplace_back(std::isnan(term) ? std::numeric_limits<double>::infinity() : term, i);
+    }
+  }
+  N_VDestroy(error);
+  N_VDestroy(weight);
+  std::stable_sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<int> dominant;
+  for (const auto& [term, i] : terms) {
+    if (!(term > 0) || term < terms.front().first / 10 || dominant.size() == 3) break;
+    dominant.push_back(i);
+  }
+  return dominant;
 }
 
 }  // namespace blockrun

@@ -8,6 +8,7 @@
 
 #include <exception>
 #include <memory>
+#include <vector>
 
 #include "engine/solvers/solver.hpp"
 
@@ -27,6 +28,7 @@ class SundialsSolver final : public Solver {
   int evaluate(double t, const double* y, double* ydot) noexcept;
   void release();
   void check(int flag, const char* call, double t) const;
+  std::vector<int> dominant_components() const;
 
   Method method_;
   SolverOptions options_;

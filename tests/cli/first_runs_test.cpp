@@ -189,3 +189,19 @@ TEST(OptionValue, ANegativeNumberIsStillAValue) {
   const Outcome g = run_blockrun("gain.json --set 'K=-1' --t-final 0.5 --quiet --out out", s.path(), s);
   EXPECT_EQ(g.status, 0) << g.err;
 }
+
+// 5. A variable-step solver that cannot meet its tolerance ----------------------------------------
+
+TEST(SolverFailure, NamesTheBlockWhoseStateDominatesTheError) {
+  Scratch s;
+  // x' = x^2 from 1 blows up at t = 1.
+  s.write("blowup.json", R"j({"blockrun": 1, "name": "blowup", "simulation": {"dt": 0.1, "t_final": 2},
+    "blocks": [{"name": "x", "type": "Integrator", "params": {"initial": 1}}, {"name": "sq", "type": "Product"},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "x", "to": ["sq.in1", "sq.in2", "log"]}, {"from": "sq", "to": "x"}]})j");
+  const Outcome o = run_blockrun("blowup.json --quiet --out out", s.path(), s);
+  EXPECT_EQ(o.status, 1) << o.err;
+  EXPECT_EQ(o.err.rfind("blockrun: run failed: blowup.json:2:17: block 'x' (Integrator): the solver ode45 cannot meet its "
+                        "tolerances", 0), 0u) << o.err;
+  EXPECT_HAS(o.err, "the error is largest in state 1 of 'x' (Integrator)");
+}

@@ -195,5 +195,32 @@ TEST(Continuous, RunFailuresNameTheBlockAndTime) {
   EXPECT_NE(std::string(r.failure->what()).find("not finite"), std::string::npos) << r.failure->what();
 }
 
+TEST(Continuous, AToleranceFailureNamesTheStatesWhoseErrorDominates) {
+  // x' = x^2 from 1 blows up at t = 1; beside it a quiet y' = -y that meets any tolerance. Both
+  // variable-step solvers stop near t = 1 and name the state whose weighted error is largest.
+  for (const char* solver : {"ode45", "cvode"}) {
+    SCOPED_TRACE(solver);
+    Simulator sim(compile_text(diagram(
+        R"({"name": "y", "type": "Integrator", "params": {"initial": 1}}, {"name": "minus", "type": "Gain", "params": {"gain": -1}},
+           {"name": "x", "type": "Integrator", "params": {"initial": [2, 1]}}, {"name": "sq", "type": "Product"},
+           {"name": "zero", "type": "Gain", "params": {"gain": [[0, 0], [0, 1]], "multiplication": "matrix"}})",
+        R"({"from": "y", "to": "minus"}, {"from": "minus", "to": "y"}, {"from": "x", "to": ["sq.in1", "sq.in2"]},
+           {"from": "sq", "to": "zero"}, {"from": "zero", "to": "x"})",
+        R"({"dt": 0.1, "t_final": 2, "solver": ")" + std::string(solver) + "\"}")));
+    const RunResult r = sim.run();
+    ASSERT_FALSE(r.completed);
+    ASSERT_TRUE(r.failure);
+    const std::string what = r.failure->what();
+    EXPECT_EQ(r.failure->kind(), Error::Kind::RunFailed);
+    EXPECT_EQ(r.failure->where().block, "x") << what;
+    EXPECT_EQ(r.failure->where().type, "Integrator") << what;
+    EXPECT_EQ(r.failure->where().file, "test.json") << what;
+    EXPECT_NE(what.find("cannot meet its tolerances"), std::string::npos) << what;
+    EXPECT_NE(what.find(" near t = "), std::string::npos) << what;
+    EXPECT_NE(what.find("the error is largest in state 2 of 'x' (Integrator)"), std::string::npos) << what;
+    EXPECT_EQ(what.find("'y'"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace blockrun::testing
