@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <new>
 #include <sstream>
@@ -60,6 +61,12 @@ Error memory_refusal(const std::string& what, long rows, std::size_t columns, do
                    bytes_text(bytes) + " " + how + ", more than there is",
                {}, "write it as CSV, streamed to its file with no memory per row: --format csv, or the sink's "
                    "\"format\": \"csv\"; or keep every d-th row with the sink's decimation");
+}
+
+void Log::note_non_finite(double t, const double* values) {
+  std::size_t column = 0;
+  while (column < values_ && std::isfinite(values[column])) ++column;
+  non_finite_ = NonFinite{t, column};
 }
 
 void Log::grow_memory(std::size_t at_least) { memory_.resize(std::max(2 * memory_.size(), at_least)); }

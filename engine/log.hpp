@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -26,6 +27,8 @@ class Log {
 
   // One row: t, then `values` (count = labels().size()). Inline: sinks call it every step.
   void append(double t, const double* values) {
+    if (!non_finite_) [[likely]]
+      watch_finite(t, values);
     if (keep_) keep_row(t, values);
     if (file_) write_row(t, values);
     ++rows_;
@@ -46,6 +49,13 @@ class Log {
     return {memory_.data(), keep_ ? rows_ : 0, static_cast<Eigen::Index>(values_ + 1)};
   }
   bool kept_in_memory() const { return keep_; }
+  // Where the values first stopped being finite (inf or NaN): the row's time and the column
+  // (0-based, into labels()); empty while every value logged is finite.
+  struct NonFinite {
+    double t;
+    std::size_t column;
+  };
+  const std::optional<NonFinite>& first_non_finite() const { return non_finite_; }
   // Gives up the in-memory storage (for the next run's log); the log keeps its CSV file.
   std::vector<double> release_memory();
 
@@ -60,6 +70,20 @@ class Log {
     for (; i + 2 <= values_; i += 2) std::memcpy(row + 1 + i, values + i, 2 * sizeof(double));
     if (i < values_) row[1 + i] = values[i];
   }
+  // Until the first non-finite value: a test of every value's exponent bits (all ones for inf
+  // and NaN), or-ed together so that it vectorises, and no branch per value.
+  void watch_finite(double t, const double* __restrict values) {
+    std::uint64_t all_ones = 0;
+    for (std::size_t i = 0; i < values_; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, values + i, sizeof bits);
+      all_ones |= static_cast<std::uint64_t>((bits & kExponent) == kExponent);
+    }
+    if (all_ones) [[unlikely]]
+      note_non_finite(t, values);
+  }
+  static constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  void note_non_finite(double t, const double* values);
   void grow_memory(std::size_t at_least);
   void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
   void write_row(double t, const double* values);  // one CSV line
@@ -73,6 +97,7 @@ class Log {
   bool keep_ = false;
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
+  std::optional<NonFinite> non_finite_;
 };
 
 // Every log of a run, by name (the sink's path joined by dots).

@@ -470,6 +470,9 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
   for (const auto& name : logs_.names()) {
     const Log& log = logs_.get(name);
     if (log.file()) result.files.push_back(*log.file());
+    if (const auto& bad = log.first_non_finite())  // docs/diagram-format.md#output-files
+      result.warnings.push_back(name + ": non-finite values from t = " + number_text(bad->t) + " on (first in column " +
+                                log.labels()[bad->column] + ")");
   }
   logs_.close_all();
 }

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/enabled.hpp"
@@ -34,6 +35,9 @@ struct RunResult {
   std::vector<std::filesystem::path> files;  // what the sinks wrote
   std::optional<Error> failure;              // why the run stopped midway
   long derivative_evaluations = 0;           // continuous time: how often the solver asked for x'
+  // What the user should know of a run that did not fail: once per log that holds non-finite
+  // values, "log_x: non-finite values from t = 309 on (first in column x)".
+  std::vector<std::string> warnings;
 };
 
 class Simulator {

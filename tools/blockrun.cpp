@@ -329,6 +329,7 @@ int run(const Options& o, const Registry& registry) {
   if (!o.quiet) run_options.progress = progress_bar();
   doing = "running the diagram";
   RunResult result = simulator.run(run_options);
+  for (const std::string& warning : result.warnings) std::cerr << "blockrun: warning: " << warning << "\n";
   doing = "writing the pictures and the report";
   if (o.plot) {
     const auto plotted = plot_logs(simulator.logs(), out);

@@ -205,3 +205,33 @@ TEST(SolverFailure, NamesTheBlockWhoseStateDominatesTheError) {
                         "tolerances", 0), 0u) << o.err;
   EXPECT_HAS(o.err, "the error is largest in state 1 of 'x' (Integrator)");
 }
+
+// 6. A signal that overflows to inf ---------------------------------------------------------------
+
+// x_{k+1} = 10 x_k from 1 (a UnitDelay fed back through a Gain): 1e308 at t = 308, inf from t = 309.
+const char* const kOverflow = R"({
+  "blockrun": 1,
+  "name": "overflow",
+  "simulation": {"dt": 1, "t_final": 400},
+  "blocks": [
+    {"name": "x", "type": "UnitDelay", "params": {"initial": 1}},
+    {"name": "ten", "type": "Gain", "params": {"gain": 10}},
+    {"name": "one", "type": "Constant", "params": {"value": 1}},
+    {"name": "mux", "type": "Mux", "params": {"inputs": 2}},
+    {"name": "log_x", "type": "ToWorkspace", "params": {"labels": ["one", "x"]}},
+    {"name": "fine", "type": "ToWorkspace"}
+  ],
+  "links": [{"from": "x", "to": ["ten", "mux.in2"]}, {"from": "ten", "to": "x"}, {"from": "one", "to": ["mux.in1", "fine"]},
+            {"from": "mux", "to": "log_x"}]
+})";
+
+TEST(NonFinite, ALogThatTurnsInfiniteIsReportedOnceWithTheTimeAndColumn) {
+  Scratch s;
+  s.write("overflow.json", kOverflow);
+  for (const char* format : {"csv", "mat"}) {
+    SCOPED_TRACE(format);
+    const Outcome o = run_blockrun(std::string("overflow.json --quiet --format ") + format + " --out out", s.path(), s);
+    EXPECT_EQ(o.status, 0) << o.err;
+    EXPECT_EQ(o.err, "blockrun: warning: log_x: non-finite values from t = 309 on (first in column x)\n");
+  }
+}

@@ -144,6 +144,35 @@ TEST(LogBook, GrowsPastTheExpectedRowsAndReusesMemoryWithoutOldRows) {
   EXPECT_EQ(second.matrix(), one);
 }
 
+// A log notes where its values first stop being finite: the row's time and the column.
+TEST(LogBook, NotesTheFirstNonFiniteValue) {
+  LogBook book;
+  Log& log = book.open("a", {"u", "v"}, 4, std::nullopt, true);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double rows[4][2] = {{1, 1e308}, {2, -inf}, {std::nan(""), inf}, {3, 4}};
+  log.append(0, rows[0]);
+  EXPECT_FALSE(log.first_non_finite());
+  for (int k = 1; k < 4; ++k) log.append(0.5 * k, rows[k]);
+  ASSERT_TRUE(log.first_non_finite());
+  EXPECT_EQ(log.first_non_finite()->t, 0.5);
+  EXPECT_EQ(log.first_non_finite()->column, 1u);  // v
+  EXPECT_EQ(log.matrix()(1, 2), -inf);           // logged as it is
+}
+
+// x_{k+1} = 10 x_k from 1 overflows to inf at t = 309: the run completes, and says so once per log.
+TEST(LogMatrix, ARunSaysFromWhenEachLogHoldsNonFiniteValues) {
+  Simulator sim(compile_text(diagram(
+      R"({"name": "x", "type": "UnitDelay", "params": {"initial": 1}}, {"name": "ten", "type": "Gain", "params": {"gain": 10}},
+         {"name": "one", "type": "Constant", "params": {"value": 1}}, {"name": "mux", "type": "Mux", "params": {"inputs": 2}},
+         {"name": "log_x", "type": "ToWorkspace", "params": {"labels": ["one", "x"]}}, {"name": "fine", "type": "ToWorkspace"})",
+      R"({"from": "x", "to": ["ten", "mux.in2"]}, {"from": "ten", "to": "x"}, {"from": "one", "to": ["mux.in1", "fine"]},
+         {"from": "mux", "to": "log_x"})",
+      R"({"dt": 1, "t_final": 400})")));
+  const RunResult r = sim.run();
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(r.warnings, (std::vector<std::string>{"log_x: non-finite values from t = 309 on (first in column x)"}));
+}
+
 #if !defined(BLOCKRUN_SANITIZE) && !defined(__SANITIZE_ADDRESS__)  // ASan ends a process asking for petabytes
 // An in-memory log larger than memory is refused with its size, not std::bad_alloc.
 TEST(LogBook, ALogLargerThanMemoryIsRefusedWithItsSize) {
