@@ -152,6 +152,7 @@ set_source_files_properties(${REPORT_ASSETS_CPP} PROPERTIES
 add_executable(blockrun tools/blockrun.cpp tools/sweep_command.cpp)
 target_link_libraries(blockrun PRIVATE blockrun_blocks)
 target_compile_options(blockrun PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(blockrun PRIVATE BLOCKRUN_VERSION="${PROJECT_VERSION}")  # blockrun --version
 # Sweeps across machines (`mpirun -np P blockrun sweep`, spec 7): Debian's Open MPI
 # (libopenmpi-dev, openmpi-bin), because it is what clusters run. Only blockrun and mpi/ link it;
 # a plain `blockrun` or `blockrun sweep` never initialises it. -DBLOCKRUN_MPI=OFF builds without.

@@ -69,13 +69,21 @@ class Program {
   std::vector<double>& arena() { return arena_; }
   // The solver ("discrete" when the diagram has no continuous state) and its tolerances.
   const SolverOptions& solver() const { return solver_; }
+  // Why `auto` chose the solver it did ("auto: 'x' (Integrator) has continuous state"), or ""
+  // when the diagram names its solver.
+  const std::string& solver_choice() const { return solver_choice_; }
+  // The solver as --check prints it: "ode45 (auto: ...; rtol 1e-06, atol 1e-08, max_step 0.1),
+  // 2 continuous states".
+  std::string solver_description() const;
   // Every continuous state, block after block, and the derivatives beside it.
   std::vector<double>& continuous_state() { return continuous_state_; }
   std::vector<double>& state_derivatives() { return state_derivatives_; }
   const std::string& name() const { return name_; }
   const std::string& file() const { return file_; }
 
-  // The execution order, one line per block: "3. jac/inv (Product)  in1 <- jac/J.J ..."
+  // The execution order, one line per block, with its rate (when not every step, or when it is
+  // continuous-rate), its continuous states and its outputs' sizes, then each input's source:
+  // "3. jac/inv (Product), every 2 steps from step 0, out 2x1: in1 <- jac/J.J, in2 <- v.out"
   std::vector<std::string> execution_order() const;
   const ProgramBlock* find(const std::string& path) const;
 
@@ -93,6 +101,7 @@ class Program {
   std::vector<double> arena_;  // every output's values
   std::vector<double> continuous_state_, state_derivatives_;
   SolverOptions solver_;
+  std::string solver_choice_;
 };
 
 // Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing

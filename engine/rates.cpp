@@ -13,7 +13,11 @@ void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Progr
   }
   SolverOptions& solver = program.solver_;
   solver.name = simulation.solver;
-  if (solver.name == "auto") solver.name = continuous ? "ode45" : "discrete";
+  if (solver.name == "auto") {  // docs/diagram-format.md#the-solvers
+    solver.name = continuous ? "ode45" : "discrete";
+    program.solver_choice_ = continuous ? "auto: '" + continuous->path + "' (" + continuous->type + ") has continuous state"
+                                        : "auto: no block has continuous state";
+  }
   if (continuous && solver.name == "discrete")
     throw Error("'" + continuous->path + "' (" + continuous->type + ") has continuous state, which the solver 'discrete' "
                 "cannot integrate",

@@ -21,6 +21,10 @@
 #include "blockrun.hpp"
 #include "tools/sweep_command.hpp"
 
+#ifndef BLOCKRUN_VERSION
+#error "BLOCKRUN_VERSION (the CMake project's version) is defined by CMakeLists.txt"
+#endif
+
 namespace fs = std::filesystem;
 using namespace blockrun;
 
@@ -40,6 +44,7 @@ const char* const kUsage = R"(usage:
   blockrun --list-blocks
   blockrun --describe TYPE
   blockrun --schema
+  blockrun --version
 
   --out DIR         where logs (DIR/<sink>.csv) and pictures go (default: out/<diagram name>)
   --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
@@ -51,19 +56,21 @@ const char* const kUsage = R"(usage:
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
   --report          also write DIR/index.html: the run as one self-contained interactive page
                     (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
-  --check           validate the diagram and print its execution order, without running
+  --check           validate the diagram and print its solver and execution order (each block's
+                    rate and output sizes), without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
   --quiet           no progress bar and no summary
   sweep             run a sweep file's cases (docs/sweeps.md): DIR/results.csv, one row per case
   --jobs N          sweep: threads (default: the machine's cores, shared among mpirun's processes)
   --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
   merge             join the --out folders of a sweep's shards into DIR/results.csv
+  --version         print blockrun's version
 exit status: 0 success, 1 a failure during the run (logs up to that step are written) or a
              sweep with failed cases, 2 a diagram, sweep file or command line that is refused
 )";
 
 struct Options {
-  std::string mode = "run";  // run, check, draw, list, describe, schema, help, sweep, merge
+  std::string mode = "run";  // run, check, draw, list, describe, schema, help, version, sweep, merge
   std::string diagram;       // or the sweep file
   std::vector<fs::path> merge_dirs;
   cli::SweepCommand sweep;
@@ -97,7 +104,7 @@ std::string option_value_name(const std::string& flag) {
 
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
-                                          "--describe", "--schema", "--quiet", "--help", "--jobs", "--shard"};
+                                          "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard"};
   Options o;
   int first = 1;
   if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
@@ -122,6 +129,7 @@ Options parse_arguments(int argc, char** argv) {
   for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") o.mode = "help";
+    else if (a == "--version") o.mode = "version";
     else if (a == "--out") o.out = value_of(i, a);
     else if (a == "--jobs") {
       only_for(a, sweep, "is for blockrun sweep");
@@ -315,8 +323,9 @@ int run(const Options& o, const Registry& registry) {
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
     std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
-              << " steps (dt = " << program.dt() << ", t = " << program.t_start() << " .. " << program.t_final()
-              << "); execution order:\n";
+              << " steps (dt = " << program.dt() << ", t = " << program.t_start() << " .. " << program.t_final() << ")\n"
+              << "solver: " << program.solver_description() << "\n"
+              << "execution order:\n";
     for (const auto& line : program.execution_order()) std::cout << "  " << line << "\n";
     return kOk;
   }
@@ -372,6 +381,10 @@ int main(int argc, char** argv) {
     Registry registry = standard_registry();
     if (o.mode == "help") {
       std::cout << kUsage;
+      return kOk;
+    }
+    if (o.mode == "version") {
+      std::cout << "blockrun " << BLOCKRUN_VERSION << "\n";
       return kOk;
     }
     if (o.mode == "list") {

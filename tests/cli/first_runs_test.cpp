@@ -235,3 +235,39 @@ TEST(NonFinite, ALogThatTurnsInfiniteIsReportedOnceWithTheTimeAndColumn) {
     EXPECT_EQ(o.err, "blockrun: warning: log_x: non-finite values from t = 309 on (first in column x)\n");
   }
 }
+
+// 7. --version, and what --check says --------------------------------------------------------------
+
+TEST(Version, PrintsTheProjectsVersion) {
+  Scratch s;
+  const Outcome o = run_blockrun("--version", s.path(), s);
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.out, "blockrun 0.1.0\n");
+  EXPECT_EQ(o.err, "");
+  const Outcome help = run_blockrun("--help", s.path(), s);
+  EXPECT_HAS(help.out, "--version");
+}
+
+TEST(Check, SaysTheSolverTheContinuousRateBlocksAndTheSignalSizes) {
+  Scratch s;
+  const Outcome o = run_blockrun("--check diagrams/control/dc_motor_pi.json", kSource, s);
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_HAS(o.out, "dc_motor_pi: 9 blocks, 3001 steps (dt = 0.001, t = 0 .. 3)");
+  EXPECT_HAS(o.out, "\nsolver: ode45 (rtol 1e-06, atol 1e-08, max_step 0.001), 2 continuous states\n");
+  // Each block: its place, name and type as before, then its rate and its outputs' sizes.
+  EXPECT_HAS(o.out, "1. reference (Step), continuous-rate, out 1x1\n");
+  EXPECT_HAS(o.out, "3. motor (TransferFunction), continuous-rate, 2 continuous states, y 1x1: u <- voltage.out (not feedthrough)\n");
+  EXPECT_HAS(o.out, "4. error (Sum), every 10 steps from step 0, out 1x1: in1 <- reference.out, in2 <- motor.y\n");
+  EXPECT_HAS(o.out, "7. speed_and_reference (Mux), continuous-rate, out 2x1: in1 <- reference.out, in2 <- motor.y\n");
+  EXPECT_HAS(o.out, "8. scope_speed (Scope): in <- speed_and_reference.out\n");
+}
+
+TEST(Check, SaysWhatAutoChoseAndWhy) {
+  Scratch s;
+  s.write("gain.json", kGain);
+  const Outcome o = run_blockrun("--check gain.json", s.path(), s);
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_HAS(o.out, "\nsolver: discrete (auto: no block has continuous state)\n");
+  EXPECT_HAS(o.out, "1. c (Constant), out 2x1\n");
+  EXPECT_HAS(o.out, "2. g (Gain), out 2x1: in <- c.out\n");
+}
