@@ -53,12 +53,11 @@ Size Block::elementwise_size(const SizeContext& sizes, const std::string& hint) 
 }
 
 Error Block::run_failure(const Step& step, const std::string& message) const {
-  char when[96];
-  std::snprintf(when, sizeof when, " at step %ld (t = %.17g)", step.k, step.t);
+  // The time as the shortest text that reads back as it (docs/diagram-format.md#exit-status).
   Where where;
   where.block = path_;
   where.type = type_;
-  return run_error(message + when, where);
+  return run_error(message + " at step " + std::to_string(step.k) + " (t = " + number_text(step.t) + ")", where);
 }
 
 }  // namespace blockrun

@@ -156,11 +156,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
 
  private:
   [[noreturn]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
-    char text[160];
-    std::snprintf(text, sizeof text, "the derivative of state %d is %s at step %ld (t = %.17g)", element + 1,
-                  std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf", step.k, step.t);
-    Where where = b.where();
-    throw run_error(std::string(text) + ": not finite", where);
+    const std::string text = "the derivative of state " + std::to_string(element + 1) + " is " +
+                             (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") + " at step " + std::to_string(step.k) +
+                             " (t = " + number_text(step.t) + ")";
+    throw run_error(text + ": not finite", b.where());
   }
 
   // The solver's failure with the blocks of the states whose error dominates: where the first is

@@ -323,7 +323,8 @@ int run(const Options& o, const Registry& registry) {
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
     std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
-              << " steps (dt = " << program.dt() << ", t = " << program.t_start() << " .. " << program.t_final() << ")\n"
+              << " steps (dt = " << number_text(program.dt()) << ", t = " << number_text(program.t_start()) << " .. "
+              << number_text(program.t_final()) << ")\n"
               << "solver: " << program.solver_description() << "\n"
               << "execution order:\n";
     for (const auto& line : program.execution_order()) std::cout << "  " << line << "\n";
@@ -347,8 +348,8 @@ int run(const Options& o, const Registry& registry) {
   if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
   if (!o.quiet || result.failure) {
     const Program& p = simulator.program();
-    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << p.t_start()
-              << " .. " << p.time(std::max(0L, result.steps_run - 1)) << " s, dt = " << p.dt() << "), "
+    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
+              << " .. " << number_text(p.time(std::max(0L, result.steps_run - 1))) << " s, dt = " << number_text(p.dt()) << "), "
               << p.blocks().size() << " blocks, " << result.seconds << " s\n";
     std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "
               << out.string() << "/:\n";

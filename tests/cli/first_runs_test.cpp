@@ -271,3 +271,25 @@ TEST(Check, SaysWhatAutoChoseAndWhy) {
   EXPECT_HAS(o.out, "1. c (Constant), out 2x1\n");
   EXPECT_HAS(o.out, "2. g (Gain), out 2x1: in <- c.out\n");
 }
+
+// 8. Times in messages: the shortest text that reads back as the same double ----------------------
+
+TEST(Times, ARunFailureAndTheSummarySayTimesAsWritten) {
+  Scratch s;
+  // sqrt(0.285 - t) is not a number from t = 0.29 (step 29) on.
+  s.write("sqrt.json", R"j({"blockrun": 1, "name": "sqrt", "simulation": {"dt": 0.01, "t_final": 1},
+    "blocks": [{"name": "t", "type": "Clock"}, {"name": "f", "type": "Fcn", "params": {"expression": "sqrt(0.285 - u1)"}},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "t", "to": "f"}, {"from": "f", "to": "log"}]})j");
+  const Outcome o = run_blockrun("sqrt.json --out out", s.path(), s);
+  EXPECT_EQ(o.status, 1) << o.err;
+  EXPECT_HAS(o.err, "block 'f' (Fcn)");
+  EXPECT_HAS(o.err, "at step 29 (t = 0.29)");
+  EXPECT_LACKS(o.err, "0.28999999999999998");
+  EXPECT_HAS(o.out, "sqrt: 29 of 101 steps (t = 0 .. 0.28 s, dt = 0.01)");
+  // The CSV keeps its 17 significant digits.
+  EXPECT_HAS(read_text(s / "out" / "log.csv"), "\n0.28000000000000003,");
+  // --check's times too (they were cut to 6 digits: 1234.57).
+  const Outcome check = run_blockrun("--check sqrt.json --t-final 1234.5678", s.path(), s);
+  EXPECT_HAS(check.out, "sqrt: 3 blocks, 123458 steps (dt = 0.01, t = 0 .. 1234.5678)");
+}
