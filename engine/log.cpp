@@ -19,7 +19,8 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
       values_(labels_.size()),
       csv_(std::move(csv)),
       keep_(keep_in_memory || !csv_),
-      memory_(std::move(memory)) {
+      memory_(std::move(memory)),
+      expected_rows_(std::max<long>(expected_rows, 0)) {
   // Allocated and touched here, before the first step: appending the expected rows only copies.
   if (keep_)
     reserve_memory(std::max<long>(expected_rows, 0));

@@ -39,6 +39,7 @@ class Log {
   const std::string& name() const { return name_; }
   const std::vector<std::string>& labels() const { return labels_; }
   long rows() const { return rows_; }
+  long expected_rows() const { return expected_rows_; }  // as opened: the rows the run will record
   const std::optional<std::filesystem::path>& file() const { return csv_; }
   // The log as rows of [t, values...]: from memory, or read back from the CSV file.
   Eigen::MatrixXd matrix() const;
@@ -97,6 +98,7 @@ class Log {
   bool keep_ = false;
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
+  long expected_rows_ = 0;
   std::optional<NonFinite> non_finite_;
 };
 

@@ -387,6 +387,7 @@ RunResult Simulator::run(const RunOptions& options) {
   RunResult result;
   progress_ = options.progress;
   prepare(options);
+  if (options.started) options.started(logs_);
   long k = 0;
   logged_through_ = -1;
   const auto started = std::chrono::steady_clock::now();

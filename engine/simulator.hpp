@@ -26,6 +26,9 @@ struct RunOptions {
   bool pictures = true;
   // Called about 200 times along the run with (k, N).
   std::function<void(long, long)> progress;
+  // Called once every sink has opened its log, before step 0 (blockrun says there how much a
+  // long run will write).
+  std::function<void(const LogBook&)> started;
 };
 
 struct RunResult {

@@ -278,6 +278,41 @@ std::function<void(long, long)> progress_bar() {
   };
 }
 
+// Before the first step: a note when the logs will take more than about 1 GB, with the largest
+// logs' rows and columns and how to thin them (docs/diagram-format.md#output-files). A CSV number
+// takes about 20 bytes (17 significant digits, sign, point, exponent, comma); a MAT log, which a
+// run under blockrun keeps in memory only, 8.
+void note_large_logs(const LogBook& logs) {
+  struct Planned {
+    std::string name;
+    long rows;
+    std::size_t columns;
+    bool csv;
+    double bytes;
+  };
+  std::vector<Planned> planned;
+  double total = 0;
+  for (const std::string& name : logs.names()) {
+    const Log& log = *logs.find(name);
+    const std::size_t columns = log.labels().size() + 1;
+    const bool csv = log.file().has_value();
+    const double bytes = static_cast<double>(log.expected_rows()) * static_cast<double>(columns) * (csv ? 20 : 8);
+    planned.push_back({name, log.expected_rows(), columns, csv, bytes});
+    total += bytes;
+  }
+  if (total <= 1e9) return;
+  std::stable_sort(planned.begin(), planned.end(), [](const Planned& a, const Planned& b) { return a.bytes > b.bytes; });
+  std::vector<std::string> largest;
+  for (std::size_t i = 0; i < planned.size() && i < 3; ++i)
+    largest.push_back(planned[i].name + ": " + std::to_string(planned[i].rows) + " rows x " +
+                      std::to_string(planned[i].columns) + " columns (" + (planned[i].csv ? "CSV" : "MAT") + ")");
+  if (planned.size() > 3) largest.push_back("and " + std::to_string(planned.size() - 3) + " more");
+  char size[32];
+  std::snprintf(size, sizeof size, total >= 1e10 ? "%.0f GB" : "%.1f GB", total / 1e9);
+  std::cerr << "blockrun: note: this run will write about " << size << " of logs, " << join(largest)
+            << "; to thin a log, give its sink a decimation (every d-th row) or a longer sample_time\n";
+}
+
 // What a run builds, left to the end of the process: the OS takes a process's memory back at once,
 // whereas freeing a large diagram's document, model and program piece by piece took a sixth of
 // loading and compiling it. Reachable from here, so leak checkers say nothing.
@@ -337,6 +372,7 @@ int run(const Options& o, const Registry& registry) {
   run_options.out_dir = out;
   run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
+  run_options.started = note_large_logs;
   doing = "running the diagram";
   RunResult result = simulator.run(run_options);
   for (const std::string& warning : result.warnings) std::cerr << "blockrun: warning: " << warning << "\n";

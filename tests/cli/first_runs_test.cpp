@@ -293,3 +293,25 @@ TEST(Times, ARunFailureAndTheSummarySayTimesAsWritten) {
   const Outcome check = run_blockrun("--check sqrt.json --t-final 1234.5678", s.path(), s);
   EXPECT_HAS(check.out, "sqrt: 3 blocks, 123458 steps (dt = 0.01, t = 0 .. 1234.5678)");
 }
+
+// 9. A run that will write a lot ------------------------------------------------------------------
+
+TEST(LargeLogs, ARunOfMoreThanAGigabyteOfLogsSaysSoBeforeItStarts) {
+  Scratch s;
+  // 10^9 + 1 rows of t and one value as CSV; sqrt(-1 - t) stops the run at its first step.
+  s.write("long.json", R"j({"blockrun": 1, "name": "long", "simulation": {"dt": 1e-6, "t_final": 1000},
+    "blocks": [{"name": "t", "type": "Clock"}, {"name": "f", "type": "Fcn", "params": {"expression": "sqrt(-1 - u1)"}},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "t", "to": "f"}, {"from": "f", "to": "log"}]})j");
+  const Outcome o = run_blockrun("long.json --quiet --out out", s.path(), s);
+  EXPECT_EQ(o.status, 1) << o.err;
+  EXPECT_EQ(o.err.rfind("blockrun: note: this run will write about 40 GB of logs", 0), 0u) << o.err;
+  EXPECT_HAS(o.err, "log: 1000000001 rows x 2 columns (CSV)");
+  EXPECT_HAS(o.err, "decimation");
+  const std::size_t failed = o.err.find("blockrun: run failed: ");
+  EXPECT_NE(failed, std::string::npos) << o.err;
+  EXPECT_LT(o.err.find("note:"), failed);  // before the run
+  // A short run says nothing.
+  s.write("gain.json", kGain);
+  EXPECT_EQ(run_blockrun("gain.json --quiet --out out", s.path(), s).err, "");
+}
