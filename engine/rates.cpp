@@ -4,7 +4,9 @@ namespace blockrun {
 
 void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Program& program) {
   const FlatBlock* continuous = nullptr;
+  const FlatBlock* continuous_form = nullptr;  // a PID or TransportDelay without sample_time
   for (const FlatBlock& f : diagram.blocks) {
+    if (!continuous_form && f.block->has_continuous_form() && !f.sample_given) continuous_form = &f;
     if (!f.block->has_continuous_state()) continue;
     if (!continuous) continuous = &f;
     if (f.sample_given)
@@ -13,10 +15,15 @@ void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Progr
   }
   SolverOptions& solver = program.solver_;
   solver.name = simulation.solver;
-  if (solver.name == "auto") {  // docs/diagram-format.md#the-solvers
-    solver.name = continuous ? "ode45" : "discrete";
-    program.solver_choice_ = continuous ? "auto: '" + continuous->path + "' (" + continuous->type + ") has continuous state"
-                                        : "auto: no block has continuous state";
+  // `auto` takes ode45 for continuous state, and for a block that has a continuous form and no
+  // sample_time, as Simulink does (docs/diagram-format.md#the-solvers).
+  if (solver.name == "auto") {
+    solver.name = continuous || continuous_form ? "ode45" : "discrete";
+    program.solver_choice_ =
+        continuous        ? "auto: '" + continuous->path + "' (" + continuous->type + ") has continuous state"
+        : continuous_form ? "auto: '" + continuous_form->path + "' (" + continuous_form->type +
+                                ") has no sample_time, so it takes its continuous form"
+                          : "auto: no block has continuous state";
   }
   if (continuous && solver.name == "discrete")
     throw Error("'" + continuous->path + "' (" + continuous->type + ") has continuous state, which the solver 'discrete' "

@@ -11,9 +11,10 @@
 
 namespace blockrun {
 
-// Resolves `auto` (ode45 with continuous state, else discrete) into program's solver, marks the
-// continuous-rate blocks, and refuses: continuous state under `discrete`, a continuous block with
-// a sample_time, and tolerances given to a diagram that turns out to have no continuous state.
+// Resolves `auto` (ode45 with continuous state or a PID or TransportDelay without sample_time,
+// else discrete) into program's solver, marks the continuous-rate blocks, and refuses: continuous
+// state under `discrete`, a continuous block with a sample_time, and tolerances given to a
+// diagram that turns out to have no continuous state.
 void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Program& program);
 
 }  // namespace blockrun

@@ -315,3 +315,24 @@ TEST(LargeLogs, ARunOfMoreThanAGigabyteOfLogsSaysSoBeforeItStarts) {
   s.write("gain.json", kGain);
   EXPECT_EQ(run_blockrun("gain.json --quiet --out out", s.path(), s).err, "");
 }
+
+// 10. PID and TransportDelay without sample_time choose ode45 ------------------------------------
+
+TEST(AutoSolver, APIDWithoutSampleTimeRunsContinuousUnderAuto) {
+  Scratch s;
+  s.write("pid.json", R"j({"blockrun": 1, "name": "pid", "simulation": {"dt": 0.1, "t_final": 1},
+    "blocks": [{"name": "e", "type": "Constant", "params": {"value": 3}}, {"name": "pid", "type": "PID", "params": {"P": 0, "I": 2}},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "e", "to": "pid"}, {"from": "pid", "to": "log"}]})j");
+  const Outcome o = run_blockrun("--check pid.json", s.path(), s);
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_HAS(o.out, "\nsolver: ode45 (auto: 'pid' (PID) has no sample_time, so it takes its continuous form; rtol 1e-06, "
+                    "atol 1e-08, max_step 0.1), 2 continuous states\n");
+  EXPECT_HAS(o.out, "2. pid (PID), continuous-rate, 2 continuous states, u 1x1: e <- e.out\n");
+  // The shipped diagrams built on a discrete PID say so.
+  for (const char* diagram : {"diagrams/control/pid_antiwindup.json", "diagrams/control/gain_scheduling.json"}) {
+    const Outcome shipped = run_blockrun(std::string("--check ") + diagram, kSource, s);
+    ASSERT_EQ(shipped.status, 0) << shipped.err;
+    EXPECT_HAS(shipped.out, "\nsolver: discrete\n");
+  }
+}

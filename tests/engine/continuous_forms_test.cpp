@@ -28,11 +28,54 @@ TEST(PIDContinuous, IntegralOnlyOnAConstantErrorIsARamp) {
   }
 }
 
-TEST(PIDContinuous, DiscreteWithASampleTimeOrUnderTheDiscreteSolver) {
-  // A discrete-only diagram: the solver `auto` is `discrete`.
+TEST(PIDContinuous, AutoPicksOde45ForAPIDOrTransportDelayWithoutSampleTime) {
+  // No other continuous block: `auto` still takes the continuous form, as Simulink does.
   const Program alone = compile_text(diagram(R"({"name": "e", "type": "Constant", "params": {"value": 3}},
                                                 {"name": "pid", "type": "PID", "params": {"P": 0, "I": 2}})",
                                              R"({"from": "e", "to": "pid"})"));
+  EXPECT_EQ(alone.solver().name, "ode45");
+  EXPECT_EQ(alone.solver_choice(), "auto: 'pid' (PID) has no sample_time, so it takes its continuous form");
+  EXPECT_TRUE(alone.find("pid")->continuous_rate);
+  EXPECT_EQ(alone.find("pid")->state_size, 2);
+  const Program delay = compile_text(diagram(R"({"name": "c", "type": "Clock"},
+                                                {"name": "td", "type": "TransportDelay", "params": {"delay": 0.25}})",
+                                             R"({"from": "c", "to": "td"})"));
+  EXPECT_EQ(delay.solver().name, "ode45");
+  EXPECT_TRUE(delay.find("td")->continuous_rate);
+  // With a sample_time, `auto` stays discrete.
+  const Program sampled_alone = compile_text(diagram(R"({"name": "e", "type": "Constant", "params": {"value": 3}},
+                                                        {"name": "pid", "type": "PID", "params": {"P": 0, "I": 2}, "sample_time": 0.2})",
+                                                     R"({"from": "e", "to": "pid"})"));
+  EXPECT_EQ(sampled_alone.solver().name, "discrete");
+  EXPECT_EQ(sampled_alone.solver_choice(), "auto: no block has continuous state");
+}
+
+// r = 1 -> e = r - y -> PID (P = 1, I = 1, D = 0.1, N = 20) -> a DiscreteIntegrator y: no
+// continuous block but the PID. Under `auto` the run is the one under ode45 (the continuous PID,
+// whose filter z' = N (e - z) is integrated), not the discrete PID's forward Euler.
+TEST(PIDContinuous, AutoGivesTheContinuousPIDsResponseBesideADiscretePlant) {
+  const auto y_at_end = [](const char* solver) {
+    Simulator sim(compile_text(diagram(
+        R"({"name": "r", "type": "Constant", "params": {"value": 1}}, {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+           {"name": "pid", "type": "PID", "params": {"P": 1, "I": 1, "D": 0.1, "N": 20}},
+           {"name": "plant", "type": "DiscreteIntegrator"},
+           {"name": "log", "type": "ToWorkspace"})",
+        R"({"from": "r", "to": "e.in1"}, {"from": "plant", "to": ["e.in2", "log"]}, {"from": "e", "to": "pid"},
+           {"from": "pid", "to": "plant"})",
+        std::string(R"({"dt": 0.01, "t_final": 5)") + (solver ? std::string(R"(, "solver": ")") + solver + "\"" : "") + "}")));
+    EXPECT_TRUE(sim.run().completed);
+    const Eigen::MatrixXd m = sim.log("log");
+    return m(m.rows() - 1, 1);
+  };
+  EXPECT_EQ(y_at_end(nullptr), y_at_end("ode45"));
+  EXPECT_NE(y_at_end(nullptr), y_at_end("discrete"));
+}
+
+TEST(PIDContinuous, DiscreteWithASampleTimeOrUnderTheDiscreteSolver) {
+  // The solver `discrete` named: the discrete form.
+  const Program alone = compile_text(diagram(R"({"name": "e", "type": "Constant", "params": {"value": 3}},
+                                                {"name": "pid", "type": "PID", "params": {"P": 0, "I": 2}})",
+                                             R"({"from": "e", "to": "pid"})", R"({"dt": 0.1, "t_final": 1, "solver": "discrete"})"));
   EXPECT_EQ(alone.solver().name, "discrete");
   EXPECT_FALSE(alone.find("pid")->continuous_rate);
   EXPECT_EQ(alone.find("pid")->state_size, 0);
