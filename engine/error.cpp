@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -178,8 +179,13 @@ std::string bytes_text(double bytes) {
 }
 
 std::string number_text(double x) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  // Shortest either way; between 1e-4 and 1e15 written out (200000, not 2e+05), as people write
+  // times, elsewhere with an exponent (1e+20, 1e-06).
+  char buffer[400];
+  const double magnitude = std::abs(x);
+  const bool fixed = magnitude == 0 || (magnitude >= 1e-4 && magnitude < 1e15);
+  const auto result = fixed ? std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::fixed)
+                            : std::to_chars(buffer, buffer + sizeof buffer, x);
   return std::string(buffer, result.ptr);
 }
 

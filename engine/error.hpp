@@ -79,7 +79,8 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
 // "did you mean 'x'?" or, when nothing is near, "expected one of: a, b, c" (empty if no candidates).
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
-// The shortest text that reads back as x: "0.1", "1", "1.5e-07".
+// The shortest text that reads back as x, written out between 1e-4 and 1e15 and with an exponent
+// elsewhere: "0.1", "1", "200000", "1.5e-07", "1e+20".
 std::string number_text(double x);
 
 // `text` without its leading and trailing spaces, tabs and carriage returns.

@@ -292,6 +292,8 @@ TEST(Times, ARunFailureAndTheSummarySayTimesAsWritten) {
   // --check's times too (they were cut to 6 digits: 1234.57).
   const Outcome check = run_blockrun("--check sqrt.json --t-final 1234.5678", s.path(), s);
   EXPECT_HAS(check.out, "sqrt: 3 blocks, 123458 steps (dt = 0.01, t = 0 .. 1234.5678)");
+  const Outcome check_long = run_blockrun("--check sqrt.json --t-final 200000", s.path(), s);
+  EXPECT_HAS(check_long.out, "(dt = 0.01, t = 0 .. 200000)");  // not 2e+05
 }
 
 // 9. A run that will write a lot ------------------------------------------------------------------

@@ -1,6 +1,7 @@
 // ToWorkspace logs (spec 4.4): the CSV's header, labels, matrix layout, 17 significant digits,
 // decimation, and the same log as an Eigen matrix with and without --out.
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <new>
 #include <stdexcept>
@@ -183,6 +184,22 @@ TEST(LogBook, ALogLargerThanMemoryIsRefusedWithItsSize) {
   EXPECT_NE(e.hint().find("decimation"), std::string::npos) << e.what();
 }
 #endif
+
+// Numbers in messages and summaries: the shortest text that reads back, exponents only where
+// the number is very large or small.
+TEST(NumberText, ShortestTextThatReadsBackWrittenOutWherePeopleWriteItSo) {
+  EXPECT_EQ(number_text(0.29), "0.29");  // printf's %.17g: 0.28999999999999998
+  EXPECT_EQ(number_text(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(number_text(200000), "200000");  // not 2e+05
+  EXPECT_EQ(number_text(1234.5678), "1234.5678");
+  EXPECT_EQ(number_text(-0.001), "-0.001");
+  EXPECT_EQ(number_text(0), "0");
+  EXPECT_EQ(number_text(1e-6), "1e-06");
+  EXPECT_EQ(number_text(1e20), "1e+20");
+  EXPECT_EQ(number_text(123456789012345.67), "123456789012345.67");
+  for (double x : {0.29, 1.0 / 3, 6.02214076e23, 5e-324, 1e15 - 0.125, 9.999e-5})
+    EXPECT_EQ(std::strtod(number_text(x).c_str(), nullptr), x) << number_text(x);
+}
 
 // What a standard exception says, in words a user reads (no std:: names).
 TEST(ExceptionText, SaysWhatRanOut) {
