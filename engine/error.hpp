@@ -1,6 +1,7 @@
 // The one error type of blockrun: what went wrong, where, and what was probably meant.
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -59,6 +60,15 @@ inline Error run_error(std::string message, Where where = {}) {
   return Error(std::move(message), std::move(where), {}, Error::Kind::RunFailed);
 }
 
+// What an exception says, in words for a user: an Error's own text; for the standard library's
+// exceptions what happened without their names ("out of memory" for std::bad_alloc, "cannot
+// create directories 'out/x': Permission denied" for a filesystem error). A caller adds what it
+// was doing.
+std::string exception_text(const std::exception& e);
+
+// "24000000024 bytes (22.4 GiB)": a size in bytes, exactly and roughly.
+std::string bytes_text(double bytes);
+
 // Optimal string alignment distance, for "did you mean": insertions, deletions, substitutions and
 // swaps of two neighbouring letters ("ode54" -> "ode45") each count one edit; case is ignored.
 std::size_t edit_distance(std::string_view a, std::string_view b);
@@ -71,7 +81,8 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
 // "did you mean 'x'?" or, when nothing is near, "expected one of: a, b, c" (empty if no candidates).
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
-// The shortest text that reads back as x: "0.1", "1", "1.5e-07".
+// The shortest text that reads back as x, written out between 1e-4 and 1e15 and with an exponent
+// elsewhere: "0.1", "1", "200000", "1.5e-07", "1e+20".
 std::string number_text(double x);
 
 // `text` without its leading and trailing spaces, tabs and carriage returns.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -26,6 +27,8 @@ class Log {
 
   // One row: t, then `values` (count = labels().size()). Inline: sinks call it every step.
   void append(double t, const double* values) {
+    if (!non_finite_) [[likely]]
+      watch_finite(t, values);
     if (keep_) keep_row(t, values);
     if (file_) write_row(t, values);
     ++rows_;
@@ -36,6 +39,7 @@ class Log {
   const std::string& name() const { return name_; }
   const std::vector<std::string>& labels() const { return labels_; }
   long rows() const { return rows_; }
+  long expected_rows() const { return expected_rows_; }  // as opened: the rows the run will record
   const std::optional<std::filesystem::path>& file() const { return csv_; }
   // The log as rows of [t, values...]: from memory, or read back from the CSV file.
   Eigen::MatrixXd matrix() const;
@@ -46,6 +50,13 @@ class Log {
     return {memory_.data(), keep_ ? rows_ : 0, static_cast<Eigen::Index>(values_ + 1)};
   }
   bool kept_in_memory() const { return keep_; }
+  // Where the values first stopped being finite (inf or NaN): the row's time and the column
+  // (0-based, into labels()); empty while every value logged is finite.
+  struct NonFinite {
+    double t;
+    std::size_t column;
+  };
+  const std::optional<NonFinite>& first_non_finite() const { return non_finite_; }
   // Gives up the in-memory storage (for the next run's log); the log keeps its CSV file.
   std::vector<double> release_memory();
 
@@ -60,7 +71,22 @@ class Log {
     for (; i + 2 <= values_; i += 2) std::memcpy(row + 1 + i, values + i, 2 * sizeof(double));
     if (i < values_) row[1 + i] = values[i];
   }
+  // Until the first non-finite value: a test of every value's exponent bits (all ones for inf
+  // and NaN), or-ed together so that it vectorises, and no branch per value.
+  void watch_finite(double t, const double* __restrict values) {
+    std::uint64_t all_ones = 0;
+    for (std::size_t i = 0; i < values_; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, values + i, sizeof bits);
+      all_ones |= static_cast<std::uint64_t>((bits & kExponent) == kExponent);
+    }
+    if (all_ones) [[unlikely]]
+      note_non_finite(t, values);
+  }
+  static constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  void note_non_finite(double t, const double* values);
   void grow_memory(std::size_t at_least);
+  void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
   void write_row(double t, const double* values);  // one CSV line
 
   std::string name_;
@@ -72,6 +98,8 @@ class Log {
   bool keep_ = false;
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
+  long expected_rows_ = 0;
+  std::optional<NonFinite> non_finite_;
 };
 
 // Every log of a run, by name (the sink's path joined by dots).
@@ -93,6 +121,11 @@ class LogBook {
   std::vector<std::vector<double>> spare_;  // the memory of the last run's logs, in opening order
   std::size_t next_spare_ = 0;
 };
+
+// The refusal of a log larger than memory: "<what> needs R rows x C columns, B bytes <how>, more
+// than there is", with what to do instead (CSV, decimation).
+class Error;
+Error memory_refusal(const std::string& what, long rows, std::size_t columns, double bytes, const std::string& how);
 
 // Reads a CSV log written by Log (header, then numbers) back into a matrix.
 Eigen::MatrixXd read_csv_log(const std::filesystem::path& file);

@@ -138,7 +138,11 @@ class Simulator::ContinuousPart final : public OdeSystem {
       snapshot += count;
     }
     sim_.current_ = nullptr;
-    solver_->advance(t, t_next, changed);
+    try {
+      solver_->advance(t, t_next, changed);
+    } catch (const ToleranceFailure& failure) {
+      throw name_dominant_states(failure);
+    }
     bool moved = false;
     Node* const nodes = sim_.nodes_.data();
     for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
@@ -152,11 +156,29 @@ class Simulator::ContinuousPart final : public OdeSystem {
 
  private:
   [[noreturn]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
-    char text[160];
-    std::snprintf(text, sizeof text, "the derivative of state %d is %s at step %ld (t = %.17g)", element + 1,
-                  std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf", step.k, step.t);
-    Where where = b.where();
-    throw run_error(std::string(text) + ": not finite", where);
+    const std::string text = "the derivative of state " + std::to_string(element + 1) + " is " +
+                             (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") + " at step " + std::to_string(step.k) +
+                             " (t = " + number_text(step.t) + ")";
+    throw run_error(text + ": not finite", b.where());
+  }
+
+  // The solver's failure with the blocks of the states whose error dominates: where the first is
+  // written, and "state 2 of 'x' (Integrator)" for each (docs/diagram-format.md#the-four-phases-of-a-step).
+  Error name_dominant_states(const ToleranceFailure& failure) const {
+    const auto& blocks = sim_.program_.blocks();
+    std::string named;
+    Where where;
+    for (int j : failure.components) {
+      for (const ProgramBlock& b : blocks) {
+        if (j < b.state_offset || j >= b.state_offset + b.state_size) continue;
+        named += (named.empty() ? "" : ", ") + std::string("state ") + std::to_string(j - b.state_offset + 1) + " of '" +
+                 b.path + "' (" + b.type + ")";
+        if (where.block.empty()) where = b.where();
+        break;
+      }
+    }
+    if (named.empty()) return failure;
+    return Error(failure.message() + ": the error is largest in " + named, where, failure.hint(), Error::Kind::RunFailed);
   }
 
   Simulator& sim_;
@@ -289,6 +311,8 @@ void Simulator::prepare(const RunOptions& options) {
       b.block->start(setup);
     } catch (const Error& e) {
       throw e.with_where(b.where());
+    } catch (const std::exception& e) {  // out of memory for its buffers, say
+      throw Error(exception_text(e) + " while preparing its run").with_where(b.where());
     }
   }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
@@ -363,6 +387,7 @@ RunResult Simulator::run(const RunOptions& options) {
   RunResult result;
   progress_ = options.progress;
   prepare(options);
+  if (options.started) options.started(logs_);
   long k = 0;
   logged_through_ = -1;
   const auto started = std::chrono::steady_clock::now();
@@ -372,9 +397,8 @@ RunResult Simulator::run(const RunOptions& options) {
   } catch (const Error& e) {
     // A block's run_failure names the block, the step and the time; add where it is written.
     result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
-  } catch (const std::exception& e) {
-    result.failure = run_error(std::string(e.what()) + " at step " + std::to_string(k) + " (t = " +
-                                   std::to_string(program_.time(k)) + ")",
+  } catch (const std::exception& e) {  // out of memory, say: in words, at the step and time
+    result.failure = run_error(exception_text(e) + " at step " + std::to_string(k) + " (t = " + number_text(program_.time(k)) + ")",
                                current_ ? program_.blocks()[current_ - nodes_.data()].where() : Where{});
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -403,7 +427,7 @@ void run_side_by_side(std::vector<DeferredWork>& deferred) {
       } catch (const Error& e) {
         deferred[i].failure = e;
       } catch (const std::exception& e) {
-        deferred[i].failure = Error(e.what());
+        deferred[i].failure = run_error(exception_text(e) + " while writing its files");
       }
     }
   };
@@ -432,6 +456,9 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
     } catch (const Error& e) {
       if (!result.failure) result.failure = e.with_where(b.where());
       result.completed = false;
+    } catch (const std::exception& e) {  // out of memory while writing a log, say
+      if (!result.failure) result.failure = run_error(exception_text(e) + " while writing its files").with_where(b.where());
+      result.completed = false;
     }
   }
   run_side_by_side(deferred);
@@ -443,6 +470,9 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
   for (const auto& name : logs_.names()) {
     const Log& log = logs_.get(name);
     if (log.file()) result.files.push_back(*log.file());
+    if (const auto& bad = log.first_non_finite())  // docs/diagram-format.md#output-files
+      result.warnings.push_back(name + ": non-finite values from t = " + number_text(bad->t) + " on (first in column " +
+                                log.labels()[bad->column] + ")");
   }
   logs_.close_all();
 }

@@ -21,6 +21,10 @@
 #include "blockrun.hpp"
 #include "tools/cli/sweep_command.hpp"
 
+#ifndef BLOCKRUN_VERSION
+#error "BLOCKRUN_VERSION (the CMake project's version) is defined by CMakeLists.txt"
+#endif
+
 namespace fs = std::filesystem;
 using namespace blockrun;
 
@@ -40,6 +44,7 @@ const char* const kUsage = R"(usage:
   blockrun --list-blocks
   blockrun --describe TYPE
   blockrun --schema
+  blockrun --version
 
   --out DIR         where logs (DIR/<sink>.csv) and pictures go (default: out/<diagram name>)
   --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
@@ -51,19 +56,21 @@ const char* const kUsage = R"(usage:
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
   --report          also write DIR/index.html: the run as one self-contained interactive page
                     (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
-  --check           validate the diagram and print its execution order, without running
+  --check           validate the diagram and print its solver and execution order (each block's
+                    rate and output sizes), without running
   --draw            write a picture of the diagram itself, DIR/<diagram name>.svg
   --quiet           no progress bar and no summary
   sweep             run a sweep file's cases (docs/sweeps.md): DIR/results.csv, one row per case
   --jobs N          sweep: threads (default: the machine's cores, shared among mpirun's processes)
   --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
   merge             join the --out folders of a sweep's shards into DIR/results.csv
+  --version         print blockrun's version
 exit status: 0 success, 1 a failure during the run (logs up to that step are written) or a
              sweep with failed cases, 2 a diagram, sweep file or command line that is refused
 )";
 
 struct Options {
-  std::string mode = "run";  // run, check, draw, list, describe, schema, help, sweep, merge
+  std::string mode = "run";  // run, check, draw, list, describe, schema, help, version, sweep, merge
   std::string diagram;       // or the sweep file
   std::vector<fs::path> merge_dirs;
   cli::SweepCommand sweep;
@@ -82,9 +89,22 @@ Error usage_error(const std::string& message, const std::string& hint = {}) {
   return Error(message, w, hint.empty() ? "see blockrun --help" : hint);
 }
 
+// What an option's value is, as the usage writes it: "DIR" for --out.
+std::string option_value_name(const std::string& flag) {
+  if (flag == "--out") return "DIR";
+  if (flag == "--set") return "NAME=VALUE";
+  if (flag == "--t-final") return "T";
+  if (flag == "--seed") return "S";
+  if (flag == "--format") return "csv|mat";
+  if (flag == "--describe") return "TYPE";
+  if (flag == "--jobs") return "N";
+  if (flag == "--shard") return "I/M";
+  return "VALUE";
+}
+
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
-                                          "--describe", "--schema", "--quiet", "--help", "--jobs", "--shard"};
+                                          "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard"};
   Options o;
   int first = 1;
   if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
@@ -95,13 +115,21 @@ Options parse_arguments(int argc, char** argv) {
   const auto only_for = [&](const std::string& flag, bool allowed, const std::string& where) {
     if (!allowed) throw usage_error(flag + " " + where);
   };
+  // An option's value; one that is itself an option ("--out --quiet") is refused, so that a
+  // forgotten value does not swallow the next option. A negative number ("--t-final -1") is a value.
   auto value_of = [&](int& i, const std::string& flag) -> std::string {
-    if (i + 1 >= argc) throw usage_error(flag + " needs a value");
+    const std::string usage = flag + " " + option_value_name(flag);
+    if (i + 1 >= argc) throw usage_error(flag + " needs a value", usage);
+    const std::string value = argv[i + 1];
+    if (value.rfind("--", 0) == 0)
+      throw usage_error(flag + " needs a value, found the option '" + value + "'",
+                        usage + (flag == "--out" ? "; a folder whose name starts with -- is written ./" + value : ""));
     return argv[++i];
   };
   for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") o.mode = "help";
+    else if (a == "--version") o.mode = "version";
     else if (a == "--out") o.out = value_of(i, a);
     else if (a == "--jobs") {
       only_for(a, sweep, "is for blockrun sweep");
@@ -200,6 +228,38 @@ Options parse_arguments(int argc, char** argv) {
   return o;
 }
 
+// A folder given where a diagram (or sweep) file belongs: refused with what the folder holds, the
+// .json files in it, or else its folders.
+void refuse_folder(const std::string& path, const std::string& what, const std::string& command) {
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) return;
+  std::vector<std::string> files, folders;
+  for (const auto& entry : fs::directory_iterator(path, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory(ec)) folders.push_back(name + "/");
+    else if (entry.path().extension() == ".json") files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  std::sort(folders.begin(), folders.end());
+  const auto some = [](std::vector<std::string> names) {
+    const std::size_t all = names.size();
+    if (all > 8) names.resize(8);
+    return join(names) + (all > 8 ? ", ... (" + std::to_string(all) + " in all)" : "");
+  };
+  std::string hint;
+  if (!files.empty())
+    hint = "it holds " + some(files) + ": " + command + " " + (fs::path(path) / files.front()).string();
+  else if (!folders.empty())
+    hint = "it holds no .json file; its folders: " + some(folders) + ": " + command + " " +
+           (fs::path(path) / folders.front()).string() + "<name>.json";
+  else
+    hint = "it holds no .json file";
+  throw usage_error("'" + path + "' is a folder, not a " + what + " file", hint);
+}
+
+// What blockrun is doing, for a failure that is not blockrun's own Error (out of memory).
+const char* doing = "reading the command line";
+
 void print_error(const Error& e) {
   std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << e.what() << "\n";
 }
@@ -216,6 +276,41 @@ std::function<void(long, long)> progress_bar() {
     if (k >= n) std::fprintf(stderr, "\r%*s\r", width + 40, "");
     std::fflush(stderr);
   };
+}
+
+// Before the first step: a note when the logs will take more than about 1 GB, with the largest
+// logs' rows and columns and how to thin them (docs/diagram-format.md#output-files). A CSV number
+// takes about 20 bytes (17 significant digits, sign, point, exponent, comma); a MAT log, which a
+// run under blockrun keeps in memory only, 8.
+void note_large_logs(const LogBook& logs) {
+  struct Planned {
+    std::string name;
+    long rows;
+    std::size_t columns;
+    bool csv;
+    double bytes;
+  };
+  std::vector<Planned> planned;
+  double total = 0;
+  for (const std::string& name : logs.names()) {
+    const Log& log = *logs.find(name);
+    const std::size_t columns = log.labels().size() + 1;
+    const bool csv = log.file().has_value();
+    const double bytes = static_cast<double>(log.expected_rows()) * static_cast<double>(columns) * (csv ? 20 : 8);
+    planned.push_back({name, log.expected_rows(), columns, csv, bytes});
+    total += bytes;
+  }
+  if (total <= 1e9) return;
+  std::stable_sort(planned.begin(), planned.end(), [](const Planned& a, const Planned& b) { return a.bytes > b.bytes; });
+  std::vector<std::string> largest;
+  for (std::size_t i = 0; i < planned.size() && i < 3; ++i)
+    largest.push_back(planned[i].name + ": " + std::to_string(planned[i].rows) + " rows x " +
+                      std::to_string(planned[i].columns) + " columns (" + (planned[i].csv ? "CSV" : "MAT") + ")");
+  if (planned.size() > 3) largest.push_back("and " + std::to_string(planned.size() - 3) + " more");
+  char size[32];
+  std::snprintf(size, sizeof size, total >= 1e10 ? "%.0f GB" : "%.1f GB", total / 1e9);
+  std::cerr << "blockrun: note: this run will write about " << size << " of logs, " << join(largest)
+            << "; to thin a log, give its sink a decimation (every d-th row) or a longer sample_time\n";
 }
 
 // What a run builds, left to the end of the process: the OS takes a process's memory back at once,
@@ -256,13 +351,17 @@ void grow_heap_for(const fs::path& diagram) {
 
 int run(const Options& o, const Registry& registry) {
   grow_heap_for(o.diagram);
+  doing = "loading the diagram";
   kept->model = load_diagram(o.diagram, registry);
   const std::shared_ptr<const DiagramModel>& model = kept->model;
+  doing = "compiling the diagram";
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
     std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
-              << " steps (dt = " << program.dt() << ", t = " << program.t_start() << " .. " << program.t_final()
-              << "); execution order:\n";
+              << " steps (dt = " << number_text(program.dt()) << ", t = " << number_text(program.t_start()) << " .. "
+              << number_text(program.t_final()) << ")\n"
+              << "solver: " << program.solver_description() << "\n"
+              << "execution order:\n";
     for (const auto& line : program.execution_order()) std::cout << "  " << line << "\n";
     return kOk;
   }
@@ -273,7 +372,11 @@ int run(const Options& o, const Registry& registry) {
   run_options.out_dir = out;
   run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
+  run_options.started = note_large_logs;
+  doing = "running the diagram";
   RunResult result = simulator.run(run_options);
+  for (const std::string& warning : result.warnings) std::cerr << "blockrun: warning: " << warning << "\n";
+  doing = "writing the pictures and the report";
   if (o.plot) {
     const auto plotted = plot_logs(simulator.logs(), out);
     result.files.insert(result.files.end(), plotted.begin(), plotted.end());
@@ -281,8 +384,8 @@ int run(const Options& o, const Registry& registry) {
   if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
   if (!o.quiet || result.failure) {
     const Program& p = simulator.program();
-    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << p.t_start()
-              << " .. " << p.time(std::max(0L, result.steps_run - 1)) << " s, dt = " << p.dt() << "), "
+    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
+              << " .. " << number_text(p.time(std::max(0L, result.steps_run - 1))) << " s, dt = " << number_text(p.dt()) << "), "
               << p.blocks().size() << " blocks, " << result.seconds << " s\n";
     std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "
               << out.string() << "/:\n";
@@ -306,10 +409,19 @@ int run(const Options& o, const Registry& registry) {
 int main(int argc, char** argv) {
   try {
     const Options o = parse_arguments(argc, argv);
-    if (o.mode == "merge") return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
+    if (o.mode == "run" || o.mode == "check" || o.mode == "draw") refuse_folder(o.diagram, "diagram", "blockrun");
+    if (o.mode == "sweep") refuse_folder(o.diagram, "sweep", "blockrun sweep");
+    if (o.mode == "merge") {
+      doing = "merging the sweep's results";
+      return cli::run_merge_command(o.merge_dirs, *o.out, o.quiet);
+    }
     Registry registry = standard_registry();
     if (o.mode == "help") {
       std::cout << kUsage;
+      return kOk;
+    }
+    if (o.mode == "version") {
+      std::cout << "blockrun " << BLOCKRUN_VERSION << "\n";
       return kOk;
     }
     if (o.mode == "list") {
@@ -325,19 +437,24 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (o.mode == "draw") {
+      doing = "loading the diagram";
       auto model = load_diagram(o.diagram, registry);
+      doing = "drawing the diagram";
       const fs::path out = o.out.value_or(fs::path("out") / model->name);
       const fs::path picture = draw_diagram(*model, registry, out);
       std::cout << "wrote " << picture.string() << "\n";
       return kOk;
     }
-    if (o.mode == "sweep") return cli::run_sweep_command(o.sweep, registry, argc, argv);
+    if (o.mode == "sweep") {
+      doing = "running the sweep";
+      return cli::run_sweep_command(o.sweep, registry, argc, argv);
+    }
     return run(o, registry);
   } catch (const Error& e) {
     print_error(e);
     return e.kind() == Error::Kind::RunFailed ? kRunFailed : kRefused;
-  } catch (const std::exception& e) {
-    std::cerr << "blockrun: error: " << e.what() << "\n";
+  } catch (const std::exception& e) {  // out of memory, a folder that cannot be made: in words
+    std::cerr << "blockrun: error: " << exception_text(e) << " while " << doing << "\n";
     return kRefused;
   }
 }

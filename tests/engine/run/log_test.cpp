@@ -1,5 +1,11 @@
 // ToWorkspace logs (spec 4.4): the CSV's header, labels, matrix layout, 17 significant digits,
 // decimation, and the same log as an Eigen matrix with and without --out.
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <stdexcept>
+
 #include "tests/engine/engine_helpers.hpp"
 
 namespace blockrun::testing {
@@ -137,6 +143,72 @@ TEST(LogBook, GrowsPastTheExpectedRowsAndReusesMemoryWithoutOldRows) {
   Eigen::MatrixXd one(1, 3);
   one << 9, -1, -2;
   EXPECT_EQ(second.matrix(), one);
+}
+
+// A log notes where its values first stop being finite: the row's time and the column.
+TEST(LogBook, NotesTheFirstNonFiniteValue) {
+  LogBook book;
+  Log& log = book.open("a", {"u", "v"}, 4, std::nullopt, true);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double rows[4][2] = {{1, 1e308}, {2, -inf}, {std::nan(""), inf}, {3, 4}};
+  log.append(0, rows[0]);
+  EXPECT_FALSE(log.first_non_finite());
+  for (int k = 1; k < 4; ++k) log.append(0.5 * k, rows[k]);
+  ASSERT_TRUE(log.first_non_finite());
+  EXPECT_EQ(log.first_non_finite()->t, 0.5);
+  EXPECT_EQ(log.first_non_finite()->column, 1u);  // v
+  EXPECT_EQ(log.matrix()(1, 2), -inf);           // logged as it is
+}
+
+// x_{k+1} = 10 x_k from 1 overflows to inf at t = 309: the run completes, and says so once per log.
+TEST(LogMatrix, ARunSaysFromWhenEachLogHoldsNonFiniteValues) {
+  Simulator sim(compile_text(diagram(
+      R"({"name": "x", "type": "UnitDelay", "params": {"initial": 1}}, {"name": "ten", "type": "Gain", "params": {"gain": 10}},
+         {"name": "one", "type": "Constant", "params": {"value": 1}}, {"name": "mux", "type": "Mux", "params": {"inputs": 2}},
+         {"name": "log_x", "type": "ToWorkspace", "params": {"labels": ["one", "x"]}}, {"name": "fine", "type": "ToWorkspace"})",
+      R"({"from": "x", "to": ["ten", "mux.in2"]}, {"from": "ten", "to": "x"}, {"from": "one", "to": ["mux.in1", "fine"]},
+         {"from": "mux", "to": "log_x"})",
+      R"({"dt": 1, "t_final": 400})")));
+  const RunResult r = sim.run();
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(r.warnings, (std::vector<std::string>{"log_x: non-finite values from t = 309 on (first in column x)"}));
+}
+
+#if !defined(BLOCKRUN_SANITIZE) && !defined(__SANITIZE_ADDRESS__)  // ASan ends a process asking for petabytes
+// An in-memory log larger than memory is refused with its size, not std::bad_alloc.
+TEST(LogBook, ALogLargerThanMemoryIsRefusedWithItsSize) {
+  LogBook book;
+  const Error e = expect_error([&] { book.open("big", {"u", "v"}, 1000000000000000L, std::nullopt, true); });
+  EXPECT_NE(e.message().find("the log 'big' needs 1000000000000000 rows x 3 columns, 24000000000000000 bytes"),
+            std::string::npos) << e.what();
+  EXPECT_NE(e.hint().find("decimation"), std::string::npos) << e.what();
+}
+#endif
+
+// Numbers in messages and summaries: the shortest text that reads back, exponents only where
+// the number is very large or small.
+TEST(NumberText, ShortestTextThatReadsBackWrittenOutWherePeopleWriteItSo) {
+  EXPECT_EQ(number_text(0.29), "0.29");  // printf's %.17g: 0.28999999999999998
+  EXPECT_EQ(number_text(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(number_text(200000), "200000");  // not 2e+05
+  EXPECT_EQ(number_text(1234.5678), "1234.5678");
+  EXPECT_EQ(number_text(-0.001), "-0.001");
+  EXPECT_EQ(number_text(0), "0");
+  EXPECT_EQ(number_text(1e-6), "1e-06");
+  EXPECT_EQ(number_text(1e20), "1e+20");
+  EXPECT_EQ(number_text(123456789012345.67), "123456789012345.67");
+  for (double x : {0.29, 1.0 / 3, 6.02214076e23, 5e-324, 1e15 - 0.125, 9.999e-5})
+    EXPECT_EQ(std::strtod(number_text(x).c_str(), nullptr), x) << number_text(x);
+}
+
+// What a standard exception says, in words a user reads (no std:: names).
+TEST(ExceptionText, SaysWhatRanOut) {
+  EXPECT_EQ(exception_text(std::bad_alloc()), "out of memory");
+  EXPECT_EQ(exception_text(Error("a blockrun message")), "a blockrun message");
+  const std::filesystem::filesystem_error fs_error("cannot create directories", "out/x",
+                                                   std::make_error_code(std::errc::permission_denied));
+  EXPECT_EQ(exception_text(fs_error), "cannot create directories 'out/x': Permission denied");
+  EXPECT_EQ(exception_text(std::length_error("vector::_M_default_append")), "a size beyond what memory can hold");
 }
 
 // Run twice, the same Simulator gives the same logs (the second run reuses the first's memory).
