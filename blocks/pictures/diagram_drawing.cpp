@@ -1,6 +1,7 @@
 #include "blocks/pictures/diagram_drawing.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -51,12 +52,72 @@ std::string dot_quoted(const std::string& s) {
   return out + "\"";
 }
 
+// A block's fill: one colour per family of the standard library (docs/blocks.md), and one for
+// every other family (a user's own block types).
 std::string family_colour(const std::string& family) {
   static const std::map<std::string, std::string> colours = {
-      {"sources", "#e3f4e1"}, {"math", "#ffffff"},     {"discrete", "#fff4d6"},
-      {"sinks", "#e1ecf8"},   {"robotics", "#fde3cf"}, {"structure", "#eeeeee"}};
+      {"sources", "#e3f4e1"},  {"math", "#f0f0f0"},   {"continuous", "#ebdff7"}, {"discrete", "#fff4d6"},
+      {"logic", "#d9f2ef"},    {"lookup", "#fbe2ea"}, {"sinks", "#e1ecf8"},      {"robotics", "#fde3cf"},
+      {"structure", "#d9d9d9"}};
   const auto it = colours.find(family);
-  return it == colours.end() ? "#ffffff" : it->second;
+  return it == colours.end() ? "#f6f1dc" : it->second;
+}
+
+// A number in at most 4 significant digits.
+std::string label_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// A parameter's value, short: a number, a vector of up to 3 numbers, else the size of the
+// matrix ("4×4"); a string (an expression, when the diagram did not compile) up to 24 characters.
+std::string parameter_text(const Json& v) {
+  if (v.is_number()) return label_number(v.get<double>());
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    return s.size() <= 24 ? s : s.substr(0, 23) + "…";
+  }
+  if (!v.is_array() || v.empty()) return "";
+  const bool numbers = std::all_of(v.begin(), v.end(), [](const Json& e) { return e.is_number(); });
+  if (numbers && v.size() == 1) return label_number(v[0].get<double>());
+  if (numbers && v.size() <= 3) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + label_number(v[i].get<double>());
+    return out + "]";
+  }
+  const std::size_t cols = v[0].is_array() ? v[0].size() : 1;
+  return std::to_string(v.size()) + "×" + std::to_string(cols);
+}
+
+// The parameters a block's label shows, by type: `always` ones even at their defaults (what the
+// block does), the others only when the diagram gives them.
+struct KeyParam {
+  const char* name;
+  bool always;
+};
+const std::vector<KeyParam>& key_params(const std::string& type) {
+  static const std::map<std::string, std::vector<KeyParam>> table = {
+      {"Sum", {{"signs", true}}},
+      {"Gain", {{"gain", true}}},
+      {"Product", {{"ops", true}}},
+      {"Constant", {{"value", true}}},
+      {"DiscreteIntegrator", {{"gain", false}, {"initial", false}}},
+      {"UnitDelay", {{"initial", false}}},
+      {"Integrator", {{"initial", false}}},
+      {"Delay", {{"length", true}, {"initial", false}}},
+      {"TransportDelay", {{"delay", true}}},
+      {"Saturation", {{"lower", false}, {"upper", false}}},
+      {"MathFunction", {{"function", true}}},
+      {"MinMax", {{"function", true}}},
+      {"RelationalOperator", {{"operator", true}}},
+      {"LogicalOperator", {{"operator", true}}},
+      {"Switch", {{"criterion", false}, {"threshold", false}}},
+      {"Fcn", {{"expression", true}}}};
+  static const std::vector<KeyParam> none;
+  const auto it = table.find(type);
+  return it == table.end() ? none : it->second;
 }
 
 // A long line broken at spaces into lines of about `width` characters, joined by Graphviz's \n.
@@ -194,7 +255,7 @@ class DiagramDrawer {
 
   void subsystem_cluster(const BlockModel& b, const std::string& path, const std::string& indent) {
     out_ << indent << "subgraph " << dot_quoted("cluster_" + path) << " {\n"
-         << indent << "  label=" << dot_quoted(b.name + " (Subsystem)") << "; style=\"rounded,filled\"; fillcolor=\"#f6f6f6\"; "
+         << indent << "  label=" << dot_quoted(b.name + " (Subsystem)" + (b.sample_time ? "\\nTs = " + sample_time_text(*b.sample_time, nullptr) : "")) << "; style=\"rounded,filled\"; fillcolor=\"#f6f6f6\"; "
          << "color=\"#909090\"; fontsize=11;\n";
     diagram(*b.subsystem, path + "/", indent + "  ");
     if (enabled(b))
@@ -214,12 +275,48 @@ class DiagramDrawer {
     if (role != StructureRole::Inport && !p.in.empty()) label += "{" + port_fields(p.in, 'i') + "}|";
     const std::string type = port_block ? b.type + " '" + b.port_name() + "'" : b.type;
     label += record_text(b.name) + "\\n" + record_text("(" + type + ")");
+    for (const std::string& line : parameter_lines(b, program_ ? program_->find(path) : nullptr))
+      label += "\\n" + record_text(line);
     if (role != StructureRole::Outport && !p.out.empty()) label += "|{" + port_fields(p.out, 'o') + "}";
     label += "}";
-    const std::string colour = port_block ? "#d9d9d9" : family_colour(info ? info->family : "");
+    const std::string colour = family_colour(info ? info->family : "");
     out_ << indent << dot_quoted(path) << " [label=" << dot_quoted(label) << ", fillcolor=" << dot_quoted(colour);
     if (port_block) out_ << ", style=\"rounded,filled\"";
     out_ << "];\n";
+  }
+
+  // The label's lines below the name and type: the key parameters ("gain = 1000", "gain = 4×4",
+  // resolved when the diagram compiled, as written otherwise) and the block's own sample time.
+  std::vector<std::string> parameter_lines(const BlockModel& b, const ProgramBlock* compiled) const {
+    const Json resolved = compiled ? compiled->block->params().to_json() : Json();
+    const Json& written = *b.params;
+    std::vector<std::string> parts;
+    for (const KeyParam& key : key_params(b.type)) {
+      const bool given = written.is_object() && written.contains(key.name);
+      if (!given && !key.always) continue;
+      const Json* value = nullptr;
+      if (resolved.contains(key.name)) value = &resolved[key.name]["value"];
+      else if (given) value = &written[key.name];
+      const std::string text = value ? parameter_text(*value) : "";
+      if (!text.empty()) parts.push_back(std::string(key.name) + " = " + text);
+    }
+    if (b.sample_time) parts.push_back("Ts = " + sample_time_text(*b.sample_time, compiled));
+    // A few to a line, about 28 characters.
+    std::vector<std::string> lines;
+    for (const std::string& part : parts) {
+      if (!lines.empty() && lines.back().size() + 2 + part.size() <= 28) lines.back() += ", " + part;
+      else lines.push_back(part);
+    }
+    return lines;
+  }
+
+  // A sample time in seconds, as the compiled block runs it ("0.01", "[0.03, 0.01]" with an
+  // offset), or as written when the diagram did not compile.
+  std::string sample_time_text(const Json& written, const ProgramBlock* compiled) const {
+    if (!compiled) return written.is_string() ? written.get<std::string>() : parameter_text(written);
+    const double period = static_cast<double>(compiled->period_steps) * program_->dt();
+    const double offset = static_cast<double>(compiled->offset_steps) * program_->dt();
+    return compiled->offset_steps ? "[" + label_number(period) + ", " + label_number(offset) + "]" : label_number(period);
   }
 
   // "<i0> u|<i1> v": one record field per port, named i0, i1, ... (o0, o1, ... for outputs).

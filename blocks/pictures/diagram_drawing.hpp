@@ -1,6 +1,7 @@
 // Pictures of a diagram itself (`blockrun --draw`, and the report page's diagram) through
-// Graphviz's dot (package graphviz): blocks as records with name, type and named ports, links
-// port to port, subsystems as clusters with their Inport / Outport blocks.
+// Graphviz's dot (package graphviz): blocks as records with name, type, named ports, key
+// parameters and sample time, filled by family; links port to port, subsystems as clusters with
+// their Inport / Outport blocks.
 #pragma once
 
 #include <filesystem>

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "blockrun.hpp"
@@ -278,6 +280,90 @@ TEST_F(Visual, DrawShowsEveryBlockPortAndSubsystem) {
   ASSERT_EQ(png.size(), 1u);
   EXPECT_GT(png[0].colours, 4);
   EXPECT_GT(png[0].width, 200);
+}
+
+// The fill of node `name` in a Graphviz SVG: the first fill after its <title>.
+std::string node_fill(const std::string& svg, const std::string& name) {
+  const auto title = svg.find("<title>" + name + "</title>");
+  if (title == std::string::npos) return "no node " + name;
+  const auto fill = svg.find("fill=\"", title);
+  return fill == std::string::npos ? "no fill" : svg.substr(fill + 6, svg.find('"', fill + 6) - fill - 6);
+}
+
+// The text lines of node `name` in a Graphviz SVG, up to the next node.
+std::vector<std::string> node_texts(const std::string& svg, const std::string& name) {
+  std::vector<std::string> texts;
+  auto at = svg.find("<title>" + name + "</title>");
+  const auto end = at == std::string::npos ? at : svg.find("class=\"node\"", at);
+  while (at != std::string::npos && (at = svg.find("<text", at)) < end) {
+    const auto from = svg.find('>', at) + 1;
+    texts.push_back(svg.substr(from, svg.find("</text>", from) - from));
+    at = from;
+  }
+  return texts;
+}
+
+bool has_text(const std::vector<std::string>& texts, const std::string& text) {
+  return std::find(texts.begin(), texts.end(), text) != texts.end();
+}
+
+TEST_F(Visual, DrawColoursEveryFamilyAndShowsKeyParameters) {
+  // A block type of the user's own, in a family of its own: Gain's behaviour under another name.
+  BlockInfo mine = *registry_.find("Gain");
+  mine.type = "Doubler";
+  mine.family = "mine";
+  registry_.add(mine);
+  const std::string text = R"({"blockrun": 1, "name": "families", "simulation": {"dt": 0.05, "t_final": 1},
+    "parameters": {"K": 1000},
+    "blocks": [
+      {"name": "c", "type": "Constant", "params": {"value": 2}},
+      {"name": "m", "type": "Constant", "params": {"value": [[1, 2, 3], [4, 5, 6], [7, 8, 9], [1, 1, 1]]}},
+      {"name": "gm", "type": "Gain", "params": {"gain": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], "multiplication": "matrix"}},
+      {"name": "k", "type": "Gain", "params": {"gain": "$K"}},
+      {"name": "add", "type": "Sum", "params": {"signs": "+-"}},
+      {"name": "div", "type": "Product", "params": {"ops": "*/"}},
+      {"name": "integral", "type": "Integrator", "params": {"initial": 0.5}},
+      {"name": "held", "type": "UnitDelay", "sample_time": 0.1, "params": {"initial": 3}},
+      {"name": "late", "type": "DiscreteIntegrator", "sample_time": [0.2, 0.05], "params": {"gain": 2}},
+      {"name": "less", "type": "RelationalOperator", "params": {"operator": "<"}},
+      {"name": "table", "type": "Lookup1D", "params": {"breakpoints": [0, 1, 2], "table": [0, 1, 4]}},
+      {"name": "twice", "type": "Doubler", "params": {"gain": 2}},
+      {"name": "log", "type": "ToWorkspace"}, {"name": "log_m", "type": "ToWorkspace"},
+      {"name": "log_less", "type": "ToWorkspace"}, {"name": "log_late", "type": "ToWorkspace"}],
+    "links": [{"from": "c", "to": ["k", "add.in1", "div.in1", "less.in1", "table", "twice", "held", "late"]},
+              {"from": "k", "to": ["add.in2", "div.in2", "less.in2"]}, {"from": "m", "to": "gm"}, {"from": "gm", "to": "log_m"},
+              {"from": "add", "to": "integral"}, {"from": "integral", "to": "log"}, {"from": "less", "to": "log_less"},
+              {"from": "late", "to": "log_late"}]})";
+  auto model = load_diagram_text(text, (dir_ / "families.json").string(), registry_);
+  ASSERT_NO_THROW(compile(*model, registry_));  // so the drawing shows the resolved values
+  const std::string svg = test::read_text(draw_diagram(*model, registry_, dir_));
+
+  // Every family has a colour of its own, none of them white; a user's family the fallback.
+  const std::map<std::string, std::string> family_of = {
+      {"c", "sources"}, {"k", "math"},  {"integral", "continuous"}, {"held", "discrete"}, {"less", "logic"},
+      {"table", "lookup"}, {"log", "sinks"}, {"twice", "mine"}};
+  std::map<std::string, std::string> colour_of;
+  for (const auto& [block, family] : family_of) {
+    const std::string fill = node_fill(svg, block);
+    EXPECT_EQ(fill.size(), 7u) << block << ": " << fill;
+    EXPECT_NE(fill, "#ffffff") << block << " (" << family << ") is drawn white";
+    for (const auto& [other, colour] : colour_of) EXPECT_NE(fill, colour) << family << " and " << other << " look alike";
+    colour_of[family] = fill;
+  }
+  EXPECT_EQ(node_fill(svg, "add"), colour_of["math"]);
+  EXPECT_EQ(node_fill(svg, "late"), colour_of["discrete"]);
+
+  // The key parameters, resolved ($K is 1000), and the sample times.
+  for (const auto& [block, line] : std::vector<std::pair<std::string, std::string>>{
+           {"c", "value = 2"}, {"m", "value = 4×3"}, {"k", "gain = 1000"}, {"gm", "gain = 4×4"},
+           {"add", "signs = +&#45;"}, {"div", "ops = */"}, {"integral", "initial = 0.5"},
+           {"held", "initial = 3, Ts = 0.1"}, {"late", "gain = 2, Ts = [0.2, 0.05]"}, {"less", "operator = &lt;"}})
+    EXPECT_TRUE(has_text(node_texts(svg, block), line)) << block << ": " << ::testing::PrintToString(node_texts(svg, block));
+  // Nothing for a block without key parameters (a user's type too), and no sample time for one
+  // that runs every step.
+  EXPECT_EQ(node_texts(svg, "table"), (std::vector<std::string>{"in", "table", "(Lookup1D)", "out"}));
+  EXPECT_EQ(node_texts(svg, "twice"), (std::vector<std::string>{"in", "twice", "(Doubler)", "out"}));
+  EXPECT_EQ(node_texts(svg, "integral").size(), 5u);
 }
 
 // PATH emptied: every program is missing. The refusal names the program and the package.
