@@ -419,6 +419,49 @@
     });
   }
 
+  // A linear axis's tick labels in the style of the PNG plots (gnuplot's %g): as many digits as it
+  // takes for each label to be within a hundredth of a step of its tick, so that neighbours differ
+  // ("0, 5e-08, 1e-07, 1.5e-07" for a signal of 1e-7, not uPlot's "0, 0, 0"); exponents when the
+  // largest tick is below 1e-4 or from 1e6 on; a tick that is zero but for rounding is "0", never "-0".
+  function tickLabels(splits, step) {
+    const ticks = splits.map((v) => (v == null ? null : v));
+    const given = ticks.filter((v) => v !== null && isFinite(v));
+    if (!given.length) return ticks.map((v) => (v === null ? '' : String(v)));
+    if (!(step > 0 && isFinite(step))) {
+      step = 0;
+      for (let i = 1; i < given.length; ++i) if (given[i] !== given[i - 1]) step = step ? Math.min(step, Math.abs(given[i] - given[i - 1])) : Math.abs(given[i] - given[i - 1]);
+    }
+    const values = ticks.map((v) => (v !== null && isFinite(v) && Math.abs(v) < step * 1e-6 ? 0 : v));
+    const largest = Math.max(...given.map(Math.abs));
+    const exponent = largest > 0 ? Math.floor(Math.log10(largest)) : 0;
+    const scientific = largest > 0 && (exponent < -4 || exponent >= 6);
+    const noZeros = (text) => (text.includes('.') ? text.replace(/0+$/, '').replace(/\.$/, '') : text);
+    const write = (v, digits) => {
+      if (v === null) return '';
+      if (v === 0 || !isFinite(v)) return v === 0 ? '0' : String(v);
+      if (!scientific) return noZeros(v.toFixed(digits));
+      const [mantissa, e] = v.toExponential(digits).split('e');
+      const power = Number(e);
+      return noZeros(mantissa) + 'e' + (power < 0 ? '-' : '+') + String(Math.abs(power)).padStart(2, '0');
+    };
+    for (let digits = 0; digits <= 16; ++digits) {
+      const labels = values.map((v) => write(v, digits));
+      const close = values.every((v, i) => v === null || !isFinite(v) || Math.abs(Number(labels[i]) - v) <= step / 100);
+      const shown = labels.filter((l) => l !== '');
+      if (close && shown.every((l, i) => i === 0 || l !== shown[i - 1])) return labels;
+    }
+    return values.map((v) => (v === null ? '' : String(v)));
+  }
+  // Wide enough for the longest label.
+  const measure = document.createElement('canvas').getContext('2d');
+  function axisWidth(u, labels, axis) {
+    if (!labels) return 70;
+    measure.font = (u.axes[axis].font && u.axes[axis].font[0]) || '12px sans-serif';
+    const px = window.devicePixelRatio || 1;
+    const widest = Math.max(0, ...labels.map((l) => measure.measureText(l || '').width / px));
+    return Math.max(70, Math.ceil(widest) + 24);
+  }
+
   function chartWidth(host) { return Math.max(360, Math.min(1400, (host.clientWidth || 900) - 10)); }
 
   function makeChart(plot, columns, host, height) {
@@ -436,7 +479,8 @@
       plugins: [timeLinePlugin()],
       cursor: { sync: { key: 'blockrun-time', setSeries: false }, drag: { x: true, y: false } },
       scales: { x: { time: false }, y: logScale ? { distr: 3 } : { auto: true } },
-      axes: [{ label: 't [s]' }, { size: 70, values: logScale ? (u, vals) => vals.map((v) => (v == null ? '' : v.toExponential(0))) : undefined }],
+      axes: [{ label: 't [s]' }, { size: axisWidth, values: logScale ? (u, vals) => vals.map((v) => (v == null ? '' : v.toExponential(0)))
+        : (u, splits, axis, space, step) => tickLabels(splits, step) }],
       series: series,
       legend: { live: true },
     };

@@ -68,6 +68,26 @@ def unescape(text):
     return text.replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", '"').replace("&amp;", "&")
 
 
+def check_tick_labels(plots):
+    """Every linear y axis: neighbouring labels differ, none reads "-0", each is its tick to a
+    hundredth of a step; and both kinds of signal are among them, one of size 1e-7
+    (log_error, the tracking error) and one of size 1 (log_q)."""
+    sizes = []
+    for s in plots:
+        if s["log"]:
+            continue
+        ticks, labels = s["ticks"], s["labels"]
+        pairs = [(t, l) for t, l in zip(ticks, labels) if l != ""]
+        step = min((abs(b - a) for a, b in zip(ticks, ticks[1:]) if b != a), default=0)
+        shown = [l for _, l in pairs]
+        check(len(pairs) >= 2 and all(a != b for a, b in zip(shown, shown[1:])) and not any(re.fullmatch(r"-0(\.0*)?(e.*)?", l) for l in shown)
+              and all(abs(float(l) - t) <= step / 100 for t, l in pairs),
+              "%s: the y axis's labels differ, none is -0, each is its tick: %s at %s" % (s["name"], shown, ["%.3g" % t for t in ticks]))
+        sizes.append(max(abs(t) for t in ticks) if ticks else 0)
+    check(any(0 < x < 1e-5 for x in sizes) and any(x >= 0.1 for x in sizes),
+          "a y axis of size 1e-7 and one of size 1 among the plots: largest ticks %s" % ["%.3g" % x for x in sizes])
+
+
 def selftest(page, block=None):
     copy = prepare(page, block)
     result = browser(["--virtual-time-budget=5000", "--dump-dom", "file://" + os.path.abspath(copy)],
@@ -117,6 +137,7 @@ if mode == "scara":
         check(len(r["plots"]) >= 2, "%d plot canvases" % len(r["plots"]))
         for i, s in enumerate(r["plots"]):
             check(s["variance"] > 20 and s["colours"] >= 3, "plot canvas %d drawn: grey variance %.0f, %d colours" % (i, s["variance"], s["colours"]))
+        check_tick_labels(r["plots"])
         check(len(r["arms"]) == 1, "one 3-D canvas")
         for s in r["arms"]:
             check(s["variance"] > 20 and s["colours"] >= 3, "3-D canvas drawn (WebGL): grey variance %.0f, %d colours" % (s["variance"], s["colours"]))

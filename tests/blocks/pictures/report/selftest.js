@@ -52,6 +52,15 @@
     if (!r.ready) return r;
     await pause(100);
     r.plots = api.plots.map((u) => stats(u.ctx.canvas));
+    // Each plot's y axis as drawn: the ticks uPlot chose and the labels written at them.
+    r.plots.forEach((s, i) => {
+      const u = api.plots[i], y = u.axes[1];
+      const box = u.root.closest('.plot');
+      s.name = box ? box.id : '';
+      s.log = u.scales.y.distr === 3;
+      s.ticks = (y._splits || []).map(Number);
+      s.labels = (y._values || []).map(String);
+    });
     r.arms = api.arms.map((a) => stats(a.canvas));
     r.nodes = document.querySelectorAll('#diagram g.node').length;
     const block = window.selftestBlock;
