@@ -105,8 +105,14 @@ function(blockrun_library target)
 endfunction()
 
 find_package(Threads REQUIRED)
-# The text of the arm's animation, which blockrun draws itself: Debian's libfreetype-dev.
+# The arm's animation, which blockrun draws itself: cairo (Debian's libcairo2-dev) draws its
+# frames, their text through FreeType (libfreetype-dev), and giflib (libgif-dev) encodes the GIF,
+# instead of a hand-written rasteriser and LZW coder: the same pictures, drawn faster, encoded as
+# fast, the whole SCARA Part 1 run within a few percent. cairo ships a pkg-config file, no CMake
+# package.
 find_package(Freetype REQUIRED)
+pkg_check_modules(CAIRO REQUIRED cairo-ft)
+find_package(GIF REQUIRED)
 # Sweeps across machines (`mpirun -np P blockrun sweep`): Debian's Open MPI (libopenmpi-dev,
 # openmpi-bin), because it is what clusters run. -DBLOCKRUN_MPI=OFF builds without.
 if(BLOCKRUN_MPI)

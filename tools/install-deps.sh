@@ -14,7 +14,7 @@ libmatio-dev
 liborocos-kdl-dev
 liburdfdom-dev libtinyxml2-dev
 gnuplot-nox graphviz
-libfreetype-dev fonts-dejavu-core
+libfreetype-dev fonts-dejavu-core libcairo2-dev libgif-dev
 imagemagick
 python3 python3-jsonschema python3-scipy
 clang libclang-rt-14-dev
@@ -26,8 +26,11 @@ libopenmpi-dev openmpi-bin
 # variable-step ODE solvers (ode45, cvode). libmatio-dev: MAT-files (levels 5, 7, 7.3 through
 # HDF5). liborocos-kdl-dev: the independent kinematics and dynamics reference in tests.
 # liburdfdom-dev, libtinyxml2-dev: URDF robots (the parser ROS uses; tinyxml2 for the lines).
-# gnuplot-nox, graphviz: Scope pictures and --draw. libfreetype-dev, fonts-dejavu-core: the text
-# of the arm's animation, which blockrun draws itself. imagemagick: the picture tests.
+# gnuplot-nox, graphviz: Scope pictures and --draw. libcairo2-dev, libfreetype-dev,
+# fonts-dejavu-core, libgif-dev: the arm's animation, which blockrun draws itself: cairo draws
+# the frames (antialiased lines, text through FreeType in DejaVu Sans) and giflib encodes them,
+# in place of a rasteriser and an LZW coder of its own (measured: the same pictures, the SCARA
+# run as fast). imagemagick: the picture tests.
 # python3-jsonschema: the schema test. python3-scipy: the MAT-file tests read and write MAT-files
 # with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
 # chromium: the report page's test, in a real browser, headless.

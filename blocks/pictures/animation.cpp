@@ -303,16 +303,16 @@ void write_mp4(const ArmMotion& motion, const AnimationStyle& style, const fs::p
   char rate[32], size[32];
   std::snprintf(rate, sizeof rate, "%g", motion.fps);
   std::snprintf(size, sizeof size, "%dx%d", style.width, style.height);
-  static_assert(sizeof(Rgb) == 3, "a canvas is packed RGB");
   TempDir tmp;
+  // A canvas's pixels are cairo's RGB24, in memory B, G, R and a spare byte: ffmpeg's bgr0.
   pipe_to_program(ffmpeg,
-                  {"-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-framerate", rate, "-i",
+                  {"-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "bgr0", "-s", size, "-framerate", rate, "-i",
                    "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
                    fs::absolute(file).string()},
                   tmp.path(), "the ArmAnimation '" + motion.name + "'", [&](std::FILE* in) {
                     for (std::size_t j = 0; j < motion.poses.size(); ++j) {
                       const Canvas canvas = scene.frame(j);
-                      std::fwrite(canvas.pixels().data(), 3, canvas.pixels().size(), in);
+                      for (int y = 0; y < canvas.height(); ++y) std::fwrite(canvas.row(y), 4, canvas.width(), in);
                     }
                   });
 }

@@ -1,17 +1,16 @@
-// An animated GIF writer: 256-colour frames in, a GIF89a file out, with nothing but the standard
-// library. Each frame after the first stores only the rectangle in which it differs from the one
-// before (the rest stays on screen) and, when the palette leaves index 255 free, the unchanged
-// pixels inside it as transparent; so a picture in which little moves is small and quick to
-// write. The LZW coder is the variable-width one the GIF format fixes (codes of 9 to 12 bits,
-// a clear code when the table is full).
+// An animated GIF writer: 256-colour frames in, a GIF89a file out, encoded by giflib (package
+// libgif-dev). Each frame after the first stores only the rectangle in which it differs from the
+// one before (the rest stays on screen) and, when the palette leaves index 255 free, the
+// unchanged pixels inside it as transparent; so a picture in which little moves is small and
+// quick to write.
 #pragma once
 
-#include <array>
 #include <cstdint>
-#include <fstream>
 #include <filesystem>
-#include <string>
+#include <memory>
 #include <vector>
+
+struct GifFileType;
 
 namespace blockrun::pictures {
 
@@ -36,15 +35,17 @@ class GifWriter {
   void finish();
 
  private:
+  struct Close {
+    void operator()(GifFileType* gif) const;
+  };
+  // Throws Error naming the file and giflib's reason when `status` is not GIF_OK.
+  void check(int status) const;
+
   std::filesystem::path file_;
-  std::ofstream out_;
+  std::unique_ptr<GifFileType, Close> gif_;
   int width_, height_;
   int transparent_;  // the spare index, or -1
   IndexedFrame previous_;
 };
-
-// The LZW code stream of `pixels` (indices below 256) for a GIF image, in GIF's sub-blocks of at
-// most 255 bytes, with the minimum code size 8 in front and the block terminator at the end.
-std::string gif_lzw(const std::vector<std::uint8_t>& pixels);
 
 }  // namespace blockrun::pictures

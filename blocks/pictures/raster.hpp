@@ -1,13 +1,12 @@
-// A small RGB canvas for the pictures blockrun draws itself (the arm's animation): antialiased
-// thick lines, discs, rings and squares, text through FreeType (package libfreetype-dev) with
-// Debian's DejaVu Sans (package fonts-dejavu-core), and the reduction to a 256-colour palette a
-// GIF needs.
+// A small RGB canvas for the pictures blockrun draws itself (the arm's animation), drawn with
+// cairo (package libcairo2-dev): antialiased thick lines, discs, rings and squares, and text
+// through FreeType (libfreetype-dev) in Debian's DejaVu Sans (fonts-dejavu-core); and the
+// reduction to a 256-colour palette a GIF needs.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,12 +19,18 @@ Rgb rgb(std::uint32_t hex);  // 0xRRGGBB
 
 class Canvas {
  public:
+  // Throws Error naming the package to install when cairo cannot be loaded.
   Canvas(int width, int height, Rgb paper);
+  Canvas(const Canvas& other);
+  Canvas& operator=(const Canvas& other);
+  ~Canvas();
   int width() const { return width_; }
   int height() const { return height_; }
-  const std::vector<Rgb>& pixels() const { return pixels_; }
+  // Row y, `width()` pixels of 0x??RRGGBB (cairo's RGB24: in memory B, G, R and a spare byte).
+  const std::uint32_t* row(int y) const;
 
   // Pixel coordinates: x to the right, y down, (0.5, 0.5) the centre of the top-left pixel.
+  // Lines have round ends.
   void line(Eigen::Vector2d a, Eigen::Vector2d b, double thickness, Rgb ink);
   void polyline(const std::vector<Eigen::Vector2d>& points, double thickness, Rgb ink);
   // Dashes of `dash` pixels with gaps of `gap` pixels, measured along the whole polyline.
@@ -33,8 +38,6 @@ class Canvas {
   void disc(Eigen::Vector2d centre, double radius, Rgb ink);
   void ring(Eigen::Vector2d centre, double radius, double thickness, Rgb ink);
   void square(Eigen::Vector2d centre, double half_side, Rgb ink);
-  // Mixes `ink` into pixel (x, y) with weight `coverage` in [0, 1]; outside the canvas, nothing.
-  void blend(int x, int y, double coverage, Rgb ink);
 
   // The pixels drawn on since the last forget_drawn(), as a rectangle (empty: x1 < x0).
   struct Area {
@@ -46,12 +49,19 @@ class Canvas {
   void restore(const Canvas& other, Area area);
 
  private:
+  friend class Font;
+  struct Cairo;  // the image surface and its drawing context
+  void stroke_path(double thickness, Rgb ink);
+  void fill_path(Rgb ink);
+  // Counts the box [x0, x1] x [y0, y1] (in pixel coordinates) as drawn on.
+  void mark_drawn(double x0, double y0, double x1, double y1);
+
   int width_, height_;
-  std::vector<Rgb> pixels_;
+  std::unique_ptr<Cairo> cairo_;
   Area drawn_;
 };
 
-// Text in one face and size. Glyphs are rendered once and kept.
+// Text in one face and size.
 class Font {
  public:
   // Throws Error naming the package to install when `file` cannot be read.
@@ -67,14 +77,8 @@ class Font {
   int ascent() const { return ascent_; }
 
  private:
-  struct Glyph {
-    int left = 0, top = 0, width = 0, rows = 0, advance = 0;
-    std::vector<std::uint8_t> coverage;
-  };
-  const Glyph& glyph(char32_t c);
-  struct Library;
-  std::unique_ptr<Library> library_;
-  std::map<char32_t, Glyph> glyphs_;
+  struct Face;  // FreeType's face and cairo's font made of it
+  std::unique_ptr<Face> face_;
   int ascent_ = 0;
 };
 

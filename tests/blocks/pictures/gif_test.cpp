@@ -1,5 +1,5 @@
-// The GIF writer (pictures/gif): what ImageMagick decodes is, pixel for pixel, what was written,
-// through LZW table clears and frames that store only their changed rectangle.
+// The GIF writer (pictures/gif, through giflib): what ImageMagick decodes is, pixel for pixel,
+// what was written, through LZW table clears and frames that store only their changed rectangle.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -76,12 +77,18 @@ TEST(Gif, ImageMagickDecodesExactlyTheFramesWritten) {
   check_round_trip(200);
 }
 
-TEST(Gif, LzwOfAFlatImageIsShort) {
-  const std::vector<std::uint8_t> flat(640 * 540, 0);
-  const std::string code = gif_lzw(flat);
-  EXPECT_LT(code.size(), 3000u);  // runs grow one pixel per code: about 830 codes of 12 bits
-  EXPECT_EQ(code.front(), 8);     // the minimum code size
-  EXPECT_EQ(code.back(), 0);      // the block terminator
+TEST(Gif, AFlatFrameIsShortAndTheFileReadableAsAnyOther) {
+  const fs::path file = fs::temp_directory_path() / ("blockrun-gif-test-" + std::to_string(::getpid()) + "-flat.gif");
+  const fs::path other = fs::path(file).replace_extension(".txt");
+  GifWriter gif(file, 640, 540, std::vector<Rgb>(200));
+  gif.add_frame(IndexedFrame(640 * 540, 0), 3);
+  gif.finish();
+  std::ofstream(other) << "x";
+  // Runs grow one pixel per code: about 830 codes of 12 bits, after the 800 bytes of header.
+  EXPECT_LT(fs::file_size(file), 800u + 3000u);
+  EXPECT_EQ(fs::status(file).permissions(), fs::status(other).permissions());
+  fs::remove(file);
+  fs::remove(other);
 }
 
 }  // namespace

@@ -253,6 +253,18 @@ TEST_F(Visual, ArmAnimationAsMp4) {
   EXPECT_EQ(std::fscanf(pipe, "%d", &frames), 1);
   pclose(pipe);
   EXPECT_EQ(frames, 6);
+  // In its colours: the links blue, the end effector's ring red, and many more pixels of the
+  // links (a canvas's bytes handed to ffmpeg in the wrong order swap the two).
+  pipe = popen(("ffmpeg -v error -i '" + (dir_ / "arm.mp4").string() + "' -vframes 1 -f rawvideo -pix_fmt rgb24 -").c_str(), "r");
+  ASSERT_TRUE(pipe);
+  long blue = 0, red = 0;
+  for (int r, g, b; (r = std::fgetc(pipe)) != EOF && (g = std::fgetc(pipe)) != EOF && (b = std::fgetc(pipe)) != EOF;) {
+    blue += b > r + 80 && b > g + 40;
+    red += r > g + 80 && r > b + 80;
+  }
+  pclose(pipe);
+  EXPECT_GT(red, 10);
+  EXPECT_GT(blue, 3 * red) << blue << " blue pixels, " << red << " red";
 }
 
 TEST_F(Visual, DrawShowsEveryBlockPortAndSubsystem) {
