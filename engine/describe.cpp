@@ -23,7 +23,7 @@ std::string wrap(const std::string& text, std::size_t width, const std::string& 
 
 std::string kind_text(const ParamSpec& p) {
   if (p.kind == ParamKind::Choice) return join(p.choices, " | ");
-  std::string kind = to_string(p.kind);
+  std::string kind = p.kind == ParamKind::Definition ? p.entry : to_string(p.kind);
   if (p.allow_inf) kind += ", inf allowed";
   return kind;
 }

@@ -16,7 +16,7 @@ std::string to_string(ParamKind kind) {
     case ParamKind::String: return "string";
     case ParamKind::Choice: return "choice";
     case ParamKind::StringList: return "list of strings";
-    case ParamKind::Robot: return "robot";
+    case ParamKind::Definition: return "definition";
     case ParamKind::Json: return "json";
   }
   return "?";
@@ -44,7 +44,12 @@ ParamSpec ParamSpec::integer(std::string name, Json d, std::string doc) { return
 ParamSpec ParamSpec::boolean(std::string name, bool d, std::string doc) { return make_spec(std::move(name), ParamKind::Bool, Json(d), std::move(doc)); }
 ParamSpec ParamSpec::string(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::String, or_required(std::move(d)), std::move(doc)); }
 ParamSpec ParamSpec::strings(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::StringList, or_required(std::move(d)), std::move(doc)); }
-ParamSpec ParamSpec::robot(std::string name, std::string doc) { return make_spec(std::move(name), ParamKind::Robot, std::nullopt, std::move(doc)); }
+ParamSpec ParamSpec::definition(std::string name, std::string section, std::string entry, std::string doc) {
+  ParamSpec spec = make_spec(std::move(name), ParamKind::Definition, std::nullopt, std::move(doc));
+  spec.section = std::move(section);
+  spec.entry = std::move(entry);
+  return spec;
+}
 ParamSpec ParamSpec::json(std::string name, Json d, std::string doc) { return make_spec(std::move(name), ParamKind::Json, or_required(std::move(d)), std::move(doc)); }
 ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, std::string d, std::string doc) {
   ParamSpec spec = make_spec(std::move(name), ParamKind::Choice, Json(std::move(d)), std::move(doc));
@@ -114,7 +119,7 @@ long Params::integer(const std::string& name) const { return get<long>(name, "an
 bool Params::boolean(const std::string& name) const { return get<bool>(name, "a bool"); }
 const std::string& Params::string(const std::string& name) const { return get<std::string>(name, "a string"); }
 const std::vector<std::string>& Params::strings(const std::string& name) const { return get<std::vector<std::string>>(name, "a list of strings"); }
-const RobotRef& Params::robot(const std::string& name) const { return get<RobotRef>(name, "a robot"); }
+const Definition& Params::definition(const std::string& name) const { return get<Definition>(name, "a definition's name"); }
 const Json& Params::json(const std::string& name) const { return get<Json>(name, "JSON"); }
 
 Error Params::error(const std::string& name, std::string message, std::string hint) const {
@@ -183,8 +188,8 @@ Json Params::to_json() const {
       value = *s;
     } else if (const auto* v = std::get_if<std::vector<std::string>>(&e.value)) {
       value = *v;
-    } else if (const auto* r = std::get_if<RobotRef>(&e.value)) {
-      value = Json{{"robot", r->name}, {"source", r->source}};
+    } else if (const auto* d = std::get_if<Definition>(&e.value)) {
+      value = Json{{d->entry, d->name}, {"source", d->source}};
     } else if (const auto* j = std::get_if<Json>(&e.value)) {
       value = *j;
     }

@@ -26,7 +26,8 @@ enum class ParamKind {
   String,      // any string
   Choice,      // one string of a fixed set
   StringList,  // an array of strings
-  Robot,       // the name of a robot of the diagram (looked up outwards through subsystems)
+  Definition,  // the name of an entry of one of the diagram's definition sections (a robot of
+               // "robots": Registry::add_definitions), looked up outwards through subsystems
   Json,        // raw JSON, interpreted by the block (Subsystem's diagram and parameters)
 };
 
@@ -42,6 +43,7 @@ struct ParamSpec {
   std::vector<std::string> choices;   // for Choice
   bool allow_inf = false;             // only limits take "inf"
   bool optional = false;              // may be left out, with no default (a limit that is no limit)
+  std::string section, entry;         // for Definition: the section it names an entry of, and what one is
 
   static ParamSpec number(std::string name, Json default_value, std::string doc);
   static ParamSpec vector(std::string name, Json default_value, std::string doc);
@@ -52,7 +54,8 @@ struct ParamSpec {
   static ParamSpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
                           std::string doc);
   static ParamSpec strings(std::string name, Json default_value, std::string doc);
-  static ParamSpec robot(std::string name, std::string doc);
+  // The name of an entry of the diagram's section `section` ("robots"), one `entry` ("robot").
+  static ParamSpec definition(std::string name, std::string section, std::string entry, std::string doc);
   static ParamSpec json(std::string name, Json default_value, std::string doc);
 
   ParamSpec& required() { default_value.reset(); optional = false; return *this; }
@@ -60,13 +63,17 @@ struct ParamSpec {
   ParamSpec& limit() { allow_inf = true; return *this; }
 };
 
-// A robot named by a block, as the diagram gives it: the robotics library turns it into a model.
-struct RobotRef {
-  std::string name;
-  Json definition;      // the robot's JSON object
-  std::string source;   // where it was defined, for messages: a file, or "diagram.json: robots.scara"
-  // Where each member of the definition is written (in the diagram, or in the robot file), so that
-  // a refusal of what the definition says ("tip_link": a link the URDF lacks) points there.
+// A named entry of one of a diagram's definition sections (the robotics library's "robots",
+// registered with Registry::add_definitions), as the diagram gives it: what a Definition parameter
+// receives. The library that registered the section turns it into what it stands for (a robot).
+struct Definition {
+  std::string section;  // the diagram's key: "robots"
+  std::string entry;    // what one entry is, in messages: "robot"
+  std::string name;     // its name in the section: "scara"
+  Json value;           // its JSON object (read from its file when the diagram names one)
+  std::string source;   // where it was defined, for messages: a file, or "diagram.json:12 (robots.scara)"
+  // Where each member of the value is written (in the diagram, or in the definition's file), so
+  // that a refusal of what the definition says ("tip_link": a link the URDF lacks) points there.
   std::map<std::string, Where> written;
 };
 
@@ -75,7 +82,7 @@ struct RobotRef {
 class Params {
  public:
   using Value = std::variant<Eigen::MatrixXd, long, bool, std::string, std::vector<std::string>,
-                             RobotRef, Json>;
+                             Definition, Json>;
 
   Params() = default;
   Params(std::string block, std::string type, Where where);
@@ -90,7 +97,7 @@ class Params {
   bool boolean(const std::string& name) const;
   const std::string& string(const std::string& name) const;
   const std::vector<std::string>& strings(const std::string& name) const;
-  const RobotRef& robot(const std::string& name) const;
+  const Definition& definition(const std::string& name) const;
   const Json& json(const std::string& name) const;
 
   // An error located at the parameter (file, line, block, parameter).
@@ -104,8 +111,8 @@ class Params {
   const std::string& block() const { return data_->where.block; }
   const std::string& type() const { return data_->where.type; }
   const Where& where() const { return data_->where; }
-  // Every parameter as JSON, by name: {"value": ..., "given": bool} (a robot as its name and
-  // source, a matrix as nested arrays or a number).
+  // Every parameter as JSON, by name: {"value": ..., "given": bool} (a definition as {entry: its
+  // name, "source": where it was defined}, a matrix as nested arrays or a number).
   Json to_json() const;
 
   // Filled by the engine while it resolves a block's parameters.

@@ -79,6 +79,18 @@ std::string Registry::unknown_type_hint(const std::string& type) const {
   return did_you_mean(type, types());
 }
 
+void Registry::add_definitions(DefinitionSection section) {
+  if (section.key.empty() || section.entry.empty()) throw Error("a definition section needs its key and what one entry is");
+  if (find_definitions(section.key)) throw Error("the definition section '" + section.key + "' is added twice");
+  sections_.push_back(std::move(section));
+}
+
+const DefinitionSection* Registry::find_definitions(std::string_view key) const {
+  for (const DefinitionSection& s : sections_)
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
 std::vector<std::string> Registry::types() const {
   std::vector<std::string> names;
   for (const auto& info : infos_) names.push_back(info.type);

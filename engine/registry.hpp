@@ -5,6 +5,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/block.hpp"
@@ -56,6 +58,26 @@ struct ForeignName {
   std::string hint() const;
 };
 
+// A section of named definitions a diagram may hold beside its blocks, registered by the library
+// that gives them meaning (the robotics library's "robots"): the engine reads, checks and looks
+// entries up by name (outwards through subsystems) without knowing what they stand for. An entry
+// is an object written inline, or a string: the path of a JSON file holding the object, or of a
+// file in a format of the section's own (`file_formats`).
+struct DefinitionSection {
+  std::string key;    // the diagram's key: "robots"
+  std::string entry;  // what one entry is, in messages: "robot"
+  std::string doc;    // one line, for --schema
+  // Files the section's library reads itself, by extension: {".urdf", "urdf"} makes the entry
+  // "r": "arm.urdf" the object {"urdf": "<its absolute path>"}.
+  std::vector<std::pair<std::string, std::string>> file_formats;
+  // Members that hold a path ("urdf"): made absolute against the folder of the file they are
+  // written in (the diagram's, or the definition file's), as every path a file names.
+  std::vector<std::string> path_members;
+  // Refuses an entry that makes no sense (its errors name the definition); called once for each
+  // entry of each diagram a compile meets. May be empty.
+  std::function<void(const Definition&)> check;
+};
+
 class Registry {
  public:
   // Adds a block type; refuses a type name that is already taken.
@@ -84,14 +106,16 @@ class Registry {
   std::vector<std::string> types() const;
   const std::vector<BlockInfo>& all() const { return infos_; }
 
-  // Checks a robot the diagram defines (set by the robotics family; the engine knows no robots).
-  void set_robot_check(std::function<void(const RobotRef&)> check) { robot_check_ = std::move(check); }
-  const std::function<void(const RobotRef&)>& robot_check() const { return robot_check_; }
+  // A section of definitions diagrams may hold; refuses a key given twice (a key the format has
+  // already, "blocks" or "links", is refused by the loader).
+  void add_definitions(DefinitionSection section);
+  const std::vector<DefinitionSection>& definitions() const { return sections_; }
+  const DefinitionSection* find_definitions(std::string_view key) const;
 
  private:
   std::vector<BlockInfo> infos_;
   std::vector<ForeignName> aliases_;
-  std::function<void(const RobotRef&)> robot_check_;
+  std::vector<DefinitionSection> sections_;
 };
 
 }  // namespace blockrun

@@ -17,8 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::string file = std::string(BLOCKRUN_SOURCE_DIR) + "/diagrams/scara/fuzz.json";
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const auto model = blockrun::load_diagram_text(text, file, registry);
-    const blockrun::Program program = blockrun::compile(*model, registry);
+    const auto diagram = blockrun::load_diagram_text(text, file, registry);
+    const blockrun::Program program = blockrun::compile(*diagram, registry);
     (void)program;
   } catch (const blockrun::Error&) {
   }

@@ -3,8 +3,8 @@
 //
 //   blockrun::Registry registry = blockrun::standard_registry();
 //   registry.add<MyBlock>();
-//   auto model = blockrun::load_diagram("diagram.json", registry);
-//   blockrun::Simulator sim(blockrun::compile(*model, registry));
+//   auto diagram = blockrun::load_diagram("diagram.json", registry);
+//   blockrun::Simulator sim(blockrun::compile(*diagram, registry));
 //   blockrun::RunResult result = sim.run();
 //   Eigen::MatrixXd q = sim.log("q_log");   // rows of [t, values...]
 #pragma once

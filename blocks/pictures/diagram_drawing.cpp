@@ -141,7 +141,7 @@ class DiagramDrawer {
  public:
   DiagramDrawer(const Registry& registry, const Program* program) : registry_(registry), program_(program) {}
 
-  std::string dot(const DiagramModel& model) {
+  std::string dot(const Diagram& model) {
     out_ << "digraph " << dot_quoted(model.name) << " {\n"
          << "  rankdir=LR; newrank=true; nodesep=0.25; ranksep=0.5; bgcolor=white;\n"
          << "  label=" << dot_quoted(model.name + (model.description.empty() ? "" : "\\n" + wrapped(model.description, 110)))
@@ -157,7 +157,7 @@ class DiagramDrawer {
  private:
   // Which ports each block has: the compiled block's own (when the diagram compiles), else the
   // type's fixed port names, plus every port the links name.
-  void collect(const DiagramModel& model, const std::string& prefix) {
+  void collect(const Diagram& model, const std::string& prefix) {
     for (const auto& b : model.blocks) {
       const std::string path = prefix + b.name;
       if (b.subsystem) {
@@ -194,8 +194,8 @@ class DiagramDrawer {
     return port;
   }
 
-  void add_ref(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
-    const BlockModel* b = model.find_block(ref.block());
+  void add_ref(const Diagram& model, const std::string& prefix, const PortRef& ref, bool input) {
+    const DiagramBlock* b = model.find_block(ref.block());
     if (!b || b->subsystem) return;
     const std::string path = prefix + std::string(ref.block());
     const std::string name = resolve(path, std::string(ref.port()), input);
@@ -204,7 +204,7 @@ class DiagramDrawer {
   }
 
   // An enabled subsystem (spec 4.8) is drawn with a node for its enable port inside its cluster.
-  static bool enabled(const BlockModel& b) {
+  static bool enabled(const DiagramBlock& b) {
     const Json& params = *b.params;
     return params.is_object() && params.contains("enable") && params["enable"].is_boolean() &&
            params["enable"].get<bool>();
@@ -213,24 +213,24 @@ class DiagramDrawer {
 
   // The node and record field a link end attaches to. A subsystem's port is its Inport or Outport
   // block inside the cluster.
-  std::string endpoint(const DiagramModel& model, const std::string& prefix, const PortRef& ref, bool input) {
-    const BlockModel* b = model.find_block(ref.block());
+  std::string endpoint(const Diagram& model, const std::string& prefix, const PortRef& ref, bool input) {
+    const DiagramBlock* b = model.find_block(ref.block());
     const std::string path = prefix + std::string(ref.block());
     const std::string port(ref.port());
     if (b && b->subsystem && input && port == "enable" && enabled(*b)) return dot_quoted(enable_node(path)) + ":w";
     if (b && b->subsystem) {
       const StructureRole want = input ? StructureRole::Inport : StructureRole::Outport;
-      std::vector<const BlockModel*> candidates;
+      std::vector<const DiagramBlock*> candidates;
       for (const auto& inner : b->subsystem->blocks) {
         const BlockInfo* info = registry_.find(inner.type);
         if (info && info->role == want) candidates.push_back(&inner);
       }
-      const BlockModel* hit = nullptr;
+      const DiagramBlock* hit = nullptr;
       if (port.empty() && !candidates.empty()) hit = candidates.front();
       else if (is_number(port) && std::stoul(port) >= 1 && std::stoul(port) <= candidates.size())
         hit = candidates[std::stoul(port) - 1];
       else
-        for (const BlockModel* c : candidates)
+        for (const DiagramBlock* c : candidates)
           if (c->port_name() == port) hit = c;
       if (hit) return dot_quoted(path + "/" + hit->name) + (input ? ":w" : ":e");
       return dot_quoted(path);
@@ -242,7 +242,7 @@ class DiagramDrawer {
     return dot_quoted(path) + ":" + (input ? "i" : "o") + std::to_string(it - list.begin()) + (input ? ":w" : ":e");
   }
 
-  void diagram(const DiagramModel& model, const std::string& prefix, const std::string& indent) {
+  void diagram(const Diagram& model, const std::string& prefix, const std::string& indent) {
     for (const auto& b : model.blocks) {
       if (b.subsystem) subsystem_cluster(b, prefix + b.name, indent);
       else block_node(b, prefix + b.name, indent);
@@ -253,7 +253,7 @@ class DiagramDrawer {
     }
   }
 
-  void subsystem_cluster(const BlockModel& b, const std::string& path, const std::string& indent) {
+  void subsystem_cluster(const DiagramBlock& b, const std::string& path, const std::string& indent) {
     out_ << indent << "subgraph " << dot_quoted("cluster_" + path) << " {\n"
          << indent << "  label=" << dot_quoted(b.name + " (Subsystem)" + (b.sample_time ? "\\nTs = " + sample_time_text(*b.sample_time, nullptr) : "")) << "; style=\"rounded,filled\"; fillcolor=\"#f6f6f6\"; "
          << "color=\"#909090\"; fontsize=11;\n";
@@ -266,7 +266,7 @@ class DiagramDrawer {
 
   // A block as a record: its inputs on the left, name and type in the middle, outputs on the
   // right. An Inport shows no inputs, an Outport no outputs.
-  void block_node(const BlockModel& b, const std::string& path, const std::string& indent) {
+  void block_node(const DiagramBlock& b, const std::string& path, const std::string& indent) {
     const BlockInfo* info = registry_.find(b.type);
     const StructureRole role = info ? info->role : StructureRole::None;
     const bool port_block = role == StructureRole::Inport || role == StructureRole::Outport;
@@ -287,7 +287,7 @@ class DiagramDrawer {
 
   // The label's lines below the name and type: the key parameters ("gain = 1000", "gain = 4×4",
   // resolved when the diagram compiled, as written otherwise) and the block's own sample time.
-  std::vector<std::string> parameter_lines(const BlockModel& b, const ProgramBlock* compiled) const {
+  std::vector<std::string> parameter_lines(const DiagramBlock& b, const ProgramBlock* compiled) const {
     const Json resolved = compiled ? compiled->block->params().to_json() : Json();
     const Json& written = *b.params;
     std::vector<std::string> parts;
@@ -339,7 +339,7 @@ class DiagramDrawer {
 
 }  // namespace
 
-std::string diagram_dot(const DiagramModel& model, const Registry& registry, const Program* program) {
+std::string diagram_dot(const Diagram& model, const Registry& registry, const Program* program) {
   DiagramDrawer drawer(registry, program);
   return drawer.dot(model);
 }
@@ -348,7 +348,7 @@ namespace {
 
 // The compiled diagram knows every block's exact ports; a diagram that does not compile is still
 // drawn, with the ports its links name.
-std::optional<Program> compiled_or_none(const DiagramModel& model, const Registry& registry) {
+std::optional<Program> compiled_or_none(const Diagram& model, const Registry& registry) {
   try {
     if (model.simulation) return compile(model, registry);
   } catch (const Error&) {
@@ -375,7 +375,7 @@ void run_dot(const fs::path& dot, const std::string& text, const std::vector<std
 
 }  // namespace
 
-fs::path draw_diagram(const DiagramModel& model, const Registry& registry, const fs::path& out_dir) {
+fs::path draw_diagram(const Diagram& model, const Registry& registry, const fs::path& out_dir) {
   const fs::path dot = require_program("dot", "graphviz", "--draw");
   const std::optional<Program> program = compiled_or_none(model, registry);
   fs::create_directories(out_dir);
@@ -387,7 +387,7 @@ fs::path draw_diagram(const DiagramModel& model, const Registry& registry, const
   return out_dir / (model.name + ".svg");
 }
 
-std::string diagram_svg(const DiagramModel& model, const Registry& registry, const Program& program) {
+std::string diagram_svg(const Diagram& model, const Registry& registry, const Program& program) {
   fs::path dot;
   try {
     dot = require_program("dot", "graphviz", "the report's diagram");

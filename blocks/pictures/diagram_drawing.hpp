@@ -15,14 +15,14 @@ namespace blockrun {
 class Program;
 
 // Writes DIR/<diagram name>.svg and .png. Returns the svg.
-std::filesystem::path draw_diagram(const DiagramModel& model, const Registry& registry,
+std::filesystem::path draw_diagram(const Diagram& diagram, const Registry& registry,
                                    const std::filesystem::path& out_dir);
 
 // The Graphviz text draw_diagram renders: each block a node named by its path ("jac/inv"), with
 // the compiled program's exact ports when `program` is given.
-std::string diagram_dot(const DiagramModel& model, const Registry& registry, const Program* program);
+std::string diagram_dot(const Diagram& diagram, const Registry& registry, const Program* program);
 
 // The picture as inline SVG (no XML prolog), or "" when dot is not installed.
-std::string diagram_svg(const DiagramModel& model, const Registry& registry, const Program& program);
+std::string diagram_svg(const Diagram& diagram, const Registry& registry, const Program& program);
 
 }  // namespace blockrun

@@ -146,14 +146,14 @@ Json arm_json(const pictures::ArmMotion& motion) {
               {"joints", joints},        {"ee", ee},              {"base", base},            {"desired", desired}};
 }
 
-Json report_data(const DiagramModel& model, const Registry& registry, const Simulator& simulator,
+Json report_data(const Diagram& diagram, const Registry& registry, const Simulator& simulator,
                  const RunResult& result) {
   const Program& program = simulator.program();
   const LogBook& logs = simulator.logs();
   Json data;
   data["kind"] = "report";
-  data["name"] = model.name;
-  data["description"] = model.description;
+  data["name"] = diagram.name;
+  data["description"] = diagram.description;
   data["file"] = program.file();
   Json run;
   run["dt"] = program.dt();
@@ -165,7 +165,7 @@ Json report_data(const DiagramModel& model, const Registry& registry, const Simu
   run["completed"] = result.completed;
   if (result.failure) run["failure"] = result.failure->what();
   data["run"] = run;
-  data["svg"] = diagram_svg(model, registry, program);
+  data["svg"] = diagram_svg(diagram, registry, program);
 
   Json blocks = Json::array();
   Json arms = Json::array();
@@ -260,10 +260,10 @@ void write_file(const fs::path& file, const std::string& text) {
 }
 }  // namespace
 
-fs::path write_report(const DiagramModel& model, const Registry& registry, const Simulator& simulator,
+fs::path write_report(const Diagram& diagram, const Registry& registry, const Simulator& simulator,
                       const RunResult& result, const fs::path& out_dir) {
   const fs::path file = out_dir / "index.html";
-  write_file(file, page(model.name + " - blockrun report", report_data(model, registry, simulator, result), true));
+  write_file(file, page(diagram.name + " - blockrun report", report_data(diagram, registry, simulator, result), true));
   return file;
 }
 

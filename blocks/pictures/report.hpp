@@ -34,7 +34,7 @@ constexpr long kMaxPoints = 2000;
 Json thinned_log(const Eigen::MatrixXd& log, bool log_scale, long max_points = kMaxPoints);
 
 // Everything the page shows of a finished (or failed) run.
-Json report_data(const DiagramModel& model, const Registry& registry, const Simulator& simulator,
+Json report_data(const Diagram& diagram, const Registry& registry, const Simulator& simulator,
                  const RunResult& result);
 
 // The page: `data` as JSON inside it, the embedded scripts and styles. `plots`: include uPlot
@@ -42,7 +42,7 @@ Json report_data(const DiagramModel& model, const Registry& registry, const Simu
 std::string page(const std::string& title, const Json& data, bool plots);
 
 // Writes DIR/index.html; returns its path.
-std::filesystem::path write_report(const DiagramModel& model, const Registry& registry, const Simulator& simulator,
+std::filesystem::path write_report(const Diagram& diagram, const Registry& registry, const Simulator& simulator,
                                    const RunResult& result, const std::filesystem::path& out_dir);
 
 // An arm's motion for the page's 3-D viewer: per frame t, q, the links' polyline and the joints'

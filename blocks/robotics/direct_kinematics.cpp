@@ -18,7 +18,7 @@ BlockInfo DirectKinematics::info() {
                    "roll and yaw in (-pi, pi]; the run stops at pitch = +-pi/2). A URDF robot's joints are each "
                    "its origin followed by a rotation about (or a translation along) its axis. An output "
                    "that nothing reads is not computed.")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`)"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`)"))
       .param(ParamSpec::strings("task", Json::array({"x", "y", "z"}),
                                 "the task coordinates, from x, y, z, phi, roll, pitch, yaw, in order"))
       .input("q", "the joint values, n x 1")

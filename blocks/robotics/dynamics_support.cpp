@@ -5,8 +5,8 @@
 namespace blockrun::blocks {
 
 std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const std::string& name) {
-  const RobotRef& ref = params.robot(name);
-  auto model = robot_model(ref);
+  const Definition& ref = params.definition(name);
+  auto model = cached_robot(ref);
   for (const robot::Joint& joint : model->joints)
     if (joint.mass > 0 || !joint.inertia.isZero(0)) return model;
   throw params.error(name,

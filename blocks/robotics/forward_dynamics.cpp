@@ -19,7 +19,7 @@ BlockInfo ForwardDynamics::info() {
                    "when B is constant, where it is symplectic). A B(q) that is not positive definite (a joint that moves no mass or inertia) stops "
                    "the run naming the block, the step and the time. Needs the robot's link masses and "
                    "inertias (docs/diagram-format.md#5-robots); a robot without them is refused.")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
       .input("q", "the joint positions, n x 1")
       .input("qd", "the joint velocities, n x 1")
       .input("tau", "the joint torques (forces for prismatic joints), n x 1")

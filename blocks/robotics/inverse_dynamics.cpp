@@ -11,7 +11,7 @@ BlockInfo InverseDynamics::info() {
                    "is not formed). Fed with qdd_d + Kv (qd_d - qd) + Kp (q_d - q) it is the whole computed-"
                    "torque law tau = B(q) tau' + h(q, qd) in one block. Needs the robot's link masses and "
                    "inertias (docs/diagram-format.md#5-robots); a robot without them is refused.")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
       .input("q", "the joint positions, n x 1")
       .input("qd", "the joint velocities, n x 1")
       .input("qdd", "the joint accelerations, n x 1")

@@ -18,7 +18,7 @@ BlockInfo JacobianSubsystem::info() {
                    "below max(m, n) * eps * sigma_max treated as zero (MATLAB's pinv; J^-1 for a square "
                    "regular J); with damping lambda > 0 the damped least-squares inverse "
                    "J^T (J J^T + lambda^2 I)^-1. Jpinv is not computed when nothing reads it.")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`)"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`)"))
       .param(ParamSpec::strings("task", Json::array({"x", "y", "z"}),
                                 "the task coordinates, from x, y, z, phi, roll, pitch, yaw (ignored with geometric = true)"))
       .param(ParamSpec::number("damping", 0, "lambda >= 0 of the damped least-squares inverse (0: pinv)"))

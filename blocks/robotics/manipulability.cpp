@@ -10,7 +10,7 @@ BlockInfo Manipulability::info() {
                    "`task` (as JacobianSubsystem's J): the volume of the velocity ellipsoid, 0 at a singularity. "
                    "Choose the task the arm can actually move in (a planar arm: [\"x\", \"y\"] or "
                    "[\"x\", \"y\", \"phi\"]; with z its J has a zero row and w is 0).")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`)"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`)"))
       .param(ParamSpec::strings("task", Json::array({"x", "y", "z"}),
                                 "the task coordinates, from x, y, z, phi, roll, pitch, yaw"))
       .input("q", "the joint values, n x 1")
@@ -19,7 +19,7 @@ BlockInfo Manipulability::info() {
 
 Manipulability::Manipulability(const Params& params)
     : Block(params),
-      kin_(make_kinematics(params, *robot_model(params.robot("robot")), task_param(params))),
+      kin_(make_kinematics(params, *cached_robot(params.definition("robot")), task_param(params))),
       n_(kin_.dof()) {
   add_input("q", /*feedthrough=*/true);
   add_output("w");

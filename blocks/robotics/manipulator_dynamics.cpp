@@ -12,7 +12,7 @@ BlockInfo ManipulatorDynamics::info() {
                    "gravity torques (recursive Newton-Euler with qdd = 0). With a Product (matrix) and a Sum it "
                    "makes the model-based law tau = B(q) tau' + h(q, qd) of computed-torque control. Needs the "
                    "robot's link masses and inertias (docs/diagram-format.md#5-robots); a robot without them is refused.")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
       .input("q", "the joint positions, n x 1")
       .input("qd", "the joint velocities, n x 1")
       .output("B", "the joint-space inertia matrix B(q), n x n")

@@ -11,7 +11,7 @@ BlockInfo ManipulatorEnergy::info() {
                    "position of link i's centre of mass; U = 0 with every centre of mass at the world origin) "
                    "and E = T + U. An unactuated, frictionless arm keeps E constant: its drift measures the "
                    "integrator. Needs the robot's link masses and inertias (docs/diagram-format.md#5-robots).")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`), with link inertias"))
       .input("q", "the joint positions, n x 1")
       .input("qd", "the joint velocities, n x 1")
       .output("E", "the total energy T + U, 1x1")

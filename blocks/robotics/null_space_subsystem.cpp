@@ -15,7 +15,7 @@ BlockInfo NullSpaceSubsystem::info() {
                    "singularity). k0 >= 0 (default 1; 0 turns the term off). J must be m x n, m = the length "
                    "of `task` (with joint_limits and no `task` given, any m), and Jpinv n x m. Output w is the "
                    "objective's value, for logging.")
-      .param(ParamSpec::robot("robot", "the robot (a name from the diagram's `robots`)"))
+      .param(robot_param("robot", "the robot (a name from the diagram's `robots`)"))
       .param(ParamSpec::choice("objective", {"joint_limits", "manipulability"}, "joint_limits",
                                "joint_limits: stay near the middle of the joint ranges; manipulability: "
                                "sqrt(det(J J^T))"))
@@ -45,7 +45,7 @@ robot::NullSpace make_null_space(const Params& params, const robot::Robot& robot
 
 NullSpaceSubsystem::NullSpaceSubsystem(const Params& params)
     : Block(params),
-      robot_(*robot_model(params.robot("robot"))),
+      robot_(*cached_robot(params.definition("robot"))),
       null_space_(make_null_space(params, robot_)),
       n_(robot_.dof()) {
   if (null_space_.objective() == robot::Objective::Manipulability || params.given("task"))

@@ -18,15 +18,15 @@ Cache& cache() {
 }
 }  // namespace
 
-std::shared_ptr<const robot::Robot> robot_model(const RobotRef& ref) {
+std::shared_ptr<const robot::Robot> cached_robot(const Definition& ref) {
   std::string key = ref.name;
   key += '\n';
   key += ref.source;
   key += '\n';
-  key += ref.definition.dump();
-  if (ref.definition.is_object() && ref.definition.contains("urdf") && ref.definition["urdf"].is_string()) {
+  key += ref.value.dump();
+  if (ref.value.is_object() && ref.value.contains("urdf") && ref.value["urdf"].is_string()) {
     std::error_code ec;  // an edited URDF file is read afresh
-    const auto stamp = std::filesystem::last_write_time(ref.definition["urdf"].get<std::string>(), ec);
+    const auto stamp = std::filesystem::last_write_time(ref.value["urdf"].get<std::string>(), ec);
     if (!ec) key += '\n' + std::to_string(stamp.time_since_epoch().count());
   }
   Cache& c = cache();
@@ -34,7 +34,7 @@ std::shared_ptr<const robot::Robot> robot_model(const RobotRef& ref) {
     std::lock_guard<std::mutex> lock(c.mutex);
     if (auto found = c.models.find(key); found != c.models.end()) return found->second;
   }
-  auto model = std::make_shared<const robot::Robot>(robot::robot_from_json(ref.definition, ref.name, ref.source, empty_scope(), ref.written));
+  auto model = std::make_shared<const robot::Robot>(robot::robot_from_json(ref.value, ref.name, ref.source, empty_scope(), ref.written));
   std::lock_guard<std::mutex> lock(c.mutex);
   if (c.models.size() > 256) c.models.clear();  // a long-lived process editing robots: stay small
   return c.models.emplace(std::move(key), std::move(model)).first->second;
@@ -68,7 +68,21 @@ std::string euler_singularity_message() {
          "PoseError for such orientations, or keep the path away from pitch = +-pi/2";
 }
 
-void check_robot(const RobotRef& ref) { (void)robot_model(ref); }
+void add_robot_definitions(Registry& registry) {
+  if (registry.find_definitions("robots")) return;
+  DefinitionSection robots;
+  robots.key = "robots";
+  robots.entry = "robot";
+  robots.doc = "named robots: an inline robot, or the path of a robot file (JSON) or of a URDF file";
+  robots.file_formats = {{".urdf", "urdf"}};
+  robots.path_members = {"urdf"};
+  robots.check = [](const Definition& definition) { (void)cached_robot(definition); };
+  registry.add_definitions(std::move(robots));
+}
+
+ParamSpec robot_param(std::string name, std::string doc) {
+  return ParamSpec::definition(std::move(name), "robots", "robot", std::move(doc));
+}
 
 robot::Task task_param(const Params& params, const std::string& name) {
   try {
@@ -98,7 +112,7 @@ void expect_joint_vector(SizeContext& sizes, int port, const robot::Robot& robot
 
 ChainBlock::ChainBlock(const Params& params, const robot::Task& task)
     : Block(params),
-      model_(robot_model(params.robot("robot"))),
+      model_(cached_robot(params.definition("robot"))),
       kin_(make_kinematics(params, *model_, task)),
       n_(kin_.dof()) {}
 

@@ -10,17 +10,25 @@
 #include "blocks/robotics/robot/robot.hpp"
 #include "engine/block.hpp"
 #include "engine/params.hpp"
+#include "engine/registry.hpp"
 
 namespace blockrun::blocks {
 
-// The robot model of a diagram's robot. Parsed by robot::robot_from_json the first time a
-// definition is seen and shared afterwards: the cache is keyed by the RobotRef's name, source and
-// definition text, so every block of a compile that names the same robot gets the same model, and
-// an edited file is parsed afresh. Refusals (robot, joint, field) are robot_from_json's.
-std::shared_ptr<const robot::Robot> robot_model(const RobotRef& ref);
+// The diagrams' "robots" (docs/diagram-format.md#5-robots): an entry is a robot object inline, the
+// path of a JSON robot file, or the path of a URDF file (read by robot::robot_from_urdf); a
+// robot's "urdf" is a path. Every entry is parsed and checked when a diagram compiles (refusals
+// name robot, joint and field), whether or not a block uses it. Adds the section unless the
+// registry has it already (the robotics and sinks families both need it).
+void add_robot_definitions(Registry& registry);
 
-// Registry::set_robot_check: refuses a robot definition that does not make sense.
-void check_robot(const RobotRef& ref);
+// A block's parameter that names one of the diagram's robots.
+ParamSpec robot_param(std::string name, std::string doc);
+
+// The robot of a diagram's robot entry. Parsed by robot::robot_from_json the first time a
+// definition is seen and shared afterwards: the cache is keyed by the entry's name, source and
+// text, so every block of a compile that names the same robot gets the same robot, and an edited
+// file is parsed afresh. Refusals (robot, joint, field) are robot_from_json's.
+std::shared_ptr<const robot::Robot> cached_robot(const Definition& definition);
 
 // The block's `task` parameter as a task list; a bad list is refused at the parameter.
 robot::Task task_param(const Params& params, const std::string& name = "task");
@@ -53,7 +61,7 @@ class SharedChain {
   bool valid_ = false;
 };
 
-// `model` is robot_model()'s pointer for the robot, `kinematics` the block's own (robot and task).
+// `model` is cached_robot()'s pointer for the robot, `kinematics` the block's own (robot and task).
 std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot::Kinematics& kinematics,
                                           const double* q_buffer);
 

@@ -9,8 +9,7 @@
 
 namespace blockrun {
 
-// The robotics family, spec 4.5. Every robot a diagram defines is parsed and checked when the
-// diagram compiles (refusals name robot, joint and field), whether or not a block uses it.
+// The robotics family (docs/diagram-format.md#45-robotics), and the diagrams' "robots".
 void add_robotics_blocks(Registry& registry) {
   registry.add<blocks::DirectKinematics>();
   registry.add<blocks::JacobianSubsystem>();
@@ -18,7 +17,7 @@ void add_robotics_blocks(Registry& registry) {
   registry.add<blocks::Manipulability>();
   registry.add<blocks::PoseError>();
   registry.add<blocks::PoseFromVector>();
-  registry.set_robot_check(blocks::check_robot);
+  blocks::add_robot_definitions(registry);
 }
 
 }  // namespace blockrun

@@ -102,7 +102,7 @@ BlockInfo ArmAnimation::info() {
                  "most `max_frames` (longer runs are spread over max_frames frames). q is kept only at frame "
                  "times: memory and file size follow the frames, not the steps. Without an out dir it draws "
                  "nothing.");
-  info.param(ParamSpec::robot("robot", "the robot whose arm is drawn"))
+  info.param(robot_param("robot", "the robot whose arm is drawn"))
       .param(ParamSpec::number("fps", 30, "frames per second of simulated time (and of playback)"))
       .param(ParamSpec::boolean("trace", true, "draw the end effector's path as it goes"))
       .param(ParamSpec::string("format", "gif", "gif | mp4 | html (this build offers all three)"))
@@ -126,9 +126,9 @@ ArmAnimation::ArmAnimation(const Params& params)
       format_(params.string("format")),
       max_frames_(params.integer("max_frames")) {
   name_ = params.block().substr(params.block().rfind('/') + 1);
-  const RobotRef& ref = params.robot("robot");
+  const Definition& ref = params.definition("robot");
   try {
-    robot_ = *robot_model(ref);  // parsed once per robot definition (a sweep compiles once per case)
+    robot_ = *cached_robot(ref);  // parsed once per robot definition (a sweep compiles once per case)
   } catch (const Error& e) {
     throw params.error("robot", e.message(), e.hint());
   }

@@ -95,7 +95,7 @@ class Sweep {
 
   const std::string& file() const { return file_; }
   const std::string& name() const { return name_; }  // the sweep file's name without .json
-  const DiagramModel& diagram() const { return *diagram_; }
+  const Diagram& diagram() const { return *diagram_; }
   const std::vector<SweepGridParameter>& grid() const { return grid_; }
   const std::vector<SweepDistribution>& random() const { return random_; }
   long draws_per_point() const { return draws_; }  // random.cases (1 without `random`)
@@ -130,7 +130,7 @@ class Sweep {
 
   std::string file_, name_;
   const Registry* registry_ = nullptr;
-  std::shared_ptr<const DiagramModel> diagram_;
+  std::shared_ptr<const Diagram> diagram_;
   std::vector<SweepGridParameter> grid_;
   std::vector<SweepDistribution> random_;
   std::vector<std::uint64_t> random_keys_;  // one stream per random parameter

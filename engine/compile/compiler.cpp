@@ -17,7 +17,7 @@ namespace {
 
 // The run's step count N = round((t_final - t_start)/dt), refused when the step counter cannot
 // hold it or the times t_start + k*dt cannot be told apart (docs/diagram-format.md#simulation).
-long step_count(const Program& program, const DiagramModel& model, bool t_final_from_command_line) {
+long step_count(const Program& program, const Diagram& model, bool t_final_from_command_line) {
   const double t_start = program.t_start(), t_final = program.t_final(), dt = program.dt();
   const double steps = (t_final - t_start) / dt;
   const std::string t_final_text = "t_final = " + number_text(t_final) + (t_final_from_command_line ? " (--t-final)" : "");
@@ -47,9 +47,9 @@ long step_count(const Program& program, const DiagramModel& model, bool t_final_
 
 }  // namespace
 
-Program compile(const DiagramModel& model, const Registry& registry, const CompileOptions& options) {
+Program compile(const Diagram& model, const Registry& registry, const CompileOptions& options) {
   if (!model.simulation) throw Error("the diagram has no 'simulation'", model.where());
-  const SimulationModel& sim = *model.simulation;
+  const SimulationSettings& sim = *model.simulation;
   Program program;
   program.name_ = model.name;
   program.file_ = model.file;

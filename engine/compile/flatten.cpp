@@ -22,7 +22,7 @@ class Flattener {
   Flattener(const Registry& registry, const CompileOptions& options, double dt)
       : registry_(registry), options_(options), dt_(dt) {}
 
-  FlatDiagram run(const DiagramModel& model) {
+  FlatDiagram run(const Diagram& model) {
     flat_.blocks.reserve(blocks_within(model));  // grown once: a FlatBlock is some 350 bytes
     instantiate(model, "", -1, -1, std::nullopt, nullptr);
     for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
@@ -50,15 +50,15 @@ class Flattener {
     // Flattener's inputs_ and outputs_: two lists for every block rather than three per block.
     std::uint32_t first_input = 0, input_count = 0;
     std::uint32_t first_output = 0, output_count = 0;
-    const DiagramModel* diagram = nullptr;
-    const BlockModel* model = nullptr;
+    const Diagram* diagram = nullptr;
+    const DiagramBlock* model = nullptr;
     std::string path;
     // Where the block is written, for messages (made when needed: a Where is a dozen strings).
     Where where() const { return block_where(*diagram, *model, path); }
   };
   // One instance of a diagram: the top level, or a subsystem where it is used.
   struct Instance {
-    const DiagramModel* model = nullptr;
+    const Diagram* model = nullptr;
     std::string prefix;
     int parent = -1;
     int index_in_parent = -1;  // this subsystem's block in the parent instance
@@ -93,9 +93,9 @@ class Flattener {
 
   // Every block of the diagram and of its subsystems' diagrams, each time it is used: at least
   // the flat diagram's size (the engine's own blocks aside).
-  static std::size_t blocks_within(const DiagramModel& model) {
+  static std::size_t blocks_within(const Diagram& model) {
     std::size_t n = model.blocks.size();
-    for (const BlockModel& b : model.blocks)
+    for (const DiagramBlock& b : model.blocks)
       if (b.subsystem) n += blocks_within(*b.subsystem);
     return n;
   }
@@ -104,14 +104,14 @@ class Flattener {
     return prefix.empty() ? name : prefix + "/" + name;
   }
 
-  static Where block_where(const DiagramModel& model, const BlockModel& b, const std::string& path) {
+  static Where block_where(const Diagram& model, const DiagramBlock& b, const std::string& path) {
     Where w = model.where_of(b.node);
     w.block = path;
     w.type = b.type;
     return w;
   }
 
-  void instantiate(const DiagramModel& model, const std::string& prefix, int parent, int index_in_parent,
+  void instantiate(const Diagram& model, const std::string& prefix, int parent, int index_in_parent,
                    std::optional<SampleTime> inherited, const Json* passed) {
     const int index = static_cast<int>(instances_.size());
     instances_.emplace_back();
@@ -131,11 +131,12 @@ class Flattener {
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
       inst.scope->check_references();
-      if (registry_.robot_check())
-        for (const auto& robot : model.robots) registry_.robot_check()(robot.ref);
+      for (const Definition& definition : model.definitions)
+        if (const DefinitionSection* section = registry_.find_definitions(definition.section); section && section->check)
+          section->check(definition);
     }
 
-    for (const BlockModel& b : model.blocks) {
+    for (const DiagramBlock& b : model.blocks) {
       const std::string path = path_of(prefix, b.name);
       const BlockInfo& info = registry_.get(b.type);
       Local local;
@@ -166,10 +167,10 @@ class Flattener {
       instances_[index].blocks.push_back(std::move(local));
     }
 
-    for (const LinkModel& link : model.links) add_link(index, link);
+    for (const DiagramLink& link : model.links) add_link(index, link);
   }
 
-  void subsystem(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+  void subsystem(const Diagram& model, const DiagramBlock& b, int index, const std::string& path,
                  std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     check_param_names(info, b, model, path);
     const Json passed_values = b.params->value("parameters", Json::object());
@@ -225,7 +226,7 @@ class Flattener {
   // A Subsystem's `enable` (true: an enabled subsystem, spec 4.8) and `on_enable` ("held", the
   // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
   // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
-  static std::optional<bool> enabled_subsystem(const DiagramModel& model, const BlockModel& b, const std::string& path) {
+  static std::optional<bool> enabled_subsystem(const Diagram& model, const DiagramBlock& b, const std::string& path) {
     const Json& params = *b.params;
     if (!params.is_object()) return std::nullopt;
     auto where = [&](const char* name) {
@@ -273,7 +274,7 @@ class Flattener {
     return static_cast<int>(flat_.blocks.size()) - 1;
   }
 
-  void port_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+  void port_block(const Diagram& model, const DiagramBlock& b, int index, const std::string& path,
                   const BlockInfo& info, Local& local) {
     check_param_names(info, b, model, path);
     Instance& inst = instances_[index];
@@ -292,12 +293,14 @@ class Flattener {
     else add_input(local, "in");
   }
 
-  void real_block(const DiagramModel& model, const BlockModel& b, int index, const std::string& path,
+  void real_block(const Diagram& model, const DiagramBlock& b, int index, const std::string& path,
                   std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     ResolveContext context;
     context.scope = instances_[index].scope.get();
     context.base_dir = model.base_dir;
-    context.robot = [this, index](const std::string& name) { return find_robot(index, name); };
+    context.definition = [this, index](const ParamSpec& spec, const std::string& name) {
+      return find_definition(index, spec, name);
+    };
     context.position = [&model, &b](const std::string& param) {
       const JsonDocument* doc = model.document.get();
       const std::uint32_t node = doc ? doc->descendant(b.node, {"params", param}) : JsonDocument::kNoNode;
@@ -325,7 +328,7 @@ class Flattener {
     flat_.blocks.push_back(std::move(flat));
   }
 
-  static void check_param_names(const BlockInfo& info, const BlockModel& b, const DiagramModel& model,
+  static void check_param_names(const BlockInfo& info, const DiagramBlock& b, const Diagram& model,
                                 const std::string& path) {
     if (b.params->is_null()) return;
     Where w = block_where(model, b, path);
@@ -369,16 +372,21 @@ class Flattener {
     }
   }
 
-  RobotRef find_robot(int index, const std::string& name) const {
+  // The entry `name` of the section a Definition parameter names, in the block's diagram or the
+  // nearest enclosing one that has it.
+  Definition find_definition(int index, const ParamSpec& spec, const std::string& name) const {
     std::vector<std::string> visible;
     for (int i = index; i >= 0; i = instances_[i].parent) {
-      for (const auto& r : instances_[i].model->robots) {
-        if (r.name == name) return r.ref;
-        visible.push_back(r.name);
+      for (const Definition& d : instances_[i].model->definitions) {
+        if (d.section != spec.section) continue;
+        if (d.name == name) return d;
+        visible.push_back(d.name);
       }
     }
-    throw Error("unknown robot '" + name + "'", {},
-                visible.empty() ? "the diagram defines no robots: add \"robots\": {\"" + name + "\": \"robots/" + name + ".json\"}"
+    const std::string& key = spec.section;
+    throw Error("unknown " + spec.entry + " '" + name + "'", {},
+                visible.empty() ? "the diagram defines no " + key + ": add \"" + key + "\": {\"" + name + "\": \"" + key + "/" +
+                                      name + ".json\"}"
                                 : did_you_mean(name, visible));
   }
 
@@ -469,7 +477,7 @@ class Flattener {
     return it == index.end() ? -1 : it->second;
   }
 
-  void add_link(int index, const LinkModel& link) {
+  void add_link(int index, const DiagramLink& link) {
     Instance& inst = instances_[index];
     const int from_block = static_cast<int>(link.from.block_index);  // the loader found it
     const int from_port = resolve_port(inst, from_block, link.from, false);
@@ -560,9 +568,9 @@ class Flattener {
   std::deque<Instance> instances_;
   // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
   struct PassOrigin {
-    const DiagramModel* model = nullptr;
+    const Diagram* model = nullptr;
     std::string path;
-    const BlockModel* block = nullptr;
+    const DiagramBlock* block = nullptr;
   };
   PassOrigin pass_origin_;
   std::map<const std::string_view*, std::unordered_map<std::string_view, int>> port_index_;
@@ -573,7 +581,7 @@ class Flattener {
 
 }  // namespace
 
-FlatDiagram flatten(const DiagramModel& model, const Registry& registry, const CompileOptions& options, double dt) {
+FlatDiagram flatten(const Diagram& model, const Registry& registry, const CompileOptions& options, double dt) {
   return Flattener(registry, options, dt).run(model);
 }
 

@@ -1,4 +1,4 @@
-// The first compile pass: a DiagramModel (subsystems nested, as written) to a FlatDiagram.
+// The first compile pass: a Diagram (subsystems nested, as written) to a FlatDiagram.
 // Each subsystem instance gets its own parameter scope (its `parameters`, values passed down,
 // `--set` at the top level); every real block is constructed from its resolved parameters with
 // its sample time in steps; every link is resolved through subsystem ports to the real block
@@ -13,6 +13,6 @@
 
 namespace blockrun {
 
-FlatDiagram flatten(const DiagramModel& model, const Registry& registry, const CompileOptions& options, double dt);
+FlatDiagram flatten(const Diagram& diagram, const Registry& registry, const CompileOptions& options, double dt);
 
 }  // namespace blockrun

@@ -88,9 +88,9 @@ class Program {
   const ProgramBlock* find(const std::string& path) const;
 
  private:
-  friend Program compile(const DiagramModel&, const Registry&, const CompileOptions&);
+  friend Program compile(const Diagram&, const Registry&, const CompileOptions&);
   friend void allocate(FlatDiagram&, const std::vector<int>&, Program&);
-  friend void assign_rates(FlatDiagram&, const SimulationModel&, Program&);
+  friend void assign_rates(FlatDiagram&, const SimulationSettings&, Program&);
   std::string name_;
   std::string file_;
   double dt_ = 0, t_start_ = 0, t_final_ = 0;
@@ -106,6 +106,6 @@ class Program {
 
 // Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing
 // algebraic loops), works out sample hits and allocates every buffer.
-Program compile(const DiagramModel& model, const Registry& registry, const CompileOptions& options = {});
+Program compile(const Diagram& diagram, const Registry& registry, const CompileOptions& options = {});
 
 }  // namespace blockrun

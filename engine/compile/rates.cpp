@@ -2,7 +2,7 @@
 
 namespace blockrun {
 
-void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Program& program) {
+void assign_rates(FlatDiagram& diagram, const SimulationSettings& simulation, Program& program) {
   const FlatBlock* continuous = nullptr;
   const FlatBlock* continuous_form = nullptr;  // a PID or TransportDelay without sample_time
   for (const FlatBlock& f : diagram.blocks) {

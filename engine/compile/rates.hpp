@@ -15,6 +15,6 @@ namespace blockrun {
 // else discrete) into program's solver, marks the continuous-rate blocks, and refuses: continuous
 // state under `discrete`, a continuous block with a sample_time, and tolerances given to a
 // diagram that turns out to have no continuous state.
-void assign_rates(FlatDiagram& diagram, const SimulationModel& simulation, Program& program);
+void assign_rates(FlatDiagram& diagram, const SimulationSettings& simulation, Program& program);
 
 }  // namespace blockrun

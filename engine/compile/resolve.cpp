@@ -82,10 +82,11 @@ Params::Value convert(const ParamSpec& spec, const Json& written, const Json& va
       }
       return out;
     }
-    case ParamKind::Robot: {
-      if (!value.is_string()) throw Error(std::string("expected the name of a robot, found ") + value.type_name());
-      if (!context.robot) throw Error("no robots are known here");
-      return context.robot(value.get<std::string>());
+    case ParamKind::Definition: {
+      if (!value.is_string())
+        throw Error("expected the name of a " + spec.entry + ", found " + std::string(value.type_name()));
+      if (!context.definition) throw Error("no " + spec.section + " are known here");
+      return context.definition(spec, value.get<std::string>());
     }
     case ParamKind::Json:
       return written;

@@ -12,13 +12,13 @@ namespace fs = std::filesystem;
 
 namespace blockrun {
 
-Where DiagramModel::where(const std::string& relative_pointer) const {
+Where Diagram::where(const std::string& relative_pointer) const {
   Where w = document ? document->where(pointer + relative_pointer) : Where{};
   if (w.file.empty()) w.file = file;
   return w;
 }
 
-Where DiagramModel::where_of(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
+Where Diagram::where_of(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
   if (!document) return Where::in_file(file);
   for (std::string_view key : keys) {
     const std::optional<std::uint32_t> next = document->child(node, key);
@@ -30,7 +30,7 @@ Where DiagramModel::where_of(std::uint32_t node, std::initializer_list<std::stri
   return w;
 }
 
-const BlockModel* DiagramModel::find_block(std::string_view block_name) const {
+const DiagramBlock* Diagram::find_block(std::string_view block_name) const {
   if (block_index.size() == blocks.size()) {
     const auto at = block_index.find(block_name);
     return at ? &blocks[*at] : nullptr;
@@ -40,13 +40,13 @@ const BlockModel* DiagramModel::find_block(std::string_view block_name) const {
   return nullptr;
 }
 
-const std::string& BlockModel::port_name() const {
+const std::string& DiagramBlock::port_name() const {
   if (params->is_object() && params->contains("port") && (*params)["port"].is_string())
     return (*params)["port"].get_ref<const std::string&>();
   return name;
 }
 
-std::vector<std::string> DiagramModel::block_names() const {
+std::vector<std::string> Diagram::block_names() const {
   std::vector<std::string> names;
   for (const auto& b : blocks) names.push_back(b.name);
   return names;
@@ -54,20 +54,30 @@ std::vector<std::string> DiagramModel::block_names() const {
 
 namespace {
 
+// The format's own top-level keys; the registry's definition sections ("robots") come after
+// "parameters".
 const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
-                                           "parameters", "robots", "blocks", "links"};
+                                           "parameters", "blocks", "links"};
 const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed", "solver", "rtol", "atol", "max_step"};
 const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
 const std::vector<std::string> kLinkKeys = {"from", "to"};
 
 class Loader {
  public:
-  explicit Loader(const Registry& registry) : registry_(registry) {}
+  explicit Loader(const Registry& registry) : registry_(registry), top_keys_(kTopKeys) {
+    auto at = std::find(top_keys_.begin(), top_keys_.end(), "blocks");
+    for (const DefinitionSection& section : registry.definitions()) {
+      if (std::find(kTopKeys.begin(), kTopKeys.end(), section.key) != kTopKeys.end())
+        throw Error("the definition section '" + section.key + "' is a key of the diagram format itself",
+                    {}, "give the section another key");
+      at = std::next(top_keys_.insert(at, section.key));
+    }
+  }
 
   // The diagram `root`, at `pointer` and `node` in `doc` (the document's root for a file).
-  std::shared_ptr<DiagramModel> load(std::shared_ptr<const JsonDocument> doc, const Json& root, const std::string& pointer,
+  std::shared_ptr<Diagram> load(std::shared_ptr<const JsonDocument> doc, const Json& root, const std::string& pointer,
                                      std::uint32_t node, const std::string& base_dir, bool top) {
-    auto d = std::make_shared<DiagramModel>();
+    auto d = std::make_shared<Diagram>();
     d->document = doc;
     d->pointer = pointer;
     d->node = node;
@@ -76,7 +86,7 @@ class Loader {
     if (!root.is_object())
       throw Error(std::string("a diagram must be a JSON object, found ") + root.type_name(), d->where(),
                   "a diagram looks like {\"blockrun\": 1, \"simulation\": {...}, \"blocks\": [...], \"links\": [...]}");
-    check_keys(*d, root, node, kTopKeys, top ? "the diagram" : "the subsystem's diagram");
+    check_keys(*d, root, node, top_keys_, top ? "the diagram" : "the subsystem's diagram");
 
     if (root.contains("blockrun")) {
       const Json& v = root["blockrun"];
@@ -105,7 +115,8 @@ class Loader {
       for (const auto& [name, value] : root["parameters"].items()) check_name(*d, name, "/parameters/" + name, "parameter");
       d->parameters = root["parameters"];
     }
-    if (root.contains("robots")) robots(*d, root["robots"]);
+    for (const DefinitionSection& section : registry_.definitions())
+      if (root.contains(section.key)) definitions(*d, section, root[section.key]);
     if (!root.contains("blocks") || !root["blocks"].is_array())
       throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
     const Json& blocks = root["blocks"];
@@ -123,7 +134,7 @@ class Loader {
     return d;
   }
 
-  std::shared_ptr<DiagramModel> load_file(const std::string& path, bool top) {
+  std::shared_ptr<Diagram> load_file(const std::string& path, bool top) {
     const std::string canonical = fs::weakly_canonical(path).string();
     if (std::find(open_.begin(), open_.end(), canonical) != open_.end())
       throw Error("subsystem file includes itself", Where::in_file(path), "a chain of subsystems must end");
@@ -135,7 +146,7 @@ class Loader {
   }
 
  private:
-  static void check_keys(const DiagramModel& d, const Json& object, std::uint32_t node,
+  static void check_keys(const Diagram& d, const Json& object, std::uint32_t node,
                          const std::vector<std::string>& allowed, const char* what) {
     for (const auto& [key, value] : object.get_ref<const Json::object_t&>()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
@@ -144,19 +155,19 @@ class Loader {
   }
 
   // The string `v`, written as member `key` of the object at `node`.
-  static std::string text(const DiagramModel& d, const Json& v, const char* key, std::uint32_t node) {
+  static std::string text(const Diagram& d, const Json& v, const char* key, std::uint32_t node) {
     if (!v.is_string())
       throw Error(std::string("'") + key + "' must be a string, found " + v.dump(), d.where_of(node, {key}));
     return v.get<std::string>();
   }
 
   // A name, checked: at `node` in the document (a block's name), or at `pointer` (a key).
-  static void check_name(const DiagramModel& d, const std::string& name, std::uint32_t node,
+  static void check_name(const Diagram& d, const std::string& name, std::uint32_t node,
                          const std::string& what) {
     if (is_name(name)) return;
     refuse_name(name, d.where_of(node), what);
   }
-  static void check_name(const DiagramModel& d, const std::string& name, const std::string& pointer,
+  static void check_name(const Diagram& d, const std::string& name, const std::string& pointer,
                          const std::string& what) {
     if (is_name(name)) return;
     refuse_name(name, d.where(pointer), what);
@@ -173,7 +184,7 @@ class Loader {
                 fixed.empty() ? std::string() : "did you mean '" + fixed + "'?");
   }
 
-  static double time_value(const DiagramModel& d, const Json& sim, const std::string& key) {
+  static double time_value(const Diagram& d, const Json& sim, const std::string& key) {
     const Json& v = sim[key];
     const Where w = d.where("/simulation/" + key);
     try {
@@ -186,7 +197,7 @@ class Loader {
   }
 
   // simulation.seed: a whole number >= 0 (a JSON integer, or a float with a whole value below 2^64).
-  static std::uint64_t seed_value(const DiagramModel& d, const Json& v) {
+  static std::uint64_t seed_value(const Diagram& d, const Json& v) {
     if (v.is_number_unsigned()) return v.get<std::uint64_t>();
     const double x = v.is_number() ? v.get<double>() : -1;
     if (v.is_number() && x >= 0 && x == std::floor(x) && x < 18446744073709551616.0) return static_cast<std::uint64_t>(x);
@@ -194,11 +205,11 @@ class Loader {
                 "the run's seed for random sources: 0, 1, 2, ... (blockrun --seed S overrides it)");
   }
 
-  static SimulationModel simulation(const DiagramModel& d, const Json& sim) {
+  static SimulationSettings simulation(const Diagram& d, const Json& sim) {
     if (!sim.is_object()) throw Error("'simulation' must be an object with dt and t_final", d.where("/simulation"));
     const std::uint32_t sim_node = d.document->descendant(d.node, {"simulation"});
     check_keys(d, sim, sim_node, kSimulationKeys, "'simulation'");
-    SimulationModel s;
+    SimulationSettings s;
     for (const char* key : {"dt", "t_final"})
       if (!sim.contains(key))
         throw Error(std::string("missing simulation.") + key, d.where("/simulation"));
@@ -236,63 +247,22 @@ class Loader {
     return s;
   }
 
-  void robots(DiagramModel& d, const Json& robots) {
-    if (!robots.is_object())
-      throw Error("'robots' must be an object of name: robot (an inline robot or a file path)", d.where("/robots"));
-    for (const auto& [name, value] : robots.items()) {
-      const std::string pointer = pointer_join("/robots", name);
-      check_name(d, name, pointer, "robot");
-      RobotModel r;
-      r.name = name;
-      r.pointer = pointer;
-      r.ref.name = name;
-      const auto is_urdf = [](const std::string& p) {
-        std::string ext = fs::path(p).extension().string();
-        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-        return ext == ".urdf";
-      };
-      const std::uint32_t robot_node = d.document->descendant(d.node, {"robots", name});
-      if (value.is_string() && is_urdf(value.get<std::string>())) {
-        // A URDF robot (spec 5.1): the robotics library reads the file; its path made absolute here.
-        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
-        r.ref.definition = Json{{"urdf", path}};
-        r.ref.source = path;
-        r.ref.written["urdf"] = d.where_of(robot_node);
-      } else if (value.is_string()) {
-        const std::string path = (fs::path(d.base_dir) / value.get<std::string>()).lexically_normal().string();
-        std::shared_ptr<const JsonDocument> doc;
-        try {
-          doc = parse_json_file(path);
-        } catch (const Error& e) {
-          Where w = d.where(pointer);
-          w.field = "robot '" + name + "'";
-          throw Error(e.message() + ": " + path, w, e.hint());
-        }
-        r.ref.definition = doc->root;
-        r.ref.source = path;
-        // A robot file's URDF is found from the robot file's folder, as every file a file names
-        // (docs/diagram-format.md#parameters-and-expressions).
-        if (doc->root.is_object() && doc->root.contains("urdf") && doc->root["urdf"].is_string())
-          r.ref.definition["urdf"] =
-              (fs::path(path).parent_path() / doc->root["urdf"].get<std::string>()).lexically_normal().string();
-        if (doc->root.is_object())
-          for (const auto& [key, member] : doc->root.items()) r.ref.written[key] = doc->where_of(doc->descendant(0, {key}));
-      } else if (value.is_object()) {
-        r.ref.definition = value;
-        if (value.contains("urdf") && value["urdf"].is_string())  // relative to the diagram, as a file robot
-          r.ref.definition["urdf"] =
-              (fs::path(d.base_dir) / value["urdf"].get<std::string>()).lexically_normal().string();
-        const Where w = d.where(pointer);
-        r.ref.source = w.file + (w.line ? ":" + std::to_string(w.line) : "") + " (robots." + name + ")";
-        for (const auto& [key, member] : value.items()) r.ref.written[key] = d.where_of(robot_node, {key});
-      } else {
-        throw Error("robot '" + name + "' must be an object or the path of a robot file", d.where(pointer));
-      }
-      d.robots.push_back(std::move(r));
+  void definitions(Diagram& d, const DefinitionSection& section, const Json& entries) {
+    const std::string key_pointer = "/" + section.key;
+    if (!entries.is_object())
+      throw Error("'" + section.key + "' must be an object of name: " + section.entry + " (an inline " + section.entry +
+                      " or a file path)",
+                  d.where(key_pointer));
+    for (const auto& [name, value] : entries.items()) {
+      const std::string pointer = pointer_join(key_pointer, name);
+      check_name(d, name, pointer, section.entry.c_str());
+      const std::uint32_t entry_node = d.document->descendant(d.node, {section.key, name});
+      d.definitions.push_back(read_definition(section, name, value, d.base_dir, d.where_of(entry_node),
+                                              [&](const std::string& key) { return d.where_of(entry_node, {key}); }));
     }
   }
 
-  void block(DiagramModel& d, const Json& b, std::size_t index, std::uint32_t node) {
+  void block(Diagram& d, const Json& b, std::size_t index, std::uint32_t node) {
     if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where_of(node));
     // One pass over the members (a lookup per key compared every key with every other): each
     // known key taken, the first unknown one refused, naming the block when it has a name.
@@ -309,13 +279,13 @@ class Loader {
       else if (key == "comment") comment = &value;
       else refuse_block_key(d, b, node, key);
     }
-    BlockModel m;
+    DiagramBlock m;
     m.node = node;
     if (!name) throw Error("block without a 'name'", d.where_of(node));
     if (!type) throw Error("block without a 'type'", d.where_of(node));
     m.name = text(d, *name, "name", node);
     check_name(d, m.name, d.document->descendant(node, {"name"}), "block");
-    if (const BlockModel* other = d.find_block(m.name)) {
+    if (const DiagramBlock* other = d.find_block(m.name)) {
       const Where first = d.where_of(other->node);
       throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
                   d.where_of(node, {"name"}), "block names must be unique within a diagram");
@@ -335,7 +305,7 @@ class Loader {
     d.blocks.push_back(std::move(m));
   }
 
-  [[noreturn]] static void refuse_block_key(const DiagramModel& d, const Json& b, std::uint32_t node, const std::string& key) {
+  [[noreturn]] static void refuse_block_key(const Diagram& d, const Json& b, std::uint32_t node, const std::string& key) {
     const Error e("unknown key '" + key + "' in a block", d.where_of(node, {key}), did_you_mean(key, kBlockKeys));
     const auto name = b.find("name");
     const auto type = b.find("type");
@@ -345,7 +315,7 @@ class Loader {
   }
 
   // A Subsystem's diagram: a file, or inline in its params (the block at `pointer` in d).
-  std::shared_ptr<const DiagramModel> subsystem(const DiagramModel& d, const BlockModel& m, const std::string& pointer) {
+  std::shared_ptr<const Diagram> subsystem(const Diagram& d, const DiagramBlock& m, const std::string& pointer) {
     Where w = d.where_of(m.node, {"params"});
     w.block = m.name;
     w.type = m.type;
@@ -369,7 +339,7 @@ class Loader {
     throw Error("'diagram' must be a path or an inline diagram object", w);
   }
 
-  static PortRef port_ref(const DiagramModel& d, const Json& v, std::uint32_t node) {
+  static PortRef port_ref(const Diagram& d, const Json& v, std::uint32_t node) {
     if (!v.is_string())
       throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where_of(node));
     PortRef p;
@@ -379,7 +349,7 @@ class Loader {
     p.block_length = static_cast<std::uint32_t>(std::min(dot, p.text.size()));
     if (p.block().empty() || (dot != std::string::npos && p.port().empty()))
       throw Error("malformed link end \"" + p.text + "\"", d.where_of(node), "write \"block\" or \"block.port\"");
-    const BlockModel* block = d.find_block(p.block());
+    const DiagramBlock* block = d.find_block(p.block());
     if (!block)
       throw Error("link names an unknown block '" + std::string(p.block()) + "'", d.where_of(node),
                   did_you_mean(p.block(), d.block_names()));
@@ -387,7 +357,7 @@ class Loader {
     return p;
   }
 
-  static void link(DiagramModel& d, const Json& l, std::uint32_t node) {
+  static void link(Diagram& d, const Json& l, std::uint32_t node) {
     if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
     const Json* from = nullptr;
     const Json* to = nullptr;
@@ -397,7 +367,7 @@ class Loader {
       else throw Error("unknown key '" + key + "' in a link", d.where_of(node, {key}), did_you_mean(key, kLinkKeys));
     }
     if (!from || !to) throw Error("a link needs 'from' and 'to'", d.where_of(node));
-    LinkModel m;
+    DiagramLink m;
     m.node = node;
     const JsonDocument& doc = *d.document;
     m.from = port_ref(d, *from, doc.descendant(node, {"from"}));
@@ -413,17 +383,72 @@ class Loader {
   }
 
   const Registry& registry_;
+  std::vector<std::string> top_keys_;  // the format's keys and the registry's definition sections
   std::vector<std::string> open_;
 };
 
 }  // namespace
 
-std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const Registry& registry) {
+Definition read_definition(const DefinitionSection& section, const std::string& name, const Json& value,
+                           const std::string& base_dir, const Where& where,
+                           const std::function<Where(const std::string& key)>& member_where) {
+  Definition def;
+  def.section = section.key;
+  def.entry = section.entry;
+  def.name = name;
+  const auto absolute = [](const fs::path& folder, const std::string& path) {
+    return (folder / path).lexically_normal().string();
+  };
+  // Members holding paths, against the folder of the file they are written in.
+  const auto resolve_paths = [&](const fs::path& folder) {
+    for (const std::string& member : section.path_members)
+      if (def.value.is_object() && def.value.contains(member) && def.value[member].is_string())
+        def.value[member] = absolute(folder, def.value[member].get<std::string>());
+  };
+  const auto own_format = [&](const std::string& path) -> const std::string* {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const auto& [extension, member] : section.file_formats)
+      if (ext == extension) return &member;
+    return nullptr;
+  };
+  if (value.is_string()) {
+    const std::string path = absolute(base_dir, value.get<std::string>());
+    def.source = path;
+    if (const std::string* member = own_format(path)) {  // read by the section's library
+      def.value = Json{{*member, path}};
+      def.written[*member] = where;
+      return def;
+    }
+    std::shared_ptr<const JsonDocument> doc;
+    try {
+      doc = parse_json_file(path);
+    } catch (const Error& e) {
+      Where w = where;
+      w.field = section.entry + " '" + name + "'";
+      throw Error(e.message() + ": " + path, w, e.hint());
+    }
+    def.value = doc->root;
+    resolve_paths(fs::path(path).parent_path());
+    if (doc->root.is_object())
+      for (const auto& [key, member] : doc->root.items()) def.written[key] = doc->where_of(doc->descendant(0, {key}));
+    return def;
+  }
+  if (!value.is_object())
+    throw Error(section.entry + " '" + name + "' must be an object or the path of a " + section.entry + " file", where);
+  def.value = value;
+  resolve_paths(base_dir);
+  def.source = where.file + (where.line ? ":" + std::to_string(where.line) : "") + " (" + section.key + "." + name + ")";
+  for (const auto& [key, member] : value.items()) def.written[key] = member_where(key);
+  return def;
+}
+
+std::shared_ptr<const Diagram> load_diagram(const std::string& path, const Registry& registry) {
   Loader loader(registry);
   return loader.load_file(path, true);
 }
 
-std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
+std::shared_ptr<const Diagram> load_diagram_text(const std::string& text, const std::string& file,
                                                       const Registry& registry) {
   Loader loader(registry);
   const std::shared_ptr<const JsonDocument> doc = parse_json_text(text, file);

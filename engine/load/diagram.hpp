@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <optional>
@@ -18,23 +19,23 @@
 
 namespace blockrun {
 
-struct DiagramModel;
+struct Diagram;
 
 inline const Json& null_json() {
   static const Json null;
   return null;
 }
 
-struct BlockModel {
+struct DiagramBlock {
   std::string name;
   std::string type;
   std::string comment;
   // As written (an object, or null when absent): a view into the diagram's document, which the
-  // DiagramModel keeps alive, so loading copies no parameter.
+  // Diagram keeps alive, so loading copies no parameter.
   const Json* params = &null_json();
   std::optional<Json> sample_time;   // as written
   std::uint32_t node = JsonDocument::kNoNode;  // the block object's node in its document (for messages)
-  std::shared_ptr<const DiagramModel> subsystem;  // a Subsystem's inner diagram
+  std::shared_ptr<const Diagram> subsystem;  // a Subsystem's inner diagram
 
   // An Inport's or Outport's port name on its subsystem: its `port` parameter, or its own name.
   const std::string& port_name() const;
@@ -53,13 +54,13 @@ struct PortRef {
   }
 };
 
-struct LinkModel {
+struct DiagramLink {
   PortRef from;
   std::vector<PortRef> to;
   std::uint32_t node = JsonDocument::kNoNode;
 };
 
-struct SimulationModel {
+struct SimulationSettings {
   double dt = 0;
   double t_final = 0;
   double t_start = 0;
@@ -69,13 +70,7 @@ struct SimulationModel {
   Where solver_where, tolerance_where;         // where they are written, for later refusals
 };
 
-struct RobotModel {
-  std::string name;
-  RobotRef ref;        // the robot's JSON object and where it came from
-  std::string pointer;
-};
-
-struct DiagramModel {
+struct Diagram {
   std::shared_ptr<const JsonDocument> document;  // the file this diagram is written in
   std::string pointer;                            // the diagram object's pointer ("" at the top)
   std::uint32_t node = JsonDocument::kNoNode;     // and its node
@@ -83,11 +78,13 @@ struct DiagramModel {
   std::string base_dir;                           // relative paths resolve from here
   std::string name;
   std::string description;
-  std::optional<SimulationModel> simulation;      // the top-level diagram only
+  std::optional<SimulationSettings> simulation;      // the top-level diagram only
   Json parameters = Json::object();               // name -> value as written (in order)
-  std::vector<RobotModel> robots;
-  std::vector<BlockModel> blocks;
-  std::vector<LinkModel> links;
+  // The entries of the definition sections the registry knows (Registry::add_definitions: the
+  // robotics library's "robots"), section by section in the order written.
+  std::vector<Definition> definitions;
+  std::vector<DiagramBlock> blocks;
+  std::vector<DiagramLink> links;
   NameIndex block_index;  // name -> position in blocks (filled by the loader)
 
   // Where something at a pointer relative to this diagram is written.
@@ -97,14 +94,22 @@ struct DiagramModel {
   // per key, so the loader and the compiler can say where each block is without building pointers.
   Where where_of(std::uint32_t node, std::initializer_list<std::string_view> keys = {}) const;
   // The block of that name, or null (constant time through block_index once it is filled).
-  const BlockModel* find_block(std::string_view name) const;
+  const DiagramBlock* find_block(std::string_view name) const;
   std::vector<std::string> block_names() const;
 };
 
+// Reads one entry of a definition section as a diagram holds it: `value` as written (an object, or
+// the path of a JSON file or of a file in one of the section's own formats), `base_dir` the folder
+// of the file it is written in, `where` where it is written and `member_where(key)` where its
+// member `key` is (both may be empty Wheres, for entries written nowhere, such as a test's).
+Definition read_definition(const DefinitionSection& section, const std::string& name, const Json& value,
+                           const std::string& base_dir, const Where& where,
+                           const std::function<Where(const std::string& key)>& member_where);
+
 // Loads and checks a top-level diagram file (and every subsystem it holds, inline or by path).
-std::shared_ptr<const DiagramModel> load_diagram(const std::string& path, const Registry& registry);
+std::shared_ptr<const Diagram> load_diagram(const std::string& path, const Registry& registry);
 // The same from text already in memory (`file` names it in messages and sets the base folder).
-std::shared_ptr<const DiagramModel> load_diagram_text(const std::string& text, const std::string& file,
+std::shared_ptr<const Diagram> load_diagram_text(const std::string& text, const std::string& file,
                                                       const Registry& registry);
 
 }  // namespace blockrun

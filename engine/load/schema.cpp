@@ -18,7 +18,7 @@ Json param_schema(const ParamSpec& p) {
     case ParamKind::Integer: s = {{"anyOf", {{{"type", "integer"}}, {{"type", "string"}}}}}; break;
     case ParamKind::Bool: s = {{"anyOf", {{{"type", "boolean"}}, reference()}}}; break;
     case ParamKind::String:
-    case ParamKind::Robot: s = {{"type", "string"}}; break;
+    case ParamKind::Definition: s = {{"type", "string"}}; break;
     case ParamKind::Choice: s = {{"anyOf", {{{"enum", p.choices}}, reference()}}}; break;
     case ParamKind::StringList:
       s = {{"anyOf", {{{"type", "array"}, {"items", {{"type", "string"}}}}, {{"type", "string"}}}}};
@@ -80,9 +80,12 @@ Json diagram_schema(const Registry& registry) {
                           {"name", {{"type", "string"}}},
                           {"description", {{"type", "string"}}},
                           {"parameters", {{"type", "object"}}},
-                          {"robots", {{"type", "object"}, {"additionalProperties", {{"type", {"string", "object"}}}}}},
                           {"blocks", {{"type", "array"}, {"items", {{"$ref", "#/definitions/block"}}}}},
                           {"links", {{"type", "array"}, {"items", {{"$ref", "#/definitions/link"}}}}}};
+  for (const DefinitionSection& section : registry.definitions())
+    body_properties[section.key] = {{"type", "object"},
+                                    {"additionalProperties", {{"type", {"string", "object"}}}},
+                                    {"description", section.doc}};
   Json subdiagram = {{"type", "object"}, {"additionalProperties", false}, {"required", {"blocks"}},
                      {"properties", body_properties}};
   Json top_properties = body_properties;

@@ -1,5 +1,6 @@
 #include "engine/testing/block_harness.hpp"
 
+#include "engine/load/diagram.hpp"
 #include "engine/load/json_source.hpp"
 #include "engine/compile/resolve.hpp"
 
@@ -46,20 +47,27 @@ BlockHarness::BlockHarness(const Registry& registry, const std::string& type, co
     : BlockHarness(registry, type, params, std::move(input_sizes), HarnessOptions{period, dt, scope}) {}
 
 namespace {
-// The harness's robots as RobotRefs (a file is read), each checked as a diagram's robots are.
-std::vector<RobotRef> harness_robots(const Registry& registry, const Json& robots) {
-  if (!robots.is_object()) throw Error("the harness's robots must be an object: name -> robot or file");
-  std::vector<RobotRef> refs;
-  for (const auto& [name, value] : robots.items()) {
-    RobotRef ref{name, value, "test robots." + name};
-    if (value.is_string()) {  // read as a diagram's robot files are: refusals located in the file
-      ref.source = value.get<std::string>();
-      ref.definition = parse_json_file(ref.source)->root;
+// The harness's definitions, read and checked as a diagram's are (a file is read).
+std::vector<Definition> harness_definitions(const Registry& registry, const Json& sections) {
+  if (!sections.is_object())
+    throw Error("the harness's definitions must be an object: section -> name -> definition or file");
+  std::vector<Definition> out;
+  for (const auto& [key, entries] : sections.items()) {
+    const DefinitionSection* section = registry.find_definitions(key);
+    if (!section) {
+      std::vector<std::string> keys;
+      for (const DefinitionSection& s : registry.definitions()) keys.push_back(s.key);
+      throw Error("the registry has no definition section '" + key + "'", {}, did_you_mean(key, keys));
     }
-    if (registry.robot_check()) registry.robot_check()(ref);
-    refs.push_back(std::move(ref));
+    if (!entries.is_object()) throw Error("the harness's " + key + " must be an object: name -> definition or file");
+    for (const auto& [name, value] : entries.items()) {
+      Definition d = read_definition(*section, name, value, "", {}, [](const std::string&) { return Where{}; });
+      if (!value.is_string()) d.source = "test " + key + "." + name;
+      if (section->check) section->check(d);
+      out.push_back(std::move(d));
+    }
   }
-  return refs;
+  return out;
 }
 }  // namespace
 
@@ -70,15 +78,16 @@ BlockHarness::BlockHarness(const Registry& registry, const std::string& type, co
   const BlockInfo& info = registry.get(type);
   ResolveContext context;
   context.scope = options.scope;
-  const std::vector<RobotRef> robots = harness_robots(registry, options.robots);
-  context.robot = [&robots](const std::string& name) {
+  const std::vector<Definition> definitions = harness_definitions(registry, options.definitions);
+  context.definition = [&definitions](const ParamSpec& spec, const std::string& name) {
     std::vector<std::string> names;
-    for (const auto& r : robots) {
-      if (r.name == name) return r;
-      names.push_back(r.name);
+    for (const Definition& d : definitions) {
+      if (d.section != spec.section) continue;
+      if (d.name == name) return d;
+      names.push_back(d.name);
     }
-    throw Error("unknown robot '" + name + "'", {},
-                names.empty() ? "give the harness its robots: HarnessOptions::robots" : did_you_mean(name, names));
+    throw Error("unknown " + spec.entry + " '" + name + "'", {},
+                names.empty() ? "give the harness its " + spec.section + ": HarnessOptions::definitions" : did_you_mean(name, names));
   };
   block_ = info.make(resolve_params(info, params, "test", {}, context));
   if (static_cast<int>(input_sizes.size()) != block_->input_count())

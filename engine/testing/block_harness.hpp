@@ -15,9 +15,10 @@ struct HarnessOptions {
   double period = 1.0;                   // the block's T
   double dt = 0.0;                       // the base step, for t_k = k*dt (0: the period)
   const ParameterScope* scope = nullptr;  // for "$name" parameters
-  // The robots a robot parameter may name, as a diagram's "robots" gives them: name -> the
-  // robot's JSON object, or the path of a robot file. Checked as a diagram's robots are.
-  Json robots = Json::object();
+  // The definitions a Definition parameter may name, as a diagram holds them: section -> name ->
+  // an inline object or a file's path ({"robots": {"arm": robot_json}}). Read and checked as a
+  // diagram's are.
+  Json definitions = Json::object();
 };
 
 class BlockHarness {
@@ -26,9 +27,9 @@ class BlockHarness {
   BlockHarness(const Registry& registry, const std::string& type, const Json& params,
                std::vector<Size> input_sizes, double period = 1.0, double dt = 0.0,
                const ParameterScope* scope = nullptr);
-  // The same with robots, e.g. for a robotics block:
+  // The same with definitions, e.g. for a robotics block:
   //   BlockHarness h(registry, "DirectKinematics", {{"robot", "arm"}}, {{2, 1}},
-  //                  {.robots = {{"arm", robot_json}}});
+  //                  {.definitions = {{"robots", {{"arm", robot_json}}}}});
   BlockHarness(const Registry& registry, const std::string& type, const Json& params,
                std::vector<Size> input_sizes, const HarnessOptions& options);
 

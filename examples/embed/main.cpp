@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
   try {
     blockrun::Registry registry = blockrun::standard_registry();
     registry.add<Square>();
-    auto model = blockrun::load_diagram(file, registry);
-    blockrun::Simulator sim(blockrun::compile(*model, registry));
+    auto diagram = blockrun::load_diagram(file, registry);
+    blockrun::Simulator sim(blockrun::compile(*diagram, registry));
     const blockrun::RunResult result = sim.run();
     if (!result.completed) {
       std::fprintf(stderr, "embed: run failed: %s\n", result.failure ? result.failure->what() : "?");

@@ -63,7 +63,7 @@ struct DiagramRun {
 DiagramRun run_edited(const std::string& relative, std::vector<std::pair<std::string, Json>> overrides,
                       const std::function<void(Json&)>& edit) {
   const std::string path = kDiagrams + relative;
-  std::shared_ptr<const blockrun::DiagramModel> model;
+  std::shared_ptr<const blockrun::Diagram> model;
   if (edit) {
     std::ifstream in(path);
     Json d = Json::parse(in);

@@ -317,7 +317,7 @@ void note_large_logs(const LogBook& logs) {
 // whereas freeing a large diagram's document, model and program piece by piece took a sixth of
 // loading and compiling it. Reachable from here, so leak checkers say nothing.
 struct KeptUntilExit {
-  std::shared_ptr<const DiagramModel> model;
+  std::shared_ptr<const Diagram> model;
   std::unique_ptr<Simulator> simulator;
 };
 KeptUntilExit* const kept = new KeptUntilExit;
@@ -353,7 +353,7 @@ int run(const Options& o, const Registry& registry) {
   grow_heap_for(o.diagram);
   doing = "loading the diagram";
   kept->model = load_diagram(o.diagram, registry);
-  const std::shared_ptr<const DiagramModel>& model = kept->model;
+  const std::shared_ptr<const Diagram>& model = kept->model;
   doing = "compiling the diagram";
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {

@@ -65,7 +65,7 @@ struct Robot {
 // optional "name". Numbers may be expressions ("-pi/2"); `scope` gives their `$NAME`s (none in a
 // robot file). Every location is in Where::field: "robot 'scara', joint 3, field 'limits'".
 // Joint limits are limits of q (not of theta or d); "inf"/"-inf" is accepted there only.
-// `written` says where the definition's members are written (RobotRef::written), when known: a
+// `written` says where the definition's members are written (Definition::written), when known: a
 // URDF robot's `urdf`, `base_link` and `tip_link` that do not fit the file are refused there.
 Robot robot_from_json(const nlohmann::ordered_json& definition, const std::string& name,
                       const std::string& source, const ExpressionScope& scope = empty_scope(),

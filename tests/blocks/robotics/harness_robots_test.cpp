@@ -1,4 +1,4 @@
-// BlockHarness with robots (HarnessOptions::robots): a robotics block tested on its own, as any
+// BlockHarness with robots (HarnessOptions::definitions): a robotics block tested on its own, as any
 // other block, with the robot given inline or as a file.
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ std::string scara_file() { return std::string(BLOCKRUN_SOURCE_DIR) + "/diagrams/
 
 TEST(HarnessRobots, DirectKinematicsOnAnInlineRobot) {
   BlockHarness h(registry(), "DirectKinematics", {{"robot", "arm"}, {"task", {"x", "y", "phi"}}}, {{2, 1}},
-                 HarnessOptions{.robots = {{"arm", planar2}}});
+                 HarnessOptions{.definitions = {{"robots", {{"arm", planar2}}}}});
   EXPECT_EQ(h.output_size(0), (Size{3, 1}));
   // q = (pi/2, -pi/2): the first link along y, the second along x again:
   // x = cos(pi/2) + 0.5 cos(0) = 0.5, y = sin(pi/2) + 0.5 sin(0) = 1, phi = 0.
@@ -36,7 +36,7 @@ TEST(HarnessRobots, DirectKinematicsOnAnInlineRobot) {
 
 TEST(HarnessRobots, JacobianOfTheShippedScaraFile) {
   BlockHarness h(registry(), "JacobianSubsystem", {{"robot", "scara"}, {"task", {"x", "y", "z", "phi"}}}, {{4, 1}},
-                 HarnessOptions{.robots = {{"scara", scara_file()}}});
+                 HarnessOptions{.definitions = {{"robots", {{"scara", scara_file()}}}}});
   // At q = 0 the arm lies along x (a1 + a2 = 1): dx/dq1 = -y = 0, dy/dq1 = x = 1, dy/dq2 = a2 =
   // 0.5, dz/dq3 = -1 (d3 moves down), and phi = q1 + q2 + q4.
   h.set_input(0, Eigen::Vector4d(0, 0, 0.5, 0));
@@ -51,7 +51,7 @@ TEST(HarnessRobots, JacobianOfTheShippedScaraFile) {
 TEST(HarnessRobots, AnUnknownRobotIsRefusedWithTheNearestName) {
   try {
     BlockHarness h(registry(), "DirectKinematics", {{"robot", "scra"}}, {{4, 1}},
-                   HarnessOptions{.robots = {{"scara", scara_file()}}});
+                   HarnessOptions{.definitions = {{"robots", {{"scara", scara_file()}}}}});
     FAIL() << "not refused";
   } catch (const Error& e) {
     const std::string what = e.what();
@@ -64,7 +64,7 @@ TEST(HarnessRobots, ABadRobotIsRefusedAsInADiagram) {
   Json bad = planar2;
   bad["joints"][1]["type"] = "revolut";
   try {
-    BlockHarness h(registry(), "DirectKinematics", {{"robot", "arm"}}, {{2, 1}}, HarnessOptions{.robots = {{"arm", bad}}});
+    BlockHarness h(registry(), "DirectKinematics", {{"robot", "arm"}}, {{2, 1}}, HarnessOptions{.definitions = {{"robots", {{"arm", bad}}}}});
     FAIL() << "not refused";
   } catch (const Error& e) {
     const std::string what = e.what();

@@ -320,10 +320,10 @@ TEST(RoboticsRefusals, ABadRobotIsRefusedAtCompileNamingRobotJointField) {
 }
 
 TEST(RobotModelCache, SameDefinitionIsParsedOnce) {
-  blockrun::RobotRef ref{"scara", blockrun::Json::parse(R"({"joints": [{"type": "revolute", "a": 1}]})"), "inline"};
-  EXPECT_EQ(blockrun::blocks::robot_model(ref).get(), blockrun::blocks::robot_model(ref).get());
-  blockrun::RobotRef other = ref;
-  other.definition["joints"][0]["a"] = 2;
-  EXPECT_NE(blockrun::blocks::robot_model(ref).get(), blockrun::blocks::robot_model(other).get());
-  EXPECT_EQ(blockrun::blocks::robot_model(other)->joints[0].a, 2);
+  blockrun::Definition ref{"robots", "robot", "scara", blockrun::Json::parse(R"({"joints": [{"type": "revolute", "a": 1}]})"), "inline", {}};
+  EXPECT_EQ(blockrun::blocks::cached_robot(ref).get(), blockrun::blocks::cached_robot(ref).get());
+  blockrun::Definition other = ref;
+  other.value["joints"][0]["a"] = 2;
+  EXPECT_NE(blockrun::blocks::cached_robot(ref).get(), blockrun::blocks::cached_robot(other).get());
+  EXPECT_EQ(blockrun::blocks::cached_robot(other)->joints[0].a, 2);
 }

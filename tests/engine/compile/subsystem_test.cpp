@@ -11,12 +11,12 @@ class RobotProbe final : public Block {
  public:
   static BlockInfo info() {
     return BlockInfo("RobotProbe", "test", "Outputs the number of joints of its robot.")
-        .param(ParamSpec::robot("robot", "the robot"))
+        .param(ParamSpec::definition("robot", "robots", "robot", "the robot"))
         .output("out", "the joint count");
   }
   explicit RobotProbe(const Params& p) : Block(p) {
-    const RobotRef& r = p.robot("robot");
-    joints_ = static_cast<double>(r.definition.at("joints").size());
+    const Definition& r = p.definition("robot");
+    joints_ = static_cast<double>(r.value.at("joints").size());
     add_output("out");
   }
   void infer_sizes(SizeContext& s) override { s.set_output(0, {1, 1}); }

@@ -186,11 +186,11 @@ TEST(RobotFiles, ARobotFilesUrdfIsFoundFromTheRobotFilesFolder) {
   const fs::path top = dir.write("top.json", diagram(R"({"name": "c", "type": "Constant", "params": {"value": 1}}, {"name": "log", "type": "ToWorkspace"})",
                                                      R"({"from": "c", "to": "log"})", R"({"dt": 0.1, "t_final": 0.1})",
                                                      R"("robots": {"arm": "robots/arm.json"})"));
-  const auto model = load_diagram(top.string(), test_registry());
-  ASSERT_EQ(model->robots.size(), 1u);
-  EXPECT_EQ(model->robots[0].ref.definition["urdf"], (dir.path() / "robots" / "arm4.urdf").lexically_normal().string());
+  const auto diagram_read = load_diagram(top.string(), test_registry());
+  ASSERT_EQ(diagram_read->definitions.size(), 1u);
+  EXPECT_EQ(diagram_read->definitions[0].value["urdf"], (dir.path() / "robots" / "arm4.urdf").lexically_normal().string());
   try {
-    compile(*model, test_registry());  // the robot is read and checked
+    compile(*diagram_read, test_registry());  // the robot is read and checked
   } catch (const Error& e) {
     ADD_FAILURE() << e.what();
   }
