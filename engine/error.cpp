@@ -11,6 +11,8 @@
 
 namespace blockrun {
 
+int exit_status(const Error& e) { return e.kind() == Error::Kind::RunFailed ? kExitRunFailed : kExitRefused; }
+
 std::string Where::str() const {
   std::string out;
   if (!file.empty()) {

@@ -55,6 +55,15 @@ class Error : public std::runtime_error {
   Kind kind_;
 };
 
+// The exit statuses of blockrun (docs/diagram-format.md#exit-status), for any program on the
+// library: 0 success, 1 a failure during a run (or a sweep with failed cases), 2 a refusal.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitRefused = 2;
+
+// The exit status of a program that stops for `e`.
+int exit_status(const class Error& e);
+
 // The run-time failure of a block at a step (exit status 1).
 inline Error run_error(std::string message, Where where = {}) {
   return Error(std::move(message), std::move(where), {}, Error::Kind::RunFailed);

@@ -1,5 +1,7 @@
 #include "engine/analysis/sweep.hpp"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -19,6 +21,12 @@
 namespace fs = std::filesystem;
 
 namespace blockrun {
+
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_RANK", "PMIX_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
+    if (std::getenv(name)) return true;
+  return false;
+}
 
 namespace {
 

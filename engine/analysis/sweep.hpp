@@ -31,6 +31,10 @@
 
 namespace blockrun {
 
+// True when an MPI launcher (mpirun, mpiexec, Slurm's srun) started this process: one of the
+// launchers' environment variables is set. Said without MPI, so a build without it can refuse.
+bool launched_by_mpi();
+
 class LogBook;
 
 // How a metric reduces its columns over a log's rows (spec 7).

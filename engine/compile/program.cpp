@@ -1,6 +1,27 @@
 #include "engine/compile/program.hpp"
 
+#include <cstdlib>
+
+#include <cmath>
+
 namespace blockrun {
+
+void CompileOptions::set(std::string_view assignment) {
+  const std::string text(assignment);
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw Error("--set needs NAME=VALUE, found '" + text + "'");
+  const std::string name = text.substr(0, eq), written = text.substr(eq + 1);
+  Json value = Json::parse(written, nullptr, false);
+  if (value.is_discarded()) {
+    char* end = nullptr;
+    const double number = std::strtod(written.c_str(), &end);
+    if (!written.empty() && *end == '\0' && !std::isfinite(number))
+      throw Error("--set " + name + ": " + written + " is not a finite number",
+                  {}, "write infinity as inf, and only where a limit is meant");
+    value = written;  // not JSON: an expression such as 2*pi, or a string such as trapezoidal
+  }
+  overrides.emplace_back(name, std::move(value));
+}
 
 std::vector<std::string> Program::execution_order() const {
   std::vector<std::string> lines;
@@ -30,7 +51,7 @@ std::vector<std::string> Program::execution_order() const {
 std::string Program::solver_description() const {
   std::vector<std::string> details;
   if (!solver_choice_.empty()) details.push_back(solver_choice_);
-  if (solver_.name == "ode45" || solver_.name == "cvode")
+  if (const SolverKind* kind = find_solver(solver_.name); kind && kind->step == SolverKind::Step::Variable)
     details.push_back("rtol " + number_text(solver_.rtol) + ", atol " + number_text(solver_.atol) + ", max_step " +
                       number_text(solver_.max_step));
   std::string text = solver_.name;

@@ -21,6 +21,10 @@ class Program;
 struct CompileOptions {
   // `--set NAME=VALUE`: values for the top-level diagram's parameters (JSON).
   std::vector<std::pair<std::string, Json>> overrides;
+  // Adds an override from the text of `--set NAME=VALUE`: VALUE is JSON (K=500, q0=[0,0,0.5,0]),
+  // or else kept as a string, an expression (K=2*pi) or a word (method=trapezoidal). Refuses text
+  // without NAME= and a number that is not finite (K=1e999).
+  void set(std::string_view assignment);
   // `--t-final T`: replaces simulation.t_final.
   std::optional<double> t_final;
   // `--seed S`: replaces simulation.seed.

@@ -28,7 +28,9 @@ void assign_rates(FlatDiagram& diagram, const SimulationSettings& simulation, Pr
   if (continuous && solver.name == "discrete")
     throw Error("'" + continuous->path + "' (" + continuous->type + ") has continuous state, which the solver 'discrete' "
                 "cannot integrate",
-                simulation.solver_where, "choose one of the solvers ode1, ode2, ode4 (fixed step), ode45 or cvode (variable step)");
+                simulation.solver_where,
+                "choose one of the solvers " + solver_names(SolverKind::Step::Fixed) + " (fixed step) or " +
+                    solver_names(SolverKind::Step::Variable) + " (variable step)");
   if (!continuous && solver.name == "discrete" && (simulation.rtol || simulation.atol || simulation.max_step))
     throw Error("rtol, atol and max_step have no use: the diagram has no continuous state", simulation.tolerance_where,
                 "remove them");

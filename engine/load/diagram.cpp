@@ -220,7 +220,7 @@ class Loader {
     s.solver_where = d.where(sim.contains("solver") ? "/simulation/solver" : "/simulation");
     if (sim.contains("solver")) {
       s.solver = text(d, sim["solver"], "solver", sim_node);
-      if (std::find(solver_names().begin(), solver_names().end(), s.solver) == solver_names().end())
+      if (!find_solver(s.solver))
         throw Error("unknown solver '" + s.solver + "'", s.solver_where, did_you_mean(s.solver, solver_names()));
     }
     for (const char* key : {"rtol", "atol", "max_step"}) {
@@ -231,11 +231,12 @@ class Loader {
                     d.where(std::string("/simulation/") + key));
       (std::string(key) == "rtol" ? s.rtol : std::string(key) == "atol" ? s.atol : s.max_step) = v;
       if (s.tolerance_where.file.empty()) s.tolerance_where = d.where(std::string("/simulation/") + key);
-      if (s.solver == "discrete" || is_fixed_step(s.solver))
+      const SolverKind::Step step = find_solver(s.solver)->step;
+      if (step == SolverKind::Step::None || step == SolverKind::Step::Fixed)
         throw Error(std::string("simulation.") + key + " has no use with the solver '" + s.solver + "'",
                     d.where(std::string("/simulation/") + key),
-                    "only the variable-step solvers (ode45, cvode) take rtol, atol and max_step; remove it, or "
-                    "choose one of them");
+                    "only the variable-step solvers (" + solver_names(SolverKind::Step::Variable) +
+                        ") take rtol, atol and max_step; remove it, or choose one of them");
     }
     if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
     if (s.t_final < 0)

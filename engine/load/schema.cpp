@@ -32,6 +32,13 @@ Json param_schema(const ParamSpec& p) {
 
 }  // namespace
 
+// "auto (ode45 when ...), discrete (...), ...": the solver table in one line.
+static std::string solver_docs() {
+  std::vector<std::string> items;
+  for (const SolverKind& kind : solver_table()) items.push_back(kind.name + " (" + kind.doc + ")");
+  return join(items);
+}
+
 Json diagram_schema(const Registry& registry) {
   Json number = {{"anyOf", {{{"type", "number"}}, {{"type", "string"}}}}};
   Json vector = {{"anyOf", {{{"$ref", "#/definitions/number"}},
@@ -100,15 +107,13 @@ Json diagram_schema(const Registry& registry) {
                                               {"description", "the run's seed for random sources"}}},
                                     {"solver", {{"enum", solver_names()},
                                                 {"default", "auto"},
-                                                {"description", "how continuous states are integrated: auto (ode45 with "
-                                                                "continuous state, else discrete), discrete, ode1, ode2, "
-                                                                "ode4 (fixed step dt), ode45, cvode (variable step)"}}},
+                                                {"description", "how continuous states are integrated: " + solver_docs()}}},
                                     {"rtol", {{"$ref", "#/definitions/number"},
-                                              {"description", "ode45 and cvode: relative tolerance (default 1e-6)"}}},
+                                              {"description", solver_names(SolverKind::Step::Variable) + ": relative tolerance (default 1e-6)"}}},
                                     {"atol", {{"$ref", "#/definitions/number"},
-                                              {"description", "ode45 and cvode: absolute tolerance (default 1e-8)"}}},
+                                              {"description", solver_names(SolverKind::Step::Variable) + ": absolute tolerance (default 1e-8)"}}},
                                     {"max_step", {{"$ref", "#/definitions/number"},
-                                                  {"description", "ode45 and cvode: the largest internal step (default dt)"}}}}}};
+                                                  {"description", solver_names(SolverKind::Step::Variable) + ": the largest internal step (default dt)"}}}}}};
   definitions["number"] = number;
   definitions["vector"] = vector;
   definitions["matrix"] = matrix;

@@ -10,6 +10,14 @@
 
 namespace blockrun {
 
+std::filesystem::path default_out_dir(std::string_view name) {
+  std::string folder(name);
+  for (char& c : folder)
+    if (c == '/' || c == '\\') c = '_';
+  if (folder.empty() || folder == "." || folder == "..") folder = "_";
+  return std::filesystem::path("out") / folder;
+}
+
 namespace {
 
 // Runs f(i) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled

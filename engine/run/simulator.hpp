@@ -14,6 +14,11 @@
 
 namespace blockrun {
 
+// Where a run of the diagram (or a sweep) `name` writes when no out dir is given: out/<name>, with
+// the name kept to one folder (a '/' or '\\' becomes '_', and "", "." or ".." is "_"), so that no
+// name leads outside out/.
+std::filesystem::path default_out_dir(std::string_view name);
+
 struct RunOptions {
   std::optional<std::filesystem::path> out_dir;  // sinks write DIR/<name>.csv
   // Keep logs in memory as well (default: yes without out_dir, no with it; a log on file is

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/error.hpp"
@@ -52,9 +53,27 @@ class Solver {
   virtual long evaluations() const = 0;
 };
 
-// The names a diagram may give `simulation.solver`.
-const std::vector<std::string>& solver_names();
-bool is_fixed_step(const std::string& name);  // ode1, ode2, ode4
+// Every solver a diagram may name in `simulation.solver`, in one table (solver.cpp): adding a
+// solver is a row there. The loader, the compiler, --schema and --check read it.
+struct SolverKind {
+  enum class Step {
+    Chosen,    // auto: the compiler picks `ode45` or `discrete`
+    None,      // discrete: no continuous state
+    Fixed,     // h = dt: rtol, atol and max_step have no use
+    Variable,  // error-controlled: takes rtol, atol and max_step
+  };
+  std::string name;
+  Step step;
+  std::string doc;  // one line: "variable step, Dormand-Prince 5(4) with error control (SUNDIALS ARKODE)"
+  std::unique_ptr<Solver> (*make)(const SolverOptions& options) = nullptr;  // none for auto and discrete
+};
+const std::vector<SolverKind>& solver_table();
+const SolverKind* find_solver(std::string_view name);
+// The names, in the table's order.
+std::vector<std::string> solver_names();
+// The names of one kind of step, for messages: "ode1, ode2, ode4".
+std::string solver_names(SolverKind::Step step);
+// The solver named in `options` (null for discrete).
 std::unique_ptr<Solver> make_solver(const SolverOptions& options);
 
 }  // namespace blockrun

@@ -30,9 +30,6 @@ using namespace blockrun;
 
 namespace {
 
-constexpr int kOk = 0;
-constexpr int kRunFailed = 1;
-constexpr int kRefused = 2;
 
 const char* const kUsage = R"(usage:
   blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
@@ -154,20 +151,11 @@ Options parse_arguments(int argc, char** argv) {
       o.sweep.shards = shards;
     }
     else if (a == "--set") {
-      const std::string s = value_of(i, a);
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw usage_error("--set needs NAME=VALUE, found '" + s + "'");
-      const std::string text = s.substr(eq + 1);
-      Json value = Json::parse(text, nullptr, false);
-      if (value.is_discarded()) {
-        char* end = nullptr;
-        const double number = std::strtod(text.c_str(), &end);
-        if (!text.empty() && *end == '\0' && !std::isfinite(number))
-          throw usage_error("--set " + s.substr(0, eq) + ": " + text + " is not a finite number",
-                            "write infinity as inf, and only where a limit is meant");
-        value = text;  // not JSON: an expression such as 2*pi, or a string such as trapezoidal
+      try {
+        o.compile.set(value_of(i, a));
+      } catch (const Error& e) {
+        throw usage_error(e.message(), e.hint());
       }
-      o.compile.overrides.emplace_back(s.substr(0, eq), value);
     } else if (a == "--t-final") {
       const std::string s = value_of(i, a);
       try {
@@ -363,9 +351,9 @@ int run(const Options& o, const Registry& registry) {
               << "solver: " << program.solver_description() << "\n"
               << "execution order:\n";
     for (const auto& line : program.execution_order()) std::cout << "  " << line << "\n";
-    return kOk;
+    return kExitOk;
   }
-  const fs::path out = o.out.value_or(fs::path("out") / model->name);
+  const fs::path out = o.out.value_or(default_out_dir(model->name));
   kept->simulator = std::make_unique<Simulator>(std::move(program));
   Simulator& simulator = *kept->simulator;
   RunOptions run_options;
@@ -399,9 +387,9 @@ int run(const Options& o, const Registry& registry) {
   }
   if (result.failure) {
     print_error(*result.failure);
-    return kRunFailed;
+    return kExitRunFailed;
   }
-  return kOk;
+  return kExitOk;
 }
 
 }  // namespace
@@ -418,32 +406,32 @@ int main(int argc, char** argv) {
     Registry registry = standard_registry();
     if (o.mode == "help") {
       std::cout << kUsage;
-      return kOk;
+      return kExitOk;
     }
     if (o.mode == "version") {
       std::cout << "blockrun " << BLOCKRUN_VERSION << "\n";
-      return kOk;
+      return kExitOk;
     }
     if (o.mode == "list") {
       std::cout << list_blocks(registry);
-      return kOk;
+      return kExitOk;
     }
     if (o.mode == "describe") {
       std::cout << describe_block(registry.get(o.describe_type));
-      return kOk;
+      return kExitOk;
     }
     if (o.mode == "schema") {
       std::cout << diagram_schema(registry).dump(2) << "\n";
-      return kOk;
+      return kExitOk;
     }
     if (o.mode == "draw") {
       doing = "loading the diagram";
       auto model = load_diagram(o.diagram, registry);
       doing = "drawing the diagram";
-      const fs::path out = o.out.value_or(fs::path("out") / model->name);
+      const fs::path out = o.out.value_or(default_out_dir(model->name));
       const fs::path picture = draw_diagram(*model, registry, out);
       std::cout << "wrote " << picture.string() << "\n";
-      return kOk;
+      return kExitOk;
     }
     if (o.mode == "sweep") {
       doing = "running the sweep";
@@ -452,9 +440,9 @@ int main(int argc, char** argv) {
     return run(o, registry);
   } catch (const Error& e) {
     print_error(e);
-    return e.kind() == Error::Kind::RunFailed ? kRunFailed : kRefused;
+    return exit_status(e);
   } catch (const std::exception& e) {  // out of memory, a folder that cannot be made: in words
     std::cerr << "blockrun: error: " << exception_text(e) << " while " << doing << "\n";
-    return kRefused;
+    return kExitRefused;
   }
 }

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "engine/analysis/sweep.hpp"
+#include "engine/run/simulator.hpp"
 #include "engine/analysis/sweep_results.hpp"
 #include "blocks/pictures/sweep_plot.hpp"
 #ifdef BLOCKRUN_HAVE_MPI
@@ -79,7 +80,7 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
   int rank = 0, processes = 1, local_processes = 1;
 #ifdef BLOCKRUN_HAVE_MPI
   std::unique_ptr<mpi::Session> session;
-  if (mpi::launched()) {
+  if (launched_by_mpi()) {
     session = std::make_unique<mpi::Session>(argc, argv);
     rank = session->rank();
     processes = session->size();
@@ -88,13 +89,13 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
 #else
   (void)argc;
   (void)argv;
-  if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_RANK") || std::getenv("PMIX_RANK"))
+  if (launched_by_mpi())
     throw Error("this blockrun was built without MPI, and mpirun started it", {},
                 "install libopenmpi-dev and build again (cmake finds MPI by itself), or run one process with --jobs N");
 #endif
   try {
     const Sweep sweep = Sweep::load(command.sweep_file, registry);
-    const fs::path out = command.out.value_or(fs::path("out") / sweep.name());
+    const fs::path out = command.out.value_or(default_out_dir(sweep.name()));
     const int jobs = command.jobs > 0 ? command.jobs : std::max(1, machine_cores() / local_processes);
     const std::vector<long> cases = shard_cases(sweep.cases(), command.shard, command.shards);
     std::optional<fs::path> logs_root;
@@ -115,7 +116,7 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
       results = run_sweep(sweep, options);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (rank != 0) return 0;
+    if (rank != 0) return kExitOk;
     std::vector<fs::path> files = write_sweep_results(sweep, results, out, command.shard, command.shards);
     if (command.plot) {
       pictures::SweepPlotColumns columns;
@@ -130,9 +131,9 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     for (const CaseResult& r : results) failed += r.ok ? 0 : 1;
     const int threads = static_cast<int>(std::min<long>(jobs, std::max<long>(1, static_cast<long>(cases.size()))));
     if (!command.quiet || failed) print_summary(sweep, results, failed, seconds, threads, processes, out, files);
-    return failed ? 1 : 0;
+    return failed ? kExitRunFailed : kExitOk;
   } catch (const Error&) {
-    if (rank != 0) return 2;  // every process refuses the same sweep file: process 0 says why
+    if (rank != 0) return kExitRefused;  // every process refuses the same sweep file: process 0 says why
     throw;
   }
 }
@@ -142,7 +143,7 @@ int run_merge_command(const std::vector<fs::path>& dirs, const fs::path& out, bo
   if (!quiet || summary.failed)
     std::cout << "merged " << dirs.size() << " folders: " << summary.cases << " cases, " << summary.failed
               << " failed, into " << out.string() << "/results.csv\n";
-  return summary.failed ? 1 : 0;
+  return summary.failed ? kExitRunFailed : kExitOk;
 }
 
 }  // namespace blockrun::cli

@@ -181,12 +181,6 @@ void work(const Session& session, bool threads, const Sweep& sweep, int jobs,
 
 }  // namespace
 
-bool launched() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_RANK", "PMIX_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
-    if (std::getenv(name)) return true;
-  return false;
-}
-
 Session::Session(int& argc, char**& argv) {
   int provided = MPI_THREAD_SINGLE;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);

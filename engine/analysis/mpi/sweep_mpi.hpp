@@ -16,11 +16,8 @@
 
 namespace blockrun::mpi {
 
-// True when this process was started by an MPI launcher (mpirun, mpiexec, Slurm's srun): the
-// launchers' environment variables are set. A plain `blockrun sweep` never initialises MPI.
-bool launched();
-
-// MPI for the life of the object: MPI_Init_thread on construction, MPI_Finalize on destruction.
+// MPI for the life (start one only when launched_by_mpi(), engine/analysis/sweep.hpp: a plain
+// `blockrun sweep` never initialises MPI)  of the object: MPI_Init_thread on construction, MPI_Finalize on destruction.
 class Session {
  public:
   Session(int& argc, char**& argv);

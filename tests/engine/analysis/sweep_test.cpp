@@ -308,3 +308,23 @@ TEST(SweepCsv, FieldsWithCommasQuotesAndLineBreaksRoundTrip) {
 
 }  // namespace
 }  // namespace blockrun
+
+namespace blockrun {
+namespace {
+
+TEST(SweepLaunch, ByMpiIsSaidByAnyOfTheLaunchersVariables) {
+  const char* const names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_RANK", "PMIX_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"};
+  std::map<std::string, std::string> saved;
+  for (const char* name : names)
+    if (const char* v = std::getenv(name)) saved[name] = v, unsetenv(name);
+  EXPECT_FALSE(launched_by_mpi());
+  for (const char* name : names) {
+    setenv(name, "2", 1);
+    EXPECT_TRUE(launched_by_mpi()) << name;
+    unsetenv(name);
+  }
+  for (const auto& [name, value] : saved) setenv(name.c_str(), value.c_str(), 1);
+}
+
+}  // namespace
+}  // namespace blockrun

@@ -261,3 +261,51 @@ TEST(Run, ProgressIsReportedAndReachesTheLastStep) {
 
 }  // namespace
 }  // namespace blockrun::testing
+
+namespace blockrun::testing {
+namespace {
+
+TEST(DefaultOutDir, IsOutSlashTheNameKeptToOneFolder) {
+  EXPECT_EQ(default_out_dir("scara"), std::filesystem::path("out/scara"));
+  EXPECT_EQ(default_out_dir("my diagram"), std::filesystem::path("out/my diagram"));
+  EXPECT_EQ(default_out_dir("../../x"), std::filesystem::path("out/.._.._x"));
+  EXPECT_EQ(default_out_dir("/some/where"), std::filesystem::path("out/_some_where"));
+  EXPECT_EQ(default_out_dir(".."), std::filesystem::path("out/_"));
+  EXPECT_EQ(default_out_dir(""), std::filesystem::path("out/_"));
+}
+
+TEST(CompileOptionsSet, TakesJsonOrKeepsAnExpressionAndRefusesWhatIsNoAssignment) {
+  CompileOptions o;
+  o.set("K=500");
+  o.set("q0=[0,1.5]");
+  o.set("K2=2*pi");
+  ASSERT_EQ(o.overrides.size(), 3u);
+  EXPECT_EQ(o.overrides[0].first, "K");
+  EXPECT_EQ(o.overrides[0].second, Json(500));
+  EXPECT_EQ(o.overrides[1].second, Json::parse("[0,1.5]"));
+  EXPECT_EQ(o.overrides[2].second, Json("2*pi"));
+  try {
+    o.set("K");
+    FAIL() << "K without a value was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.message(), "--set needs NAME=VALUE, found 'K'");
+  }
+  try {
+    o.set("K=1e999");
+    FAIL() << "an infinite number was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("is not a finite number"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(o.overrides.size(), 3u);
+}
+
+TEST(ExitStatus, ARefusalIsTwoAndARunFailureOne) {
+  EXPECT_EQ(exit_status(Error("refused")), kExitRefused);
+  EXPECT_EQ(exit_status(run_error("failed")), kExitRunFailed);
+  EXPECT_EQ(kExitOk, 0);
+  EXPECT_EQ(kExitRunFailed, 1);
+  EXPECT_EQ(kExitRefused, 2);
+}
+
+}  // namespace
+}  // namespace blockrun::testing
