@@ -58,7 +58,7 @@ set(BLOCKRUN_SUNDIALS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::n
 # 7 and 7.3 (through HDF5); it ships a pkg-config file, no CMake package.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-# URDF robots (spec 5.1): urdfdom, the parser ROS uses, and tinyxml2 for the lines of the file.
+# URDF robots (docs/diagram-format.md#51-urdf-robots): urdfdom, the parser ROS uses, and tinyxml2 for the lines of the file.
 find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 

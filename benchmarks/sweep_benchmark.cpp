@@ -1,4 +1,4 @@
-// Sweeps (spec 7) of the SCARA Jacobian-transpose diagram (Part 1: 5,001 steps, dt = 1 ms):
+// Sweeps (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram) of the SCARA Jacobian-transpose diagram (Part 1: 5,001 steps, dt = 1 ms):
 //  - what one case costs beyond its step loop: compile (with its overrides), open the logs, reduce;
 //  - the speed-up of 2 jobs over 1 (goal >= 1.8x on a 2-core machine);
 //  - the throughput of a 10,000-case sweep against the ideal cases x step loop / cores

@@ -1,7 +1,7 @@
 // The block interface. A block type is one class: its constructor reads its parameters and
 // declares its ports (which inputs are direct feedthrough), whether it has state and whether it
 // records; `infer_sizes` says its output sizes from its input sizes; `output`, `record` and
-// `update` are its equations, run in the spec's three phases (section 3).
+// `update` are its equations, run in the three phases of a step (docs/diagram-format.md#3-time-and-execution-order).
 #pragma once
 
 #include <cstdint>
@@ -53,7 +53,7 @@ class SizeContext {
   void expect_input(int i, Size expected, const std::string& why = {}) const;
 };
 
-// How a sink writes its log under the out dir (spec 4.4): DIR/<name>.csv, streamed as the run
+// How a sink writes its log under the out dir (docs/diagram-format.md#44-sinks): DIR/<name>.csv, streamed as the run
 // goes, or DIR/<name>.mat, kept in memory and written when the run ends.
 enum class LogFormat { Csv, Mat };
 
@@ -128,7 +128,7 @@ class Block {
   virtual void record(const Step&) {}
   // Phase 3 (blocks with state): x_{k+1} from x_k and the inputs at k.
   virtual void update(const Step&) {}
-  // Continuous state (spec 3.1, docs/diagram-format.md): a block that declared it says its size
+  // Continuous state (docs/diagram-format.md#31-continuous-time): a block that declared it says its size
   // once sizes are known, sets x_0 in `initialize`, and writes x' = f(t, x, u) into
   // state_derivative() in `derivatives` (phase 4, at the solver's times).
   virtual int continuous_state_size() const { return 0; }
@@ -174,7 +174,7 @@ class Block {
   // Outputs that change only at grid times (Step, a zero-order-hold FromWorkspace): inside an
   // integration they hold their value at t_k, so no discontinuity falls inside a solver's step.
   void declare_piecewise_constant() { piecewise_constant_ = true; }
-  // A block with a discrete and a continuous form (PID, TransportDelay; spec 4.8): without a
+  // A block with a discrete and a continuous form (PID, TransportDelay; docs/diagram-format.md#48-simulinks-common-blocks): without a
   // sample_time (its own or its subsystem's) under a solver other than `discrete` it is
   // continuous-rate, recomputed at the solver's times, though it declared state; otherwise it is
   // discrete. `continuous_rate()` says which, from `infer_sizes` on (continuous state, if the

@@ -1,7 +1,7 @@
 // The counter-based generator behind every random draw (docs/semantics.md, "Random sources"): a
 // draw is a pure function of a key, a counter and an element, so it does not depend on what else
-// runs or in which order. The random sources (spec 4.1) key it by the run's seed, the block's seed
-// and path; a sweep (spec 7) by the sweep's seed and the case number. A change here changes every
+// runs or in which order. The random sources (docs/diagram-format.md#41-sources) key it by the run's seed, the block's seed
+// and path; a sweep (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram) by the sweep's seed and the case number. A change here changes every
 // stream, so the tests pin the first draws to golden values.
 #pragma once
 

@@ -1,4 +1,4 @@
-// String expressions in parameters: "-pi/2", "2*$a1", "-inf" (spec section 1).
+// String expressions in parameters: "-pi/2", "2*$a1", "-inf" (docs/diagram-format.md#1-a-diagram-file).
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// The letters of a $NAME (spec section 1): [A-Za-z_] first, then [A-Za-z0-9_]. Scanned by hand
+// The letters of a $NAME (docs/diagram-format.md#1-a-diagram-file): [A-Za-z_] first, then [A-Za-z0-9_]. Scanned by hand
 // where names are found in text: libstdc++'s std::regex recurses once per character it matches,
 // so a long string overflows the stack.
 #pragma once

@@ -1,5 +1,5 @@
 // Signals: every port carries a real matrix of doubles whose size is fixed before the first step
-// (spec section 2). Values live in one arena allocated at compile time; blocks see them through
+// (docs/diagram-format.md#2-signals). Values live in one arena allocated at compile time; blocks see them through
 // Eigen::Map views, so stepping never allocates.
 #pragma once
 

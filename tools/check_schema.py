@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks `blockrun --schema` against the shipped diagrams (spec 1, 6).
+"""Checks `blockrun --schema` against the shipped diagrams (docs/diagram-format.md#1-a-diagram-file and #6-running-blockrun).
 
 Every diagram under diagrams/ (recursively; diagrams/robots/ and JSON files without a
 "blockrun" key are not diagrams) must validate against the schema the binary prints, and the

@@ -1,4 +1,4 @@
-// The Product block's regularity test of a '/' input (spec 4.2: a singular matrix stops the run).
+// The Product block's regularity test of a '/' input (docs/diagram-format.md#42-math: a singular matrix stops the run).
 //
 // A square A is singular to working precision when its LU factorisation has an exact zero pivot
 // or when its reciprocal condition number in the 1-norm,

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Integrator (in -> out), continuous (spec 4.7, docs/diagram-format.md): x' = u, y = x, x(t_start)
+// Integrator (in -> out), continuous (docs/diagram-format.md#47-continuous): x' = u, y = x, x(t_start)
 // = initial. With limits: x_0 must lie inside them; a component on a limit with u pushing
 // outwards has x' = 0; after each step of the solver the state is clamped into the limits.
 // Not direct feedthrough, so it breaks algebraic loops. Size: as DiscreteIntegrator's.

@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// StateSpace (u -> y), continuous (spec 4.7): x' = A x + B u, y = C x + D u, x(t_start) =
+// StateSpace (u -> y), continuous (docs/diagram-format.md#47-continuous): x' = A x + B u, y = C x + D u, x(t_start) =
 // initial. u is m x 1, y p x 1. Direct feedthrough only when D has a non-zero element.
 class StateSpace final : public Block {
  public:
@@ -25,7 +25,7 @@ class StateSpace final : public Block {
   LinearSystem system_;
 };
 
-// TransferFunction (u -> y), continuous (spec 4.7): num(s)/den(s), proper, SISO, zero initial
+// TransferFunction (u -> y), continuous (docs/diagram-format.md#47-continuous): num(s)/den(s), proper, SISO, zero initial
 // state, integrated as its controllable canonical state space. Direct feedthrough only when the
 // numerator's degree equals the denominator's.
 struct TransferFunction {

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Delay (in -> out), spec 4.8: y_k = u_{k-N} counted in hits, `initial` for the first N hits; not
+// Delay (in -> out), docs/diagram-format.md#48-simulinks-common-blocks: y_k = u_{k-N} counted in hits, `initial` for the first N hits; not
 // direct feedthrough. A ring of N records (columns of one matrix) allocated before the run; with
 // N = 1 it is UnitDelay. `initial` is sized as UnitDelay's (a non-scalar one sets the output's
 // size before the input's, so the block can close a loop).

@@ -18,7 +18,7 @@ void add_discrete_blocks(Registry& registry) {
   registry.add<blocks::DiscreteStateSpace>();
   registry.add<blocks::DiscreteTransferFunction>();
   registry.add<blocks::ZeroOrderHold>();
-  // Spec 4.8.
+  // docs/diagram-format.md#48-simulinks-common-blocks.
   registry.add<blocks::Delay>();
   registry.add<blocks::TransportDelay>();
   registry.add<blocks::PID>();

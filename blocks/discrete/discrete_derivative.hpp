@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// DiscreteDerivative (in -> out), spec 4.3, T the block's period and K its `gain`:
+// DiscreteDerivative (in -> out), docs/diagram-format.md#43-discrete, T the block's period and K its `gain`:
 //   y_k = K (u_k - u_{k-1}) / T,  with u_{-1} = `initial` when it is given (Simulink's previous
 //   input; 0 gives y_0 = K u_0 / T), else u_{-1} = u_0, so the first hit outputs y_0 = 0.
 // Direct feedthrough, with state: the previous input.

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// DiscreteIntegrator (in -> out), spec 4.3. T is the block's period, K the gain, clamp(.) holds
+// DiscreteIntegrator (in -> out), docs/diagram-format.md#43-discrete. T is the block's period, K the gain, clamp(.) holds
 // a value inside [lower, upper] (no clamp without limits):
 //   x_0 = clamp(initial)                          (the output before the first hit is x_0)
 //   forward_euler:  y_k = x_k,                    x_{k+1} = clamp(x_k + K*T*u_k)   (u not feedthrough)

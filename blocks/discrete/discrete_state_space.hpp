@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// DiscreteStateSpace (u -> y), spec 4.3:  y_k = C x_k + D u_k,  x_{k+1} = A x_k + B u_k,  x_0 = initial.
+// DiscreteStateSpace (u -> y), docs/diagram-format.md#43-discrete:  y_k = C x_k + D u_k,  x_{k+1} = A x_k + B u_k,  x_0 = initial.
 // u is m x 1, y is p x 1. Direct feedthrough only when D has a non-zero element; y's size is known
 // before u's, so the block can close a feedback loop. Before the first hit y = C x_0.
 class DiscreteStateSpace final : public Block {

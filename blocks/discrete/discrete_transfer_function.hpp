@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// DiscreteTransferFunction (u -> y), SISO, spec 4.3: with b_0..b_n the numerator padded on the
+// DiscreteTransferFunction (u -> y), SISO, docs/diagram-format.md#43-discrete: with b_0..b_n the numerator padded on the
 // left with zeros and a_0..a_n the denominator (descending powers of z),
 //   a_0 y_k + a_1 y_{k-1} + ... + a_n y_{k-n} = b_0 u_k + b_1 u_{k-1} + ... + b_n u_{k-n},
 // counting in hits, u and y zero before the first hit: the difference equation itself, with the

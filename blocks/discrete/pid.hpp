@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// PID (e -> u), spec 4.8, element by element on e, in one of two forms:
+// PID (e -> u), docs/diagram-format.md#48-simulinks-common-blocks, element by element on e, in one of two forms:
 // - discrete (a `sample_time`, or the solver `discrete`), T the block's period:
 //     u_raw,k = P e_k + I x_k + D N (e_k - z_k),   u_k = min(max(u_raw,k, lower), upper)
 //     x_{k+1} = x_k + T e_k   (held, x_{k+1} = x_k, while u_raw is outside the limits and I*e_k

@@ -5,14 +5,14 @@
 
 namespace blockrun::blocks {
 
-// TransportDelay (in -> out), spec 4.8: y(t) = u(t - tau_d), `initial` while t - tau_d is before
+// TransportDelay (in -> out), docs/diagram-format.md#48-simulinks-common-blocks: y(t) = u(t - tau_d), `initial` while t - tau_d is before
 // the first record. The input is recorded at every hit (every grid time at the base rate) into a
 // ring of ceil(tau_d/T) + 2 records sized before the run, and u(t - tau_d) is the linear
 // interpolation of the two records around it: with d = tau_d/T = n + f (n whole, 0 <= f < 1), at
 // hit j, y_j = (1 - f) u_{j-n} + f u_{j-n-1}. tau_d >= T (T = dt at the base rate), so only past
 // records are read: not direct feedthrough. A d within 1e-9 (relative) of a whole number is taken
 // as that number, so that tau_d = 0.3 with dt = 0.1 is exactly three steps.
-// Without a sample_time under a continuous solver it is continuous-rate (spec 4.8): the records
+// Without a sample_time under a continuous solver it is continuous-rate (docs/diagram-format.md#48-simulinks-common-blocks): the records
 // are still made at every grid time, and at a time t of the solver's (t_k <= t <= t_{k+1}) the
 // output is the same interpolation at grid position q = k + (t - t_k)/dt - d, a line between
 // the records floor(q) and floor(q) + 1 (at most record k, made before the integration).

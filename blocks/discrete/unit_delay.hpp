@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// UnitDelay (in -> out), spec 4.3:  x_0 = initial,  y_k = x_k,  x_{k+1} = u_k  (u not feedthrough).
+// UnitDelay (in -> out), docs/diagram-format.md#43-discrete:  x_0 = initial,  y_k = x_k,  x_{k+1} = u_k  (u not feedthrough).
 // Size as DiscreteIntegrator's: a non-scalar `initial` sets the output's size before the input's
 // is known (so the block can close a feedback loop); a scalar one is expanded to the input's size.
 class UnitDelay final : public Block {

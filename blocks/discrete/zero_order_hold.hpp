@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// ZeroOrderHold (in -> out), spec 4.3: y = u at each hit, held between hits. A discrete block (it
+// ZeroOrderHold (in -> out), docs/diagram-format.md#43-discrete: y = u at each hit, held between hits. A discrete block (it
 // declares state, so under a continuous solver it keeps its period: dt unless it has a
 // sample_time): it samples a continuous signal. Direct feedthrough; zeros before the first hit.
 class ZeroOrderHold final : public Block {

@@ -5,7 +5,7 @@
 
 namespace blockrun {
 
-// The logic family (spec 4.8): switching and comparisons; logical values are doubles, 1 and 0.
+// The logic family (docs/diagram-format.md#48-simulinks-common-blocks): switching and comparisons; logical values are doubles, 1 and 0.
 void add_logic_blocks(Registry& registry) {
   registry.add<blocks::Switch>();
   registry.add<blocks::RelationalOperator>();

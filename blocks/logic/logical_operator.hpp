@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// LogicalOperator (in1..inN -> out), spec 4.8: AND, OR, NAND, NOR, XOR (an odd number of true
+// LogicalOperator (in1..inN -> out), docs/diagram-format.md#48-simulinks-common-blocks: AND, OR, NAND, NOR, XOR (an odd number of true
 // inputs), NOT (one input); an input counts as true when it is non-zero; y is 1 or 0. N >= 2:
 // element by element with 1x1 expansion. N == 1 (other than NOT): over the input's elements, a
 // 1x1 output, as Simulink does with one input port.

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// RelationalOperator (in1, in2 -> out), spec 4.8: y = (u1 op u2) ? 1 : 0 element by element, op
+// RelationalOperator (in1, in2 -> out), docs/diagram-format.md#48-simulinks-common-blocks: y = (u1 op u2) ? 1 : 0 element by element, op
 // one of == ~= < <= > >=; a 1x1 input beside a larger one is expanded. IEEE comparisons: a NaN
 // compares false, except under ~=.
 class RelationalOperator final : public Block {

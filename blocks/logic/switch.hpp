@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Switch (in1, in2, in3 -> out), spec 4.8: y = in1 where the control in2 passes the criterion,
+// Switch (in1, in2, in3 -> out), docs/diagram-format.md#48-simulinks-common-blocks: y = in1 where the control in2 passes the criterion,
 // else in3, element by element; a 1x1 input beside larger ones is expanded. Criteria:
 // `u2 >= threshold` (default), `u2 > threshold`, `u2 ~= 0`. Direct feedthrough on all three.
 class Switch final : public Block {

@@ -4,7 +4,7 @@
 
 namespace blockrun {
 
-// The lookup-table family (spec 4.8).
+// The lookup-table family (docs/diagram-format.md#48-simulinks-common-blocks).
 void add_lookup_blocks(Registry& registry) {
   registry.add<blocks::Lookup1D>();
   registry.add<blocks::Lookup2D>();

@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Lookup1D (in -> out), spec 4.8: y = f(u) element by element from `breakpoints` b_1 < ... < b_n
+// Lookup1D (in -> out), docs/diagram-format.md#48-simulinks-common-blocks: y = f(u) element by element from `breakpoints` b_1 < ... < b_n
 // (n >= 2) and `table` t_1..t_n. With b_i <= u < b_{i+1}:
 //   linear:  t_i + (u - b_i)/(b_{i+1} - b_i) * (t_{i+1} - t_i)   (u = b_i gives t_i exactly)
 //   nearest: t_i if u - b_i < b_{i+1} - u, else t_{i+1} (a tie takes the higher breakpoint)

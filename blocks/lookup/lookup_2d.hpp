@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Lookup2D (row, col -> out), spec 4.8: bilinear interpolation in `table` (m x n) over
+// Lookup2D (row, col -> out), docs/diagram-format.md#48-simulinks-common-blocks: bilinear interpolation in `table` (m x n) over
 // `row_breakpoints` r (m) and `col_breakpoints` c (n), each input clipped into its breakpoints'
 // range first. With r_i <= u <= r_{i+1}, c_j <= v <= c_{j+1}, a = (u - r_i)/(r_{i+1} - r_i),
 // b = (v - c_j)/(c_{j+1} - c_j):

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// DeadZone (in -> out), spec 4.8: y = 0 for start <= u <= end, u - end above, u - start below,
+// DeadZone (in -> out), docs/diagram-format.md#48-simulinks-common-blocks: y = 0 for start <= u <= end, u - end above, u - start below,
 // element by element; start <= end.
 class DeadZone final : public Block {
  public:

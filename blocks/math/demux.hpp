@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Demux (in -> out1..outN), spec 4.2: splits a column vector u into consecutive pieces.
+// Demux (in -> out1..outN), docs/diagram-format.md#42-math: splits a column vector u into consecutive pieces.
 // `outputs` (default 2, as in Simulink):
 //   a count N (a scalar): N outputs of n/N elements each; refused at size time unless N divides
 //     the input's length n;

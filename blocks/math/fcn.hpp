@@ -13,7 +13,7 @@ class Parser;
 
 namespace blockrun::blocks {
 
-// Fcn (in -> out), spec 4.8: y = f(u1..un, t) from `expression` (1x1 out) or `expressions` (one
+// Fcn (in -> out), docs/diagram-format.md#48-simulinks-common-blocks: y = f(u1..un, t) from `expression` (1x1 out) or `expressions` (one
 // row each). The language: numbers, pi, inf, + - * / ^, parentheses, `$NAME` parameters, the
 // input's elements u1..un (column-major; MATLAB's u(1) is refused with that hint), t,
 // comparisons < <= > >= == != (1 or 0; MATLAB's ~= is !=), and the
@@ -33,7 +33,7 @@ class Fcn final : public Block {
   void initialize() override;
   void output(const Step& step) override;
 
-  // The functions the language has, in the spec's order.
+  // The functions the language has, in the format's order.
   static const std::vector<std::string>& function_names();
 
  private:

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Gain (in -> out), spec 4.2:
+// Gain (in -> out), docs/diagram-format.md#42-math:
 //   elementwise:  y = K .* u   (a scalar K or u is expanded to the other's size)
 //   matrix:       y = K * u
 //   matrix_right: y = u * K

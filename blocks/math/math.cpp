@@ -17,7 +17,7 @@
 
 namespace blockrun {
 
-// The math family, spec 4.2, in the spec's order.
+// The math family, docs/diagram-format.md#42-math, in the format's order.
 void add_math_blocks(Registry& registry) {
   registry.add<blocks::Sum>();
   registry.add<blocks::Gain>();
@@ -28,7 +28,7 @@ void add_math_blocks(Registry& registry) {
   registry.add<blocks::Selector>();
   registry.add<blocks::Saturation>();
   registry.add<blocks::MathFunction>();
-  // Spec 4.8's math and discontinuity blocks.
+  // the common blocks' (docs/diagram-format.md#48-simulinks-common-blocks) math and discontinuity blocks.
   registry.add<blocks::MinMax>();
   registry.add<blocks::DeadZone>();
   registry.add<blocks::Quantizer>();

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// MathFunction (in -> out), spec 4.2: y_i = f(u_i) element by element, any size, with
+// MathFunction (in -> out), docs/diagram-format.md#42-math: y_i = f(u_i) element by element, any size, with
 // `function` f one of (default exp, as Simulink's Math Function block):
 //   abs: |u|   sqrt: sqrt(u)   exp: e^u   log: ln(u)   sin, cos, tan (radians)
 //   square: u*u   reciprocal: 1/u

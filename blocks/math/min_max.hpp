@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// MinMax (in1..inN -> out), spec 4.8: `function` min or max. One input: over its elements, a 1x1
+// MinMax (in1..inN -> out), docs/diagram-format.md#48-simulinks-common-blocks: `function` min or max. One input: over its elements, a 1x1
 // output; N >= 2: element by element, a 1x1 input expanded beside larger ones. A NaN among the
 // operands gives NaN (it is never silently skipped).
 class MinMax final : public Block {

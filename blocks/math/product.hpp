@@ -9,7 +9,7 @@
 
 namespace blockrun::blocks {
 
-// Product (in1..inN -> out), spec 4.2. `ops` o_1..o_N, one of '*' / '/' per input.
+// Product (in1..inN -> out), docs/diagram-format.md#42-math. `ops` o_1..o_N, one of '*' / '/' per input.
 //
 // multiplication = elementwise (default):
 //   N >= 2: y = u_1 o_1 ... evaluated left to right from 1: y = (1 o_1 u_1) o_2 u_2 ... o_N u_N

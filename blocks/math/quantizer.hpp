@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Quantizer (in -> out), spec 4.8: y = q * round(u / q), halves away from zero (std::round), q > 0.
+// Quantizer (in -> out), docs/diagram-format.md#48-simulinks-common-blocks: y = q * round(u / q), halves away from zero (std::round), q > 0.
 class Quantizer final : public Block {
  public:
   static BlockInfo info();

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// RateLimiter (in -> out), spec 4.8, discrete with state, direct feedthrough. With T the block's
+// RateLimiter (in -> out), docs/diagram-format.md#48-simulinks-common-blocks, discrete with state, direct feedthrough. With T the block's
 // period, R = rising >= 0, F = falling <= 0 and y_{-1} = initial:
 //   y_k = y_{k-1} + min(max(u_k - y_{k-1}, F*T), R*T),   element by element.
 // The state is y_{k-1}; `initial` is a scalar (expanded) or of the input's size.

@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Relay (in -> out), spec 4.8, discrete with state, direct feedthrough, element by element: the
+// Relay (in -> out), docs/diagram-format.md#48-simulinks-common-blocks, discrete with state, direct feedthrough, element by element: the
 // state s switches on when u >= on_point, off when u <= off_point (on is tested first), and is
 // kept in between; y_k = on_value or off_value for the state after step k's switching.
 class Relay final : public Block {

@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Saturation (in -> out), spec 4.2: `lower` L and `upper` U, each a scalar or a vector, "inf" /
+// Saturation (in -> out), docs/diagram-format.md#42-math: `lower` L and `upper` U, each a scalar or a vector, "inf" /
 // "-inf" allowed, each may be left out (no limit on that side).
 //   y_i = L_i if u_i < L_i;  U_i if u_i > U_i;  u_i otherwise   (a nan input stays nan)
 // A scalar limit applies to every element (the input may then be any size). A vector limit of

@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Selector (in -> out), spec 4.2: `indices` [i_1, ..., i_m], 1-based whole numbers (required;
+// Selector (in -> out), docs/diagram-format.md#42-math: `indices` [i_1, ..., i_m], 1-based whole numbers (required;
 // repeats and any order allowed).
 //   y = [u(i_1); u(i_2); ...; u(i_m)], an m x 1 column vector.
 // On a column vector u(i) is its i-th element; on a matrix it is MATLAB's linear index, counting

@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// Sum (in1..inN -> out), spec 4.2. `signs` s_1..s_N, one of '+' / '-' per input:
+// Sum (in1..inN -> out), docs/diagram-format.md#42-math. `signs` s_1..s_N, one of '+' / '-' per input:
 //   N >= 2: y = s_1*u_1 + s_2*u_2 + ... + s_N*u_N, element by element. The inputs that are
 //           not 1x1 must all have one size, which is the output's; a 1x1 input beside them is
 //           expanded (added to every element). All inputs 1x1: y is 1x1.

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Transpose (in -> out), spec 4.2: y = u^T; an r x c input gives a c x r output (a column
+// Transpose (in -> out), docs/diagram-format.md#42-math: y = u^T; an r x c input gives a c x r output (a column
 // vector becomes a row). Direct feedthrough.
 class Transpose final : public Block {
  public:

@@ -1,4 +1,4 @@
-// The arm's animation (ArmAnimation, spec 4.4): the recorded motion of a robot arm, as points in
+// The arm's animation (ArmAnimation, docs/diagram-format.md#44-sinks): the recorded motion of a robot arm, as points in
 // space, drawn frame by frame into a GIF (or an mp4 through ffmpeg). blockrun draws these frames
 // itself (pictures/raster through cairo, pictures/gif through giflib): an orthographic view like gnuplot's `set view rot_x,
 // rot_z` with equal scales, the floor grid, the box, tics and a legend. No gnuplot: 151 frames

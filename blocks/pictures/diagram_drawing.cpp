@@ -203,7 +203,7 @@ class DiagramDrawer {
     if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
   }
 
-  // An enabled subsystem (spec 4.8) is drawn with a node for its enable port inside its cluster.
+  // An enabled subsystem (docs/diagram-format.md#48-simulinks-common-blocks) is drawn with a node for its enable port inside its cluster.
   static bool enabled(const DiagramBlock& b) {
     const Json& params = *b.params;
     return params.is_object() && params.contains("enable") && params["enable"].is_boolean() &&

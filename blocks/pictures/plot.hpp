@@ -1,4 +1,4 @@
-// Plots of logs (Scope, `blockrun --plot`, spec 4.4 and 6) through Debian's gnuplot (package
+// Plots of logs (Scope, `blockrun --plot`, docs/diagram-format.md#44-sinks and #6-running-blockrun) through Debian's gnuplot (package
 // gnuplot-nox): blockrun writes a data file and a script into a temporary folder and runs gnuplot
 // on them, which draws DIR/<name>.png and DIR/<name>.svg with decent text.
 #pragma once

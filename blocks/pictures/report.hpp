@@ -1,4 +1,4 @@
-// The run as a web page (issue 15, spec 4.4's ArmAnimation `format: "html"`): `blockrun --report`
+// The run as a web page (and ArmAnimation's `format: "html"`, docs/diagram-format.md#44-sinks): `blockrun --report`
 // writes DIR/index.html, one self-contained page (scripts, styles and data inside it, so it works
 // from file:// with no network): the diagram with clickable blocks, every sink's log as an
 // interactive plot and each ArmAnimation's arm in 3-D, all sharing one time cursor.

@@ -1,4 +1,4 @@
-// The pictures of a parameter sweep (`blockrun sweep ... --plot`, spec 7): each metric against
+// The pictures of a parameter sweep (`blockrun sweep ... --plot`, docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram): each metric against
 // each grid parameter, and the metrics' distributions over the random cases, read back from the
 // sweep's results.csv and drawn through the same gnuplot path as the Scope plots (plot.hpp).
 #pragma once

@@ -9,7 +9,7 @@
 
 namespace blockrun::blocks {
 
-// DirectKinematics (q -> x, T), spec 4.5:
+// DirectKinematics (q -> x, T), docs/diagram-format.md#45-robotics:
 //   T(q) = base * A_1(q_1) ... A_n(q_n) * tool        (4x4 pose of the end effector)
 //   x    = the task coordinates of T, in `task` order: x, y, z = T(0:2, 3);
 //          phi = sum_i s_i theta_i over the revolute joints (planar arms and SCARAs only).

@@ -6,8 +6,8 @@
 
 namespace blockrun {
 
-// The dynamics blocks of spec 4.5, and ManipulatorEnergy for logging; they need the robot's link
-// inertias (spec section 5).
+// The dynamics blocks of docs/diagram-format.md#45-robotics, and ManipulatorEnergy for logging; they need the robot's link
+// inertias (docs/diagram-format.md#5-robots).
 void add_dynamics_blocks(Registry& registry) {
   registry.add<blocks::ManipulatorDynamics>();
   registry.add<blocks::ForwardDynamics>();

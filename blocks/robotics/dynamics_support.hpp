@@ -15,7 +15,7 @@
 namespace blockrun::blocks {
 
 // The block's `robot` (parsed once through robot_cache). Refused, at the parameter, unless some
-// joint gives its link a positive mass or a non-zero inertia (spec section 5): with none, B(q) is
+// joint gives its link a positive mass or a non-zero inertia (docs/diagram-format.md#5-robots): with none, B(q) is
 // zero and no dynamics can be computed.
 std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const std::string& name = "robot");
 

@@ -8,7 +8,7 @@
 
 namespace blockrun::blocks {
 
-// ForwardDynamics (q, qd, tau -> qdd), spec 4.5: the plant of a simulated manipulator,
+// ForwardDynamics (q, qd, tau -> qdd), docs/diagram-format.md#45-robotics: the plant of a simulated manipulator,
 //   qdd = B(q)^-1 (tau - h(q, qd)),
 // solved by a Cholesky factorisation of B (never inverted). A B(q) that is not numerically
 // positive definite stops the run with an error naming the block, the step and the time.

@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// InverseDynamics (q, qd, qdd -> tau), spec 4.5: the joint torques that produce qdd,
+// InverseDynamics (q, qd, qdd -> tau), docs/diagram-format.md#45-robotics: the joint torques that produce qdd,
 //   tau = B(q) qdd + C(q, qd) qd + G(q) = B(q) qdd + h(q, qd),
 // by the recursive Newton-Euler algorithm (O(n), B is never formed). All inputs are direct
 // feedthrough.

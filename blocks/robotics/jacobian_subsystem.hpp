@@ -9,7 +9,7 @@
 
 namespace blockrun::blocks {
 
-// JacobianSubsystem (q -> J, Jpinv), spec 4.5:
+// JacobianSubsystem (q -> J, Jpinv), docs/diagram-format.md#45-robotics:
 //   J     = the m x n analytic Jacobian of `task` (rows x, y, z: linear velocity; phi: angular
 //           velocity about z), or with geometric = true the 6 x n geometric Jacobian
 //           [v; w] in the base frame at the end effector;

@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// Manipulability (q -> w), spec 4.5: w = sqrt(det(J(q) J(q)^T)), J the m x n task Jacobian
+// Manipulability (q -> w), docs/diagram-format.md#45-robotics: w = sqrt(det(J(q) J(q)^T)), J the m x n task Jacobian
 // (Yoshikawa's measure; 0 at a singularity).
 class Manipulability final : public Block {
  public:

@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// ManipulatorDynamics (q, qd -> B, h), spec 4.5: the terms of the joint-space model
+// ManipulatorDynamics (q, qd -> B, h), docs/diagram-format.md#45-robotics: the terms of the joint-space model
 //   tau = B(q) qdd + C(q, qd) qd + G(q) = B(q) qdd + h(q, qd)
 // B (n x n) by the composite-rigid-body algorithm, h (n x 1) by recursive Newton-Euler with
 // qdd = 0. Both inputs are direct feedthrough.

@@ -7,7 +7,7 @@
 namespace blockrun::blocks {
 
 // ManipulatorEnergy (q, qd -> E, T, U): the arm's mechanical energy, for logging (an addition to
-// spec 4.5): T = 1/2 qd^T B(q) qd from the link velocities, U = -sum_i m_i g . p_ci, E = T + U.
+// docs/diagram-format.md#45-robotics): T = 1/2 qd^T B(q) qd from the link velocities, U = -sum_i m_i g . p_ci, E = T + U.
 // Both inputs are direct feedthrough.
 class ManipulatorEnergy final : public DynamicsBlock {
  public:

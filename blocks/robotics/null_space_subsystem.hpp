@@ -8,7 +8,7 @@
 
 namespace blockrun::blocks {
 
-// NullSpaceSubsystem (q, J, Jpinv -> qdot0, w), spec 4.5:
+// NullSpaceSubsystem (q, J, Jpinv -> qdot0, w), docs/diagram-format.md#45-robotics:
 //   qdot0 = (I - Jpinv J) k0 grad w(q)     (computed as g - Jpinv (J g), g = k0 grad w)
 //   joint_limits:   w = -1/(2n) sum_i ((q_i - qbar_i)/(qmax_i - qmin_i))^2,
 //                   grad w_i = -(1/n) (q_i - qbar_i)/(qmax_i - qmin_i)^2

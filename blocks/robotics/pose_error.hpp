@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// PoseError (Td, T -> e), spec 5.2: the pose error of Siciliano 3.7.3,
+// PoseError (Td, T -> e), docs/diagram-format.md#52-orientation: the pose error of Siciliano 3.7.3,
 //   e = [p_d - p; e_O],  e_O = eta eps_d - eta_d eps - eps_d x eps,
 // (eta, eps) and (eta_d, eps_d) the unit quaternions of T and Td, each taken with eta >= 0.
 // Td and T are each a 4x4 homogeneous matrix or a 7x1 [x, y, z, qw, qx, qy, qz] (normalised here).

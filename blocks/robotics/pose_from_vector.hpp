@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// PoseFromVector (in -> T), spec 5.2: [x, y, z, qw, qx, qy, qz] (orientation = quaternion,
+// PoseFromVector (in -> T), docs/diagram-format.md#52-orientation: [x, y, z, qw, qx, qy, qz] (orientation = quaternion,
 // normalised) or [x, y, z, roll, pitch, yaw] (orientation = rpy, R = Rz(yaw) Ry(pitch) Rx(roll)) to
 // the 4x4 homogeneous matrix.
 class PoseFromVector final : public Block {

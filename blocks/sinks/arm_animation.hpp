@@ -11,7 +11,7 @@
 
 namespace blockrun::blocks {
 
-// ArmAnimation (q ->), spec 4.4: the arm of `robot` moving through the logged joint values, drawn
+// ArmAnimation (q ->), docs/diagram-format.md#44-sinks: the arm of `robot` moving through the logged joint values, drawn
 // in 3-D when the run ends (also after a failed run, for what was recorded): DIR/<name>.gif
 // (blocks/pictures/animation draws it), or .mp4 through ffmpeg, or .html (the 3-D viewer of
 // blocks/pictures/report). The block records the joint values and turns them into points in space

@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// Scope (in ->), spec 4.4: a ToWorkspace (same CSV log, same `labels` and `decimation`) that is
+// Scope (in ->), docs/diagram-format.md#44-sinks: a ToWorkspace (same CSV log, same `labels` and `decimation`) that is
 // also drawn with gnuplot when the run ends, also after a failed run (what was recorded):
 // DIR/<name>.png and DIR/<name>.svg, time on the x axis.
 //   layout: "panels" (default: one panel per component, stacked, sharing the time axis) |

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Terminator (in ->), spec 4.8: accepts any signal and does nothing. An unconnected output is no
+// Terminator (in ->), docs/diagram-format.md#48-simulinks-common-blocks: accepts any signal and does nothing. An unconnected output is no
 // error, so the block only documents that a signal is deliberately unused; it costs nothing in
 // the step loop (no output, no state, not a sink: no phase calls it).
 class Terminator final : public Block {

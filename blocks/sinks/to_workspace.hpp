@@ -6,7 +6,7 @@
 
 namespace blockrun::blocks {
 
-// ToWorkspace (in ->), spec 4.4: records its input at every `decimation`-th hit (the first hit
+// ToWorkspace (in ->), docs/diagram-format.md#44-sinks: records its input at every `decimation`-th hit (the first hit
 // included) as one row: t, then the input's elements. `blockrun --out DIR` writes
 // DIR/<path joined by dots>.csv, header t,<labels>, 17 significant digits; the library API hands
 // the same log over as an Eigen matrix. Default labels: <name>_1 ... <name>_n for a column

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Clock (-> out), spec 4.1:  y_k = t_k = t_start + k*dt (as the engine computes it from k).
+// Clock (-> out), docs/diagram-format.md#41-sources:  y_k = t_k = t_start + k*dt (as the engine computes it from k).
 class Clock final : public Block {
  public:
   static BlockInfo info();

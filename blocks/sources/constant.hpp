@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Constant (-> out), spec 4.1:  y_k = value  (a scalar, a vector or a matrix).
+// Constant (-> out), docs/diagram-format.md#41-sources:  y_k = value  (a scalar, a vector or a matrix).
 class Constant final : public Block {
  public:
   static BlockInfo info();

@@ -1,4 +1,4 @@
-// The random sources' generator (spec 4.1), engine/counter_random.hpp keyed so that the draw at hit
+// The random sources' generator (docs/diagram-format.md#41-sources), engine/counter_random.hpp keyed so that the draw at hit
 // j is a pure function of (run seed, block seed, block path, j, element), whatever else the
 // diagram holds and whatever order blocks run in.
 #pragma once

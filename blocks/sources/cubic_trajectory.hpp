@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// CubicTrajectory (-> pos, vel, acc), spec 4.1: the cubic with zero velocity at both ends.
+// CubicTrajectory (-> pos, vel, acc), docs/diagram-format.md#41-sources: the cubic with zero velocity at both ends.
 //   D = t1 - t0, s = (t - t0)/D, d = final - initial
 //   t0 <= t <= t1:  pos = initial + d*(3s^2 - 2s^3)
 //                   vel = d*(6s - 6s^2)/D

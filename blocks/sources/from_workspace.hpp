@@ -9,7 +9,7 @@
 
 namespace blockrun::blocks {
 
-// FromWorkspace (-> out), spec 4.1. Samples (t_i, v_i), i = 0..n-1, t increasing, from a
+// FromWorkspace (-> out), docs/diagram-format.md#41-sources. Samples (t_i, v_i), i = 0..n-1, t increasing, from a
 // CSV `file` (header row of names, first column time) or from inline `time` + `data` (one row
 // per sample) or a MAT-file (`file` *.mat: `variable`, a [t, u] matrix or Simulink's structure
 // with time, read through engine/io/matfile.hpp). The output is the selected `columns` as a column vector:

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Ground (-> out), spec 4.8: zeros of `size` [rows, cols] (default [1, 1]).
+// Ground (-> out), docs/diagram-format.md#48-simulinks-common-blocks: zeros of `size` [rows, cols] (default [1, 1]).
 class Ground final : public Block {
  public:
   static BlockInfo info();

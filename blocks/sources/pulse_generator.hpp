@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// PulseGenerator (-> out), spec 4.8, time-based from t_k: y = amplitude while t >= phase_delay and
+// PulseGenerator (-> out), docs/diagram-format.md#48-simulinks-common-blocks, time-based from t_k: y = amplitude while t >= phase_delay and
 // ((t - phase_delay) mod P) < P * pulse_width/100, else 0. The phase is counted in periods,
 // c = (t - phase_delay)/P, and a c within 1e-9 (relative) of a whole number, or a fraction within
 // 1e-9 of the width, is taken as exactly on that edge: edges that fall on the dt grid land there

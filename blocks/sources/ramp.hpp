@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Ramp (-> out), spec 4.1, element by element:
+// Ramp (-> out), docs/diagram-format.md#41-sources, element by element:
 //   y_i = initial_i                            while t < start_i,
 //   y_i = initial_i + slope_i * (t - start_i)  once t >= start_i.
 // Scalars are expanded to the largest parameter's size; vectors of different sizes are refused.

@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// RandomNumber (-> out), spec 4.1: normally distributed draws, y_e = mean_e + std_e * z(j, e), with
+// RandomNumber (-> out), docs/diagram-format.md#41-sources: normally distributed draws, y_e = mean_e + std_e * z(j, e), with
 // z the standard normal of blocks/sources/counter_random.hpp for hit j and element e. Discrete: a
 // new draw at each hit, held between hits; before the first hit the output is hit 0's draw (the
 // block's initial state). Vector parameters give a vector of independent draws.

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// SignalGenerator (-> out), spec 4.8, f in Hz:
+// SignalGenerator (-> out), docs/diagram-format.md#48-simulinks-common-blocks, f in Hz:
 //   sine:     A sin(2 pi f t)
 //   square:   A sign(sin(2 pi f t)) with sign(0) = +1: +A while frac(f t) <= 1/2, else -A
 //   sawtooth: A (2 frac(f t) - 1)

@@ -5,7 +5,7 @@
 
 namespace blockrun::blocks {
 
-// Sine (-> out), spec 4.1, element by element:
+// Sine (-> out), docs/diagram-format.md#41-sources, element by element:
 //   y_i = bias_i + amplitude_i * sin(frequency_i * t + phase_i)   (frequency in rad/s)
 // Scalars are expanded to the largest parameter's size; vectors of different sizes are refused.
 class Sine final : public Block {

@@ -24,7 +24,7 @@ void add_source_blocks(Registry& registry) {
   registry.add<blocks::Ramp>();
   registry.add<blocks::RandomNumber>();
   registry.add<blocks::UniformRandomNumber>();
-  // Spec 4.8.
+  // docs/diagram-format.md#48-simulinks-common-blocks.
   registry.add<blocks::Ground>();
   registry.add<blocks::PulseGenerator>();
   registry.add<blocks::SignalGenerator>();

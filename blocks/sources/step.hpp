@@ -8,7 +8,7 @@
 
 namespace blockrun::blocks {
 
-// Step (-> out), spec 4.1 (the class is StepBlock so as not to hide blockrun::Step), element by element:
+// Step (-> out), docs/diagram-format.md#41-sources (the class is StepBlock so as not to hide blockrun::Step), element by element:
 //   y_i = before_i  while t < time_i,
 //   y_i = after_i   once t >= time_i.
 // A scalar parameter is expanded to the largest parameter's size; vectors of different sizes

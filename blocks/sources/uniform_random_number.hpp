@@ -7,7 +7,7 @@
 
 namespace blockrun::blocks {
 
-// UniformRandomNumber (-> out), spec 4.1: draws uniform on [min_e, max_e), y_e = min_e + (max_e -
+// UniformRandomNumber (-> out), docs/diagram-format.md#41-sources: draws uniform on [min_e, max_e), y_e = min_e + (max_e -
 // min_e) * u(j, e), with u the uniform of blocks/sources/counter_random.hpp for hit j and element e.
 // Discrete, held between hits, hit 0's draw before the first hit, as RandomNumber.
 class UniformRandomNumber final : public RandomSource {

@@ -1,4 +1,4 @@
-// Subsystem, Inport and Outport (spec 4.6) are structure: the engine flattens them before
+// Subsystem, Inport and Outport (docs/diagram-format.md#46-structure) are structure: the engine flattens them before
 // sorting, so they cost nothing at run time. They are declared here for the docs, the schema and
 // the parameter checks.
 #include "blocks/structure/structure.hpp"

@@ -1,4 +1,4 @@
-// Sweeps (spec section 7, docs/sweeps.md): one diagram run for many parameter sets (a grid, random
+// Sweeps (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram, docs/sweeps.md): one diagram run for many parameter sets (a grid, random
 // draws, or both), each run reduced to one row of figures.
 //
 //   Sweep sweep = Sweep::load("diagrams/sweeps/scara_transpose_K.json", registry);
@@ -37,7 +37,7 @@ bool launched_by_mpi();
 
 class LogBook;
 
-// How a metric reduces its columns over a log's rows (spec 7).
+// How a metric reduces its columns over a log's rows (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram).
 enum class Reduction {
   Final,      // one column: its last value
   Max,        // over every value of the chosen columns

@@ -1,4 +1,4 @@
-// A sweep's files (spec 7): DIR/results.csv, one row per case in case order and nothing that
+// A sweep's files (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram): DIR/results.csv, one row per case in case order and nothing that
 // depends on how the work was split, so it is byte-identical across --jobs, shards and processes;
 // DIR/timings.csv, who ran each case and how long it took; DIR/shard.json, which cases of how many
 // the folder holds, so that `blockrun merge` can tell a missing case from the end of the sweep.

@@ -1,4 +1,4 @@
-// Enabled subsystems (spec 4.8): a Subsystem with `enable: true` becomes, in the flat diagram, a
+// Enabled subsystems (docs/diagram-format.md#48-simulinks-common-blocks): a Subsystem with `enable: true` becomes, in the flat diagram, a
 // group of consecutive blocks in the execution order, opened by an EnableGate (the subsystem's
 // `enable` port) and closed by one HeldOutport per Outport. The step loop tests the gate once per
 // step and skips the whole group while it is closed (engine/run/simulator.cpp), so the blocks inside

@@ -3,7 +3,7 @@
 //                             sample times in whole steps (sample_time.cpp), links resolved to
 //                             each input's source block and port;
 //   sort (sort.cpp)           the execution order by direct feedthrough, algebraic loops refused;
-//   rates (rates.cpp)         the solver, and which blocks are continuous-rate (spec 3.1);
+//   rates (rates.cpp)         the solver, and which blocks are continuous-rate (docs/diagram-format.md#31-continuous-time);
 //   sizes (sizes.cpp)         every output's size, driven by the graph;
 //   allocate (arena.cpp)      one arena for every signal, inputs bound to their sources, the
 //                             Program assembled in execution order.
@@ -39,7 +39,7 @@ struct FlatBlock {
   const Where& where() const { return block->params().where(); }
 };
 
-// An enabled subsystem (spec 4.8): the flat blocks [gate, end), its EnableGate first, then the
+// An enabled subsystem (docs/diagram-format.md#48-simulinks-common-blocks): the flat blocks [gate, end), its EnableGate first, then the
 // blocks inside it (nested subsystems' too), then its HeldOutports (engine/compile/enabled.hpp). The sort
 // keeps them consecutive, so that the step loop skips them with one test.
 struct FlatGroup {

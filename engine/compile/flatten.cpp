@@ -223,7 +223,7 @@ class Flattener {
     add_input(local, "enable");
   }
 
-  // A Subsystem's `enable` (true: an enabled subsystem, spec 4.8) and `on_enable` ("held", the
+  // A Subsystem's `enable` (true: an enabled subsystem, docs/diagram-format.md#48-simulinks-common-blocks) and `on_enable` ("held", the
   // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
   // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
   static std::optional<bool> enabled_subsystem(const Diagram& model, const DiagramBlock& b, const std::string& path) {

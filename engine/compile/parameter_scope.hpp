@@ -1,4 +1,4 @@
-// A diagram's named parameters (spec section 1): `$NAME` in a block parameter takes the value.
+// A diagram's named parameters (docs/diagram-format.md#1-a-diagram-file): `$NAME` in a block parameter takes the value.
 // Each diagram has its own scope (subsystems see only their own parameters).
 #pragma once
 

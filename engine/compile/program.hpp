@@ -38,7 +38,7 @@ struct ProgramBlock {
   std::string type;
   long period_steps = 1;    // p = period / dt
   long offset_steps = 0;    // o = offset / dt
-  bool continuous_rate = false;  // recomputed at the solver's times (spec 3.1)
+  bool continuous_rate = false;  // recomputed at the solver's times (docs/diagram-format.md#31-continuous-time)
   int state_offset = 0;     // its continuous state in Program::continuous_state()
   int state_size = 0;
   // For each input: the source block (index into Program::blocks) and its output port.
@@ -48,7 +48,7 @@ struct ProgramBlock {
   const Where& where() const { return block->params().where(); }
 };
 
-// An enabled subsystem (spec 4.8, engine/compile/enabled.hpp): the blocks [begin, end) of the execution
+// An enabled subsystem (docs/diagram-format.md#48-simulinks-common-blocks, engine/compile/enabled.hpp): the blocks [begin, end) of the execution
 // order, its EnableGate at begin, and the continuous states [state_begin, state_end) they hold.
 struct ProgramGroup {
   int begin = 0, end = 0;

@@ -1,7 +1,7 @@
-// The rates pass (spec 3.1): the solver a diagram runs with, and which blocks are
+// The rates pass (docs/diagram-format.md#31-continuous-time): the solver a diagram runs with, and which blocks are
 // continuous-rate: with a solver other than `discrete`, every block without a sample_time (of
 // its own or from an enclosing Subsystem) that is not a sink and has no discrete state. Their
-// outputs are recomputed at the solver's times; every other block is discrete (spec 3) and holds
+// outputs are recomputed at the solver's times; every other block is discrete (docs/diagram-format.md#3-time-and-execution-order) and holds
 // its outputs between its hits.
 #pragma once
 

@@ -96,7 +96,7 @@ Params::Value convert(const ParamSpec& spec, const Json& written, const Json& va
 }  // namespace
 
 namespace {
-// The `$NAME`s written inside the given string parameters (a Fcn's run-time expressions, spec 4.8),
+// The `$NAME`s written inside the given string parameters (a Fcn's run-time expressions, docs/diagram-format.md#48-simulinks-common-blocks),
 // with the scope's scalar values, in the entry kExpressionScope: {"values": {NAME: value, ...},
 // "names": [every name of the scope, for hints]}. A name that is not a scalar is left out; the
 // block refuses it, since only it knows whether its strings are expressions.

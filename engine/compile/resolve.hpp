@@ -32,7 +32,7 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
 // {"values": {NAME: value}, "names": [the scope's names]}; absent when no string names one.
 inline constexpr const char* kExpressionScope = "$expression_scope";
 
-// Converts one value to a spec's kind (used for parameters and for their defaults).
+// Converts one value to a parameter's kind (used for parameters and for their defaults).
 Params::Value convert_param(const ParamSpec& spec, const Json& value, const ResolveContext& context);
 
 }  // namespace blockrun

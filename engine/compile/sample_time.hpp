@@ -1,4 +1,4 @@
-// A block's `sample_time` as written to whole base steps (spec section 3).
+// A block's `sample_time` as written to whole base steps (docs/diagram-format.md#3-time-and-execution-order).
 #pragma once
 
 #include "engine/compile/flat_diagram.hpp"

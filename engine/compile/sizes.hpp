@@ -1,4 +1,4 @@
-// The sizes pass (spec section 2): every output's rows x cols, from the sources and parameters
+// The sizes pass (docs/diagram-format.md#2-signals): every output's rows x cols, from the sources and parameters
 // through each block's `infer_sizes`, driven by the graph.
 //
 // A block is asked once all its inputs' sizes are known (a worklist: each link is followed once).

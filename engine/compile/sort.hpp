@@ -1,4 +1,4 @@
-// The execution order (spec section 3): every block after the blocks that feed its direct-
+// The execution order (docs/diagram-format.md#3-time-and-execution-order): every block after the blocks that feed its direct-
 // feedthrough inputs, ties in listing order. A cycle of direct-feedthrough paths is an algebraic
 // loop: refused, naming its blocks in order.
 #pragma once

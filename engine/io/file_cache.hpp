@@ -1,5 +1,5 @@
 // What a block reads from a data file, kept while the file is unchanged: compiling a diagram again
-// (a sweep compiles it once per case, spec 7) finds the samples already read and checked instead
+// (a sweep compiles it once per case, docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram) finds the samples already read and checked instead
 // of parsing the CSV or MAT-file again. Thread-safe: the cases of a sweep compile side by side.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Loading: a diagram file to a Model, what the user wrote, checked field by field (spec section 1).
+// Loading: a diagram file to a Model, what the user wrote, checked field by field (docs/diagram-format.md#1-a-diagram-file).
 // Subsystems stay nested here; compiling flattens them.
 #pragma once
 
@@ -64,8 +64,8 @@ struct SimulationSettings {
   double dt = 0;
   double t_final = 0;
   double t_start = 0;
-  std::uint64_t seed = 0;  // the run's seed for random sources (spec 4.1)
-  std::string solver = "auto";    // spec 3.1: auto, discrete, ode1, ode2, ode4, ode45, cvode
+  std::uint64_t seed = 0;  // the run's seed for random sources (docs/diagram-format.md#41-sources)
+  std::string solver = "auto";    // docs/diagram-format.md#31-continuous-time: auto, discrete, ode1, ode2, ode4, ode45, cvode
   std::optional<double> rtol, atol, max_step;  // as written (only the variable-step solvers take them)
   Where solver_where, tolerance_where;         // where they are written, for later refusals
 };

@@ -1,4 +1,4 @@
-// Logs of sinks: streamed to CSV as the run goes (spec 4.4: header t,<labels>, one row per
+// Logs of sinks: streamed to CSV as the run goes (docs/diagram-format.md#44-sinks: header t,<labels>, one row per
 // record, 17 significant digits), and kept in memory when asked, so the library API can hand a
 // log over as an Eigen matrix. Appending never allocates: buffers are sized before the run.
 #pragma once

@@ -41,7 +41,7 @@ inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped,
 
 }  // namespace
 
-// Phase 4 (spec 3.1): the continuous blocks as the solver sees them. x' at (tau, xi): the
+// Phase 4 (docs/diagram-format.md#31-continuous-time): the continuous blocks as the solver sees them. x' at (tau, xi): the
 // continuous-rate blocks that the derivatives depend on recompute their outputs at tau in the
 // sorted order, then every block with continuous state writes its x'. Every other output holds
 // its phase-1 value (a zero-order hold), so a solver that carries history restarts wherever one

@@ -1,4 +1,4 @@
-// Running a Program: the spec's three phases at every step k = 0..N (section 3).
+// Running a Program: the three phases of every step k = 0..N (docs/diagram-format.md#3-time-and-execution-order).
 #pragma once
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// The fixed-step explicit Runge-Kutta solvers, h = dt, exactly the spec's formulas:
+// The fixed-step explicit Runge-Kutta solvers, h = dt, exactly the format's formulas:
 //   ode1 (forward Euler)  x+ = x + h k1
 //   ode2 (Heun)           x+ = x + h/2 (k1 + k2),                 k2 = f(t + h, x + h k1)
 //   ode4 (classic RK4)    x+ = x + h/6 (k1 + 2 k2 + 2 k3 + k4),   k2 = f(t + h/2, x + h/2 k1),

@@ -1,4 +1,4 @@
-// Solvers for continuous state (spec section 3.1). A solver sees only an OdeSystem: a vector x
+// Solvers for continuous state (docs/diagram-format.md#31-continuous-time). A solver sees only an OdeSystem: a vector x
 // (the engine's continuous-state arena) and a function that fills x' for a time and a trial x.
 // It never knows a block. Everything a solver allocates, it allocates in `reset`; `advance`
 // allocates nothing.

@@ -1,5 +1,5 @@
 // Runs one block on its own, for unit tests of its equations: parameters from JSON, input sizes
-// given, inputs set by hand, the spec's phases called one by one.
+// given, inputs set by hand, the format's phases called one by one.
 #pragma once
 
 #include <memory>

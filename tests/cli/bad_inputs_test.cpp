@@ -149,7 +149,7 @@ const std::vector<Case>& catalogue() {
       {"t_final_option_not_a_number", "good.json --t-final abc", 2, {"command line", "--t-final", "abc"}},
       {"set_without_value", "good.json --set K", 2, {"command line", "--set needs NAME=VALUE", "'K'"}},
       {"describe_unknown_type", "--describe Gian", 2, {"unknown block type 'Gian'", "did you mean 'Gain'?"}},
-      // Issue 11's discrete blocks, random sources and seeds.
+      // The discrete blocks, random sources and seeds.
       {"random_negative_std", "{}", 2,
        {"random_negative_std.json:6", "block 'noise' (RandomNumber)", "parameter 'std'", "must be >= 0, found -0.5",
         "did you mean 0.5?"}},
@@ -170,7 +170,7 @@ const std::vector<Case>& catalogue() {
         "denominator's 1", "not proper"}},
       {"dss_inconsistent_sizes", "{}", 2,
        {"dss_inconsistent_sizes.json:8", "block 'plant' (DiscreteStateSpace)", "parameter 'B'", "3x1", "'A'", "2x2"}},
-      // URDF robots (spec 5.1): each refusal names the file, its line and the joint or link.
+      // URDF robots (docs/diagram-format.md#51-urdf-robots): each refusal names the file, its line and the joint or link.
       {"urdf_malformed", "{}", 2, {"urdf_malformed.urdf:6", "not well-formed XML"}},
       {"urdf_mimic", "{}", 2, {"urdf_mimic.urdf:7", "joint 'finger'", "mimic"}},
       {"urdf_floating", "{}", 2, {"urdf_floating.urdf:5", "joint 'j1'", "floating"}},

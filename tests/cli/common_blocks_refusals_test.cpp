@@ -1,4 +1,4 @@
-// The real `blockrun` binary on spec 4.8's bad inputs (issue 16's list, and enabled subsystems'
+// The real `blockrun` binary on the common blocks' (docs/diagram-format.md#48-simulinks-common-blocks) bad inputs (and enabled subsystems'
 // enable / on_enable): each is refused with exit
 // status 2, naming the block, the parameter or port, and what was probably meant; a Fcn whose
 // result is not finite stops the run with exit 1, naming the block and the time.

@@ -1,4 +1,4 @@
-// Hostile inputs (issue 10): files whose size drives the work, run through the real binary under
+// Hostile inputs: files whose size drives the work, run through the real binary under
 // a CPU-time limit (ulimit -t) and, outside the sanitizer build, an address-space limit (ulimit
 // -v). Each input below took, before its fix, far more than the limit (minutes to hours of CPU,
 // or gigabytes, or a stack overflow); after it, a fraction of a second and a few tens of MB. The

@@ -227,7 +227,7 @@ TEST(ComputedTorque, AWrongModelTracksWorseButStaysBounded) {
   EXPECT_NEAR(worst_half / worst, 1.0, 0.005);
 }
 
-// Issue 10, item 3: the textbook two-link arm with point masses, its inertia matrices written as
+// The textbook two-link arm with point masses, its inertia matrices written as
 // zero. Before, a zero inertia was refused as "not positive definite" (the arm could only be
 // written with the inertia left out). The masses sit at the rods' middles, l1 = l2 = a/2 = 0.5 m.
 Json planar2_with(const std::function<void(Json& joint)>& edit) {

@@ -1,4 +1,4 @@
-// The control examples of diagrams/control/ (spec 4.8's blocks in loops): each run's figures
+// The control examples of diagrams/control/ (the common blocks' (docs/diagram-format.md#48-simulinks-common-blocks) blocks in loops): each run's figures
 // against closed forms and against an independent hand-written loop of the same equations.
 #include <gtest/gtest.h>
 

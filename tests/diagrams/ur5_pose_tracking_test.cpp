@@ -1,4 +1,4 @@
-// diagrams/ur5/pose_tracking.json (spec 5.2): full-pose kinematic inversion of the UR5 URDF robot
+// diagrams/ur5/pose_tracking.json (docs/diagram-format.md#52-orientation): full-pose kinematic inversion of the UR5 URDF robot
 // with the geometric Jacobian's pseudo-inverse and the quaternion pose error. The tracking error
 // is a lag: with the feedforward twist it is O(1/K) of what the Euler steps and the path's
 // linear interpolation leave, so it shrinks as K grows; and the pose the diagram reaches is the

@@ -1,4 +1,4 @@
-// The bounds that keep a hostile input's cost close to its size (issue 10): the JSON reader's
+// The bounds that keep a hostile input's cost close to its size: the JSON reader's
 // nesting limit, its position table, "did you mean" over long names, and the $NAME scanners that
 // replaced std::regex (which recursed once per character).
 #include <gtest/gtest.h>

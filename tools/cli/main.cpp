@@ -1,4 +1,4 @@
-// blockrun: run a diagram, check it, or print the block library's documentation (spec section 6).
+// blockrun: run a diagram, check it, or print the block library's documentation (docs/diagram-format.md#6-running-blockrun).
 // A thin program over the engine library: every decision is the library's.
 #include <unistd.h>
 #if defined(__GLIBC__)

@@ -1,4 +1,4 @@
-// `blockrun sweep` and `blockrun merge` (spec 7, docs/sweeps.md): thin layers over the engine's
+// `blockrun sweep` and `blockrun merge` (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram, docs/sweeps.md): thin layers over the engine's
 // sweep API (engine/analysis/sweep.hpp) and, under mpirun, engine/analysis/mpi/sweep_mpi.hpp.
 #pragma once
 

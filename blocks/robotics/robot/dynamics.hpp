@@ -1,4 +1,4 @@
-// Rigid-body dynamics of a serial chain, DH or axis joints (spec sections 4.5, 5 and 5.1):
+// Rigid-body dynamics of a serial chain, DH or axis joints (docs/diagram-format.md#45-robotics and #5-robots, #51-urdf-robots):
 //
 //   tau = B(q) qdd + C(q, qd) qd + G(q) = B(q) qdd + h(q, qd)
 //

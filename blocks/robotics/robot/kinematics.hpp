@@ -1,4 +1,4 @@
-// Kinematics of a serial robot, DH or axis joints (spec sections 4.5, 5 and 5.1): joint transforms, forward
+// Kinematics of a serial robot, DH or axis joints (docs/diagram-format.md#45-robotics and #5-robots, #51-urdf-robots): joint transforms, forward
 // kinematics, task coordinates, analytic and geometric Jacobians, their (damped) pseudo-inverse,
 // manipulability and the null-space term of redundancy resolution.
 //
@@ -43,7 +43,7 @@ using Twist = Eigen::Matrix<double, 6, 1>;  // vx vy vz wx wy wz
 
 // x, y, z: the end effector's position in the base frame. phi: the end effector's rotation angle
 // about the base z axis, see Kinematics::phi(). roll, pitch, yaw: the Z-Y-X Euler angles of the end
-// effector in the base frame (spec 5.2), see Kinematics::euler_angles().
+// effector in the base frame (docs/diagram-format.md#52-orientation), see Kinematics::euler_angles().
 enum class TaskCoordinate { X, Y, Z, Phi, Roll, Pitch, Yaw };
 using Task = std::vector<TaskCoordinate>;
 

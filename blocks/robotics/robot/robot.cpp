@@ -1,4 +1,4 @@
-// Reading and checking a robot (spec section 5). Every refusal names the robot, the joint
+// Reading and checking a robot (docs/diagram-format.md#5-robots). Every refusal names the robot, the joint
 // (1-based) and the field in Where::field, and says what was probably meant.
 #include "blocks/robotics/robot/robot.hpp"
 
@@ -300,7 +300,7 @@ bool ends_with_urdf(const std::string& path) {
   return ext == ".urdf";
 }
 
-// { "urdf": path, "base_link", "tip_link", "gravity" } (spec 5.1).
+// { "urdf": path, "base_link", "tip_link", "gravity" } (docs/diagram-format.md#51-urdf-robots).
 Robot urdf_robot(const Json& definition, const std::string& name, const Context& ctx,
                  const std::map<std::string, Where>& written) {
   refuse_unknown_keys(definition, kUrdfKeys, ctx, 0, "");

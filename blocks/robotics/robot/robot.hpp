@@ -1,5 +1,5 @@
-// A serial robot (spec section 5): Denavit-Hartenberg joints, or joints that are each a fixed
-// transform followed by a motion about or along a unit axis (URDF robots, spec 5.1).
+// A serial robot (docs/diagram-format.md#5-robots): Denavit-Hartenberg joints, or joints that are each a fixed
+// transform followed by a motion about or along a unit axis (URDF robots, docs/diagram-format.md#51-urdf-robots).
 // A plain library: it knows nothing of blocks or of the engine's internals.
 #pragma once
 
@@ -16,7 +16,7 @@
 namespace blockrun::robot {
 
 // How a joint's transform A_i is built (one convention for the whole robot):
-//   Standard, Modified: the DH conventions of spec section 5;
+//   Standard, Modified: the DH conventions of docs/diagram-format.md#5-robots;
 //   Axis: A_i = origin_i * Motion(axis_i, v_i), a fixed transform followed by a rotation by v_i about
 //     (revolute) or a translation by v_i along (prismatic) the unit axis `axis` of the joint frame
 //     (URDF's joint: origin, then motion). Frame i is the frame after the motion (URDF's child link
@@ -58,7 +58,7 @@ struct Robot {
   int dof() const { return static_cast<int>(joints.size()); }
 };
 
-// Builds a robot from its JSON object (spec section 5). `source` names where it came from (a
+// Builds a robot from its JSON object (docs/diagram-format.md#5-robots). `source` names where it came from (a
 // file path, or "diagram.json: robots.scara") for error messages. Refuses (throws
 // blockrun::Error naming robot, joint and field) anything that does not make sense.
 // The robot's name is `name` (the name the diagram gives it) or, if that is empty, the file's
@@ -75,7 +75,7 @@ Robot robot_from_json(const nlohmann::ordered_json& definition, const std::strin
 // An empty `name` takes the file's "name" (URDF: the robot's name), else the file's stem.
 Robot robot_from_file(const std::string& path, const std::string& name);
 
-// A robot from a URDF file (spec 5.1), the chain from `base_link` (empty: the root link) to
+// A robot from a URDF file (docs/diagram-format.md#51-urdf-robots), the chain from `base_link` (empty: the root link) to
 // `tip_link` (empty: the only leaf). Parsed by urdfdom (ROS's parser) after a well-formedness check
 // with tinyxml2 (whose errors carry the line); every refusal names the file, the line where it is
 // known, and the joint or link. Fixed joints fold into the next joint's origin (or the tool), and

@@ -1,4 +1,4 @@
-// Reading a URDF robot (spec 5.1). urdfdom, the parser ROS uses, reads the file; tinyxml2 reads it
+// Reading a URDF robot (docs/diagram-format.md#51-urdf-robots). urdfdom, the parser ROS uses, reads the file; tinyxml2 reads it
 // first, for what urdfdom does not say: the line of a malformed file's error and the line of each
 // <joint> and <link>, so that every refusal points into the file.
 #include <tinyxml2.h>

@@ -1,4 +1,4 @@
-// Sweeps across machines (spec 7): `mpirun -np P blockrun sweep SWEEP.json --out DIR`. The
+// Sweeps across machines (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram): `mpirun -np P blockrun sweep SWEEP.json --out DIR`. The
 // processes share the cases through a dynamic queue held by process 0 (cases take uneven time, so
 // each process asks for the next case when one of its threads is free) and send their results to
 // process 0, which writes DIR/results.csv: the same bytes as a one-machine run.

@@ -1,4 +1,4 @@
-// Delay, TransportDelay, PID (spec 4.8, discrete forms): hand-worked sequences, the ring buffers
+// Delay, TransportDelay, PID (docs/diagram-format.md#48-simulinks-common-blocks, discrete forms): hand-worked sequences, the ring buffers
 // wrapping around, the interpolation between records, the clamping anti-windup, and refusals.
 #include <gtest/gtest.h>
 

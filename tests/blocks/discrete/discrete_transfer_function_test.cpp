@@ -1,4 +1,4 @@
-// DiscreteTransferFunction: the spec's difference equation by hand, against a DiscreteStateSpace
+// DiscreteTransferFunction: the format's difference equation by hand, against a DiscreteStateSpace
 // of the same system (two independent implementations: a recursion on past inputs and outputs,
 // and a state-space realisation), the feedthrough rule and the refusals.
 #include "blocks/discrete/discrete_transfer_function.hpp"

@@ -1,4 +1,4 @@
-// Switch, RelationalOperator, LogicalOperator (spec 4.8): hand-worked truth tables, the
+// Switch, RelationalOperator, LogicalOperator (docs/diagram-format.md#48-simulinks-common-blocks): hand-worked truth tables, the
 // criteria at their threshold, scalar expansion and the refusals.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Lookup1D and Lookup2D (spec 4.8): hand-worked values on, between and beyond breakpoints, the
+// Lookup1D and Lookup2D (docs/diagram-format.md#48-simulinks-common-blocks): hand-worked values on, between and beyond breakpoints, the
 // tie of `nearest`, `flat`, both extrapolations, bilinear interpolation, and the refusals.
 #include <gtest/gtest.h>
 

@@ -104,7 +104,7 @@ TEST(MathAllocations, MatrixProductResultIsRightAfterTheCountedCalls) {
   EXPECT_LT((a * h.out(0) - b).cwiseAbs().maxCoeff(), 1e-13);
 }
 
-// Spec 4.8's blocks: output() and update(), the whole step of a block with state, 1000 times
+// the common blocks' (docs/diagram-format.md#48-simulinks-common-blocks) blocks: output() and update(), the whole step of a block with state, 1000 times
 // with zero allocations after the first step (the ring buffers and Fcn's bytecode are built
 // before the run).
 TEST(CommonBlockAllocations, AStepAllocatesNothingAfterTheFirst) {
@@ -134,7 +134,7 @@ TEST(CommonBlockAllocations, AStepAllocatesNothingAfterTheFirst) {
       {"PID", {{"P", 2}, {"I", 1}, {"D", 0.1}, {"N", 1}, {"lower", -1}, {"upper", 1}}, {{2, 1}}},
       {"PulseGenerator", {{"period", 0.3}}, {}},
       {"SignalGenerator", {{"waveform", "square"}}, {}},
-      // Issue 11's discrete blocks and random sources (the state-space update swaps two
+      // The discrete blocks and random sources (the state-space update swaps two
       // preallocated vectors; the transfer function shifts its history).
       {"DiscreteStateSpace",
        {{"A", {{0.5, 0.1, 0}, {0, 0.5, 0.1}, {0, 0, 0.5}}}, {"B", {{1, 0}, {0, 1}, {1, 1}}}, {"C", {{1, 0, 1}, {0, 1, 0}}},

@@ -1,4 +1,4 @@
-// MinMax, DeadZone, Quantizer, RateLimiter, Relay (spec 4.8): hand-worked values, the edge
+// MinMax, DeadZone, Quantizer, RateLimiter, Relay (docs/diagram-format.md#48-simulinks-common-blocks): hand-worked values, the edge
 // cases (Quantizer halves, Relay at its switch points, DeadZone edges) and the refusals.
 #include <gtest/gtest.h>
 

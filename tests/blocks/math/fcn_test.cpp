@@ -1,4 +1,4 @@
-// Fcn (spec 4.8): the language's functions against <cmath> and hand-worked values, u1..un bound to
+// Fcn (docs/diagram-format.md#48-simulinks-common-blocks): the language's functions against <cmath> and hand-worked values, u1..un bound to
 // the input (column-major), t, $NAME, comparisons, and the refusals: unknown names and functions
 // with their position, syntax errors, u7 on a 6-element input, a non-finite result at run time.
 #include <gtest/gtest.h>
@@ -113,7 +113,7 @@ TEST(Fcn, RefusesAnUnknownFunctionWithTheNearOne) {
   const std::string m = text(refusal("Fcn", {{"expression", "1 + sqr(u1)"}}, {{1, 1}}));
   EXPECT_NE(m.find("unknown function 'sqr' at position 5"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'sqrt'?"), std::string::npos) << m;
-  // muparser's own functions that the spec does not list are not part of the language.
+  // muparser's own functions that the format does not list are not part of the language.
   EXPECT_NE(text(refusal("Fcn", {{"expression", "ln(u1)"}}, {{1, 1}})).find("unknown function 'ln'"), std::string::npos);
   EXPECT_NE(text(refusal("Fcn", {{"expression", "_pi"}}, {{1, 1}})).find("unknown variable '_pi'"), std::string::npos);
 }

@@ -1,4 +1,4 @@
-// The report page's data (issue 15): thinning keeps spikes, blocks carry their resolved
+// The report page's data: thinning keeps spikes, blocks carry their resolved
 // parameters, sizes and sample times, Scopes their log axis, ArmAnimation's html viewer its
 // frames. The page in a browser is tests/blocks/pictures/report/browser_test.py.
 #include <gtest/gtest.h>

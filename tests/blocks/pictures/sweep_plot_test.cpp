@@ -1,4 +1,4 @@
-// The sweep's pictures (spec 7, `blockrun sweep ... --plot`): a hand-made results.csv read back
+// The sweep's pictures (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram, `blockrun sweep ... --plot`): a hand-made results.csv read back
 // into the numbers handed to gnuplot, then drawn to valid PNG and SVG files.
 #include "blocks/pictures/sweep_plot.hpp"
 

@@ -1,4 +1,4 @@
-// Pictures (issue 5): each one is made and is not blank. Decoded with ImageMagick: "%w %h %k"
+// Pictures: each one is made and is not blank. Decoded with ImageMagick: "%w %h %k"
 // gives width, height and the number of colours, one line per GIF frame as it shows on screen
 // (coalesced: a frame stores only what changed).
 #include <gtest/gtest.h>

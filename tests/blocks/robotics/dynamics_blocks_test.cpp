@@ -1,4 +1,4 @@
-// The dynamics blocks of spec 4.5 (ManipulatorDynamics, ForwardDynamics, InverseDynamics) and
+// The dynamics blocks of docs/diagram-format.md#45-robotics (ManipulatorDynamics, ForwardDynamics, InverseDynamics) and
 // ManipulatorEnergy, run through the engine: against the Dynamics library, against the two-link
 // planar arm's closed form (hand-derived, independent of RNEA/CRBA), against each other, and
 // their refusals and run failures.

@@ -1,4 +1,4 @@
-// PoseError and PoseFromVector (spec 5.2) against hand values and Eigen's quaternion algebra, and
+// PoseError and PoseFromVector (docs/diagram-format.md#52-orientation) against hand values and Eigen's quaternion algebra, and
 // every robotics block on a URDF robot: the lecture's 4R arm as URDF gives what its DH file gives.
 #include <gtest/gtest.h>
 
@@ -51,7 +51,7 @@ TEST(PoseError, IsTheVectorPartOfQdTimesQInverse) {
   for (int c = 0; c < 20; ++c) {
     const Eigen::Quaterniond qd(g(rng), g(rng), g(rng), g(rng)), q(g(rng), g(rng), g(rng), g(rng));
     const Eigen::Vector3d pd(g(rng), g(rng), g(rng)), p(g(rng), g(rng), g(rng));
-    // Each taken with eta >= 0, as the spec says: an unnormalised 7x1 with any sign is the same.
+    // Each taken with eta >= 0, as the format says: an unnormalised 7x1 with any sign is the same.
     Eigen::Quaterniond ud = qd.normalized(), u = q.normalized();
     if (ud.w() < 0) ud.coeffs() *= -1;
     if (u.w() < 0) u.coeffs() *= -1;

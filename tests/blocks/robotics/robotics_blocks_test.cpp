@@ -1,4 +1,4 @@
-// The robotics blocks (spec 4.5) against the kinematics library and against hand values.
+// The robotics blocks (docs/diagram-format.md#45-robotics) against the kinematics library and against hand values.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

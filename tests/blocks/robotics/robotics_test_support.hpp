@@ -61,7 +61,7 @@ inline Json one_block_diagram(const std::string& type, const Json& params, const
   Json d = {{"blockrun", 1}, {"name", "one_block"}, {"simulation", {{"dt", 0.001}, {"t_final", 0}}}};
   d["robots"] = Json::object();
   for (const char* r : {"scara", "planar3", "arm4"}) d["robots"][r] = robot_file(r);
-  // URDF robots (spec 5.1): the 4R arm as URDF, and the UR5.
+  // URDF robots (docs/diagram-format.md#51-urdf-robots): the 4R arm as URDF, and the UR5.
   for (const char* r : {"arm4", "ur5"})
     d["robots"][std::string(r) + "_urdf"] = std::string(BLOCKRUN_SOURCE_DIR) + "/diagrams/robots/" + r + ".urdf";
   Json blocks = Json::array(), links = Json::array();

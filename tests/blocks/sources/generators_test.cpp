@@ -1,4 +1,4 @@
-// Ground, PulseGenerator, SignalGenerator (spec 4.8), and Terminator: values at hand-picked
+// Ground, PulseGenerator, SignalGenerator (docs/diagram-format.md#48-simulinks-common-blocks), and Terminator: values at hand-picked
 // times, the pulse's and the square wave's edges on the step grid, and the refusals.
 #include <gtest/gtest.h>
 

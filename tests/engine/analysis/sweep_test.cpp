@@ -1,4 +1,4 @@
-// Sweeps (spec 7) through the library: case numbering, draws, reductions worked by hand,
+// Sweeps (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram) through the library: case numbering, draws, reductions worked by hand,
 // results.csv's bytes whatever the threads, reruns from a row, failing cases and refusals.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Enabled subsystems (spec 4.8): held outputs, held or reset states, every phase skipped while
+// Enabled subsystems (docs/diagram-format.md#48-simulinks-common-blocks): held outputs, held or reset states, every phase skipped while
 // disabled (a sink inside logs nothing), continuous states frozen, nested subsystems, a vector
 // enable, the grouping in the execution order, and the refusals.
 #include "tests/engine/engine_helpers.hpp"

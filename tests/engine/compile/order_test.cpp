@@ -1,4 +1,4 @@
-// Execution order (spec 3): sorted by direct feedthrough, not by listing order; a forward-Euler
+// Execution order (docs/diagram-format.md#3-time-and-execution-order): sorted by direct feedthrough, not by listing order; a forward-Euler
 // integrator breaks a loop, a backward-Euler one (direct feedthrough) makes it algebraic.
 #include "tests/engine/engine_helpers.hpp"
 

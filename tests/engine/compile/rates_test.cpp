@@ -1,4 +1,4 @@
-// Multi-rate (spec 3): hits counted in whole steps with offsets, outputs held between hits,
+// Multi-rate (docs/diagram-format.md#3-time-and-execution-order): hits counted in whole steps with offsets, outputs held between hits,
 // initial outputs before the first hit, a Subsystem's sample_time inherited inside.
 #include "tests/engine/engine_helpers.hpp"
 

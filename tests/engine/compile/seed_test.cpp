@@ -1,4 +1,4 @@
-// simulation.seed (spec 1): a whole number >= 0, default 0, refused otherwise with where it is
+// simulation.seed (docs/diagram-format.md#1-a-diagram-file): a whole number >= 0, default 0, refused otherwise with where it is
 // written; CompileOptions::seed (blockrun --seed) replaces it; the blocks receive it in RunSetup.
 #include "tests/engine/engine_helpers.hpp"
 

@@ -1,4 +1,4 @@
-// Subsystems (spec 1, 4.6): inline and by path, parameters passed down and evaluated in the
+// Subsystems (docs/diagram-format.md#1-a-diagram-file and #46-structure): inline and by path, parameters passed down and evaluated in the
 // parent, lexical scope, robots looked up outwards, loops through subsystems, log names and
 // error paths.
 #include "tests/engine/engine_helpers.hpp"

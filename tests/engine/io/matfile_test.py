@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""MAT-files with SciPy (Debian's python3-scipy) on the real blockrun binary (spec 4.1, 4.4, 6).
+"""MAT-files with SciPy (Debian's python3-scipy) on the real blockrun binary (docs/diagram-format.md#41-sources and #44-sinks, #6-running-blockrun).
 
 - Round trip: a run with `--format mat`, read back by scipy.io.loadmat, equals the same run's CSV
   logs exactly (time, values, labels, blockName, the variable's name), for a ToWorkspace, one
@@ -118,7 +118,7 @@ def round_trip(tmp):
         if (mat_dir / (file_name + ".mat")).exists():
             same_as_csv(mat_dir / (file_name + ".mat"), csv_dir / (file_name + ".csv"), variable, block_name,
                         "round trip " + file_name)
-    # The file is level 5, uncompressed (spec 4.4): its header says so and its first element is miMATRIX (14).
+    # The file is level 5, uncompressed (docs/diagram-format.md#44-sinks): its header says so and its first element is miMATRIX (14).
     raw = (mat_dir / "log.mat").read_bytes()
     check(raw[:10] == b"MATLAB 5.0", "round trip: log.mat's header is not level 5's")
     check(int.from_bytes(raw[128:132], "little") == 14, "round trip: log.mat's first element is not miMATRIX")

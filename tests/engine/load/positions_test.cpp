@@ -1,5 +1,5 @@
 // Where refusals point once the loader and the compiler find positions by document node rather
-// than by JSON pointer (issue 10: building and walking a pointer per block and per link end was a
+// than by JSON pointer (building and walking a pointer per block and per link end was a
 // fifth of loading 100,000 blocks). The places are the ones the pointers gave, counted by hand on
 // the text below: a member of an object (a key in a block, a parameter, a link's "to") just past
 // its key, at the colon; an element of an array (one of several link ends) just past its value,

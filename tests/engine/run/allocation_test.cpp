@@ -124,7 +124,7 @@ TEST(Allocation, NoneInTheStepLoopMultiRateWithOutDir) { expect_no_allocation(tr
 namespace blockrun::testing {
 namespace {
 
-// Issue 11's discrete blocks in a whole run: noise into a discrete PI loop around a discrete plant
+// The discrete blocks in a whole run: noise into a discrete PI loop around a discrete plant
 // (DiscreteStateSpace), a transfer-function filter, a zero-order hold at 5 ms, with logs.
 TEST(Allocation, NoneInTheStepLoopWithTheDiscreteBlocksAndRandomSources) {
   const std::string text = diagram(R"(
@@ -161,7 +161,7 @@ TEST(Allocation, NoneInTheStepLoopWithTheDiscreteBlocksAndRandomSources) {
 namespace blockrun::testing {
 namespace {
 
-// Issue 16: an enabled subsystem switched on and off every 50 ms (with on_enable "reset" its
+// An enabled subsystem switched on and off every 50 ms (with on_enable "reset" its
 // blocks are initialised again at each enabling) around the stateful blocks, the continuous PID
 // and TransportDelay, an Integrator with a limit and a sink inside, with each solver.
 std::string enabled_allocation_diagram(const std::string& solver, const std::string& on_enable) {

@@ -1,4 +1,4 @@
-// ToWorkspace logs (spec 4.4): the CSV's header, labels, matrix layout, 17 significant digits,
+// ToWorkspace logs (docs/diagram-format.md#44-sinks): the CSV's header, labels, matrix layout, 17 significant digits,
 // decimation, and the same log as an Eigen matrix with and without --out.
 #include <cmath>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-// The run (spec 1, 3, 6): N = round((t_final - t_start)/dt), t_k = t_start + k*dt from k, N+1
+// The run (docs/diagram-format.md#1-a-diagram-file and #3-time-and-execution-order, #6-running-blockrun): N = round((t_final - t_start)/dt), t_k = t_start + k*dt from k, N+1
 // rows, the last step without an update; --set and --t-final.
 #include "tests/engine/engine_helpers.hpp"
 

@@ -1,4 +1,4 @@
-// The continuous forms of PID and TransportDelay (spec 4.8): without a sample_time under a
+// The continuous forms of PID and TransportDelay (docs/diagram-format.md#48-simulinks-common-blocks): without a sample_time under a
 // continuous solver they are continuous-rate, evaluated at the solver's times, against
 // closed-form and hand-worked values.
 #include <cmath>

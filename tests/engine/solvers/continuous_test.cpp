@@ -1,4 +1,4 @@
-// Continuous time (spec 3.1): the solvers' formulas and orders, the variable-step solvers
+// Continuous time (docs/diagram-format.md#31-continuous-time): the solvers' formulas and orders, the variable-step solvers
 // against closed forms, a stiff system, a continuous plant under a digital controller against
 // its exact zero-order-hold solution, and the refusals and run failures.
 #include <unsupported/Eigen/MatrixFunctions>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The report page in a real browser: Debian's chromium, headless (issue 15).
+"""The report page in a real browser: Debian's chromium, headless.
 
     browser_test.py BLOCKRUN SOURCE_DIR WORK_DIR scara   # the SCARA Part 1 report, measured
     browser_test.py BLOCKRUN SOURCE_DIR WORK_DIR all     # --report on every shipped diagram

@@ -1,4 +1,4 @@
-// The inertial fields of a robot (spec section 5: mass, com, inertia), beyond robot_parse_test's
+// The inertial fields of a robot (docs/diagram-format.md#5-robots: mass, com, inertia), beyond robot_parse_test's
 // refusals: a negative mass that comes from an expression or a $NAME, the inertia checked against
 // the mass whatever the order of the keys, every refusal naming robot, joint and field, and the
 // shipped planar2 robots.
@@ -76,7 +76,7 @@ TEST(InertialParameters, TheInertiaIsCheckedWhateverTheKeyOrder) {
   EXPECT_TRUE(contains(what, "field 'mass'")) << what;
 }
 
-// Issue 10, item 3: a physical inertia about the centre of mass is symmetric positive
+// A physical inertia about the centre of mass is symmetric positive
 // semi-definite with principal moments that satisfy the triangle inequality; the zero matrix (a
 // point mass) and a zero mass with zero inertia (a massless link) are physical.
 TEST(InertialParameters, AZeroInertiaIsAPointMass) {

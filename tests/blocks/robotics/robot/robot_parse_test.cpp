@@ -1,4 +1,4 @@
-// Reading robots (spec section 5): the shipped files, the defaults, and every refusal, each naming
+// Reading robots (docs/diagram-format.md#5-robots): the shipped files, the defaults, and every refusal, each naming
 // the robot, the joint and the field and saying what was probably meant.
 #include <gtest/gtest.h>
 

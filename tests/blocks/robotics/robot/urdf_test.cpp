@@ -1,4 +1,4 @@
-// URDF robots (spec 5.1) against Orocos KDL chains built by hand from the same joints, the way
+// URDF robots (docs/diagram-format.md#51-urdf-robots) against Orocos KDL chains built by hand from the same joints, the way
 // ROS's kdl_parser builds them (a segment per joint: Joint(origin.p, origin.M * axis, RotAxis |
 // TransAxis | None), f_tip = the joint's origin, the child link's inertia in the child's frame:
 // com = the inertial origin, rotational inertia R_in I R_in^T about it); the lecture's 4R arm as

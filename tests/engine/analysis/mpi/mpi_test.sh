@@ -1,6 +1,6 @@
 #!/bin/sh
 # `mpirun -np 3 blockrun sweep` writes the results.csv of a one-process `blockrun sweep --jobs 1`,
-# byte for byte (spec 7). Usage: mpi_test.sh BLOCKRUN MPIRUN SWEEP SCRATCH
+# byte for byte (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram). Usage: mpi_test.sh BLOCKRUN MPIRUN SWEEP SCRATCH
 set -e
 blockrun=$1 mpirun=$2 sweep=$3 scratch=$4
 rm -rf "$scratch"
