@@ -22,9 +22,9 @@ class Flattener {
   Flattener(const Registry& registry, const CompileOptions& options, double dt)
       : registry_(registry), options_(options), dt_(dt) {}
 
-  FlatDiagram run(const Diagram& model) {
-    flat_.blocks.reserve(blocks_within(model));  // grown once: a FlatBlock is some 350 bytes
-    instantiate(model, "", -1, -1, std::nullopt, nullptr);
+  FlatDiagram run(const Diagram& diagram) {
+    flat_.blocks.reserve(blocks_within(diagram));  // grown once: a FlatBlock is some 350 bytes
+    instantiate(diagram, "", -1, -1, std::nullopt, nullptr);
     for (std::size_t i = 0; i < instances_.size(); ++i) connect(static_cast<int>(i));
     return std::move(flat_);
   }
@@ -51,19 +51,19 @@ class Flattener {
     std::uint32_t first_input = 0, input_count = 0;
     std::uint32_t first_output = 0, output_count = 0;
     const Diagram* diagram = nullptr;
-    const DiagramBlock* model = nullptr;
+    const DiagramBlock* written = nullptr;  // the block as the diagram writes it
     std::string path;
     // Where the block is written, for messages (made when needed: a Where is a dozen strings).
-    Where where() const { return block_where(*diagram, *model, path); }
+    Where where() const { return block_where(*diagram, *written, path); }
   };
   // One instance of a diagram: the top level, or a subsystem where it is used.
   struct Instance {
-    const Diagram* model = nullptr;
+    const Diagram* diagram = nullptr;
     std::string prefix;
     int parent = -1;
     int index_in_parent = -1;  // this subsystem's block in the parent instance
     std::unique_ptr<ParameterScope> scope;
-    std::vector<Local> blocks;           // as model->blocks lists them
+    std::vector<Local> blocks;           // as diagram->blocks lists them
     std::vector<int> inports, outports;  // the Inport / Outport blocks, in port order
     std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
   };
@@ -93,9 +93,9 @@ class Flattener {
 
   // Every block of the diagram and of its subsystems' diagrams, each time it is used: at least
   // the flat diagram's size (the engine's own blocks aside).
-  static std::size_t blocks_within(const Diagram& model) {
-    std::size_t n = model.blocks.size();
-    for (const DiagramBlock& b : model.blocks)
+  static std::size_t blocks_within(const Diagram& diagram) {
+    std::size_t n = diagram.blocks.size();
+    for (const DiagramBlock& b : diagram.blocks)
       if (b.subsystem) n += blocks_within(*b.subsystem);
     return n;
   }
@@ -104,48 +104,48 @@ class Flattener {
     return prefix.empty() ? name : prefix + "/" + name;
   }
 
-  static Where block_where(const Diagram& model, const DiagramBlock& b, const std::string& path) {
-    Where w = model.where_of(b.node);
+  static Where block_where(const Diagram& diagram, const DiagramBlock& b, const std::string& path) {
+    Where w = diagram.where_of(b.node);
     w.block = path;
     w.type = b.type;
     return w;
   }
 
-  void instantiate(const Diagram& model, const std::string& prefix, int parent, int index_in_parent,
+  void instantiate(const Diagram& diagram, const std::string& prefix, int parent, int index_in_parent,
                    std::optional<SampleTime> inherited, const Json* passed) {
     const int index = static_cast<int>(instances_.size());
     instances_.emplace_back();
     {
       Instance& inst = instances_.back();
-      inst.model = &model;
+      inst.diagram = &diagram;
       inst.prefix = prefix;
       inst.parent = parent;
       inst.index_in_parent = index_in_parent;
-      inst.blocks.reserve(model.blocks.size());
+      inst.blocks.reserve(diagram.blocks.size());
       inst.scope = std::make_unique<ParameterScope>();
-      for (const auto& [name, value] : model.parameters.items()) {
-        Where w = model.where("/parameters/" + name);
+      for (const auto& [name, value] : diagram.parameters.items()) {
+        Where w = diagram.where("/parameters/" + name);
         w.field = "parameter '" + name + "'";
         inst.scope->declare(name, value, w);
       }
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
       inst.scope->check_references();
-      for (const Definition& definition : model.definitions)
+      for (const Definition& definition : diagram.definitions)
         if (const DefinitionSection* section = registry_.find_definitions(definition.section); section && section->check)
           section->check(definition);
     }
 
-    for (const DiagramBlock& b : model.blocks) {
+    for (const DiagramBlock& b : diagram.blocks) {
       const std::string path = path_of(prefix, b.name);
       const BlockInfo& info = registry_.get(b.type);
       Local local;
-      local.diagram = &model;
-      local.model = &b;
+      local.diagram = &diagram;
+      local.written = &b;
       local.path = path;
       std::optional<SampleTime> sample = inherited;
       if (b.sample_time) {
-        Where w = model.where_of(b.node, {"sample_time"});
+        Where w = diagram.where_of(b.node, {"sample_time"});
         w.block = path;
         w.type = b.type;
         w.field = "sample_time";
@@ -154,35 +154,35 @@ class Flattener {
 
       switch (info.role) {
         case StructureRole::Subsystem:
-          subsystem(model, b, index, path, sample, info, local);
+          subsystem(diagram, b, index, path, sample, info, local);
           break;
         case StructureRole::Inport:
         case StructureRole::Outport:
-          port_block(model, b, index, path, info, local);
+          port_block(diagram, b, index, path, info, local);
           break;
         case StructureRole::None:
-          real_block(model, b, index, path, sample, info, local);
+          real_block(diagram, b, index, path, sample, info, local);
           break;
       }
       instances_[index].blocks.push_back(std::move(local));
     }
 
-    for (const DiagramLink& link : model.links) add_link(index, link);
+    for (const DiagramLink& link : diagram.links) add_link(index, link);
   }
 
-  void subsystem(const Diagram& model, const DiagramBlock& b, int index, const std::string& path,
+  void subsystem(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
                  std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
-    check_param_names(info, b, model, path);
+    check_param_names(info, b, diagram, path);
     const Json passed_values = b.params->value("parameters", Json::object());
     if (!passed_values.is_object()) {
-      Where w = model.where_of(b.node, {"params", "parameters"});
+      Where w = diagram.where_of(b.node, {"params", "parameters"});
       w.block = path;
       w.parameter = "parameters";
       throw Error("'parameters' must be an object of name: value", w);
     }
     Json evaluated = Json::object();
     for (const auto& [name, value] : passed_values.items()) {
-      Where w = model.where_of(b.node, {"params", "parameters", name});
+      Where w = diagram.where_of(b.node, {"params", "parameters", name});
       w.block = path;
       w.type = b.type;
       w.parameter = "parameters." + name;
@@ -194,8 +194,8 @@ class Flattener {
     }
     local.kind = Kind::Subsystem;
     local.child = static_cast<int>(instances_.size());
-    pass_origin_ = {&model, path, &b};
-    const std::optional<bool> reset = enabled_subsystem(model, b, path);
+    pass_origin_ = {&diagram, path, &b};
+    const std::optional<bool> reset = enabled_subsystem(diagram, b, path);
     const int group = reset ? static_cast<int>(flat_.groups.size()) : -1;
     if (reset) {
       // The gate opens the group: its blocks follow it in the flat list, the HeldOutports close it.
@@ -207,8 +207,8 @@ class Flattener {
     instantiate(*b.subsystem, path, index, static_cast<int>(instances_[index].blocks.size()), sample, &evaluated);
     group_ = enclosing;
     const Instance& child = instances_[local.child];
-    for (int in : child.inports) add_input(local, child.blocks[in].model->port_name());
-    for (int out : child.outports) add_output(local, child.blocks[out].model->port_name());
+    for (int in : child.inports) add_input(local, child.blocks[in].written->port_name());
+    for (int out : child.outports) add_output(local, child.blocks[out].written->port_name());
     if (group < 0) return;
     for (int out : child.outports) {
       const Local& port = child.blocks[out];
@@ -217,7 +217,7 @@ class Flattener {
     }
     flat_.groups[group].end = static_cast<int>(flat_.blocks.size());
     for (int in : child.inports)
-      if (child.blocks[in].model->port_name() == "enable")
+      if (child.blocks[in].written->port_name() == "enable")
         throw Error("the Inport names its port 'enable', which the enabled subsystem's enable port takes",
                     child.blocks[in].where(), "give the Inport another \"port\" name");
     add_input(local, "enable");
@@ -226,11 +226,11 @@ class Flattener {
   // A Subsystem's `enable` (true: an enabled subsystem, docs/diagram-format.md#48-simulinks-common-blocks) and `on_enable` ("held", the
   // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
   // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
-  static std::optional<bool> enabled_subsystem(const Diagram& model, const DiagramBlock& b, const std::string& path) {
+  static std::optional<bool> enabled_subsystem(const Diagram& diagram, const DiagramBlock& b, const std::string& path) {
     const Json& params = *b.params;
     if (!params.is_object()) return std::nullopt;
     auto where = [&](const char* name) {
-      Where w = model.where_of(b.node, {"params", name});
+      Where w = diagram.where_of(b.node, {"params", name});
       w.block = path;
       w.type = b.type;
       w.parameter = name;
@@ -274,18 +274,18 @@ class Flattener {
     return static_cast<int>(flat_.blocks.size()) - 1;
   }
 
-  void port_block(const Diagram& model, const DiagramBlock& b, int index, const std::string& path,
+  void port_block(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
                   const BlockInfo& info, Local& local) {
-    check_param_names(info, b, model, path);
+    check_param_names(info, b, diagram, path);
     Instance& inst = instances_[index];
     if (inst.parent < 0)
-      throw Error(b.type + " belongs inside a subsystem's diagram", block_where(model, b, path),
+      throw Error(b.type + " belongs inside a subsystem's diagram", block_where(diagram, b, path),
                   "the top-level diagram has no ports; use a source or a sink");
     const bool is_in = info.role == StructureRole::Inport;
     local.kind = is_in ? Kind::Inport : Kind::Outport;
     const std::string& name = b.port_name();
     if (!inst.port_names[is_in ? 0 : 1].insert(name).second)
-      throw Error("two " + b.type + " blocks name the port '" + name + "'", block_where(model, b, path));
+      throw Error("two " + b.type + " blocks name the port '" + name + "'", block_where(diagram, b, path));
     std::vector<int>& ports = is_in ? inst.inports : inst.outports;
     local.port_number = static_cast<int>(ports.size());
     ports.push_back(static_cast<int>(inst.blocks.size()));
@@ -293,26 +293,26 @@ class Flattener {
     else add_input(local, "in");
   }
 
-  void real_block(const Diagram& model, const DiagramBlock& b, int index, const std::string& path,
+  void real_block(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
                   std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     ResolveContext context;
     context.scope = instances_[index].scope.get();
-    context.base_dir = model.base_dir;
+    context.base_dir = diagram.base_dir;
     context.definition = [this, index](const ParamSpec& spec, const std::string& name) {
       return find_definition(index, spec, name);
     };
-    context.position = [&model, &b](const std::string& param) {
-      const JsonDocument* doc = model.document.get();
+    context.position = [&diagram, &b](const std::string& param) {
+      const JsonDocument* doc = diagram.document.get();
       const std::uint32_t node = doc ? doc->descendant(b.node, {"params", param}) : JsonDocument::kNoNode;
       if (node == JsonDocument::kNoNode) return std::pair<int, int>{0, 0};
       return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
     };
     FlatBlock flat;
     try {
-      Params params = resolve_params(info, *b.params, path, block_where(model, b, path), context);
+      Params params = resolve_params(info, *b.params, path, block_where(diagram, b, path), context);
       flat.block = info.make(params);
     } catch (const Error& e) {
-      throw e.with_where(block_where(model, b, path));
+      throw e.with_where(block_where(diagram, b, path));
     }
     flat.path = path;
     flat.type = b.type;
@@ -328,13 +328,13 @@ class Flattener {
     flat_.blocks.push_back(std::move(flat));
   }
 
-  static void check_param_names(const BlockInfo& info, const DiagramBlock& b, const Diagram& model,
+  static void check_param_names(const BlockInfo& info, const DiagramBlock& b, const Diagram& diagram,
                                 const std::string& path) {
     if (b.params->is_null()) return;
-    Where w = block_where(model, b, path);
+    Where w = block_where(diagram, b, path);
     if (!b.params->is_object()) throw Error("'params' must be an object of name: value", w);
     for (const auto& [name, value] : b.params->items()) {
-      Where pw = model.where_of(b.node, {"params", name});
+      Where pw = diagram.where_of(b.node, {"params", name});
       pw.block = path;
       pw.type = b.type;
       pw.parameter = name;
@@ -360,7 +360,7 @@ class Flattener {
   void pass_down(Instance& inst, const Json& passed) {
     const PassOrigin& origin = pass_origin_;
     for (const auto& [name, value] : passed.items()) {
-      Where w = origin.model->where_of(origin.block->node, {"params", "parameters", name});
+      Where w = origin.diagram->where_of(origin.block->node, {"params", "parameters", name});
       w.block = origin.path;
       w.type = "Subsystem";
       w.parameter = "parameters." + name;
@@ -377,7 +377,7 @@ class Flattener {
   Definition find_definition(int index, const ParamSpec& spec, const std::string& name) const {
     std::vector<std::string> visible;
     for (int i = index; i >= 0; i = instances_[i].parent) {
-      for (const Definition& d : instances_[i].model->definitions) {
+      for (const Definition& d : instances_[i].diagram->definitions) {
         if (d.section != spec.section) continue;
         if (d.name == name) return d;
         visible.push_back(d.name);
@@ -403,9 +403,9 @@ class Flattener {
     if (port.empty() && names.size() == 1) return 0;
     // Refused: where, and what was meant.
     const std::string side = input ? "input" : "output";
-    Where w = inst.model->where_of(ref.node);
+    Where w = inst.diagram->where_of(ref.node);
     w.block = local.path;
-    w.type = local.model->type;
+    w.type = local.written->type;
     if (port.empty()) {
       if (names.empty()) throw Error("block has no " + side + "s, so \"" + ref.text + "\" cannot be a link's " + (input ? "'to'" : "'from'"), w);
       std::vector<std::string> full;
@@ -487,12 +487,12 @@ class Flattener {
       Local& local = inst.blocks[to_block];
       Feed& feed = feeds(local)[to_port];
       if (feed.block >= 0) {
-        Where w = inst.model->where_of(to.node);
+        Where w = inst.diagram->where_of(to.node);
         w.block = local.path;
-        w.type = local.model->type;
+        w.type = local.written->type;
         w.port = std::string(inputs(local)[to_port]);
         throw Error("input has two sources: '" + std::string(feed.from->block()) + "' (line " +
-                        std::to_string(inst.model->where_of(feed.to->node).line) + ") and '" + link.from.text + "'",
+                        std::to_string(inst.diagram->where_of(feed.to->node).line) + ") and '" + link.from.text + "'",
                     w, "an input has exactly one source; an output may feed many inputs");
       }
       feed = Feed{from_block, from_port, &link.from, &to};
@@ -523,7 +523,7 @@ class Flattener {
           Where w = subsystem.where();
           w.port = std::string(inputs(subsystem)[local.port_number]);
           throw Error("input is not connected", w, "connect it with a link {\"from\": ..., \"to\": \"" +
-                                                       subsystem.model->name + "." + w.port + "\"}");
+                                                       subsystem.written->name + "." + w.port + "\"}");
         }
         return driver(inst.parent, feed.block, feed.port, depth + 1);
       }
@@ -543,7 +543,7 @@ class Flattener {
           Where w = local.where();
           w.port = std::string(inputs(local)[i]);
           throw Error("input is not connected", w,
-                      "connect it with a link {\"from\": ..., \"to\": \"" + local.model->name + "." + std::string(inputs(local)[i]) + "\"}");
+                      "connect it with a link {\"from\": ..., \"to\": \"" + local.written->name + "." + std::string(inputs(local)[i]) + "\"}");
         }
         if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, feed.block, feed.port);
       }
@@ -568,7 +568,7 @@ class Flattener {
   std::deque<Instance> instances_;
   // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
   struct PassOrigin {
-    const Diagram* model = nullptr;
+    const Diagram* diagram = nullptr;
     std::string path;
     const DiagramBlock* block = nullptr;
   };
@@ -581,8 +581,8 @@ class Flattener {
 
 }  // namespace
 
-FlatDiagram flatten(const Diagram& model, const Registry& registry, const CompileOptions& options, double dt) {
-  return Flattener(registry, options, dt).run(model);
+FlatDiagram flatten(const Diagram& diagram, const Registry& registry, const CompileOptions& options, double dt) {
+  return Flattener(registry, options, dt).run(diagram);
 }
 
 }  // namespace blockrun
