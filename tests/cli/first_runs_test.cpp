@@ -248,6 +248,36 @@ TEST(Version, PrintsTheProjectsVersion) {
   EXPECT_HAS(help.out, "--version");
 }
 
+// The `--set q0=...` example of --help, the README and docs/diagram-format.md: one example, and
+// with the shipped SCARA diagram it runs (q0 = [0,0,0.5,0], the example before, has the elbow
+// straight, q2 = 0, where the Jacobian is singular: the run failed at step 0).
+std::string q0_example(const std::string& text, const std::string& where) {
+  const std::size_t at = text.find("--set q0=");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no '--set q0=' example in " << where;
+    return "";
+  }
+  const std::size_t begin = at + std::string("--set ").size();
+  return text.substr(begin, text.find_first_of(" )`\n", begin) - begin);
+}
+
+TEST(Help, ItsSetExampleIsTheDocsOneAndRunsTheShippedScaraDiagram) {
+  Scratch s;
+  const Outcome help = run_blockrun("--help", s.path(), s);
+  const std::string example = q0_example(help.out, "--help");
+  EXPECT_EQ(example, "q0=[1,-1,0.6,0]");
+  EXPECT_EQ(q0_example(read_text(kSource / "README.md"), "README.md"), example);
+  EXPECT_EQ(q0_example(read_text(kSource / "docs" / "diagram-format.md"), "docs/diagram-format.md"), example);
+  const Outcome o = run_blockrun("diagrams/scara/jacobian_inverse.json --quiet --set " + quote(example) + " --out " +
+                                     quote((s / "out").string()),
+                                 kSource, s);
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.err, "");
+  const std::string log = read_text(s / "out" / "log_q.csv");
+  EXPECT_HAS(log, "\n0,1,-1,0.59999999999999998,0\n");  // q(0) = q0
+  EXPECT_HAS(log, "\n5,");                              // ... and all 5 s ran
+}
+
 TEST(Check, SaysTheSolverTheContinuousRateBlocksAndTheSignalSizes) {
   Scratch s;
   const Outcome o = run_blockrun("--check diagrams/control/dc_motor_pi.json", kSource, s);

@@ -48,7 +48,7 @@ const char* const kUsage = R"(usage:
 
   --out DIR         where logs (DIR/<sink>.csv) and pictures go (default: out/<diagram name>)
   --set NAME=VALUE  override a top-level diagram parameter; VALUE is JSON (--set K=500,
-                    --set q0=[0,0,0.5,0]) or else an expression string (--set K=2*pi)
+                    --set q0=[1,-1,0.6,0]) or else an expression string (--set K=2*pi)
   --t-final T       end the run at T instead of simulation.t_final
   --seed S          the run's seed for random sources instead of simulation.seed (a whole number >= 0)
   --format csv|mat  every sink's log format: csv (DIR/<sink>.csv) or mat (DIR/<sink>.mat, a
