@@ -36,11 +36,13 @@ endforeach()
 if(BLOCKRUN_FUZZ)
   add_custom_target(fuzzers DEPENDS fuzz_diagram fuzz_robot fuzz_csv)
 elseif(BLOCKRUN_FUZZ_REPLAY)
-  # The seeds (fuzz/seeds.sh lists them) and every kept crash, once each.
+  # The seeds (fuzz/seeds.sh lists them, for fuzz/run.sh too) and every kept crash, once each:
+  # seeds.sh runs the replay with its target's seed files after the arguments given here.
   set(src ${PROJECT_SOURCE_DIR})
-  add_test(NAME fuzz_replay_diagram COMMAND fuzz_diagram_replay
-    ${src}/diagrams/dynamics ${src}/diagrams/lecture ${src}/diagrams/scara ${src}/tests/cli/bad ${src}/fuzz/regressions/diagram)
-  add_test(NAME fuzz_replay_robot COMMAND fuzz_robot_replay ${src}/diagrams/robots ${src}/fuzz/regressions/robot)
-  add_test(NAME fuzz_replay_csv COMMAND fuzz_csv_replay --prefix-csv
-    ${src}/diagrams/scara/data ${src}/diagrams/lecture/data ${src}/tests/cli/bad ${src}/fuzz/regressions/csv)
+  add_test(NAME fuzz_replay_diagram
+    COMMAND sh ${src}/fuzz/seeds.sh diagram $<TARGET_FILE:fuzz_diagram_replay> ${src}/fuzz/regressions/diagram)
+  add_test(NAME fuzz_replay_robot
+    COMMAND sh ${src}/fuzz/seeds.sh robot $<TARGET_FILE:fuzz_robot_replay> ${src}/fuzz/regressions/robot)
+  add_test(NAME fuzz_replay_csv
+    COMMAND sh ${src}/fuzz/seeds.sh csv $<TARGET_FILE:fuzz_csv_replay> --prefix-csv ${src}/fuzz/regressions/csv)
 endif()

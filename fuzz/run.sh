@@ -18,18 +18,19 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 cmake --build "$build" -j2 --target fuzzers
 
-# The seeds: the shipped diagrams, the catalogue of bad diagrams, robot files and CSV files (each
-# CSV behind a zero byte, the CSV target's options).
+# The seeds, as fuzz/seeds.sh lists them (the replays in ctest use the same list); each CSV seed
+# gets a zero byte in front, the CSV target's options.
 seed() {  # seed TARGET FILE [prefix]
   mkdir -p "$build/corpus/$1"
   name=$(basename "$2")
-  if [ -n "$3" ]; then printf '\000' | cat - "$2" >"$build/corpus/$1/seed-$name"; else cp "$2" "$build/corpus/$1/seed-$name"; fi
+  if [ -n "${3:-}" ]; then printf '\000' | cat - "$2" >"$build/corpus/$1/seed-$name"; else cp "$2" "$build/corpus/$1/seed-$name"; fi
 }
-for f in diagrams/*/*.json tests/cli/bad/*.json; do
-  case "$f" in diagrams/robots/*) ;; *) seed diagram "$f" ;; esac
+for target in diagram robot csv; do
+  prefix=
+  [ "$target" = csv ] && prefix=prefix
+  sh fuzz/seeds.sh "$target" >"$build/seeds-$target.txt"
+  while IFS= read -r f; do seed "$target" "$f" $prefix; done <"$build/seeds-$target.txt"
 done
-for f in diagrams/robots/*.json; do seed robot "$f"; done
-for f in diagrams/*/data/*.csv tests/cli/bad/*.csv; do seed csv "$f" prefix; done
 
 status=0
 for target in diagram robot csv; do
