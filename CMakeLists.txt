@@ -5,11 +5,15 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Built by another project's add_subdirectory (docs/embedding.md), blockrun leaves the build type
+# and the install rules to that project, builds no tests, and builds its program only if asked
+# (--target blockrun): the libraries are what that project links.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(BLOCKRUN_TESTS "Build the tests" ON)
+option(BLOCKRUN_TESTS "Build the tests (default: ON unless blockrun is another project's subdirectory)" ${PROJECT_IS_TOP_LEVEL})
+option(BLOCKRUN_INSTALL "Add the install rules and the package in the build tree (default: ON unless blockrun is another project's subdirectory)" ${PROJECT_IS_TOP_LEVEL})
 option(BLOCKRUN_BENCHMARKS "Build the benchmarks (benchmarks/README.md)" OFF)
 option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKRUN_FUZZ "Also build the libFuzzer targets of fuzz/ (clang only; implies BLOCKRUN_SANITIZE; fuzz/README.md)" OFF)
@@ -101,6 +105,9 @@ function(blockrun_library target)
     target_precompile_headers(${target} REUSE_FROM blockrun_engine)
   endif()
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${target})
+  # The installed package's name for it, here too: one CMakeLists links blockrun::blockrun_blocks
+  # whether blockrun is found installed, in a build tree or built as a subdirectory.
+  add_library(blockrun::${target} ALIAS ${target})
   set(BLOCKRUN_LIBRARIES ${BLOCKRUN_LIBRARIES} ${target} CACHE INTERNAL "")
 endfunction()
 
@@ -126,7 +133,11 @@ endif()
 # with the robot library and the pictures, then the program.
 add_subdirectory(engine)
 add_subdirectory(blocks)
-add_subdirectory(tools)
+if(PROJECT_IS_TOP_LEVEL)
+  add_subdirectory(tools)
+else()
+  add_subdirectory(tools EXCLUDE_FROM_ALL)
+endif()
 
 if(BLOCKRUN_TESTS)
   enable_testing()
@@ -139,4 +150,6 @@ endif()
 # crashes as a ctest test.
 add_subdirectory(fuzz)
 
-include(tools/cmake/install.cmake)
+if(BLOCKRUN_INSTALL)
+  include(tools/cmake/install.cmake)
+endif()

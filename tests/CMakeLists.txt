@@ -97,8 +97,9 @@ add_test(NAME layers_check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/
 blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks blockrun_testing)
 
 # The real blockrun program: a catalogue of bad inputs (tests/cli/bad), `blockrun sweep` and
-# `merge`, a schema check of the shipped diagrams, and an install + find_package build of
-# examples/embed.
+# `merge`, a schema check of the shipped diagrams, and examples/embed built with find_package
+# against the installed package and against the build tree, and run (its add_subdirectory way
+# builds blockrun again: checked by hand, docs/embedding.md).
 blockrun_test_program(cli_tests DIRS cli LINK blockrun_blocks blockrun_analysis)
 if(TARGET cli_tests)
   add_dependencies(cli_tests blockrun)

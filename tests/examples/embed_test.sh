@@ -1,6 +1,9 @@
 #!/bin/sh
-# Installs the current build into a temporary prefix, builds examples/embed against it with
-# find_package(blockrun), and runs it (the embedding API of blockrun.hpp).
+# Builds examples/embed against blockrun two ways and runs it (the embedding API of blockrun.hpp):
+# - installed: the current build installed into a temporary prefix, found by find_package;
+# - the build tree as a package: find_package with -Dblockrun_DIR=BUILD_DIR.
+# (The third way, add_subdirectory, compiles blockrun again inside the example: too slow for the
+# test suite; docs/embedding.md says how to try it.)
 # usage: embed_test.sh BUILD_DIR SOURCE_DIR
 set -eu
 build=$1
@@ -17,3 +20,9 @@ cmake -S "$source/examples/embed" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/pr
   -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
 "$work/build/embed" "$source/examples/embed/square.json"
+
+cmake -S "$source/examples/embed" -B "$work/build_tree" -Dblockrun_DIR="$build" \
+  -DCMAKE_BUILD_TYPE=Release > "$work/configure_build_tree.log" 2>&1 || { cat "$work/configure_build_tree.log"; exit 1; }
+grep -qx "blockrun_DIR:[A-Z]*=$build" "$work/build_tree/CMakeCache.txt"
+cmake --build "$work/build_tree" > "$work/build_tree.log" 2>&1 || { cat "$work/build_tree.log"; exit 1; }
+"$work/build_tree/embed" "$source/examples/embed/square.json"
