@@ -1,5 +1,6 @@
-// Large generated diagrams for the load + compile benchmark (issue: compile passes in linear
-// time). Two shapes, both on 3-vectors:
+// Large generated diagrams for the load + compile benchmark, which checks that loading and
+// compiling take time linear in the diagram's size (benchmarks/README.md). Two shapes, both on
+// 3-vectors:
 //  - chain: (Gain, Sum, UnitDelay) triples, each Sum adding its Gain's output to the previous
 //    triple's delayed signal, listed from the last triple to the first (the worst order for a
 //    pass that walks the listing until nothing changes);

@@ -1,4 +1,4 @@
-// Robotics benchmarks (issue 3):
+// Robotics benchmarks (benchmarks/README.md has the figures):
 //  (a) the SCARA Part 1 diagram (diagrams/scara/jacobian_inverse.json) per step, compiled once and
 //      run by the Simulator with logs in memory, against a hand-written loop of the same math with
 //      fixed-size Eigen (the same trajectory table with linear interpolation, the same DH chain,
@@ -7,7 +7,7 @@
 //      regularity test ("Checked"), and the diagram without its sinks (the math alone);
 //  (b) the Jacobian-inverse against the Jacobian-transpose diagram per step;
 //  (c) the UR5 full-pose tracking diagram (diagrams/ur5/pose_tracking.json, a URDF robot) against a
-//      hand-written fixed-size loop of the same equations (issue 13).
+//      hand-written fixed-size loop of the same equations.
 // Per-step figures: the counter "ns_per_step" (the Simulator's step loop only, not compiling or
 // opening the logs: manual time from RunResult::seconds). This machine's timings drift from one
 // repetition to the next, so compare interleaved repetitions:
