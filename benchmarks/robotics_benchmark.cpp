@@ -1,4 +1,4 @@
-// Robotics benchmarks:
+// Robotics benchmarks (benchmarks/README.md has the figures):
 //  (a) the SCARA Part 1 diagram (diagrams/scara/jacobian_inverse.json) per step, compiled once and
 //      run by the Simulator with logs in memory, against a hand-written loop of the same math with
 //      fixed-size Eigen (the same trajectory table with linear interpolation, the same DH chain,
