@@ -111,6 +111,19 @@ function(blockrun_library target)
   set(BLOCKRUN_LIBRARIES ${BLOCKRUN_LIBRARIES} ${target} CACHE INTERNAL "")
 endfunction()
 
+# A library one source opens itself the first time it is needed (engine/io/shared_library.hpp)
+# instead of linking it, so that the runs that never need it do not load it and all it brings:
+# `source` of `target` gets its headers (INCLUDES) and, as the macro `macro`, the real path of the
+# library `name` found (HINTS: pkg-config's folders).
+function(blockrun_open_on_first_use target source macro name)
+  cmake_parse_arguments(ARG "" "" "INCLUDES;HINTS" ${ARGN})
+  find_library(${macro} NAMES ${name} HINTS ${ARG_HINTS} REQUIRED)
+  get_filename_component(real "${${macro}}" REALPATH)
+  target_include_directories(${target} PRIVATE ${ARG_INCLUDES})
+  set_property(SOURCE ${source} APPEND PROPERTY COMPILE_DEFINITIONS ${macro}="${real}")
+  target_link_libraries(${target} PRIVATE ${CMAKE_DL_LIBS})
+endfunction()
+
 find_package(Threads REQUIRED)
 # The arm's animation, which blockrun draws itself: cairo (Debian's libcairo2-dev) draws its
 # frames, their text through FreeType (libfreetype-dev), and giflib (libgif-dev) encodes the GIF,

@@ -2,15 +2,10 @@
 # cairo, its text through FreeType, encoded by giflib), the diagram drawing (Graphviz) and the
 # report page. Knows the engine's types, no block.
 blockrun_library(blockrun_pictures LINK blockrun_run Freetype::Freetype GIF::GIF)
-# Only raster.cpp includes cairo's headers, and it opens the library itself (dlopen) the first
-# time a picture is drawn: linked, cairo and the X11 libraries it brings were loaded by every run.
-# The path is that of the library pkg-config found.
-find_library(BLOCKRUN_CAIRO_LIBRARY NAMES cairo HINTS ${CAIRO_LIBRARY_DIRS} REQUIRED)
-get_filename_component(BLOCKRUN_CAIRO_LIBRARY_REAL "${BLOCKRUN_CAIRO_LIBRARY}" REALPATH)
-target_include_directories(blockrun_pictures PRIVATE ${CAIRO_INCLUDE_DIRS})
-set_property(SOURCE raster.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             BLOCKRUN_CAIRO_LIBRARY="${BLOCKRUN_CAIRO_LIBRARY_REAL}")
-target_link_libraries(blockrun_pictures PRIVATE ${CMAKE_DL_LIBS})
+# Only raster.cpp includes cairo's headers, and it opens cairo the first time a picture is drawn:
+# linked, cairo and the X11 libraries it brings were loaded by every run.
+blockrun_open_on_first_use(blockrun_pictures raster.cpp BLOCKRUN_CAIRO_LIBRARY cairo
+  INCLUDES ${CAIRO_INCLUDE_DIRS} HINTS ${CAIRO_LIBRARY_DIRS})
 # The report page's scripts, styles and vendored libraries (report/), embedded as string literals
 # so blockrun writes a self-contained page without files or Node at run time.
 set(REPORT_FILES vendor/three.min.js vendor/uPlot.iife.min.js vendor/uPlot.min.css report.js report.css)

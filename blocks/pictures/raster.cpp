@@ -2,7 +2,6 @@
 
 #include <cairo-ft.h>
 #include <cairo.h>
-#include <dlfcn.h>
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
@@ -11,6 +10,7 @@
 #include <cstring>
 
 #include "engine/error.hpp"
+#include "engine/io/shared_library.hpp"
 
 namespace fs = std::filesystem;
 
@@ -44,16 +44,10 @@ struct CairoLibrary {
 
 const CairoLibrary& cairo() {
   static const CairoLibrary c = [] {
+    const SharedLibrary library(BLOCKRUN_CAIRO_LIBRARY, "cairo, the drawing library",
+                                "install it (tools/install-deps.sh: libcairo2-dev)");
     CairoLibrary c{};
-    void* const library = dlopen(BLOCKRUN_CAIRO_LIBRARY, RTLD_NOW | RTLD_LOCAL);
-    if (!library)
-      throw Error(std::string("cannot load cairo, the drawing library: ") + dlerror(), Where{},
-                  "install it (tools/install-deps.sh: libcairo2-dev)");
-    const auto bind = [library](auto& function, const char* name) {
-      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(library, name));
-      if (!function) throw Error(std::string("cairo lacks ") + name, Where{});
-    };
-#define BLOCKRUN_CAIRO_BIND(name) bind(c.name, "cairo_" #name);
+#define BLOCKRUN_CAIRO_BIND(name) library.bind(c.name, "cairo_" #name);
     BLOCKRUN_CAIRO_FUNCTIONS(BLOCKRUN_CAIRO_BIND)
 #undef BLOCKRUN_CAIRO_BIND
     return c;

@@ -2,12 +2,12 @@
 
 #include <matio.h>
 
-#include <dlfcn.h>
 
 #include <cstring>
 #include <mutex>
 
 #include "engine/error.hpp"
+#include "engine/io/shared_library.hpp"
 
 namespace blockrun::matfile {
 
@@ -30,16 +30,10 @@ struct Matio {
 
 const Matio& matio() {
   static const Matio m = [] {
+    const SharedLibrary library(BLOCKRUN_MATIO_LIBRARY, "matio, the MAT-file library",
+                                "install it (tools/install-deps.sh: libmatio-dev)");
     Matio m{};
-    void* const library = dlopen(BLOCKRUN_MATIO_LIBRARY, RTLD_NOW | RTLD_LOCAL);
-    if (!library)
-      throw Error(std::string("cannot load matio, the MAT-file library: ") + dlerror(), Where{},
-                  "install it (tools/install-deps.sh: libmatio-dev)");
-    const auto bind = [library](auto& function, const char* name) {
-      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(library, name));
-      if (!function) throw Error(std::string("matio lacks ") + name, Where{});
-    };
-#define BLOCKRUN_MATIO_BIND(name) bind(m.name, "Mat_" #name);
+#define BLOCKRUN_MATIO_BIND(name) library.bind(m.name, "Mat_" #name);
     BLOCKRUN_MATIO_FUNCTIONS(BLOCKRUN_MATIO_BIND)
 #undef BLOCKRUN_MATIO_BIND
     return m;

@@ -12,21 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/support.hpp"
+#include "tests/cli/cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
-const fs::path kBad = fs::path(BLOCKRUN_SOURCE_DIR) / "tests" / "cli" / "bad";
+using namespace blockrun::test::cli;
+using blockrun::test::read_text;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+const fs::path kBad = fs::path(BLOCKRUN_SOURCE_DIR) / "tests" / "cli" / "bad";
 
 std::vector<std::string> read_lines(const fs::path& p) {
   std::ifstream in(p);
@@ -35,37 +30,11 @@ std::vector<std::string> read_lines(const fs::path& p) {
   return lines;
 }
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
-}
-
 using blockrun::test::TempDir;
-
-struct Outcome {
-  int status = -1;     // the exit status, or -1
-  int signal = 0;      // the signal that ended it, or 0
-  std::string out, err;
-};
 
 // Runs blockrun with `args` (already quoted) in the folder tests/cli/bad, so messages name the
 // files as given, relative to it.
-Outcome run_blockrun(const std::string& args, const fs::path& scratch) {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = "cd " + quote(kBad.string()) + " && exec " + quote(kBinary.string()) + " " + args +
-                              " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-  const int raw = std::system(command.c_str());
-  Outcome o;
-  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
-  if (raw != -1 && WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
-  o.out = read_text(out);
-  o.err = read_text(err);
-  return o;
-}
+Outcome run_blockrun(const std::string& args, const fs::path& scratch) { return run_blockrun_in(kBad, args, scratch); }
 
 // True when `text` holds `wanted`, or one of its alternatives written "a || b".
 bool contains_any(const std::string& text, const std::string& wanted) {

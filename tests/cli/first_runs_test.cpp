@@ -10,52 +10,20 @@
 #include <sstream>
 #include <string>
 
-#include "tests/support/support.hpp"
+#include "tests/cli/cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
-const fs::path kSource = fs::path(BLOCKRUN_SOURCE_DIR);
-
-#if defined(BLOCKRUN_SANITIZE) || defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan and TSan reserve terabytes of address space: no ulimit -v
-#else
-constexpr bool kSanitized = false;
-#endif
+using namespace blockrun::test::cli;
 
 using Scratch = blockrun::test::TempDir;
 using blockrun::test::read_text;
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
-}
-
-struct Outcome {
-  int status = -1;  // the exit status, or -1 when a signal ended it
-  int signal = 0;
-  std::string out, err;
-};
-
 // `blockrun ARGS` in the folder `where`, after `limits` (shell ulimit commands, or "").
 Outcome run_blockrun(const std::string& args, const fs::path& where, const Scratch& scratch, const std::string& limits = "") {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = "cd " + quote(where.string()) + " && " + (limits.empty() ? "" : limits + " && ") + "exec " +
-                              quote(kBinary.string()) + " " + args + " >" + quote(out.string()) + " 2>" +
-                              quote(err.string()) + " </dev/null";
-  const int raw = std::system(command.c_str());
-  Outcome o;
-  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
-  if (raw != -1 && WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
-  o.out = read_text(out);
-  o.err = read_text(err);
-  return o;
+  return run_blockrun_in(where, args, scratch.path(), limits);
 }
 
 #define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "expected '" << (part) << "' in:\n" << (text)

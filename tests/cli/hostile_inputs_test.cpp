@@ -13,49 +13,22 @@
 #include <sstream>
 #include <string>
 
-#include "tests/support/support.hpp"
+#include "tests/cli/cli_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kBinary = fs::path(BLOCKRUN_BINARY_DIR) / "blockrun";
-
-#if defined(BLOCKRUN_SANITIZE) || defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan and TSan reserve terabytes of address space: no ulimit -v
-#else
-constexpr bool kSanitized = false;
-#endif
+using namespace blockrun::test::cli;
+using blockrun::test::read_text;
 
 using Scratch = blockrun::test::TempDir;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Outcome {
-  int status = -1;  // the exit status, or -1 when a signal (a limit) ended it
-  int signal = 0;
-  std::string out, err;
-};
-
 // `blockrun --check FILE` in FILE's folder, under 20 s of CPU and 1 GB of address space.
 Outcome check(const Scratch& scratch, const std::string& file) {
-  const fs::path out = scratch.path() / "stdout.txt", err = scratch.path() / "stderr.txt";
   std::string limits = "ulimit -t 20";
   if (!kSanitized) limits += " && ulimit -v 1000000";
-  const std::string command = "cd '" + scratch.path().string() + "' && " + limits + " && exec '" + kBinary.string() +
-                              "' --check '" + file + "' >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
-  const int raw = std::system(command.c_str());
-  Outcome o;
-  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
-  if (raw != -1 && WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
-  o.out = read_text(out);
-  o.err = read_text(err);
-  return o;
+  return run_blockrun_in(scratch.path(), "--check " + quote(file), scratch.path(), limits);
 }
 
 std::string repeat(const std::string& s, std::size_t n) {
