@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -12,6 +11,7 @@
 #include <thread>
 
 #include "engine/counter_random.hpp"
+#include "engine/io/csv.hpp"
 #include "engine/load/json_source.hpp"
 #include "engine/run/log.hpp"
 #include "engine/compile/program.hpp"
@@ -49,16 +49,9 @@ std::vector<std::string> reduction_names() {
 // The size of a grid value or a distribution's bound: -1 for a scalar, n for an array of n numbers.
 long value_size(const Json& v) { return v.is_array() ? static_cast<long>(v.size()) : -1; }
 
-// A number with 17 significant digits: reads back as the same double. NaN is "nan", whatever its sign bit.
-std::string number17(double x) {
-  if (std::isnan(x)) return "nan";
-  char buffer[32];
-  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, 17).ptr);
-}
-
 // A parameter's value in results.csv: numbers with 17 digits, strings as written.
 std::string value_text(const Json& v) {
-  if (v.is_number()) return number17(v.get<double>());
+  if (v.is_number()) return csv_number(v.get<double>());
   if (v.is_string()) return v.get<std::string>();
   return v.dump();
 }
@@ -497,34 +490,23 @@ std::string Sweep::header() const {
   for (const SweepMetric& m : metrics_) columns.push_back(m.name);
   columns.push_back("status");
   columns.push_back("message");
-  std::string line;
-  for (const std::string& c : columns) {
-    if (!line.empty()) line += ',';
-    line += csv_field(c);
-  }
-  line += '\n';
-  return line;
+  return csv_line(columns);
 }
 
 std::string Sweep::row(const CaseResult& r) const {
   const SweepCase c = case_at(r.index);
-  std::string line = std::to_string(r.index);
-  const auto field = [&line](const std::string& text) {
-    line += ',';
-    line += text;
-  };
-  field(std::to_string(c.seed));
+  std::vector<std::string> fields = {std::to_string(r.index), std::to_string(c.seed)};
   for (const auto& [name, value] : c.parameters) {
     if (value.is_array())
-      for (const Json& x : value) field(value_text(x));
+      for (const Json& x : value) fields.push_back(value_text(x));
     else
-      field(csv_field(value_text(value)));
+      fields.push_back(value_text(value));
   }
-  for (std::size_t m = 0; m < metrics_.size(); ++m) field(r.ok && m < r.metrics.size() ? number17(r.metrics[m]) : std::string());
-  field(r.ok ? "ok" : "failed");
-  field(r.ok ? std::string() : csv_field(r.message));
-  line += '\n';
-  return line;
+  for (std::size_t m = 0; m < metrics_.size(); ++m)
+    fields.push_back(r.ok && m < r.metrics.size() ? csv_number(r.metrics[m]) : std::string());
+  fields.push_back(r.ok ? "ok" : "failed");
+  fields.push_back(r.ok ? std::string() : r.message);
+  return csv_line(fields);
 }
 
 std::vector<long> shard_cases(long cases, long shard, long shards) {

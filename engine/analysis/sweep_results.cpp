@@ -4,7 +4,6 @@
 #include <charconv>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include "engine/load/json_source.hpp"
 
@@ -13,6 +12,8 @@ namespace fs = std::filesystem;
 namespace blockrun {
 
 namespace {
+
+const std::vector<std::string> kTimingsHeader = {"case", "seconds", "worker"};
 
 std::string seconds_text(double s) {
   char buffer[32];
@@ -26,39 +27,32 @@ void write_file(const fs::path& file, const std::string& text) {
   if (!out) throw Error("cannot write '" + file.string() + "'", Where::in_file(file.string()), "is the folder writable?");
 }
 
-std::string read_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
+// A shard's CSV file, its records not read yet.
+CsvReader shard_file(const fs::path& file) {
+  std::optional<CsvReader> reader = CsvReader::open(file, Where::in_file(file.string()));
+  if (!reader)
     throw Error("cannot read '" + file.string() + "'", Where::in_file(file.string()),
                 "each folder to merge is the --out of a `blockrun sweep` run (with --shard I/M)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return std::move(*reader);
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
-}
+using Fields = std::vector<std::string>;
 
 // A shard folder: what shard.json says and the rows of results.csv and timings.csv by case.
 struct Shard {
   fs::path dir;
   long cases = 0;
   std::string sweep;  // the sweep file, as shard.json names it
-  std::string header, timings_header;
-  std::map<long, std::string> rows, timings;
+  Fields header, timings_header;
+  std::map<long, Fields> rows, timings;
 };
 
-long case_number(const std::string& row, const fs::path& file, std::size_t line) {
+long case_number(const CsvRecord& row, const CsvReader& file) {
   long i = -1;
-  const auto comma = row.find(',');
-  const auto [end, ec] = std::from_chars(row.data(), row.data() + std::min(comma, row.size()), i);
-  if (ec != std::errc() || end != row.data() + std::min(comma, row.size()) || i < 0)
-    throw Error("the row does not start with a case number", Where::in_file(file.string(), static_cast<int>(line), 1));
+  const std::string& first = row.fields[0].text;
+  const auto [end, ec] = std::from_chars(first.data(), first.data() + first.size(), i);
+  if (ec != std::errc() || end != first.data() + first.size() || i < 0)
+    throw Error("the row does not start with a case number", file.where(row.line, 1));
   return i;
 }
 
@@ -75,19 +69,20 @@ Shard read_shard(const fs::path& dir) {
   s.cases = info->root["cases"].get<long>();
   if (info->root.contains("sweep") && info->root["sweep"].is_string()) s.sweep = info->root["sweep"].get<std::string>();
   const fs::path results = dir / "results.csv";
-  const std::vector<std::string> lines = lines_of(read_file(results));
-  if (lines.empty()) throw Error("results.csv is empty", Where::in_file(results.string(), 1));
-  s.header = lines[0];
-  for (std::size_t k = 1; k < lines.size(); ++k) {
-    const long i = case_number(lines[k], results, k + 1);
-    if (!s.rows.emplace(i, lines[k]).second)
-      throw Error("case " + std::to_string(i) + " is listed twice", Where::in_file(results.string(), static_cast<int>(k) + 1));
+  CsvReader table = shard_file(results);
+  CsvRecord record;
+  if (!table.next(record)) throw Error("results.csv is empty", Where::in_file(results.string(), 1));
+  s.header = record.texts();
+  while (table.next(record)) {
+    const long i = case_number(record, table);
+    if (!s.rows.emplace(i, record.texts()).second)
+      throw Error("case " + std::to_string(i) + " is listed twice", table.where(record.line));
   }
   const fs::path timings = dir / "timings.csv";
   if (fs::exists(timings)) {
-    const std::vector<std::string> t = lines_of(read_file(timings));
-    if (!t.empty()) s.timings_header = t[0];
-    for (std::size_t k = 1; k < t.size(); ++k) s.timings.emplace(case_number(t[k], timings, k + 1), t[k]);
+    CsvReader t = shard_file(timings);
+    if (t.next(record)) s.timings_header = record.texts();
+    while (t.next(record)) s.timings.emplace(case_number(record, t), record.texts());
   }
   return s;
 }
@@ -120,40 +115,13 @@ std::string ranges_text(const std::vector<long>& cases) {
 
 }  // namespace
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char c = line[k];
-    if (quoted) {
-      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') fields.back() += '"', ++k;
-      else if (c == '"') quoted = false;
-      else fields.back() += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c != '\r') {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
 std::vector<fs::path> write_sweep_results(const Sweep& sweep, const std::vector<CaseResult>& results,
                                           const fs::path& dir, long shard, long shards) {
   std::string table = sweep.header();
-  std::string timings = "case,seconds,worker\n";
+  std::string timings = csv_line(kTimingsHeader);
   for (const CaseResult& r : results) {
     table += sweep.row(r);
-    timings += std::to_string(r.index) + "," + seconds_text(r.seconds) + "," + csv_field(r.worker) + "\n";
+    timings += csv_line({std::to_string(r.index), seconds_text(r.seconds), r.worker});
   }
   return write_folder(dir, table, timings, sweep.file(), sweep.cases(), shard, shards);
 }
@@ -164,8 +132,8 @@ MergeSummary merge_sweep_results(const std::vector<fs::path>& dirs, const fs::pa
   for (const fs::path& d : dirs) shards.push_back(read_shard(d));
   const Shard& first = shards[0];
   std::map<long, const Shard*> owner;
-  std::string table = first.header + "\n";
-  std::string timings = (first.timings_header.empty() ? std::string("case,seconds,worker") : first.timings_header) + "\n";
+  std::string table = csv_line(first.header);
+  std::string timings = csv_line(first.timings_header.empty() ? kTimingsHeader : first.timings_header);
   for (const Shard& s : shards) {
     if (s.header != first.header || s.cases != first.cases)
       throw Error("'" + s.dir.string() + "' is not a shard of the sweep in '" + first.dir.string() + "'",
@@ -191,11 +159,10 @@ MergeSummary merge_sweep_results(const std::vector<fs::path>& dirs, const fs::pa
   MergeSummary summary;
   summary.cases = first.cases;
   for (const auto& [i, shard] : owner) {
-    const std::string& row = shard->rows.at(i);
-    table += row + "\n";
-    const std::vector<std::string> fields = split_csv_line(row);
+    const Fields& fields = shard->rows.at(i);
+    table += csv_line(fields);  // the shard wrote it with csv_line too: the same bytes
     if (fields.size() >= 2 && fields[fields.size() - 2] != "ok") ++summary.failed;
-    if (const auto t = shard->timings.find(i); t != shard->timings.end()) timings += t->second + "\n";
+    if (const auto t = shard->timings.find(i); t != shard->timings.end()) timings += csv_line(t->second);
   }
   summary.files = write_folder(out, table, timings, first.sweep, first.cases, 0, 1);
   return summary;

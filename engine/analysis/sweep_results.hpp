@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/analysis/sweep.hpp"
+#include "engine/io/csv.hpp"  // the files' fields: csv_field, split_csv_line
 
 namespace blockrun {
 
@@ -28,11 +29,5 @@ struct MergeSummary {
 // of different sweeps (headers or case counts that differ), a case found twice and a case found in
 // none, naming the folders and cases.
 MergeSummary merge_sweep_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out);
-
-// One CSV field: as is, or in double quotes (quotes doubled) when it holds a comma, a quote or a
-// line break (RFC 4180).
-std::string csv_field(const std::string& text);
-// A CSV line's fields, undoing csv_field.
-std::vector<std::string> split_csv_line(const std::string& line);
 
 }  // namespace blockrun

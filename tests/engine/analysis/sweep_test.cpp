@@ -295,6 +295,31 @@ TEST(SweepMerge, RefusesAMissingOrADuplicatedCase) {
   EXPECT_EQ(merge_sweep_results({dir / "s1", dir / "s0"}, dir / "m").cases, 6);
 }
 
+// A string grid value (an expression) may hold a line break: results.csv quotes it, and merge
+// reads the shards record by record, not line by line (it refused "the row does not start with a
+// case number" at the value's second line).
+TEST(SweepMerge, AValueWithALineBreakMergesToTheOneMachineResults) {
+  TempDir dir;
+  dir.write("toy.json", kToyDiagram);
+  const auto file = dir.write("s.json", R"({"blockrun_sweep": 1, "diagram": "toy.json",
+    "grid": {"g": ["1", "2 +\n3", "4, 5"]},
+    "metrics": {"a_last": {"log": "log", "reduce": "final", "columns": ["a"]}}})");
+  const Sweep sweep = Sweep::load(file.string(), registry());
+  write_sweep_results(sweep, run_sweep(sweep, SweepOptions{}), dir / "one");
+  for (long shard : {0L, 1L}) {
+    SweepOptions options;
+    options.shard = shard;
+    options.shards = 2;
+    write_sweep_results(sweep, run_sweep(sweep, options), dir / ("s" + std::to_string(shard)), shard, 2);
+  }
+  const MergeSummary merged = merge_sweep_results({dir / "s0", dir / "s1"}, dir / "m");
+  EXPECT_EQ(merged.cases, 3);
+  const std::string one = sweep_test::read(dir / "one" / "results.csv");
+  EXPECT_NE(one.find(",\"2 +\n3\","), std::string::npos) << one;
+  EXPECT_NE(one.find(",\"4, 5\","), std::string::npos) << one;
+  EXPECT_EQ(sweep_test::read(dir / "m" / "results.csv"), one);
+}
+
 TEST(SweepCsv, FieldsWithCommasQuotesAndLineBreaksRoundTrip) {
   const std::vector<std::string> fields = {"plain", "a,b", "say \"hi\"", "", "x\ny"};
   std::string line;
