@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <unordered_map>
 
 #include "engine/error.hpp"
+#include "engine/io/csv.hpp"
 #include "engine/io/file_cache.hpp"
 #include "engine/io/matfile.hpp"
 
@@ -19,37 +17,12 @@ namespace blockrun::blocks {
 
 namespace {
 
-// One CSV field with the 1-based character column where it starts.
-struct Field {
-  std::string text;
-  int column = 0;  // 1-based character column of the field's first character
-};
-
-std::vector<Field> split_fields(const std::string& line) {
-  std::vector<Field> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    const std::size_t end = comma == std::string::npos ? line.size() : comma;
-    fields.push_back({trim(line.substr(start, end - start)), static_cast<int>(start) + 1});
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-
 // The header for a message: its first 12 names, then how many more.
 std::string header_text(const std::vector<std::string>& names) {
   constexpr std::size_t kShown = 12;
   if (names.size() <= kShown) return join(names, ",");
   const std::vector<std::string> first(names.begin(), names.begin() + kShown);
   return join(first, ",") + ",... (" + std::to_string(names.size() - kShown) + " more)";
-}
-
-std::string unquote(const std::string& s) {
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
-  return s;
 }
 
 // How a sample time stands to the ones before it (docs/diagram-format.md#41-sources): later;
@@ -221,36 +194,26 @@ void FromWorkspace::read_inline(const Params& params) {
 
 void FromWorkspace::read_csv(const Params& params) {
   const std::string path = params.resolve_path(params.string("file"));
+  Where file_where = Where::in_file(path);
+  file_where.block = params.block();
+  file_where.type = params.type();
+  std::optional<CsvReader> file = CsvReader::open(path, file_where);
+  if (!file) throw params.error("file", "cannot open '" + path + "'", "the path is relative to the diagram's folder");
+  CsvReader& reader = *file;
+  // Columns in messages are the CSV's (1-based), as docs/diagram-format.md#41-sources says.
   auto fail = [&](int line, int column, const std::string& message, const std::string& hint = {}) {
-    Where w;
-    w.file = path;
-    w.line = line;
-    w.column = column;
-    w.block = params.block();
-    w.type = params.type();
-    return Error(message, w, hint);
+    return Error(message, reader.where(line, column), hint);
   };
 
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw params.error("file", "cannot open '" + path + "'", "the path is relative to the diagram's folder");
-
-  std::string text;
-  int line_no = 0;
   // Header.
-  std::vector<std::string> names;
-  while (std::getline(in, text)) {
-    ++line_no;
-    if (!trim(text).empty()) break;
-  }
-  if (trim(text).empty()) throw fail(1, 1, "the file is empty", "expected a header row of names, then rows of numbers");
-  const int header_line = line_no;
+  CsvRecord record;
+  if (!reader.next(record)) throw fail(1, 1, "the file is empty", "expected a header row of names, then rows of numbers");
+  const int header_line = record.line;
+  const std::vector<std::string> names = record.texts();
   {
-    if (line_no == 1 && text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 BOM
-    const std::vector<Field> fields = split_fields(text);
     std::map<std::string, int> seen;
-    for (std::size_t j = 0; j < fields.size(); ++j) {
-      names.push_back(unquote(fields[j].text));
-      const std::string& name = names.back();
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      const std::string& name = names[j];
       if (name.empty()) continue;
       if (auto it = seen.find(name); it != seen.end())
         throw fail(header_line, static_cast<int>(j) + 1,
@@ -261,15 +224,13 @@ void FromWorkspace::read_csv(const Params& params) {
     }
     // A header of numbers is data without a header.
     double probe = 0;
-    const std::string& first = fields[0].text;
-    if (std::from_chars(first.data(), first.data() + first.size(), probe).ec == std::errc() && fields.size() > 1) {
-      bool all_numbers = true;
-      for (const Field& f : fields)
-        all_numbers = all_numbers && std::from_chars(f.text.data(), f.text.data() + f.text.size(), probe).ec == std::errc();
-      if (all_numbers)
-        throw fail(header_line, 1, "the first row is numbers, not a header of names",
-                   "start the file with a row of column names, such as t,x,y");
-    }
+    const auto is_number = [&](const std::string& f) {
+      const CsvNumber n = parse_csv_number(f, probe);
+      return n == CsvNumber::Ok || n == CsvNumber::NotFinite;
+    };
+    if (names.size() > 1 && std::all_of(names.begin(), names.end(), is_number))
+      throw fail(header_line, 1, "the first row is numbers, not a header of names",
+                 "start the file with a row of column names, such as t,x,y");
   }
   const std::size_t width = names.size();
 
@@ -309,10 +270,9 @@ void FromWorkspace::read_csv(const Params& params) {
   // Rows.
   std::vector<double> row(width);
   std::vector<double> flat;  // sample-major: the selected values of each row, in order
-  while (std::getline(in, text)) {
-    ++line_no;
-    if (trim(text).empty()) continue;
-    const std::vector<Field> fields = split_fields(text);
+  while (reader.next(record)) {
+    const std::vector<CsvField>& fields = record.fields;
+    const int line_no = record.line;
     if (fields.size() != width) {
       const int column = static_cast<int>(std::min(fields.size(), width)) + 1;
       throw fail(line_no, column,
@@ -321,23 +281,22 @@ void FromWorkspace::read_csv(const Params& params) {
     }
     for (std::size_t j = 0; j < width; ++j) {
       const std::string& f = fields[j].text;
-      double x = 0;
-      // from_chars takes no leading '+'; a CSV writer may put one.
-      const char* begin = f.data() + (f.size() > 1 && f[0] == '+' && f[1] != '-' && f[1] != '+' ? 1 : 0);
-      const auto [end, ec] = std::from_chars(begin, f.data() + f.size(), x);
       // (Only for a message: built per field, a long header name would cost its length per row.)
       const auto column_name = [&] { return names[j].empty() ? std::string() : " ('" + names[j] + "')"; };
-      if (f.empty())
-        throw fail(line_no, static_cast<int>(j) + 1, "column " + std::to_string(j + 1) + column_name() + " is empty",
-                   "every field must be a number");
-      if (ec != std::errc() || end != f.data() + f.size())
-        throw fail(line_no, static_cast<int>(j) + 1,
-                   "column " + std::to_string(j + 1) + column_name() + ": '" + f + "' is not a number");
-      if (!std::isfinite(x))
-        throw fail(line_no, static_cast<int>(j) + 1,
-                   "column " + std::to_string(j + 1) + column_name() + ": '" + f + "' is not a finite number",
-                   "NaN and infinity are not data");
-      row[j] = x;
+      switch (parse_csv_number(f, row[j])) {
+        case CsvNumber::Ok:
+          break;
+        case CsvNumber::Empty:
+          throw fail(line_no, static_cast<int>(j) + 1, "column " + std::to_string(j + 1) + column_name() + " is empty",
+                     "every field must be a number");
+        case CsvNumber::NotANumber:
+          throw fail(line_no, static_cast<int>(j) + 1,
+                     "column " + std::to_string(j + 1) + column_name() + ": '" + f + "' is not a number");
+        case CsvNumber::NotFinite:
+          throw fail(line_no, static_cast<int>(j) + 1,
+                     "column " + std::to_string(j + 1) + column_name() + ": '" + f + "' is not a finite number",
+                     "NaN and infinity are not data");
+      }
     }
     if (!times_.empty()) {
       const std::size_t n = times_.size();

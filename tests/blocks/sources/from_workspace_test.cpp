@@ -234,6 +234,26 @@ TEST_F(CsvFiles, ColumnsSelectAndOrder) {
   expect_equal(h.step(), col({5, 3}), "t=1");
 }
 
+// RFC 4180 (docs/diagram-format.md#41-sources): a quoted name may hold a comma, a quoted number is
+// a number; lines may end in a lone CR; a byte order mark may come before a blank first line.
+TEST_F(CsvFiles, QuotedFieldsLoneCrAndAByteOrderMarkBeforeABlankLine) {
+  const std::string quoted = write("q.csv", "t,\"x, measured\",y\n0,\"1.5\",2\n1,\"2.5\",4\n");
+  BlockHarness h(standard_registry(), "FromWorkspace", {{"file", quoted}, {"columns", {"x, measured"}}}, {}, 1.0);
+  EXPECT_EQ(h.output_size(), (Size{1, 1}));
+  expect_equal(h.step(), col({1.5}), "t=0");
+  expect_equal(h.step(), col({2.5}), "t=1");
+  const std::string cr = write("cr.csv", "\xEF\xBB\xBF\rt,x\r0,1\r1,3\r");
+  BlockHarness g(standard_registry(), "FromWorkspace", {{"file", cr}}, {}, 1.0);
+  expect_equal(g.step(), col({1}), "t=0");
+  expect_equal(g.step(), col({3}), "t=1");
+}
+
+TEST_F(CsvFiles, AQuoteInTheMiddleOfAFieldIsRefusedAtItsCharacter) {
+  const Error e = refusal("t,x\n0,1\n1,2\"5\n");
+  expect_at(e, 3, 4);
+  EXPECT_EQ(e.message(), "a quote in the middle of a field") << e.what();
+}
+
 TEST_F(CsvFiles, UnknownColumnIsRefusedWithTheNearestName) {
   const Error e = refusal("t,x,y,phi\n0,1,2,3\n", {{"columns", {"x", "ph"}}});
   expect_at(e, 1, 0);
