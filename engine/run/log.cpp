@@ -1,14 +1,12 @@
 #include "engine/run/log.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <fstream>
 #include <new>
-#include <sstream>
 #include <stdexcept>
 
 #include "engine/error.hpp"
+#include "engine/io/csv.hpp"
 
 namespace blockrun {
 
@@ -33,10 +31,9 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
     if (!file_) throw Error("cannot write log file " + csv_->string(), Where::in_file(csv_->string()));
     file_buffer_.resize(1 << 16);
     std::setvbuf(file_, file_buffer_.data(), _IOFBF, file_buffer_.size());
-    std::string header = "t";
-    for (const auto& l : labels_) header += "," + l;
-    header += "\n";
-    std::fputs(header.c_str(), file_);
+    std::vector<std::string> header = {"t"};
+    header.insert(header.end(), labels_.begin(), labels_.end());
+    std::fputs(csv_line(header).c_str(), file_);
   }
 }
 
@@ -77,14 +74,14 @@ void Log::write_row(double t, const double* values) {
   char line[32 * 64];
   char* p = line;
   char* const end = line + sizeof line - 1;
-  p = std::to_chars(p, end, t, std::chars_format::general, 17).ptr;
+  p = write_csv_number(p, t);
   for (std::size_t i = 0; i < n; ++i) {
-    if (end - p < 32) {  // a very wide row: write what is there and go on
+    if (end - p < kCsvNumberChars + 1) {  // a very wide row: write what is there and go on
       std::fwrite(line, 1, p - line, file_);
       p = line;
     }
     *p++ = ',';
-    p = std::to_chars(p, end, values[i], std::chars_format::general, 17).ptr;
+    p = write_csv_number(p, values[i]);
   }
   *p++ = '\n';
   std::fwrite(line, 1, p - line, file_);
@@ -159,31 +156,28 @@ void LogBook::close_all() {
 }
 
 Eigen::MatrixXd read_csv_log(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error("cannot read log file", Where::in_file(file.string()));
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<double> row;
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    while (p < end) {
+  std::optional<CsvReader> opened = CsvReader::open(file, Where::in_file(file.string()));
+  if (!opened) throw Error("cannot read log file", Where::in_file(file.string()));
+  CsvReader& reader = *opened;
+  CsvRecord record;
+  if (!reader.next(record)) return {};  // header
+  const std::size_t cols = record.fields.size();
+  std::vector<double> values;  // row by row
+  long rows = 0;
+  while (reader.next(record)) {
+    if (record.fields.size() != cols)
+      throw Error("a row of " + std::to_string(record.fields.size()) + " in a log of " + std::to_string(cols) + " columns",
+                  reader.where(record.line), "a log has one value per column of its header in every row: was it cut short?");
+    for (const CsvField& f : record.fields) {
       double v = 0;
-      auto [next, ec] = std::from_chars(p, end, v);
-      if (ec != std::errc()) throw Error("not a number in log", Where::in_file(file.string(), static_cast<int>(rows.size()) + 2));
-      row.push_back(v);
-      p = next;
-      if (p < end && *p == ',') ++p;
+      const CsvNumber n = parse_csv_number(f.text, v);
+      if (n != CsvNumber::Ok && n != CsvNumber::NotFinite) throw Error("not a number in log", reader.where(f.line));
+      values.push_back(v);
     }
-    rows.push_back(std::move(row));
+    ++rows;
   }
-  const long cols = rows.empty() ? 0 : static_cast<long>(rows[0].size());
-  Eigen::MatrixXd m(static_cast<long>(rows.size()), cols);
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    for (long c = 0; c < cols; ++c) m(r, c) = rows[r][c];
-  return m;
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), rows, static_cast<long>(cols));
 }
 
 }  // namespace blockrun

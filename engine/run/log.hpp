@@ -127,7 +127,8 @@ class LogBook {
 class Error;
 Error memory_refusal(const std::string& what, long rows, std::size_t columns, double bytes, const std::string& how);
 
-// Reads a CSV log written by Log (header, then numbers) back into a matrix.
+// Reads a CSV log written by Log (a header, then rows of numbers, nan and inf among them) back into
+// a matrix; refuses (Error) a row that is not one number per column of the header.
 Eigen::MatrixXd read_csv_log(const std::filesystem::path& file);
 
 }  // namespace blockrun

@@ -6,6 +6,7 @@
 #include <new>
 #include <stdexcept>
 
+#include "engine/io/csv.hpp"
 #include "tests/engine/engine_helpers.hpp"
 
 namespace blockrun::testing {
@@ -68,6 +69,27 @@ TEST(ToWorkspaceCsv, GivenLabelsAndDecimation) {
   EXPECT_EQ(lines[4], "4.5,4.5,5");
 }
 
+// A label with a comma (diagrams/control/pid_antiwindup.json's "y, clamped") is one field of the
+// header, quoted, not two; a NaN is "nan" whatever its sign bit (x86's sqrt(-1) has it set).
+TEST(ToWorkspaceCsv, LabelsWithCommasOrQuotesAreQuotedAndNanIsNan) {
+  TempDir dir;
+  Simulator sim(compile_text(diagram(
+      R"({"name": "v", "type": "Constant", "params": {"value": [1, 2, 3]}},
+         {"name": "minus_one", "type": "Constant", "params": {"value": -1}},
+         {"name": "nan", "type": "MathFunction", "params": {"function": "sqrt"}},
+         {"name": "mx", "type": "Mux", "params": {"inputs": 2}},
+         {"name": "log", "type": "ToWorkspace", "params": {"labels": ["y, clamped", "say \"hi\"", "plain", "n"]}})",
+      R"({"from": "v", "to": "mx.in1"}, {"from": "minus_one", "to": "nan"}, {"from": "nan", "to": "mx.in2"},
+         {"from": "mx", "to": "log"})",
+      R"({"dt": 1, "t_final": 0})")));
+  ASSERT_TRUE(run_to(sim, dir.path()).completed);
+  const auto lines = read_lines(dir.path() / "log.csv");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "t,\"y, clamped\",\"say \"\"hi\"\"\",plain,n");
+  EXPECT_EQ(lines[1], "0,1,2,3,nan");
+  EXPECT_EQ(split_csv_line(lines[0]).size(), 5u);
+}
+
 TEST(ToWorkspaceCsv, WrongNumberOfLabelsIsRefused) {
   const Error e = expect_error([] {
     compile_text(diagram(R"({"name": "v", "type": "Constant", "params": {"value": [1, 2]}},
@@ -114,6 +136,24 @@ TEST(LogMatrix, SameWithAndWithoutOut) {
   ASSERT_TRUE(both.run(options).completed);
   EXPECT_EQ(both.log("a"), a);
   EXPECT_EQ(read_csv_log(dir2.path() / "a.csv"), a);
+}
+
+// A log cut short (or edited) is refused at the row, not read past the row's end.
+TEST(LogMatrix, AReadBackRowOfTheWrongWidthIsRefusedAtItsLine) {
+  TempDir dir;
+  const fs::path file = dir.write("cut.csv", "t,a,b\n0,1,2\n0.5,3\n");
+  try {
+    read_csv_log(file);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.message(), "a row of 2 in a log of 3 columns");
+    EXPECT_EQ(e.where().file, file.string());
+    EXPECT_EQ(e.where().line, 3);
+  }
+  const Eigen::MatrixXd m = read_csv_log(dir.write("ok.csv", "t,a\n0,nan\n1,-inf\n"));
+  ASSERT_EQ(m.rows(), 2);
+  EXPECT_TRUE(std::isnan(m(0, 1)));
+  EXPECT_EQ(m(1, 1), -std::numeric_limits<double>::infinity());
 }
 
 TEST(LogMatrix, UnknownLogNameSuggestsTheNearOne) {
