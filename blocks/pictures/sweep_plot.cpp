@@ -4,15 +4,14 @@
 #include "blocks/pictures/sweep_plot.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <numeric>
 #include <sstream>
 
 #include "engine/error.hpp"
+#include "engine/io/csv.hpp"
 #include "blocks/pictures/plot.hpp"
 #include "blocks/pictures/external_programs.hpp"
 
@@ -25,96 +24,10 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Reading results.csv
 
-struct Record {
-  int line = 0;  // the line where the record starts
-  std::vector<std::string> fields;
-};
-
-class CsvReader {
- public:
-  CsvReader(const fs::path& file, std::string text) : file_(file.string()), text_(std::move(text)) {
-    if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // a UTF-8 byte order mark
-  }
-
-  // All records, blank lines left out.
-  std::vector<Record> records() {
-    std::vector<Record> out;
-    while (pos_ < text_.size()) {
-      Record r = next();
-      if (!(r.fields.size() == 1 && r.fields[0].empty())) out.push_back(std::move(r));
-    }
-    return out;
-  }
-
-  Error error(int line, const std::string& message, const std::string& hint = {}) const {
-    return Error(message, Where::in_file(file_, line), hint);
-  }
-
- private:
-  Record next() {
-    Record r;
-    r.line = line_;
-    std::string field;
-    bool quoted = false;  // this field was quoted (its closing quote seen)
-    while (pos_ < text_.size()) {
-      const char c = text_[pos_++];
-      if (c == '"') {
-        if (quoted || !trim(field).empty())
-          throw error(line_, "a quote in the middle of a field", "a field with quotes is quoted whole, its quotes doubled (RFC 4180)");
-        read_quoted(field);
-        quoted = true;
-      } else if (c == ',') {
-        r.fields.push_back(quoted ? field : trim(field));
-        field.clear();
-        quoted = false;
-      } else if (c == '\n' || c == '\r') {
-        if (c == '\r' && pos_ < text_.size() && text_[pos_] == '\n') ++pos_;
-        ++line_;
-        break;
-      } else if (quoted) {
-        if (c != ' ' && c != '\t') throw error(line_, "text after a quoted field's closing quote");
-      } else {
-        field += c;
-      }
-    }
-    r.fields.push_back(quoted ? field : trim(field));
-    return r;
-  }
-
-  // From after an opening quote to after its closing quote; "" is a quote.
-  void read_quoted(std::string& field) {
-    const int start = line_;
-    field.clear();
-    while (pos_ < text_.size()) {
-      const char c = text_[pos_++];
-      if (c == '"') {
-        if (pos_ < text_.size() && text_[pos_] == '"') {
-          field += '"';
-          ++pos_;
-          continue;
-        }
-        return;
-      }
-      if (c == '\n') ++line_;
-      field += c;
-    }
-    throw error(start, "a quoted field is never closed", "close it with a quote; a quote inside it is written twice");
-  }
-
-  std::string file_;
-  std::string text_;
-  std::size_t pos_ = 0;
-  int line_ = 1;
-};
-
 // A number as the sweep writes it: 17 significant digits, inf, -inf or nan.
 bool parse_number(const std::string& text, double& value) {
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (begin < end && *begin == '+') ++begin;
-  if (begin == end) return false;
-  const auto [stop, ec] = std::from_chars(begin, end, value);
-  return ec == std::errc() && stop == end;
+  const CsvNumber n = parse_csv_number(text, value);
+  return n == CsvNumber::Ok || n == CsvNumber::NotFinite;
 }
 
 // One grid parameter's columns: one for a scalar, <name>_1.. for a vector.
@@ -133,20 +46,24 @@ struct Cases {
 };
 
 Cases read_cases(const fs::path& file, const SweepPlotColumns& columns) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error("cannot read the sweep's results", Where::in_file(file.string()), "run the sweep first");
-  CsvReader reader(file, std::string(std::istreambuf_iterator<char>(in), {}));
-  const std::vector<Record> records = reader.records();
+  std::optional<CsvReader> opened = CsvReader::open(file, Where::in_file(file.string()));
+  if (!opened) throw Error("cannot read the sweep's results", Where::in_file(file.string()), "run the sweep first");
+  CsvReader& reader = *opened;
+  const auto error = [&](int line, const std::string& message, const std::string& hint = {}) {
+    return Error(message, reader.where(line), hint);
+  };
+  const std::vector<CsvRecord> records = reader.records();
   if (records.empty())
-    throw reader.error(1, "the file is empty", "expected the header case,seed,<parameters>,<metrics>,status,message");
-  const Record& header = records[0];
+    throw error(1, "the file is empty", "expected the header case,seed,<parameters>,<metrics>,status,message");
+  const CsvRecord& header_record = records[0];
+  const std::vector<std::string> header = header_record.texts();
   std::map<std::string, std::size_t> column_of;
-  for (std::size_t j = 0; j < header.fields.size(); ++j) column_of.emplace(header.fields[j], j);
-  const std::string header_text = join(header.fields, ",");
+  for (std::size_t j = 0; j < header.size(); ++j) column_of.emplace(header[j], j);
+  const std::string header_text = join(header, ",");
   auto column = [&](const std::string& name, const std::string& what) {
     const auto it = column_of.find(name);
     if (it == column_of.end())
-      throw reader.error(header.line, "has no column '" + name + "' (" + what + ")", "its header is: " + header_text);
+      throw error(header_record.line, "has no column '" + name + "' (" + what + ")", "its header is: " + header_text);
     return it->second;
   };
   const std::size_t status = column("status", "each case's status, ok or failed");
@@ -171,19 +88,19 @@ Cases read_cases(const fs::path& file, const SweepPlotColumns& columns) {
   for (const std::string& name : columns.metrics) metric_columns.push_back(column(name, "a metric"));
 
   for (std::size_t r = 1; r < records.size(); ++r) {
-    const Record& record = records[r];
-    if (record.fields.size() != header.fields.size())
-      throw reader.error(record.line, "has " + std::to_string(record.fields.size()) + " fields where the header has " +
-                                          std::to_string(header.fields.size()),
-                         "quote a field that holds a comma (RFC 4180)");
-    if (record.fields[status] != "ok") {
+    const CsvRecord& record = records[r];
+    if (record.fields.size() != header.size())
+      throw error(record.line, "has " + std::to_string(record.fields.size()) + " fields where the header has " +
+                                   std::to_string(header.size()),
+                  "quote a field that holds a comma (RFC 4180)");
+    if (record.fields[status].text != "ok") {
       ++cases.failed;
       continue;
     }
     auto number = [&](std::size_t j) {
       double v = 0;
-      if (!parse_number(record.fields[j], v))
-        throw reader.error(record.line, "column '" + header.fields[j] + "' holds '" + record.fields[j] + "', not a number",
+      if (!parse_number(record.fields[j].text, v))
+        throw error(record.line, "column '" + header[j] + "' holds '" + record.fields[j].text + "', not a number",
                            "a case with status ok has a number (or inf, -inf, nan) in every parameter and metric");
       return v;
     };
