@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "blocks/robotics/robot/robot.hpp"
 #include "blocks/robotics/robot_cache.hpp"
 #include "engine/error.hpp"
+#include "engine/io/csv.hpp"
 #include "engine/io/file_cache.hpp"
 #include "blocks/pictures/animation.hpp"
 #include "blocks/pictures/external_programs.hpp"
@@ -21,25 +20,16 @@ namespace blockrun::blocks {
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
 // The desired path: the named columns (x, y, z) of a CSV file with a header row.
 std::vector<Eigen::Vector3d> read_desired(const Params& params, const std::string& file,
                                  const std::vector<std::string>& columns) {
   if (columns.size() != 3)
     throw params.error("desired_columns", "names " + std::to_string(columns.size()) + " columns, expected 3 (x, y, z)");
-  std::ifstream in(file);
-  if (!in) throw params.error("desired", "cannot read '" + file + "'");
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
+  std::optional<CsvReader> opened = CsvReader::open(file, Where::in_file(file));
+  if (!opened) throw params.error("desired", "cannot read '" + file + "'");
+  CsvReader& reader = *opened;
+  CsvRecord record;
+  const std::vector<std::string> header = reader.next(record) ? record.texts() : std::vector<std::string>{};
   std::vector<std::size_t> index;
   for (const auto& c : columns) {
     const auto it = std::find(header.begin(), header.end(), c);
@@ -48,30 +38,13 @@ std::vector<Eigen::Vector3d> read_desired(const Params& params, const std::strin
     index.push_back(static_cast<std::size_t>(it - header.begin()));
   }
   std::vector<Eigen::Vector3d> out;
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (trim(line).empty()) continue;
-    const auto cells = split(line);
+  while (reader.next(record)) {
     Eigen::Vector3d p;
     for (std::size_t k = 0; k < 3; ++k) {
       double v = 0;
-      std::size_t used = 0;
-      bool ok = index[k] < cells.size();
-      if (ok) {
-        try {
-          v = std::stod(cells[index[k]], &used);
-        } catch (const std::exception&) {
-          ok = false;
-        }
-      }
-      if (!ok || used != cells[index[k]].size() || !std::isfinite(v)) {
-        Where w;
-        w.file = file;
-        w.line = number;
-        w.column = static_cast<int>(index[k]) + 1;
-        throw Error("column '" + columns[k] + "' is not a finite number", w);
-      }
+      if (index[k] >= record.fields.size() || parse_csv_number(record.fields[index[k]].text, v) != CsvNumber::Ok)
+        throw Error("column '" + columns[k] + "' is not a finite number",
+                    reader.where(record.line, static_cast<int>(index[k]) + 1));
       p[static_cast<Eigen::Index>(k)] = v;
     }
     out.push_back(p);

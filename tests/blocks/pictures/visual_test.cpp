@@ -208,6 +208,26 @@ TEST_F(Visual, ArmAnimationHasOneFrameEveryOneOverFpsSeconds) {
   EXPECT_NE(std::find(r.files.begin(), r.files.end(), dir_ / "arm.gif"), r.files.end());
 }
 
+// The desired path is CSV as FromWorkspace's (docs/diagram-format.md#41-sources): a quoted
+// header and a byte order mark are read; a value that is no number is refused at its line and
+// CSV column.
+TEST_F(Visual, ArmAnimationReadsAQuotedDesiredHeaderAndRefusesANonNumberAtItsColumn) {
+  const std::string arm = std::string(kArmQ) + R"(, {"name": "arm", "type": "ArmAnimation",
+               "params": {"robot": "scara", "fps": 10, "size": [160, 135], "desired": "desired.csv"}})";
+  std::ofstream(dir_ / "desired.csv") << "\xEF\xBB\xBF\"t\",\"x\",\"y\",\"z\"\r\n0,0.5,0.5,0.5\r\n1,\"0.6\",0.4,0.4\r\n";
+  const auto r = run(arm, R"({"from": "q", "to": "arm"})", 0.1);
+  ASSERT_TRUE(r.completed) << (r.failure ? r.failure->what() : "");
+  std::ofstream(dir_ / "desired.csv", std::ios::trunc) << "t,x,y,z\n0,0.5,0.5,0.5\n1,0.6,n/a,0.4\n";
+  try {
+    run(arm, R"({"from": "q", "to": "arm"})", 0.1);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.message(), "column 'y' is not a finite number") << e.what();
+    EXPECT_EQ(e.where().line, 3) << e.what();
+    EXPECT_EQ(e.where().column, 3) << e.what();
+  }
+}
+
 TEST_F(Visual, ArmAnimationAfterAFailedRunShowsWhatWasRecorded) {
   // 1/(0.5 - t) in matrix mode: singular at t = 0.5, which stops the run there.
   auto r = run(std::string(kArmQ) + R"(, {"name": "arm", "type": "ArmAnimation", "params": {"robot": "scara", "fps": 10, "size": [200, 200]}},
