@@ -7,13 +7,13 @@
 #include <benchmark/benchmark.h>
 #include <matio.h>
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "blockrun.hpp"
+#include "engine/io/csv.hpp"
 #include "engine/testing/block_harness.hpp"
 
 using namespace blockrun;
@@ -35,12 +35,8 @@ const fs::path& folder() {
     }
     std::ofstream csv(d / "traj.csv");
     csv << "t,a,b,c,d,e,f,g,h\n";
-    char buffer[32];
     for (Eigen::Index i = 0; i < kRows; ++i) {
-      for (int j = 0; j < 9; ++j) {
-        if (j) csv << ',';
-        csv.write(buffer, std::to_chars(buffer, buffer + 32, m(i, j), std::chars_format::general, 17).ptr - buffer);
-      }
+      for (int j = 0; j < 9; ++j) csv << (j ? "," : "") << blockrun::csv_number(m(i, j));
       csv << '\n';
     }
     const std::pair<const char*, std::pair<mat_ft, matio_compression>> levels[] = {

@@ -24,7 +24,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,6 +31,7 @@
 #include "blocks/robotics/robot/kinematics.hpp"
 #include "engine/load/diagram.hpp"
 #include "engine/compile/program.hpp"
+#include "engine/run/log.hpp"
 #include "engine/run/simulator.hpp"
 
 namespace {
@@ -106,30 +106,26 @@ void BM_ScaraPseudoInverseDiagram(benchmark::State& state) {
 
 // ---- the hand-written loop ---------------------------------------------------------------------
 
-struct Table {  // t, x, y, z, phi, xdot, ydot, zdot, phidot
+// A data file's samples: its times, and the N columns after time as one vector a row.
+template <int N>
+struct Samples {
   std::vector<double> t;
-  std::vector<Eigen::Matrix<double, 8, 1>> rows;
+  std::vector<Eigen::Matrix<double, N, 1>> rows;
 };
 
-Table read_circle() {
-  std::ifstream file(source("diagrams/scara/data/circle.csv"));
-  std::string line;
-  std::getline(file, line);
-  Table table;
-  while (std::getline(file, line)) {
-    std::stringstream s(line);
-    std::string cell;
-    std::getline(s, cell, ',');
-    table.t.push_back(std::stod(cell));
-    Eigen::Matrix<double, 8, 1> row;
-    for (int c = 0; c < 8; ++c) {
-      std::getline(s, cell, ',');
-      row(c) = std::stod(cell);
-    }
-    table.rows.push_back(row);
+template <int N>
+Samples<N> read_samples(const std::string& relative) {
+  const Eigen::MatrixXd m = blockrun::read_csv_log(source(relative));
+  Samples<N> samples;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    samples.t.push_back(m(i, 0));
+    samples.rows.push_back(m.row(i).segment<N>(1).transpose());
   }
-  return table;
+  return samples;
 }
+
+using Table = Samples<8>;  // t, x, y, z, phi, xdot, ydot, zdot, phidot
+Table read_circle() { return read_samples<8>("diagrams/scara/data/circle.csv"); }
 
 // A standard DH joint transform with fixed-size Eigen, as the library computes it.
 Eigen::Isometry3d dh(double theta, double d, double a, double alpha) {
@@ -247,30 +243,8 @@ void BM_ScaraInverseHandWrittenChecked(benchmark::State& state) { hand_written<t
 
 void BM_Ur5PoseTrackingDiagram(benchmark::State& state) { run_diagram(state, "diagrams/ur5/pose_tracking.json"); }
 
-struct PathTable {  // t; x y z qw qx qy qz vx vy vz wx wy wz
-  std::vector<double> t;
-  std::vector<Eigen::Matrix<double, 13, 1>> rows;
-};
-
-PathTable read_path() {
-  std::ifstream file(source("diagrams/ur5/data/path.csv"));
-  std::string line;
-  std::getline(file, line);
-  PathTable table;
-  while (std::getline(file, line)) {
-    std::stringstream s(line);
-    std::string cell;
-    std::getline(s, cell, ',');
-    table.t.push_back(std::stod(cell));
-    Eigen::Matrix<double, 13, 1> row;
-    for (int c = 0; c < 13; ++c) {
-      std::getline(s, cell, ',');
-      row(c) = std::stod(cell);
-    }
-    table.rows.push_back(row);
-  }
-  return table;
-}
+using PathTable = Samples<13>;  // t; x y z qw qx qy qz vx vy vz wx wy wz
+PathTable read_path() { return read_samples<13>("diagrams/ur5/data/path.csv"); }
 
 struct Ur5Joints {  // each joint's origin (R, p) and unit axis, read once from the URDF file
   Eigen::Matrix3d R[6];
