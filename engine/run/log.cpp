@@ -61,15 +61,40 @@ Error memory_refusal(const std::string& what, long rows, std::size_t columns, do
                    "\"format\": \"csv\"; or keep every d-th row with the sink's decimation");
 }
 
-void Log::note_non_finite(double t, const double* values) {
-  std::size_t column = 0;
-  while (column < values_ && std::isfinite(values[column])) ++column;
-  non_finite_ = NonFinite{t, column};
+std::optional<Log::NonFinite> Log::non_finite_in(double t, const double* values) const {
+  for (std::size_t column = 0; column < values_; ++column)
+    if (!std::isfinite(values[column])) return NonFinite{t, column};
+  return std::nullopt;
+}
+
+std::optional<Log::NonFinite> Log::first_non_finite() const {
+  if (!keep_) return non_finite_;
+  const std::size_t width = values_ + 1, used = static_cast<std::size_t>(rows_) * width;
+  if (used > memory_.size()) return std::nullopt;  // released
+  // In chunks: every value's exponent tested (all ones: inf or NaN) and or-ed together, which
+  // vectorises with no branch per value; the exact row is looked for only in a chunk that has one.
+  constexpr std::size_t kChunk = 1024;
+  for (std::size_t from = 0; from < used; from += kChunk) {
+    const std::size_t to = std::min(used, from + kChunk);
+    std::uint32_t all_ones = 0;
+    for (std::size_t i = from; i < to; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &memory_[i], sizeof bits);
+      all_ones |= static_cast<std::uint32_t>((bits >> 52 & 0x7ff) == 0x7ff);
+    }
+    if (!all_ones) [[likely]]
+      continue;
+    for (std::size_t r = from / width; r * width < to; ++r)
+      if (auto bad = non_finite_in(memory_[r * width], memory_.data() + r * width + 1)) return bad;
+  }
+  return std::nullopt;
 }
 
 void Log::grow_memory(std::size_t at_least) { memory_.resize(std::max(2 * memory_.size(), at_least)); }
 
 void Log::write_row(double t, const double* values) {
+  if (!keep_ && !non_finite_) [[likely]]
+    non_finite_ = non_finite_in(t, values);
   const std::size_t n = labels_.size();
   char line[32 * 64];
   char* p = line;

@@ -27,8 +27,6 @@ class Log {
 
   // One row: t, then `values` (count = labels().size()). Inline: sinks call it every step.
   void append(double t, const double* values) {
-    if (!non_finite_) [[likely]]
-      watch_finite(t, values);
     if (keep_) keep_row(t, values);
     if (file_) write_row(t, values);
     ++rows_;
@@ -51,12 +49,14 @@ class Log {
   }
   bool kept_in_memory() const { return keep_; }
   // Where the values first stopped being finite (inf or NaN): the row's time and the column
-  // (0-based, into labels()); empty while every value logged is finite.
+  // (0-based, into labels()); empty while every value logged is finite. Nothing is added to a
+  // step for it: a log in memory is scanned when asked (a run asks once, after its last step), a
+  // log on file only notes it as it writes the row's text.
   struct NonFinite {
     double t;
     std::size_t column;
   };
-  const std::optional<NonFinite>& first_non_finite() const { return non_finite_; }
+  std::optional<NonFinite> first_non_finite() const;
   // Gives up the in-memory storage (for the next run's log); the log keeps its CSV file.
   std::vector<double> release_memory();
 
@@ -71,20 +71,8 @@ class Log {
     for (; i + 2 <= values_; i += 2) std::memcpy(row + 1 + i, values + i, 2 * sizeof(double));
     if (i < values_) row[1 + i] = values[i];
   }
-  // Until the first non-finite value: a test of every value's exponent bits (all ones for inf
-  // and NaN), or-ed together so that it vectorises, and no branch per value.
-  void watch_finite(double t, const double* __restrict values) {
-    std::uint64_t all_ones = 0;
-    for (std::size_t i = 0; i < values_; ++i) {
-      std::uint64_t bits;
-      std::memcpy(&bits, values + i, sizeof bits);
-      all_ones |= static_cast<std::uint64_t>((bits & kExponent) == kExponent);
-    }
-    if (all_ones) [[unlikely]]
-      note_non_finite(t, values);
-  }
-  static constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
-  void note_non_finite(double t, const double* values);
+  // The first non-finite value of a row, as a NonFinite, or nothing.
+  std::optional<NonFinite> non_finite_in(double t, const double* values) const;
   void grow_memory(std::size_t at_least);
   void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
   void write_row(double t, const double* values);  // one CSV line
@@ -99,7 +87,7 @@ class Log {
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
   long expected_rows_ = 0;
-  std::optional<NonFinite> non_finite_;
+  std::optional<NonFinite> non_finite_;  // a log on file only: noted by write_row
 };
 
 // Every log of a run, by name (the sink's path joined by dots).

@@ -200,6 +200,21 @@ TEST(LogBook, NotesTheFirstNonFiniteValue) {
   EXPECT_EQ(log.matrix()(1, 2), -inf);           // logged as it is
 }
 
+// A log only on file notes it as it writes the rows; its text says inf as it is.
+TEST(LogBook, ALogOnFileOnlyNotesTheFirstNonFiniteValueToo) {
+  blockrun::test::TempDir dir;
+  LogBook book;
+  Log& log = book.open("a", {"u", "v"}, 3, dir.path() / "a.csv", false);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double rows[3][2] = {{1, 2}, {3, 4}, {inf, 5}};
+  for (int k = 0; k < 3; ++k) log.append(0.25 * k, rows[k]);
+  log.flush();
+  ASSERT_TRUE(log.first_non_finite());
+  EXPECT_EQ(log.first_non_finite()->t, 0.5);
+  EXPECT_EQ(log.first_non_finite()->column, 0u);  // u
+  EXPECT_FALSE(log.kept_in_memory());
+}
+
 // x_{k+1} = 10 x_k from 1 overflows to inf at t = 309: the run completes, and says so once per log.
 TEST(LogMatrix, ARunSaysFromWhenEachLogHoldsNonFiniteValues) {
   Simulator sim(compile_text(diagram(
