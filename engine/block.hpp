@@ -97,12 +97,13 @@ struct PortDecl {
 // The parameter that sets how many inputs (or outputs) a block has, when one does (Sum's
 // `signs`, Mux's `inputs`): a link to a port beyond them is refused naming it, with how to get
 // one more (docs/diagram-format.md#links), rather than as a typo of another port's name.
+// Both are texts the block keeps for the life of the program (string literals), so that
+// declaring them costs a block nothing; the message reads the parameter's value when it is made.
 struct PortCount {
-  std::string parameter;  // "signs"
-  std::string value;      // as the block read it, for the message: "\"++\"", "2"
+  const char* parameter = nullptr;  // "signs"
   // How to add a port, said before "for a third input": "add a '+' or '-' to `signs`". Empty
   // for a count: "set `inputs` to 3".
-  std::string one_more;
+  const char* one_more = "";
 };
 
 class Block {
@@ -150,8 +151,8 @@ class Block {
   bool is_piecewise_constant() const { return piecewise_constant_; }
   bool has_continuous_form() const { return continuous_form_; }
   // The parameter that sets the number of inputs (outputs), or null.
-  const PortCount* input_count_source() const { return input_count_ ? &*input_count_ : nullptr; }
-  const PortCount* output_count_source() const { return output_count_ ? &*output_count_ : nullptr; }
+  const PortCount* input_count_source() const { return input_count_.parameter ? &input_count_ : nullptr; }
+  const PortCount* output_count_source() const { return output_count_.parameter ? &output_count_ : nullptr; }
   const std::string& path() const { return path_; }
   const std::string& type() const { return type_; }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
@@ -166,8 +167,8 @@ class Block {
   int add_input(std::string name, bool feedthrough = true);
   int add_output(std::string name);
   // Says which parameter sets the number of inputs (outputs) in1..inN (out1..outN).
-  void count_inputs_by(PortCount count) { input_count_ = std::move(count); }
-  void count_outputs_by(PortCount count) { output_count_ = std::move(count); }
+  void count_inputs_by(PortCount count) { input_count_ = count; }
+  void count_outputs_by(PortCount count) { output_count_ = count; }
   void declare_state() { has_state_ = true; }
   void declare_sink() { is_sink_ = true; }
   void declare_continuous_state() { has_continuous_state_ = true; }
@@ -231,7 +232,7 @@ class Block {
   };
   std::vector<InputPort> inputs_;
   std::vector<OutputPort> outputs_;
-  std::optional<PortCount> input_count_, output_count_;
+  PortCount input_count_, output_count_;  // none: no parameter
   ContinuousState continuous_;
   bool has_state_ = false;
   bool is_sink_ = false;

@@ -119,7 +119,9 @@ long Params::integer(const std::string& name) const { return get<long>(name, "an
 bool Params::boolean(const std::string& name) const { return get<bool>(name, "a bool"); }
 const std::string& Params::string(const std::string& name) const { return get<std::string>(name, "a string"); }
 const std::vector<std::string>& Params::strings(const std::string& name) const { return get<std::vector<std::string>>(name, "a list of strings"); }
-const Definition& Params::definition(const std::string& name) const { return get<Definition>(name, "a definition's name"); }
+const Definition& Params::definition(const std::string& name) const {
+  return *get<std::shared_ptr<const Definition>>(name, "a definition's name");
+}
 const Json& Params::json(const std::string& name) const { return get<Json>(name, "JSON"); }
 
 Error Params::error(const std::string& name, std::string message, std::string hint) const {
@@ -188,8 +190,8 @@ Json Params::to_json() const {
       value = *s;
     } else if (const auto* v = std::get_if<std::vector<std::string>>(&e.value)) {
       value = *v;
-    } else if (const auto* d = std::get_if<Definition>(&e.value)) {
-      value = Json{{d->entry, d->name}, {"source", d->source}};
+    } else if (const auto* d = std::get_if<std::shared_ptr<const Definition>>(&e.value)) {
+      value = Json{{(*d)->entry, (*d)->name}, {"source", (*d)->source}};
     } else if (const auto* j = std::get_if<Json>(&e.value)) {
       value = *j;
     }

@@ -66,6 +66,7 @@ struct ParamSpec {
 // A named entry of one of a diagram's definition sections (the robotics library's "robots",
 // registered with Registry::add_definitions), as the diagram gives it: what a Definition parameter
 // receives. The library that registered the section turns it into what it stands for (a robot).
+// Shared (std::shared_ptr<const Definition>) by the diagram and every block that names it.
 struct Definition {
   std::string section;  // the diagram's key: "robots"
   std::string entry;    // what one entry is, in messages: "robot"
@@ -82,7 +83,7 @@ struct Definition {
 class Params {
  public:
   using Value = std::variant<Eigen::MatrixXd, long, bool, std::string, std::vector<std::string>,
-                             Definition, Json>;
+                             std::shared_ptr<const Definition>, Json>;
 
   Params() = default;
   Params(std::string block, std::string type, Where where);

@@ -32,9 +32,9 @@ LogicalOperator::LogicalOperator(const Params& params) : Block(params) {
   reduce_ = n == 1 && op_ != Op::Not;
   for (long i = 0; i < n; ++i) add_input("in" + std::to_string(i + 1));
   if (op_ == Op::Not)
-    count_inputs_by({"operator", "\"NOT\"", "choose an operator other than NOT (which takes one input) and set `inputs`"});
+    count_inputs_by({"operator", "choose an operator other than NOT (which takes one input) and set `inputs`"});
   else
-    count_inputs_by({"inputs", std::to_string(n), ""});
+    count_inputs_by({"inputs", ""});
   stride_.assign(n, 1);
   add_output("out");
 }

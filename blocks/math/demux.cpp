@@ -32,11 +32,11 @@ Demux::Demux(const Params& params) : Block(params) {
     for (Eigen::Index i = 0; i < v.size(); ++i) widths_.push_back(static_cast<int>(v(i)));
   for (int i = 0; i < n; ++i) add_output("out" + std::to_string(i + 1));
   if (by_count_) {
-    count_outputs_by({"outputs", std::to_string(n), ""});
+    count_outputs_by({"outputs", ""});
   } else {
     std::vector<std::string> widths;
     for (int w : widths_) widths.push_back(std::to_string(w));
-    count_outputs_by({"outputs", "[" + join(widths) + "]", "add a width to `outputs`"});
+    count_outputs_by({"outputs", "add a width to `outputs`"});
   }
   add_input("in", /*feedthrough=*/true);
 }

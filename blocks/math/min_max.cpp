@@ -22,7 +22,7 @@ MinMax::MinMax(const Params& params) : Block(params), max_(params.string("functi
   if (n < 1) throw params.error("inputs", "is " + std::to_string(n) + ": a MinMax needs at least one input");
   if (n > 1024) throw params.error("inputs", "is " + std::to_string(n) + ": at most 1024 inputs");
   for (long i = 0; i < n; ++i) add_input("in" + std::to_string(i + 1));
-  count_inputs_by({"inputs", std::to_string(n), ""});
+  count_inputs_by({"inputs", ""});
   stride_.assign(n, 1);
   add_output("out");
 }

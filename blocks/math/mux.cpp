@@ -19,7 +19,7 @@ Mux::Mux(const Params& params) : Block(params) {
     throw params.error("inputs", "is " + std::to_string(n) + ": a Mux needs at least one input",
                        "`inputs` is the number of input ports, e.g. 2");
   for (long i = 0; i < n; ++i) add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
-  count_inputs_by({"inputs", std::to_string(n), ""});
+  count_inputs_by({"inputs", ""});
   offsets_.assign(n, 0);
   add_output("out");
 }

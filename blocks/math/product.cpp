@@ -95,7 +95,7 @@ Product::Product(const Params& params) : Block(params), ops_(params.string("ops"
   }
   expand_.assign(ops_.size(), false);
   divisors_.resize(ops_.size());
-  count_inputs_by({"ops", "\"" + ops_ + "\"", "add a '*' or '/' to `ops`"});
+  count_inputs_by({"ops", "add a '*' or '/' to `ops`"});
   add_output("out");
 }
 

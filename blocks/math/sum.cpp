@@ -49,7 +49,7 @@ Sum::Sum(const Params& params) : Block(params) {
     add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
   }
   expand_.assign(signs.size(), false);
-  count_inputs_by({"signs", "\"" + signs + "\"", "add a '+' or '-' to `signs`"});
+  count_inputs_by({"signs", "add a '+' or '-' to `signs`"});
   add_output("out");
 }
 

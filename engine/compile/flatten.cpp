@@ -131,9 +131,9 @@ class Flattener {
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
       inst.scope->check_references();
-      for (const Definition& definition : diagram.definitions)
-        if (const DefinitionSection* section = registry_.find_definitions(definition.section); section && section->check)
-          section->check(definition);
+      for (const auto& definition : diagram.definitions)
+        if (const DefinitionSection* section = registry_.find_definitions(definition->section); section && section->check)
+          section->check(*definition);
     }
 
     for (const DiagramBlock& b : diagram.blocks) {
@@ -374,13 +374,13 @@ class Flattener {
 
   // The entry `name` of the section a Definition parameter names, in the block's diagram or the
   // nearest enclosing one that has it.
-  Definition find_definition(int index, const ParamSpec& spec, const std::string& name) const {
+  std::shared_ptr<const Definition> find_definition(int index, const ParamSpec& spec, const std::string& name) const {
     std::vector<std::string> visible;
     for (int i = index; i >= 0; i = instances_[i].parent) {
-      for (const Definition& d : instances_[i].diagram->definitions) {
-        if (d.section != spec.section) continue;
-        if (d.name == name) return d;
-        visible.push_back(d.name);
+      for (const auto& d : instances_[i].diagram->definitions) {
+        if (d->section != spec.section) continue;
+        if (d->name == name) return d;
+        visible.push_back(d->name);
       }
     }
     const std::string& key = spec.section;
@@ -444,12 +444,22 @@ class Flattener {
     if (wanted <= have) return;
     const std::string side = input ? "input" : "output";
     const std::string what = ordinal(wanted) + " " + side;
-    std::string hint = count->one_more.empty()
-                           ? "set `" + count->parameter + "` to " + std::to_string(wanted) + " for a " + what
+    const std::string parameter = count->parameter;
+    std::string hint = *count->one_more == '\0'
+                           ? "set `" + parameter + "` to " + std::to_string(wanted) + " for a " + what
                            : count->one_more + (wanted == have + 1 ? " for a " + what : " for each " + side + " up to the " + what);
     throw Error(block.type() + " '" + local.path + "' has " + std::to_string(have) + " " + side + (have == 1 ? "" : "s") +
-                    " (" + count->parameter + ": " + count->value + ")",
+                    " (" + parameter + ": " + value_text(block.params().to_json()[parameter]["value"]) + ")",
                 where, std::move(hint));
+  }
+
+  // A parameter's value as the user wrote it, about: "\"++\"", "2", "[3, 1]".
+  static std::string value_text(const Json& value) {
+    if (value.is_number()) return number_text(value.get<double>());
+    if (!value.is_array()) return value.dump();
+    std::vector<std::string> items;
+    for (const Json& v : value) items.push_back(value_text(v));
+    return "[" + join(items) + "]";
   }
 
   // "third", "21st".

@@ -15,7 +15,7 @@ struct ResolveContext {
   const ParameterScope* scope = nullptr;
   // The entry of the section spec.section that a Definition parameter names, looked up outwards
   // through the enclosing diagrams.
-  std::function<Definition(const ParamSpec& spec, const std::string& name)> definition;
+  std::function<std::shared_ptr<const Definition>(const ParamSpec& spec, const std::string& name)> definition;
   // The line and column where a parameter's value is written (in the block's file), for messages;
   // {0, 0} when unknown.
   std::function<std::pair<int, int>(const std::string& param)> position;

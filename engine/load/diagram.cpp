@@ -258,8 +258,9 @@ class Loader {
       const std::string pointer = pointer_join(key_pointer, name);
       check_name(d, name, pointer, section.entry.c_str());
       const std::uint32_t entry_node = d.document->descendant(d.node, {section.key, name});
-      d.definitions.push_back(read_definition(section, name, value, d.base_dir, d.where_of(entry_node),
-                                              [&](const std::string& key) { return d.where_of(entry_node, {key}); }));
+      d.definitions.push_back(std::make_shared<const Definition>(
+          read_definition(section, name, value, d.base_dir, d.where_of(entry_node),
+                          [&](const std::string& key) { return d.where_of(entry_node, {key}); })));
     }
   }
 

@@ -82,7 +82,7 @@ struct Diagram {
   Json parameters = Json::object();               // name -> value as written (in order)
   // The entries of the definition sections the registry knows (Registry::add_definitions: the
   // robotics library's "robots"), section by section in the order written.
-  std::vector<Definition> definitions;
+  std::vector<std::shared_ptr<const Definition>> definitions;
   std::vector<DiagramBlock> blocks;
   std::vector<DiagramLink> links;
   NameIndex block_index;  // name -> position in blocks (filled by the loader)

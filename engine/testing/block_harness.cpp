@@ -48,10 +48,10 @@ BlockHarness::BlockHarness(const Registry& registry, const std::string& type, co
 
 namespace {
 // The harness's definitions, read and checked as a diagram's are (a file is read).
-std::vector<Definition> harness_definitions(const Registry& registry, const Json& sections) {
+std::vector<std::shared_ptr<const Definition>> harness_definitions(const Registry& registry, const Json& sections) {
   if (!sections.is_object())
     throw Error("the harness's definitions must be an object: section -> name -> definition or file");
-  std::vector<Definition> out;
+  std::vector<std::shared_ptr<const Definition>> out;
   for (const auto& [key, entries] : sections.items()) {
     const DefinitionSection* section = registry.find_definitions(key);
     if (!section) {
@@ -64,7 +64,7 @@ std::vector<Definition> harness_definitions(const Registry& registry, const Json
       Definition d = read_definition(*section, name, value, "", {}, [](const std::string&) { return Where{}; });
       if (!value.is_string()) d.source = "test " + key + "." + name;
       if (section->check) section->check(d);
-      out.push_back(std::move(d));
+      out.push_back(std::make_shared<const Definition>(std::move(d)));
     }
   }
   return out;
@@ -78,13 +78,13 @@ BlockHarness::BlockHarness(const Registry& registry, const std::string& type, co
   const BlockInfo& info = registry.get(type);
   ResolveContext context;
   context.scope = options.scope;
-  const std::vector<Definition> definitions = harness_definitions(registry, options.definitions);
+  const auto definitions = harness_definitions(registry, options.definitions);
   context.definition = [&definitions](const ParamSpec& spec, const std::string& name) {
     std::vector<std::string> names;
-    for (const Definition& d : definitions) {
-      if (d.section != spec.section) continue;
-      if (d.name == name) return d;
-      names.push_back(d.name);
+    for (const auto& d : definitions) {
+      if (d->section != spec.section) continue;
+      if (d->name == name) return d;
+      names.push_back(d->name);
     }
     throw Error("unknown " + spec.entry + " '" + name + "'", {},
                 names.empty() ? "give the harness its " + spec.section + ": HarnessOptions::definitions" : did_you_mean(name, names));

@@ -188,7 +188,7 @@ TEST(RobotFiles, ARobotFilesUrdfIsFoundFromTheRobotFilesFolder) {
                                                      R"("robots": {"arm": "robots/arm.json"})"));
   const auto diagram_read = load_diagram(top.string(), test_registry());
   ASSERT_EQ(diagram_read->definitions.size(), 1u);
-  EXPECT_EQ(diagram_read->definitions[0].value["urdf"], (dir.path() / "robots" / "arm4.urdf").lexically_normal().string());
+  EXPECT_EQ(diagram_read->definitions[0]->value["urdf"], (dir.path() / "robots" / "arm4.urdf").lexically_normal().string());
   try {
     compile(*diagram_read, test_registry());  // the robot is read and checked
   } catch (const Error& e) {
