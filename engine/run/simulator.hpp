@@ -10,6 +10,7 @@
 
 #include "engine/compile/enabled.hpp"
 #include "engine/run/log.hpp"
+#include "engine/run/stop_request.hpp"
 #include "engine/compile/program.hpp"
 
 namespace blockrun {
@@ -29,6 +30,9 @@ struct RunOptions {
   // false: the sinks that draw (Scope, ArmAnimation) only log, even with an out_dir (a sweep
   // keeps each case's logs, not its pictures).
   bool pictures = true;
+  // Asked from outside (a signal handler, another thread) to end the run after the step in
+  // progress; the run then finishes as a completed one does, up to that step.
+  const StopRequest* stop = nullptr;
   // Called about 200 times along the run with (k, N).
   std::function<void(long, long)> progress;
   // Called once every sink has opened its log, before step 0 (blockrun says there how much a
