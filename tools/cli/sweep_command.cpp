@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "engine/analysis/sweep.hpp"
@@ -74,6 +75,42 @@ void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, l
   std::cout << "\n";
 }
 
+#ifdef BLOCKRUN_HAVE_MPI
+// A word of a command line as a shell reads it back.
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=:@%+-") ==
+                           std::string::npos)
+    return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// A sweep under MPI that lost a process (docs/sweeps.md#when-a-process-dies): which cases are
+// missing and the command that runs them. results.csv is not written: it never lists a case that
+// did not run.
+void print_missing(const SweepCommand& command, const Sweep& sweep, const mpi::MpiSweepResults& outcome,
+                   long failed, double seconds, int processes, const fs::path& out) {
+  const long all = static_cast<long>(outcome.results.size() + outcome.missing.size());
+  const auto precision = std::cout.precision(3);
+  std::cout << sweep.name() << ": " << all << " case" << (all == 1 ? "" : "s") << ", " << outcome.missing.size()
+            << " missing, " << failed << " failed, in " << seconds << " s in " << processes << " processes\n";
+  std::cout.precision(precision);
+  std::map<int, std::vector<long>> by_process;
+  for (const mpi::MissingCase& m : outcome.missing) by_process[m.process].push_back(m.index);
+  for (const auto& [process, cases] : by_process) {
+    std::cout << "  process " << process << " stopped before sending back case" << (cases.size() == 1 ? "" : "s");
+    for (std::size_t k = 0; k < cases.size(); ++k) std::cout << (k ? ", " : " ") << cases[k];
+    std::cout << "\n";
+  }
+  std::cout << "results.csv is written when every case has run; the finished ones are kept in " << out.string()
+            << "/. To run the missing ones:\n  blockrun sweep " << shell_word(command.sweep_file) << " --out "
+            << shell_word(out.string());
+  if (command.shards > 1) std::cout << " --shard " << command.shard << "/" << command.shards;
+  std::cout << " --resume\n";
+}
+#endif
+
 }  // namespace
 
 int run_sweep_command(const SweepCommand& command, const Registry& registry, int& argc, char**& argv) {
@@ -104,7 +141,19 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     const auto started = std::chrono::steady_clock::now();
     std::vector<CaseResult> results;
 #ifdef BLOCKRUN_HAVE_MPI
-    if (session) results = mpi::run_sweep(*session, sweep, cases, jobs, logs_root, progress);
+    if (session && processes > 1) {
+      mpi::MpiSweepResults outcome = mpi::run_sweep(*session, sweep, cases, jobs, logs_root, progress);
+      if (rank != 0) return kExitOk;
+      if (!outcome.missing.empty()) {
+        long failed = 0;
+        for (const CaseResult& r : outcome.results) failed += r.ok ? 0 : 1;
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        if (progress) std::fputc('\n', stderr);  // the progress bar stopped short of the end
+        print_missing(command, sweep, outcome, failed, seconds, processes, out);
+        return kExitRunFailed;
+      }
+      results = std::move(outcome.results);
+    }
 #endif
     if (processes == 1) {
       SweepOptions options;
