@@ -71,6 +71,13 @@ if(TARGET blockrun_mpi AND MPIEXEC_EXECUTABLE)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/engine/analysis/mpi/mpi_test.sh $<TARGET_FILE:blockrun> ${MPIEXEC_EXECUTABLE}
             ${CMAKE_CURRENT_SOURCE_DIR}/engine/analysis/data/scara_K.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpirun)
   set_tests_properties(sweep_mpirun PROPERTIES TIMEOUT 300)
+  # One of the 3 processes killed mid-way: first another one, then process 0.
+  foreach(victim 1 0)
+    add_test(NAME sweep_mpirun_process_${victim}_killed
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/engine/analysis/mpi/mpi_kill_test.sh $<TARGET_FILE:blockrun> ${MPIEXEC_EXECUTABLE}
+              ${CMAKE_CURRENT_SOURCE_DIR}/engine/analysis/data/scara_K_many.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpirun_killed_${victim} ${victim})
+    set_tests_properties(sweep_mpirun_process_${victim}_killed PROPERTIES TIMEOUT 120)
+  endforeach()
 endif()
 
 # Every block's equations against hand-worked values, family by family.

@@ -1,0 +1,50 @@
+#!/bin/sh
+# One of 3 processes of `mpirun --enable-recovery blockrun sweep` killed with SIGKILL mid-way does
+# not hang or stop the others (docs/sweeps.md#when-a-process-dies). Usage:
+#   mpi_kill_test.sh BLOCKRUN MPIRUN SWEEP SCRATCH VICTIM
+# VICTIM 1: process 0 and 2 finish, process 0 lists process 1's cases as missing, writes no
+# results.csv and exits 1. VICTIM 0: processes 1 and 2 notice within seconds and exit 1.
+set -eu
+blockrun=$1 mpirun=$2 sweep=$3 scratch=$4 victim=$5
+rm -rf "$scratch"
+mkdir -p "$scratch"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Each process's pid, output and exit status go to $scratch: under --enable-recovery mpirun itself
+# exits 0 whatever its processes do.
+timeout 60 "$mpirun" --enable-recovery -np 3 --oversubscribe sh -c '
+  r=$OMPI_COMM_WORLD_RANK
+  "$0" sweep "$1" --out "$2/out" --jobs 2 > "$2/stdout.$r" 2> "$2/stderr.$r" &
+  echo $! > "$2/pid.$r"
+  status=0
+  wait $! || status=$?
+  echo $status > "$2/status.$r"' "$blockrun" "$sweep" "$scratch" 2> "$scratch/mpirun.stderr" &
+launcher=$!
+while [ ! -s "$scratch/pid.$victim" ]; do sleep 0.1; done
+sleep 1
+kill -9 "$(cat "$scratch/pid.$victim")"
+echo "killed process $victim with SIGKILL"
+status=0
+wait $launcher || status=$?
+[ $status = 0 ] || { echo "mpirun exited $status (124: the processes hung)"; cat "$scratch"/stderr.*; exit 1; }
+
+fail() { echo "FAILED: $*"; for f in "$scratch"/stdout.* "$scratch"/stderr.*; do echo "== $f"; cat "$f"; done; exit 1; }
+expect_status() { [ "$(cat "$scratch/status.$1")" = "$2" ] || fail "process $1 exited $(cat "$scratch/status.$1"), not $2"; }
+expect_status "$victim" 137
+if [ "$victim" = 0 ]; then
+  for p in 1 2; do
+    expect_status $p 1
+    grep -q "^blockrun: process $p: process 0 has said nothing for 5 s: it stopped" "$scratch/stderr.$p" ||
+      fail "process $p did not say why it stopped"
+  done
+else
+  expect_status 0 1
+  expect_status 2 0
+  grep -q "^blockrun: process 1 has said nothing for 5 s: it stopped; its cases (.*) will be missing" "$scratch/stderr.0" ||
+    fail "process 0 did not say that process 1 stopped"
+  grep -Eq "^scara_K_many: 1200 cases, [12] missing, 0 failed" "$scratch/stdout.0" || fail "no count of missing cases"
+  grep -Eq "^  process 1 stopped before sending back cases? [0-9]+(, [0-9]+)?$" "$scratch/stdout.0" ||
+    fail "the missing cases are not listed"
+  grep -q -- "--resume$" "$scratch/stdout.0" || fail "no --resume command"
+  [ ! -e "$scratch/out/results.csv" ] || fail "results.csv written with cases missing"
+fi
+cat "$scratch/stdout.0" "$scratch"/stderr.*
