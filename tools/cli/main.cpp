@@ -36,7 +36,7 @@ const char* const kUsage = R"(usage:
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
   blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--plot] [--quiet]
-  mpirun -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N]
+  mpirun --enable-recovery -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N]
   blockrun merge DIR... --out DIR
   blockrun --list-blocks
   blockrun --describe TYPE
