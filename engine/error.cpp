@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <new>
 #include <numeric>
@@ -149,6 +150,11 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
     return "expected one of: " + join(first) + ", ...";
   }
   return "expected one of: " + join(candidates);
+}
+
+Error write_failure(const std::string& file, const std::string& what, int error_number) {
+  const std::string reason = error_number != 0 ? std::strerror(error_number) : "the write failed";
+  return run_error("cannot write " + what + ": " + reason, Where::in_file(file));
 }
 
 std::string exception_text(const std::exception& e) {

@@ -69,6 +69,11 @@ inline Error run_error(std::string message, Where where = {}) {
   return Error(std::move(message), std::move(where), {}, Error::Kind::RunFailed);
 }
 
+// A file a run could not write (a full disk, a file-size limit, no permission): "FILE: cannot
+// write <what>: No space left on device", errno's text as the reason (0: the write failed without
+// one), a run failure (exit 1, docs/diagram-format.md#6-running-blockrun).
+Error write_failure(const std::string& file, const std::string& what, int error_number);
+
 // What an exception says, in words for a user: an Error's own text; for the standard library's
 // exceptions what happened without their names ("out of memory" for std::bad_alloc, "cannot
 // create directories 'out/x': Permission denied" for a filesystem error). A caller adds what it

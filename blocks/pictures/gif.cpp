@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 
@@ -17,9 +18,15 @@ namespace {
 
 // giflib writes through this, into the std::ofstream its user data points to: the file gets the
 // permissions any other file blockrun writes gets (giflib's own open makes it private).
+// The errno of this thread's last failed write (giflib only says that it failed).
+thread_local int write_errno = 0;
+
 int write_bytes(GifFileType* gif, const GifByteType* bytes, int count) {
   auto& out = *static_cast<std::ofstream*>(gif->UserData);
+  if (!out) return 0;
+  errno = 0;
   out.write(reinterpret_cast<const char*>(bytes), count);
+  if (!out) write_errno = errno;
   return out ? count : 0;
 }
 
@@ -55,13 +62,17 @@ void GifWriter::Close::operator()(GifFileType* gif) const {
 }
 
 void GifWriter::check(int status) const {
-  if (status != GIF_OK) throw Error("cannot write " + file_.string() + ": " + GifErrorString(gif_->Error));
+  if (status == GIF_OK) return;
+  if (gif_->Error == E_GIF_ERR_WRITE_FAILED) throw write_failure(file_.string(), "the animation", write_errno);
+  throw Error("cannot write " + file_.string() + ": " + GifErrorString(gif_->Error));
 }
 
 GifWriter::GifWriter(const fs::path& file, int width, int height, const std::vector<Rgb>& palette)
     : file_(file), width_(width), height_(height), transparent_(palette.size() < 256 ? 255 : -1) {
+  write_errno = 0;
+  errno = 0;
   auto out = std::make_unique<std::ofstream>(file, std::ios::binary);
-  if (!*out) throw Error("cannot write " + file.string());
+  if (!*out) throw write_failure(file.string(), "the animation", errno);
   int error = 0;
   GifFileType* gif = EGifOpen(out.get(), write_bytes, &error);
   if (!gif) throw Error("cannot write " + file.string() + ": " + GifErrorString(error));
@@ -109,9 +120,12 @@ void GifWriter::finish() {
   std::unique_ptr<std::ofstream> out(static_cast<std::ofstream*>(gif->UserData));
   int error = 0;
   const bool closed = EGifCloseFile(gif, &error) == GIF_OK;  // writes the trailer, frees `gif`
-  out->close();
+  const bool wrote = static_cast<bool>(*out);
+  errno = 0;
+  out->close();  // the last of the stream's buffer: a full disk often shows here
+  if (!wrote || !*out || (!closed && error == E_GIF_ERR_WRITE_FAILED))
+    throw write_failure(file_.string(), "the animation", write_errno != 0 ? write_errno : errno);
   if (!closed) throw Error("cannot write " + file_.string() + ": " + GifErrorString(error));
-  if (!*out) throw Error("cannot write " + file_.string());
 }
 
 }  // namespace blockrun::pictures

@@ -4,7 +4,11 @@
 // and checks its exit status.
 #include "blocks/pictures/plot.hpp"
 
+#include <sys/resource.h>
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -105,6 +109,7 @@ std::string label_of(const PlotStyle& style, int signal) {
 std::vector<bool> write_plot_data(const Eigen::MatrixXd& log, const PlotStyle& style, const fs::path& file) {
   const int signals = std::max(0, static_cast<int>(log.cols()) - 1);
   std::vector<bool> has_points(signals, false);
+  errno = 0;
   std::ofstream data(file);
   for (int s = 0; s < signals; ++s) {
     Eigen::VectorXd y = log.col(s + 1);
@@ -119,6 +124,8 @@ std::vector<bool> write_plot_data(const Eigen::MatrixXd& log, const PlotStyle& s
     }
     data << "\n\n";
   }
+  data.close();
+  if (!data) throw write_failure(file.string(), "the plot's data", errno);
   return has_points;
 }
 
@@ -251,12 +258,46 @@ std::string plot_look() {
   return "set grid lc rgb '#d8d8d8'\nset border lc rgb '#404040'\nset key outside right top box lc rgb '#c0c0c0'\n";
 }
 
+namespace {
+
+// Whether gnuplot wrote `file` to its end (a PNG's IEND chunk, an SVG's </svg>): gnuplot goes on,
+// and exits 0, when its writes fail.
+bool written_to_end(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail_size = std::min<std::streamoff>(size, 64);
+  std::string tail(static_cast<std::size_t>(tail_size), '\0');
+  in.seekg(size - tail_size);
+  in.read(tail.data(), tail_size);
+  if (!in) return false;
+  if (file.extension() == ".png") return tail.size() >= 8 && tail.compare(tail.size() - 8, 8, "IEND\xae\x42\x60\x82") == 0;
+  const auto last = tail.find_last_not_of(" \t\r\n");
+  return last != std::string::npos && last >= 5 && tail.compare(last - 5, 6, "</svg>") == 0;
+}
+
+// Why another program's write of `file` stopped short, as an errno: the file-size limit it
+// reached (EFBIG), a full disk (ENOSPC), or 0 when neither says.
+int why_cut_short(const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  struct rlimit limit {};
+  if (!ec && getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && size >= limit.rlim_cur) return EFBIG;
+  struct statvfs disk {};
+  if (statvfs(file.parent_path().empty() ? "." : file.parent_path().c_str(), &disk) == 0 && disk.f_bavail == 0) return ENOSPC;
+  return 0;
+}
+
+}  // namespace
+
 // The script: the same figure drawn twice, to the PNG and to the SVG.
 std::vector<fs::path> render_gnuplot(const fs::path& gnuplot, const fs::path& work_dir, const std::string& body, int width,
                                      int height, const fs::path& out_dir, const std::string& stem, const std::string& what) {
   const fs::path png = out_dir / (stem + ".png");
   const fs::path svg = out_dir / (stem + ".svg");
   {
+    errno = 0;
     std::ofstream script(work_dir / "plot.gp");
     script << "# drawn by blockrun for " << stem << "\nset encoding utf8\n";
     script << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'DejaVu Sans,10'\n";
@@ -264,8 +305,12 @@ std::vector<fs::path> render_gnuplot(const fs::path& gnuplot, const fs::path& wo
     script << "reset\nset terminal svg noenhanced size " << width << "," << height
            << " dynamic font 'DejaVu Sans,10' background '#ffffff'\n";
     script << "set output " << gnuplot_string(fs::absolute(svg).string()) << "\n" << body << "unset output\n";
+    script.close();
+    if (!script) throw write_failure((work_dir / "plot.gp").string(), "gnuplot's script", errno);
   }
   run_program(gnuplot, {"plot.gp"}, work_dir, what);
+  for (const fs::path& picture : {png, svg})
+    if (!written_to_end(picture)) throw write_failure(picture.string(), "the picture", why_cut_short(picture));
   return {png, svg};
 }
 

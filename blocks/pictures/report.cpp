@@ -1,6 +1,7 @@
 #include "blocks/pictures/report.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -253,10 +254,11 @@ std::string page(const std::string& title, const Json& data, bool plots) {
 namespace {
 void write_file(const fs::path& file, const std::string& text) {
   if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
+  errno = 0;
   std::ofstream out(file, std::ios::binary);
   out << text;
   out.close();
-  if (!out) throw Error("cannot write " + file.string());
+  if (!out) throw write_failure(file.string(), "the page", errno);
 }
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <matio.h>
 
 
+#include <cerrno>
 #include <cstring>
 #include <mutex>
 
@@ -267,12 +268,21 @@ void write_structure_with_time(const std::filesystem::path& path, const std::str
   Var name(char_var("blockName", block_name));
   set_field(top.v, "blockName", name);
 
+  errno = 0;
   mat_t* mat = matio().CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
-  if (!mat) throw Error("cannot write the MAT-file" + matio_says(), Where::in_file(path.string()));
+  if (!mat) throw write_failure(path.string(), "the MAT-file" + matio_says(), errno);
   const int status = matio().VarWrite(mat, top.v, MAT_COMPRESSION_NONE);
+  const int write_errno = errno;
   const int closed = matio().Close(mat);
-  if (status != 0 || closed != 0)
-    throw Error("cannot write the MAT-file" + matio_says(), Where::in_file(path.string()));
+  const int error_number = write_errno != 0 ? write_errno : errno;
+  // matio does not always look at what fwrite and fclose return: a full disk or a file-size limit
+  // is also told by the errno they leave and by a file shorter than its numbers.
+  const bool write_error = error_number == ENOSPC || error_number == EFBIG || error_number == EDQUOT || error_number == EIO;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  const std::uintmax_t numbers = 128 + rows * (n + 1) * sizeof(double);  // the header, time and values
+  if (status != 0 || closed != 0 || write_error || ec || size < numbers)
+    throw write_failure(path.string(), "the MAT-file" + matio_says(), error_number);
 }
 
 }  // namespace blockrun::matfile

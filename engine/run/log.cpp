@@ -28,16 +28,61 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
     std::error_code ec;
     std::filesystem::create_directories(csv_->parent_path(), ec);
     file_ = std::fopen(csv_->c_str(), "w");
-    if (!file_) throw Error("cannot write log file " + csv_->string(), Where::in_file(csv_->string()));
+    if (!file_) throw write_failure(csv_->string(), "the log", errno);
     file_buffer_.resize(1 << 16);
     std::setvbuf(file_, file_buffer_.data(), _IOFBF, file_buffer_.size());
     std::vector<std::string> header = {"t"};
     header.insert(header.end(), labels_.begin(), labels_.end());
-    std::fputs(csv_line(header).c_str(), file_);
+    const std::string line = csv_line(header);
+    try {
+      write(line.data(), line.size());
+    } catch (const Error&) {
+      std::fclose(file_);  // no Log to close it: the constructor did not finish
+      file_ = nullptr;
+      throw;
+    }
   }
 }
 
-Log::~Log() { close(); }
+Log::~Log() { close_file(); }
+
+void Log::fail_to_write(int error_number) {
+  write_failed_ = true;
+  write_errno_ = error_number;
+  throw write_failure(csv_->string(), "the log", error_number);
+}
+
+void Log::close_file() noexcept {
+  if (!file_) return;
+  const int closed = std::fclose(file_);  // writes what is buffered: a full disk shows here
+  const int error_number = errno;
+  file_ = nullptr;
+  if (closed != 0 && !write_failed_) {
+    write_failed_ = true;
+    write_errno_ = error_number;
+  }
+  if (write_failed_) keep_complete_rows();
+}
+
+void Log::keep_complete_rows() noexcept {
+  std::FILE* in = std::fopen(csv_->c_str(), "rb");
+  if (!in) {
+    rows_on_disk_ = 0;
+    return;
+  }
+  char buffer[1 << 16];
+  long lines = 0, offset = 0, after_last_line = 0;
+  for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, in)) > 0; offset += static_cast<long>(got))
+    for (std::size_t i = 0; i < got; ++i)
+      if (buffer[i] == '\n') {
+        ++lines;
+        after_last_line = offset + static_cast<long>(i) + 1;
+      }
+  std::fclose(in);
+  std::error_code ec;  // shrinking a file needs no space
+  if (after_last_line < offset) std::filesystem::resize_file(*csv_, static_cast<std::uintmax_t>(after_last_line), ec);
+  rows_on_disk_ = std::max(0L, lines - 1);  // after the header
+}
 
 void Log::reserve_memory(long rows) {
   const std::size_t columns = labels_.size() + 1;
@@ -102,25 +147,24 @@ void Log::write_row(double t, const double* values) {
   p = write_csv_number(p, t);
   for (std::size_t i = 0; i < n; ++i) {
     if (end - p < kCsvNumberChars + 1) {  // a very wide row: write what is there and go on
-      std::fwrite(line, 1, p - line, file_);
+      write(line, static_cast<std::size_t>(p - line));
       p = line;
     }
     *p++ = ',';
     p = write_csv_number(p, values[i]);
   }
   *p++ = '\n';
-  std::fwrite(line, 1, p - line, file_);
+  write(line, static_cast<std::size_t>(p - line));
 }
 
 void Log::flush() {
-  if (file_) std::fflush(file_);
+  if (file_ && !write_failed_ && std::fflush(file_) != 0) fail_to_write(errno);
 }
 
 void Log::close() {
-  if (file_) {
-    std::fclose(file_);
-    file_ = nullptr;
-  }
+  const bool failed_before = write_failed_;
+  close_file();
+  if (write_failed_ && !failed_before) throw write_failure(csv_->string(), "the log", write_errno_);
 }
 
 Eigen::MatrixXd Log::matrix() const {
@@ -177,7 +221,15 @@ void LogBook::clear() {
 }
 
 void LogBook::close_all() {
-  for (auto& log : logs_) log.close();
+  std::optional<Error> first;
+  for (auto& log : logs_) {
+    try {
+      log.close();
+    } catch (const Error& e) {
+      if (!first) first = e;
+    }
+  }
+  if (first) throw *first;
 }
 
 Eigen::MatrixXd read_csv_log(const std::filesystem::path& file) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -31,12 +32,18 @@ class Log {
     if (file_) write_row(t, values);
     ++rows_;
   }
+  // Both throw a write_failure (a full disk, a file-size limit) the first time the file cannot be
+  // written; close() then cuts a torn last row off, so that the file holds complete rows only.
   void flush();
   void close();
 
   const std::string& name() const { return name_; }
   const std::vector<std::string>& labels() const { return labels_; }
   long rows() const { return rows_; }
+  // The rows on file once it is closed: rows(), or after a failed write the complete rows that
+  // reached the disk (docs/diagram-format.md#6-running-blockrun).
+  long rows_written() const { return write_failed_ ? rows_on_disk_ : rows_; }
+  bool write_failed() const { return write_failed_; }
   long expected_rows() const { return expected_rows_; }  // as opened: the rows the run will record
   const std::optional<std::filesystem::path>& file() const { return csv_; }
   // The log as rows of [t, values...]: from memory, or read back from the CSV file.
@@ -76,6 +83,13 @@ class Log {
   void grow_memory(std::size_t at_least);
   void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
   void write_row(double t, const double* values);  // one CSV line
+  void write(const char* text, std::size_t size) {
+    if (std::fwrite(text, 1, size, file_) != size) [[unlikely]]
+      fail_to_write(errno);
+  }
+  [[noreturn, gnu::cold, gnu::noinline]] void fail_to_write(int error_number);
+  void close_file() noexcept;       // closes it, noting a failure
+  void keep_complete_rows() noexcept;  // after a failed write: the file cut after its last full row
 
   std::string name_;
   std::vector<std::string> labels_;
@@ -88,6 +102,9 @@ class Log {
   long rows_ = 0;
   long expected_rows_ = 0;
   std::optional<NonFinite> non_finite_;  // a log on file only: noted by write_row
+  bool write_failed_ = false;
+  int write_errno_ = 0;
+  long rows_on_disk_ = 0;
 };
 
 // Every log of a run, by name (the sink's path joined by dots).

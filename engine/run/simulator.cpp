@@ -295,7 +295,11 @@ void Simulator::prepare(const RunOptions& options) {
   logs_.clear();
   std::fill(program_.arena().begin(), program_.arena().end(), 0.0);
   std::fill(program_.continuous_state().begin(), program_.continuous_state().end(), 0.0);
-  if (options.out_dir) std::filesystem::create_directories(*options.out_dir);
+  if (options.out_dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(*options.out_dir, ec);
+    if (ec) throw write_failure(options.out_dir->string(), "the out folder", ec.value());
+  }
   const long n = program_.steps();
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     ProgramBlock& b = program_.blocks()[i];
@@ -482,7 +486,12 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
       result.warnings.push_back(name + ": non-finite values from t = " + number_text(bad->t) + " on (first in column " +
                                 log.labels()[bad->column] + ")");
   }
-  logs_.close_all();
+  try {
+    logs_.close_all();  // the last of a log's buffer reaches its file here
+  } catch (const Error& e) {
+    if (!result.failure) result.failure = e;
+    result.completed = false;
+  }
 }
 
 }  // namespace blockrun
