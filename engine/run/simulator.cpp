@@ -331,7 +331,7 @@ void Simulator::prepare(const RunOptions& options) {
   if (continuous_) continuous_->reset(program_.t_start());
 }
 
-void Simulator::loop(long& k) {
+void Simulator::loop(long& k, const StopRequest& stop) {
   const long n = program_.steps();
   const double t_start = program_.t_start();
   const double dt = program_.dt();
@@ -385,6 +385,9 @@ void Simulator::loop(long& k) {
       progress_(k, n);
       next_progress += progress_every;
     }
+    // Asked to stop: after this step, whose logs are complete (one relaxed load per step).
+    if (stop.requested()) [[unlikely]]
+      break;
   }
 }
 
@@ -403,9 +406,11 @@ RunResult Simulator::run(const RunOptions& options) {
   long k = 0;
   logged_through_ = -1;
   const auto started = std::chrono::steady_clock::now();
+  static const StopRequest never;  // no test of a null pointer at every step
   try {
-    loop(k);
-    result.completed = true;
+    loop(k, options.stop ? *options.stop : never);
+    result.completed = logged_through_ == program_.steps();
+    result.stopped = !result.completed;
   } catch (const Error& e) {
     // A block's run_failure names the block, the step and the time; add where it is written.
     result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;

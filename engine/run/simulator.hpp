@@ -42,6 +42,9 @@ struct RunOptions {
 
 struct RunResult {
   bool completed = false;
+  // Ended by RunOptions::stop after step steps_run - 1 (its logs written as a completed run's,
+  // up to that step); not completed.
+  bool stopped = false;
   long steps_run = 0;   // steps that ran phases 1 and 2
   double seconds = 0;   // wall time of the step loop
   std::vector<std::filesystem::path> files;  // what the sinks wrote
@@ -105,7 +108,7 @@ class Simulator {
   bool open_gate(int g);
   void prepare(const RunOptions& options);
   void finish(RunResult& result, long last_step, const RunOptions& options);
-  void loop(long& k);
+  void loop(long& k, const StopRequest& stop);
   class ContinuousPart;  // the continuous blocks as the solver's OdeSystem (phase 4)
 
   Program program_;

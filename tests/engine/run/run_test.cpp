@@ -259,6 +259,60 @@ TEST(Run, ProgressIsReportedAndReachesTheLastStep) {
   }
 }
 
+// RunOptions::stop (docs/diagram-format.md#6-running-blockrun): the run ends after the step in
+// progress, its logs complete up to that step, written as a finished run writes them.
+TEST(Stop, RequestedBeforeTheRunEndsItAfterStepZero) {
+  TempDir dir;
+  Simulator sim(compile_text(clock_log(R"({"dt": 1, "t_final": 1000})")));
+  StopRequest stop;
+  stop.request(2);
+  RunOptions options;
+  options.out_dir = dir.path();
+  options.stop = &stop;
+  const RunResult r = sim.run(options);
+  EXPECT_FALSE(r.completed);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_FALSE(r.failure);
+  EXPECT_EQ(r.steps_run, 1);
+  EXPECT_EQ(sim.logs().get("log").rows(), 1);
+  const auto lines = read_lines(dir.path() / "log.csv");
+  ASSERT_EQ(lines.size(), 2u);  // the header and step 0, on file when run() returns
+  EXPECT_EQ(lines[1], "0,0");
+}
+
+TEST(Stop, RequestedAtStepKEndsTheRunRightAfterIt) {
+  for (const bool on_file : {false, true}) {
+    TempDir dir;
+    Simulator sim(compile_text(clock_log(R"({"dt": 0.5, "t_final": 500})")));  // progress every 5 steps
+    StopRequest stop;
+    RunOptions options;
+    if (on_file) options.out_dir = dir.path();
+    options.stop = &stop;
+    options.progress = [&](long k, long) {
+      if (k == 10) stop.request(15);
+    };
+    const RunResult r = sim.run(options);
+    EXPECT_TRUE(r.stopped);
+    EXPECT_FALSE(r.completed);
+    EXPECT_EQ(r.steps_run, 11);
+    const Eigen::MatrixXd log = sim.log("log");  // read back from the file when on file
+    ASSERT_EQ(log.rows(), 11);
+    EXPECT_EQ(log(10, 0), 5.0);
+    EXPECT_EQ(log(10, 1), 5.0);
+  }
+}
+
+TEST(Stop, NotRequestedTheRunCompletes) {
+  Simulator sim(compile_text(clock_log(R"({"dt": 1, "t_final": 10})")));
+  StopRequest stop;
+  RunOptions options;
+  options.stop = &stop;
+  const RunResult r = sim.run(options);
+  EXPECT_TRUE(r.completed);
+  EXPECT_FALSE(r.stopped);
+  EXPECT_EQ(sim.logs().get("log").rows(), 11);
+}
+
 }  // namespace
 }  // namespace blockrun::testing
 
