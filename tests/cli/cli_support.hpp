@@ -2,11 +2,16 @@
 // under shell limits, with its output and exit status kept.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tests/support/support.hpp"
 
@@ -53,6 +58,53 @@ inline Outcome run_blockrun_in(const fs::path& where, const std::string& args, c
   if (raw != -1 && WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
   o.out = read_text(out);
   o.err = read_text(err);
+  return o;
+}
+
+// `blockrun ARGS` started (not waited for) in the folder `where`, as a child of this process with
+// SIGINT and SIGTERM at their default actions, stdout and stderr going to files in `scratch`, and
+// files it writes limited to `file_size_limit` bytes (0: no limit) through setrlimit: a full
+// disk, as tests can make one. finish_blockrun waits for it.
+inline pid_t start_blockrun(const fs::path& where, const std::vector<std::string>& args, const fs::path& scratch,
+                            rlim_t file_size_limit = 0) {
+  const std::string out = (scratch / "stdout.txt").string(), err = (scratch / "stderr.txt").string();
+  const std::string binary = kBinary.string(), folder = where.string();
+  std::vector<char*> argv = {const_cast<char*>(binary.c_str())};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // The child: only async-signal-safe calls until exec.
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  sigaction(SIGINT, &default_action, nullptr);
+  sigaction(SIGTERM, &default_action, nullptr);
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, nullptr);
+  if (file_size_limit > 0) {
+    const struct rlimit limit = {file_size_limit, file_size_limit};
+    setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  const int in = open("/dev/null", O_RDONLY), o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+            e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (in < 0 || o < 0 || e < 0 || chdir(folder.c_str()) != 0) _exit(126);
+  dup2(in, 0);
+  dup2(o, 1);
+  dup2(e, 2);
+  execv(argv[0], argv.data());
+  _exit(127);
+}
+
+inline Outcome finish_blockrun(pid_t pid, const fs::path& scratch) {
+  int raw = 0;
+  Outcome o;
+  if (waitpid(pid, &raw, 0) == pid) {
+    if (WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
+    if (WIFSIGNALED(raw)) o.signal = WTERMSIG(raw);
+  }
+  o.out = read_text(scratch / "stdout.txt");
+  o.err = read_text(scratch / "stderr.txt");
   return o;
 }
 

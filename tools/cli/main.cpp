@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "blockrun.hpp"
+#include "tools/cli/stop_on_signals.hpp"
 #include "tools/cli/sweep_command.hpp"
 
 #ifndef BLOCKRUN_VERSION
@@ -62,8 +64,11 @@ const char* const kUsage = R"(usage:
   --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
   merge             join the --out folders of a sweep's shards into DIR/results.csv
   --version         print blockrun's version
-exit status: 0 success, 1 a failure during the run (logs up to that step are written) or a
-             sweep with failed cases, 2 a diagram, sweep file or command line that is refused
+exit status: 0 success, 1 a failure during the run (logs up to that step are written), a file
+             that could not be written (a full disk: the file and the reason are named) or a
+             sweep with failed cases, 2 a diagram, sweep file or command line that is refused,
+             130 (Ctrl-C, SIGINT) or 143 (SIGTERM): stopped after the step in progress, every
+             log written up to it as a finished run writes it ("stopped at t = ...")
 )";
 
 struct Options {
@@ -361,15 +366,24 @@ int run(const Options& o, const Registry& registry) {
   run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
   run_options.started = note_large_logs;
+  // Ctrl-C or SIGTERM: the run ends after the step in progress and is written as a finished one
+  // (docs/diagram-format.md#6-running-blockrun).
+  const StopRequest& stop = cli::stop_on_signals();
+  run_options.stop = &stop;
   doing = "running the diagram";
   RunResult result = simulator.run(run_options);
   for (const std::string& warning : result.warnings) std::cerr << "blockrun: warning: " << warning << "\n";
   doing = "writing the pictures and the report";
-  if (o.plot) {
-    const auto plotted = plot_logs(simulator.logs(), out);
-    result.files.insert(result.files.end(), plotted.begin(), plotted.end());
+  try {  // after a stop too: the pictures of the logs up to it
+    if (o.plot) {
+      const auto plotted = plot_logs(simulator.logs(), out);
+      result.files.insert(result.files.end(), plotted.begin(), plotted.end());
+    }
+    if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
+  } catch (const Error& e) {
+    if (e.kind() != Error::Kind::RunFailed) throw;  // no gnuplot, say: refused as before
+    if (!result.failure) result.failure = e;        // a picture that could not be written
   }
-  if (o.report) result.files.push_back(report::write_report(*model, registry, simulator, result, out));
   if (!o.quiet || result.failure) {
     const Program& p = simulator.program();
     std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
@@ -379,22 +393,33 @@ int run(const Options& o, const Registry& registry) {
               << out.string() << "/:\n";
     for (const auto& f : result.files) {
       std::string line = "  " + f.filename().string();
+      // The rows on file: after a failed write, only the complete rows that reached it.
       if (const Log* log = simulator.logs().find(f.stem().string()); log && (f.extension() == ".csv" || f.extension() == ".mat"))
-        line += "  (" + std::to_string(log->rows()) + " rows: t, " + join(log->labels()) + ")";
+        line += "  (" + std::to_string(log->rows_written()) + " rows" + (log->write_failed() ? ", the rest not written" : "") +
+                ": t, " + join(log->labels()) + ")";
       if (line.size() > 110) line = line.substr(0, 107) + "...";
       std::cout << line << "\n";
     }
+  }
+  if (stop.requested()) {
+    const Program& p = simulator.program();
+    std::cerr << (!o.quiet && isatty(STDERR_FILENO) ? "\n" : "") << "blockrun: stopped at t = "
+              << number_text(p.time(std::max(0L, result.steps_run - 1))) << "\n";
   }
   if (result.failure) {
     print_error(*result.failure);
     return kExitRunFailed;
   }
+  if (stop.requested()) return cli::exit_status_after(stop);
   return kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, told as a failed write, instead
+  // of killing blockrun midway through a row.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     const Options o = parse_arguments(argc, argv);
     if (o.mode == "run" || o.mode == "check" || o.mode == "draw") refuse_folder(o.diagram, "diagram", "blockrun");
