@@ -121,10 +121,14 @@ double stopped_at(const std::string& err) {
   return std::strtod(err.c_str() + at + mark.size(), nullptr);
 }
 
-void interrupt_midway(int signal, int expected_status) {
+bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+void interrupt_midway(int signal, int expected_status, bool plot = false) {
   Scratch s;
   write_file(s.path() / "long.json", kLong);
-  const pid_t pid = start_blockrun(s.path(), {"long.json", "--out", "out"}, s.path());
+  std::vector<std::string> args = {"long.json", "--out", "out"};
+  if (plot) args.push_back("--plot");
+  const pid_t pid = start_blockrun(s.path(), args, s.path());
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(wait_for_bytes(s.path() / "out" / "csv.csv", 64 * 1024)) << "the run never wrote its log";
   kill(pid, signal);
@@ -153,11 +157,21 @@ void interrupt_midway(int signal, int expected_status) {
   EXPECT_EQ(signals->field("values")->matrix.rows(), time->matrix.rows());
   EXPECT_EQ(signals->field("values")->matrix(5, 1), csv.rows[5][2]);
   EXPECT_HAS(o.out, "mat.mat  (" + std::to_string(csv.rows.size()) + " rows");
+  if (plot) {  // --plot still draws, the logs up to the stop
+    const std::string svg = read_text(s.path() / "out" / "csv.svg");
+    EXPECT_NE(svg.find("</svg>"), std::string::npos);
+    EXPECT_TRUE(fs::exists(s.path() / "out" / "mat.png"));
+  }
 }
 
 TEST(Interrupted, SigintStopsAfterTheStepWritesCompleteLogsAndExits130) { interrupt_midway(SIGINT, 130); }
 
 TEST(Interrupted, SigtermStopsAfterTheStepWritesCompleteLogsAndExits143) { interrupt_midway(SIGTERM, 143); }
+
+TEST(Interrupted, PlotStillDrawsTheLogsUpToTheStop) {
+  if (!have_gnuplot()) GTEST_SKIP() << "no gnuplot";
+  interrupt_midway(SIGINT, 130, true);
+}
 
 // 10^5 rows of about 40 bytes: far beyond a 64 kB limit on the files blockrun may write.
 const char* const kShort = R"({
@@ -201,6 +215,21 @@ TEST(FailedWrite, AMatFileCutShortByTheLimitIsARunFailureNamingIt) {
   EXPECT_EQ(o.status, 1) << o.out << o.err;
   EXPECT_HAS(o.err, "out/big.mat: block 'big' (ToWorkspace): cannot write the MAT-file");
   EXPECT_HAS(o.err, "File too large");
+}
+
+// gnuplot goes on, and exits 0, when its writes fail: a picture left without its end is a failure.
+TEST(FailedWrite, APictureCutShortByTheLimitIsARunFailureNamingIt) {
+  if (!have_gnuplot()) GTEST_SKIP() << "no gnuplot";
+  Scratch s;
+  write_file(s.path() / "s.json", R"({"blockrun": 1, "name": "s", "simulation": {"dt": 0.1, "t_final": 10},
+    "blocks": [{"name": "wave", "type": "Sine"}, {"name": "scope", "type": "Scope"}],
+    "links": [{"from": "wave", "to": "scope"}]})");
+  const pid_t pid = start_blockrun(s.path(), {"s.json", "--out", "out"}, s.path(), 16 * 1024);
+  ASSERT_GT(pid, 0);
+  const Outcome o = finish_blockrun(pid, s.path());
+  EXPECT_EQ(o.status, 1) << o.out << o.err;
+  EXPECT_HAS(o.err, "out/scope.png: block 'scope' (Scope): cannot write the picture: File too large");
+  EXPECT_HAS(o.out, "scope.csv  (101 rows: t, scope_1)");  // the log itself fits
 }
 
 TEST(FailedWrite, AReadOnlyOutFolderIsARunFailureNamingTheFileAndPermissionDenied) {
