@@ -295,7 +295,11 @@ void Simulator::prepare(const RunOptions& options) {
   logs_.clear();
   std::fill(program_.arena().begin(), program_.arena().end(), 0.0);
   std::fill(program_.continuous_state().begin(), program_.continuous_state().end(), 0.0);
-  if (options.out_dir) std::filesystem::create_directories(*options.out_dir);
+  if (options.out_dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(*options.out_dir, ec);
+    if (ec) throw write_failure(options.out_dir->string(), "the out folder", ec.value());
+  }
   const long n = program_.steps();
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     ProgramBlock& b = program_.blocks()[i];
@@ -327,7 +331,7 @@ void Simulator::prepare(const RunOptions& options) {
   if (continuous_) continuous_->reset(program_.t_start());
 }
 
-void Simulator::loop(long& k) {
+void Simulator::loop(long& k, const StopRequest& stop) {
   const long n = program_.steps();
   const double t_start = program_.t_start();
   const double dt = program_.dt();
@@ -381,6 +385,9 @@ void Simulator::loop(long& k) {
       progress_(k, n);
       next_progress += progress_every;
     }
+    // Asked to stop: after this step, whose logs are complete (one relaxed load per step).
+    if (stop.requested()) [[unlikely]]
+      break;
   }
 }
 
@@ -399,9 +406,11 @@ RunResult Simulator::run(const RunOptions& options) {
   long k = 0;
   logged_through_ = -1;
   const auto started = std::chrono::steady_clock::now();
+  static const StopRequest never;  // no test of a null pointer at every step
   try {
-    loop(k);
-    result.completed = true;
+    loop(k, options.stop ? *options.stop : never);
+    result.completed = logged_through_ == program_.steps();
+    result.stopped = !result.completed;
   } catch (const Error& e) {
     // A block's run_failure names the block, the step and the time; add where it is written.
     result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
@@ -482,7 +491,12 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
       result.warnings.push_back(name + ": non-finite values from t = " + number_text(bad->t) + " on (first in column " +
                                 log.labels()[bad->column] + ")");
   }
-  logs_.close_all();
+  try {
+    logs_.close_all();  // the last of a log's buffer reaches its file here
+  } catch (const Error& e) {
+    if (!result.failure) result.failure = e;
+    result.completed = false;
+  }
 }
 
 }  // namespace blockrun
