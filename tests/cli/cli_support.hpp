@@ -64,9 +64,10 @@ inline Outcome run_blockrun_in(const fs::path& where, const std::string& args, c
 // `blockrun ARGS` started (not waited for) in the folder `where`, as a child of this process with
 // SIGINT and SIGTERM at their default actions, stdout and stderr going to files in `scratch`, and
 // files it writes limited to `file_size_limit` bytes (0: no limit) through setrlimit: a full
-// disk, as tests can make one. finish_blockrun waits for it.
+// disk, as tests can make one. With `sigint_ignored`, SIGINT is ignored instead, as a shell
+// starts its background jobs. finish_blockrun waits for it.
 inline pid_t start_blockrun(const fs::path& where, const std::vector<std::string>& args, const fs::path& scratch,
-                            rlim_t file_size_limit = 0) {
+                            rlim_t file_size_limit = 0, bool sigint_ignored = false) {
   const std::string out = (scratch / "stdout.txt").string(), err = (scratch / "stderr.txt").string();
   const std::string binary = kBinary.string(), folder = where.string();
   std::vector<char*> argv = {const_cast<char*>(binary.c_str())};
@@ -79,6 +80,11 @@ inline pid_t start_blockrun(const fs::path& where, const std::vector<std::string
   default_action.sa_handler = SIG_DFL;
   sigaction(SIGINT, &default_action, nullptr);
   sigaction(SIGTERM, &default_action, nullptr);
+  if (sigint_ignored) {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigaction(SIGINT, &ignore, nullptr);
+  }
   sigset_t none;
   sigemptyset(&none);
   sigprocmask(SIG_SETMASK, &none, nullptr);

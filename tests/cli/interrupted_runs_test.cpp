@@ -168,6 +168,22 @@ TEST(Interrupted, SigintStopsAfterTheStepWritesCompleteLogsAndExits130) { interr
 
 TEST(Interrupted, SigtermStopsAfterTheStepWritesCompleteLogsAndExits143) { interrupt_midway(SIGTERM, 143); }
 
+// A shell starts a script's background job with SIGINT ignored, so that Ctrl-C stops only the
+// foreground one: blockrun leaves it ignored, and SIGTERM still stops it.
+TEST(Interrupted, AnIgnoredSigintStaysIgnored) {
+  Scratch s;
+  write_file(s.path() / "long.json", kLong);
+  const pid_t pid = start_blockrun(s.path(), {"long.json", "--out", "out"}, s.path(), 0, /*sigint_ignored=*/true);
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for_bytes(s.path() / "out" / "csv.csv", 64 * 1024)) << "the run never wrote its log";
+  kill(pid, SIGINT);
+  const auto size_after_sigint = fs::file_size(s.path() / "out" / "csv.csv");
+  EXPECT_TRUE(wait_for_bytes(s.path() / "out" / "csv.csv", size_after_sigint + 256 * 1024)) << "SIGINT stopped the run";
+  kill(pid, SIGTERM);
+  const Outcome o = finish_blockrun(pid, s.path());
+  EXPECT_EQ(o.status, 143) << o.out << o.err;
+}
+
 TEST(Interrupted, PlotStillDrawsTheLogsUpToTheStop) {
   if (!have_gnuplot()) GTEST_SKIP() << "no gnuplot";
   interrupt_midway(SIGINT, 130, true);

@@ -18,8 +18,14 @@ StopRequest& stop_on_signals() {
     action.sa_handler = on_stop_signal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESETHAND | SA_RESTART;  // the second signal: the default action
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    // A signal the process was started with ignored stays ignored: a shell starts a script's
+    // background jobs (`blockrun d.json &`) with SIGINT ignored, so that Ctrl-C reaches only the
+    // foreground job.
+    for (int signal : {SIGINT, SIGTERM}) {
+      struct sigaction before {};
+      sigaction(signal, nullptr, &before);
+      if (before.sa_handler != SIG_IGN) sigaction(signal, &action, nullptr);
+    }
     return true;
   }();
   (void)installed;

@@ -8,6 +8,7 @@ namespace blockrun::cli {
 
 // The process's one StopRequest, its handlers installed at the first call. A second signal of the
 // same kind takes the system's default action, so a second Ctrl-C ends a run that does not stop.
+// A signal that was ignored when the process started (a shell's background job) stays ignored.
 StopRequest& stop_on_signals();
 
 // The exit status of a process that stopped on `request`'s signal: 128 + its number.
