@@ -8,15 +8,11 @@
 #include <cstring>
 #include <thread>
 
+#include "engine/names.hpp"
+
 namespace blockrun {
 
-std::filesystem::path default_out_dir(std::string_view name) {
-  std::string folder(name);
-  for (char& c : folder)
-    if (c == '/' || c == '\\') c = '_';
-  if (folder.empty() || folder == "." || folder == "..") folder = "_";
-  return std::filesystem::path("out") / folder;
-}
+std::filesystem::path default_out_dir(std::string_view name) { return std::filesystem::path("out") / file_name_of(name); }
 
 namespace {
 

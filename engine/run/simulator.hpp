@@ -16,8 +16,8 @@
 namespace blockrun {
 
 // Where a run of the diagram (or a sweep) `name` writes when no out dir is given: out/<name>, with
-// the name kept to one folder (a '/' or '\\' becomes '_', and "", "." or ".." is "_"), so that no
-// name leads outside out/.
+// the name made one folder by file_name_of (engine/names.hpp), so that no name leads outside out/
+// (docs/diagram-format.md#what-a-diagram-reads-and-writes).
 std::filesystem::path default_out_dir(std::string_view name);
 
 struct RunOptions {

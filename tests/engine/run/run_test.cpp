@@ -274,6 +274,22 @@ TEST(DefaultOutDir, IsOutSlashTheNameKeptToOneFolder) {
   EXPECT_EQ(default_out_dir(""), std::filesystem::path("out/_"));
 }
 
+TEST(DefaultOutDir, IsOneSafeFolderWhateverBytesTheNameHolds) {
+  // A NUL ended the path where the system read it: "..\0" was out/.. (the current folder) there.
+  EXPECT_EQ(default_out_dir(std::string("..\0/x", 5)), std::filesystem::path("out/..__x"));
+  EXPECT_EQ(default_out_dir(std::string("\0", 1)), std::filesystem::path("out/_"));
+  EXPECT_EQ(default_out_dir("red\x1b[31m\nline\r\t\x7f"), std::filesystem::path("out/red_[31m_line___"));
+  EXPECT_EQ(default_out_dir("..."), std::filesystem::path("out/_"));  // only dots: never ., .. or a hidden nothing
+  EXPECT_EQ(default_out_dir(".hidden"), std::filesystem::path("out/.hidden"));
+  EXPECT_EQ(default_out_dir("-rf"), std::filesystem::path("out/-rf"));  // under out/, never read as an option
+  EXPECT_EQ(default_out_dir("C:\\x"), std::filesystem::path("out/C:_x"));
+  // Longer than a file name may be (255 bytes): cut to 200, never inside a UTF-8 character.
+  EXPECT_EQ(default_out_dir(std::string(300, 'x')), std::filesystem::path("out") / std::string(200, 'x'));
+  EXPECT_EQ(default_out_dir(std::string(199, 'x') + "\xc3\xa9" + "tail"), std::filesystem::path("out") / std::string(199, 'x'));
+  EXPECT_EQ(default_out_dir(std::string(300, '.')), std::filesystem::path("out/_"));
+  EXPECT_EQ(default_out_dir("scara_\xc3\xa9"), std::filesystem::path("out/scara_\xc3\xa9"));  // UTF-8 letters stay
+}
+
 TEST(CompileOptionsSet, TakesJsonOrKeepsAnExpressionAndRefusesWhatIsNoAssignment) {
   CompileOptions o;
   o.set("K=500");
