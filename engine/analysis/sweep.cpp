@@ -13,6 +13,7 @@
 #include "engine/counter_random.hpp"
 #include "engine/io/csv.hpp"
 #include "engine/load/json_source.hpp"
+#include "engine/names.hpp"
 #include "engine/run/log.hpp"
 #include "engine/compile/program.hpp"
 #include "engine/run/simulator.hpp"
@@ -316,6 +317,10 @@ class Sweep::Reader {
       const std::string p = pointer_join("/metrics", name);
       if (name.empty() || std::find(kFixedColumns.begin(), kFixedColumns.end(), name) != kFixedColumns.end())
         fail(p, "a metric cannot be named '" + name + "'", "results.csv has columns case, seed, status and message of its own");
+      if (!is_block_name(name))
+        fail(p, "metric name '" + name + "' may use only letters, digits and _",
+             "it names a column of results.csv and --plot's pictures, DIR/sweep_<metric>_...; did you mean '" +
+                 as_block_name(name) + "'?");
       if (!spec.is_object()) fail(p, "a metric is {\"log\": SINK, \"reduce\": REDUCTION, \"columns\": [labels]}");
       check_keys(spec, p, kMetricKeys, "metric '" + name + "'");
       SweepMetric metric;

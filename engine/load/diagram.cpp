@@ -172,14 +172,9 @@ class Loader {
     if (is_name(name)) return;
     refuse_name(name, d.where(pointer), what);
   }
-  static bool is_name(const std::string& name) {
-    return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return is_name_char(c); });
-  }
+  static bool is_name(const std::string& name) { return is_block_name(name); }
   [[noreturn]] static void refuse_name(const std::string& name, const Where& where, const std::string& what) {
-    // [A-Za-z0-9_]+, by hand: std::regex recurses per character and overflows on a long name.
-    std::string fixed = name;
-    for (char& c : fixed)
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+    const std::string fixed = as_block_name(name);
     throw Error(what + " name '" + name + "' may use only letters, digits and _", where,
                 fixed.empty() ? std::string() : "did you mean '" + fixed + "'?");
   }

@@ -266,7 +266,8 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{R"({"blockrun_sweep": 1, "diagram": "nothere.json", )" METRIC "}", "nothere.json' does not exist"},
         Refusal{R"({"blockrun_sweep": 2, "diagram": "toy.json", )" METRIC "}", "unsupported sweep format version 2"},
         Refusal{R"({"blockrun_sweep": 1, "diagram": "toy.json", "random": {"cases": 0, "params": {"g": {"normal": [0, 1]}}}, )" METRIC "}", "random.cases must be a whole number >= 1"},
-        Refusal{R"({"blockrun_sweep": 1, "diagram": "toy.json", "metrics": {"m": {"log": "log", "reduce": "max", "column": ["a"]}}})", "unknown key 'column' in metric 'm' (did you mean 'columns'?)"}));
+        Refusal{R"({"blockrun_sweep": 1, "diagram": "toy.json", "metrics": {"m": {"log": "log", "reduce": "max", "column": ["a"]}}})", "unknown key 'column' in metric 'm' (did you mean 'columns'?)"},
+        Refusal{R"({"blockrun_sweep": 1, "diagram": "toy.json", "metrics": {"../e max": {"log": "log", "reduce": "max"}}})", "metric name '../e max' may use only letters, digits and _ (it names a column of results.csv and --plot's pictures, DIR/sweep_<metric>_...; did you mean '___e_max'?)"}));
 #undef METRIC
 
 TEST(SweepMerge, RefusesAMissingOrADuplicatedCase) {
