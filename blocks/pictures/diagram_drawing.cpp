@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/error.hpp"
+#include "engine/names.hpp"
 #include "engine/compile/program.hpp"
 #include "blocks/pictures/external_programs.hpp"
 
@@ -47,7 +48,7 @@ std::string dot_quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {  // backslashes stay: record labels and \n line breaks are made by the caller
     if (c == '"') out += '\\';
-    out += c;
+    out += c == '\0' ? ' ' : c;  // a NUL (a diagram's name may hold one) would end dot's input
   }
   return out + "\"";
 }
@@ -379,12 +380,15 @@ fs::path draw_diagram(const Diagram& model, const Registry& registry, const fs::
   const fs::path dot = require_program("dot", "graphviz", "--draw");
   const std::optional<Program> program = compiled_or_none(model, registry);
   fs::create_directories(out_dir);
-  const fs::path svg = fs::absolute(out_dir / (model.name + ".svg"));
-  const fs::path png = fs::absolute(out_dir / (model.name + ".png"));
+  // The name may say anything; the files are in DIR whatever it says
+  // (docs/diagram-format.md#what-a-diagram-reads-and-writes).
+  const std::string stem = file_name_of(model.name);
+  const fs::path svg = fs::absolute(out_dir / (stem + ".svg"));
+  const fs::path png = fs::absolute(out_dir / (stem + ".png"));
   run_dot(dot, diagram_dot(model, registry, program ? &*program : nullptr),
           {{"-Tsvg", "-o", svg.string()}, {"-Tpng", "-Gdpi=96", "-o", png.string()}}, "the diagram '" + model.name + "'",
           [](const fs::path&) {});
-  return out_dir / (model.name + ".svg");
+  return out_dir / (stem + ".svg");
 }
 
 std::string diagram_svg(const Diagram& model, const Registry& registry, const Program& program) {

@@ -14,7 +14,7 @@ namespace blockrun {
 
 class Program;
 
-// Writes DIR/<diagram name>.svg and .png. Returns the svg.
+// Writes DIR/<diagram name>.svg and .png, the name made one file name (file_name_of). Returns the svg.
 std::filesystem::path draw_diagram(const Diagram& diagram, const Registry& registry,
                                    const std::filesystem::path& out_dir);
 

@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/cli/cli_support.hpp"
 
@@ -134,6 +136,177 @@ TEST(HostileInputs, ALongColumnNameIsNotCopiedPerRow) {
   const Outcome o = check(s, "long_header.json");
   EXPECT_REFUSED(o, "long_header.csv:20002:2:");
   EXPECT_NE(o.err.find("'oops' is not a number"), std::string::npos) << o.err.substr(0, 300);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Names and paths in a diagram or a sweep file that say "elsewhere": whatever they say, blockrun
+// writes only under the out folder (docs/diagram-format.md#what-a-diagram-reads-and-writes). Each
+// test runs blockrun in <tree>/work/here and lists the whole tree before and after.
+
+// Every file and folder under `root`, relative to it.
+std::set<std::string> tree(const fs::path& root) {
+  std::set<std::string> paths;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) paths.insert(fs::relative(entry.path(), root).string());
+  return paths;
+}
+
+struct Written {
+  Outcome outcome;
+  std::vector<std::string> made;  // the paths under the tree that the run made
+};
+
+// `blockrun ARGS` in <tree>/work/here (its stdout and stderr kept outside the tree).
+Written run_in_tree(const Scratch& root, const std::string& args) {
+  fs::create_directories(root / "work/here");
+  const Scratch scratch;
+  const std::set<std::string> before = tree(root.path());
+  Written w;
+  w.outcome = run_blockrun_in(root / "work/here", args, scratch.path(), "ulimit -t 60");
+  for (const std::string& p : tree(root.path()))
+    if (!before.count(p)) w.made.push_back(p);
+  return w;
+}
+
+// Every path made is `folder`, inside it, or one of its parents.
+void expect_all_under(const Written& w, const std::string& folder) {
+  EXPECT_FALSE(w.made.empty()) << "nothing written; " << w.outcome.err;
+  for (const std::string& p : w.made) {
+    const bool inside = p == folder || p.rfind(folder + "/", 0) == 0 || folder.rfind(p + "/", 0) == 0;
+    EXPECT_TRUE(inside) << "wrote " << p << ", outside " << folder;
+  }
+}
+
+bool made(const Written& w, const std::string& path) {
+  for (const std::string& p : w.made)
+    if (p == path) return true;
+  return false;
+}
+
+std::string logging_diagram(const std::string& name_json) {
+  return kHead + R"("name": )" + name_json + R"(, "blocks": [{"name": "c", "type": "Constant", "params": {"value": 1}},
+ {"name": "log", "type": "ToWorkspace"}], "links": [{"from": "c", "to": "log"}]})";
+}
+
+TEST(HostileNames, ADiagramNameThatIsAPathIsOneFolderUnderOut) {
+  // The default out folder is out/<name>: absolute names, .. and a NUL (where the system's path ends)
+  // each give one folder under out/.
+  Scratch root;
+  const std::string absolute = (root / "elsewhere").string();
+  std::string absolute_folder = absolute;
+  for (char& c : absolute_folder)
+    if (c == '/') c = '_';
+  const struct {
+    std::string name_json, folder;
+  } cases[] = {{R"("../../../x")", ".._.._.._x"}, {'"' + absolute + '"', absolute_folder},
+               {R"("a/../../b")", "a_.._.._b"},    {R"("..")", "_"},
+               {R"("..\u0000")", ".._"},           {R"("...")", "_"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name_json);
+    root.write("work/here/d.json", logging_diagram(c.name_json));
+    const Written w = run_in_tree(root, "d.json --report");
+    EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+    expect_all_under(w, "work/here/out/" + c.folder);
+    EXPECT_TRUE(made(w, "work/here/out/" + c.folder + "/log.csv"));
+    EXPECT_TRUE(made(w, "work/here/out/" + c.folder + "/index.html"));
+    EXPECT_NE(w.outcome.out.find(" in out/" + c.folder + "/:"), std::string::npos) << w.outcome.out;
+    for (const char* elsewhere : {"x", "elsewhere", "work/b", "work/here/b"}) EXPECT_FALSE(fs::exists(root / elsewhere)) << elsewhere;
+    fs::remove_all(root / "work/here/out");
+  }
+}
+
+TEST(HostileNames, DrawWritesTheDiagramsPictureInDirWhateverItsName) {
+  // --draw wrote DIR/<name>.svg from the name as given: "../../../x" went three folders up.
+  if (!blockrun::test::have_program("dot")) GTEST_SKIP() << "needs Graphviz's dot";
+  Scratch root;
+  root.write("work/here/d.json", logging_diagram(R"("../../../x")"));
+  Written w = run_in_tree(root, "--draw d.json --out pictures");
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  expect_all_under(w, "work/here/pictures");
+  EXPECT_TRUE(made(w, "work/here/pictures/.._.._.._x.svg"));
+  EXPECT_TRUE(made(w, "work/here/pictures/.._.._.._x.png"));
+  EXPECT_NE(w.outcome.out.find("wrote pictures/.._.._.._x.svg"), std::string::npos) << w.outcome.out;
+  w = run_in_tree(root, "--draw d.json");  // the default DIR, out/<name>
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  expect_all_under(w, "work/here/out/.._.._.._x");
+  EXPECT_TRUE(made(w, "work/here/out/.._.._.._x/.._.._.._x.svg"));
+  for (const char* elsewhere : {"x.svg", "x.png", "work/x.svg", "work/x.png"}) EXPECT_FALSE(fs::exists(root / elsewhere)) << elsewhere;
+}
+
+TEST(HostileNames, ASinkInASubsystemFileIsNamedByTheBlocksNotByTheFilesName) {
+  // The subsystem's file calls itself "../escape"; its sink's log is DIR/<subsystem block>.<sink>.
+  Scratch root;
+  root.write("work/here/parts/inner.json", R"({"blockrun": 1, "name": "../escape",
+ "blocks": [{"name": "u", "type": "Inport"}, {"name": "log", "type": "ToWorkspace"}],
+ "links": [{"from": "u", "to": "log"}]})");
+  root.write("work/here/top.json", kHead + R"("name": "top", "blocks": [{"name": "c", "type": "Constant", "params": {"value": 1}},
+ {"name": "sub", "type": "Subsystem", "params": {"diagram": "parts/inner.json"}}], "links": [{"from": "c", "to": "sub"}]})");
+  Written w = run_in_tree(root, "top.json --format mat");
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  expect_all_under(w, "work/here/out/top");
+  EXPECT_TRUE(made(w, "work/here/out/top/sub.log.mat"));
+  w = run_in_tree(root, "top.json --out o");
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  expect_all_under(w, "work/here/o");
+  EXPECT_TRUE(made(w, "work/here/o/sub.log.csv"));
+  for (const char* elsewhere : {"work/escape", "work/here/escape", "work/here/parts/escape"}) EXPECT_FALSE(fs::exists(root / elsewhere));
+}
+
+TEST(HostileNames, ABlockNameThatIsAPathIsRefusedSayingWhereAndWhatToWrite) {
+  // Sinks are named by their blocks' paths; a block's name is letters, digits and _, also inside a
+  // subsystem's file.
+  Scratch root;
+  root.write("work/here/d.json", kHead + "\n" + R"("blocks": [{"name": "c", "type": "Constant", "params": {"value": 1}},
+ {"name": "../../x", "type": "ToWorkspace"}], "links": [{"from": "c", "to": "../../x"}]})");
+  Written w = run_in_tree(root, "d.json");
+  EXPECT_REFUSED(w.outcome, "d.json:3:9: block name '../../x' may use only letters, digits and _ (did you mean '______x'?)");
+  EXPECT_TRUE(w.made.empty());
+  root.write("work/here/parts/inner.json", "{\"blockrun\": 1,\n" + std::string(R"( "blocks": [{"name": "u", "type": "Inport"}, {"name": "/tmp/x", "type": "ToWorkspace"}],
+ "links": [{"from": "u", "to": "/tmp/x"}]})"));
+  root.write("work/here/top.json", kHead + R"("blocks": [{"name": "c", "type": "Constant", "params": {"value": 1}},
+ {"name": "sub", "type": "Subsystem", "params": {"diagram": "parts/inner.json"}}], "links": [{"from": "c", "to": "sub"}]})");
+  w = run_in_tree(root, "top.json");
+  EXPECT_REFUSED(w.outcome, "parts/inner.json:2:");
+  EXPECT_NE(w.outcome.err.find("block name '/tmp/x' may use only letters, digits and _ (did you mean '_tmp_x'?)"), std::string::npos)
+      << w.outcome.err;
+  EXPECT_TRUE(w.made.empty());
+}
+
+TEST(HostileNames, ASweepWritesOnlyUnderDirWhateverItsNames) {
+  // A sweep file named "...json" (the name "..") over a diagram named "../../../x", keeping its logs.
+  Scratch root;
+  root.write("work/here/d.json", kHead + R"("name": "../../../x", "parameters": {"v": 1},
+ "blocks": [{"name": "c", "type": "Constant", "params": {"value": "$v"}}, {"name": "log", "type": "ToWorkspace"}],
+ "links": [{"from": "c", "to": "log"}]})");
+  root.write("work/here/...json", R"({"blockrun_sweep": 1, "diagram": "d.json", "grid": {"v": [1, 2]},
+ "metrics": {"m": {"log": "log", "reduce": "max"}}, "keep_logs": true})");
+  Written w = run_in_tree(root, "sweep ...json --jobs 1");
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  expect_all_under(w, "work/here/out/_");
+  EXPECT_TRUE(made(w, "work/here/out/_/results.csv"));
+  EXPECT_TRUE(made(w, "work/here/out/_/case_1/log.csv"));
+  w = run_in_tree(root, "sweep ...json --jobs 1 --out o");
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  expect_all_under(w, "work/here/o");
+  EXPECT_TRUE(made(w, "work/here/o/case_0/log.csv"));
+  EXPECT_FALSE(fs::exists(root / "x"));
+}
+
+TEST(HostileNames, ASweepMetricNameIsRefusedBeforeItReachesAFileNameOrGnuplot) {
+  // --plot's pictures are DIR/sweep_<metric>_vs_<parameter>, and gnuplot's script named them on a
+  // comment line: a metric name holding a line break ran the next line as a gnuplot command.
+  Scratch root;
+  const std::string pwned = (root / "pwned").string();
+  root.write("work/here/d.json", kHead + R"("parameters": {"v": 1},
+ "blocks": [{"name": "c", "type": "Constant", "params": {"value": "$v"}}, {"name": "log", "type": "ToWorkspace"}],
+ "links": [{"from": "c", "to": "log"}]})");
+  root.write("work/here/s.json", "{\"blockrun_sweep\": 1, \"diagram\": \"d.json\", \"grid\": {\"v\": [1, 2]},\n \"metrics\": {\"m\\nsystem 'touch " +
+                                     pwned + "'\\n#\": {\"log\": \"log\", \"reduce\": \"max\"}}}");
+  const Written w = run_in_tree(root, "sweep s.json --jobs 1 --plot --out o");
+  EXPECT_FALSE(fs::exists(pwned));
+  EXPECT_REFUSED(w.outcome, "metric name 'm\nsystem 'touch " + pwned + "'\n#' may use only letters, digits and _");
+  EXPECT_NE(w.outcome.err.find("blockrun: error: s.json:2:"), std::string::npos) << w.outcome.err;
+  EXPECT_NE(w.outcome.err.find("did you mean 'm_system__touch_"), std::string::npos) << w.outcome.err;
+  EXPECT_TRUE(w.made.empty());
 }
 
 }  // namespace
