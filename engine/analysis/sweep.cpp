@@ -17,6 +17,7 @@
 #include "engine/compile/program.hpp"
 #include "engine/run/simulator.hpp"
 #include "engine/analysis/sweep_results.hpp"
+#include "engine/analysis/sweep_journal.hpp"
 
 namespace fs = std::filesystem;
 
@@ -443,7 +444,7 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir) cons
   return run_case(i, logs_dir, logs);
 }
 
-CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogBook& logs) const {
+CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogBook& logs, const StopRequest* stop) const {
   const auto started = std::chrono::steady_clock::now();
   CaseResult result;
   result.index = i;
@@ -459,8 +460,11 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogB
     run.out_dir = logs_dir;
     run.keep_logs_in_memory = true;
     run.pictures = false;
+    run.stop = stop;
     const RunResult outcome = simulator.run(run);
-    if (outcome.failure) {
+    if (stop && stop->requested() && !outcome.completed) {
+      result.stopped = true;
+    } else if (outcome.failure) {
       result.message = one_line(outcome.failure->what());
     } else {
       result.metrics = reduce(simulator.logs());
@@ -518,19 +522,21 @@ std::vector<long> shard_cases(long cases, long shard, long shards) {
 int machine_cores() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
 void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
-               const std::function<void(CaseResult&&)>& done, const std::optional<fs::path>& logs_root) {
+               const std::function<void(CaseResult&&)>& done, const std::optional<fs::path>& logs_root,
+               const StopRequest* stop_request) {
   std::mutex lock;
   std::exception_ptr failure;
   std::atomic<bool> stop{false};
   const auto work = [&](int thread) {
     LogBook logs;  // this thread's, case after case
     try {
-      while (!stop) {
+      while (!stop && !(stop_request && stop_request->requested())) {
         const long i = next();
         if (i < 0) return;
         std::optional<fs::path> logs_dir;
         if (logs_root) logs_dir = *logs_root / ("case_" + std::to_string(i));
-        CaseResult r = sweep.run_case(i, logs_dir, logs);
+        CaseResult r = sweep.run_case(i, logs_dir, logs, stop_request);
+        if (r.stopped) return;
         r.worker = std::to_string(thread);
         std::lock_guard<std::mutex> guard(lock);
         done(std::move(r));
@@ -548,8 +554,8 @@ void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
   if (failure) std::rethrow_exception(failure);
 }
 
-SweepQueue::SweepQueue(std::vector<long> cases, std::function<void(long, long, long)> progress)
-    : cases_(std::move(cases)), progress_(std::move(progress)), results_(cases_.size()) {
+SweepQueue::SweepQueue(std::vector<long> cases, std::function<void(long, long, long)> progress, SweepJournal* journal)
+    : cases_(std::move(cases)), progress_(std::move(progress)), journal_(journal), results_(cases_.size()) {
   for (std::size_t k = 0; k < cases_.size(); ++k) position_.emplace(cases_[k], k);
 }
 
@@ -560,20 +566,27 @@ long SweepQueue::next() {
 
 void SweepQueue::done(CaseResult&& r) {
   std::lock_guard<std::mutex> guard(lock_);
+  if (journal_) journal_->append(r);  // on disk before anything else is told of it
   ++finished_;
   if (!r.ok) ++failed_;
   results_[position_.at(r.index)] = std::move(r);
   if (progress_) progress_(finished_, static_cast<long>(cases_.size()), failed_);
 }
 
+std::vector<CaseResult> SweepQueue::results() && {
+  std::vector<CaseResult> out = std::move(results_);
+  out.erase(std::remove_if(out.begin(), out.end(), [](const CaseResult& r) { return r.index < 0; }), out.end());
+  return out;
+}
+
 std::vector<CaseResult> run_sweep(const Sweep& sweep, const SweepOptions& options) {
-  std::vector<long> cases = shard_cases(sweep.cases(), options.shard, options.shards);
+  std::vector<long> cases = options.cases ? *options.cases : shard_cases(sweep.cases(), options.shard, options.shards);
   const long threads = std::min<long>(options.jobs > 0 ? options.jobs : machine_cores(),
                                       std::max<long>(1, static_cast<long>(cases.size())));
-  SweepQueue queue(std::move(cases), options.progress);
+  SweepQueue queue(std::move(cases), options.progress, options.journal);
   run_cases(
       sweep, static_cast<int>(threads), [&] { return queue.next(); }, [&](CaseResult&& r) { queue.done(std::move(r)); },
-      options.logs_root);
+      options.logs_root, options.stop);
   return std::move(queue).results();
 }
 

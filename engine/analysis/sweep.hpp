@@ -28,6 +28,7 @@
 #include "engine/params.hpp"
 #include "engine/compile/program.hpp"
 #include "engine/registry.hpp"
+#include "engine/run/stop_request.hpp"
 
 namespace blockrun {
 
@@ -36,6 +37,7 @@ namespace blockrun {
 bool launched_by_mpi();
 
 class LogBook;
+class SweepJournal;
 
 // How a metric reduces its columns over a log's rows (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram).
 enum class Reduction {
@@ -88,6 +90,8 @@ struct CaseResult {
   std::string message;          // why it failed, on one line
   double seconds = 0;           // compile, run and reduce
   std::string worker;           // who ran it ("0" a thread; "2.1" process 2's thread 1), for timings.csv
+  // Its run was asked to stop midway (a StopRequest): not a result, so neither kept nor journaled.
+  bool stopped = false;
 };
 
 class Sweep {
@@ -118,7 +122,8 @@ class Sweep {
   CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir = {}) const;
   // The same, with `logs` the logs of the thread's previous case: their memory is reused, and
   // this case's logs are left there for the next.
-  CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir, LogBook& logs) const;
+  CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir, LogBook& logs,
+                      const StopRequest* stop = nullptr) const;
 
   // results.csv: `case,seed,<parameters>,<metrics>,status,message`.
   std::vector<std::string> parameter_columns() const;  // a vector parameter as <name>_1..<name>_n
@@ -153,27 +158,33 @@ std::vector<long> shard_cases(long cases, long shard, long shards);
 // case from `next` (a negative number: no more) and hands what it gave to `done`, which is called
 // under a lock, one result at a time. `next` must be safe to call from any thread. With
 // `logs_root`, case i's logs go to logs_root/case_<i>/ (the sweep's keep_logs). An exception from
-// `next` or `done` stops every thread after its case and is rethrown here.
+// `next` or `done` stops every thread after its case and is rethrown here. Once `stop` is
+// requested no thread takes another case, the running ones get it in their RunOptions::stop, and
+// a case whose run it stopped midway is not handed to `done`.
 void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
                const std::function<void(CaseResult&&)>& done,
-               const std::optional<std::filesystem::path>& logs_root = {});
+               const std::optional<std::filesystem::path>& logs_root = {}, const StopRequest* stop = nullptr);
 
 // The cases still to run and the results that came back, for any number of threads at once (and,
 // under MPI, for the other processes: engine/analysis/mpi/sweep_mpi.cpp serves them from the same queue).
 class SweepQueue {
  public:
   // `progress`, if any, is called after each result with (cases done, cases in all, cases failed).
-  explicit SweepQueue(std::vector<long> cases, std::function<void(long, long, long)> progress = {});
+  // `journal`, if any, gets each result's row as it arrives (docs/sweeps.md#nothing-finished-is-lost).
+  explicit SweepQueue(std::vector<long> cases, std::function<void(long, long, long)> progress = {},
+                      SweepJournal* journal = nullptr);
   // The next case to run, or -1 when none is left.
   long next();
-  // Keeps a result in its case's place.
+  // Appends the result to the journal, then keeps it in its case's place.
   void done(CaseResult&& result);
-  // Every result, in the order of the cases.
-  std::vector<CaseResult> results() && { return std::move(results_); }
+  // Every result that came back, in the order of the cases (a case that never came back, the
+  // sweep stopped or its process lost, is left out).
+  std::vector<CaseResult> results() &&;
 
  private:
   std::vector<long> cases_;
   std::function<void(long, long, long)> progress_;
+  SweepJournal* journal_;
   std::atomic<std::size_t> next_{0};
   std::mutex lock_;
   std::unordered_map<long, std::size_t> position_;  // case number -> index into cases_
@@ -187,9 +198,16 @@ struct SweepOptions {
   std::optional<std::filesystem::path> logs_root;  // keep_logs: case i's logs in logs_root/case_<i>/
   // After each case, under a lock: (cases done, cases in all, cases failed).
   std::function<void(long, long, long)> progress;
+  // Asked to stop (SIGINT, SIGTERM): no further case is handed out (see run_cases).
+  const StopRequest* stop = nullptr;
+  // Each finished case's row is appended here as it ends (docs/sweeps.md#nothing-finished-is-lost).
+  SweepJournal* journal = nullptr;
+  // The cases to run (of the shard's): unset, all of them; --resume gives those its journal lacks.
+  std::optional<std::vector<long>> cases;
 };
 
-// Runs the sweep's cases (its shard's) on this machine; the results in case order.
+// Runs the sweep's cases (its shard's, or options.cases) on this machine; the results in case
+// order (without the cases a stop request left unfinished).
 std::vector<CaseResult> run_sweep(const Sweep& sweep, const SweepOptions& options = {});
 
 // The machine's cores (std::thread::hardware_concurrency, at least 1).

@@ -1,10 +1,16 @@
 #include "engine/analysis/sweep_results.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
 #include <map>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "engine/analysis/sweep_journal.hpp"
 #include "engine/load/json_source.hpp"
 
 namespace fs = std::filesystem;
@@ -20,11 +26,31 @@ std::string seconds_text(double s) {
   return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, s, std::chars_format::general, 6).ptr);
 }
 
+// Written whole or not at all: the text goes to <file>.tmp in the same folder, is fsync'd, and is
+// renamed over the file, so a reader (or a sweep killed meanwhile) finds the old file or the new
+// one, never a part (docs/sweeps.md#nothing-finished-is-lost).
 void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw Error("cannot write '" + file.string() + "'", Where::in_file(file.string()), "is the folder writable?");
+  const fs::path temporary = fs::path(file).concat(".tmp");
+  const auto fail = [&](const fs::path& what) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw run_error("cannot write '" + what.string() + "': " + reason, Where::in_file(what.string()));
+  };
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) fail(temporary);
+  for (std::size_t at = 0; at < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + at, text.size() - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int saved = errno;
+      ::close(fd);
+      errno = saved;
+      fail(temporary);
+    }
+    at += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) fail(temporary);
+  if (std::rename(temporary.c_str(), file.c_str()) != 0) fail(file);
 }
 
 // A shard's CSV file, its records not read yet.
@@ -89,15 +115,27 @@ Shard read_shard(const fs::path& dir) {
 
 // A folder's three files: results.csv, timings.csv, and shard.json saying which cases of how many
 // it holds.
-std::vector<fs::path> write_folder(const fs::path& dir, const std::string& table, const std::string& timings,
-                                   const std::string& sweep_file, long cases, long shard, long shards) {
-  fs::create_directories(dir);
+Json shard_info(const std::string& sweep_file, long cases, long shard, long shards) {
   Json info = Json::object();
   info["blockrun_sweep_shard"] = 1;
   info["sweep"] = sweep_file;
   info["cases"] = cases;
   info["shard"] = shard;
   info["shards"] = shards;
+  return info;
+}
+
+// With the hashes --resume checks (docs/sweeps.md#nothing-finished-is-lost).
+Json sweep_shard_info(const Sweep& sweep, long shard, long shards) {
+  Json info = shard_info(sweep.file(), sweep.cases(), shard, shards);
+  Json sources = Json::object();
+  for (const auto& [file, hash] : sweep_sources(sweep)) sources[file] = hash;
+  info["sources"] = std::move(sources);
+  return info;
+}
+
+std::vector<fs::path> write_folder(const fs::path& dir, const std::string& table, const std::string& timings, const Json& info) {
+  fs::create_directories(dir);
   const std::vector<fs::path> files = {dir / "results.csv", dir / "timings.csv", dir / "shard.json"};
   write_file(files[0], table);
   write_file(files[1], timings);
@@ -123,7 +161,14 @@ std::vector<fs::path> write_sweep_results(const Sweep& sweep, const std::vector<
     table += sweep.row(r);
     timings += csv_line({std::to_string(r.index), seconds_text(r.seconds), r.worker});
   }
-  return write_folder(dir, table, timings, sweep.file(), sweep.cases(), shard, shards);
+  return write_folder(dir, table, timings, sweep_shard_info(sweep, shard, shards));
+}
+
+fs::path write_sweep_shard_info(const Sweep& sweep, const fs::path& dir, long shard, long shards) {
+  fs::create_directories(dir);
+  const fs::path file = dir / "shard.json";
+  write_file(file, sweep_shard_info(sweep, shard, shards).dump(2) + "\n");
+  return file;
 }
 
 MergeSummary merge_sweep_results(const std::vector<fs::path>& dirs, const fs::path& out) {
@@ -164,7 +209,7 @@ MergeSummary merge_sweep_results(const std::vector<fs::path>& dirs, const fs::pa
     if (fields.size() >= 2 && fields[fields.size() - 2] != "ok") ++summary.failed;
     if (const auto t = shard->timings.find(i); t != shard->timings.end()) timings += csv_line(t->second);
   }
-  summary.files = write_folder(out, table, timings, first.sweep, first.cases, 0, 1);
+  summary.files = write_folder(out, table, timings, shard_info(first.sweep, first.cases, 0, 1));
   return summary;
 }
 

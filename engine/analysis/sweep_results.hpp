@@ -1,7 +1,8 @@
 // A sweep's files (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram): DIR/results.csv, one row per case in case order and nothing that
 // depends on how the work was split, so it is byte-identical across --jobs, shards and processes;
 // DIR/timings.csv, who ran each case and how long it took; DIR/shard.json, which cases of how many
-// the folder holds, so that `blockrun merge` can tell a missing case from the end of the sweep.
+// the folder holds, so that `blockrun merge` can tell a missing case from the end of the sweep, and
+// the hashes of the sweep's files, so that `--resume` can tell they are unchanged.
 #pragma once
 
 #include <filesystem>
@@ -13,10 +14,16 @@
 
 namespace blockrun {
 
-// Writes results.csv, timings.csv and shard.json into dir (made if missing). `results` are the
-// shard's, in case order. Returns the files written.
+// Writes results.csv, timings.csv and shard.json into dir (made if missing), each whole or not
+// at all (a temporary file in dir renamed over it). `results` are the shard's, in case order.
+// Returns the files written.
 std::vector<std::filesystem::path> write_sweep_results(const Sweep& sweep, const std::vector<CaseResult>& results,
                                                        const std::filesystem::path& dir, long shard = 0, long shards = 1);
+
+// Writes dir/shard.json alone, as a sweep starts: the shard, and the hashes of the sweep's files
+// (sweep_journal.hpp's sweep_sources) that --resume checks. Returns the file.
+std::filesystem::path write_sweep_shard_info(const Sweep& sweep, const std::filesystem::path& dir, long shard = 0,
+                                             long shards = 1);
 
 struct MergeSummary {
   long cases = 0;
