@@ -35,7 +35,7 @@ const char* const kUsage = R"(usage:
   blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
-  blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--plot] [--quiet]
+  blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--resume] [--plot] [--quiet]
   mpirun -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N]
   blockrun merge DIR... --out DIR
   blockrun --list-blocks
@@ -60,10 +60,15 @@ const char* const kUsage = R"(usage:
   sweep             run a sweep file's cases (docs/sweeps.md): DIR/results.csv, one row per case
   --jobs N          sweep: threads (default: the machine's cores, shared among mpirun's processes)
   --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
+  --resume          sweep: run only the cases DIR/journal.csv lacks (a sweep killed or stopped
+                    midway), then write DIR/results.csv as an uninterrupted sweep does; refused
+                    when the sweep file, the diagram or the files it reads changed since.
+                    A sweep stopped by Ctrl-C or SIGTERM prints this command and exits 130 or 143
   merge             join the --out folders of a sweep's shards into DIR/results.csv
   --version         print blockrun's version
 exit status: 0 success, 1 a failure during the run (logs up to that step are written) or a
-             sweep with failed cases, 2 a diagram, sweep file or command line that is refused
+             sweep with failed cases, 2 a diagram, sweep file or command line that is refused,
+             130 or 143 stopped by SIGINT (Ctrl-C) or SIGTERM
 )";
 
 struct Options {
@@ -101,7 +106,8 @@ std::string option_value_name(const std::string& flag) {
 
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
-                                          "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard"};
+                                          "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard",
+                                          "--resume"};
   Options o;
   int first = 1;
   if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
@@ -136,6 +142,9 @@ Options parse_arguments(int argc, char** argv) {
       if (s.empty() || *end != '\0' || jobs < 1 || jobs > 4096)
         throw usage_error("--jobs: '" + s + "' is not a number of threads", "--jobs 1, --jobs 8 (default: the machine's cores)");
       o.sweep.jobs = static_cast<int>(jobs);
+    } else if (a == "--resume") {
+      only_for(a, sweep, "is for blockrun sweep");
+      o.sweep.resume = true;
     } else if (a == "--shard") {
       only_for(a, sweep, "is for blockrun sweep");
       const std::string s = value_of(i, a);

@@ -2,16 +2,20 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "engine/analysis/sweep.hpp"
+#include "engine/analysis/sweep_journal.hpp"
 #include "engine/run/simulator.hpp"
 #include "engine/analysis/sweep_results.hpp"
 #include "blocks/pictures/sweep_plot.hpp"
+#include "tools/cli/stop_on_signals.hpp"
 #ifdef BLOCKRUN_HAVE_MPI
 #include "engine/analysis/mpi/sweep_mpi.hpp"
 #endif
@@ -52,13 +56,17 @@ std::string parameters_text(const SweepCase& c) {
   return text;
 }
 
-void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, long failed, double seconds, int jobs,
-                   int processes, const fs::path& out, const std::vector<fs::path>& files) {
+// `resumed`: how many of the results the journal held (--resume), the others ran in `seconds`.
+void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, long resumed, long failed, double seconds,
+                   int jobs, int processes, const fs::path& out, const std::vector<fs::path>& files) {
   const auto precision = std::cout.precision(3);
+  const long ran = static_cast<long>(results.size()) - resumed;
   std::cout << sweep.name() << ": " << results.size() << " case" << (results.size() == 1 ? "" : "s") << ", " << failed
-            << " failed, in " << seconds << " s on " << jobs << " thread" << (jobs == 1 ? "" : "s");
+            << " failed";
+  if (resumed > 0) std::cout << " (" << resumed << " from the journal, " << ran << " run now)";
+  std::cout << ", in " << seconds << " s on " << jobs << " thread" << (jobs == 1 ? "" : "s");
   if (processes > 1) std::cout << " in each of " << processes << " processes";
-  std::cout << " (" << (seconds > 0 ? static_cast<double>(results.size()) / seconds : 0.0) << " cases/s)\n";
+  std::cout << " (" << (seconds > 0 ? static_cast<double>(ran) / seconds : 0.0) << " cases/s)\n";
   std::cout.precision(precision);
   int listed = 0;
   for (const CaseResult& r : results) {
@@ -72,6 +80,36 @@ void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, l
   std::cout << "wrote " << files.size() << " files in " << out.string() << "/:";
   for (const fs::path& f : files) std::cout << " " << f.filename().string();
   std::cout << "\n";
+}
+
+// `s` as the shell reads it back: bare when it is plain, else in single quotes.
+std::string shell_word(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_-./=:+,@%").find(c) != std::string_view::npos;
+  });
+  if (plain) return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The command that continues a stopped sweep: the same one with --resume.
+std::string resume_command(const SweepCommand& command, const fs::path& out) {
+  std::string text = "blockrun sweep " + shell_word(command.sweep_file) + " --out " + shell_word(out.string()) + " --resume";
+  if (command.jobs > 0) text += " --jobs " + std::to_string(command.jobs);
+  if (command.shards > 1) text += " --shard " + std::to_string(command.shard) + "/" + std::to_string(command.shards);
+  if (command.plot) text += " --plot";
+  if (command.quiet) text += " --quiet";
+  return text;
+}
+
+// A fresh sweep into a folder that holds another's journal starts over, and says so.
+void say_if_starting_over(const fs::path& out) {
+  const fs::path journal = out / "journal.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(journal, ec) || fs::file_size(journal, ec) == 0) return;
+  std::cerr << "blockrun: starting the sweep over in " << out.string() << "/: the cases its journal.csv kept are run again"
+            << " (--resume continues a stopped sweep instead)\n";
 }
 
 }  // namespace
@@ -93,18 +131,46 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     throw Error("this blockrun was built without MPI, and mpirun started it", {},
                 "install libopenmpi-dev and build again (cmake finds MPI by itself), or run one process with --jobs N");
 #endif
+  const StopRequest& stop = stop_on_signals();
   try {
     const Sweep sweep = Sweep::load(command.sweep_file, registry);
     const fs::path out = command.out.value_or(default_out_dir(sweep.name()));
     const int jobs = command.jobs > 0 ? command.jobs : std::max(1, machine_cores() / local_processes);
     const std::vector<long> cases = shard_cases(sweep.cases(), command.shard, command.shards);
+    // The journal (docs/sweeps.md#nothing-finished-is-lost): process 0 keeps it. Every process
+    // checks a resume, so that all refuse alike.
+    if (command.resume) check_resume(sweep, out, command.shard, command.shards);
+    std::optional<SweepJournal> journal;
+    std::vector<CaseResult> results;  // the journal's, then this run's
+    std::vector<long> to_run = cases;
+    if (rank == 0 && command.resume) {
+      journal.emplace(SweepJournal::resume(sweep, out));
+      results = journal->finished();
+      std::set<long> finished;
+      for (const CaseResult& r : results) finished.insert(r.index);
+      to_run.erase(std::remove_if(to_run.begin(), to_run.end(), [&](long i) { return finished.count(i) > 0; }), to_run.end());
+      if (!command.quiet)
+        std::cerr << "blockrun: resuming " << sweep.name() << ": " << results.size() << " of " << cases.size()
+                  << " cases finished before, " << to_run.size() << " to run\n";
+    } else if (rank == 0) {
+      say_if_starting_over(out);
+      write_sweep_shard_info(sweep, out, command.shard, command.shards);
+      journal.emplace(SweepJournal::start(sweep, out));
+    }
+    const long resumed = static_cast<long>(results.size());
     std::optional<fs::path> logs_root;
     if (sweep.keep_logs()) logs_root = out;
     const auto progress = rank == 0 ? case_progress(command.quiet) : std::function<void(long, long, long)>{};
     const auto started = std::chrono::steady_clock::now();
-    std::vector<CaseResult> results;
+    std::vector<CaseResult> ran;
 #ifdef BLOCKRUN_HAVE_MPI
-    if (session) results = mpi::run_sweep(*session, sweep, cases, jobs, logs_root, progress);
+    if (session) {
+      ran = mpi::run_sweep(*session, sweep, to_run, jobs, logs_root, progress);
+      // Journaled as they come once engine/analysis/mpi gives its SweepQueue the journal; until
+      // then, at the end.
+      if (journal)
+        for (const CaseResult& r : ran) journal->append(r);
+    }
 #endif
     if (processes == 1) {
       SweepOptions options;
@@ -113,10 +179,21 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
       options.shards = command.shards;
       options.logs_root = logs_root;
       options.progress = progress;
-      results = run_sweep(sweep, options);
+      options.stop = &stop;
+      options.journal = journal ? &*journal : nullptr;
+      options.cases = to_run;
+      ran = run_sweep(sweep, options);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (rank != 0) return kExitOk;
+    for (CaseResult& r : ran) results.push_back(std::move(r));
+    std::sort(results.begin(), results.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
+    if (results.size() < cases.size() && stop.requested()) {
+      if (progress) std::cerr << "\n";
+      std::cerr << "blockrun: stopped: " << results.size() << " of " << cases.size() << " cases finished, kept in "
+                << journal->file().string() << "\nto resume: " << resume_command(command, out) << "\n";
+      return exit_status_after(stop);
+    }
     std::vector<fs::path> files = write_sweep_results(sweep, results, out, command.shard, command.shards);
     if (command.plot) {
       pictures::SweepPlotColumns columns;
@@ -130,7 +207,7 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     long failed = 0;
     for (const CaseResult& r : results) failed += r.ok ? 0 : 1;
     const int threads = static_cast<int>(std::min<long>(jobs, std::max<long>(1, static_cast<long>(cases.size()))));
-    if (!command.quiet || failed) print_summary(sweep, results, failed, seconds, threads, processes, out, files);
+    if (!command.quiet || failed) print_summary(sweep, results, resumed, failed, seconds, threads, processes, out, files);
     return failed ? kExitRunFailed : kExitOk;
   } catch (const Error&) {
     if (rank != 0) return kExitRefused;  // every process refuses the same sweep file: process 0 says why
