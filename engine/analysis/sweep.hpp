@@ -92,6 +92,9 @@ struct CaseResult {
   std::string worker;           // who ran it ("0" a thread; "2.1" process 2's thread 1), for timings.csv
   // Its run was asked to stop midway (a StopRequest): not a result, so neither kept nor journaled.
   bool stopped = false;
+  // Its results.csv line (Sweep::row) once made: the journal makes it as the case ends, and
+  // results.csv then takes it as it is rather than making it again.
+  std::string row;
 };
 
 class Sweep {

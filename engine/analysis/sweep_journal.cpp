@@ -9,6 +9,10 @@
 #include <set>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include "engine/analysis/sweep_results.hpp"
 #include "engine/counter_random.hpp"
 #include "engine/io/csv.hpp"
@@ -22,19 +26,24 @@ namespace {
 
 const char* const kJournal = "journal.csv";
 
-std::string hex16(std::uint64_t h) {
-  char text[17];
+void append_hex16(std::string& out, std::uint64_t h) {
+  char text[16];
   for (int k = 15; k >= 0; --k, h >>= 4) text[k] = "0123456789abcdef"[h & 15];
-  return std::string(text, 16);
+  out.append(text, 16);
 }
 
-std::string timing_text(double s) {
-  char buffer[32];
-  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, s, std::chars_format::general, 6).ptr);
+std::string hex16(std::uint64_t h) {
+  std::string text;
+  append_hex16(text, h);
+  return text;
 }
 
 // One case a line: a line break or a backslash in a value becomes \n, \r or \\.
 void append_escaped(std::string& out, std::string_view text) {
+  if (text.find_first_of("\\\n\r") == std::string_view::npos) {
+    out += text;  // nearly always
+    return;
+  }
   for (char c : text) {
     if (c == '\\') out += "\\\\";
     else if (c == '\n') out += "\\n";
@@ -115,20 +124,28 @@ std::string file_hash(const fs::path& file) {
 
 }  // namespace
 
-std::string journal_line(const Sweep& sweep, const CaseResult& r) {
-  std::string row = sweep.row(r);
-  row.pop_back();  // its '\n'
-  std::string line;
-  line.reserve(row.size() + 48);
-  append_escaped(line, row);
+namespace {
+
+// The journal's line for r, made in `line` (its memory reused from case to case).
+void make_journal_line(const std::string& row, const CaseResult& r, std::string& line) {
+  line.clear();
+  append_escaped(line, std::string_view(row).substr(0, row.size() - 1));  // without its '\n'
+  char number[32];
   line += ',';
-  line += timing_text(r.seconds);
+  line.append(number, std::to_chars(number, number + sizeof number, r.seconds, std::chars_format::general, 6).ptr);
   line += ',';
   append_escaped(line, r.worker);
   const std::uint64_t check = counter_random::fnv1a(line);
   line += ',';
-  line += hex16(check);
+  append_hex16(line, check);
   line += '\n';
+}
+
+}  // namespace
+
+std::string journal_line(const Sweep& sweep, const CaseResult& r) {
+  std::string line;
+  make_journal_line(r.row.empty() ? sweep.row(r) : r.row, r, line);
   return line;
 }
 
@@ -168,6 +185,7 @@ bool read_journal_line(const Sweep& sweep, std::string_view line, CaseResult& r)
   // The row must be the one this sweep writes for that result, byte for byte (a row of another
   // sweep, or of another blockrun, is not taken).
   if (sweep.row(result) != row) return false;
+  result.row = std::move(row);
   r = std::move(result);
   return true;
 }
@@ -177,29 +195,61 @@ SweepJournal::SweepJournal(const Sweep& sweep, fs::path file) : sweep_(&sweep), 
 SweepJournal::SweepJournal(SweepJournal&& other) noexcept
     : sweep_(other.sweep_),
       file_(std::move(other.file_)),
-      out_(std::exchange(other.out_, nullptr)),
+      fd_(std::exchange(other.fd_, -1)),
+      map_(std::exchange(other.map_, nullptr)),
+      size_(other.size_),
+      capacity_(other.capacity_),
       finished_(std::move(other.finished_)),
       skipped_(other.skipped_) {}
 
 SweepJournal::~SweepJournal() {
-  if (out_) std::fclose(out_);
+  if (map_) ::munmap(map_, capacity_);
+  if (fd_ >= 0) {
+    (void)::ftruncate(fd_, static_cast<off_t>(size_));  // the zero bytes after the last line go
+    ::close(fd_);
+  }
 }
 
-void SweepJournal::open(const char* mode) {
-  out_ = std::fopen(file_.c_str(), mode);
-  if (!out_)
-    throw run_error("cannot write the sweep's journal '" + file_.string() + "': " + system_reason(),
-                    Where::in_file(file_.string()));
+void SweepJournal::fail(const std::string& doing) const {
+  throw run_error("cannot " + doing + " the sweep's journal '" + file_.string() + "': " + system_reason(),
+                  Where::in_file(file_.string()));
+}
+
+void SweepJournal::open(std::size_t length) {
+  fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) fail("open");
+  if (::ftruncate(fd_, static_cast<off_t>(length)) != 0) fail("write");
+  size_ = length;
+  reserve(length);
+}
+
+void SweepJournal::reserve(std::size_t bytes) {
+  if (map_ && bytes <= capacity_) return;
+  const std::size_t step = std::size_t{1} << 20;
+  const std::size_t capacity = (std::max(bytes + step, 2 * capacity_) + step - 1) / step * step;
+  if (const int e = ::posix_fallocate(fd_, 0, static_cast<off_t>(capacity)); e != 0) {
+    errno = e;
+    fail("write");
+  }
+  if (map_) ::munmap(map_, capacity_);
+  map_ = nullptr;
+  void* map = ::mmap(nullptr, capacity, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0);
+  if (map == MAP_FAILED) fail("map");
+  map_ = static_cast<char*>(map);
+  capacity_ = capacity;
+}
+
+void SweepJournal::append_bytes(std::string_view bytes) {
+  if (size_ + bytes.size() > capacity_) reserve(size_ + bytes.size());
+  std::memcpy(map_ + size_, bytes.data(), bytes.size());
+  size_ += bytes.size();
 }
 
 SweepJournal SweepJournal::start(const Sweep& sweep, const fs::path& dir) {
   fs::create_directories(dir);
   SweepJournal journal(sweep, dir / kJournal);
-  journal.open("wb");
-  const std::string header = journal_header(sweep);
-  if (std::fwrite(header.data(), 1, header.size(), journal.out_) != header.size() || std::fflush(journal.out_) != 0)
-    throw run_error("cannot write the sweep's journal '" + journal.file_.string() + "': " + system_reason(),
-                    Where::in_file(journal.file_.string()));
+  journal.open(0);
+  journal.append_bytes(journal_header(sweep));
   return journal;
 }
 
@@ -209,7 +259,8 @@ SweepJournal SweepJournal::resume(const Sweep& sweep, const fs::path& dir) {
   if (!fs::is_regular_file(file))
     throw Error("nothing to resume: '" + file.string() + "' does not exist", Where::in_file(file.string()),
                 "--resume continues a sweep stopped midway in that --out folder; without --resume the sweep starts from case 0");
-  const std::string text = read_text(file);
+  std::string text = read_text(file);
+  text.erase(text.find_last_not_of('\0') + 1);  // a killed sweep's unused journal space
   const std::string header = journal_header(sweep);
   if (text.compare(0, header.size(), header) != 0)
     throw Error("'" + file.string() + "' is not the journal of this sweep: its header differs", Where::in_file(file.string(), 1),
@@ -228,18 +279,16 @@ SweepJournal SweepJournal::resume(const Sweep& sweep, const fs::path& dir) {
     if (end != std::string::npos) kept = stop;
     at = stop;
   }
-  if (kept < text.size()) fs::resize_file(file, kept);  // the torn last line, so the next row starts a line
+  // The torn last line and the zero bytes go, so that the next row starts a line.
   for (auto& [i, r] : cases) journal.finished_.push_back(std::move(r));
-  journal.open("ab");
+  journal.open(kept);
   return journal;
 }
 
-void SweepJournal::append(const CaseResult& r) {
-  line_ = journal_line(*sweep_, r);
-  if (std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size() || std::fflush(out_) != 0)
-    throw run_error("cannot write case " + std::to_string(r.index) + " to the sweep's journal '" + file_.string() +
-                        "': " + system_reason(),
-                    Where::in_file(file_.string()));
+void SweepJournal::append(CaseResult& r) {
+  if (r.row.empty()) r.row = sweep_->row(r);
+  make_journal_line(r.row, r, line_);
+  append_bytes(line_);
 }
 
 std::vector<std::pair<std::string, std::string>> sweep_sources(const Sweep& sweep) {

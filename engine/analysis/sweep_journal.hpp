@@ -15,7 +15,6 @@
 // that --resume refuses a folder whose sweep changed since.
 #pragma once
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -45,19 +44,30 @@ class SweepJournal {
   // Lines resume() could not take as rows (torn or altered), the torn last one included.
   long skipped_lines() const { return skipped_; }
 
-  // Appends r's line and hands it to the system at once (one fwrite, then fflush): a process
-  // killed after this keeps it; it is not fsync'd, so a machine that loses power may lose the
-  // last few rows, which --resume then runs again. Throws Error (exit 1) naming the file when the
-  // write fails. Not thread-safe: SweepQueue calls it under its lock.
-  void append(const CaseResult& r);
+  // Appends r's line to the file, which is mapped into memory (MAP_SHARED): the line is in the
+  // system's page cache, what any reader of the file sees, once the copy is done, without a system
+  // call, and a process killed after it (SIGKILL included) keeps it. Not fsync'd: a machine that
+  // loses power may lose the last rows, which --resume then runs again. The file grows by
+  // fallocated steps of 1 MiB or more (so a full disk is an Error here, not a SIGBUS later), which
+  // leaves zero bytes after the last line until the journal is closed, or after a kill; resume()
+  // cuts them off. Throws Error (exit 1) naming the file when it cannot grow. Not thread-safe:
+  // SweepQueue calls it under its lock.
+  // Keeps the row it makes in r.row, for results.csv.
+  void append(CaseResult& r);
 
  private:
   SweepJournal(const Sweep& sweep, std::filesystem::path file);
-  void open(const char* mode);
+  // Opens the file, `length` bytes of it kept (0: made empty), for appending after them.
+  void open(std::size_t length);
+  void append_bytes(std::string_view bytes);
+  void reserve(std::size_t bytes);
+  [[noreturn]] void fail(const std::string& doing) const;
 
   const Sweep* sweep_;
   std::filesystem::path file_;
-  std::FILE* out_ = nullptr;
+  int fd_ = -1;
+  char* map_ = nullptr;
+  std::size_t size_ = 0, capacity_ = 0;  // the lines' bytes; the file's (and the mapping's)
   std::vector<CaseResult> finished_;
   long skipped_ = 0;
   std::string line_;  // reused from row to row

@@ -158,7 +158,7 @@ std::vector<fs::path> write_sweep_results(const Sweep& sweep, const std::vector<
   std::string table = sweep.header();
   std::string timings = csv_line(kTimingsHeader);
   for (const CaseResult& r : results) {
-    table += sweep.row(r);
+    table += r.row.empty() ? sweep.row(r) : r.row;  // the journal made it as the case ended
     timings += csv_line({std::to_string(r.index), seconds_text(r.seconds), r.worker});
   }
   return write_folder(dir, table, timings, sweep_shard_info(sweep, shard, shards));

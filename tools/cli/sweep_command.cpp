@@ -169,7 +169,7 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
       // Journaled as they come once engine/analysis/mpi gives its SweepQueue the journal; until
       // then, at the end.
       if (journal)
-        for (const CaseResult& r : ran) journal->append(r);
+        for (CaseResult& r : ran) journal->append(r);
     }
 #endif
     if (processes == 1) {
@@ -186,7 +186,12 @@ int run_sweep_command(const SweepCommand& command, const Registry& registry, int
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (rank != 0) return kExitOk;
-    for (CaseResult& r : ran) results.push_back(std::move(r));
+    if (results.empty()) {
+      results = std::move(ran);
+    } else {
+      results.reserve(results.size() + ran.size());
+      for (CaseResult& r : ran) results.push_back(std::move(r));
+    }
     std::sort(results.begin(), results.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
     if (results.size() < cases.size() && stop.requested()) {
       if (progress) std::cerr << "\n";

@@ -77,7 +77,8 @@ TEST_P(SweepJournalTest, AJournalCutAfterKRowsAndATornLineResumesToTheUninterrup
     std::size_t cut = 0;
     for (long line = 0; line <= k; ++line) cut = journal.find('\n', cut) + 1;
     const std::size_t next_end = journal.find('\n', cut);
-    const std::string torn = journal.substr(0, cut + (next_end - cut) / 2);
+    std::string torn = journal.substr(0, cut + (next_end - cut) / 2);
+    if (k % 2) torn += std::string(4096, '\0');  // the journal's unused space, as a kill leaves it
     const fs::path at = dir / ("cut" + std::to_string(k));
     fs::create_directories(at);
     fs::copy_file(dir / "whole/shard.json", at / "shard.json");
@@ -212,7 +213,8 @@ TEST(SweepJournal, AStopRequestHandsOutNoFurtherCaseAndKeepsTheFinishedOnes) {
   ASSERT_EQ(results.size(), 2u);
   EXPECT_EQ(results[0].index, 0);
   EXPECT_EQ(results[1].index, 1);
-  EXPECT_EQ(sweep_test::lines(sweep_test::read(dir / "out/journal.csv")).size(), 3u);
+  const std::string text = sweep_test::read(dir / "out/journal.csv");  // while open: zero bytes after the lines
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
 }
 
 }  // namespace
