@@ -5,7 +5,7 @@
 #   benchmarks/sweep_resume.sh [BLOCKRUN] [KILLS] [SIGNAL] [STEPS]
 #
 # BLOCKRUN defaults to build/blockrun, KILLS to 10, SIGNAL to KILL (also INT or TERM), STEPS (the
-# diagram's steps after step 0, which set how long a case takes) to 4000 (about 10 s on two cores). Each round
+# diagram's steps after step 0, which set how long a case takes) to 4000 (5 to 10 s on two cores). Each round
 # starts the sweep fresh, kills it after a random 0.1 s to 0.9 T (T: the uninterrupted sweep's
 # time), resumes it and compares results.csv with cmp. Prints one line per round; exits 1 at the first difference.
 set -eu
