@@ -37,8 +37,8 @@ const char* const kUsage = R"(usage:
   blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
-  blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--plot] [--quiet]
-  mpirun --enable-recovery -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N]
+  blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--resume] [--plot] [--quiet]
+  mpirun --enable-recovery -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--resume]
   blockrun merge DIR... --out DIR
   blockrun --list-blocks
   blockrun --describe TYPE
@@ -62,13 +62,18 @@ const char* const kUsage = R"(usage:
   sweep             run a sweep file's cases (docs/sweeps.md): DIR/results.csv, one row per case
   --jobs N          sweep: threads (default: the machine's cores, shared among mpirun's processes)
   --shard I/M       sweep: only the cases i with i mod M = I (I from 0), for batch schedulers
+  --resume          sweep: run only the cases DIR/journal.csv lacks (a sweep killed or stopped
+                    midway), then write DIR/results.csv as an uninterrupted sweep does; refused
+                    when the sweep file, the diagram or the files it reads changed since.
+                    A sweep stopped by Ctrl-C or SIGTERM prints this command and exits 130 or 143
   merge             join the --out folders of a sweep's shards into DIR/results.csv
   --version         print blockrun's version
 exit status: 0 success, 1 a failure during the run (logs up to that step are written), a file
              that could not be written (a full disk: the file and the reason are named) or a
              sweep with failed cases, 2 a diagram, sweep file or command line that is refused,
              130 (Ctrl-C, SIGINT) or 143 (SIGTERM): stopped after the step in progress, every
-             log written up to it as a finished run writes it ("stopped at t = ...")
+             log written up to it as a finished run writes it ("stopped at t = ..."); a
+             stopped sweep keeps its finished cases and prints the command that resumes
 )";
 
 struct Options {
@@ -106,7 +111,8 @@ std::string option_value_name(const std::string& flag) {
 
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
-                                          "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard"};
+                                          "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard",
+                                          "--resume"};
   Options o;
   int first = 1;
   if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
@@ -141,6 +147,9 @@ Options parse_arguments(int argc, char** argv) {
       if (s.empty() || *end != '\0' || jobs < 1 || jobs > 4096)
         throw usage_error("--jobs: '" + s + "' is not a number of threads", "--jobs 1, --jobs 8 (default: the machine's cores)");
       o.sweep.jobs = static_cast<int>(jobs);
+    } else if (a == "--resume") {
+      only_for(a, sweep, "is for blockrun sweep");
+      o.sweep.resume = true;
     } else if (a == "--shard") {
       only_for(a, sweep, "is for blockrun sweep");
       const std::string s = value_of(i, a);

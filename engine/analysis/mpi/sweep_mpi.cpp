@@ -123,8 +123,9 @@ std::string case_list(const std::set<long>& cases) {
 // watches that they are alive.
 MpiSweepResults coordinate(Session& session, const Sweep& sweep, const std::vector<long>& cases, int jobs,
                            const std::optional<std::filesystem::path>& logs_root,
-                           const std::function<void(long, long, long)>& progress) {
-  SweepQueue queue(cases, progress);
+                           const std::function<void(long, long, long)>& progress, SweepJournal* journal,
+                           const StopRequest* stop) {
+  SweepQueue queue(cases, progress, journal);
   std::exception_ptr local_failure;
   std::atomic<bool> local_done{false};
   std::thread local([&] {
@@ -135,7 +136,7 @@ MpiSweepResults coordinate(Session& session, const Sweep& sweep, const std::vect
             r.worker = "0." + r.worker;
             queue.done(std::move(r));
           },
-          logs_root);
+          logs_root, stop);
     } catch (...) {
       local_failure = std::current_exception();
     }
@@ -190,7 +191,7 @@ MpiSweepResults coordinate(Session& session, const Sweep& sweep, const std::vect
     int unused = 0;
     MPI_Recv(&unused, 1, MPI_INT, from, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (status.MPI_TAG == kAsk && !peer.lost) {
-      long long i = failure ? -1 : queue.next();
+      long long i = failure || (stop && stop->requested()) ? -1 : queue.next();
       if (i >= 0) peer.holding.insert(static_cast<long>(i));
       MPI_Send(&i, 1, MPI_LONG_LONG, from, kCase, MPI_COMM_WORLD);
     } else if (status.MPI_TAG == kDone && !peer.done) {
@@ -253,7 +254,8 @@ struct Sending {
 // The other processes: their threads ask process 0 for cases and hand it what they gave, through
 // this thread, which also tells process 0 it is alive and watches that process 0 is. True when
 // process 0 says that some process died.
-bool work(const Session& session, const Sweep& sweep, int jobs, const std::optional<std::filesystem::path>& logs_root) {
+bool work(const Session& session, const Sweep& sweep, int jobs, const std::optional<std::filesystem::path>& logs_root,
+          const StopRequest* stop) {
   Mailbox box;
   std::thread threads([&] {
     try {
@@ -265,7 +267,7 @@ bool work(const Session& session, const Sweep& sweep, int jobs, const std::optio
             std::lock_guard<std::mutex> guard(box.lock);
             box.results.push_back(std::move(data));
           },
-          logs_root);
+          logs_root, stop);
     } catch (...) {
       box.failure = std::current_exception();
     }
@@ -352,9 +354,10 @@ Session::~Session() {
 
 MpiSweepResults run_sweep(Session& session, const Sweep& sweep, const std::vector<long>& cases, int jobs,
                           const std::optional<std::filesystem::path>& logs_root,
-                          const std::function<void(long, long, long)>& progress) {
-  if (session.rank() == 0) return coordinate(session, sweep, cases, jobs, logs_root, progress);
-  if (work(session, sweep, jobs, logs_root)) session.lost_a_process();
+                          const std::function<void(long, long, long)>& progress, SweepJournal* journal,
+                          const StopRequest* stop) {
+  if (session.rank() == 0) return coordinate(session, sweep, cases, jobs, logs_root, progress, journal, stop);
+  if (work(session, sweep, jobs, logs_root, stop)) session.lost_a_process();
   return {};
 }
 

@@ -70,8 +70,13 @@ struct MpiSweepResults {
 // from for kSilence, lists the cases that process held as missing and runs the rest with the
 // others. A process other than 0 that has not heard from process 0 for kSilence says so on
 // stderr and exits with status 1 at once.
+//
+// Process 0 appends each result to `journal` as it arrives (docs/sweeps.md#nothing-finished-is-lost).
+// Once `stop` is requested (SIGINT, SIGTERM: mpirun passes them to every process), no process
+// takes another case, and a case whose run was stopped midway is not a result.
 MpiSweepResults run_sweep(Session& session, const Sweep& sweep, const std::vector<long>& cases, int jobs,
                           const std::optional<std::filesystem::path>& logs_root,
-                          const std::function<void(long, long, long)>& progress);
+                          const std::function<void(long, long, long)>& progress, SweepJournal* journal = nullptr,
+                          const StopRequest* stop = nullptr);
 
 }  // namespace blockrun::mpi

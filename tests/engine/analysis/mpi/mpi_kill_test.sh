@@ -3,7 +3,8 @@
 # not hang or stop the others (docs/sweeps.md#when-a-process-dies). Usage:
 #   mpi_kill_test.sh BLOCKRUN MPIRUN SWEEP SCRATCH VICTIM
 # VICTIM 1: process 0 and 2 finish, process 0 lists process 1's cases as missing, writes no
-# results.csv and exits 1. VICTIM 0: processes 1 and 2 notice within seconds and exit 1.
+# results.csv and exits 1, and --resume then completes results.csv byte-identical to an
+# uninterrupted sweep's. VICTIM 0: processes 1 and 2 notice within seconds and exit 1.
 set -eu
 blockrun=$1 mpirun=$2 sweep=$3 scratch=$4 victim=$5
 rm -rf "$scratch"
@@ -44,7 +45,12 @@ else
   grep -Eq "^scara_K_many: 1200 cases, [12] missing, 0 failed" "$scratch/stdout.0" || fail "no count of missing cases"
   grep -Eq "^  process 1 stopped before sending back cases? [0-9]+(, [0-9]+)?$" "$scratch/stdout.0" ||
     fail "the missing cases are not listed"
-  grep -q -- "--resume$" "$scratch/stdout.0" || fail "no --resume command"
+  grep -q -- "--resume --jobs 2$" "$scratch/stdout.0" || fail "no --resume command"
   [ ! -e "$scratch/out/results.csv" ] || fail "results.csv written with cases missing"
+  [ -s "$scratch/out/journal.csv" ] || fail "no journal of the finished cases"
+  # The command it printed completes the sweep: results.csv byte-identical to an uninterrupted run's.
+  "$blockrun" sweep "$sweep" --out "$scratch/out" --resume --jobs 2 --quiet || fail "--resume failed"
+  "$blockrun" sweep "$sweep" --out "$scratch/whole" --jobs 2 --quiet || fail "the uninterrupted sweep failed"
+  cmp "$scratch/out/results.csv" "$scratch/whole/results.csv" || fail "the resumed results.csv differs"
 fi
 cat "$scratch/stdout.0" "$scratch"/stderr.*
