@@ -29,24 +29,23 @@ using blockrun::test::read_text;
 
 #define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "expected '" << (part) << "' in:\n" << (text)
 
+// A clock and a sine wave, muxed into the sinks `sinks` (ToWorkspace blocks: a name and its
+// format), run to t_final at dt = 1 ms.
+std::string clock_and_sine(const std::string& name, int t_final, const std::vector<std::pair<std::string, std::string>>& sinks) {
+  std::string blocks, links;
+  for (const auto& [sink, format] : sinks) {
+    blocks += R"(, {"name": ")" + sink + R"(", "type": "ToWorkspace", "params": {"format": ")" + format + R"("}})";
+    links += R"(, {"from": "both", "to": ")" + sink + R"("})";
+  }
+  return R"({"blockrun": 1, "name": ")" + name + R"(", "simulation": {"dt": 0.001, "t_final": )" + std::to_string(t_final) +
+         R"(}, "blocks": [{"name": "clk", "type": "Clock"}, {"name": "wave", "type": "Sine"},
+         {"name": "both", "type": "Mux", "params": {"inputs": 2}})" + blocks +
+         R"(], "links": [{"from": "clk", "to": "both.in1"}, {"from": "wave", "to": "both.in2"})" + links + "]}";
+}
+
 // Long enough (10^6 steps) that a signal sent once the CSV log's first 64 kB are on file lands
 // midway; `mat` (format mat) is written only when the run ends.
-const char* const kLong = R"({
-  "blockrun": 1,
-  "name": "long",
-  "simulation": {"dt": 0.001, "t_final": 1000},
-  "blocks": [
-    {"name": "clk", "type": "Clock"},
-    {"name": "wave", "type": "Sine"},
-    {"name": "both", "type": "Mux", "params": {"inputs": 2}},
-    {"name": "csv", "type": "ToWorkspace"},
-    {"name": "mat", "type": "ToWorkspace", "params": {"format": "mat"}}
-  ],
-  "links": [
-    {"from": "clk", "to": "both.in1"}, {"from": "wave", "to": "both.in2"},
-    {"from": "both", "to": "csv"}, {"from": "both", "to": "mat"}
-  ]
-})";
+const std::string kLong = clock_and_sine("long", 1000, {{"csv", "csv"}, {"mat", "mat"}});
 
 void write_file(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
@@ -190,18 +189,7 @@ TEST(Interrupted, PlotStillDrawsTheLogsUpToTheStop) {
 }
 
 // 10^5 rows of about 40 bytes: far beyond a 64 kB limit on the files blockrun may write.
-const char* const kShort = R"({
-  "blockrun": 1,
-  "name": "short",
-  "simulation": {"dt": 0.001, "t_final": 100},
-  "blocks": [
-    {"name": "clk", "type": "Clock"},
-    {"name": "wave", "type": "Sine"},
-    {"name": "both", "type": "Mux", "params": {"inputs": 2}},
-    {"name": "big", "type": "ToWorkspace"}
-  ],
-  "links": [{"from": "clk", "to": "both.in1"}, {"from": "wave", "to": "both.in2"}, {"from": "both", "to": "big"}]
-})";
+const std::string kShort = clock_and_sine("short", 100, {{"big", "csv"}});
 
 TEST(FailedWrite, AFileSizeLimitStopsTheRunNamingTheFileAndTheReasonAndClaimsOnlyTheRowsOnFile) {
   Scratch s;
