@@ -214,6 +214,26 @@ TEST(HostileNames, ADiagramNameThatIsAPathIsOneFolderUnderOut) {
   }
 }
 
+// A control character in a diagram's text (JSON writes ESC as \u001b) would reach the terminal
+// as an escape sequence (recolour, retitle the window, move the cursor): blockrun prints it as
+// \x1b in the summary, --check and its messages.
+TEST(HostileNames, ControlCharactersInADiagramReachTheTerminalAsText) {
+  Scratch root;
+  root.write("work/here/d.json", logging_diagram(R"("a\u001b]0;title\u0007b")"));
+  const Written run = run_in_tree(root, "d.json");
+  EXPECT_EQ(run.outcome.status, 0) << run.outcome.err;
+  EXPECT_EQ(run.outcome.out.find('\x1b'), std::string::npos) << run.outcome.out;
+  EXPECT_NE(run.outcome.out.find("a\\x1b]0;title\\x07b: "), std::string::npos) << run.outcome.out;
+  const Written checked = run_in_tree(root, "--check d.json");
+  EXPECT_NE(checked.outcome.out.find("a\\x1b]0;title\\x07b: "), std::string::npos) << checked.outcome.out;
+
+  root.write("work/here/bad.json", kHead + R"("blocks": [{"name": "c", "type": "Gain\u001b[2J"}]})");
+  const Written refused = run_in_tree(root, "bad.json");
+  EXPECT_EQ(refused.outcome.status, 2);
+  EXPECT_EQ(refused.outcome.err.find('\x1b'), std::string::npos) << refused.outcome.err;
+  EXPECT_NE(refused.outcome.err.find("Gain\\x1b[2J"), std::string::npos) << refused.outcome.err;
+}
+
 TEST(HostileNames, DrawWritesTheDiagramsPictureInDirWhateverItsName) {
   // --draw wrote DIR/<name>.svg from the name as given: "../../../x" went three folders up.
   if (!blockrun::test::have_program("dot")) GTEST_SKIP() << "needs Graphviz's dot";

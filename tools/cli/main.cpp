@@ -22,6 +22,7 @@
 #include "blockrun.hpp"
 #include "tools/cli/stop_on_signals.hpp"
 #include "tools/cli/sweep_command.hpp"
+#include "tools/cli/terminal_text.hpp"
 
 #ifndef BLOCKRUN_VERSION
 #error "BLOCKRUN_VERSION (the CMake project's version) is defined by CMakeLists.txt"
@@ -263,7 +264,7 @@ void refuse_folder(const std::string& path, const std::string& what, const std::
 const char* doing = "reading the command line";
 
 void print_error(const Error& e) {
-  std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << e.what() << "\n";
+  std::cerr << "blockrun: " << (e.kind() == Error::Kind::RunFailed ? "run failed: " : "error: ") << cli::terminal_text(e.what()) << "\n";
 }
 
 // A progress bar on stderr, only when stderr is a terminal.
@@ -359,7 +360,7 @@ int run(const Options& o, const Registry& registry) {
   doing = "compiling the diagram";
   Program program = compile(*model, registry, o.compile);
   if (o.mode == "check") {
-    std::cout << model->name << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
+    std::cout << cli::terminal_text(model->name) << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
               << " steps (dt = " << number_text(program.dt()) << ", t = " << number_text(program.t_start()) << " .. "
               << number_text(program.t_final()) << ")\n"
               << "solver: " << program.solver_description() << "\n"
@@ -395,7 +396,7 @@ int run(const Options& o, const Registry& registry) {
   }
   if (!o.quiet || result.failure) {
     const Program& p = simulator.program();
-    std::cout << model->name << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
+    std::cout << cli::terminal_text(model->name) << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
               << " .. " << number_text(p.time(std::max(0L, result.steps_run - 1))) << " s, dt = " << number_text(p.dt()) << "), "
               << p.blocks().size() << " blocks, " << result.seconds << " s\n";
     std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "

@@ -17,6 +17,7 @@
 #include "engine/analysis/sweep_results.hpp"
 #include "blocks/pictures/sweep_plot.hpp"
 #include "tools/cli/stop_on_signals.hpp"
+#include "tools/cli/terminal_text.hpp"
 #ifdef BLOCKRUN_HAVE_MPI
 #include "engine/analysis/mpi/sweep_mpi.hpp"
 #endif
@@ -76,7 +77,7 @@ void print_summary(const Sweep& sweep, const std::vector<CaseResult>& results, l
       std::cout << "  ... and " << failed - 10 << " more failed cases: see results.csv\n";
       break;
     }
-    std::cout << "  case " << r.index << " (" << parameters_text(sweep.case_at(r.index)) << ") failed: " << r.message << "\n";
+    std::cout << "  case " << r.index << " (" << parameters_text(sweep.case_at(r.index)) << ") failed: " << terminal_text(r.message) << "\n";
   }
   std::cout << "wrote " << files.size() << " files in " << out.string() << "/:";
   for (const fs::path& f : files) std::cout << " " << f.filename().string();
