@@ -211,7 +211,7 @@ SweepJournal::~SweepJournal() {
 }
 
 void SweepJournal::fail(const std::string& doing) const {
-  throw run_error("cannot " + doing + " the sweep's journal '" + file_.string() + "': " + system_reason(),
+  throw run_error("cannot " + doing + " the sweep's journal: " + system_reason(),
                   Where::in_file(file_.string()));
 }
 

@@ -427,6 +427,7 @@ struct DeferredWork {
   const ProgramBlock* block;
   std::function<void()> work;
   std::optional<Error> failure;
+  std::size_t files_begin = 0, files_end = 0;  // what its block said it wrote (RunResult::files)
 };
 
 // Each piece of work once, side by side: a thread per piece, up to two per processor (much of it
@@ -462,16 +463,30 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
   std::vector<DeferredWork> deferred;
   const ProgramBlock* finishing = nullptr;
   end.defer = [&](std::function<void()> work) { deferred.push_back({finishing, std::move(work), {}}); };
+  // A file a block listed is taken off the list when writing it failed: the summary names only
+  // what is on disk (docs/diagram-format.md#6-running-blockrun).
+  std::vector<bool> unwritten;
+  const auto not_written = [&](std::size_t begin, std::size_t end_) {
+    unwritten.resize(result.files.size(), false);
+    for (std::size_t i = begin; i < end_; ++i) unwritten[i] = true;
+  };
   for (auto& b : program_.blocks()) {
     finishing = &b;
+    const std::size_t files_before = result.files.size(), deferred_before = deferred.size();
     try {
       b.block->finish(end);
     } catch (const Error& e) {
       if (!result.failure) result.failure = e.with_where(b.where());
       result.completed = false;
+      not_written(files_before, result.files.size());
     } catch (const std::exception& e) {  // out of memory while writing a log, say
       if (!result.failure) result.failure = run_error(exception_text(e) + " while writing its files").with_where(b.where());
       result.completed = false;
+      not_written(files_before, result.files.size());
+    }
+    for (std::size_t d = deferred_before; d < deferred.size(); ++d) {
+      deferred[d].files_begin = files_before;
+      deferred[d].files_end = result.files.size();
     }
   }
   run_side_by_side(deferred);
@@ -479,7 +494,15 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
     if (d.failure) {
       if (!result.failure) result.failure = d.failure->with_where(d.block->where());
       result.completed = false;
+      not_written(d.files_begin, d.files_end);
     }
+  if (!unwritten.empty()) {
+    unwritten.resize(result.files.size(), false);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < result.files.size(); ++i)
+      if (!unwritten[i]) result.files[kept++] = std::move(result.files[i]);
+    result.files.resize(kept);
+  }
   for (const auto& name : logs_.names()) {
     const Log& log = logs_.get(name);
     if (log.file()) result.files.push_back(*log.file());

@@ -234,6 +234,7 @@ TEST(FailedWrite, APictureCutShortByTheLimitIsARunFailureNamingIt) {
   EXPECT_EQ(o.status, 1) << o.out << o.err;
   EXPECT_HAS(o.err, "out/scope.png: block 'scope' (Scope): cannot write the picture: File too large");
   EXPECT_HAS(o.out, "scope.csv  (101 rows: t, scope_1)");  // the log itself fits
+  EXPECT_EQ(o.out.find("scope.png"), std::string::npos) << "the summary lists the picture it could not write:\n" << o.out;
 }
 
 TEST(FailedWrite, AReadOnlyOutFolderIsARunFailureNamingTheFileAndPermissionDenied) {

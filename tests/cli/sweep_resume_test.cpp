@@ -36,31 +36,10 @@ constexpr const char* kRampSweep = R"({"blockrun_sweep": 1, "diagram": "ramp.jso
   "random": {"cases": 3000, "seed": 5, "params": {"g": {"uniform": [0, 2]}}},
   "metrics": {"y_last": {"log": "log", "reduce": "final"}, "y_rms": {"log": "log", "reduce": "rms"}}})";
 
-// `blockrun ARGS...` started in `dir`, its output in dir/stdout.txt and dir/stderr.txt.
-pid_t start_blockrun(const fs::path& dir, const std::vector<std::string>& args) {
-  std::vector<std::string> words = {kBinary.string()};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    dup2(open("/dev/null", O_RDONLY), 0);
-    dup2(open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 1);
-    dup2(open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 // The exit status, or 128 + the signal that ended it.
-int wait_for(pid_t pid) {
-  int raw = 0;
-  waitpid(pid, &raw, 0);
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+int wait_for(pid_t pid, const fs::path& dir) {
+  const test::cli::Outcome o = test::cli::finish_blockrun(pid, dir);
+  return o.signal ? 128 + o.signal : o.status;
 }
 
 long journal_rows(const fs::path& journal) {
@@ -89,10 +68,10 @@ class SweepResume : public ::testing::Test {
   // Starts the sweep into dir/out, waits for 20 rows in its journal, sends `signal` and returns
   // the exit status.
   int interrupt(int signal) {
-    const pid_t child = start_blockrun(dir.path(), {"sweep", "s.json", "--out", "out", "--jobs", "1"});
+    const pid_t child = test::cli::start_blockrun(dir.path(), {"sweep", "s.json", "--out", "out", "--jobs", "1"}, dir.path());
     wait_for_rows(dir / "out/journal.csv", 20);
     kill(child, signal);
-    return wait_for(child);
+    return wait_for(child, dir.path());
   }
   std::string resume() {
     const test::cli::Outcome resumed = test::cli::run_blockrun_in(dir.path(), "sweep s.json --out out --resume --jobs 2", dir.path());
@@ -127,6 +106,18 @@ TEST_F(SweepResume, SigtermExits143AndResumes) {
   EXPECT_EQ(interrupt(SIGTERM), 143);
   EXPECT_NE(sweep_test::read(dir / "stderr.txt").find("to resume: "), std::string::npos);
   EXPECT_EQ(resume(), expected);
+}
+
+// A full disk, as a test can make one (a file-size limit): the journal cannot take its first
+// MiB, so the sweep stops before any case with exit 1, naming the file and the system's reason,
+// and writes no results.csv (before: exit 0 and an empty results.csv).
+TEST_F(SweepResume, AFullDiskIsARunFailureNamingTheJournal) {
+  const pid_t child = test::cli::start_blockrun(dir.path(), {"sweep", "s.json", "--out", "full"}, dir.path(), 64 * 1024);
+  const test::cli::Outcome o = test::cli::finish_blockrun(child, dir.path());
+  EXPECT_EQ(o.signal, 0);
+  EXPECT_EQ(o.status, 1) << o.out << o.err;
+  EXPECT_NE(o.err.find("full/journal.csv: cannot write the sweep's journal: File too large"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "full/results.csv"));
 }
 
 TEST_F(SweepResume, AResumeAfterTheDiagramChangedIsRefusedNamingIt) {
