@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cerrno>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -18,6 +19,7 @@ namespace blockrun {
 
 using pictures::require_program;
 using pictures::run_program;
+using pictures::expect_written_to_end;
 using pictures::TempDir;
 
 namespace {
@@ -364,8 +366,11 @@ void run_dot(const fs::path& dot, const std::string& text, const std::vector<std
              const std::string& what, Then then) {
   TempDir tmp;
   {
+    errno = 0;
     std::ofstream file(tmp.path() / "diagram.dot");
     file << text;
+    file.close();
+    if (!file) throw write_failure((tmp.path() / "diagram.dot").string(), "the diagram's graph", errno);
   }
   for (auto args : runs) {
     args.push_back("diagram.dot");
@@ -385,9 +390,20 @@ fs::path draw_diagram(const Diagram& model, const Registry& registry, const fs::
   const std::string stem = file_name_of(model.name);
   const fs::path svg = fs::absolute(out_dir / (stem + ".svg"));
   const fs::path png = fs::absolute(out_dir / (stem + ".png"));
-  run_dot(dot, diagram_dot(model, registry, program ? &*program : nullptr),
-          {{"-Tsvg", "-o", svg.string()}, {"-Tpng", "-Gdpi=96", "-o", png.string()}}, "the diagram '" + model.name + "'",
-          [](const fs::path&) {});
+  try {
+    run_dot(dot, diagram_dot(model, registry, program ? &*program : nullptr),
+            {{"-Tsvg", "-o", svg.string()}, {"-Tpng", "-Gdpi=96", "-o", png.string()}}, "the diagram '" + model.name + "'",
+            [&](const fs::path&) {
+              for (const fs::path& picture : {svg, png}) expect_written_to_end(picture, "the diagram's picture");
+            });
+  } catch (const Error& e) {
+    // dot stops with "gvwrite_no_z problem" when the disk is full: say that instead.
+    if (e.kind() != Error::Kind::RunFailed)
+      for (const fs::path& picture : {svg, png})
+        if (fs::exists(picture) && !pictures::written_to_end(picture) && pictures::why_cut_short(picture) != 0)
+          throw write_failure(picture.string(), "the diagram's picture", pictures::why_cut_short(picture));
+    throw;
+  }
   return out_dir / (stem + ".svg");
 }
 

@@ -1,9 +1,13 @@
 #include "blocks/pictures/external_programs.hpp"
 
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -114,6 +118,38 @@ void pipe_to_program(const fs::path& program, const std::vector<std::string>& ar
   const int status = ::pclose(input);
   ::sigaction(SIGPIPE, &saved, nullptr);
   check_status(status, program, log, what);
+}
+
+// Whether a program wrote `file` to its end (a PNG's IEND chunk, an SVG's </svg>).
+bool written_to_end(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail_size = std::min<std::streamoff>(size, 64);
+  std::string tail(static_cast<std::size_t>(tail_size), '\0');
+  in.seekg(size - tail_size);
+  in.read(tail.data(), tail_size);
+  if (!in) return false;
+  if (file.extension() == ".png") return tail.size() >= 8 && tail.compare(tail.size() - 8, 8, "IEND\xae\x42\x60\x82") == 0;
+  const auto last = tail.find_last_not_of(" \t\r\n");
+  return last != std::string::npos && last >= 5 && tail.compare(last - 5, 6, "</svg>") == 0;
+}
+
+// Why another program's write of `file` stopped short, as an errno: the file-size limit it
+// reached (EFBIG), a full disk (ENOSPC), or 0 when neither says.
+int why_cut_short(const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  struct rlimit limit {};
+  if (!ec && getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && size >= limit.rlim_cur) return EFBIG;
+  struct statvfs disk {};
+  if (statvfs(file.parent_path().empty() ? "." : file.parent_path().c_str(), &disk) == 0 && disk.f_bavail == 0) return ENOSPC;
+  return 0;
+}
+
+void expect_written_to_end(const std::filesystem::path& file, const std::string& what) {
+  if (!written_to_end(file)) throw write_failure(file.string(), what, why_cut_short(file));
 }
 
 }  // namespace blockrun::pictures

@@ -41,4 +41,13 @@ void pipe_to_program(const std::filesystem::path& program, const std::vector<std
                      const std::filesystem::path& dir, const std::string& what,
                      const std::function<void(std::FILE* input)>& write);
 
+// gnuplot and dot go on, and exit 0, when their writes fail: a picture they wrote is checked to
+// its end (a PNG's IEND chunk, an SVG's </svg>), else a run failure names the file and the
+// reason (a file-size limit, a full disk), as write_failure says it.
+void expect_written_to_end(const std::filesystem::path& file, const std::string& what);
+bool written_to_end(const std::filesystem::path& file);
+// Why a program's write of `file` stopped short, as an errno: the file-size limit it reached
+// (EFBIG), a full disk (ENOSPC), or 0 when neither says.
+int why_cut_short(const std::filesystem::path& file);
+
 }  // namespace blockrun::pictures

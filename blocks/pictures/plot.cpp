@@ -258,39 +258,6 @@ std::string plot_look() {
   return "set grid lc rgb '#d8d8d8'\nset border lc rgb '#404040'\nset key outside right top box lc rgb '#c0c0c0'\n";
 }
 
-namespace {
-
-// Whether gnuplot wrote `file` to its end (a PNG's IEND chunk, an SVG's </svg>): gnuplot goes on,
-// and exits 0, when its writes fail.
-bool written_to_end(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  const std::streamoff tail_size = std::min<std::streamoff>(size, 64);
-  std::string tail(static_cast<std::size_t>(tail_size), '\0');
-  in.seekg(size - tail_size);
-  in.read(tail.data(), tail_size);
-  if (!in) return false;
-  if (file.extension() == ".png") return tail.size() >= 8 && tail.compare(tail.size() - 8, 8, "IEND\xae\x42\x60\x82") == 0;
-  const auto last = tail.find_last_not_of(" \t\r\n");
-  return last != std::string::npos && last >= 5 && tail.compare(last - 5, 6, "</svg>") == 0;
-}
-
-// Why another program's write of `file` stopped short, as an errno: the file-size limit it
-// reached (EFBIG), a full disk (ENOSPC), or 0 when neither says.
-int why_cut_short(const fs::path& file) {
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(file, ec);
-  struct rlimit limit {};
-  if (!ec && getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && size >= limit.rlim_cur) return EFBIG;
-  struct statvfs disk {};
-  if (statvfs(file.parent_path().empty() ? "." : file.parent_path().c_str(), &disk) == 0 && disk.f_bavail == 0) return ENOSPC;
-  return 0;
-}
-
-}  // namespace
-
 // The script: the same figure drawn twice, to the PNG and to the SVG.
 std::vector<fs::path> render_gnuplot(const fs::path& gnuplot, const fs::path& work_dir, const std::string& body, int width,
                                      int height, const fs::path& out_dir, const std::string& stem, const std::string& what) {
@@ -309,8 +276,7 @@ std::vector<fs::path> render_gnuplot(const fs::path& gnuplot, const fs::path& wo
     if (!script) throw write_failure((work_dir / "plot.gp").string(), "gnuplot's script", errno);
   }
   run_program(gnuplot, {"plot.gp"}, work_dir, what);
-  for (const fs::path& picture : {png, svg})
-    if (!written_to_end(picture)) throw write_failure(picture.string(), "the picture", why_cut_short(picture));
+  for (const fs::path& picture : {png, svg}) expect_written_to_end(picture, "the picture");
   return {png, svg};
 }
 

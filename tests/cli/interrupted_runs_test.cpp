@@ -237,6 +237,19 @@ TEST(FailedWrite, APictureCutShortByTheLimitIsARunFailureNamingIt) {
   EXPECT_EQ(o.out.find("scope.png"), std::string::npos) << "the summary lists the picture it could not write:\n" << o.out;
 }
 
+// dot, like gnuplot, gives up on a write that fails ("gvwrite_no_z problem", exit 1), which read as
+// a refusal: --draw now names the picture and the reason, a run failure.
+TEST(FailedWrite, ADiagramsPictureCutShortByTheLimitIsARunFailureNamingIt) {
+  if (std::system("command -v dot >/dev/null 2>&1") != 0) GTEST_SKIP() << "no graphviz";
+  Scratch s;
+  const std::string diagram = (kSource / "diagrams/scara/jacobian_inverse.json").string();
+  const pid_t pid = start_blockrun(s.path(), {"--draw", diagram, "--out", "out"}, s.path(), 20 * 1024);
+  ASSERT_GT(pid, 0);
+  const Outcome o = finish_blockrun(pid, s.path());
+  EXPECT_EQ(o.status, 1) << o.out << o.err;
+  EXPECT_HAS(o.err, "out/scara_jacobian_inverse.png: cannot write the diagram's picture: File too large");
+}
+
 TEST(FailedWrite, AReadOnlyOutFolderIsARunFailureNamingTheFileAndPermissionDenied) {
   if (geteuid() == 0) GTEST_SKIP() << "root writes into a read-only folder";
   Scratch s;
