@@ -46,6 +46,17 @@ std::string record_text(const std::string& s) {
   return out;
 }
 
+// Text a user wrote, for dot_quoted: its backslashes doubled, so that "a\\" (a name ending in a
+// backslash) does not escape the closing quote of dot's string.
+std::string dot_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string dot_quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {  // backslashes stay: record labels and \n line breaks are made by the caller
@@ -145,9 +156,9 @@ class DiagramDrawer {
   DiagramDrawer(const Registry& registry, const Program* program) : registry_(registry), program_(program) {}
 
   std::string dot(const Diagram& model) {
-    out_ << "digraph " << dot_quoted(model.name) << " {\n"
+    out_ << "digraph " << dot_quoted(dot_text(model.name)) << " {\n"
          << "  rankdir=LR; newrank=true; nodesep=0.25; ranksep=0.5; bgcolor=white;\n"
-         << "  label=" << dot_quoted(model.name + (model.description.empty() ? "" : "\\n" + wrapped(model.description, 110)))
+         << "  label=" << dot_quoted(dot_text(model.name) + (model.description.empty() ? "" : "\\n" + wrapped(model.description, 110)))
          << "; labelloc=t; fontname=\"DejaVu Sans\"; fontsize=14;\n"
          << "  node [shape=record, fontname=\"DejaVu Sans\", fontsize=10, style=filled, fillcolor=white];\n"
          << "  edge [fontname=\"DejaVu Sans\", fontsize=9, arrowsize=0.7, color=\"#404040\"];\n";

@@ -250,6 +250,11 @@ TEST(HostileNames, DrawWritesTheDiagramsPictureInDirWhateverItsName) {
   expect_all_under(w, "work/here/out/.._.._.._x");
   EXPECT_TRUE(made(w, "work/here/out/.._.._.._x/.._.._.._x.svg"));
   for (const char* elsewhere : {"x.svg", "x.png", "work/x.svg", "work/x.png"}) EXPECT_FALSE(fs::exists(root / elsewhere)) << elsewhere;
+  // A name ending in a backslash escaped the closing quote of dot's string: dot refused its input.
+  root.write("work/here/d.json", logging_diagram(R"("back\\")"));
+  w = run_in_tree(root, "--draw d.json --out pictures");
+  EXPECT_EQ(w.outcome.status, 0) << w.outcome.err;
+  EXPECT_TRUE(made(w, "work/here/pictures/back_.svg"));
 }
 
 TEST(HostileNames, ASinkInASubsystemFileIsNamedByTheBlocksNotByTheFilesName) {
