@@ -467,7 +467,7 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogB
     run.pictures = false;
     run.stop = stop;
     const RunResult outcome = simulator.run(run);
-    if (stop && stop->requested() && !outcome.completed) {
+    if (outcome.stopped) {
       result.stopped = true;
     } else if (outcome.failure) {
       result.message = one_line(outcome.failure->what());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <thread>
+#include <utility>
 
 #include "engine/names.hpp"
 
@@ -465,11 +466,8 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
   end.defer = [&](std::function<void()> work) { deferred.push_back({finishing, std::move(work), {}}); };
   // A file a block listed is taken off the list when writing it failed: the summary names only
   // what is on disk (docs/diagram-format.md#6-running-blockrun).
-  std::vector<bool> unwritten;
-  const auto not_written = [&](std::size_t begin, std::size_t end_) {
-    unwritten.resize(result.files.size(), false);
-    for (std::size_t i = begin; i < end_; ++i) unwritten[i] = true;
-  };
+  std::vector<std::pair<std::size_t, std::size_t>> unwritten;  // [begin, end) of result.files
+  const auto not_written = [&](std::size_t begin, std::size_t end_) { unwritten.emplace_back(begin, end_); };
   for (auto& b : program_.blocks()) {
     finishing = &b;
     const std::size_t files_before = result.files.size(), deferred_before = deferred.size();
@@ -497,10 +495,11 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
       not_written(d.files_begin, d.files_end);
     }
   if (!unwritten.empty()) {
-    unwritten.resize(result.files.size(), false);
+    std::vector<bool> drop(result.files.size(), false);
+    for (const auto& [begin, end_] : unwritten) std::fill(drop.begin() + begin, drop.begin() + end_, true);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < result.files.size(); ++i)
-      if (!unwritten[i]) result.files[kept++] = std::move(result.files[i]);
+      if (!drop[i]) result.files[kept++] = std::move(result.files[i]);
     result.files.resize(kept);
   }
   for (const auto& name : logs_.names()) {

@@ -394,10 +394,11 @@ int run(const Options& o, const Registry& registry) {
     if (e.kind() != Error::Kind::RunFailed) throw;  // no gnuplot, say: refused as before
     if (!result.failure) result.failure = e;        // a picture that could not be written
   }
+  const Program& p = simulator.program();
+  const double last_logged = p.time(std::max(0L, result.steps_run - 1));
   if (!o.quiet || result.failure) {
-    const Program& p = simulator.program();
     std::cout << cli::terminal_text(model->name) << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
-              << " .. " << number_text(p.time(std::max(0L, result.steps_run - 1))) << " s, dt = " << number_text(p.dt()) << "), "
+              << " .. " << number_text(last_logged) << " s, dt = " << number_text(p.dt()) << "), "
               << p.blocks().size() << " blocks, " << result.seconds << " s\n";
     std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "
               << out.string() << "/:\n";
@@ -411,11 +412,8 @@ int run(const Options& o, const Registry& registry) {
       std::cout << line << "\n";
     }
   }
-  if (stop.requested()) {
-    const Program& p = simulator.program();
-    std::cerr << (!o.quiet && isatty(STDERR_FILENO) ? "\n" : "") << "blockrun: stopped at t = "
-              << number_text(p.time(std::max(0L, result.steps_run - 1))) << "\n";
-  }
+  if (stop.requested())
+    std::cerr << (!o.quiet && isatty(STDERR_FILENO) ? "\n" : "") << "blockrun: stopped at t = " << number_text(last_logged) << "\n";
   if (result.failure) {
     print_error(*result.failure);
     return kExitRunFailed;
