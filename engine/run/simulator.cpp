@@ -328,7 +328,7 @@ void Simulator::prepare(const RunOptions& options) {
   if (continuous_) continuous_->reset(program_.t_start());
 }
 
-void Simulator::loop(long& k, const StopRequest& stop) {
+void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const long n = program_.steps();
   const double t_start = program_.t_start();
   const double dt = program_.dt();
@@ -344,7 +344,7 @@ void Simulator::loop(long& k, const StopRequest& stop) {
   const auto running = [groups](int g) { return groups[g].active; };
   const auto nothing = [](int) {};
 
-  for (; k <= n; ++k) {
+  for (; k <= last; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
     // 1. outputs, in execution order
     if (all_base_rate_) {
@@ -383,8 +383,11 @@ void Simulator::loop(long& k, const StopRequest& stop) {
       next_progress += progress_every;
     }
     // Asked to stop: after this step, whose logs are complete (one relaxed load per step).
-    if (stop.requested()) [[unlikely]]
+    if (stop.requested()) [[unlikely]] {
+      ++k;
+      stopped_ = true;
       break;
+    }
   }
 }
 
@@ -396,29 +399,56 @@ const LogBook& Simulator::open_logs() {
 }
 
 RunResult Simulator::run(const RunOptions& options) {
-  RunResult result;
+  begin(options);
+  advance_to(program_.steps());
+  return end();
+}
+
+void Simulator::begin(const RunOptions& options) {
+  options_ = options;
+  pending_ = RunResult{};
   progress_ = options.progress;
+  looping_ = {};
+  stopped_ = false;
   prepare(options);
   if (options.started) options.started(logs_);
-  long k = 0;
+  next_step_ = 0;
   logged_through_ = -1;
+  running_ = true;
+}
+
+bool Simulator::advance_to(long last) {
+  if (!running_ || pending_.failure || stopped_) return false;
+  last = std::min(last, program_.steps());
+  long k = next_step_;
   const auto started = std::chrono::steady_clock::now();
   static const StopRequest never;  // no test of a null pointer at every step
   try {
-    loop(k, options.stop ? *options.stop : never);
-    result.completed = logged_through_ == program_.steps();
-    result.stopped = !result.completed;
+    loop(k, last, options_.stop ? *options_.stop : never);
   } catch (const Error& e) {
     // A block's run_failure names the block, the step and the time; add where it is written.
-    result.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
+    pending_.failure = current_ ? e.with_where(program_.blocks()[current_ - nodes_.data()].where()) : e;
   } catch (const std::exception& e) {  // out of memory, say: in words, at the step and time
-    result.failure = run_error(exception_text(e) + " at step " + std::to_string(k) + " (t = " + number_text(program_.time(k)) + ")",
-                               current_ ? program_.blocks()[current_ - nodes_.data()].where() : Where{});
+    pending_.failure = run_error(exception_text(e) + " at step " + std::to_string(k) + " (t = " + number_text(program_.time(k)) + ")",
+                                 current_ ? program_.blocks()[current_ - nodes_.data()].where() : Where{});
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  looping_ += std::chrono::steady_clock::now() - started;
+  next_step_ = pending_.failure ? k : std::max(k, next_step_);
+  return !pending_.failure && !stopped_;
+}
+
+RunResult Simulator::end() {
+  RunResult result = std::move(pending_);
+  pending_ = RunResult{};
+  running_ = false;
+  if (!result.failure) {
+    result.completed = logged_through_ == program_.steps();
+    result.stopped = !result.completed;
+  }
+  result.seconds = std::chrono::duration<double>(looping_).count();
   result.steps_run = result.completed ? program_.steps() + 1 : logged_through_ + 1;
   if (continuous_) result.derivative_evaluations = continuous_->evaluations();
-  finish(result, result.completed ? program_.steps() : logged_through_, options);
+  finish(result, result.completed ? program_.steps() : logged_through_, options_);
   return result;
 }
 

@@ -1,6 +1,7 @@
 // Running a Program: the three phases of every step k = 0..N (docs/diagram-format.md#3-time-and-execution-order).
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -64,6 +65,17 @@ class Simulator {
   // the failing step, and is returned in RunResult::failure (not thrown).
   RunResult run(const RunOptions& options = {});
 
+  // The same run in pieces, for a caller that steps it (Python's advance_to): begin() prepares
+  // it as run() does, advance_to(k) runs the steps up to and including k (at most N), and end()
+  // finishes it as run() does at its end, writing the logs. advance_to returns false once the run
+  // failed or was stopped (end() then says why); run() is begin, advance_to(N), end.
+  void begin(const RunOptions& options = {});
+  bool advance_to(long k);
+  RunResult end();
+  // The next step advance_to would run (0 after begin, N + 1 once the run is through).
+  long next_step() const { return next_step_; }
+  bool running() const { return running_; }
+
   const LogBook& logs() const { return logs_; }
   // Hands the logs over, memory and all, and takes another simulator's: a simulator of the same
   // diagram that adopts the logs of the one before fills their memory instead of faulting in
@@ -108,7 +120,7 @@ class Simulator {
   bool open_gate(int g);
   void prepare(const RunOptions& options);
   void finish(RunResult& result, long last_step, const RunOptions& options);
-  void loop(long& k, const StopRequest& stop);
+  void loop(long& k, long last, const StopRequest& stop);
   class ContinuousPart;  // the continuous blocks as the solver's OdeSystem (phase 4)
 
   Program program_;
@@ -123,6 +135,13 @@ class Simulator {
   long logged_through_ = -1;  // the last step whose phases 1 and 2 ran
   std::unique_ptr<ContinuousPart> continuous_;
   std::function<void(long, long)> progress_;
+  // The run in progress (begin .. end).
+  RunOptions options_;
+  RunResult pending_;
+  long next_step_ = 0;
+  bool running_ = false;
+  bool stopped_ = false;  // RunOptions::stop was asked
+  std::chrono::steady_clock::duration looping_{};
 };
 
 }  // namespace blockrun
