@@ -20,6 +20,11 @@ int Block::add_output(std::string name) {
   return output_count() - 1;
 }
 
+int Block::add_state_output(std::string name) {
+  outputs_.push_back({PortDecl{std::move(name), false, true}, {}, false});
+  return output_count() - 1;
+}
+
 Size Block::elementwise_size(const SizeContext& sizes, const std::string& hint) const {
   int first = -1;  // the first input that is not 1x1: it sets the size
   for (int i = 0; i < input_count(); ++i) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,51 @@ class LogBook;
 struct Step {
   long k = 0;
   double t = 0;
+  // Inside an integration under zero-crossing detection (Simulink's minor time step,
+  // docs/diagram-format.md#events): a block with modes computes with the mode its last major
+  // time left (refresh_modes), even where its zero-crossing functions changed sign since.
+  bool keep_modes = false;
+  // At an event located between grid times (t = t*, k the step whose interval holds it): the
+  // outputs are recomputed there, then the solver restarts from t*.
+  bool at_event = false;
+};
+
+// Which sign changes a zero-crossing function watches (docs/diagram-format.md#events).
+enum class Crossing : signed char { Falling = -1, Either = 0, Rising = 1 };
+
+// Whether a value that was `before` and is `now` crossed in `direction`: rising is from < 0 to
+// >= 0 or from 0 to > 0; falling from > 0 to <= 0 or from 0 to < 0; either is both. NaN crosses
+// nothing.
+inline bool crossed(Crossing direction, double before, double now) {
+  const bool rising = (before < 0 && now >= 0) || (before == 0 && now > 0);
+  const bool falling = (before > 0 && now <= 0) || (before == 0 && now < 0);
+  return direction == Crossing::Rising ? rising : direction == Crossing::Falling ? falling : rising || falling;
+}
+inline const char* crossing_name(Crossing direction) {
+  return direction == Crossing::Rising ? "rising" : direction == Crossing::Falling ? "falling" : "either";
+}
+
+// What an event was, in DIR/events.csv's `event` column (docs/diagram-format.md#events).
+enum class EventKind : unsigned char { Time, Crossing, Reset, Trigger };
+inline const char* event_kind_name(EventKind kind) {
+  switch (kind) {
+    case EventKind::Time: return "time";
+    case EventKind::Crossing: return "crossing";
+    case EventKind::Reset: return "reset";
+    case EventKind::Trigger: return "trigger";
+  }
+  return "";
+}
+
+class Block;
+
+// Where a block reports the events it tests itself (at grid times, when nothing is located):
+// implemented by the engine, which writes them to DIR/events.csv in time order.
+class EventSink {
+ public:
+  virtual ~EventSink() = default;
+  // `what`: text the block keeps for the run (a literal, or a member string), "reset".
+  virtual void report(const Block& block, const Step& step, EventKind kind, const char* what, Crossing direction) = 0;
 };
 
 // Thrown by SizeContext::input when asked for an input whose size is not known yet. The engine
@@ -92,6 +138,8 @@ struct RunEnd {
 struct PortDecl {
   std::string name;
   bool feedthrough = true;
+  // An output that shows only the block's state (add_state_output).
+  bool from_state = false;
 };
 
 // The parameter that sets how many inputs (or outputs) a block has, when one does (Sum's
@@ -136,6 +184,32 @@ class Block {
   virtual void derivatives(const Step&) {}
   // After each step of the solver: puts the state back inside its limits; true if it moved.
   virtual bool project_state() { return false; }
+
+  // Events (docs/diagram-format.md#events). A continuous-rate block under ode45/cvode with
+  // zero_crossing (locating_events() true from infer_sizes on) may watch zero-crossing
+  // functions g of its inputs and states: how many (once sizes are known), their values at the
+  // present inputs and state (the engine calls it after the block's output at the same time),
+  // the sign change each watches (asked again at every restart of the solver: it may depend on
+  // the mode), what each is ("u - upper", for DIR/events.csv; asked once, before the run) and
+  // what kind of event its crossing is.
+  virtual int zero_crossing_count() const { return 0; }
+  virtual void zero_crossings(const Step&, double* g) const { (void)g; }
+  virtual Crossing zero_crossing_direction(int) const { return Crossing::Either; }
+  virtual std::string zero_crossing_name(int i) const { return "g" + std::to_string(i + 1); }
+  virtual EventKind zero_crossing_kind(int) const { return EventKind::Crossing; }
+  // After every major output pass (each grid time's phase 1, each event's recomputation), for a
+  // block that watches functions: set the modes from the present inputs and state, which the
+  // minor steps after it keep (Step::keep_modes). The place to clamp a state onto a limit.
+  // True if a mode (or the state) changed: the solver then restarts.
+  virtual bool refresh_modes(const Step&) { return false; }
+  // Time events: a block that declared them (declare_time_events) says the earliest time > t at
+  // which its output jumps (infinity: none), and what the jump is for DIR/events.csv. Under
+  // zero crossing such a block's outputs hold between major times, as a piecewise-constant
+  // one's do; the solver stops at that time exactly and the outputs are recomputed there.
+  virtual double next_time_event(double t) const { (void)t; return std::numeric_limits<double>::infinity(); }
+  virtual const char* time_event_name() const { return "jump"; }
+  // A state output's value (add_state_output), from the state alone.
+  virtual void state_output(int port, Signal out) { (void)port; (void)out; }
   // Before the run: open logs, allocate what the run needs.
   virtual void start(RunSetup&) {}
   // After the run, whether it completed or failed midway.
@@ -150,6 +224,10 @@ class Block {
   bool has_continuous_state() const { return has_continuous_state_; }
   bool is_piecewise_constant() const { return piecewise_constant_; }
   bool has_continuous_form() const { return continuous_form_; }
+  bool has_time_events() const { return time_events_; }
+  bool state_is_mode() const { return state_is_mode_; }
+  // Under ode45/cvode with zero_crossing, for a continuous-rate block (set before infer_sizes).
+  bool locating_events() const { return locating_; }
   // The parameter that sets the number of inputs (outputs), or null.
   const PortCount* input_count_source() const { return input_count_.parameter ? &input_count_ : nullptr; }
   const PortCount* output_count_source() const { return output_count_.parameter ? &output_count_ : nullptr; }
@@ -166,6 +244,11 @@ class Block {
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
   int add_output(std::string name);
+  // An output that shows only the block's state (Integrator's `state` port,
+  // docs/diagram-format.md#events): it depends on no input at the same instant, so a loop
+  // through it is no algebraic loop. The engine computes it in a block of its own placed before
+  // this one (state_output writes it), so it shows the state before any reset at the same instant.
+  int add_state_output(std::string name);
   // Says which parameter sets the number of inputs (outputs) in1..inN (out1..outN).
   void count_inputs_by(PortCount count) { input_count_ = count; }
   void count_outputs_by(PortCount count) { output_count_ = count; }
@@ -181,6 +264,16 @@ class Block {
   // discrete. `continuous_rate()` says which, from `infer_sizes` on (continuous state, if the
   // continuous form has any, is then sized by continuous_state_size()).
   void declare_continuous_form() { continuous_form_ = true; }
+  // Outputs that jump at times known from the parameters (Step, PulseGenerator): next_time_event.
+  void declare_time_events() { time_events_ = true; }
+  // A block whose only state is its mode (Relay's on/off): without a sample_time under zero
+  // crossing it is continuous-rate, its state changed in refresh_modes, not in update.
+  void declare_state_is_mode() { state_is_mode_ = true; }
+  // Reports an event the block tested itself (a reset or a crossing seen at a grid time, when
+  // nothing is located); a no-op outside a run.
+  void report_event(const Step& step, EventKind kind, const char* what, Crossing direction = Crossing::Either) const {
+    if (events_) events_->report(*this, step, kind, what, direction);
+  }
   bool continuous_rate() const { return continuous_rate_; }
 
   // The signals, valid from `initialize` on.
@@ -240,6 +333,10 @@ class Block {
   bool piecewise_constant_ = false;
   bool continuous_form_ = false;
   bool continuous_rate_ = false;
+  bool time_events_ = false;
+  bool state_is_mode_ = false;
+  bool locating_ = false;
+  EventSink* events_ = nullptr;
   std::string path_;
   std::string type_;
   Params params_;
@@ -255,6 +352,8 @@ struct BlockAccess {
   }
   static void set_period(Block& b, double period) { b.period_ = period; }
   static void set_continuous_rate(Block& b, bool continuous) { b.continuous_rate_ = continuous; }
+  static void set_locating_events(Block& b, bool locating) { b.locating_ = locating; }
+  static void set_event_sink(Block& b, EventSink* events) { b.events_ = events; }
   static void bind_continuous_state(Block& b, double* x, double* dx, int size) { b.continuous_ = {x, dx, size}; }
   static const double* output_data(const Block& b, int i) { return b.outputs_[i].buffer.data; }
   static int output_elements(const Block& b, int i) { return b.outputs_[i].buffer.rows * b.outputs_[i].buffer.cols; }

@@ -41,6 +41,14 @@ StepBlock::StepBlock(const Params& params) : Block(params) {
   after_ = std::move(v[2]);
   add_output("out");
   declare_piecewise_constant();  // changes only at grid times, even inside an integration
+  declare_time_events();         // ... or, under zero crossing, exactly at its time
+}
+
+double StepBlock::next_time_event(double t) const {
+  double next = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < time_.size(); ++i)
+    if (time_(i) > t) next = std::min(next, time_(i));
+  return next;
 }
 
 void StepBlock::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {static_cast<int>(time_.size()), 1}); }

@@ -20,6 +20,9 @@ class StepBlock final : public Block {
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step& step) override;
+  // docs/diagram-format.md#events: the earliest step time after t.
+  double next_time_event(double t) const override;
+  const char* time_event_name() const override { return "step"; }
 
  private:
   Eigen::VectorXd time_, before_, after_;

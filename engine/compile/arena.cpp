@@ -77,6 +77,7 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
     pg.end = pg.begin + (fg.end - fg.gate);
     pg.parent = fg.parent < 0 ? -1 : index_of[fg.parent];
     pg.reset = fg.reset;
+    pg.trigger = fg.trigger;
     pg.state_begin = state_at(pg.begin);
     pg.state_end = state_at(pg.end);
     program.groups_.push_back(pg);

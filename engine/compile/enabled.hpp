@@ -16,6 +16,16 @@ class EnableGate final : public Block {
  public:
   explicit EnableGate(const Params& params) : Block(params) { add_input("enable"); }
   void infer_sizes(SizeContext&) override {}
+  // Under zero crossing each element of enable is a function, so the subsystem is enabled and
+  // disabled at located times (docs/diagram-format.md#events).
+  int zero_crossing_count() const override { return static_cast<int>(input_size(0).count()); }
+  void zero_crossings(const Step&, double* g) const override {
+    const ConstSignal e = in(0);
+    for (Eigen::Index i = 0; i < e.size(); ++i) g[i] = e.data()[i];
+  }
+  std::string zero_crossing_name(int i) const override {
+    return input_size(0).count() == 1 ? "enable" : "enable(" + std::to_string(i + 1) + ")";
+  }
   bool open() const {
     const ConstSignal e = in(0);
     const double* v = e.data();
@@ -23,6 +33,55 @@ class EnableGate final : public Block {
       if (v[i] > 0) return true;
     return false;
   }
+};
+
+// A triggered subsystem's gate (docs/diagram-format.md#events): input `trigger` (a scalar), and
+// `enable` too for an enabled and triggered subsystem. The simulator asks `fired` at each major
+// time (the subsystem's hits, and each located event): whether the trigger crossed in the
+// subsystem's direction since the last time it asked (and enable > 0). Under zero crossing the
+// trigger is one zero-crossing function, so a continuous trigger's crossing is located.
+class TriggerGate final : public Block {
+ public:
+  TriggerGate(const Params& params, Crossing direction, bool with_enable) : Block(params), direction_(direction) {
+    add_input("trigger");
+    if (with_enable) add_input("enable");
+  }
+  void infer_sizes(SizeContext& sizes) override {
+    if (sizes.input(0).count() != 1)
+      throw sizes.input_error(0, "is " + sizes.input(0).str() + ", but a trigger is a scalar",
+                              "pick one element with a Selector, or combine them with a MinMax");
+  }
+  void initialize() override { first_ = true; }
+  // Tests the trigger at a major time, and remembers the value for the next test; a firing is
+  // an event (DIR/events.csv: "trigger rising").
+  bool fired(const Step& step) {
+    const double before = last_, now = in(0)(0);
+    const bool crossed_now = !first_ && crossed(direction_, before, now);
+    first_ = false;
+    last_ = now;
+    if (!crossed_now || !enabled()) return false;
+    report_event(step, EventKind::Trigger, "trigger",
+                 crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling);
+    return true;
+  }
+  Crossing direction() const { return direction_; }
+  bool enabled() const {
+    if (input_count() < 2) return true;
+    const ConstSignal e = in(1);
+    for (Eigen::Index i = 0; i < e.size(); ++i)
+      if (e.data()[i] > 0) return true;
+    return false;
+  }
+  int zero_crossing_count() const override { return 1; }
+  void zero_crossings(const Step&, double* g) const override { g[0] = in(0)(0); }
+  Crossing zero_crossing_direction(int) const override { return direction_; }
+  std::string zero_crossing_name(int) const override { return "trigger"; }
+  EventKind zero_crossing_kind(int) const override { return EventKind::Trigger; }
+
+ private:
+  Crossing direction_;
+  double last_ = 0;
+  bool first_ = true;  // nothing to compare with before the first test: no event at t_start
 };
 
 // One output of an enabled subsystem: a copy of what feeds its Outport inside, made only while

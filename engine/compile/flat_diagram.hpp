@@ -10,6 +10,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,6 +48,10 @@ struct FlatGroup {
   int end = 0;
   int parent = -1;     // the enclosing enabled subsystem's group, or -1
   bool reset = false;  // on_enable: "reset" (states back to their initial values when enabled again)
+  // A triggered subsystem (docs/diagram-format.md#events): its gate is a TriggerGate, and the
+  // group runs once at each trigger event (and only while `enable` > 0 when it has one).
+  std::optional<Crossing> trigger;
+  bool enable = true;  // false: a triggered subsystem without an enable port
 };
 
 struct FlatDiagram {

@@ -55,6 +55,8 @@ struct ProgramGroup {
   int parent = -1;  // the enclosing enabled subsystem (index into Program::groups), or -1
   bool reset = false;
   int state_begin = 0, state_end = 0;
+  // A triggered subsystem (FlatGroup::trigger): its gate is a TriggerGate.
+  std::optional<Crossing> trigger;
 };
 
 class Program {
@@ -73,6 +75,9 @@ class Program {
   std::vector<double>& arena() { return arena_; }
   // The solver ("discrete" when the diagram has no continuous state) and its tolerances.
   const SolverOptions& solver() const { return solver_; }
+  // Events are located (docs/diagram-format.md#events): ode45 or cvode with zero_crossing.
+  bool locates_events() const { return locates_events_; }
+  long max_consecutive_events() const { return max_consecutive_events_; }
   // Why `auto` chose the solver it did ("auto: 'x' (Integrator) has continuous state"), or ""
   // when the diagram names its solver.
   const std::string& solver_choice() const { return solver_choice_; }
@@ -106,6 +111,8 @@ class Program {
   std::vector<double> continuous_state_, state_derivatives_;
   SolverOptions solver_;
   std::string solver_choice_;
+  bool locates_events_ = false;
+  long max_consecutive_events_ = 1000;
 };
 
 // Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing

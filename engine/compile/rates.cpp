@@ -1,5 +1,7 @@
 #include "engine/compile/rates.hpp"
 
+#include <vector>
+
 namespace blockrun {
 
 void assign_rates(FlatDiagram& diagram, const SimulationSettings& simulation, Program& program) {
@@ -37,11 +39,21 @@ void assign_rates(FlatDiagram& diagram, const SimulationSettings& simulation, Pr
   solver.rtol = simulation.rtol.value_or(1e-6);
   solver.atol = simulation.atol.value_or(1e-8);
   solver.max_step = simulation.max_step.value_or(simulation.dt);
+  program.max_consecutive_events_ = simulation.max_consecutive_events;
   if (solver.name == "discrete") return;
-  for (FlatBlock& f : diagram.blocks) {
-    f.continuous_rate =
-        !f.sample_given && !f.block->is_sink() && (!f.block->has_state() || f.block->has_continuous_form());
+  const bool locating = simulation.zero_crossing && find_solver(solver.name)->step == SolverKind::Step::Variable;
+  program.locates_events_ = locating;
+  // Blocks inside a triggered subsystem run only at its events: never continuous-rate.
+  std::vector<char> triggered(diagram.blocks.size(), 0);
+  for (const FlatGroup& g : diagram.groups)
+    if (g.trigger)
+      for (int b = g.gate + 1; b < g.end; ++b) triggered[b] = 1;
+  for (std::size_t b = 0; b < diagram.blocks.size(); ++b) {
+    FlatBlock& f = diagram.blocks[b];
+    f.continuous_rate = !triggered[b] && !f.sample_given && !f.block->is_sink() &&
+                        (!f.block->has_state() || f.block->has_continuous_form() || (locating && f.block->state_is_mode()));
     BlockAccess::set_continuous_rate(*f.block, f.continuous_rate);
+    BlockAccess::set_locating_events(*f.block, locating && f.continuous_rate);
   }
 }
 

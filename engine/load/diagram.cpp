@@ -58,7 +58,8 @@ namespace {
 // "parameters".
 const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
                                            "parameters", "blocks", "links"};
-const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed", "solver", "rtol", "atol", "max_step"};
+const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed", "solver", "rtol", "atol", "max_step",
+                                                 "zero_crossing", "max_consecutive_events"};
 const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
 const std::vector<std::string> kLinkKeys = {"from", "to"};
 
@@ -232,6 +233,29 @@ class Loader {
                     d.where(std::string("/simulation/") + key),
                     "only the variable-step solvers (" + solver_names(SolverKind::Step::Variable) +
                         ") take rtol, atol and max_step; remove it, or choose one of them");
+    }
+    if (sim.contains("zero_crossing")) {
+      const Json& v = sim["zero_crossing"];
+      const Where w = d.where("/simulation/zero_crossing");
+      if (!v.is_boolean())
+        throw Error("simulation.zero_crossing must be true or false, found " + v.dump(), w,
+                    "true (the default under " + solver_names(SolverKind::Step::Variable) +
+                        ") locates discontinuities; false steps over them");
+      const SolverKind::Step step = find_solver(s.solver)->step;
+      if (step != SolverKind::Step::Variable && step != SolverKind::Step::Chosen)
+        throw Error("simulation.zero_crossing has no use with the solver '" + s.solver + "'", w,
+                    "only the variable-step solvers (" + solver_names(SolverKind::Step::Variable) +
+                        ") locate events; with '" + s.solver + "' resets and triggers are tested at grid times: remove it");
+      s.zero_crossing = v.get<bool>();
+    }
+    if (sim.contains("max_consecutive_events")) {
+      const Json& v = sim["max_consecutive_events"];
+      const double x = v.is_number() ? v.get<double>() : 0;
+      if (!v.is_number() || !(x >= 1) || x != std::floor(x) || x > 1e15)
+        throw Error("simulation.max_consecutive_events must be a whole number >= 1, found " + v.dump(),
+                    d.where("/simulation/max_consecutive_events"),
+                    "how many events may follow each other less than 1e-9*max(1, |t|) apart (default 1000)");
+      s.max_consecutive_events = static_cast<long>(x);
     }
     if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
     if (s.t_final < 0)

@@ -68,6 +68,11 @@ struct SimulationSettings {
   std::string solver = "auto";    // docs/diagram-format.md#31-continuous-time: auto, discrete, ode1, ode2, ode4, ode45, cvode
   std::optional<double> rtol, atol, max_step;  // as written (only the variable-step solvers take them)
   Where solver_where, tolerance_where;         // where they are written, for later refusals
+  // docs/diagram-format.md#events: locate discontinuities (ode45 and cvode only; written
+  // explicitly with another solver it is refused), and how many events may follow each other
+  // less than 1e-9*max(1, |t|) apart before the run stops as chattering.
+  bool zero_crossing = true;
+  long max_consecutive_events = 1000;
 };
 
 struct Diagram {

@@ -113,7 +113,13 @@ Json diagram_schema(const Registry& registry) {
                                     {"atol", {{"$ref", "#/definitions/number"},
                                               {"description", solver_names(SolverKind::Step::Variable) + ": absolute tolerance (default 1e-8)"}}},
                                     {"max_step", {{"$ref", "#/definitions/number"},
-                                                  {"description", solver_names(SolverKind::Step::Variable) + ": the largest internal step (default dt)"}}}}}};
+                                                  {"description", solver_names(SolverKind::Step::Variable) + ": the largest internal step (default dt)"}}},
+                                    {"zero_crossing", {{"type", "boolean"}, {"default", true},
+                                                       {"description", solver_names(SolverKind::Step::Variable) +
+                                                                           ": locate discontinuities in time (events)"}}},
+                                    {"max_consecutive_events",
+                                     {{"type", "integer"}, {"minimum", 1}, {"default", 1000},
+                                      {"description", "events less than 1e-9*max(1, |t|) apart allowed in a row before the run stops"}}}}}};
   definitions["number"] = number;
   definitions["vector"] = vector;
   definitions["matrix"] = matrix;

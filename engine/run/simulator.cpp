@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <thread>
 #include <utility>
 
@@ -55,12 +56,24 @@ class Simulator::ContinuousPart final : public OdeSystem {
       integrated.push_back(b);
       for (const auto& [src, port] : blocks[b].sources) pending.push_back(src);
     }
+    // The zero-crossing functions read their blocks' inputs at the solver's times as well.
+    std::vector<char> watching(n, 0);
+    for (const Watch& w : sim.watches_) {
+      watching[w.node] = 1;
+      for (const auto& [src, port] : blocks[w.node].sources) pending.push_back(src);
+    }
+    // Outputs that change only at major times: piecewise-constant sources, and under zero crossing
+    // the sources with time events (the solver stops at those).
+    const bool locating = sim.locating_;
+    const auto held_source = [locating](const ProgramBlock& pb) {
+      return pb.block->is_piecewise_constant() || (locating && pb.block->has_time_events());
+    };
     // Back from the derivatives' inputs along feedthrough paths, through continuous-rate blocks.
     while (!pending.empty()) {
       const int b = pending.back();
       pending.pop_back();
       const ProgramBlock& pb = blocks[b];
-      if (needed[b] || !pb.continuous_rate || pb.block->is_piecewise_constant()) continue;
+      if (needed[b] || !pb.continuous_rate || held_source(pb)) continue;
       needed[b] = 1;
       for (int i = 0; i < pb.block->input_count(); ++i)
         if (pb.block->input_port(i).feedthrough) pending.push_back(pb.sources[i].first);
@@ -85,12 +98,24 @@ class Simulator::ContinuousPart final : public OdeSystem {
     };
     for (int b : recomputed) hold(b, true);
     for (int b : integrated) hold(b, false);
+    for (int b = 0; b < n; ++b)
+      if (watching[b]) hold(b, false);
     recomputed_ = sim.phase(recomputed);
     integrated_ = sim.phase(integrated);
     std::size_t total = 0;
     for (const auto& h : held_) total += static_cast<std::size_t>(h.second);
     held_values_.assign(total, 0.0);
+    state_at_end_.assign(sim.program_.continuous_state().size(), 0.0);
     solver_ = make_solver(sim.program_.solver());
+  }
+
+  int root_count() const override { return static_cast<int>(sim_.g_last_.size()); }
+  const int* root_directions() const override { return sim_.root_directions_.data(); }
+
+  // g at (tau, xi): the recomputed blocks' outputs at tau in their modes, then each function.
+  void roots(double t, const double* x, double* g) override {
+    recompute(t, x);
+    sim_.watched_values(Step{k_, t, true, false}, g);
   }
 
   int size() const override { return static_cast<int>(sim_.program_.continuous_state().size()); }
@@ -101,11 +126,11 @@ class Simulator::ContinuousPart final : public OdeSystem {
     restart_ = true;
   }
 
-  void derivatives(double t, const double* x, double* xdot) override {
+  // The continuous-rate blocks the derivatives and the zero-crossing functions read, at (tau, xi).
+  void recompute(double t, const double* x) {
     double* const state = this->state();
-    const int n = size();
-    if (x != state) std::copy(x, x + n, state);
-    const Step step{k_, t};
+    if (x != state) std::copy(x, x + size(), state);
+    const Step step{k_, t, sim_.locating_, false};
     Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
@@ -113,6 +138,15 @@ class Simulator::ContinuousPart final : public OdeSystem {
       sim_.current_ = &nodes[i];
       nodes[i].block->output(step);
     });
+  }
+
+  void derivatives(double t, const double* x, double* xdot) override {
+    recompute(t, x);
+    const int n = size();
+    const Step step{k_, t, sim_.locating_, false};
+    Node* const nodes = sim_.nodes_.data();
+    const Group* const groups = sim_.groups_.data();
+    const auto running = [groups](int g) { return groups[g].active; };
     const auto& blocks = sim_.program_.blocks();
     double* const dx = sim_.program_.state_derivatives().data();
     // A disabled subsystem's continuous states are frozen: x' = 0.
@@ -130,10 +164,16 @@ class Simulator::ContinuousPart final : public OdeSystem {
     if (xdot != dx) std::copy(dx, dx + n, xdot);
   }
 
-  // Phase 4 of step k: the continuous states from t_k to t_{k+1}.
+  // Phase 4 of step k: the continuous states from t_k to t_{k+1}, stopping at each time event
+  // and located crossing on the way (docs/diagram-format.md#events).
   void advance(long k, double t, double t_next) {
     k_ = k;
     bool changed = restart_;
+    // A state set outside the solver since the last interval (a reset at a grid time, a clamp).
+    const double* const x = state();
+    if (!state_at_end_.empty() &&
+        std::memcmp(x, state_at_end_.data(), sizeof(double) * state_at_end_.size()) != 0)
+      changed = true;
     double* snapshot = held_values_.data();
     for (const auto& [data, count] : held_) {
       if (std::memcmp(snapshot, data, sizeof(double) * static_cast<std::size_t>(count)) != 0) {
@@ -142,16 +182,28 @@ class Simulator::ContinuousPart final : public OdeSystem {
       }
       snapshot += count;
     }
-    sim_.current_ = nullptr;
-    try {
-      solver_->advance(t, t_next, changed);
-    } catch (const ToleranceFailure& failure) {
-      throw name_dominant_states(failure);
-    }
     bool moved = false;
     Node* const nodes = sim_.nodes_.data();
-    for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
+    for (;;) {
+      const double t_stop = sim_.timed_.empty() ? t_next : std::min(t_next, sim_.next_time_event(t));
+      sim_.current_ = nullptr;
+      double reached = t_stop;
+      // A time event closer than rounding to t: it is at t (no step that short can be taken).
+      if (t_stop - t > 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t))) {
+        try {
+          reached = solver_->advance(t, t_stop, changed);
+        } catch (const ToleranceFailure& failure) {
+          throw name_dominant_states(failure);
+        }
+      }
+      for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
+      if (reached >= t_next) break;
+      sim_.event_pass(k, reached);  // a time event or a located crossing, before t_{k+1}
+      changed = true;
+      t = reached;
+    }
     restart_ = moved;
+    std::copy(x, x + state_at_end_.size(), state_at_end_.data());
   }
 
   // An enabled subsystem opened or closed (or reset its states): x' jumps, so the solver restarts.
@@ -191,6 +243,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   Phase integrated_;   // the blocks with continuous state
   std::vector<std::pair<const double*, int>> held_;  // held outputs the continuous part reads
   std::vector<double> held_values_;                  // their values at the last interval
+  std::vector<double> state_at_end_;                 // the state where the last interval ended
   std::unique_ptr<Solver> solver_;
   long k_ = 0;
   bool restart_ = true;
@@ -203,8 +256,9 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   for (std::size_t g = 0; g < spans.size(); ++g) {
     std::size_t last = g;
     while (last + 1 < spans.size() && spans[last + 1].begin < spans[g].end) ++last;
-    const auto* gate = dynamic_cast<const EnableGate*>(program_.blocks()[spans[g].begin].block.get());
-    groups_.push_back({spans[g], gate, static_cast<int>(last), false});
+    Block* first = program_.blocks()[spans[g].begin].block.get();
+    groups_.push_back({spans[g], dynamic_cast<const EnableGate*>(first), dynamic_cast<TriggerGate*>(first),
+                       static_cast<int>(last), false, program_.blocks()[spans[g].begin].continuous_rate});
   }
   std::vector<int> producers, sinks, stateful;
   for (auto& b : program_.blocks()) {
@@ -218,7 +272,164 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   producers_ = phase(producers);
   sinks_ = phase(sinks);
   stateful_ = phase(stateful);
+  prepare_events();
   if (!program_.continuous_state().empty()) continuous_ = std::make_unique<ContinuousPart>(*this);
+}
+
+// What events need, decided once (docs/diagram-format.md#events): every block's event sink, the
+// zero-crossing functions of the blocks that locate them, the sources with time events, and the
+// blocks an event between grid times recomputes.
+void Simulator::prepare_events() {
+  locating_ = program_.locates_events();
+  std::vector<char> in_triggered(nodes_.size(), 0);
+  for (const Group& g : groups_)
+    if (g.trigger)
+      for (int b = g.span.begin + 1; b < g.span.end; ++b) in_triggered[b] = 1;
+  std::vector<int> outputs, sinks, updates;
+  int functions = 0;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    ProgramBlock& b = program_.blocks()[i];
+    BlockAccess::set_event_sink(*b.block, &events_);
+    if (locating_ && b.block->has_time_events() && b.continuous_rate) timed_.push_back(static_cast<int>(i));
+    if (b.block->locating_events()) {
+      const int count = b.block->zero_crossing_count();
+      if (count > 0) {
+        watches_.push_back({static_cast<int>(i), functions, count});
+        for (int f = 0; f < count; ++f) {
+          function_kinds_.push_back(b.block->zero_crossing_kind(f));
+          function_names_.push_back(b.block->zero_crossing_name(f));
+          function_watch_.push_back(static_cast<int>(watches_.size()) - 1);
+        }
+        functions += count;
+      }
+    }
+    if (b.block->output_count() > 0 && (b.continuous_rate || in_triggered[i])) outputs.push_back(static_cast<int>(i));
+    if (in_triggered[i] && b.block->is_sink()) sinks.push_back(static_cast<int>(i));
+    if (in_triggered[i] && b.block->has_state()) updates.push_back(static_cast<int>(i));
+  }
+  g_last_.assign(functions, 0.0);
+  g_now_.assign(functions, 0.0);
+  root_directions_.assign(functions, 0);
+  next_times_.assign(timed_.size(), 0.0);
+  event_outputs_ = phase(outputs);
+  event_sinks_ = phase(sinks);
+  event_updates_ = phase(updates);
+}
+
+// The zero-crossing functions at the present inputs and states.
+void Simulator::watched_values(const Step& step, double* g) const {
+  for (const Watch& w : watches_) nodes_[w.node].block->zero_crossings(step, g + w.first);
+}
+
+// After a major output pass: the watched crossings since the last major time, each logged (a
+// trigger is logged by its subsystem's gate when the subsystem runs). True if any.
+bool Simulator::log_crossings(const Step& step) {
+  watched_values(step, g_now_.data());
+  bool any = false;
+  if (g_known_) {
+    for (std::size_t f = 0; f < g_now_.size(); ++f) {
+      const double before = g_last_[f], now = g_now_[f];
+      const Crossing watched = static_cast<Crossing>(root_directions_[f]);
+      if (!crossed(watched, before, now)) continue;
+      any = true;
+      if (function_kinds_[f] == EventKind::Trigger) continue;
+      const Crossing actual = crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling;
+      events_.report(*nodes_[watches_[function_watch_[f]].node].block, step, function_kinds_[f],
+                     function_names_[f].c_str(), actual);
+    }
+  }
+  return any;
+}
+
+// Every watching block sets its modes from the present inputs (Block::refresh_modes); then the
+// functions' values and directions as the next interval starts. True if a mode or state changed.
+bool Simulator::refresh_modes(const Step& step) {
+  bool changed = false;
+  for (const Watch& w : watches_) {
+    current_ = &nodes_[w.node];
+    changed = nodes_[w.node].block->refresh_modes(step) || changed;
+  }
+  current_ = nullptr;
+  watched_values(step, g_last_.data());
+  g_known_ = true;
+  for (const Watch& w : watches_)
+    for (int f = 0; f < w.count; ++f)
+      root_directions_[w.first + f] = static_cast<int>(nodes_[w.node].block->zero_crossing_direction(f));
+  return changed;
+}
+
+// After phase 1 at a grid time, under zero crossing: crossings since the last major time that
+// the solver did not stop at (a discrete signal's jump, a root at the grid time itself) are
+// events there; the solver restarts where a crossing or a mode change makes x' jump.
+void Simulator::grid_events(const Step& step) {
+  const bool crossings = log_crossings(step);
+  const bool modes = refresh_modes(step);
+  if ((crossings || modes) && continuous_) continuous_->restart();
+}
+
+// The earliest time event after t, and for each source its own (next_times_).
+double Simulator::next_time_event(double t) {
+  double earliest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < timed_.size(); ++i) {
+    next_times_[i] = nodes_[timed_[i]].block->next_time_event(t);
+    earliest = std::min(earliest, next_times_[i]);
+  }
+  return earliest;
+}
+
+// An event between t_k and t_{k+1} (at a time event, or a located crossing): the continuous-rate
+// blocks' outputs at t, with the triggered subsystems that fire there (outputs, records, updates),
+// the crossings logged, the modes refreshed; the solver then restarts at t. Stops a run whose
+// events come closer than 1e-9*max(1, |t|) more than max_consecutive_events times in a row.
+void Simulator::event_pass(long k, double t) {
+  const Step step{k, t, false, true};
+  const std::size_t logged = events_.records().size();
+  for (std::size_t i = 0; i < timed_.size(); ++i)
+    if (next_times_[i] <= t) events_.report(*nodes_[timed_[i]].block, step, EventKind::Time,
+                                            nodes_[timed_[i]].block->time_event_name(), Crossing::Either);
+  Node* const nodes = nodes_.data();
+  const auto gate = [this, &step](int g) { return gate_at_event(g, step); };
+  const Group* const groups = groups_.data();
+  const auto fired = [groups](int g) { return groups[g].active && groups[g].trigger; };
+  const auto nothing = [](int) {};
+  for_each_running(event_outputs_, gate, nothing, [&](int i) {
+    current_ = &nodes[i];
+    nodes[i].block->output(step);
+  });
+  for_each_running(event_sinks_, fired, nothing, [&](int i) {
+    current_ = &nodes[i];
+    nodes[i].block->record(step);
+  });
+  for_each_running(event_updates_, fired, nothing, [&](int i) {
+    current_ = &nodes[i];
+    nodes[i].block->update(step);
+  });
+  current_ = nullptr;
+  log_crossings(step);
+  refresh_modes(step);
+  if (t - last_event_t_ < 1e-9 * std::max(1.0, std::abs(t))) {
+    if (++consecutive_events_ > program_.max_consecutive_events()) {
+      const Block* block = events_.records().size() > logged ? events_.records().back().block : nullptr;
+      std::string what = "more than " + std::to_string(program_.max_consecutive_events()) +
+                         " events in a row, each less than " + number_text(1e-9 * std::max(1.0, std::abs(t))) +
+                         " s after the one before (chattering), at step " + std::to_string(k) + " (t = " + number_text(t) + ")";
+      Where where;
+      if (block) {
+        const auto& last = events_.records().back();
+        what += ": the last one " + std::string(event_kind_name(last.kind)) + " '" + EventLog::detail(last) + "' of '" +
+                block->path() + "' (" + block->type() + ")";
+        where = block->params().where();
+      }
+      throw Error(what, where,
+                  "raise simulation.max_consecutive_events (now " + std::to_string(program_.max_consecutive_events()) +
+                      ") to let it go on, or change the model so that its events do not accumulate (a bouncing ball "
+                      "comes to rest: stop it with a velocity threshold)",
+                  Error::Kind::RunFailed);
+    }
+  } else {
+    consecutive_events_ = 0;
+  }
+  last_event_t_ = t;
 }
 
 // Cuts a phase's blocks where each enabled subsystem starts and ends (groups_ are listed by start,
@@ -267,8 +478,14 @@ Simulator::Phase Simulator::phase(const std::vector<int>& blocks) const {
 // whether it runs; a subsystem enabled again with on_enable "reset" initialises its states again
 // (nested subsystems' too), and one disabled leaves the subsystems inside it disabled, so that they
 // too are enabled again (and reset) when it is.
-bool Simulator::open_gate(int g) {
+bool Simulator::open_gate(int g, const Step& step) {
   Group& group = groups_[g];
+  if (group.trigger) {  // runs at this hit only if its trigger fired since the last test
+    group.active = (all_base_rate_ || nodes_[group.span.begin].hit) && group.trigger->fired(step);
+    if (!group.active)
+      for (int h = g + 1; h <= group.last_nested; ++h) groups_[h].active = false;
+    return group.active;
+  }
   if (!all_base_rate_ && !nodes_[group.span.begin].hit) return group.active;
   const bool open = group.gate->open();
   if (open == group.active) return open;
@@ -286,6 +503,21 @@ bool Simulator::open_gate(int g) {
     for (int h = g + 1; h <= group.last_nested; ++h) groups_[h].active = false;
   if (continuous_) continuous_->restart();
   return open;
+}
+
+// At an event between grid times: a subsystem whose gate is continuous-rate is tested there as
+// at a hit; any other keeps what its last hit decided (a triggered one does not run).
+bool Simulator::gate_at_event(int g, const Step& step) {
+  Group& group = groups_[g];
+  if (group.gate_continuous) {
+    const bool hit = nodes_[group.span.begin].hit;
+    nodes_[group.span.begin].hit = true;
+    const bool open = open_gate(g, step);
+    nodes_[group.span.begin].hit = hit;
+    return open;
+  }
+  if (group.trigger) group.active = false;
+  return group.active;
 }
 
 void Simulator::prepare(const RunOptions& options) {
@@ -325,6 +557,10 @@ void Simulator::prepare(const RunOptions& options) {
     }
   }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
+  events_.clear();
+  g_known_ = false;
+  consecutive_events_ = 0;
+  last_event_t_ = -std::numeric_limits<double>::infinity();
   if (continuous_) continuous_->reset(program_.t_start());
 }
 
@@ -339,13 +575,15 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const std::size_t count = nodes_.size();
   // Phase 1 decides, where each enabled subsystem starts, whether it runs this step; phases 2, 3
   // and 4 follow that decision.
-  const auto gate = [this](int g) { return open_gate(g); };
+  Step at{0, 0};
+  const auto gate = [this, &at](int g) { return open_gate(g, at); };
   const Group* const groups = groups_.data();
   const auto running = [groups](int g) { return groups[g].active; };
   const auto nothing = [](int) {};
 
   for (; k <= last; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
+    at = step;
     // 1. outputs, in execution order
     if (all_base_rate_) {
       for_each_running(producers_, gate, nothing, [&](int i) {
@@ -363,6 +601,7 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
         if (nodes[i].hit) nodes[i].block->output(step);
       });
     }
+    if (locating_) grid_events(step);  // modes refreshed, crossings at the grid time
     // 2. logging
     for_each_running(sinks_, running, nothing, [&](int i) {
       current_ = &nodes[i];
@@ -531,6 +770,15 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
     for (std::size_t i = 0; i < result.files.size(); ++i)
       if (!drop[i]) result.files[kept++] = std::move(result.files[i]);
     result.files.resize(kept);
+  }
+  result.events = events_.events();
+  if (options.out_dir && !events_.empty()) {
+    try {
+      result.files.push_back(events_.write(*options.out_dir));
+    } catch (const Error& e) {
+      if (!result.failure) result.failure = e;
+      result.completed = false;
+    }
   }
   for (const auto& name : logs_.names()) {
     const Log& log = logs_.get(name);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/compile/enabled.hpp"
+#include "engine/run/event_log.hpp"
 #include "engine/run/log.hpp"
 #include "engine/run/stop_request.hpp"
 #include "engine/compile/program.hpp"
@@ -54,6 +55,9 @@ struct RunResult {
   // What the user should know of a run that did not fail: once per log that holds non-finite
   // values, "log_x: non-finite values from t = 309 on (first in column x)".
   std::vector<std::string> warnings;
+  // Every located or tested event, in time order (docs/diagram-format.md#events); with an out
+  // dir they are also DIR/events.csv.
+  std::vector<Event> events;
 };
 
 class Simulator {
@@ -109,15 +113,32 @@ class Simulator {
     std::vector<int> blocks;
     std::vector<Run> runs;
   };
-  // An enabled subsystem while the run goes.
+  // An enabled or triggered subsystem while the run goes.
   struct Group {
     ProgramGroup span;
-    const EnableGate* gate;
+    const EnableGate* gate;     // an enabled subsystem's
+    TriggerGate* trigger;       // a triggered subsystem's
     int last_nested;  // the groups g+1..last_nested are inside this one
-    bool active;      // enabled at its last hit
+    bool active;      // enabled at its last hit; triggered: runs at this major time
+    bool gate_continuous;  // its gate is continuous-rate: under zero crossing, tested at events too
+  };
+  // A block's zero-crossing functions: g[first .. first + count) (docs/diagram-format.md#events).
+  struct Watch {
+    int node;
+    int first;
+    int count;
   };
   Phase phase(const std::vector<int>& blocks) const;
-  bool open_gate(int g);
+  bool open_gate(int g, const Step& step);
+  bool gate_at_event(int g, const Step& step);
+  // Events (docs/diagram-format.md#events).
+  void prepare_events();
+  void watched_values(const Step& step, double* g) const;
+  bool log_crossings(const Step& step);
+  bool refresh_modes(const Step& step);
+  void grid_events(const Step& step);
+  void event_pass(long k, double t);
+  double next_time_event(double t);
   void prepare(const RunOptions& options);
   void finish(RunResult& result, long last_step, const RunOptions& options);
   void loop(long& k, long last, const StopRequest& stop);
@@ -134,6 +155,24 @@ class Simulator {
   const Node* current_ = nullptr;
   long logged_through_ = -1;  // the last step whose phases 1 and 2 ran
   std::unique_ptr<ContinuousPart> continuous_;
+  // Events: the zero-crossing functions (under ode45/cvode with zero_crossing), their values at
+  // the last major time and now, the directions the solver watches, what each is; the sources with
+  // time events and their next ones; the blocks an event recomputes (continuous-rate ones, and
+  // triggered subsystems' blocks, whose sinks record and whose discrete blocks update there).
+  bool locating_ = false;
+  std::vector<Watch> watches_;
+  std::vector<double> g_last_, g_now_;
+  bool g_known_ = false;  // g_last_ holds values (not before step 0's phase 1)
+  std::vector<int> root_directions_;
+  std::vector<EventKind> function_kinds_;
+  std::vector<std::string> function_names_;
+  std::vector<int> function_watch_;  // per function: its Watch
+  std::vector<int> timed_;           // nodes with time events
+  std::vector<double> next_times_;   // per timed_: its next time event, from the last query
+  Phase event_outputs_, event_sinks_, event_updates_;
+  EventLog events_;
+  long consecutive_events_ = 0;
+  double last_event_t_ = 0;
   std::function<void(long, long)> progress_;
   // The run in progress (begin .. end).
   RunOptions options_;

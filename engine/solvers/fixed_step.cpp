@@ -17,7 +17,7 @@ void FixedStepSolver::reset(OdeSystem& system, double) {
   evaluations_ = 0;
 }
 
-void FixedStepSolver::advance(double t, double t_next, bool) {
+double FixedStepSolver::advance(double t, double t_next, bool) {
   const int n = system_->size();
   // The stages are evaluated at trial states that the system copies into its own state, so the
   // step starts from a copy of x_k and writes x_{k+1} back at the end.
@@ -56,6 +56,7 @@ void FixedStepSolver::advance(double t, double t_next, bool) {
       for (int i = 0; i < n; ++i) out[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
       break;
   }
+  return t_next;  // a fixed-step solver locates nothing
 }
 
 }  // namespace blockrun

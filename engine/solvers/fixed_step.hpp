@@ -12,7 +12,7 @@ class FixedStepSolver final : public Solver {
   enum class Method { Euler, Heun, RungeKutta4 };
   explicit FixedStepSolver(Method method) : method_(method) {}
   void reset(OdeSystem& system, double t0) override;
-  void advance(double t, double t_next, bool inputs_changed) override;
+  double advance(double t, double t_stop, bool inputs_changed) override;
   long evaluations() const override { return evaluations_; }
 
  private:

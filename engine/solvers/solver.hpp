@@ -22,6 +22,12 @@ class OdeSystem {
   virtual double* state() = 0;
   // x' = f(t, x) into xdot (both of size()). May throw Error (a run failure).
   virtual void derivatives(double t, const double* x, double* xdot) = 0;
+  // Zero-crossing functions the variable-step solvers watch while they integrate
+  // (docs/diagram-format.md#events): how many, g(t, x) into g, and the sign change each watches
+  // (+1 rising, -1 falling, 0 either), read again at every restart. May throw as derivatives does.
+  virtual int root_count() const { return 0; }
+  virtual void roots(double t, const double* x, double* g) { (void)t, (void)x, (void)g; }
+  virtual const int* root_directions() const { return nullptr; }
 };
 
 struct SolverOptions {
@@ -44,11 +50,13 @@ class Solver {
   virtual ~Solver() = default;
   // Before the run: the system, its size, the start time; x is already x_0.
   virtual void reset(OdeSystem& system, double t0) = 0;
-  // Integrates the state from t to t_next (the next grid time), landing on t_next exactly.
-  // `inputs_changed`: the held (discrete) inputs of the continuous part, or the state itself
-  // (clamped into limits), changed at t: a solver that carries history (steps, stages) restarts
-  // there instead of carrying it across the jump.
-  virtual void advance(double t, double t_next, bool inputs_changed) = 0;
+  // Integrates the state from t towards t_stop (the next grid time, or a time event before it),
+  // landing on t_stop exactly, and returns the time it reached: t_stop, or, for a solver that
+  // locates roots of the system's zero-crossing functions, the earliest root before it (the
+  // state is then the state there). `inputs_changed`: the held (discrete) inputs of the
+  // continuous part, or the state itself (a reset, a clamp into limits), changed at t: a solver
+  // that carries history (steps, stages) restarts there instead of carrying it across the jump.
+  virtual double advance(double t, double t_stop, bool inputs_changed) = 0;
   // Work done, for the run's summary and benchmarks.
   virtual long evaluations() const = 0;
 };

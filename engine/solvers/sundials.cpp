@@ -23,6 +23,9 @@ struct SundialsCallback {
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* self) {
     return static_cast<SundialsSolver*>(self)->evaluate(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   }
+  static int roots(realtype t, N_Vector y, realtype* g, void* self) {
+    return static_cast<SundialsSolver*>(self)->evaluate_roots(t, N_VGetArrayPointer(y), g);
+  }
 
   // CVODE's dense difference-quotient Jacobian (cvLsDenseDQJac), column by column with the
   // same increments, but in the temporaries CVODE hands over: its own allocates a vector header
@@ -94,6 +97,16 @@ int SundialsSolver::evaluate(double t, const double* y, double* ydot) noexcept {
   }
 }
 
+int SundialsSolver::evaluate_roots(double t, const double* y, double* g) noexcept {
+  try {
+    system_->roots(t, y, g);
+    return 0;
+  } catch (...) {
+    failure_ = std::current_exception();
+    return -1;
+  }
+}
+
 void SundialsSolver::check(int flag, const char* call, double t) const {
   if (flag >= 0) return;
   throw Error(std::string("the solver ") + options_.name + " failed in " + call + " (flag " + std::to_string(flag) +
@@ -105,6 +118,7 @@ void SundialsSolver::reset(OdeSystem& system, double t0) {
   release();
   system_ = &system;
   evaluations_ = 0;
+  roots_ = system.root_count();
   SUNContext c = nullptr;
   if (SUNContext_Create(nullptr, &c) != 0) throw Error("cannot create a SUNDIALS context");
   context_ = c;
@@ -126,6 +140,10 @@ void SundialsSolver::reset(OdeSystem& system, double t0) {
     check(CVodeSetMaxNumSteps(memory_, 1000000), "CVodeSetMaxNumSteps", t0);
     check(CVodeSetMaxErrTestFails(memory_, kMaxErrorTestFailures), "CVodeSetMaxErrTestFails", t0);
     CVodeSetErrHandlerFn(memory_, [](int, const char*, const char*, char*, void*) {}, nullptr);  // we say it
+    if (roots_ > 0) {
+      check(CVodeRootInit(memory_, roots_, &SundialsCallback::roots), "CVodeRootInit", t0);
+      CVodeSetNoInactiveRootWarn(memory_);
+    }
   } else {
     memory_ = ERKStepCreate(&SundialsCallback::rhs, t0, y, c);
     check(ERKStepSetTableNum(memory_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum", t0);
@@ -135,22 +153,30 @@ void SundialsSolver::reset(OdeSystem& system, double t0) {
     check(ERKStepSetMaxNumSteps(memory_, 1000000), "ERKStepSetMaxNumSteps", t0);
     check(ERKStepSetMaxErrTestFails(memory_, kMaxErrorTestFailures), "ERKStepSetMaxErrTestFails", t0);
     ERKStepSetErrHandlerFn(memory_, [](int, const char*, const char*, char*, void*) {}, nullptr);
+    if (roots_ > 0) {
+      check(ERKStepRootInit(memory_, roots_, &SundialsCallback::roots), "ERKStepRootInit", t0);
+      ERKStepSetNoInactiveRootWarn(memory_);
+    }
   }
 }
 
-void SundialsSolver::advance(double t, double t_next, bool inputs_changed) {
+double SundialsSolver::advance(double t, double t_next, bool inputs_changed) {
   N_Vector y = vec(y_);
   const double min_step = 1e-12 * std::max(1.0, std::abs(t));
   double reached = t;
   int flag = 0;
   failure_ = nullptr;
+  // The directions a block watches may depend on its mode: read again at every restart.
+  int* const directions = roots_ > 0 && inputs_changed ? const_cast<int*>(system_->root_directions()) : nullptr;
   if (method_ == Method::Bdf) {
     if (inputs_changed) check(CVodeReInit(memory_, t, y), "CVodeReInit", t);
+    if (directions) check(CVodeSetRootDirection(memory_, directions), "CVodeSetRootDirection", t);
     check(CVodeSetStopTime(memory_, t_next), "CVodeSetStopTime", t);
     check(CVodeSetMinStep(memory_, min_step), "CVodeSetMinStep", t);
     flag = CVode(memory_, t_next, y, &reached, CV_NORMAL);
   } else {
     if (inputs_changed) check(ERKStepReset(memory_, t, y), "ERKStepReset", t);
+    if (directions) check(ERKStepSetRootDirection(memory_, directions), "ERKStepSetRootDirection", t);
     check(ERKStepSetStopTime(memory_, t_next), "ERKStepSetStopTime", t);
     check(ERKStepSetMinStep(memory_, min_step), "ERKStepSetMinStep", t);
     flag = ERKStepEvolve(memory_, t_next, y, &reached, ARK_NORMAL);
@@ -169,6 +195,9 @@ void SundialsSolver::advance(double t, double t_next, bool inputs_changed) {
                         Error::Kind::RunFailed);
     throw ToleranceFailure(failure, dominant_components());
   }
+  // CV_ROOT_RETURN / ARK_ROOT_RETURN: stopped at a root, the state interpolated there.
+  const bool root = method_ == Method::Bdf ? flag == CV_ROOT_RETURN : flag == ARK_ROOT_RETURN;
+  return root ? reached : t_next;
 }
 
 // The components whose weighted local error |e_i| w_i, the terms of the error test's norm, is

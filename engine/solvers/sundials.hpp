@@ -4,6 +4,8 @@
 // The engine's continuous-state arena is wrapped as the solution vector (N_VMake_Serial: no
 // copy). Each grid interval is one call with the next grid time as the stop time, so the solver
 // lands on it exactly; where the held inputs changed at a grid time, the solver restarts there.
+// The system's zero-crossing functions go to the libraries' own root finding (CVodeRootInit,
+// ERKStepRootInit), which stops at the earliest root located to about 1e-13 relative.
 #pragma once
 
 #include <exception>
@@ -20,12 +22,13 @@ class SundialsSolver final : public Solver {
   SundialsSolver(Method method, const SolverOptions& options);
   ~SundialsSolver() override;
   void reset(OdeSystem& system, double t0) override;
-  void advance(double t, double t_next, bool inputs_changed) override;
+  double advance(double t, double t_stop, bool inputs_changed) override;
   long evaluations() const override { return evaluations_; }
 
  private:
   friend struct SundialsCallback;  // SUNDIALS' right-hand-side function calls evaluate
   int evaluate(double t, const double* y, double* ydot) noexcept;
+  int evaluate_roots(double t, const double* y, double* g) noexcept;
   void release();
   void check(int flag, const char* call, double t) const;
   std::vector<int> dominant_components() const;
@@ -41,6 +44,7 @@ class SundialsSolver final : public Solver {
   void* linear_ = nullptr;   // SUNLinearSolver (cvode)
   std::exception_ptr failure_;  // an Error thrown inside the callback, rethrown after the call
   long evaluations_ = 0;
+  int roots_ = 0;  // zero-crossing functions watched (OdeSystem::root_count)
 };
 
 }  // namespace blockrun
