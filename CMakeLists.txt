@@ -19,6 +19,7 @@ option(BLOCKRUN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKRUN_FUZZ "Also build the libFuzzer targets of fuzz/ (clang only; implies BLOCKRUN_SANITIZE; fuzz/README.md)" OFF)
 option(BLOCKRUN_MPI "Build blockrun sweep with MPI (mpirun -np P blockrun sweep ...)" ON)
 option(BLOCKRUN_SANITIZE_THREAD "Build with -fsanitize=thread (clang or gcc; not with BLOCKRUN_SANITIZE or BLOCKRUN_FUZZ)" OFF)
+option(BLOCKRUN_PYTHON "Build the Python module (import blockrun, docs/python.md) when pybind11 and Python's headers are found (not in sanitizer builds)" ON)
 
 # ThreadSanitizer and AddressSanitizer cannot share a program (each owns malloc and the address
 # space), and libFuzzer's hooks come with ASan here: a TSan build is a build directory of its own.
