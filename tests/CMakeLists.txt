@@ -144,3 +144,14 @@ if(NOT BLOCKRUN_SANITIZED)
     set_tests_properties(report_browser_${mode} PROPERTIES TIMEOUT 900)
   endforeach()
 endif()
+
+# The Python module (tools/python/, docs/python.md) with pytest (Debian's python3-pytest), against
+# build/blockrun's CSV logs and messages; built and run only where the module is (not in the
+# sanitizer builds).
+if(TARGET blockrun_python)
+  add_test(NAME python_tests
+    COMMAND ${BLOCKRUN_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${BLOCKRUN_PYTHON_DIR};BLOCKRUN_PROGRAM=$<TARGET_FILE:blockrun>;MPLBACKEND=Agg")
+endif()

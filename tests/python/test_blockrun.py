@@ -1,0 +1,318 @@
+# import blockrun (tools/python/, docs/python.md): the same results and messages as the program,
+# logs as NumPy views, reruns, stepping, the GIL released, blocks written in Python, sweeps.
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import blockrun
+
+SCARA = "diagrams/scara/jacobian_inverse.json"
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().rstrip("\n").split(",")
+        rows = [[float(x) for x in line.split(",")] for line in f if line.strip()]
+    return header, np.array(rows, dtype=np.float64)
+
+
+def run_program(program, *args, cwd=None):
+    return subprocess.run([program, *args], capture_output=True, text=True, cwd=cwd)
+
+
+# ---- the same results and messages as the program ----------------------------------------------
+
+def test_scara_part_1_logs_are_bit_identical_to_the_programs_csv(source, program, tmp_path):
+    done = run_program(program, SCARA, "--out", str(tmp_path), "--quiet", cwd=source)
+    assert done.returncode == 0, done.stderr
+    r = blockrun.load(source / SCARA).run()
+    assert sorted(r.logs) == ["log_error", "log_q", "log_x", "scope_error", "scope_q"]
+    for name, log in r.logs.items():
+        header, rows = read_csv(tmp_path / f"{name}.csv")
+        assert header == ["t"] + log.labels
+        assert log.values.shape == (5001, len(log.labels))
+        assert np.array_equal(log.t, rows[:, 0]), name
+        assert np.array_equal(log.values, rows[:, 1:]), name
+
+
+def test_logs_are_read_only_views_of_the_runs_memory(source):
+    log = blockrun.load(source / SCARA).run(t_final=0.01)["log_q"]
+    t, values = log.t, log.values
+    assert t.dtype == values.dtype == np.float64
+    assert not values.flags.owndata and not values.flags.writeable
+    # one block of rows [t, q1..q4], where the run wrote them
+    assert values.__array_interface__["data"][0] == t.__array_interface__["data"][0] + 8
+    assert values.strides == (5 * 8, 8) and t.strides == (5 * 8,)
+    assert t.tolist() == pytest.approx([0.001 * k for k in range(11)], abs=1e-15)
+    frame = log.to_pandas()
+    assert list(frame.columns) == ["q1", "q2", "q3", "q4"] and frame.index.name == "t"
+    assert frame["q3"].iloc[0] == values[0, 2]
+
+
+def test_a_refused_diagram_is_a_diagram_error_with_the_programs_message(source, program):
+    bad = "tests/cli/bad/bad_param_type.json"
+    done = run_program(program, bad, cwd=source)
+    with pytest.raises(blockrun.DiagramError) as caught:
+        blockrun.load(bad).run()
+    e = caught.value
+    assert isinstance(e, ValueError)
+    assert done.returncode == 2
+    assert done.stderr == "blockrun: error: " + str(e) + "\n"
+    assert (e.file, e.line, e.column, e.block, e.parameter, e.port) == (bad, 7, 23, "g", "gain", None)
+
+
+def test_an_unknown_type_names_the_nearest_one():
+    with pytest.raises(blockrun.DiagramError) as caught:
+        blockrun.loads('{"blockrun": 1, "name": "x", "simulation": {"dt": 0.1, "t_final": 1},\n'
+                       ' "blocks": [{"name": "g", "type": "Gian"}], "links": []}')
+    e = caught.value
+    assert e.file == "<string>" and e.line == 2 and e.block == "g"
+    assert "Gain" in e.hint
+
+
+def test_a_failing_run_is_a_run_error_with_the_logs_up_to_the_failing_step(source, program, tmp_path):
+    bad = "tests/cli/bad/singular_midway.json"
+    done = run_program(program, bad, "--quiet", "--out", str(tmp_path), cwd=source)
+    with pytest.raises(blockrun.RunError) as caught:
+        blockrun.load(bad).run()
+    e = caught.value
+    assert isinstance(e, RuntimeError)
+    assert done.returncode == 1
+    assert done.stderr == "blockrun: run failed: " + str(e) + "\n"
+    assert (e.block, e.step, e.time) == ("solve", 5, 0.5)
+    x = e.result["x"]
+    assert x.t.tolist() == pytest.approx([0, 0.1, 0.2, 0.3, 0.4])
+    assert x.values[4, 1] == pytest.approx(1 / (1 - 2 * 0.4), rel=1e-12)
+
+
+# ---- compiled once, run many times; stepped ---------------------------------------------------
+
+def test_a_compiled_diagram_runs_again_from_its_initial_states(source):
+    sim = blockrun.load(source / SCARA).compile(set={"K": 500}, t_final=0.2)
+    first = sim.run()
+    kept = first["log_error"].values.copy()
+    second = sim.run()
+    assert np.array_equal(second["log_error"].values, kept)
+    assert np.array_equal(first["log_error"].values, kept)  # the first result is its own
+    other_k = blockrun.load(source / SCARA).run(set={"K": 100}, t_final=0.2)
+    assert not np.array_equal(other_k["log_error"].values, kept)
+
+
+def test_advance_to_steps_the_run_and_ends_it_as_a_whole_run(source):
+    d = blockrun.load(source / SCARA)
+    whole = d.run(t_final=0.2)
+    sim = d.compile(t_final=0.2)
+    sim.advance_to(0.1)
+    assert sim.time == pytest.approx(0.1)
+    assert np.array_equal(sim.signal("q"), whole["log_q"].values[100])  # q at t = 0.1
+    sim.advance_to(0.2)
+    stepped = sim.end()
+    for name in whole.logs:
+        assert np.array_equal(stepped[name].values, whole[name].values), name
+
+
+def test_signal_is_an_outputs_current_value():
+    d = blockrun.loads(json.dumps({
+        "blockrun": 1, "name": "clock", "simulation": {"dt": 0.5, "t_final": 2},
+        "blocks": [{"name": "clk", "type": "Clock"}, {"name": "v", "type": "Constant", "params": {"value": [1, 2, 3]}},
+                   {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "clk", "to": "log"}]}))
+    sim = d.compile()
+    sim.advance_to(1.0)
+    assert sim.time == 1.0
+    assert sim.signal("clk.out") == 1.0 and sim.signal("clk") == 1.0
+    assert sim.signal("v").tolist() == [1, 2, 3]
+    with pytest.raises(blockrun.DiagramError) as caught:
+        sim.signal("clk.ot")
+    assert "'out'" in caught.value.hint
+    assert len(sim.end()["log"]) == 3
+
+
+# ---- the GIL ------------------------------------------------------------------------------------
+
+def test_a_run_lets_other_python_threads_run(source):
+    # The Python block hits at t = 0 and t = 1 only; between them 100,000 steps of C++ run. With
+    # the GIL released the main thread gets in between; held, it would wait for the whole run.
+    order = []
+    inside = threading.Event()
+
+    class Marker:
+        inputs = ["u"]
+        outputs = ["y"]
+
+        def output(self, t, u):
+            order.append(("run", t))
+            inside.set()
+            return u
+
+    blockrun.register(Marker, name="TestMarker")
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "gil", "simulation": {"dt": 1e-5, "t_final": 1},
+        "blocks": [{"name": "s", "type": "Sine"}, {"name": "g", "type": "Gain", "params": {"gain": 2}},
+                   {"name": "m", "type": "TestMarker", "sample_time": 1}, {"name": "end", "type": "Terminator"}],
+        "links": [{"from": "s", "to": "g"}, {"from": "g", "to": "m"}, {"from": "m", "to": "end"}]})
+    sim = d.compile()
+    worker = threading.Thread(target=sim.run)
+    worker.start()
+    assert inside.wait(30)
+    order.append(("main", None))
+    worker.join()
+    assert order == [("run", 0.0), ("main", None), ("run", 1.0)]
+
+
+def test_two_threads_give_what_one_gives(source):
+    d = blockrun.load(source / SCARA)
+    expected = [d.run(set={"K": k}, t_final=0.3)["log_error"].values.copy() for k in (200, 800)]
+    got = [None, None]
+
+    def run(i, k):
+        got[i] = d.run(set={"K": k}, t_final=0.3)["log_error"].values
+
+    threads = [threading.Thread(target=run, args=(i, k)) for i, k in enumerate((200, 800))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(np.array_equal(g, e) for g, e in zip(got, expected))
+
+
+# ---- blocks written in Python -----------------------------------------------------------------
+
+def chain(source_block, block, dt=0.01, t_final=0.1, solver=None):
+    simulation = {"dt": dt, "t_final": t_final}
+    if solver:
+        simulation["solver"] = solver
+    return blockrun.from_dict({
+        "blockrun": 1, "name": "chain", "simulation": simulation,
+        "blocks": [dict(source_block, name="src"), dict(block, name="b"), {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "src", "to": "b"}, {"from": "b", "to": "log"}]})
+
+
+class Square:
+    """y = scale * u.^2, element by element."""
+    inputs = ["u"]
+    outputs = ["y"]
+    parameters = {"scale": 1.0}
+
+    def output(self, t, u):
+        return self.scale * u * u
+
+
+def test_a_stateless_python_block_computes_what_the_cpp_blocks_do():
+    blockrun.register(Square, name="TestSquare")
+    assert "TestSquare" in blockrun.blocks()
+    assert "y = scale * u.^2" in blockrun.describe("TestSquare")
+    assert "TestSquare" in json.dumps(blockrun.schema())
+    sine = {"type": "Sine", "params": {"amplitude": [1, 2]}}
+    python = chain(sine, {"type": "TestSquare", "params": {"scale": 3}}).run()["log"].values
+    cpp = chain(sine, {"type": "Fcn", "params": {"expression": "3*u1*u1"}}).run()["log"].values
+    assert python.shape == (11, 2)
+    assert np.allclose(python[:, 0], cpp[:, 0], rtol=0, atol=1e-15)
+    assert np.allclose(python[:, 1], 3 * (2 * np.sin(np.arange(11) * 0.01)) ** 2, rtol=1e-14, atol=0)
+
+
+class Decay:
+    """x' = -a x, y = x."""
+    inputs = []
+    outputs = ["y"]
+    parameters = {"a": 1.0}
+    states = {"x": 1.0}
+
+    def derivatives(self, t, x):
+        return -self.a * x
+
+    def output(self, t, x):
+        return x[0]
+
+
+def test_a_continuous_python_block_is_integrated_as_the_cpp_one():
+    blockrun.register(Decay, name="TestDecay")
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "decay", "simulation": {"dt": 0.1, "t_final": 1, "solver": "ode4"},
+        "blocks": [{"name": "b", "type": "TestDecay", "params": {"a": 2}}, {"name": "log", "type": "ToWorkspace"},
+                   {"name": "x", "type": "Integrator", "params": {"initial": 1}}, {"name": "k", "type": "Gain", "params": {"gain": -2}},
+                   {"name": "log_cpp", "type": "ToWorkspace"}],
+        "links": [{"from": "b", "to": "log"}, {"from": "x", "to": ["k", "log_cpp"]}, {"from": "k", "to": "x"}]})
+    r = d.run()
+    assert np.array_equal(r["log"].values, r["log_cpp"].values)
+    assert r["log"].values[-1, 0] == pytest.approx(np.exp(-2.0), rel=1e-4)  # RK4, h = 0.1
+
+
+class Counter:
+    """x_{k+1} = x_k + u, y = x."""
+    inputs = ["u"]
+    outputs = ["y"]
+    discrete_states = {"x": 10}
+    feedthrough = []
+
+    def update(self, t, x, u):
+        return x + u
+
+    def output(self, t, x, u):
+        return x[0]
+
+
+def test_a_discrete_python_block_breaks_a_loop_and_counts():
+    blockrun.register(Counter, name="TestCounter")
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "count", "simulation": {"dt": 1, "t_final": 4},
+        "blocks": [{"name": "c", "type": "TestCounter"}, {"name": "one", "type": "Constant", "params": {"value": 1}},
+                   {"name": "s", "type": "Sum"}, {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "c", "to": ["s.in1", "log"]}, {"from": "one", "to": "s.in2"}, {"from": "s", "to": "c"}]})
+    # x_{k+1} = x_k + (x_k + 1): 10, 21, 43, 87, 175
+    assert d.run()["log"].values[:, 0].tolist() == [10, 21, 43, 87, 175]
+
+
+def test_a_python_exception_is_a_run_failure_naming_the_block_and_step():
+    class Breaks:
+        inputs = ["u"]
+        outputs = ["y"]
+
+        def output(self, t, u):
+            if t > 0.025:
+                raise ZeroDivisionError("on purpose")
+            return u
+
+    blockrun.register(Breaks, name="TestBreaks")
+    with pytest.raises(blockrun.RunError) as caught:
+        chain({"type": "Clock"}, {"type": "TestBreaks"}).run()
+    e = caught.value
+    assert e.block == "b" and e.step == 3
+    assert "output() raised ZeroDivisionError: on purpose" in str(e)
+    assert len(e.result["log"]) == 3
+
+
+def test_a_class_without_its_method_is_refused():
+    class NoOutput:
+        outputs = ["y"]
+
+    with pytest.raises(blockrun.DiagramError, match="has no method output"):
+        blockrun.register(NoOutput)
+
+
+# ---- sweeps -------------------------------------------------------------------------------------
+
+def test_sweep_returns_results_csv_as_columns(source, program, tmp_path):
+    sweep = tmp_path / "k.json"
+    sweep.write_text(json.dumps({
+        "blockrun_sweep": 1, "diagram": str(source / SCARA), "grid": {"K": [100, 1000]},
+        "metrics": {"e_final": {"log": "log_error", "reduce": "final_norm", "columns": ["ex", "ey", "ez"]}}}))
+    # t_final stays the diagram's: 5 s, two cases
+    columns = blockrun.sweep(sweep, jobs=2, out=tmp_path / "out")
+    assert list(columns) == ["case", "seed", "K", "e_final", "status", "message"]
+    assert columns["K"].tolist() == [100, 1000]
+    assert columns["status"].tolist() == ["ok", "ok"]
+    header, rows = read_csv_columns(tmp_path / "out" / "results.csv")
+    assert columns["e_final"].tolist() == [float(v) for v in rows[header.index("e_final")]]
+    assert columns["e_final"][1] < columns["e_final"][0]
+
+
+def read_csv_columns(path):
+    import csv
+    with open(path) as f:
+        lines = list(csv.reader(f))
+    return lines[0], list(zip(*lines[1:]))
