@@ -20,6 +20,7 @@ python3 python3-jsonschema python3-scipy
 clang libclang-rt-14-dev
 chromium
 libopenmpi-dev openmpi-bin
+pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-pandas python3-venv
 "
 # libeigen3-dev: all linear algebra. nlohmann-json3-dev: parsing. libmuparser-dev: expressions.
 # libgtest-dev, libgmock-dev: tests. libbenchmark-dev: benchmarks. libsundials-dev: the
@@ -35,6 +36,9 @@ libopenmpi-dev openmpi-bin
 # with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
 # chromium: the report page's test, in a real browser, headless.
 # libopenmpi-dev, openmpi-bin: parameter sweeps across machines (`mpirun -np P blockrun sweep`).
+# pybind11-dev, python3-dev, python3-numpy: the Python module (import blockrun, docs/python.md),
+# its logs NumPy arrays; python3-pytest: its tests; python3-matplotlib, python3-pandas: r.plot()
+# and log.to_pandas(), tested too; python3-venv: installing it into a virtual environment.
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
