@@ -316,3 +316,19 @@ def read_csv_columns(path):
     with open(path) as f:
         lines = list(csv.reader(f))
     return lines[0], list(zip(*lines[1:]))
+
+
+# ---- events ---------------------------------------------------------------------------------------
+
+def test_events_are_the_runs_event_log():
+    # A Step at 0.5005 s (between grid times) integrated twice: one time event, exactly there.
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "step_twice",
+        "simulation": {"dt": 0.01, "t_final": 1, "solver": "ode45", "rtol": 1e-10, "atol": 1e-12},
+        "blocks": [{"name": "s", "type": "Step", "params": {"time": 0.5005}},
+                   {"name": "i1", "type": "Integrator"}, {"name": "i2", "type": "Integrator"},
+                   {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "s", "to": "i1"}, {"from": "i1", "to": "i2"}, {"from": "i2", "to": "log"}]})
+    r = d.run()
+    assert r.events == [(0.5005, "s", "time", "step")]
+    assert abs(r["log"].values[-1, 0] - 0.4995 ** 2 / 2) < 1e-9

@@ -175,10 +175,13 @@ struct PyLog {
   }
 };
 
-// The run's event log, (t, block, event, detail) per event (docs/semantics.md: zero crossings and
-// mode changes). TO FILL: RunResult has no events yet; once it has (a member `events`), make a
-// tuple of each here. Until then every run's list is empty.
-py::list events_of(const RunResult&) { return py::list(); }
+// The run's event log (docs/diagram-format.md#events): (t, block, event, detail) per event, in
+// time order, as DIR/events.csv has them.
+py::list events_of(const RunResult& run) {
+  py::list events;
+  for (const Event& e : run.events) events.append(py::make_tuple(e.t, e.block, e.event, e.detail));
+  return events;
+}
 
 struct PyResult {
   std::shared_ptr<const LogBook> book;
