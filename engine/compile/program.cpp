@@ -53,7 +53,7 @@ std::string Program::solver_description() const {
   if (!solver_choice_.empty()) details.push_back(solver_choice_);
   if (const SolverKind* kind = find_solver(solver_.name); kind && kind->step == SolverKind::Step::Variable)
     details.push_back("rtol " + number_text(solver_.rtol) + ", atol " + number_text(solver_.atol) + ", max_step " +
-                      number_text(solver_.max_step));
+                      number_text(solver_.max_step) + (locates_events_ ? "; events located" : "; zero_crossing off"));
   std::string text = solver_.name;
   if (!details.empty()) text += " (" + join(details, "; ") + ")";
   const std::size_t states = continuous_state_.size();

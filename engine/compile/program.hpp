@@ -81,8 +81,8 @@ class Program {
   // Why `auto` chose the solver it did ("auto: 'x' (Integrator) has continuous state"), or ""
   // when the diagram names its solver.
   const std::string& solver_choice() const { return solver_choice_; }
-  // The solver as --check prints it: "ode45 (auto: ...; rtol 1e-06, atol 1e-08, max_step 0.1),
-  // 2 continuous states".
+  // The solver as --check prints it: "ode45 (auto: ...; rtol 1e-06, atol 1e-08, max_step 0.1;
+  // events located), 2 continuous states" ("zero_crossing off" when it is).
   std::string solver_description() const;
   // Every continuous state, block after block, and the derivatives beside it.
   std::vector<double>& continuous_state() { return continuous_state_; }

@@ -60,6 +60,15 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 const std::vector<Case>& catalogue() {
   static const std::vector<Case> cases = {
       {"malformed_json", "{}", 2, {"malformed_json.json:4:", "malformed JSON"}},
+      // Events (docs/diagram-format.md#events): the simulation keys.
+      {"zero_crossing_fixed_step", "{}", 2,
+       {"zero_crossing_fixed_step.json:4:", "simulation.zero_crossing has no use with the solver 'ode4'", "ode45, cvode",
+        "tested at grid times"}},
+      {"zero_crossing_not_boolean", "{}", 2,
+       {"zero_crossing_not_boolean.json:4:", "simulation.zero_crossing must be true or false, found \"on\""}},
+      {"max_consecutive_events_zero", "{}", 2,
+       {"max_consecutive_events_zero.json:4:", "simulation.max_consecutive_events must be a whole number >= 1, found 0",
+        "default 1000"}},
       {"top_not_object", "{}", 2, {"top_not_object.json:1", "must be a JSON object", "array"}},
       {"wrong_version", "{}", 2, {"wrong_version.json:2", "format version 2", "\"blockrun\": 1"}},
       {"unknown_block_type", "{}", 2,

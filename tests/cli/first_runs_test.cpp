@@ -251,7 +251,7 @@ TEST(Check, SaysTheSolverTheContinuousRateBlocksAndTheSignalSizes) {
   const Outcome o = run_blockrun("--check diagrams/control/dc_motor_pi.json", kSource, s);
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_HAS(o.out, "dc_motor_pi: 9 blocks, 3001 steps (dt = 0.001, t = 0 .. 3)");
-  EXPECT_HAS(o.out, "\nsolver: ode45 (rtol 1e-06, atol 1e-08, max_step 0.001), 2 continuous states\n");
+  EXPECT_HAS(o.out, "\nsolver: ode45 (rtol 1e-06, atol 1e-08, max_step 0.001; events located), 2 continuous states\n");
   // Each block: its place, name and type as before, then its rate and its outputs' sizes.
   EXPECT_HAS(o.out, "1. reference (Step), continuous-rate, out 1x1\n");
   EXPECT_HAS(o.out, "3. motor (TransferFunction), continuous-rate, 2 continuous states, y 1x1: u <- voltage.out (not feedthrough)\n");
@@ -327,7 +327,7 @@ TEST(AutoSolver, APIDWithoutSampleTimeRunsContinuousUnderAuto) {
   const Outcome o = run_blockrun("--check pid.json", s.path(), s);
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_HAS(o.out, "\nsolver: ode45 (auto: 'pid' (PID) has no sample_time, so it takes its continuous form; rtol 1e-06, "
-                    "atol 1e-08, max_step 0.1), 2 continuous states\n");
+                    "atol 1e-08, max_step 0.1; events located), 2 continuous states\n");
   EXPECT_HAS(o.out, "2. pid (PID), continuous-rate, 2 continuous states, u 1x1: e <- e.out\n");
   // The shipped diagrams built on a discrete PID say so.
   for (const char* diagram : {"diagrams/control/pid_antiwindup.json", "diagrams/control/gain_scheduling.json"}) {
