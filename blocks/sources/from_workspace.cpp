@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <optional>
 #include <unordered_map>
@@ -91,7 +92,9 @@ BlockInfo FromWorkspace::info() {
                    "data is refused with "
                    "the file, line and column (the CSV column, 1-based), or for a MAT-file the file, the "
                    "variable and the row. A MAT-file is read whole when the diagram is compiled: 8 bytes per "
-                   "value, as for a CSV file.")
+                   "value, as for a CSV file. With zoh under zero crossing (ode45, cvode) each sample time is a time "
+                   "event: the solver stops exactly there and the output holds between events "
+                   "(docs/diagram-format.md#events).")
       .param(ParamSpec::string("file", nullptr,
                                "a CSV file or a MAT-file (*.mat), relative to the diagram's folder (or give time + "
                                "data instead)")
@@ -160,7 +163,15 @@ FromWorkspace::FromWorkspace(const Params& params) : Block(params) {
   starts_with_jump_ = n > 1 && times_[0] == times_[1];
   ends_with_jump_ = n > 1 && times_[n - 2] == times_[n - 1];  // no last segment to extrapolate: it holds
   add_output("out");
-  if (zoh_) declare_piecewise_constant();  // the last sample at or before t_k, over the whole interval
+  if (zoh_) {
+    declare_piecewise_constant();  // the last sample at or before t_k, over the whole interval
+    declare_time_events();         // ... or, under zero crossing, each sample time exactly
+  }
+}
+
+double FromWorkspace::next_time_event(double t) const {
+  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+  return it == times_.end() ? std::numeric_limits<double>::infinity() : *it;
 }
 
 void FromWorkspace::read_inline(const Params& params) {

@@ -34,6 +34,9 @@ class FromWorkspace final : public Block {
   void infer_sizes(SizeContext& sizes) override;
   void initialize() override;
   void output(const Step& step) override;
+  // docs/diagram-format.md#events (zoh only): the earliest sample time after t.
+  double next_time_event(double t) const override;
+  const char* time_event_name() const override { return "sample"; }
 
  private:
   enum class AfterFinal { Hold, Extrapolate, Zero };

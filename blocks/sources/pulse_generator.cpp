@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace blockrun::blocks {
 
@@ -10,7 +11,9 @@ BlockInfo PulseGenerator::info() {
                    "A pulse train computed from t_k: amplitude while t >= phase_delay and ((t - phase_delay) mod "
                    "P) < P * pulse_width/100, else 0. Each edge takes the new value (a rising edge is on, a "
                    "falling edge off); a time within 1e-9 of a period (relative) counts as on its edge, so edges on "
-                   "the dt grid land there exactly.")
+                   "the dt grid land there exactly. Under zero crossing (ode45, cvode) each edge is a time event: the "
+                   "solver stops exactly there and the output holds between events "
+                   "(docs/diagram-format.md#events).")
       .param(ParamSpec::number("amplitude", 1, "the pulse's height"))
       .param(ParamSpec::number("period", 1, "P in seconds, > 0"))
       .param(ParamSpec::number("pulse_width", 50, "the pulse's width in per cent of P, in (0, 100)"))
@@ -33,6 +36,27 @@ PulseGenerator::PulseGenerator(const Params& params)
                        : w > 0  ? ""
                                 : "a width of 0 never pulses; e.g. 50 is half the period");
   add_output("out");
+  declare_time_events();  // docs/diagram-format.md#events: each rising and falling edge
+}
+
+// The edges counted in whole periods from phase_delay: rising at phase_delay + n P, falling at
+// phase_delay + (n + width) P, n = 0, 1, ... Computed by the same expressions whatever t is, so
+// that an edge the solver stopped at is exactly t the next time and is not returned again.
+double PulseGenerator::next_time_event(double t) const {
+  const double n = std::max(0.0, std::floor((t - phase_delay_) / period_s_));
+  for (double m = n; m <= n + 2; ++m) {
+    const double rising = phase_delay_ + m * period_s_;
+    if (rising > t) {
+      next_is_rising_ = true;
+      return rising;
+    }
+    const double falling = phase_delay_ + (m + width_) * period_s_;
+    if (falling > t) {
+      next_is_rising_ = false;
+      return falling;
+    }
+  }
+  return std::numeric_limits<double>::infinity();  // t too large for a period to move it
 }
 
 void PulseGenerator::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {1, 1}); }

@@ -18,6 +18,10 @@ class PulseGenerator final : public Block {
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step& step) override;
 
+  // docs/diagram-format.md#events: the earliest edge after t, and whether it rises or falls.
+  double next_time_event(double t) const override;
+  const char* time_event_name() const override { return next_is_rising_ ? "rising edge" : "falling edge"; }
+
   // The pulse at time t, for the block and its tests.
   double value(double t) const;
 
@@ -26,6 +30,7 @@ class PulseGenerator final : public Block {
   double period_s_;
   double width_;  // pulse_width / 100
   double phase_delay_;
+  mutable bool next_is_rising_ = true;  // what the last next_time_event found, for its name
 };
 
 }  // namespace blockrun::blocks
