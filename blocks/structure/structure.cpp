@@ -18,7 +18,15 @@ void add_structure_blocks(Registry& registry) {
                 "phases, only at the steps where some element of enable is > 0; while disabled its outputs hold "
                 "the values of its last enabled step (zeros before the first) and its states, continuous ones "
                 "included, are frozen, or with `on_enable: \"reset\"` go back to their initial values when it "
-                "is enabled again. An enabled subsystem runs as one block in the execution order.")
+                "is enabled again. An enabled subsystem runs as one block in the execution order. With `trigger` "
+                "(rising, falling or either) it is a triggered subsystem: an extra scalar input `trigger` makes "
+                "it run (outputs, then the update of its discrete blocks, as one hit) once at each crossing of 0 "
+                "in that direction and at no other time, its outputs holding between (zeros before the first); "
+                "under zero crossing (ode45, cvode) a continuous trigger's crossing is located and the subsystem "
+                "runs at that time t*, otherwise the trigger is compared between the subsystem's hits. Blocks "
+                "inside may have no sample_time of their own and no continuous state; a sink inside records at "
+                "each run, with its time. With `enable: true` as well (ports trigger, then enable) it runs at "
+                "the trigger events while some element of enable is > 0 (docs/diagram-format.md#events).")
           .param(ParamSpec::json("diagram", nullptr, "a path to a diagram file, or an inline diagram object "
                                                      "(without 'simulation')"))
           .param(ParamSpec::json("parameters", Json::object(), "values for the inner diagram's parameters"))
@@ -26,7 +34,12 @@ void add_structure_blocks(Registry& registry) {
           .param(ParamSpec::choice("on_enable", {"held", "reset"}, "held",
                                    "an enabled subsystem's states when it is enabled again: held, or reset to "
                                    "their initial values (needs enable: true)"))
+          .param(ParamSpec::choice("trigger", {"rising", "falling", "either"}, "",
+                                   "a triggered subsystem, with an input port 'trigger': run at each rising, "
+                                   "falling or either crossing of 0")
+                     .may_be_absent())
           .input("<Inport names>", "one input per Inport block inside, in listing order")
+          .input("trigger", "with trigger, after the Inports: a scalar; the subsystem runs at each crossing")
           .input("enable", "with enable: true, after the others: the subsystem runs while an element is > 0")
           .output("<Outport names>", "one output per Outport block inside, in listing order")
           .structure(StructureRole::Subsystem));

@@ -44,7 +44,8 @@ class Flattener {
     int flat = -1;         // Real: index into flat_.blocks
     int child = -1;        // Subsystem: its instance
     int port_number = -1;  // Inport / Outport: the port's position on the subsystem
-    int gate = -1;             // an enabled Subsystem: its EnableGate (flat), fed by its last input
+    int gate = -1;             // an enabled or triggered Subsystem: its gate (flat), fed by its last inputs
+    int gate_inputs = 0;       // how many: enable; trigger; or trigger and enable
     std::vector<int> held;     // an enabled Subsystem: its HeldOutports (flat), one per output
     // Its inputs (names and feeds, filled by the instance's links) and its outputs' names, in the
     // Flattener's inputs_ and outputs_: two lists for every block rather than three per block.
@@ -145,6 +146,7 @@ class Flattener {
       local.path = path;
       std::optional<SampleTime> sample = inherited;
       if (b.sample_time) {
+        refuse_in_triggered(diagram, b, path, nullptr);
         Where w = diagram.where_of(b.node, {"sample_time"});
         w.block = path;
         w.type = b.type;
@@ -196,11 +198,18 @@ class Flattener {
     local.child = static_cast<int>(instances_.size());
     pass_origin_ = {&diagram, path, &b};
     const std::optional<bool> reset = enabled_subsystem(diagram, b, path);
-    const int group = reset ? static_cast<int>(flat_.groups.size()) : -1;
-    if (reset) {
+    const std::optional<Crossing> trigger = triggered_subsystem(diagram, b, path, reset.has_value());
+    const bool grouped = reset || trigger;
+    const int group = grouped ? static_cast<int>(flat_.groups.size()) : -1;
+    if (grouped) {
       // The gate opens the group: its blocks follow it in the flat list, the HeldOutports close it.
-      flat_.groups.push_back({static_cast<int>(flat_.blocks.size()), 0, group_, *reset});
-      local.gate = engine_block(std::make_unique<EnableGate>(Params(path, b.type, local.where())), path, b.type, sample);
+      flat_.groups.push_back({static_cast<int>(flat_.blocks.size()), 0, group_, reset.value_or(false), trigger,
+                              reset.has_value()});
+      std::unique_ptr<Block> gate;
+      if (trigger) gate = std::make_unique<TriggerGate>(Params(path, b.type, local.where()), *trigger, reset.has_value());
+      else gate = std::make_unique<EnableGate>(Params(path, b.type, local.where()));
+      local.gate_inputs = gate->input_count();
+      local.gate = engine_block(std::move(gate), path, b.type, sample);
     }
     const int enclosing = group_;
     if (group >= 0) group_ = group;
@@ -216,11 +225,78 @@ class Flattener {
                                         "Outport", sample));
     }
     flat_.groups[group].end = static_cast<int>(flat_.blocks.size());
-    for (int in : child.inports)
-      if (child.blocks[in].written->port_name() == "enable")
-        throw Error("the Inport names its port 'enable', which the enabled subsystem's enable port takes",
-                    child.blocks[in].where(), "give the Inport another \"port\" name");
-    add_input(local, "enable");
+    // The gate's ports after the Inports': trigger, then enable (engine/compile/enabled.hpp).
+    std::vector<const char*> gate_ports;
+    if (trigger) gate_ports.push_back("trigger");
+    if (reset) gate_ports.push_back("enable");
+    for (const char* name : gate_ports) {
+      for (int in : child.inports)
+        if (child.blocks[in].written->port_name() == name)
+          throw Error(std::string("the Inport names its port '") + name + "', which the " +
+                          (trigger ? "triggered" : "enabled") + " subsystem's " + name + " port takes",
+                      child.blocks[in].where(), "give the Inport another \"port\" name");
+      add_input(local, name);
+    }
+  }
+
+  // A Subsystem's `trigger` ("rising", "falling" or "either": a triggered subsystem,
+  // docs/diagram-format.md#events), read as written: none for a subsystem that is not triggered.
+  // `on_enable` has no use beside it (the blocks inside run only at trigger events).
+  static std::optional<Crossing> triggered_subsystem(const Diagram& diagram, const DiagramBlock& b, const std::string& path,
+                                                     bool enabled) {
+    const Json& params = *b.params;
+    if (!params.is_object() || !params.contains("trigger")) return std::nullopt;
+    Where w = diagram.where_of(b.node, {"params", "trigger"});
+    w.block = path;
+    w.type = b.type;
+    w.parameter = "trigger";
+    const std::vector<std::string> choices = {"rising", "falling", "either"};
+    const Json& v = params["trigger"];
+    if (!v.is_string())
+      throw Error("expected one of: rising, falling, either; found " + v.dump(), w,
+                  "\"trigger\": \"rising\" runs the subsystem at each rising edge of its input port 'trigger'");
+    const std::string text = v.get<std::string>();
+    if (std::find(choices.begin(), choices.end(), text) == choices.end())
+      throw Error("'" + text + "' is not a choice (rising, falling, either)", w, did_you_mean(text, choices));
+    if (enabled && params.contains("on_enable")) {
+      Where on = diagram.where_of(b.node, {"params", "on_enable"});
+      on.block = path;
+      on.type = b.type;
+      on.parameter = "on_enable";
+      throw Error("'on_enable' has no use in a triggered subsystem: its blocks run only at trigger events, while "
+                  "enable > 0",
+                  on, "remove 'on_enable'");
+    }
+    return text == "rising" ? Crossing::Rising : text == "falling" ? Crossing::Falling : Crossing::Either;
+  }
+
+  // The innermost triggered subsystem being instantiated (FlatDiagram::groups), or -1.
+  int triggered_group() const {
+    for (int g = group_; g >= 0; g = flat_.groups[g].parent)
+      if (flat_.groups[g].trigger) return g;
+    return -1;
+  }
+
+  // Blocks inside a triggered subsystem run only at its trigger events (docs/diagram-format.md#events):
+  // none may have a sample_time of its own or continuous state.
+  void refuse_in_triggered(const Diagram& diagram, const DiagramBlock& b, const std::string& path, const Block* block) const {
+    const int g = triggered_group();
+    if (g < 0) return;
+    const std::string& subsystem = flat_.blocks[flat_.groups[g].gate].path;
+    if (b.sample_time && !block) {
+      Where w = diagram.where_of(b.node, {"sample_time"});
+      w.block = path;
+      w.type = b.type;
+      w.field = "sample_time";
+      throw Error("has a sample_time of its own inside the triggered subsystem '" + subsystem +
+                      "', whose blocks run only at its trigger events",
+                  w, "remove its sample_time (a sample_time on the triggered subsystem itself says when its trigger is tested)");
+    }
+    if (block && block->has_continuous_state())
+      throw Error("has continuous state inside the triggered subsystem '" + subsystem +
+                      "', whose blocks run only at its trigger events, so nothing there can be integrated",
+                  block_where(diagram, b, path),
+                  "use a discrete block (DiscreteIntegrator, DiscreteTransferFunction...), or move it out of the subsystem");
   }
 
   // A Subsystem's `enable` (true: an enabled subsystem, docs/diagram-format.md#48-simulinks-common-blocks) and `on_enable` ("held", the
@@ -323,6 +399,7 @@ class Flattener {
     for (int i = 0; i < flat.block->output_count(); ++i) add_output(local, flat.block->output_port(i).name);
     flat.sources.assign(flat.block->input_count(), {-1, -1});
     flat.output_sizes.assign(flat.block->output_count(), Size{});
+    refuse_in_triggered(diagram, b, path, flat.block.get());
     local.kind = Kind::Real;
     local.flat = static_cast<int>(flat_.blocks.size());
     flat_.blocks.push_back(std::move(flat));
@@ -558,8 +635,10 @@ class Flattener {
         if (local.kind == Kind::Real) flat_.blocks[local.flat].sources[i] = driver(index, feed.block, feed.port);
       }
       if (local.gate < 0) continue;
-      const Feed& enable = feeds(local).back();
-      flat_.blocks[local.gate].sources[0] = driver(index, enable.block, enable.port);
+      for (int j = 0; j < local.gate_inputs; ++j) {
+        const Feed& gate_input = feeds(local)[local.input_count - local.gate_inputs + j];
+        flat_.blocks[local.gate].sources[j] = driver(index, gate_input.block, gate_input.port);
+      }
       const Instance& child = instances_[local.child];
       for (std::size_t o = 0; o < local.held.size(); ++o) {
         const Local& outport = child.blocks[child.outports[o]];
@@ -574,7 +653,7 @@ class Flattener {
   const CompileOptions& options_;
   const double dt_;
   FlatDiagram flat_;
-  int group_ = -1;  // the enabled subsystem being instantiated (FlatDiagram::groups), or -1
+  int group_ = -1;  // the enabled or triggered subsystem being instantiated (FlatDiagram::groups), or -1
   std::deque<Instance> instances_;
   // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
   struct PassOrigin {
