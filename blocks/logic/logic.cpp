@@ -1,4 +1,5 @@
 #include "blocks/logic/logic.hpp"
+#include "blocks/logic/hit_crossing.hpp"
 #include "blocks/logic/logical_operator.hpp"
 #include "blocks/logic/relational_operator.hpp"
 #include "blocks/logic/switch.hpp"
@@ -10,6 +11,7 @@ void add_logic_blocks(Registry& registry) {
   registry.add<blocks::Switch>();
   registry.add<blocks::RelationalOperator>();
   registry.add<blocks::LogicalOperator>();
+  registry.add<blocks::HitCrossing>();
 }
 
 }  // namespace blockrun

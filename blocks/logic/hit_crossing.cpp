@@ -1,0 +1,96 @@
+#include "blocks/logic/hit_crossing.hpp"
+
+namespace blockrun::blocks {
+
+BlockInfo HitCrossing::info() {
+  return BlockInfo("HitCrossing", "logic",
+                   "Detects u crossing `offset`, element by element: y = 1 at the instant of a crossing in "
+                   "`direction`, else 0. Rising is from u < offset to u >= offset, or from u = offset to "
+                   "u > offset; falling the mirror image; either is both. Without zero crossing (fixed-step "
+                   "solvers, discrete, zero_crossing false, or a sample_time) it compares u at its previous "
+                   "hit with u now: y = 1 at the hit whose interval holds the crossing. Under zero crossing "
+                   "(ode45, cvode) u - offset is a zero-crossing function: the crossing is located at t*, and y = 1 "
+                   "in the pass at t* and at the grid time after it, 0 in the solver's steps between. Each "
+                   "crossing is a row of DIR/events.csv (\"u - offset rising\").")
+      .param(ParamSpec::number("offset", 0, "the value u is watched crossing"))
+      .param(ParamSpec::choice("direction", {"rising", "falling", "either"}, "either",
+                               "which crossings count: rising, falling or either"))
+      .input("in", "u, any size")
+      .output("out", "1 at a crossing, else 0; the size of u");
+}
+
+HitCrossing::HitCrossing(const Params& params) : Block(params), offset_(params.number("offset")) {
+  const std::string& d = params.string("direction");
+  direction_ = d == "rising" ? Crossing::Rising : d == "falling" ? Crossing::Falling : Crossing::Either;
+  add_input("in");
+  add_output("out");
+  declare_state();          // u at the previous hit
+  declare_state_is_mode();  // ... and under zero crossing continuous-rate, its function located
+}
+
+void HitCrossing::infer_sizes(SizeContext& sizes) {
+  const Size u = sizes.input(0);
+  sizes.set_output(0, u);
+  const std::size_t n = static_cast<std::size_t>(u.count());
+  last_.assign(n, 0.0);
+  pending_.assign(n, 0);
+  names_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    names_.push_back(n == 1 ? "u - offset" : "u(" + std::to_string(i + 1) + ") - offset");
+}
+
+void HitCrossing::initialize() {
+  std::fill(last_.begin(), last_.end(), 0.0);
+  std::fill(pending_.begin(), pending_.end(), 0);
+  has_last_ = false;
+}
+
+void HitCrossing::zero_crossings(const Step&, double* g) const {
+  const double* u = in(0).data();
+  for (std::size_t i = 0; i < last_.size(); ++i) g[i] = u[i] - offset_;
+}
+
+void HitCrossing::output(const Step& step) {
+  double* y = out(0).data();
+  const double* u = in(0).data();
+  const std::size_t n = last_.size();
+  if (locating_events()) {
+    // docs/diagram-format.md#events: 0 inside the solver's steps; at a major time 1 where the
+    // function crossed since the last one (the engine logs it), and at the grid time after an
+    // event where it crossed.
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool now = !step.keep_modes && has_last_ && crossed(direction_, last_[i], u[i] - offset_);
+      y[i] = now || (!step.keep_modes && !step.at_event && pending_[i]) ? 1.0 : 0.0;
+      if (step.keep_modes) continue;
+      if (step.at_event) pending_[i] = pending_[i] || now;
+      else pending_[i] = 0;
+    }
+    return;
+  }
+  // Tested at the hits: the crossing between the previous hit and this one is seen here.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double before = last_[i], now = u[i] - offset_;
+    const bool hit = has_last_ && crossed(direction_, before, now);
+    y[i] = hit ? 1.0 : 0.0;
+    if (hit)
+      report_event(step, EventKind::Crossing, names_[i].c_str(),
+                   crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling);
+  }
+}
+
+void HitCrossing::update(const Step&) {
+  if (locating_events()) return;  // the last value is kept by refresh_modes
+  const double* u = in(0).data();
+  for (std::size_t i = 0; i < last_.size(); ++i) last_[i] = u[i] - offset_;
+  has_last_ = true;
+}
+
+// After every major pass under zero crossing: the value the next crossing is measured from.
+bool HitCrossing::refresh_modes(const Step&) {
+  const double* u = in(0).data();
+  for (std::size_t i = 0; i < last_.size(); ++i) last_[i] = u[i] - offset_;
+  has_last_ = true;
+  return false;
+}
+
+}  // namespace blockrun::blocks
