@@ -6,6 +6,7 @@
 
 #include "engine/compile/arena.hpp"
 #include "engine/compile/flatten.hpp"
+#include "engine/compile/loops.hpp"
 #include "engine/compile/program.hpp"
 #include "engine/compile/rates.hpp"
 #include "engine/compile/sizes.hpp"
@@ -63,10 +64,13 @@ Program compile(const Diagram& model, const Registry& registry, const CompileOpt
   program.steps_ = step_count(program, model, options.t_final.has_value());
 
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
-  const std::vector<int> order = sort_by_feedthrough(diagram);  // loops first: they also leave sizes undecidable
+  std::vector<AlgebraicLoop> loops;  // solved ones (docs/diagram-format.md#algebraic-loops)
+  // Loops first: they also leave sizes undecidable.
+  const std::vector<int> order = sort_by_feedthrough(diagram, sim.solve_algebraic_loops ? &loops : nullptr);
   assign_rates(diagram, sim, program);  // before sizes: a block with two forms sizes the one it runs
   infer_sizes(diagram);
   allocate(diagram, order, program);
+  place_loop_cuts(program, std::move(loops));
   return program;
 }
 

@@ -17,6 +17,7 @@
 namespace blockrun {
 
 struct FlatDiagram;
+struct AlgebraicLoop;
 class Program;
 struct CompileOptions {
   // `--set NAME=VALUE`: values for the top-level diagram's parameters (JSON).
@@ -43,6 +44,9 @@ struct ProgramBlock {
   int state_size = 0;
   // For each input: the source block (index into Program::blocks) and its output port.
   std::vector<std::pair<int, int>> sources;
+  // A block of a solved algebraic loop (docs/diagram-format.md#algebraic-loops): its output() is
+  // called by the loop's LoopCut (engine/compile/loops.hpp), placed before it, not by phase 1.
+  bool solved_in_loop = false;
 
   // Where the block is written (its parameters keep it).
   const Where& where() const { return block->params().where(); }
@@ -95,11 +99,15 @@ class Program {
   // "3. jac/inv (Product), every 2 steps from step 0, out 2x1: in1 <- jac/J.J, in2 <- v.out"
   std::vector<std::string> execution_order() const;
   const ProgramBlock* find(const std::string& path) const;
+  // What compiling decided that the user should know, one line each, for stderr: "algebraic loop
+  // a -> b -> a solved at a.in2 (Newton)" (docs/diagram-format.md#algebraic-loops).
+  const std::vector<std::string>& notes() const { return notes_; }
 
  private:
   friend Program compile(const Diagram&, const Registry&, const CompileOptions&);
   friend void allocate(FlatDiagram&, const std::vector<int>&, Program&);
   friend void assign_rates(FlatDiagram&, const SimulationSettings&, Program&);
+  friend void place_loop_cuts(Program&, std::vector<AlgebraicLoop>);
   std::string name_;
   std::string file_;
   double dt_ = 0, t_start_ = 0, t_final_ = 0;
@@ -113,6 +121,7 @@ class Program {
   std::string solver_choice_;
   bool locates_events_ = false;
   long max_consecutive_events_ = 1000;
+  std::vector<std::string> notes_;
 };
 
 // Flattens subsystems, resolves parameters, propagates sizes, sorts by feedthrough (refusing

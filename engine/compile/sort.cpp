@@ -15,8 +15,8 @@ namespace {
 // u >= n is group u - n.
 class Sorter {
  public:
-  explicit Sorter(const FlatDiagram& diagram)
-      : blocks_(diagram.blocks), groups_(diagram.groups), n_(static_cast<int>(blocks_.size())) {
+  Sorter(const FlatDiagram& diagram, std::vector<AlgebraicLoop>* loops)
+      : diagram_(diagram), blocks_(diagram.blocks), groups_(diagram.groups), n_(static_cast<int>(blocks_.size())), loops_(loops) {
     const int g_count = static_cast<int>(groups_.size());
     group_of_.assign(n_, -1);
     depth_.assign(g_count, 1);
@@ -28,17 +28,28 @@ class Sorter {
     waiting_.assign(n_ + g_count, 0);
     consumers_.resize(n_ + g_count);
     members_.resize(g_count + 1);
-    for (int b = 0; b < n_; ++b)
-      if (b != gate_of(group_of_[b])) members_[group_of_[b] + 1].push_back(b);
-    for (int g = 0; g < g_count; ++g) members_[groups_[g].parent + 1].push_back(n_ + g);
+    std::vector<std::pair<int, int>> edges;  // (source unit, consumer unit), one per feedthrough input
     for (int b = 0; b < n_; ++b) {
       for (int i = 0; i < blocks_[b].block->input_count(); ++i) {
         if (!blocks_[b].block->input_port(i).feedthrough) continue;
         const int src = blocks_[b].sources[i].first;
         const int scope = common_scope(group_of_[src], group_of_[b]);
-        consumers_[unit_in(src, scope)].push_back(unit_in(b, scope));
-        ++waiting_[unit_in(b, scope)];
+        edges.emplace_back(unit_in(src, scope), unit_in(b, scope));
       }
+    }
+    unit_of_.resize(n_ + g_count);
+    for (int u = 0; u < n_ + g_count; ++u) unit_of_[u] = u;
+    loop_at_.assign(n_, -1);
+    if (loops) find_loops(edges, *loops);
+    for (int b = 0; b < n_; ++b)
+      if (b != gate_of(group_of_[b]) && unit_of_[b] == b) members_[group_of_[b] + 1].push_back(b);
+    for (int g = 0; g < g_count; ++g) members_[groups_[g].parent + 1].push_back(n_ + g);
+    for (auto [from, to] : edges) {
+      from = unit_of_[from];
+      to = unit_of_[to];
+      if (from == to && from < n_ && loop_at_[from] >= 0) continue;  // inside a solved loop
+      consumers_[from].push_back(to);
+      ++waiting_[to];
     }
   }
 
@@ -100,7 +111,9 @@ class Sorter {
       const int g = group_of_[k];
       const int u = g >= 0 && k == gate_of(g) ? n_ + g : k;
       ++placed;
-      if (u < n_) {
+      if (u < n_ && loop_at_[u] >= 0) {
+        for (int b : (*loops_)[loop_at_[u]].blocks) order.push_back(b);
+      } else if (u < n_) {
         order.push_back(u);
       } else {
         order.push_back(gate_of(u - n_));
@@ -110,6 +123,35 @@ class Sorter {
         if (--waiting_[c] == 0) ready.push(key(c));
     }
     if (placed != members.size()) refuse_loop(scope);
+  }
+
+  // Solved loops (docs/diagram-format.md#algebraic-loops): each strongly connected set of units
+  // joined by feedthrough edges (one unit with an edge to itself included) becomes one unit, its
+  // first block in listing order, and is cut (cut_loop). A loop through a subsystem taken whole is
+  // refused: it runs once, as one block, after its inputs.
+  void find_loops(const std::vector<std::pair<int, int>>& edges, std::vector<AlgebraicLoop>& loops) {
+    std::vector<std::vector<int>> successors(n_ + groups_.size());
+    std::vector<char> feeds_itself(successors.size(), 0);
+    for (const auto& [from, to] : edges) {
+      successors[from].push_back(to);
+      if (from == to) feeds_itself[from] = 1;
+    }
+    for (const std::vector<int>& component : strongly_connected_components(successors)) {
+      if (component.size() == 1 && !feeds_itself[component.front()]) continue;
+      const auto through = std::find_if(component.begin(), component.end(), [&](int u) { return u >= n_; });
+      if (through != component.end()) {
+        std::vector<std::string> names;
+        for (int u : component) names.push_back(name(u));
+        throw Error("algebraic loop through '" + blocks_[gate_of(*through - n_)].path +
+                        "', an enabled or triggered subsystem run as one block: " + join(names, ", ") +
+                        " feed each other directly, so it cannot be solved",
+                    where(*through),
+                    "the subsystem runs once, after its inputs: break the loop with a UnitDelay outside it");
+      }
+      loops.push_back(cut_loop(diagram_, component));
+      for (int u : component) unit_of_[u] = component.front();
+      loop_at_[component.front()] = static_cast<int>(loops.size()) - 1;
+    }
   }
 
   // Called with the units of a scope that Kahn's algorithm could not place: walks back along
@@ -130,7 +172,9 @@ class Sorter {
     for (int x : loop) names.push_back(name(x));
     names.push_back(name(loop.front()));
     throw Error("algebraic loop: " + join(names, " -> ") + " (every block in it feeds the next directly)",
-                where(loop.front()), "break it with a UnitDelay or a forward-Euler DiscreteIntegrator");
+                where(loop.front()),
+                "break it with a UnitDelay or a forward-Euler DiscreteIntegrator, or let the engine solve it by "
+                "Newton's method: \"algebraic_loops\": \"solve\" in 'simulation'");
   }
 
   // A unit of the scope, not yet placed, that feeds unit u directly.
@@ -147,9 +191,13 @@ class Sorter {
     return u;  // not reached: a unit left waiting has such a source
   }
 
+  const FlatDiagram& diagram_;
   const std::vector<FlatBlock>& blocks_;
   const std::vector<FlatGroup>& groups_;
   const int n_;
+  std::vector<AlgebraicLoop>* loops_;  // null: loops are refused
+  std::vector<int> unit_of_;  // per unit: itself, or the unit of the solved loop it is in
+  std::vector<int> loop_at_;  // per block: the solved loop (index into *loops_) that it stands for, or -1
   std::vector<int> group_of_;  // the innermost group around each block, or -1
   std::vector<int> depth_;     // a group's nesting depth, 1 for an outermost one
   std::vector<int> waiting_;   // per unit: the feedthrough inputs from units not placed yet
@@ -159,6 +207,8 @@ class Sorter {
 
 }  // namespace
 
-std::vector<int> sort_by_feedthrough(const FlatDiagram& diagram) { return Sorter(diagram).run(); }
+std::vector<int> sort_by_feedthrough(const FlatDiagram& diagram, std::vector<AlgebraicLoop>* loops) {
+  return Sorter(diagram, loops).run();
+}
 
 }  // namespace blockrun

@@ -59,7 +59,7 @@ namespace {
 const std::vector<std::string> kTopKeys = {"blockrun", "$schema", "name", "description", "simulation",
                                            "parameters", "blocks", "links"};
 const std::vector<std::string> kSimulationKeys = {"dt", "t_final", "t_start", "seed", "solver", "rtol", "atol", "max_step",
-                                                 "zero_crossing", "max_consecutive_events"};
+                                                 "zero_crossing", "max_consecutive_events", "algebraic_loops"};
 const std::vector<std::string> kBlockKeys = {"name", "type", "params", "sample_time", "comment"};
 const std::vector<std::string> kLinkKeys = {"from", "to"};
 
@@ -256,6 +256,18 @@ class Loader {
                     d.where("/simulation/max_consecutive_events"),
                     "how many events may follow each other less than 1e-9*max(1, |t|) apart (default 1000)");
       s.max_consecutive_events = static_cast<long>(x);
+    }
+    if (sim.contains("algebraic_loops")) {
+      const Json& v = sim["algebraic_loops"];
+      const Where w = d.where("/simulation/algebraic_loops");
+      const std::vector<std::string> choices = {"error", "solve"};
+      const std::string value = v.is_string() ? v.get<std::string>() : v.dump();
+      if (!v.is_string() || std::find(choices.begin(), choices.end(), value) == choices.end()) {
+        const std::string near = v.is_string() ? did_you_mean(value, choices) : "";
+        throw Error("simulation.algebraic_loops must be \"error\" or \"solve\", found " + v.dump(), w,
+                    !near.empty() ? near : "\"error\" (the default) refuses an algebraic loop; \"solve\" solves it by Newton's method");
+      }
+      s.solve_algebraic_loops = value == "solve";
     }
     if (!(s.dt > 0)) throw Error("simulation.dt must be > 0, found " + sim["dt"].dump(), d.where("/simulation/dt"));
     if (s.t_final < 0)

@@ -73,6 +73,9 @@ struct SimulationSettings {
   // less than 1e-9*max(1, |t|) apart before the run stops as chattering.
   bool zero_crossing = true;
   long max_consecutive_events = 1000;
+  // docs/diagram-format.md#algebraic-loops: "error" refuses a loop of direct-feedthrough paths,
+  // "solve" solves each by Newton's method at every evaluation.
+  bool solve_algebraic_loops = false;
 };
 
 struct Diagram {

@@ -119,7 +119,10 @@ Json diagram_schema(const Registry& registry) {
                                                                            ": locate discontinuities in time (events)"}}},
                                     {"max_consecutive_events",
                                      {{"type", "integer"}, {"minimum", 1}, {"default", 1000},
-                                      {"description", "events less than 1e-9*max(1, |t|) apart allowed in a row before the run stops"}}}}}};
+                                      {"description", "events less than 1e-9*max(1, |t|) apart allowed in a row before the run stops"}}},
+                                    {"algebraic_loops",
+                                     {{"enum", {"error", "solve"}}, {"default", "error"},
+                                      {"description", "a loop of direct-feedthrough paths: refused, or solved by Newton's method at every evaluation"}}}}}};
   definitions["number"] = number;
   definitions["vector"] = vector;
   definitions["matrix"] = matrix;

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "engine/names.hpp"
+#include "engine/run/algebraic_loop.hpp"
 
 namespace blockrun {
 
@@ -100,6 +101,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     for (int b : integrated) hold(b, false);
     for (int b = 0; b < n; ++b)
       if (watching[b]) hold(b, false);
+    std::erase_if(recomputed, [&](int b) { return blocks[b].solved_in_loop; });  // their LoopCut runs them
     recomputed_ = sim.phase(recomputed);
     integrated_ = sim.phase(integrated);
     std::size_t total = 0;
@@ -252,6 +254,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
 Simulator::~Simulator() = default;
 
 Simulator::Simulator(Program program) : program_(std::move(program)) {
+  attach_loop_solvers(program_);  // docs/diagram-format.md#algebraic-loops
   const auto& spans = program_.groups();
   for (std::size_t g = 0; g < spans.size(); ++g) {
     std::size_t last = g;
@@ -264,7 +267,7 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   for (auto& b : program_.blocks()) {
     const int index = static_cast<int>(nodes_.size());
     nodes_.push_back({b.block.get(), b.period_steps, b.offset_steps, false});
-    if (b.block->output_count() > 0) producers.push_back(index);
+    if (b.block->output_count() > 0 && !b.solved_in_loop) producers.push_back(index);
     if (b.block->is_sink()) sinks.push_back(index);
     if (b.block->has_state()) stateful.push_back(index);
     if (b.period_steps != 1) all_base_rate_ = false;
@@ -303,7 +306,8 @@ void Simulator::prepare_events() {
         functions += count;
       }
     }
-    if (b.block->output_count() > 0 && (b.continuous_rate || in_triggered[i])) outputs.push_back(static_cast<int>(i));
+    if (b.block->output_count() > 0 && !b.solved_in_loop && (b.continuous_rate || in_triggered[i]))
+      outputs.push_back(static_cast<int>(i));
     if (in_triggered[i] && b.block->is_sink()) sinks.push_back(static_cast<int>(i));
     if (in_triggered[i] && b.block->has_state()) updates.push_back(static_cast<int>(i));
   }

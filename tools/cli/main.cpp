@@ -359,6 +359,7 @@ int run(const Options& o, const Registry& registry) {
   const std::shared_ptr<const Diagram>& model = kept->model;
   doing = "compiling the diagram";
   Program program = compile(*model, registry, o.compile);
+  for (const std::string& note : program.notes()) std::cerr << "blockrun: " << note << "\n";
   if (o.mode == "check") {
     std::cout << cli::terminal_text(model->name) << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
               << " steps (dt = " << number_text(program.dt()) << ", t = " << number_text(program.t_start()) << " .. "
