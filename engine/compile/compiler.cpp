@@ -68,7 +68,10 @@ Program compile(const Diagram& model, const Registry& registry, const CompileOpt
   // Loops first: they also leave sizes undecidable.
   const std::vector<int> order = sort_by_feedthrough(diagram, sim.solve_algebraic_loops ? &loops : nullptr);
   assign_rates(diagram, sim, program);  // before sizes: a block with two forms sizes the one it runs
-  infer_sizes(diagram);
+  std::vector<int> loop_cut_sources;
+  for (const AlgebraicLoop& loop : loops)
+    for (const auto& [b, i] : loop.cuts) loop_cut_sources.push_back(diagram.blocks[b].sources[i].first);
+  infer_sizes(diagram, loop_cut_sources);
   allocate(diagram, order, program);
   place_loop_cuts(program, std::move(loops));
   return program;

@@ -180,7 +180,7 @@ void place_loop_cuts(Program& program, std::vector<AlgebraicLoop> loops) {
     }
     ProgramBlock& pb = blocks[position];
     const std::string description = chain + " solved at " + join(cut_names, ", ");
-    auto cut = std::make_unique<LoopCut>(Params(first.path, "AlgebraicLoop", first.where()), loop, description);
+    auto cut = std::make_unique<LoopCut>(Params(first.path, first.type, first.where()), loop, description);
     std::size_t elements = 0;
     for (const auto& [b, i] : loop.cuts) elements += static_cast<std::size_t>(BlockAccess::input_size(*blocks[b].block, i).count());
     cut->guesses_.assign(elements, 0.0);

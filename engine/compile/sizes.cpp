@@ -1,5 +1,6 @@
 #include "engine/compile/sizes.hpp"
 
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <string>
@@ -10,7 +11,7 @@ namespace {
 
 class SizeInference {
  public:
-  explicit SizeInference(FlatDiagram& diagram) : blocks_(diagram.blocks) {
+  SizeInference(FlatDiagram& diagram, const std::vector<int>& loop_cut_sources) : blocks_(diagram.blocks) {
     const int n = static_cast<int>(blocks_.size());
     first_slot_.assign(n + 1, 0);
     for (int b = 0; b < n; ++b) first_slot_[b + 1] = first_slot_[b] + blocks_[b].block->output_count();
@@ -23,8 +24,10 @@ class SizeInference {
     consumers_.resize(count.back());
     for (int b = 0; b < n; ++b)
       for (const auto& [src, port] : blocks_[b].sources) consumers_[count[slot(src, port)]++] = b;
+    // A solved algebraic loop's cut is assumed where its signal comes from, as a UnitDelay's output.
     for (int b = 0; b < n; ++b)
-      if (cuts_loops(b)) candidates_.push_back(b);
+      if (cuts_loops(b) || std::find(loop_cut_sources.begin(), loop_cut_sources.end(), b) != loop_cut_sources.end())
+        candidates_.push_back(b);
   }
 
   void run() {
@@ -216,6 +219,6 @@ class SizeInference {
 
 }  // namespace
 
-void infer_sizes(FlatDiagram& diagram) { SizeInference(diagram).run(); }
+void infer_sizes(FlatDiagram& diagram, const std::vector<int>& loop_cut_sources) { SizeInference(diagram, loop_cut_sources).run(); }
 
 }  // namespace blockrun

@@ -10,12 +10,16 @@
 // size and the pass starts again with it.
 #pragma once
 
+#include <vector>
+
 #include "engine/compile/flat_diagram.hpp"
 
 namespace blockrun {
 
 // Fills every block's output_sizes; refuses mismatches (naming both blocks, ports and sizes) and
 // loops whose sizes cannot be worked out (naming their blocks).
-void infer_sizes(FlatDiagram& diagram);
+// loop_cut_sources: the blocks that feed a solved algebraic loop's cut inputs (loops.hpp), whose
+// outputs may be assumed as a UnitDelay's are.
+void infer_sizes(FlatDiagram& diagram, const std::vector<int>& loop_cut_sources = {});
 
 }  // namespace blockrun

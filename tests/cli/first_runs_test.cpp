@@ -336,3 +336,44 @@ TEST(AutoSolver, APIDWithoutSampleTimeRunsContinuousUnderAuto) {
     EXPECT_HAS(shipped.out, "\nsolver: discrete\n");
   }
 }
+
+// 10. An algebraic loop solved: said once on stderr -------------------------------------------------
+
+TEST(AlgebraicLoop, ASolvedLoopIsSaidOnceOnStderrAndTheRunGoesOn) {
+  Scratch s;
+  // y = 3 (u - y), u = 2: y = 1.5.
+  s.write("loop.json", R"({"blockrun": 1, "name": "loop",
+    "simulation": {"dt": 0.1, "t_final": 1, "algebraic_loops": "solve"},
+    "blocks": [{"name": "u", "type": "Constant", "params": {"value": 2}},
+               {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+               {"name": "y", "type": "Gain", "params": {"gain": 3}},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "u", "to": "e.in1"}, {"from": "e", "to": "y"}, {"from": "y", "to": ["e.in2", "log"]}]})");
+  const Outcome o = run_blockrun("loop.json --quiet --out out", s.path(), s);
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.err, "blockrun: algebraic loop e -> y -> e solved at e.in2 (Newton)\n");
+  const std::string log = read_text(s.path() / "out" / "log.csv");
+  EXPECT_HAS(log, "\n1,1.5\n");
+  // Without "solve" the same loop is refused, and the hint says how to have it solved.
+  std::string text = read_text(s.path() / "loop.json");
+  text.replace(text.find(R"(, "algebraic_loops": "solve")"), std::string(R"(, "algebraic_loops": "solve")").size(), "");
+  s.write("refused.json", text);
+  const Outcome refused = run_blockrun("refused.json --quiet --out out2", s.path(), s);
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_HAS(refused.err, "algebraic loop: y -> e -> y");
+  EXPECT_HAS(refused.err, R"("algebraic_loops": "solve")");
+}
+
+TEST(AlgebraicLoop, ALoopWithoutASolutionExitsOneNamingItsBlocksAndTheTime) {
+  Scratch s;
+  s.write("stuck.json", R"J({"blockrun": 1, "name": "stuck",
+    "simulation": {"dt": 0.125, "t_final": 1, "algebraic_loops": "solve"},
+    "blocks": [{"name": "f", "type": "Fcn", "params": {"expression": "u1 + (t > 0.25)*(1 + 0.5*sin(u1))"}},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "f", "to": ["f", "log"]}]})J");
+  const Outcome o = run_blockrun("stuck.json --quiet --out out", s.path(), s);
+  EXPECT_EQ(o.status, 1) << o.err;
+  EXPECT_HAS(o.err, "blockrun: algebraic loop f -> f solved at f.in (Newton)\n");
+  EXPECT_HAS(o.err, "block 'f' (Fcn): algebraic loop f -> f solved at f.in failed at step 3 (t = 0.375): it did not "
+                    "converge in 50 Newton iterations");
+}

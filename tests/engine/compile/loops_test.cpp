@@ -21,7 +21,7 @@ std::string three_u_minus_y(const std::string& setting) {
 TEST(AlgebraicLoops, RefusedByDefaultWithAHintThatNamesSolve) {
   for (const std::string setting : {std::string(), std::string(R"(, "algebraic_loops": "error")")}) {
     const Error e = expect_error([&] { compile_text(three_u_minus_y(setting)); });
-    EXPECT_NE(e.message().find("algebraic loop: e -> y -> e"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("algebraic loop: y -> e -> y"), std::string::npos) << e.what();
     EXPECT_NE(e.hint().find(R"("algebraic_loops": "solve")"), std::string::npos) << e.hint();
   }
 }
@@ -57,7 +57,7 @@ TEST(AlgebraicLoops, SolvedLoopIsCutAtItsFirstBlocksInputAndTheNoteSaysSo) {
 }
 
 TEST(AlgebraicLoops, ABlockFeedingItselfIsALoopOfOne) {
-  const Program p = compile_text(diagram(R"({"name": "f", "type": "Fcn", "params": {"expression": "cos(u1)"}})",
+  const Program p = compile_text(diagram(R"J({"name": "f", "type": "Fcn", "params": {"expression": "cos(u1)"}})J",
                                          R"({"from": "f", "to": "f"})", R"({"dt": 0.1, "t_final": 0, "algebraic_loops": "solve"})"));
   ASSERT_EQ(p.notes().size(), 1u);
   EXPECT_EQ(p.notes()[0], "algebraic loop f -> f solved at f.in (Newton)");

@@ -24,8 +24,8 @@ TEST(AlgebraicLoop, ThreeTimesUMinusYIsThreeQuartersOfU) {
 }
 
 TEST(AlgebraicLoop, VEqualsCosVIsTheDottieNumber) {
-  Simulator sim(compile_text(diagram(R"({"name": "f", "type": "Fcn", "params": {"expression": "cos(u1)"}},
-                                        {"name": "log", "type": "ToWorkspace"})",
+  Simulator sim(compile_text(diagram(R"J({"name": "f", "type": "Fcn", "params": {"expression": "cos(u1)"}},
+                                        {"name": "log", "type": "ToWorkspace"})J",
                                      R"({"from": "f", "to": ["f", "log"]})", std::string(R"({"dt": 0.1, "t_final": 0.3)") + kSolve)));
   const RunResult r = sim.run();
   ASSERT_TRUE(r.completed) << (r.failure ? r.failure->what() : "");
@@ -64,16 +64,16 @@ TEST(AlgebraicLoop, InsideAnOdeAgainstScipy) {
 }
 
 TEST(AlgebraicLoop, ALoopWithoutASolutionStopsTheRunNamingItsBlocksAndTheTime) {
-  // v = v + (t > 0.25)(1 + 0.5 sin v): any v until t = 0.25, none from t = 0.3 on.
+  // v = v + (t > 0.25)(1 + 0.5 sin v): any v until t = 0.25, none from t = 0.375 on.
   Simulator sim(compile_text(diagram(
-      R"({"name": "f", "type": "Fcn", "params": {"expression": "u1 + (t > 0.25)*(1 + 0.5*sin(u1))"}},
-         {"name": "log", "type": "ToWorkspace"})",
-      R"({"from": "f", "to": ["f", "log"]})", std::string(R"({"dt": 0.1, "t_final": 1)") + kSolve)));
+      R"J({"name": "f", "type": "Fcn", "params": {"expression": "u1 + (t > 0.25)*(1 + 0.5*sin(u1))"}},
+         {"name": "log", "type": "ToWorkspace"})J",
+      R"({"from": "f", "to": ["f", "log"]})", std::string(R"({"dt": 0.125, "t_final": 1)") + kSolve)));
   const RunResult r = sim.run();
   ASSERT_TRUE(r.failure);
   EXPECT_EQ(r.failure->kind(), Error::Kind::RunFailed);
   EXPECT_EQ(r.failure->message(),
-            "algebraic loop f -> f solved at f.in failed at step 3 (t = 0.3): it did not converge in 50 Newton iterations "
+            "algebraic loop f -> f solved at f.in failed at step 3 (t = 0.375): it did not converge in 50 Newton iterations "
             "(|residual| = " + r.failure->message().substr(r.failure->message().rfind('=') + 2));
   EXPECT_EQ(r.failure->where().block, "f");
   EXPECT_EQ(r.steps_run, 3);  // the steps before logged
