@@ -45,6 +45,51 @@ inline bool crossed(Crossing direction, double before, double now) {
   const bool falling = (before > 0 && now <= 0) || (before == 0 && now < 0);
   return direction == Crossing::Rising ? rising : direction == Crossing::Falling ? falling : rising || falling;
 }
+// A value watched for crossings from one major time to the next (docs/diagram-format.md#events):
+// `crossed`'s rule, except that a value that reached exactly 0 by crossing does not cross again
+// when it leaves 0 on the side it came to (-1, then 0 at a located event, then +1 is one rising
+// crossing, not two), while one that sits at 0 and then moves crosses as the rule says.
+class CrossingWatch {
+ public:
+  // Nothing seen yet: the next value crosses nothing (no event at t_start).
+  void forget() {
+    known_ = false;
+    arrived_ = 0;
+  }
+  // +1 if the value crossed rising from the last one remembered to `now`, -1 falling, 0 neither.
+  int change(double now) const {
+    if (!known_) return 0;
+    const int d = (last_ < 0 && now >= 0) || (last_ == 0 && now > 0)   ? 1
+                  : (last_ > 0 && now <= 0) || (last_ == 0 && now < 0) ? -1
+                                                                        : 0;
+    return last_ == 0 && d == arrived_ ? 0 : d;
+  }
+  // Remembers `now` for the next look, with `d`, the change just seen (change's result, or 0).
+  void remember(double now, int d) {
+    arrived_ = now == 0 ? (d != 0 ? d : (known_ && last_ == 0 ? arrived_ : 0)) : 0;
+    last_ = now;
+    known_ = true;
+  }
+  // change(now), then remember(now, it).
+  int see(double now) {
+    const int d = change(now);
+    remember(now, d);
+    return d;
+  }
+  double last() const { return last_; }
+
+ private:
+  double last_ = 0;
+  signed char arrived_ = 0;  // +1 / -1: reached 0 by a rising / falling crossing
+  bool known_ = false;
+};
+
+// Whether a change (CrossingWatch::change: +1, -1 or 0) is one a function watching `direction` sees.
+inline bool watched(Crossing direction, int change) {
+  return change != 0 && (direction == Crossing::Either || static_cast<int>(direction) == change);
+}
+inline Crossing direction_of(int change) { return change > 0 ? Crossing::Rising : Crossing::Falling; }
+
 inline const char* crossing_name(Crossing direction) {
   return direction == Crossing::Rising ? "rising" : direction == Crossing::Falling ? "falling" : "either";
 }

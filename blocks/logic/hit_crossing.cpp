@@ -32,7 +32,7 @@ void HitCrossing::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
   sizes.set_output(0, u);
   const std::size_t n = static_cast<std::size_t>(u.count());
-  last_.assign(n, 0.0);
+  watch_.assign(n, CrossingWatch());
   pending_.assign(n, 0);
   names_.clear();
   for (std::size_t i = 0; i < n; ++i)
@@ -40,26 +40,25 @@ void HitCrossing::infer_sizes(SizeContext& sizes) {
 }
 
 void HitCrossing::initialize() {
-  std::fill(last_.begin(), last_.end(), 0.0);
+  for (CrossingWatch& w : watch_) w.forget();
   std::fill(pending_.begin(), pending_.end(), 0);
-  has_last_ = false;
 }
 
 void HitCrossing::zero_crossings(const Step&, double* g) const {
   const double* u = in(0).data();
-  for (std::size_t i = 0; i < last_.size(); ++i) g[i] = u[i] - offset_;
+  for (std::size_t i = 0; i < watch_.size(); ++i) g[i] = u[i] - offset_;
 }
 
 void HitCrossing::output(const Step& step) {
   double* y = out(0).data();
   const double* u = in(0).data();
-  const std::size_t n = last_.size();
+  const std::size_t n = watch_.size();
   if (locating_events()) {
     // docs/diagram-format.md#events: 0 inside the solver's steps; at a major time 1 where the
     // function crossed since the last one (the engine logs it), and at the grid time after an
     // event where it crossed.
     for (std::size_t i = 0; i < n; ++i) {
-      const bool now = !step.keep_modes && has_last_ && crossed(direction_, last_[i], u[i] - offset_);
+      const bool now = !step.keep_modes && watched(direction_, watch_[i].change(u[i] - offset_));
       y[i] = now || (!step.keep_modes && !step.at_event && pending_[i]) ? 1.0 : 0.0;
       if (step.keep_modes) continue;
       if (step.at_event) pending_[i] = pending_[i] || now;
@@ -69,27 +68,23 @@ void HitCrossing::output(const Step& step) {
   }
   // Tested at the hits: the crossing between the previous hit and this one is seen here.
   for (std::size_t i = 0; i < n; ++i) {
-    const double before = last_[i], now = u[i] - offset_;
-    const bool hit = has_last_ && crossed(direction_, before, now);
+    const int change = watch_[i].change(u[i] - offset_);
+    const bool hit = watched(direction_, change);
     y[i] = hit ? 1.0 : 0.0;
-    if (hit)
-      report_event(step, EventKind::Crossing, names_[i].c_str(),
-                   crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling);
+    if (hit) report_event(step, EventKind::Crossing, names_[i].c_str(), direction_of(change));
   }
 }
 
 void HitCrossing::update(const Step&) {
   if (locating_events()) return;  // the last value is kept by refresh_modes
   const double* u = in(0).data();
-  for (std::size_t i = 0; i < last_.size(); ++i) last_[i] = u[i] - offset_;
-  has_last_ = true;
+  for (std::size_t i = 0; i < watch_.size(); ++i) watch_[i].see(u[i] - offset_);
 }
 
 // After every major pass under zero crossing: the value the next crossing is measured from.
 bool HitCrossing::refresh_modes(const Step&) {
   const double* u = in(0).data();
-  for (std::size_t i = 0; i < last_.size(); ++i) last_[i] = u[i] - offset_;
-  has_last_ = true;
+  for (std::size_t i = 0; i < watch_.size(); ++i) watch_[i].see(u[i] - offset_);
   return false;
 }
 

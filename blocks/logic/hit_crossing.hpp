@@ -24,7 +24,7 @@ class HitCrossing final : public Block {
   void output(const Step& step) override;
   void update(const Step& step) override;
 
-  int zero_crossing_count() const override { return static_cast<int>(last_.size()); }
+  int zero_crossing_count() const override { return static_cast<int>(watch_.size()); }
   void zero_crossings(const Step&, double* g) const override;
   Crossing zero_crossing_direction(int) const override { return direction_; }
   std::string zero_crossing_name(int i) const override { return names_[static_cast<std::size_t>(i)]; }
@@ -33,10 +33,10 @@ class HitCrossing final : public Block {
  private:
   double offset_;
   Crossing direction_;
-  std::vector<double> last_;        // u - offset at the last hit (or major time, when locating)
+  // u - offset at the last hit (or major time, when locating); nothing to compare with at the first
+  std::vector<CrossingWatch> watch_;
   std::vector<char> pending_;       // located since the last grid time: y = 1 there too
   std::vector<std::string> names_;  // "u - offset", "u(2) - offset": DIR/events.csv's detail
-  bool has_last_ = false;           // nothing to compare with at the first hit
 };
 
 }  // namespace blockrun::blocks

@@ -51,17 +51,13 @@ class TriggerGate final : public Block {
       throw sizes.input_error(0, "is " + sizes.input(0).str() + ", but a trigger is a scalar",
                               "pick one element with a Selector, or combine them with a MinMax");
   }
-  void initialize() override { first_ = true; }
+  void initialize() override { trigger_.forget(); }
   // Tests the trigger at a major time, and remembers the value for the next test; a firing is
   // an event (DIR/events.csv: "trigger rising").
   bool fired(const Step& step) {
-    const double before = last_, now = in(0)(0);
-    const bool crossed_now = !first_ && crossed(direction_, before, now);
-    first_ = false;
-    last_ = now;
-    if (!crossed_now || !enabled()) return false;
-    report_event(step, EventKind::Trigger, "trigger",
-                 crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling);
+    const int change = trigger_.see(in(0)(0));
+    if (!watched(direction_, change) || !enabled()) return false;
+    report_event(step, EventKind::Trigger, "trigger", direction_of(change));
     return true;
   }
   Crossing direction() const { return direction_; }
@@ -80,8 +76,7 @@ class TriggerGate final : public Block {
 
  private:
   Crossing direction_;
-  double last_ = 0;
-  bool first_ = true;  // nothing to compare with before the first test: no event at t_start
+  CrossingWatch trigger_;  // nothing to compare with before the first test: no event at t_start
 };
 
 // One output of an enabled subsystem: a copy of what feeds its Outport inside, made only while

@@ -47,7 +47,7 @@ inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped,
 // of those held values changed.
 class Simulator::ContinuousPart final : public OdeSystem {
  public:
-  explicit ContinuousPart(Simulator& sim) : sim_(sim) {
+  explicit ContinuousPart(Simulator& sim) : sim_(sim), dummy_(sim.program_.continuous_state().empty()) {
     const auto& blocks = sim.program_.blocks();
     const int n = static_cast<int>(blocks.size());
     std::vector<char> needed(n, 0);
@@ -111,7 +111,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     solver_ = make_solver(sim.program_.solver());
   }
 
-  int root_count() const override { return static_cast<int>(sim_.g_last_.size()); }
+  int root_count() const override { return static_cast<int>(sim_.g_now_.size()); }
   const int* root_directions() const override { return sim_.root_directions_.data(); }
 
   // g at (tau, xi): the recomputed blocks' outputs at tau in their modes, then each function.
@@ -120,8 +120,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
     sim_.watched_values(Step{k_, t, true, false}, g);
   }
 
-  int size() const override { return static_cast<int>(sim_.program_.continuous_state().size()); }
-  double* state() override { return sim_.program_.continuous_state().data(); }
+  // A diagram without continuous state that locates events integrates one state x' = 0 of its
+  // own, so that the solver's root finding runs between grid times all the same.
+  int size() const override { return dummy_ ? 1 : static_cast<int>(sim_.program_.continuous_state().size()); }
+  double* state() override { return dummy_ ? &dummy_state_ : sim_.program_.continuous_state().data(); }
 
   void reset(double t0) {
     solver_->reset(*this, t0);
@@ -150,7 +152,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
     const auto& blocks = sim_.program_.blocks();
-    double* const dx = sim_.program_.state_derivatives().data();
+    double* const dx = dummy_ ? &dummy_dx_ : sim_.program_.state_derivatives().data();
     // A disabled subsystem's continuous states are frozen: x' = 0.
     const auto frozen = [groups, dx](int g) {
       std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
@@ -246,6 +248,8 @@ class Simulator::ContinuousPart final : public OdeSystem {
   std::vector<std::pair<const double*, int>> held_;  // held outputs the continuous part reads
   std::vector<double> held_values_;                  // their values at the last interval
   std::vector<double> state_at_end_;                 // the state where the last interval ended
+  const bool dummy_;                                 // no continuous state: one x' = 0 of its own
+  double dummy_state_ = 0, dummy_dx_ = 0;
   std::unique_ptr<Solver> solver_;
   long k_ = 0;
   bool restart_ = true;
@@ -276,7 +280,8 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   sinks_ = phase(sinks);
   stateful_ = phase(stateful);
   prepare_events();
-  if (!program_.continuous_state().empty()) continuous_ = std::make_unique<ContinuousPart>(*this);
+  if (!program_.continuous_state().empty() || (locating_ && (!watches_.empty() || !timed_.empty())))
+    continuous_ = std::make_unique<ContinuousPart>(*this);
 }
 
 // What events need, decided once (docs/diagram-format.md#events): every block's event sink, the
@@ -311,8 +316,9 @@ void Simulator::prepare_events() {
     if (in_triggered[i] && b.block->is_sink()) sinks.push_back(static_cast<int>(i));
     if (in_triggered[i] && b.block->has_state()) updates.push_back(static_cast<int>(i));
   }
-  g_last_.assign(functions, 0.0);
   g_now_.assign(functions, 0.0);
+  g_watch_.assign(functions, CrossingWatch());
+  g_change_.assign(functions, 0);
   root_directions_.assign(functions, 0);
   next_times_.assign(timed_.size(), 0.0);
   event_outputs_ = phase(outputs);
@@ -330,17 +336,14 @@ void Simulator::watched_values(const Step& step, double* g) const {
 bool Simulator::log_crossings(const Step& step) {
   watched_values(step, g_now_.data());
   bool any = false;
-  if (g_known_) {
-    for (std::size_t f = 0; f < g_now_.size(); ++f) {
-      const double before = g_last_[f], now = g_now_[f];
-      const Crossing watched = static_cast<Crossing>(root_directions_[f]);
-      if (!crossed(watched, before, now)) continue;
-      any = true;
-      if (function_kinds_[f] == EventKind::Trigger) continue;
-      const Crossing actual = crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling;
-      events_.report(*nodes_[watches_[function_watch_[f]].node].block, step, function_kinds_[f],
-                     function_names_[f].c_str(), actual);
-    }
+  for (std::size_t f = 0; f < g_now_.size(); ++f) {
+    const int change = g_watch_[f].change(g_now_[f]);
+    g_change_[f] = static_cast<signed char>(change);
+    if (!watched(static_cast<Crossing>(root_directions_[f]), change)) continue;
+    any = true;
+    if (function_kinds_[f] == EventKind::Trigger) continue;
+    events_.report(*nodes_[watches_[function_watch_[f]].node].block, step, function_kinds_[f],
+                   function_names_[f].c_str(), direction_of(change));
   }
   return any;
 }
@@ -354,8 +357,8 @@ bool Simulator::refresh_modes(const Step& step) {
     changed = nodes_[w.node].block->refresh_modes(step) || changed;
   }
   current_ = nullptr;
-  watched_values(step, g_last_.data());
-  g_known_ = true;
+  watched_values(step, g_now_.data());
+  for (std::size_t f = 0; f < g_now_.size(); ++f) g_watch_[f].remember(g_now_[f], g_change_[f]);
   for (const Watch& w : watches_)
     for (int f = 0; f < w.count; ++f)
       root_directions_[w.first + f] = static_cast<int>(nodes_[w.node].block->zero_crossing_direction(f));
@@ -562,7 +565,8 @@ void Simulator::prepare(const RunOptions& options) {
   }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
   events_.clear();
-  g_known_ = false;
+  for (CrossingWatch& w : g_watch_) w.forget();
+  std::fill(g_change_.begin(), g_change_.end(), 0);
   consecutive_events_ = 0;
   last_event_t_ = -std::numeric_limits<double>::infinity();
   if (continuous_) continuous_->reset(program_.t_start());

@@ -161,8 +161,9 @@ class Simulator {
   // triggered subsystems' blocks, whose sinks record and whose discrete blocks update there).
   bool locating_ = false;
   std::vector<Watch> watches_;
-  std::vector<double> g_last_, g_now_;
-  bool g_known_ = false;  // g_last_ holds values (not before step 0's phase 1)
+  std::vector<double> g_now_;
+  std::vector<CrossingWatch> g_watch_;  // each function since the last major time
+  std::vector<signed char> g_change_;   // its change at this major time
   std::vector<int> root_directions_;
   std::vector<EventKind> function_kinds_;
   std::vector<std::string> function_names_;

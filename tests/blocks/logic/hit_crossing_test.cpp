@@ -83,10 +83,10 @@ TEST(HitCrossing, OffsetAndDirection) {
   Simulator sim(compile_text(crossing_diagram(R"({"offset": 0.5, "direction": "rising"})", kOde45)));
   const RunResult result = sim.run();
   ASSERT_TRUE(result.completed);
-  // (The engine logs the second once more at the grid time 1.3: the root finder left u - offset
-  // exactly at 0 there, and 0 -> > 0 counts as rising again. Not asserted: an open defect.)
+  // The root finder leaves u - offset exactly at 0 at the second: leaving 0 upwards after it is
+  // the same crossing, not a second one at the grid time 1.3 (CrossingWatch).
   const std::vector<double> crossings = times_of(result, "crossing");
-  ASSERT_GE(crossings.size(), 2u);
+  ASSERT_EQ(crossings.size(), 2u);
   EXPECT_NEAR(crossings[0], (kPi / 6 - 0.5) / 5, 1e-9);
   EXPECT_NEAR(crossings[1], (13 * kPi / 6 - 0.5) / 5, 1e-9);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(21);

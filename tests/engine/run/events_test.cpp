@@ -78,6 +78,26 @@ std::string step_twice(const std::string& solver, const std::string& zero_crossi
                  R"({"dt": 0.01, "t_final": 1, "solver": ")" + solver + "\"" + tolerances + zero_crossing + "}");
 }
 
+TEST(CrossingWatch, FollowsTheRuleAndCountsAZeroReachedByCrossingOnce) {
+  CrossingWatch w;
+  EXPECT_EQ(w.see(-1), 0);  // nothing to compare with yet
+  EXPECT_EQ(w.see(0), 1);   // from < 0 to >= 0: rising
+  EXPECT_EQ(w.see(2), 0);   // leaving 0 on the side it came to: the same crossing
+  EXPECT_EQ(w.see(0), -1);  // from > 0 to <= 0: falling
+  EXPECT_EQ(w.see(0), 0);
+  EXPECT_EQ(w.see(-3), 0);  // still the falling crossing that reached 0
+  EXPECT_EQ(w.see(5), 1);
+  CrossingWatch sitting;    // a value that starts at 0 and then moves crosses, as the rule says
+  sitting.see(0);
+  EXPECT_EQ(sitting.see(1), 1);
+  sitting.forget();
+  sitting.see(0);
+  EXPECT_EQ(sitting.see(-1), -1);
+  EXPECT_TRUE(watched(Crossing::Either, -1));
+  EXPECT_FALSE(watched(Crossing::Rising, -1));
+  EXPECT_FALSE(watched(Crossing::Falling, 0));
+}
+
 TEST(Events, AStepBetweenGridTimesIsIntegratedExactly) {
   const double exact = 0.4995 * 0.4995 / 2;
   for (const char* solver : {"ode45", "cvode"}) {
@@ -134,6 +154,21 @@ TEST(Events, ACrossingIsLocatedBetweenGridTimesInTheDirectionWatched) {
     EXPECT_EQ(run_text(ramp_through_zero("0", solver)).events.size(), 1u);
     EXPECT_TRUE(run_text(ramp_through_zero("-1", solver)).events.empty()) << "a falling function sees no rising crossing";
   }
+}
+
+TEST(Events, ACrossingIsLocatedInADiagramWithoutContinuousState) {
+  // t - 0.55 from a Clock: no Integrator, yet the solver's root finding runs between grid times.
+  const std::string text =
+      diagram(R"({"name": "clock", "type": "Clock"}, {"name": "c", "type": "Constant", "params": {"value": 0.55}},
+                 {"name": "d", "type": "Sum", "params": {"signs": "+-"}},
+                 {"name": "w", "type": "TestWatcher", "params": {"direction": 1}}, {"name": "log", "type": "ToWorkspace"})",
+              R"({"from": "clock", "to": "d.in1"}, {"from": "c", "to": "d.in2"}, {"from": "d", "to": "w"},
+                 {"from": "w", "to": "log"})",
+              R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+  const RunResult r = run_text(text);
+  ASSERT_TRUE(r.completed) << (r.failure ? r.failure->what() : "");
+  ASSERT_EQ(r.events.size(), 1u);
+  EXPECT_NEAR(r.events[0].t, 0.55, 1e-12);
 }
 
 TEST(Events, TheEventLogIsWrittenBesideTheLogsAndOnlyWhenThereWereEvents) {
