@@ -30,6 +30,9 @@ struct CompileOptions {
   std::optional<double> t_final;
   // `--seed S`: replaces simulation.seed.
   std::optional<std::uint64_t> seed;
+  // Input points of a linearization or a trim, "BLOCK[.PORT]" (engine/compile/input_points.hpp):
+  // a perturbation added to each of those signals, zero unless an analysis sets it.
+  std::vector<std::string> input_points;
 };
 
 // One block of the flat diagram, in execution order.
