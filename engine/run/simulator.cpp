@@ -799,4 +799,50 @@ void Simulator::finish(RunResult& result, long last_step, const RunOptions& opti
   }
 }
 
+// An evaluation for linearize and trim (docs/diagram-format.md#linearization-and-trim): phase 1
+// and the derivatives at (t_k, x) in the present modes, everything put back after.
+void Simulator::evaluate(long k, const double* x, double* xdot, const std::function<void()>& measure) {
+  std::vector<double>& arena = program_.arena();
+  std::vector<double>& state = program_.continuous_state();
+  std::vector<double>& derivatives = program_.state_derivatives();
+  const std::vector<double> arena_before = arena, state_before = state, derivatives_before = derivatives;
+  const Node* const current_before = current_;
+  std::copy(x, x + state.size(), state.begin());
+  const Step step{k, program_.time(k), true, false};
+  Node* const nodes = nodes_.data();
+  const Group* const groups = groups_.data();
+  const auto running = [groups](int g) { return groups[g].active; };
+  const auto nothing = [](int) {};
+  const auto& blocks = program_.blocks();
+  try {
+    for_each_running(producers_, running, nothing, [&](int i) {
+      current_ = &nodes[i];
+      nodes[i].block->output(step);
+    });
+    std::fill(derivatives.begin(), derivatives.end(), 0.0);  // a disabled subsystem's states are frozen
+    std::vector<char> frozen(blocks.size(), 0);
+    for (const Group& g : groups_)
+      if (!g.active) std::fill(frozen.begin() + g.span.begin, frozen.begin() + g.span.end, 1);
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      if (blocks[i].state_size == 0 || frozen[i]) continue;
+      current_ = &nodes[i];
+      nodes[i].block->derivatives(step);
+    }
+    current_ = nullptr;
+    std::copy(derivatives.begin(), derivatives.end(), xdot);
+    if (measure) measure();
+  } catch (const Error& e) {
+    const Error located = current_ ? e.with_where(blocks[current_ - nodes].where()) : e;
+    arena = arena_before;
+    state = state_before;
+    derivatives = derivatives_before;
+    current_ = current_before;
+    throw located;
+  }
+  arena = arena_before;
+  state = state_before;
+  derivatives = derivatives_before;
+  current_ = current_before;
+}
+
 }  // namespace blockrun

@@ -92,6 +92,15 @@ class Simulator {
   // A sink's log as rows of [t, values...] (its name: the block's path joined by dots).
   Eigen::MatrixXd log(const std::string& name) const { return logs_.get(name).matrix(); }
   const Program& program() const { return program_; }
+  Program& program() { return program_; }
+
+  // x' = f(x, u) and the outputs at step k's time, without side effects, for a linearization or a
+  // trim (docs/diagram-format.md#linearization-and-trim): the continuous state set to x (size of
+  // Program::continuous_state()), every block's output at step k in the modes of the last major
+  // time (Step::keep_modes), then x' into xdot; `measure` is called while those outputs are in
+  // place. The outputs, the state and its derivative are then put back as they were; no update
+  // runs, so discrete states do not move. Between begin() (or advance_to) and end().
+  void evaluate(long k, const double* x, double* xdot, const std::function<void()>& measure = {});
 
  private:
   struct Node {
