@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <mutex>
 
 #include "engine/error.hpp"
@@ -283,6 +284,29 @@ void write_structure_with_time(const std::filesystem::path& path, const std::str
   const std::uintmax_t numbers = 128 + rows * (n + 1) * sizeof(double);  // the header, time and values
   if (status != 0 || closed != 0 || write_error || ec || size < numbers)
     throw write_failure(path.string(), "the MAT-file" + matio_says(), error_number);
+}
+
+void write_variables(const std::filesystem::path& path, const std::vector<std::pair<std::string, Eigen::MatrixXd>>& matrices,
+                     const std::vector<std::pair<std::string, std::vector<std::string>>>& names) {
+  quiet_matio();
+  std::vector<std::unique_ptr<Var>> vars;
+  for (const auto& [name, m] : matrices)
+    vars.push_back(std::make_unique<Var>(double_var(name.c_str(), m.size() ? m.data() : nullptr,
+                                                    static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols()))));
+  for (const auto& [name, list] : names) {
+    std::vector<matvar_t*> cells;
+    for (const auto& text : list) cells.push_back(char_var(nullptr, text));
+    std::size_t dims[2] = {list.size(), 1};
+    vars.push_back(std::make_unique<Var>(matio().VarCreate(name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, dims, cells.data(), 0)));
+  }
+  errno = 0;
+  mat_t* mat = matio().CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  if (!mat) throw write_failure(path.string(), "the MAT-file" + matio_says(), errno);
+  int status = 0;
+  for (const auto& v : vars) status = matio().VarWrite(mat, v->v, MAT_COMPRESSION_NONE) != 0 ? 1 : status;
+  const int write_errno = errno;
+  const int closed = matio().Close(mat);
+  if (status != 0 || closed != 0) throw write_failure(path.string(), "the MAT-file" + matio_says(), write_errno ? write_errno : errno);
 }
 
 }  // namespace blockrun::matfile

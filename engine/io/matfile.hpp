@@ -58,4 +58,9 @@ void write_structure_with_time(const std::filesystem::path& path, const std::str
                                const Eigen::Ref<const Eigen::MatrixXd>& log, const std::vector<std::string>& labels,
                                const std::string& block_name);
 
+// Writes named double matrices, and lists of names as n x 1 cell arrays of char, as the variables
+// of one level-5 MAT-file (a linear model's A, B, C, D, states, inputs, outputs).
+void write_variables(const std::filesystem::path& path, const std::vector<std::pair<std::string, Eigen::MatrixXd>>& matrices,
+                     const std::vector<std::pair<std::string, std::vector<std::string>>>& names);
+
 }  // namespace blockrun::matfile
