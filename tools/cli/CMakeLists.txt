@@ -1,5 +1,5 @@
 # blockrun: a thin program over the libraries (argument parsing and the commands).
-add_executable(blockrun main.cpp sweep_command.cpp stop_on_signals.cpp)
+add_executable(blockrun main.cpp sweep_command.cpp control_command.cpp stop_on_signals.cpp)
 target_link_libraries(blockrun PRIVATE blockrun_blocks blockrun_analysis)
 target_compile_options(blockrun PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(blockrun PRIVATE BLOCKRUN_VERSION="${PROJECT_VERSION}")

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "blockrun.hpp"
+#include "tools/cli/control_command.hpp"
 #include "tools/cli/stop_on_signals.hpp"
 #include "tools/cli/sweep_command.hpp"
 #include "tools/cli/terminal_text.hpp"
@@ -38,6 +39,8 @@ const char* const kUsage = R"(usage:
   blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
+  blockrun linearize DIAGRAM.json --input BLOCK[.PORT]... --output BLOCK[.PORT]... [--at T] [--out FILE.json|FILE.mat]
+  blockrun trim DIAGRAM.json [--free BLOCK[.PORT]...] [--target BLOCK[.PORT]=VALUE...] [--fix BLOCK=VALUE...] [--out op.json]
   blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--resume] [--plot] [--quiet]
   mpirun --enable-recovery -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--resume]
   blockrun merge DIR... --out DIR
@@ -430,6 +433,10 @@ int main(int argc, char** argv) {
   // of killing blockrun midway through a row.
   std::signal(SIGXFSZ, SIG_IGN);
   try {
+    if (argc > 1 && (std::string(argv[1]) == "linearize" || std::string(argv[1]) == "trim")) {
+      doing = argv[1];
+      return cli::run_control_command(argc, argv, standard_registry());
+    }
     const Options o = parse_arguments(argc, argv);
     if (o.mode == "run" || o.mode == "check" || o.mode == "draw") refuse_folder(o.diagram, "diagram", "blockrun");
     if (o.mode == "sweep") refuse_folder(o.diagram, "sweep", "blockrun sweep");
