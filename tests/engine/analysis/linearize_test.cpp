@@ -1,0 +1,242 @@
+// blockrun linearize and trim's library (docs/diagram-format.md#linearization-and-trim): linear
+// diagrams recovered exactly (frequency responses against the closed-loop formulas), a
+// Saturation in each of its modes, trims against hand-worked equilibria, and the refusals.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <complex>
+
+#include "engine/analysis/linearize.hpp"
+#include "engine/analysis/trim.hpp"
+#include "tests/engine/engine_helpers.hpp"
+
+namespace blockrun::testing {
+namespace {
+
+using Complex = std::complex<double>;
+using ComplexMatrix = Eigen::MatrixXcd;
+
+std::unique_ptr<PointModel> point_model(const std::string& json, const std::vector<std::string>& inputs,
+                                        const std::vector<std::string>& outputs, const OperatingPointChoice& point = {},
+                                        const CompileOptions& options = {}) {
+  static std::vector<std::shared_ptr<const Diagram>> kept;  // the model outlives its diagram's text
+  kept.push_back(load_diagram_text(json, "test.json", test_registry()));
+  return std::make_unique<PointModel>(*kept.back(), test_registry(), options, inputs, outputs, point);
+}
+
+// C (sI - A)^-1 B + D.
+ComplexMatrix response(const LinearModel& m, Complex s) {
+  const auto n = m.A.rows();
+  const ComplexMatrix sI_A = s * ComplexMatrix::Identity(n, n) - m.A.cast<Complex>();
+  return m.C.cast<Complex>() * sI_A.partialPivLu().solve(m.B.cast<Complex>()) + m.D.cast<Complex>();
+}
+
+const Complex kFrequencies[] = {{0, 0}, {0, 1}, {0.5, 2}, {0, 10}, {-0.3, 0.7}};
+
+// r -> e = r - y -> K = 2 -> G(s) = 1/(s^2 + 3s + 2) -> y: T(s) = 2/(s^2 + 3s + 4).
+TEST(Linearize, ATransferFunctionInFeedbackIsTheClosedLoop) {
+  const std::string json = diagram(
+      R"({"name": "r", "type": "Constant", "params": {"value": 1}},
+         {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+         {"name": "K", "type": "Gain", "params": {"gain": 2}},
+         {"name": "plant", "type": "TransferFunction", "params": {"numerator": [1], "denominator": [1, 3, 2]}})",
+      R"({"from": "r", "to": "e.in1"}, {"from": "e", "to": "K"}, {"from": "K", "to": "plant"},
+         {"from": "plant", "to": "e.in2"})",
+      R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+  auto model = point_model(json, {"r"}, {"plant.y"});
+  const LinearModel lin = linearize(*model);
+  ASSERT_EQ(lin.A.rows(), 2);
+  EXPECT_EQ(lin.inputs, (std::vector<std::string>{"r.out[1]"}));
+  EXPECT_EQ(lin.outputs, (std::vector<std::string>{"plant.y[1]"}));
+  EXPECT_EQ(lin.states, (std::vector<std::string>{"plant[1]", "plant[2]"}));
+  for (const Complex s : kFrequencies) {
+    const Complex expected = 2.0 / (s * s + 3.0 * s + 4.0);
+    EXPECT_NEAR(std::abs(response(lin, s)(0, 0) - expected), 0, 1e-10 * std::abs(expected)) << "s = " << s;
+  }
+}
+
+// u -> e = u - y -> 3 -> plant (x' = A x + B v, y = C x, 2 inputs, 2 outputs) -> y:
+// T(s) = C (sI - (A - 3BC))^-1 3B.
+TEST(Linearize, AMimoStateSpaceInFeedbackIsTheClosedLoop) {
+  const std::string json = diagram(
+      R"({"name": "u", "type": "Constant", "params": {"value": [[1], [2]]}},
+         {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+         {"name": "K", "type": "Gain", "params": {"gain": 3}},
+         {"name": "plant", "type": "StateSpace", "params": {"A": [[0, 1, 0], [-2, -1, 0.5], [0, 0.3, -4]],
+            "B": [[0, 1], [1, 0], [0.5, 2]], "C": [[1, 0, 0], [0, 0.2, 1]], "initial": [0.1, -0.2, 0.3]}})",
+      R"({"from": "u", "to": "e.in1"}, {"from": "e", "to": "K"}, {"from": "K", "to": "plant"},
+         {"from": "plant", "to": "e.in2"})",
+      R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+  auto model = point_model(json, {"u"}, {"plant"});
+  const LinearModel lin = linearize(*model);
+  Eigen::MatrixXd A(3, 3), B(3, 2), C(2, 3);
+  A << 0, 1, 0, -2, -1, 0.5, 0, 0.3, -4;
+  B << 0, 1, 1, 0, 0.5, 2;
+  C << 1, 0, 0, 0, 0.2, 1;
+  const Eigen::MatrixXd Acl = A - 3 * B * C, Bcl = 3 * B;
+  EXPECT_LT((lin.A - Acl).norm(), 1e-10 * Acl.norm());
+  EXPECT_LT((lin.B - Bcl).norm(), 1e-10 * Bcl.norm());
+  EXPECT_LT((lin.C - C).norm(), 1e-10 * C.norm());
+  EXPECT_LT(lin.D.norm(), 1e-10);
+  for (const Complex s : kFrequencies) {
+    const ComplexMatrix expected =
+        C.cast<Complex>() * (s * ComplexMatrix::Identity(3, 3) - Acl.cast<Complex>()).partialPivLu().solve(Bcl.cast<Complex>());
+    EXPECT_LT((response(lin, s) - expected).norm(), 1e-10 * expected.norm()) << "s = " << s;
+  }
+  EXPECT_EQ(lin.inputs, (std::vector<std::string>{"u.out[1]", "u.out[2]"}));
+}
+
+// In its limits a Saturation passes small changes (gain 1), on either side it holds them (0).
+TEST(Linearize, ASaturationInEachOfItsModes) {
+  for (const auto& [value, gain] : std::vector<std::pair<double, double>>{{0.5, 1}, {2, 0}, {-3, 0}}) {
+    const std::string json = diagram(
+        R"({"name": "c", "type": "Constant", "params": {"value": )" + number_text(value) + R"(}},
+           {"name": "sat", "type": "Saturation", "params": {"lower": -1, "upper": 1}})",
+        R"({"from": "c", "to": "sat"})");
+    auto model = point_model(json, {"c"}, {"sat"});
+    const LinearModel lin = linearize(*model);
+    ASSERT_EQ(lin.D.rows(), 1);
+    EXPECT_EQ(lin.A.size(), 0);
+    EXPECT_NEAR(lin.D(0, 0), gain, 1e-12) << "c = " << value;
+  }
+}
+
+// x' = u - x^3 (Integrator x, Product x*x*x), u an input point on the Constant u = 0.
+std::string cubic(double x0) {
+  return diagram(R"({"name": "u", "type": "Constant", "params": {"value": 0}},
+                    {"name": "cube", "type": "Product", "params": {"ops": "***"}},
+                    {"name": "dx", "type": "Sum", "params": {"signs": "+-"}},
+                    {"name": "x", "type": "Integrator", "params": {"initial": )" + number_text(x0) + R"(}})",
+                 R"({"from": "u", "to": "dx.in1"}, {"from": "cube", "to": "dx.in2"}, {"from": "dx", "to": "x"},
+                    {"from": "x", "to": ["cube.in1", "cube.in2", "cube.in3"]})",
+                 R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+}
+
+TEST(Trim, TheCubicHeldAtOnePointFiveTakesItsCube) {
+  auto model = point_model(cubic(0), {"u"}, {});
+  TrimRequest request;
+  request.fixed = {{"x", {1.5}}};
+  const TrimResult r = trim(*model, request);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.unknowns, 1);
+  EXPECT_EQ(r.equations, 1);
+  EXPECT_NEAR(r.u(0), 3.375, 1e-10);
+  EXPECT_NEAR(r.x(0), 1.5, 0);
+  EXPECT_LE(r.largest_derivative, 1e-9);
+  const Json op = operating_point_json(*model, r);
+  EXPECT_EQ(op["blockrun_op"], 1);
+  EXPECT_EQ(op["states"]["x"][0].get<double>(), 1.5);
+  EXPECT_NEAR(op["inputs"]["u.out"][0].get<double>(), 3.375, 1e-10);
+}
+
+TEST(Trim, TheCubicWithATargetOutputIsSquareToo) {
+  auto model = point_model(cubic(1), {"u"}, {"x"});
+  TrimRequest request;
+  request.targets = {{1.5}};
+  const TrimResult r = trim(*model, request);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.method, "Newton (KINSOL, line search)");
+  EXPECT_NEAR(r.x(0), 1.5, 1e-10);
+  EXPECT_NEAR(r.u(0), 3.375, 1e-10);
+}
+
+// x' = u - x from x = 1, u = 0: two unknowns, one equation; the point of u = x nearest (1, 0)
+// is (0.5, 0.5).
+TEST(Trim, MoreUnknownsThanEquationsIsTheLeastSquaresPointNearestTheStart) {
+  const std::string json = diagram(R"({"name": "u", "type": "Constant", "params": {"value": 0}},
+                                      {"name": "dx", "type": "Sum", "params": {"signs": "+-"}},
+                                      {"name": "x", "type": "Integrator", "params": {"initial": 1}})",
+                                   R"({"from": "u", "to": "dx.in1"}, {"from": "dx", "to": "x"}, {"from": "x", "to": "dx.in2"})",
+                                   R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+  auto model = point_model(json, {"u"}, {});
+  const TrimResult r = trim(*model, {});
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.unknowns, 2);
+  EXPECT_EQ(r.equations, 1);
+  EXPECT_NEAR(r.x(0), 0.5, 1e-12);
+  EXPECT_NEAR(r.u(0), 0.5, 1e-12);
+}
+
+TEST(Trim, FewerUnknownsThanEquationsIsRefusedWithTheCounts) {
+  auto model = point_model(cubic(0), {}, {"x"});
+  TrimRequest request;
+  request.targets = {{1.5}};
+  request.fixed = {{"x", {1.5}}};
+  try {
+    trim(*model, request);
+    FAIL() << "not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more equations (2: 1 x' = 0 and 1 targets) than unknowns (0: 0 states not fixed "
+                                         "and 0 free inputs)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Trim, AnEquilibriumThatCannotBeReachedNamesTheEquationsLeft) {
+  // x' = 1 whatever x is: nothing to choose makes it 0.
+  const std::string json = diagram(R"({"name": "one", "type": "Constant", "params": {"value": 1}},
+                                      {"name": "x", "type": "Integrator"})",
+                                   R"({"from": "one", "to": "x"})", R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+  auto model = point_model(json, {}, {});
+  const TrimResult r = trim(*model, {});
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.remaining, (std::vector<std::string>{"x' of x[1] = 1"}));
+}
+
+std::string refusal(const std::string& json, const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+  try {
+    point_model(json, inputs, outputs);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "not refused";
+}
+
+TEST(Linearize, AnUnknownPointIsRefusedWithTheNearName) {
+  const std::string json = cubic(0);
+  EXPECT_NE(refusal(json, {"cub"}, {"x"}).find("--input: no block 'cub' with an output in the diagram (did you mean 'cube'?)"),
+            std::string::npos)
+      << refusal(json, {"cub"}, {"x"});
+  EXPECT_NE(refusal(json, {"u"}, {"x.outt"}).find("--output: 'x' (Integrator) has no output 'outt' (did you mean 'out'?)"),
+            std::string::npos)
+      << refusal(json, {"u"}, {"x.outt"});
+  EXPECT_NE(refusal(json, {"u.ot"}, {"x"}).find("'u' (Constant) has no output 'ot'"), std::string::npos);
+}
+
+TEST(Linearize, DiscreteStatesBesideContinuousOnesAreRefusedNamingOneOfEach) {
+  const std::string json = diagram(R"({"name": "c", "type": "Constant", "params": {"value": 1}},
+                                      {"name": "d", "type": "UnitDelay"},
+                                      {"name": "x", "type": "Integrator"})",
+                                   R"({"from": "c", "to": "d"}, {"from": "d", "to": "x"})",
+                                   R"({"dt": 0.1, "t_final": 1, "solver": "ode45"})");
+  const std::string message = refusal(json, {"c"}, {"x"});
+  EXPECT_NE(message.find("the diagram mixes continuous states ('x' (Integrator)) and discrete states ('d' (UnitDelay))"),
+            std::string::npos)
+      << message;
+}
+
+// The operating point at a grid time: x' = -x from 1 reaches e^-1 at t = 1, where
+// y = x^3 has the slope 3 e^-2; the evaluations leave the run as it was.
+TEST(Linearize, AtAGridTimeTheStatesAreTheRunsThere) {
+  const std::string json = diagram(R"({"name": "k", "type": "Gain", "params": {"gain": -1}},
+                                      {"name": "x", "type": "Integrator", "params": {"initial": 1}},
+                                      {"name": "cube", "type": "Product", "params": {"ops": "***"}})",
+                                   R"({"from": "x", "to": ["k", "cube.in1", "cube.in2", "cube.in3"]}, {"from": "k", "to": "x"})",
+                                   R"({"dt": 0.1, "t_final": 2, "solver": "ode45", "rtol": 1e-10, "atol": 1e-12})");
+  OperatingPointChoice at;
+  at.at = 1.0;
+  auto model = point_model(json, {"k"}, {"cube"}, at);
+  EXPECT_EQ(model->t(), 1.0);
+  EXPECT_NEAR(model->x0()(0), std::exp(-1.0), 1e-9);
+  const double x = model->x0()(0);
+  const LinearModel lin = linearize(*model);
+  EXPECT_NEAR(lin.A(0, 0), -1, 1e-10);
+  EXPECT_NEAR(lin.B(0, 0), 1, 1e-10);
+  EXPECT_NEAR(lin.C(0, 0), 3 * x * x, 1e-9);
+  EXPECT_NEAR(lin.D(0, 0), 0, 1e-12);
+  EXPECT_EQ(model->simulator().program().continuous_state()[0], x);
+}
+
+}  // namespace
+}  // namespace blockrun::testing
