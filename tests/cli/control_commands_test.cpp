@@ -41,7 +41,7 @@ TEST_F(ControlCommands, LinearizeWritesTheMatricesAsJson) {
   ASSERT_EQ(o.status, 0) << o.err;
   const auto lin = json("lin.json");
   EXPECT_NEAR(lin["A"][0][0].get<double>(), -6.75, 1e-9);  // -3 x^2 at x = 1.5
-  EXPECT_NEAR(lin["B"][0][0].get<double>(), 1, 1e-12);
+  EXPECT_NEAR(lin["B"][0][0].get<double>(), 1, 1e-10);  // rounding: eps |x'| / h with x' = -3.375
   EXPECT_NEAR(lin["C"][1][0].get<double>(), 6.75, 1e-9);
   EXPECT_EQ(lin["sample_time"], 0);
   EXPECT_EQ(lin["states"], nlohmann::json::array({"x[1]"}));
