@@ -177,6 +177,18 @@ class Block {
   virtual void record(const Step&) {}
   // Phase 3 (blocks with state): x_{k+1} from x_k and the inputs at k.
   virtual void update(const Step&) {}
+  // The discrete state as numbers, for operating points (docs/diagram-format.md#operating-points):
+  // a block that keeps anything between steps (declare_state, a mode, a held value) says how many
+  // numbers it is (once sizes are known and `initialize` ran; the same for the whole run), writes
+  // them between steps (`save_state`, before phase 1 of the step a restart begins at) and takes
+  // them back after `initialize` (`restore_state`), which must leave the block exactly as it was
+  // when they were saved, so that the run goes on bit for bit. Everything the block's outputs and
+  // updates depend on from then on, and nothing else: a ring buffer's live records, a hit
+  // counter, a flag "no hit yet". The continuous state is the engine's (continuous_state()), not
+  // part of it.
+  virtual int discrete_state_size() const { return 0; }
+  virtual void save_state(double* to) const { (void)to; }
+  virtual void restore_state(const double* from) { (void)from; }
   // Continuous state (docs/diagram-format.md#31-continuous-time): a block that declared it says its size
   // once sizes are known, sets x_0 in `initialize`, and writes x' = f(t, x, u) into
   // state_derivative() in `derivatives` (phase 4, at the solver's times).

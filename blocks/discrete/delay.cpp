@@ -52,4 +52,15 @@ void Delay::update(const Step&) {
   head_ = head_ + 1 == length_ ? 0 : head_ + 1;
 }
 
+// docs/diagram-format.md#operating-points: the N records, oldest (the next output) first.
+int Delay::discrete_state_size() const { return static_cast<int>(ring_.size()); }
+void Delay::save_state(double* to) const {
+  for (long j = 0; j < length_; ++j)
+    std::copy_n(ring_.col((head_ + j) % length_).data(), ring_.rows(), to + j * ring_.rows());
+}
+void Delay::restore_state(const double* from) {
+  std::copy_n(from, ring_.size(), ring_.data());
+  head_ = 0;
+}
+
 }  // namespace blockrun::blocks

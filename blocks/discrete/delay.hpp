@@ -18,6 +18,9 @@ class Delay final : public Block {
   void initialize() override;
   void output(const Step&) override;
   void update(const Step&) override;
+  int discrete_state_size() const override;
+  void save_state(double* to) const override;
+  void restore_state(const double* from) override;
 
  private:
   long length_;

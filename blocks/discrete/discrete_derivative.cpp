@@ -1,5 +1,7 @@
 #include "blocks/discrete/discrete_derivative.hpp"
 
+#include <algorithm>
+
 namespace blockrun::blocks {
 
 BlockInfo DiscreteDerivative::info() {
@@ -61,6 +63,17 @@ void DiscreteDerivative::output(const Step&) {
 void DiscreteDerivative::update(const Step&) {
   previous_ = in(0);
   first_ = false;
+}
+
+// docs/diagram-format.md#operating-points: u_{k-1}, then 1 while no hit has been (and no `initial`).
+int DiscreteDerivative::discrete_state_size() const { return static_cast<int>(previous_.size()) + 1; }
+void DiscreteDerivative::save_state(double* to) const {
+  std::copy_n(previous_.data(), previous_.size(), to);
+  to[previous_.size()] = first_ ? 1.0 : 0.0;
+}
+void DiscreteDerivative::restore_state(const double* from) {
+  std::copy_n(from, previous_.size(), previous_.data());
+  first_ = from[previous_.size()] != 0;
 }
 
 }  // namespace blockrun::blocks

@@ -1,5 +1,7 @@
 #include "blocks/discrete/discrete_integrator.hpp"
 
+#include <algorithm>
+
 #include "blocks/common/limits.hpp"
 #include "blocks/common/state_size.hpp"
 
@@ -90,5 +92,10 @@ void DiscreteIntegrator::update(const Step&) {
     if (method_ == Method::Trapezoidal) x_ += h_.cwiseProduct(u);
   }
 }
+
+// docs/diagram-format.md#operating-points: x_k.
+int DiscreteIntegrator::discrete_state_size() const { return static_cast<int>(x_.size()); }
+void DiscreteIntegrator::save_state(double* to) const { std::copy_n(x_.data(), x_.size(), to); }
+void DiscreteIntegrator::restore_state(const double* from) { std::copy_n(from, x_.size(), x_.data()); }
 
 }  // namespace blockrun::blocks

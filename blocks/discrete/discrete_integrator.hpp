@@ -23,6 +23,9 @@ class DiscreteIntegrator final : public Block {
   void initialize() override;
   void output(const Step& step) override;
   void update(const Step& step) override;
+  int discrete_state_size() const override;
+  void save_state(double* to) const override;
+  void restore_state(const double* from) override;
 
  private:
   enum class Method { ForwardEuler, BackwardEuler, Trapezoidal };

@@ -1,5 +1,7 @@
 #include "blocks/discrete/discrete_state_space.hpp"
 
+#include <algorithm>
+
 #include <utility>
 
 namespace blockrun::blocks {
@@ -44,5 +46,10 @@ void DiscreteStateSpace::update(const Step&) {
   next_.noalias() += sys_.B * in(0);
   std::swap(x_, next_);  // swaps the buffers, allocates nothing
 }
+
+// docs/diagram-format.md#operating-points: x_k.
+int DiscreteStateSpace::discrete_state_size() const { return static_cast<int>(x_.size()); }
+void DiscreteStateSpace::save_state(double* to) const { std::copy_n(x_.data(), x_.size(), to); }
+void DiscreteStateSpace::restore_state(const double* from) { std::copy_n(from, x_.size(), x_.data()); }
 
 }  // namespace blockrun::blocks

@@ -1,5 +1,7 @@
 #include "blocks/discrete/discrete_transfer_function.hpp"
 
+#include <algorithm>
+
 namespace blockrun::blocks {
 
 BlockInfo DiscreteTransferFunction::info() {
@@ -56,6 +58,17 @@ void DiscreteTransferFunction::update(const Step&) {
   }
   past_u_(0) = in(0)(0, 0);
   past_y_(0) = y_;
+}
+
+// docs/diagram-format.md#operating-points: u_{k-1} .. u_{k-n}, then y_{k-1} .. y_{k-n}.
+int DiscreteTransferFunction::discrete_state_size() const { return static_cast<int>(past_u_.size() + past_y_.size()); }
+void DiscreteTransferFunction::save_state(double* to) const {
+  std::copy_n(past_u_.data(), past_u_.size(), to);
+  std::copy_n(past_y_.data(), past_y_.size(), to + past_u_.size());
+}
+void DiscreteTransferFunction::restore_state(const double* from) {
+  std::copy_n(from, past_u_.size(), past_u_.data());
+  std::copy_n(from + past_u_.size(), past_y_.size(), past_y_.data());
 }
 
 }  // namespace blockrun::blocks

@@ -109,4 +109,14 @@ void PID::derivatives(const Step&) {
   }
 }
 
+// docs/diagram-format.md#operating-points: the discrete form's x, then z (the continuous form's
+// are continuous states, the engine's).
+int PID::discrete_state_size() const { return continuous_rate() ? 0 : 2 * count_; }
+void PID::save_state(double* to) const {
+  if (!continuous_rate()) std::copy_n(states_.data(), 2 * count_, to);
+}
+void PID::restore_state(const double* from) {
+  if (!continuous_rate()) std::copy_n(from, 2 * count_, states_.data());
+}
+
 }  // namespace blockrun::blocks

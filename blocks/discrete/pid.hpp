@@ -25,6 +25,9 @@ class PID final : public Block {
   void initialize() override;
   void output(const Step&) override;
   void update(const Step&) override;
+  int discrete_state_size() const override;
+  void save_state(double* to) const override;
+  void restore_state(const double* from) override;
   int continuous_state_size() const override { return continuous_rate() ? 2 * count_ : 0; }
   void derivatives(const Step&) override;
 

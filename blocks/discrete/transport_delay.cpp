@@ -131,4 +131,21 @@ void TransportDelay::update(const Step& step) {
   ++hits_;
 }
 
+// docs/diagram-format.md#operating-points: the records made so far (j), the continuous form's
+// clock (k_shift, the step of the latest record), then the ring of the last n + 2 records as it
+// lies (record j in column j mod (n + 2)): all the output depends on from here on.
+int TransportDelay::discrete_state_size() const { return 3 + static_cast<int>(ring_.size()); }
+void TransportDelay::save_state(double* to) const {
+  to[0] = static_cast<double>(hits_);
+  to[1] = static_cast<double>(k_shift_);
+  to[2] = static_cast<double>(last_record_k_);
+  std::copy_n(ring_.data(), ring_.size(), to + 3);
+}
+void TransportDelay::restore_state(const double* from) {
+  hits_ = static_cast<long>(from[0]);
+  k_shift_ = static_cast<long>(from[1]);
+  last_record_k_ = static_cast<long>(from[2]);
+  std::copy_n(from + 3, ring_.size(), ring_.data());
+}
+
 }  // namespace blockrun::blocks

@@ -1,5 +1,7 @@
 #include "blocks/discrete/unit_delay.hpp"
 
+#include <algorithm>
+
 #include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
@@ -36,5 +38,10 @@ void UnitDelay::initialize() {
 void UnitDelay::output(const Step&) { out(0) = x_; }
 
 void UnitDelay::update(const Step&) { x_ = in(0); }
+
+// docs/diagram-format.md#operating-points: x_k.
+int UnitDelay::discrete_state_size() const { return static_cast<int>(x_.size()); }
+void UnitDelay::save_state(double* to) const { std::copy_n(x_.data(), x_.size(), to); }
+void UnitDelay::restore_state(const double* from) { std::copy_n(from, x_.size(), x_.data()); }
 
 }  // namespace blockrun::blocks

@@ -17,6 +17,9 @@ class UnitDelay final : public Block {
   void initialize() override;
   void output(const Step& step) override;
   void update(const Step& step) override;
+  int discrete_state_size() const override;
+  void save_state(double* to) const override;
+  void restore_state(const double* from) override;
 
  private:
   Eigen::MatrixXd initial_;

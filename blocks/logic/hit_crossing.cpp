@@ -1,5 +1,7 @@
 #include "blocks/logic/hit_crossing.hpp"
 
+#include <algorithm>
+
 namespace blockrun::blocks {
 
 BlockInfo HitCrossing::info() {
@@ -91,6 +93,26 @@ bool HitCrossing::refresh_modes(const Step&) {
   for (std::size_t i = 0; i < last_.size(); ++i) last_[i] = u[i] - offset_;
   has_last_ = true;
   return false;
+}
+
+// docs/diagram-format.md#operating-points: u - offset at the last hit, the crossings located
+// since the last grid time (1 or 0), then 1 once a hit has been.
+int HitCrossing::discrete_state_size() const { return 2 * static_cast<int>(last_.size()) + 1; }
+void HitCrossing::save_state(double* to) const {
+  const std::size_t n = last_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    to[i] = last_[i];
+    to[n + i] = pending_[i] ? 1.0 : 0.0;
+  }
+  to[2 * n] = has_last_ ? 1.0 : 0.0;
+}
+void HitCrossing::restore_state(const double* from) {
+  const std::size_t n = last_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    last_[i] = from[i];
+    pending_[i] = from[n + i] != 0;
+  }
+  has_last_ = from[2 * n] != 0;
 }
 
 }  // namespace blockrun::blocks

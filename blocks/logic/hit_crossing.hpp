@@ -23,6 +23,9 @@ class HitCrossing final : public Block {
   void initialize() override;
   void output(const Step& step) override;
   void update(const Step& step) override;
+  int discrete_state_size() const override;
+  void save_state(double* to) const override;
+  void restore_state(const double* from) override;
 
   int zero_crossing_count() const override { return static_cast<int>(last_.size()); }
   void zero_crossings(const Step&, double* g) const override;

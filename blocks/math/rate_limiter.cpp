@@ -60,4 +60,9 @@ void RateLimiter::output(const Step&) {
 // The state is this step's output, which phase 1 computed from the same inputs.
 void RateLimiter::update(const Step&) { previous_ = out(0); }
 
+// docs/diagram-format.md#operating-points: y_{k-1}.
+int RateLimiter::discrete_state_size() const { return static_cast<int>(previous_.size()); }
+void RateLimiter::save_state(double* to) const { std::copy_n(previous_.data(), previous_.size(), to); }
+void RateLimiter::restore_state(const double* from) { std::copy_n(from, previous_.size(), previous_.data()); }
+
 }  // namespace blockrun::blocks

@@ -1,5 +1,7 @@
 #include "blocks/math/relay.hpp"
 
+#include <algorithm>
+
 namespace blockrun::blocks {
 
 BlockInfo Relay::info() {
@@ -50,6 +52,15 @@ void Relay::output(const Step&) {
 void Relay::update(const Step&) {
   const double* u = in(0).data();
   for (std::size_t e = 0; e < on_.size(); ++e) on_[e] = next(on_[e], u[e]);
+}
+
+// docs/diagram-format.md#operating-points: 1 for each element that is on, 0 off.
+int Relay::discrete_state_size() const { return static_cast<int>(on_.size()); }
+void Relay::save_state(double* to) const {
+  for (std::size_t e = 0; e < on_.size(); ++e) to[e] = on_[e] ? 1.0 : 0.0;
+}
+void Relay::restore_state(const double* from) {
+  for (std::size_t e = 0; e < on_.size(); ++e) on_[e] = from[e] != 0;
 }
 
 }  // namespace blockrun::blocks

@@ -1,5 +1,7 @@
 #include "blocks/sources/random_source.hpp"
 
+#include <algorithm>
+
 #include "blocks/sources/counter_random.hpp"
 
 namespace blockrun::blocks {
@@ -24,5 +26,11 @@ void RandomSource::start(RunSetup& setup) {
 void RandomSource::output(const Step&) { draw(key_, hit_); }
 
 void RandomSource::update(const Step&) { ++hit_; }
+
+// docs/diagram-format.md#operating-points: j, the hits counted so far (the draws are a function
+// of the key and j).
+int RandomSource::discrete_state_size() const { return 1; }
+void RandomSource::save_state(double* to) const { to[0] = static_cast<double>(hit_); }
+void RandomSource::restore_state(const double* from) { hit_ = static_cast<std::uint64_t>(from[0]); }
 
 }  // namespace blockrun::blocks

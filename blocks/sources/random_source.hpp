@@ -16,6 +16,9 @@ class RandomSource : public Block {
   void start(RunSetup& setup) override;
   void output(const Step& step) override;
   void update(const Step& step) override;
+  int discrete_state_size() const override;
+  void save_state(double* to) const override;
+  void restore_state(const double* from) override;
 
  protected:
   using Block::Block;

@@ -6,6 +6,8 @@
 // last enabled step (zeros before the first). Neither is in the registry: the engine makes them.
 #pragma once
 
+#include <algorithm>
+
 #include "engine/block.hpp"
 
 namespace blockrun {
@@ -77,6 +79,16 @@ class TriggerGate final : public Block {
   Crossing zero_crossing_direction(int) const override { return direction_; }
   std::string zero_crossing_name(int) const override { return "trigger"; }
   EventKind zero_crossing_kind(int) const override { return EventKind::Trigger; }
+  // docs/diagram-format.md#operating-points: the trigger at the last test, then 1 before the first.
+  int discrete_state_size() const override { return 2; }
+  void save_state(double* to) const override {
+    to[0] = last_;
+    to[1] = first_ ? 1.0 : 0.0;
+  }
+  void restore_state(const double* from) override {
+    last_ = from[0];
+    first_ = from[1] != 0;
+  }
 
  private:
   Crossing direction_;
@@ -94,6 +106,13 @@ class HeldOutport final : public Block {
   }
   void infer_sizes(SizeContext& sizes) override { sizes.set_output(0, sizes.input(0)); }
   void output(const Step&) override { out(0) = in(0); }
+  // docs/diagram-format.md#operating-points: the output it holds while the subsystem does not run.
+  int discrete_state_size() const override { return static_cast<int>(output_size(0).count()); }
+  void save_state(double* to) const override {
+    const double* y = BlockAccess::output_data(*this, 0);
+    std::copy_n(y, output_size(0).count(), to);
+  }
+  void restore_state(const double* from) override { std::copy_n(from, output_size(0).count(), out(0).data()); }
 };
 
 }  // namespace blockrun
