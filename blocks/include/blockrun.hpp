@@ -20,6 +20,7 @@
 #include "engine/compile/program.hpp"
 #include "engine/registry.hpp"
 #include "engine/run/simulator.hpp"
+#include "engine/run/op_file.hpp"
 #include "blocks/pictures/diagram_drawing.hpp"
 #include "blocks/pictures/plot.hpp"
 #include "blocks/pictures/external_programs.hpp"

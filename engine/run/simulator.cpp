@@ -574,7 +574,7 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const double dt = program_.dt();
   const long progress_every = std::max(1L, n / 200);
   const bool report_progress = static_cast<bool>(progress_);
-  long next_progress = report_progress ? 0 : n + 1;
+  long next_progress = report_progress ? (k + progress_every - 1) / progress_every * progress_every : n + 1;
   Node* const nodes = nodes_.data();
   const std::size_t count = nodes_.size();
   // Phase 1 decides, where each enabled subsystem starts, whether it runs this step; phases 2, 3
@@ -643,8 +643,108 @@ const LogBook& Simulator::open_logs() {
 
 RunResult Simulator::run(const RunOptions& options) {
   begin(options);
+  if (options.save_at && options.save_at->step >= next_step_) {
+    advance_to(options.save_at->step - 1);
+    if (running_ && !pending_.failure && !stopped_) {
+      try {
+        options.save_at->save(operating_point());
+      } catch (const Error& e) {
+        pending_.failure = e;
+      }
+    }
+  }
   advance_to(program_.steps());
   return end();
+}
+
+// docs/diagram-format.md#operating-points
+int Simulator::state_size(int b) const {
+  const ProgramBlock& pb = program_.blocks()[static_cast<std::size_t>(b)];
+  int size = pb.state_size + pb.block->discrete_state_size();
+  for (const Group& g : groups_)
+    if (g.span.begin == b) ++size;
+  return size;
+}
+
+OperatingPoint Simulator::operating_point() const {
+  OperatingPoint op;
+  op.step = next_step_;
+  op.t = program_.time(next_step_);
+  const auto& blocks = program_.blocks();
+  op.states.resize(blocks.size());
+  const double* x = program_.continuous_state().data();
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    std::vector<double>& values = op.states[b];
+    values.resize(static_cast<std::size_t>(state_size(static_cast<int>(b))));
+    if (values.empty()) continue;
+    const ProgramBlock& pb = blocks[b];
+    std::copy(x + pb.state_offset, x + pb.state_offset + pb.state_size, values.begin());
+    if (pb.block->discrete_state_size() > 0) pb.block->save_state(values.data() + pb.state_size);
+    for (const Group& g : groups_)
+      if (g.span.begin == static_cast<int>(b)) values.back() = g.active ? 1.0 : 0.0;
+  }
+  return op;
+}
+
+// Whether some block with outputs does not hit at step k though it has hit before (its output is
+// then one from an earlier step); which one.
+bool Simulator::held_at(long k, int* block) const {
+  const auto& blocks = program_.blocks();
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const ProgramBlock& pb = blocks[b];
+    if (pb.period_steps == 1 || pb.block->output_count() == 0 || k <= pb.offset_steps) continue;
+    if ((k - pb.offset_steps) % pb.period_steps != 0) {
+      *block = static_cast<int>(b);
+      return true;
+    }
+  }
+  return false;
+}
+
+void Simulator::check_restart_step(long k, const Where& where) const {
+  int b = 0;
+  if (!held_at(k, &b)) return;
+  const ProgramBlock& pb = program_.blocks()[static_cast<std::size_t>(b)];
+  std::vector<std::string> times;
+  int other = 0;
+  for (long d = 1; d <= program_.steps() && times.empty(); ++d) {
+    if (k - d >= 0 && !held_at(k - d, &other)) times.push_back(number_text(program_.time(k - d)));
+    if (k + d <= program_.steps() && !held_at(k + d, &other)) times.push_back(number_text(program_.time(k + d)));
+  }
+  throw Error("a run cannot start at t = " + number_text(program_.time(k)) + " (step " + std::to_string(k) + "): '" +
+                  pb.path + "' (" + pb.type + ", every " + std::to_string(pb.period_steps) +
+                  " steps) does not hit there, and the output it holds from before is no state an operating point keeps",
+              where,
+              times.empty() ? "save at a time where every block with a sample_time hits"
+                            : "save at a time where every block with a sample_time hits: t = " + join(times, " or "));
+}
+
+// Block by block, the states of an operating point, and the sample hits and subsystems' gates
+// as the uninterrupted run has them at its step.
+void Simulator::restore(const OperatingPoint& start) {
+  const long k = start.step;
+  if (k < 0 || k > program_.steps())
+    throw Error("an operating point at step " + std::to_string(k) + ", outside the run's steps 0.." + std::to_string(program_.steps()));
+  check_restart_step(k, Where{});
+  auto& blocks = program_.blocks();
+  double* x = program_.continuous_state().data();
+  for (std::size_t b = 0; b < blocks.size() && b < start.states.size(); ++b) {
+    const std::vector<double>& values = start.states[b];
+    if (values.empty()) continue;
+    const ProgramBlock& pb = blocks[b];
+    if (static_cast<int>(values.size()) != state_size(static_cast<int>(b)))
+      throw Error("the operating point has " + std::to_string(values.size()) + " values for '" + pb.path + "', whose state is " +
+                  std::to_string(state_size(static_cast<int>(b))), pb.where());
+    std::copy(values.begin(), values.begin() + pb.state_size, x + pb.state_offset);
+    if (pb.block->discrete_state_size() > 0) pb.block->restore_state(values.data() + pb.state_size);
+    for (Group& g : groups_)
+      if (g.span.begin == static_cast<int>(b)) g.active = values.back() != 0;
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {  // the countdowns loop() leaves before step k
+    const long p = nodes_[i].period, o = blocks[i].offset_steps;
+    nodes_[i].countdown = k <= o ? o - k : p - 1 - (k - o - 1) % p;
+  }
+  if (continuous_) continuous_->reset(program_.time(k));
 }
 
 void Simulator::begin(const RunOptions& options) {
@@ -654,9 +754,14 @@ void Simulator::begin(const RunOptions& options) {
   looping_ = {};
   stopped_ = false;
   prepare(options);
+  first_step_ = 0;
+  if (options.start) {
+    restore(*options.start);
+    first_step_ = options.start->step;
+  }
   if (options.started) options.started(logs_);
-  next_step_ = 0;
-  logged_through_ = -1;
+  next_step_ = first_step_;
+  logged_through_ = first_step_ - 1;
   running_ = true;
 }
 
@@ -689,7 +794,8 @@ RunResult Simulator::end() {
     result.stopped = !result.completed;
   }
   result.seconds = std::chrono::duration<double>(looping_).count();
-  result.steps_run = result.completed ? program_.steps() + 1 : logged_through_ + 1;
+  result.first_step = first_step_;
+  result.steps_run = (result.completed ? program_.steps() + 1 : logged_through_ + 1) - first_step_;
   if (continuous_) result.derivative_evaluations = continuous_->evaluations();
   finish(result, result.completed ? program_.steps() : logged_through_, options_);
   return result;

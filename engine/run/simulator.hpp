@@ -22,6 +22,17 @@ namespace blockrun {
 // (docs/diagram-format.md#what-a-diagram-reads-and-writes).
 std::filesystem::path default_out_dir(std::string_view name);
 
+// The diagram's state between two steps (docs/diagram-format.md#operating-points): before phase 1
+// of step `step`, at t = t_start + step*dt. states[b] is block b's (in Program::blocks' order): its
+// continuous states, then its discrete ones (Block::save_state), then, for an enabled or
+// triggered subsystem's gate (its first block), 1 if the subsystem ran at its last hit, else 0.
+// In a start, an empty states[b] (or a states shorter than the blocks) keeps block b's initial state.
+struct OperatingPoint {
+  long step = 0;
+  double t = 0;
+  std::vector<std::vector<double>> states;
+};
+
 struct RunOptions {
   std::optional<std::filesystem::path> out_dir;  // sinks write DIR/<name>.csv
   // Keep logs in memory as well (default: yes without out_dir, no with it; a log on file is
@@ -40,6 +51,16 @@ struct RunOptions {
   // Called once every sink has opened its log, before step 0 (blockrun says there how much a
   // long run will write).
   std::function<void(const LogBook&)> started;
+  // Starts from an operating point instead of the initial states: the run covers its steps
+  // step..N, with the times, sample hits and states of the uninterrupted run there.
+  std::optional<OperatingPoint> start;
+  // Hands the operating point at step `step` to `save` (between steps step - 1 and step) and
+  // goes on; an Error it throws ends the run as a failure (a file that could not be written).
+  struct SaveAt {
+    long step = 0;
+    std::function<void(const OperatingPoint&)> save;
+  };
+  std::optional<SaveAt> save_at;
 };
 
 struct RunResult {
@@ -58,6 +79,7 @@ struct RunResult {
   // Every located or tested event, in time order (docs/diagram-format.md#events); with an out
   // dir they are also DIR/events.csv.
   std::vector<Event> events;
+  long first_step = 0;  // where the run began: 0, or RunOptions::start's step
 };
 
 class Simulator {
@@ -92,6 +114,16 @@ class Simulator {
   // A sink's log as rows of [t, values...] (its name: the block's path joined by dots).
   Eigen::MatrixXd log(const std::string& name) const { return logs_.get(name).matrix(); }
   const Program& program() const { return program_; }
+
+  // Operating points (docs/diagram-format.md#operating-points). How many numbers block b's state
+  // is (OperatingPoint::states[b]), and the state now, before step next_step() (after begin, or
+  // between advance_to calls).
+  int state_size(int b) const;
+  OperatingPoint operating_point() const;
+  // Refuses a restart at step k that op.json could not make exact: a block with outputs that
+  // does not hit at k holds an output from before, which no state keeps. The hint names the
+  // nearest steps' times where every block hits.
+  void check_restart_step(long k, const Where& where) const;
 
  private:
   struct Node {
@@ -140,6 +172,8 @@ class Simulator {
   void event_pass(long k, double t);
   double next_time_event(double t);
   void prepare(const RunOptions& options);
+  void restore(const OperatingPoint& start);
+  bool held_at(long k, int* block) const;
   void finish(RunResult& result, long last_step, const RunOptions& options);
   void loop(long& k, long last, const StopRequest& stop);
   class ContinuousPart;  // the continuous blocks as the solver's OdeSystem (phase 4)
@@ -178,6 +212,7 @@ class Simulator {
   RunOptions options_;
   RunResult pending_;
   long next_step_ = 0;
+  long first_step_ = 0;
   bool running_ = false;
   bool stopped_ = false;  // RunOptions::stop was asked
   std::chrono::steady_clock::duration looping_{};

@@ -36,6 +36,7 @@ namespace {
 
 const char* const kUsage = R"(usage:
   blockrun DIAGRAM.json [--out DIR] [--set NAME=VALUE]... [--t-final T] [--seed S] [--format csv|mat] [--plot] [--report] [--quiet]
+                        [--save-op T] [--op FILE]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
   blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--resume] [--plot] [--quiet]
@@ -53,6 +54,10 @@ const char* const kUsage = R"(usage:
   --seed S          the run's seed for random sources instead of simulation.seed (a whole number >= 0)
   --format csv|mat  every sink's log format: csv (DIR/<sink>.csv) or mat (DIR/<sink>.mat, a
                     MAT-file in Simulink's structure with time); default: each sink's `format`
+  --save-op T       also write DIR/op.json, the diagram's state (every block's, continuous and
+                    discrete) at the grid time T (docs/diagram-format.md, "Operating points")
+  --op FILE         start from the operating point FILE (an op.json) instead of the initial
+                    states: the run covers its time T .. t_final, as the uninterrupted run does
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
   --report          also write DIR/index.html: the run as one self-contained interactive page
                     (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
@@ -89,6 +94,8 @@ struct Options {
   bool plot = false;
   bool report = false;
   bool quiet = false;
+  std::optional<double> save_op;  // --save-op T
+  std::optional<std::string> op;  // --op FILE
 };
 
 Error usage_error(const std::string& message, const std::string& hint = {}) {
@@ -102,6 +109,8 @@ std::string option_value_name(const std::string& flag) {
   if (flag == "--out") return "DIR";
   if (flag == "--set") return "NAME=VALUE";
   if (flag == "--t-final") return "T";
+  if (flag == "--save-op") return "T";
+  if (flag == "--op") return "FILE";
   if (flag == "--seed") return "S";
   if (flag == "--format") return "csv|mat";
   if (flag == "--describe") return "TYPE";
@@ -113,7 +122,7 @@ std::string option_value_name(const std::string& flag) {
 Options parse_arguments(int argc, char** argv) {
   const std::vector<std::string> known = {"--out", "--set", "--t-final", "--seed", "--format", "--plot", "--report", "--check", "--draw", "--list-blocks",
                                           "--describe", "--schema", "--quiet", "--help", "--version", "--jobs", "--shard",
-                                          "--resume"};
+                                          "--resume", "--save-op", "--op"};
   Options o;
   int first = 1;
   if (argc > 1 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "merge")) {
@@ -178,6 +187,15 @@ Options parse_arguments(int argc, char** argv) {
       } catch (const Error& e) {
         throw usage_error("--t-final: " + e.message());
       }
+    } else if (a == "--save-op") {
+      const std::string s = value_of(i, a);
+      try {
+        o.save_op = evaluate_expression(s);
+      } catch (const Error& e) {
+        throw usage_error("--save-op: " + e.message(), "--save-op T, T a grid time of the run (t_start + k*dt)");
+      }
+    } else if (a == "--op") {
+      o.op = value_of(i, a);
     } else if (a == "--seed") {
       const std::string s = value_of(i, a);
       const bool digits = !s.empty() && s.size() <= 20 && s.find_first_not_of("0123456789") == std::string::npos;
@@ -216,8 +234,8 @@ Options parse_arguments(int argc, char** argv) {
     throw usage_error("no diagram given", "blockrun DIAGRAM.json, or blockrun --help");
   if (sweep) {
     if (o.diagram.empty()) throw usage_error("no sweep file given", "blockrun sweep SWEEP.json --out DIR");
-    if (!o.compile.overrides.empty() || o.compile.t_final || o.compile.seed || o.format || o.report)
-      throw usage_error("--set, --t-final, --seed, --format and --report are for one run, not a sweep",
+    if (!o.compile.overrides.empty() || o.compile.t_final || o.compile.seed || o.format || o.report || o.save_op || o.op)
+      throw usage_error("--set, --t-final, --seed, --format, --report, --save-op and --op are for one run, not a sweep",
                         "a sweep's parameters go in its grid or random section; rerun one case with blockrun DIAGRAM.json --seed S --set ...");
     o.sweep.sweep_file = o.diagram;
     o.sweep.out = o.out;
@@ -374,6 +392,24 @@ int run(const Options& o, const Registry& registry) {
   Simulator& simulator = *kept->simulator;
   RunOptions run_options;
   run_options.out_dir = out;
+  // Operating points (docs/diagram-format.md#operating-points): both refused before the run.
+  if (o.op) {
+    doing = "reading the operating point";
+    run_options.start = read_op_file(*o.op, simulator);
+  }
+  std::optional<fs::path> op_written;
+  if (o.save_op) {
+    Where where;
+    where.field = "--save-op";
+    const long k = grid_step(simulator.program(), *o.save_op, where);
+    const long first = run_options.start ? run_options.start->step : 0;
+    if (k < first)
+      throw Error("--save-op " + number_text(*o.save_op) + " is before the run starts (t = " +
+                      number_text(simulator.program().time(first)) + ", from --op)",
+                  where, "save at a time of this run, from its start to t_final");
+    simulator.check_restart_step(k, where);
+    run_options.save_at = RunOptions::SaveAt{k, [&](const OperatingPoint& op) { op_written = write_op_file(out, simulator, op); }};
+  }
   run_options.log_format = o.format;
   if (!o.quiet) run_options.progress = progress_bar();
   run_options.started = note_large_logs;
@@ -383,6 +419,7 @@ int run(const Options& o, const Registry& registry) {
   run_options.stop = &stop;
   doing = "running the diagram";
   RunResult result = simulator.run(run_options);
+  if (op_written) result.files.insert(result.files.begin(), *op_written);
   for (const std::string& warning : result.warnings) std::cerr << "blockrun: warning: " << warning << "\n";
   doing = "writing the pictures and the report";
   try {  // after a stop too: the pictures of the logs up to it
@@ -396,9 +433,9 @@ int run(const Options& o, const Registry& registry) {
     if (!result.failure) result.failure = e;        // a picture that could not be written
   }
   const Program& p = simulator.program();
-  const double last_logged = p.time(std::max(0L, result.steps_run - 1));
+  const double last_logged = p.time(std::max(result.first_step, result.first_step + result.steps_run - 1));
   if (!o.quiet || result.failure) {
-    std::cout << cli::terminal_text(model->name) << ": " << result.steps_run << " of " << p.steps() + 1 << " steps (t = " << number_text(p.t_start())
+    std::cout << cli::terminal_text(model->name) << ": " << result.steps_run << " of " << p.steps() + 1 - result.first_step << " steps (t = " << number_text(p.time(result.first_step))
               << " .. " << number_text(last_logged) << " s, dt = " << number_text(p.dt()) << "), "
               << p.blocks().size() << " blocks, " << result.seconds << " s\n";
     std::cout << "wrote " << result.files.size() << " file" << (result.files.size() == 1 ? "" : "s") << " in "
