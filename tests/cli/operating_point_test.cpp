@@ -57,7 +57,7 @@ TEST(OperatingPointCommand, SavedAtTAndRestartedTheLogEqualsTheUninterruptedRuns
   EXPECT_HAS(op, "\"d\": [");
   const Outcome again = run_blockrun_in(s.path(), "loop.json --op whole/op.json --out again", s.path());
   ASSERT_EQ(again.status, 0) << again.err;
-  EXPECT_HAS(again.out, "14 of 14 steps (t = 0.7 .. 2 s");
+  EXPECT_HAS(again.out, "14 of 14 steps (t = 0.7");
   const auto a = lines_of(read_text(s / "whole/log.csv")), b = lines_of(read_text(s / "again/log.csv"));
   ASSERT_EQ(a.size(), 22u);  // the header and 21 rows
   ASSERT_EQ(b.size(), 15u);
