@@ -90,6 +90,7 @@ class Program {
   std::string solver_description() const;
   // Every continuous state, block after block, and the derivatives beside it.
   std::vector<double>& continuous_state() { return continuous_state_; }
+  const std::vector<double>& continuous_state() const { return continuous_state_; }
   std::vector<double>& state_derivatives() { return state_derivatives_; }
   const std::string& name() const { return name_; }
   const std::string& file() const { return file_; }

@@ -22,7 +22,7 @@ using blockrun::test::read_text;
 const char* const kLoop = R"({
   "blockrun": 1,
   "name": "loop",
-  "simulation": {"dt": 0.1, "t_final": 2, "solver": "rk4"},
+  "simulation": {"dt": 0.1, "t_final": 2, "solver": "ode4"},
   "blocks": [
     {"name": "u", "type": "Sine", "params": {"frequency": 3}},
     {"name": "s", "type": "Sum", "params": {"signs": "+-"}},

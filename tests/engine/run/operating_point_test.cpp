@@ -21,7 +21,7 @@ const std::string kDiscrete = diagram(
        {"from": "i", "to": ["d", "log_i"]})",
     R"({"dt": 0.1, "t_final": 3})");
 
-std::string continuous(const std::string& solver) {
+std::string continuous(const std::string& solver, const std::string& tolerances = "") {
   return diagram(
       R"({"name": "u", "type": "Sine", "params": {"frequency": 2}},
          {"name": "osc", "type": "StateSpace", "params": {"A": [[0, 1], [-4, -0.3]], "B": [[0], [1]], "C": [[1, 0]], "D": [[0]],
@@ -30,7 +30,7 @@ std::string continuous(const std::string& solver) {
          {"name": "d", "type": "UnitDelay"},
          {"name": "log", "type": "ToWorkspace"})",
       R"({"from": "u", "to": "osc"}, {"from": "osc", "to": ["x", "d"]}, {"from": "x", "to": "log"})",
-      R"({"dt": 0.05, "t_final": 2, "solver": ")" + solver + R"("})");
+      R"({"dt": 0.05, "t_final": 2, "solver": ")" + solver + "\"" + tolerances + "}");
 }
 
 struct Restart {
@@ -88,7 +88,7 @@ TEST(OperatingPoint, SavedAtStepZeroIsTheInitialState) {
 }
 
 TEST(OperatingPoint, AFixedStepContinuousRunRestartsBitForBit) {
-  for (const char* solver : {"rk4", "euler"}) {
+  for (const char* solver : {"ode4", "ode1", "ode2"}) {
     const Restart r = save_and_restart(continuous(solver), 17, "log");
     ASSERT_EQ(r.restarted.rows(), 41 - 17) << solver;
     for (Eigen::Index i = 0; i < r.whole.size(); ++i) EXPECT_EQ(r.restarted.data()[i], r.whole.data()[i]) << solver << " " << i;
@@ -97,7 +97,7 @@ TEST(OperatingPoint, AFixedStepContinuousRunRestartsBitForBit) {
 }
 
 TEST(OperatingPoint, AnOde45RunRestartsToTheSolversTolerance) {
-  const Restart r = save_and_restart(continuous("ode45"), 17, "log");
+  const Restart r = save_and_restart(continuous("ode45", R"(, "rtol": 1e-10, "atol": 1e-12)"), 17, "log");
   ASSERT_EQ(r.restarted.rows(), r.whole.rows());
   EXPECT_EQ(r.restarted.col(0), r.whole.col(0));  // the same grid times
   EXPECT_LE((r.restarted - r.whole).cwiseAbs().maxCoeff(), 1e-8);
