@@ -179,8 +179,8 @@ class Block {
   virtual void update(const Step&) {}
   // The discrete state as numbers, for operating points (docs/diagram-format.md#operating-points):
   // a block that keeps anything between steps (declare_state, a mode, a held value) says how many
-  // numbers it is (once sizes are known and `initialize` ran; the same for the whole run), writes
-  // them between steps (`save_state`, before phase 1 of the step a restart begins at) and takes
+  // numbers it is (from sizes and parameters alone, also before `initialize`; fixed for the run),
+  // writes them between steps (`save_state`, before phase 1 of the step a restart begins at), takes
   // them back after `initialize` (`restore_state`), which must leave the block exactly as it was
   // when they were saved, so that the run goes on bit for bit. Everything the block's outputs and
   // updates depend on from then on, and nothing else: a ring buffer's live records, a hit

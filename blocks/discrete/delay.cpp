@@ -53,7 +53,7 @@ void Delay::update(const Step&) {
 }
 
 // docs/diagram-format.md#operating-points: the N records, oldest (the next output) first.
-int Delay::discrete_state_size() const { return static_cast<int>(ring_.size()); }
+int Delay::discrete_state_size() const { return static_cast<int>(output_size(0).count() * length_); }
 void Delay::save_state(double* to) const {
   for (long j = 0; j < length_; ++j)
     std::copy_n(ring_.col((head_ + j) % length_).data(), ring_.rows(), to + j * ring_.rows());

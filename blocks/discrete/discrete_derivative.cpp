@@ -66,7 +66,7 @@ void DiscreteDerivative::update(const Step&) {
 }
 
 // docs/diagram-format.md#operating-points: u_{k-1}, then 1 while no hit has been (and no `initial`).
-int DiscreteDerivative::discrete_state_size() const { return static_cast<int>(previous_.size()) + 1; }
+int DiscreteDerivative::discrete_state_size() const { return static_cast<int>(output_size(0).count()) + 1; }
 void DiscreteDerivative::save_state(double* to) const {
   std::copy_n(previous_.data(), previous_.size(), to);
   to[previous_.size()] = first_ ? 1.0 : 0.0;

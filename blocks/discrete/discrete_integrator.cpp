@@ -94,7 +94,7 @@ void DiscreteIntegrator::update(const Step&) {
 }
 
 // docs/diagram-format.md#operating-points: x_k.
-int DiscreteIntegrator::discrete_state_size() const { return static_cast<int>(x_.size()); }
+int DiscreteIntegrator::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }
 void DiscreteIntegrator::save_state(double* to) const { std::copy_n(x_.data(), x_.size(), to); }
 void DiscreteIntegrator::restore_state(const double* from) { std::copy_n(from, x_.size(), x_.data()); }
 

@@ -48,7 +48,7 @@ void DiscreteStateSpace::update(const Step&) {
 }
 
 // docs/diagram-format.md#operating-points: x_k.
-int DiscreteStateSpace::discrete_state_size() const { return static_cast<int>(x_.size()); }
+int DiscreteStateSpace::discrete_state_size() const { return static_cast<int>(sys_.initial.size()); }
 void DiscreteStateSpace::save_state(double* to) const { std::copy_n(x_.data(), x_.size(), to); }
 void DiscreteStateSpace::restore_state(const double* from) { std::copy_n(from, x_.size(), x_.data()); }
 

@@ -61,7 +61,7 @@ void DiscreteTransferFunction::update(const Step&) {
 }
 
 // docs/diagram-format.md#operating-points: u_{k-1} .. u_{k-n}, then y_{k-1} .. y_{k-n}.
-int DiscreteTransferFunction::discrete_state_size() const { return static_cast<int>(past_u_.size() + past_y_.size()); }
+int DiscreteTransferFunction::discrete_state_size() const { return 2 * static_cast<int>(tf_.order()); }
 void DiscreteTransferFunction::save_state(double* to) const {
   std::copy_n(past_u_.data(), past_u_.size(), to);
   std::copy_n(past_y_.data(), past_y_.size(), to + past_u_.size());

@@ -134,7 +134,7 @@ void TransportDelay::update(const Step& step) {
 // docs/diagram-format.md#operating-points: the records made so far (j), the continuous form's
 // clock (k_shift, the step of the latest record), then the ring of the last n + 2 records as it
 // lies (record j in column j mod (n + 2)): all the output depends on from here on.
-int TransportDelay::discrete_state_size() const { return 3 + static_cast<int>(ring_.size()); }
+int TransportDelay::discrete_state_size() const { return 3 + static_cast<int>(output_size(0).count() * (whole_ + 2)); }
 void TransportDelay::save_state(double* to) const {
   to[0] = static_cast<double>(hits_);
   to[1] = static_cast<double>(k_shift_);

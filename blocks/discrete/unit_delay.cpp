@@ -40,7 +40,7 @@ void UnitDelay::output(const Step&) { out(0) = x_; }
 void UnitDelay::update(const Step&) { x_ = in(0); }
 
 // docs/diagram-format.md#operating-points: x_k.
-int UnitDelay::discrete_state_size() const { return static_cast<int>(x_.size()); }
+int UnitDelay::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }
 void UnitDelay::save_state(double* to) const { std::copy_n(x_.data(), x_.size(), to); }
 void UnitDelay::restore_state(const double* from) { std::copy_n(from, x_.size(), x_.data()); }
 

@@ -61,7 +61,7 @@ void RateLimiter::output(const Step&) {
 void RateLimiter::update(const Step&) { previous_ = out(0); }
 
 // docs/diagram-format.md#operating-points: y_{k-1}.
-int RateLimiter::discrete_state_size() const { return static_cast<int>(previous_.size()); }
+int RateLimiter::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }
 void RateLimiter::save_state(double* to) const { std::copy_n(previous_.data(), previous_.size(), to); }
 void RateLimiter::restore_state(const double* from) { std::copy_n(from, previous_.size(), previous_.data()); }
 

@@ -55,7 +55,7 @@ void Relay::update(const Step&) {
 }
 
 // docs/diagram-format.md#operating-points: 1 for each element that is on, 0 off.
-int Relay::discrete_state_size() const { return static_cast<int>(on_.size()); }
+int Relay::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }
 void Relay::save_state(double* to) const {
   for (std::size_t e = 0; e < on_.size(); ++e) to[e] = on_[e] ? 1.0 : 0.0;
 }
