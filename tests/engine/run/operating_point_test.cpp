@@ -190,14 +190,14 @@ TEST(OperatingPoint, ABlockMissingFromTheFileKeepsItsInitialState) {
 
 TEST(OperatingPoint, AStepWhereASlowBlockHoldsAnOutputIsRefusedNamingTimesThatWork) {
   Simulator sim(compile_text(diagram(
-      R"({"name": "u", "type": "Sine"}, {"name": "g", "type": "Gain", "params": {"gain": 2, "sample_time": 0.2}},
+      R"({"name": "u", "type": "Sine"}, {"name": "g", "type": "ZeroOrderHold", "params": {"sample_time": 0.2}},
          {"name": "log", "type": "ToWorkspace"})",
       R"({"from": "u", "to": "g"}, {"from": "g", "to": "log"})")));
   try {
     sim.check_restart_step(3, Where{});
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_HAS(e.message(), "'g' (Gain, every 2 steps) does not hit there");
+    EXPECT_HAS(e.message(), "'g' (ZeroOrderHold, every 2 steps) does not hit there");
     EXPECT_HAS(e.hint(), "t = 0.2 or 0.4");
   }
   EXPECT_NO_THROW(sim.check_restart_step(4, Where{}));
@@ -210,12 +210,13 @@ TEST(OperatingPoint, EveryStatefulBlockOfTheRegistrySavesAndRestoresItsState) {
   int checked = 0;
   std::vector<std::string> stateful;
   for (const BlockInfo& info : registry.all()) {
+    if (!info.make) continue;  // structure: made by the engine
     std::unique_ptr<BlockHarness> a;
     int inputs = 0;
     for (; inputs <= 3 && !a; ++inputs) {
       try {
         a = std::make_unique<BlockHarness>(registry, info.type, Json::object(), std::vector<Size>(inputs, Size{1, 1}), 0.1);
-      } catch (const Error&) {
+      } catch (const std::exception&) {  // needs parameters or other inputs: not constructible by default
       }
     }
     if (!a || !a->block().has_state()) continue;
