@@ -32,6 +32,9 @@ struct Step {
   // At an event located between grid times (t = t*, k the step whose interval holds it): the
   // outputs are recomputed there, then the solver restarts from t*.
   bool at_event = false;
+  // At the solver's times inside phase 4 (with or without zero crossing): not a major time, so a
+  // block that tests its inputs at major times (an Integrator's reset) does not test them here.
+  bool integrating = false;
 };
 
 // Which sign changes a zero-crossing function watches (docs/diagram-format.md#events).
@@ -210,6 +213,14 @@ class Block {
   virtual const char* time_event_name() const { return "jump"; }
   // A state output's value (add_state_output), from the state alone.
   virtual void state_output(int port, Signal out) { (void)port; (void)out; }
+  // A link to a port this block does not have with its parameters as written, but would have
+  // with another value (an Integrator's `x0` without `initial_source: "external"`): the hint
+  // naming that parameter, or empty for a port it never has (then refused as a typo).
+  virtual std::string absent_port_hint(bool input, const std::string& port) const {
+    (void)input;
+    (void)port;
+    return {};
+  }
   // Before the run: open logs, allocate what the run needs.
   virtual void start(RunSetup&) {}
   // After the run, whether it completed or failed midway.

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "engine/compile/enabled.hpp"
+#include "engine/compile/state_port.hpp"
 #include "engine/compile/resolve.hpp"
 #include "engine/compile/sample_time.hpp"
 #include "engine/compile/parameter_scope.hpp"
@@ -46,6 +47,7 @@ class Flattener {
     int port_number = -1;  // Inport / Outport: the port's position on the subsystem
     int gate = -1;             // an enabled Subsystem: its EnableGate (flat), fed by its last input
     std::vector<int> held;     // an enabled Subsystem: its HeldOutports (flat), one per output
+    std::vector<int> state_ports;  // Real: per output, its StatePort (flat) or -1; empty: none
     // Its inputs (names and feeds, filled by the instance's links) and its outputs' names, in the
     // Flattener's inputs_ and outputs_: two lists for every block rather than three per block.
     std::uint32_t first_input = 0, input_count = 0;
@@ -258,7 +260,7 @@ class Flattener {
     return text == "reset";
   }
 
-  // A block the engine adds (engine/compile/enabled.hpp), at the end of the flat list.
+  // A block the engine adds (engine/compile/enabled.hpp, state_port.hpp), at the end of the flat list.
   int engine_block(std::unique_ptr<Block> block, const std::string& path, const std::string& type,
                    std::optional<SampleTime> sample) {
     FlatBlock flat;
@@ -324,8 +326,30 @@ class Flattener {
     flat.sources.assign(flat.block->input_count(), {-1, -1});
     flat.output_sizes.assign(flat.block->output_count(), Size{});
     local.kind = Kind::Real;
+    add_state_ports(flat, sample, local);
     local.flat = static_cast<int>(flat_.blocks.size());
     flat_.blocks.push_back(std::move(flat));
+  }
+
+  // The StatePorts of a block's state outputs (engine/compile/state_port.hpp), listed just before
+  // it (its own index is the flat list's size once they are added), with its sample time.
+  void add_state_ports(const FlatBlock& owner, std::optional<SampleTime> sample, Local& local) {
+    Block& block = *owner.block;
+    int count = 0;
+    for (int o = 0; o < block.output_count(); ++o) count += block.output_port(o).from_state ? 1 : 0;
+    if (count == 0) return;
+    const int owner_index = static_cast<int>(flat_.blocks.size()) + count;
+    local.state_ports.assign(block.output_count(), -1);
+    for (int o = 0; o < block.output_count(); ++o) {
+      if (!block.output_port(o).from_state) continue;
+      const std::string& port = block.output_port(o).name;
+      // "v (state port)": how --check's execution order lists it.
+      const std::string path = owner.path + " (" + port + " port)";
+      const int proxy = engine_block(std::make_unique<StatePort>(Params(path, owner.type, owner.where()), block, o),
+                                     path, owner.type, sample);
+      flat_.blocks[proxy].sources[0] = {owner_index, o};
+      local.state_ports[o] = proxy;
+    }
   }
 
   static void check_param_names(const BlockInfo& info, const DiagramBlock& b, const Diagram& diagram,
@@ -420,6 +444,9 @@ class Flattener {
       if (n >= 1 && n <= static_cast<long>(names.size())) return static_cast<int>(n - 1);
       throw Error("no " + side + " number " + w.port + " (the block has " + std::to_string(names.size()) + ")", w);
     }
+    if (local.kind == Kind::Real)
+      if (std::string hint = flat_.blocks[local.flat].block->absent_port_hint(input, w.port); !hint.empty())
+        throw Error("the block has no " + side + " '" + w.port + "' with its params as written", w, std::move(hint));
     throw Error("unknown " + side + " port '" + w.port + "'", w,
                 names.empty() ? "the block has no " + side + "s"
                               : did_you_mean(port, std::vector<std::string>(names.begin(), names.end())));
@@ -516,6 +543,7 @@ class Flattener {
     const Local& local = inst.blocks[block];
     switch (local.kind) {
       case Kind::Real:
+        if (!local.state_ports.empty() && local.state_ports[port] >= 0) return {local.state_ports[port], 0};
         return {local.flat, port};
       case Kind::Subsystem: {
         if (!local.held.empty()) return {local.held[port], 0};

@@ -115,7 +115,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   // g at (tau, xi): the recomputed blocks' outputs at tau in their modes, then each function.
   void roots(double t, const double* x, double* g) override {
     recompute(t, x);
-    sim_.watched_values(Step{k_, t, true, false}, g);
+    sim_.watched_values(Step{k_, t, true, false, true}, g);
   }
 
   int size() const override { return static_cast<int>(sim_.program_.continuous_state().size()); }
@@ -130,7 +130,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   void recompute(double t, const double* x) {
     double* const state = this->state();
     if (x != state) std::copy(x, x + size(), state);
-    const Step step{k_, t, sim_.locating_, false};
+    const Step step{k_, t, sim_.locating_, false, true};
     Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
@@ -143,7 +143,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   void derivatives(double t, const double* x, double* xdot) override {
     recompute(t, x);
     const int n = size();
-    const Step step{k_, t, sim_.locating_, false};
+    const Step step{k_, t, sim_.locating_, false, true};
     Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
