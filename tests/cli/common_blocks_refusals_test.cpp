@@ -1,5 +1,5 @@
 // The real `blockrun` binary on the common blocks' (docs/diagram-format.md#48-simulinks-common-blocks) bad inputs (and enabled subsystems'
-// enable / on_enable): each is refused with exit
+// enable / on_enable, the Integrator's reset, x0 and state port): each is refused with exit
 // status 2, naming the block, the parameter or port, and what was probably meant; a Fcn whose
 // result is not finite stops the run with exit 1, naming the block and the time.
 #include <gtest/gtest.h>
@@ -54,6 +54,22 @@ Json diagram(const Json& source_value, const std::string& type, const Json& para
             {{"name", "blk"}, {"type", type}, {"params", params}},
             {{"name", "log"}, {"type", "ToWorkspace"}}}},
           {"links", {{{"from", "src"}, {"to", "blk"}}, {{"from", "blk"}, {"to", "log"}}}}};
+}
+
+// src -> integrator 'i' (its `in`) -> log, src also on each of `inputs` ("i.x0"), 'i.state'
+// to a second log when `state_link`.
+Json integrator_diagram(const Json& params, const std::vector<std::string>& inputs, bool state_link = false) {
+  Json to = {"i.in"};
+  for (const auto& in : inputs) to.push_back(in);
+  Json blocks = {{{"name", "src"}, {"type", "Constant"}, {"params", {{"value", 1}}}},
+                 {{"name", "i"}, {"type", "Integrator"}, {"params", params}},
+                 {{"name", "log"}, {"type", "ToWorkspace"}}};
+  Json links = {{{"from", "src"}, {"to", to}}, {{"from", "i.out"}, {"to", "log"}}};
+  if (state_link) {
+    blocks.push_back({{"name", "log_state"}, {"type", "ToWorkspace"}});
+    links.push_back({{"from", "i.state"}, {"to", "log_state"}});
+  }
+  return {{"blockrun", 1}, {"simulation", {{"dt", 0.1}, {"t_final", 1}, {"solver", "ode4"}}}, {"blocks", blocks}, {"links", links}};
 }
 
 // c -> sub (a Subsystem with `params` besides its diagram: u -> Gain -> y) -> log, c also on
@@ -141,6 +157,23 @@ const std::vector<Case>& catalogue() {
        {"block 'sub' (Subsystem)", "port 'enable'", "input is not connected"}},
       {"enable_from_its_own_output", subsystem_diagram({{"enable", true}}, true, true), 2,
        {"block 'sub' (Subsystem)", "algebraic loop", "the enable port of 'sub' is fed by 'sub/y'"}},
+      {"integrator_reset_unknown", integrator_diagram({{"reset", "rasing"}}, {"i.reset"}), 2,
+       {"block 'i' (Integrator)", "parameter 'reset'", "'rasing' is not a choice", "did you mean 'rising'?"}},
+      {"integrator_initial_source_unknown", integrator_diagram({{"initial_source", "externel"}}, {"i.x0"}), 2,
+       {"block 'i' (Integrator)", "parameter 'initial_source'", "did you mean 'external'?"}},
+      {"integrator_x0_without_external", integrator_diagram(Json::object(), {"i.x0"}), 2,
+       {"block 'i' (Integrator)", "port 'x0'", "the block has no input 'x0' with its params as written",
+        "\"initial_source\": \"external\" gives the Integrator an input x0"}},
+      {"integrator_reset_input_without_reset", integrator_diagram(Json::object(), {"i.reset"}), 2,
+       {"block 'i' (Integrator)", "port 'reset'", "\"reset\": \"rising\" (or falling, either, level)"}},
+      {"integrator_state_without_state_port", integrator_diagram(Json::object(), {}, true), 2,
+       {"block 'i' (Integrator)", "port 'state'", "the block has no output 'state'", "\"state_port\": true"}},
+      {"integrator_external_x0_not_connected", integrator_diagram({{"initial_source", "external"}}, {}), 2,
+       {"block 'i' (Integrator)", "port 'x0'", "input is not connected", "\"to\": \"i.x0\""}},
+      {"integrator_reset_not_connected", integrator_diagram({{"reset", "falling"}}, {}), 2,
+       {"block 'i' (Integrator)", "port 'reset'", "input is not connected", "\"to\": \"i.reset\""}},
+      {"integrator_initial_with_external", integrator_diagram({{"initial_source", "external"}, {"initial", 1}}, {"i.x0"}), 2,
+       {"block 'i' (Integrator)", "parameter 'initial'", "the initial state is the input x0", "remove 'initial'"}},
       {"fcn_not_finite_at_run_time",
        {{"blockrun", 1},
         {"simulation", {{"dt", 0.1}, {"t_final", 1}}},
