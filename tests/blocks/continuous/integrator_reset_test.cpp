@@ -152,6 +152,40 @@ TEST(IntegratorReset, UnderZeroCrossingTheResetHappensAtTheLocatedTime) {
   EXPECT_TRUE(reset);
 }
 
+// x' = 1 from 0, reset level by s1 - s2 (Steps at 0.35 and 0.62): held at 0 while it is 1.
+// Under ode45 both edges are time events located exactly: x(1) = 1 - 0.62 = 0.38. Under ode4 the
+// input is seen at the grid times: held from 0.4 through 0.6, free from 0.7: x(1) = 0.3.
+std::string level_reset(const std::string& solver) {
+  return R"({"blockrun": 1, "name": "t", "simulation": {"dt": 0.1, "t_final": 1, "solver": ")" + solver + R"("},
+    "blocks": [{"name": "one", "type": "Constant", "params": {"value": 1}},
+               {"name": "s1", "type": "Step", "params": {"time": 0.35}},
+               {"name": "s2", "type": "Step", "params": {"time": 0.62}},
+               {"name": "r", "type": "Sum", "params": {"signs": "+-"}},
+               {"name": "x", "type": "Integrator", "params": {"reset": "level"}},
+               {"name": "log", "type": "ToWorkspace"}],
+    "links": [{"from": "one", "to": "x.in"}, {"from": "s1", "to": "r.in1"}, {"from": "s2", "to": "r.in2"},
+              {"from": "r", "to": "x.reset"}, {"from": "x", "to": "log"}]})";
+}
+
+TEST(IntegratorReset, LevelUnderZeroCrossingAndAtGridTimes) {
+  for (const auto& [solver, expected] : {std::pair<std::string, double>{"ode45", 0.38}, {"ode4", 0.3}}) {
+    auto model = load_diagram_text(level_reset(solver), "t.json", standard_registry());
+    Simulator sim(compile(*model, standard_registry(), {}));
+    const RunResult r = sim.run();
+    ASSERT_TRUE(r.completed) << solver;
+    const Eigen::MatrixXd log = sim.logs().get("log").matrix();
+    EXPECT_NEAR(log(10, 1), expected, 1e-12) << solver;
+    EXPECT_EQ(log(5, 1), 0.0) << solver;  // t = 0.5: held
+    std::vector<std::string> resets;
+    for (const Event& e : r.events)
+      if (e.block == "x") resets.push_back(e.detail + " at " + std::to_string(e.t));
+    const std::vector<std::string> want =
+        solver == "ode45" ? std::vector<std::string>{"reset rising at 0.350000", "reset falling at 0.620000"}
+                          : std::vector<std::string>{"reset rising at 0.400000", "reset falling at 0.700000"};
+    EXPECT_EQ(resets, want) << solver;
+  }
+}
+
 // x' = u = 1 - t from 0 with upper limit 0.3, under ode45 with zero crossing: x = t - t^2/2
 // reaches the limit at t_1 = 1 - sqrt(0.4), stays there (x' = 0) until u changes sign at t = 1,
 // then x = 0.3 - (t - 1)^2/2: x(2) = -0.2. Both times are located.
