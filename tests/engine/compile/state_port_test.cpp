@@ -3,6 +3,8 @@
 // into its own block through feedthrough inputs is no algebraic loop.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/engine/engine_helpers.hpp"
 
 namespace blockrun::testing {
@@ -72,6 +74,52 @@ TEST(StatePort, ShowsTheStateBeforeTheResetAtTheSameInstant) {
   EXPECT_NEAR(out(3, 1), -0.15, 1e-12);
   EXPECT_NEAR(state(4, 1), -0.05, 1e-12);
   EXPECT_NEAR(out(5, 1), 0.05, 1e-12);
+}
+
+// A block of the test's own with a state output, to show that the engine knows no block type:
+// discrete state x_(k+1) = u_k from x_0 = 1, out = x + u (direct feedthrough), state = x.
+class StateEcho final : public Block {
+ public:
+  static BlockInfo info() { return BlockInfo("StateEcho", "test", "x' = u; out = x + u; state = x"); }
+  explicit StateEcho(const Params& params) : Block(params) {
+    add_input("in");
+    add_output("out");
+    add_state_output("state");
+    declare_state();
+  }
+  void infer_sizes(SizeContext& sizes) override {
+    sizes.set_output(0, Size{1, 1});
+    sizes.set_output(1, Size{1, 1});
+  }
+  void initialize() override { x_ = 1; }
+  void output(const Step&) override { out(0)(0) = x_ + in(0)(0); }
+  void update(const Step&) override { x_ = in(0)(0); }
+  void state_output(int, Signal value) override { value(0) = x_; }
+
+ private:
+  double x_ = 1;
+};
+
+TEST(StatePort, AnyBlockTypeMayDeclareOne) {
+  Registry registry = standard_registry();
+  registry.add<StateEcho>();
+  const auto loop = [&](const std::string& from) {
+    return diagram(R"({"name": "e", "type": "StateEcho"}, {"name": "k", "type": "Gain", "params": {"gain": 0.5}},
+                      {"name": "log_out", "type": "ToWorkspace"}, {"name": "log_state", "type": "ToWorkspace"})",
+                   R"({"from": ")" + from + R"(", "to": "k"}, {"from": "k", "to": "e.in"}, {"from": "e.out", "to": "log_out"},
+                      {"from": "e.state", "to": "log_state"})",
+                   R"({"dt": 1, "t_final": 3})");
+  };
+  const Error e = expect_error([&] { compile_text(loop("e.out"), {}, "test.json", registry); });
+  EXPECT_NE(e.message().find("algebraic loop"), std::string::npos) << e.what();
+  Simulator sim(compile_text(loop("e.state"), {}, "test.json", registry));
+  ASSERT_TRUE(sim.run().completed);
+  // x = 1, 0.5, 0.25, 0.125 (x_(k+1) = u_k = 0.5 x_k), out = x + u = 1.5 x.
+  const Eigen::MatrixXd state = sim.log("log_state"), out = sim.log("log_out");
+  for (Eigen::Index k = 0; k < 4; ++k) {
+    EXPECT_EQ(state(k, 1), std::pow(0.5, static_cast<double>(k))) << k;
+    EXPECT_EQ(out(k, 1), 1.5 * std::pow(0.5, static_cast<double>(k))) << k;
+  }
 }
 
 }  // namespace
