@@ -117,7 +117,7 @@ void Integrator::initialize() {
   else expand_into(x.data(), initial_, size);
   read_x0_ = external_;
   tested_ = false;
-  if (reset_in_ >= 0) last_reset_.setZero(input_size(reset_in_).count());
+  if (reset_in_ >= 0) last_reset_.assign(static_cast<std::size_t>(input_size(reset_in_).count()), CrossingWatch());
   held_.assign(static_cast<std::size_t>(size.count()), 0);
   modes_.assign(static_cast<std::size_t>(size.count()), Mode::Free);
   out(0).reshaped() = x;
@@ -143,13 +143,12 @@ void Integrator::major_time(const Step& step) {
   const Eigen::Index count = r.size();
   const Crossing direction = reset_ == Reset::Rising ? Crossing::Rising : reset_ == Reset::Falling ? Crossing::Falling : Crossing::Either;
   for (Eigen::Index j = 0; j < count; ++j) {
-    const double before = last_reset_(j), now = r.data()[j];
-    last_reset_(j) = now;
-    const bool edge = tested_ && crossed(direction, before, now);
+    const double now = r.data()[j];
+    const int change = last_reset_[static_cast<std::size_t>(j)].see(now);
+    const bool edge = tested_ && watched(direction, change);
     // Under zero crossing the engine logs the crossing of the reset function itself.
     if (edge && !locating_events())
-      report_event(step, EventKind::Reset, reset_names_[static_cast<std::size_t>(j)].c_str(),
-                   crossed(Crossing::Rising, before, now) ? Crossing::Rising : Crossing::Falling);
+      report_event(step, EventKind::Reset, reset_names_[static_cast<std::size_t>(j)].c_str(), direction_of(change));
     const bool reset_now = reset_ == Reset::Level ? now != 0 : edge;
     const Eigen::Index first = count == 1 ? 0 : j, last = count == 1 ? n : j + 1;
     for (Eigen::Index i = first; i < last; ++i) {
@@ -283,7 +282,8 @@ bool Integrator::refresh_modes(const Step&) {
   bool changed = false;
   // The reset input as the engine's functions see it from here on: a block before this one may
   // have moved it in its own refresh (a clamp onto a limit), and an edge is from that value.
-  if (reset_in_ >= 0) last_reset_ = in(reset_in_).reshaped();
+  if (reset_in_ >= 0)
+    for (std::size_t j = 0; j < last_reset_.size(); ++j) last_reset_[j].remember(in(reset_in_).data()[j], 0);
   if (limited_) {
     auto x = continuous_state();
     const ConstSignal u = in(0);

@@ -60,7 +60,7 @@ class Integrator final : public Block {
   bool external_ = false;
   int reset_in_ = -1, x0_in_ = -1, state_out_ = -1;
   Eigen::VectorXd lo_, hi_;  // expanded to the state's size in initialize()
-  Eigen::VectorXd last_reset_;  // the reset input at the last major time
+  std::vector<CrossingWatch> last_reset_;  // the reset input at the last major time
   std::vector<char> held_;      // level reset: the element is held (reset input non-zero)
   std::vector<Mode> modes_;     // under zero crossing with limits
   bool tested_ = false;         // the reset input was seen at a major time (none before t_start's)

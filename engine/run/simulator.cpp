@@ -918,7 +918,7 @@ void Simulator::evaluate(long k, const double* x, double* xdot, const std::funct
   const std::vector<double> arena_before = arena, state_before = state, derivatives_before = derivatives;
   const Node* const current_before = current_;
   std::copy(x, x + state.size(), state.begin());
-  const Step step{k, program_.time(k), true, false};
+  const Step step{k, program_.time(k), true, false, true};  // as a solver evaluation: no major-time tests
   Node* const nodes = nodes_.data();
   const Group* const groups = groups_.data();
   const auto running = [groups](int g) { return groups[g].active; };
