@@ -356,6 +356,9 @@ struct BlockAccess {
   static void set_event_sink(Block& b, EventSink* events) { b.events_ = events; }
   static void bind_continuous_state(Block& b, double* x, double* dx, int size) { b.continuous_ = {x, dx, size}; }
   static const double* output_data(const Block& b, int i) { return b.outputs_[i].buffer.data; }
+  static double* output_buffer(Block& b, int i) { return b.outputs_[i].buffer.data; }
+  static double* input_buffer(Block& b, int i) { return b.inputs_[i].buffer.data; }
+  static bool output_used(const Block& b, int i) { return b.outputs_[i].used; }
   static int output_elements(const Block& b, int i) { return b.outputs_[i].buffer.rows * b.outputs_[i].buffer.cols; }
   static Size input_size(const Block& b, int i) { return b.input_size(i); }
   static Size output_size(const Block& b, int i) { return b.output_size(i); }

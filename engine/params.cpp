@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 namespace blockrun {
@@ -142,6 +143,29 @@ std::string Params::resolve_path(const std::string& path) const {
   std::filesystem::path p(path);
   if (p.is_absolute() || data_->base_dir.empty()) return p.lexically_normal().string();
   return (std::filesystem::path(data_->base_dir) / p).lexically_normal().string();
+}
+
+bool Params::same_values(const Params& other) const {
+  if (data_ == other.data_) return true;
+  const auto& a = data_->entries;
+  const auto& b = other.data_->entries;
+  if (a.size() != b.size() || data_->base_dir != other.data_->base_dir) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].first != b[i].first || a[i].second.given != b[i].second.given) return false;
+    const Value& x = a[i].second.value;
+    const Value& y = b[i].second.value;
+    if (x.index() != y.index()) return false;
+    if (const auto* m = std::get_if<Eigen::MatrixXd>(&x)) {
+      const Eigen::MatrixXd& n = std::get<Eigen::MatrixXd>(y);
+      // Bit for bit: -0 and 0 differ (1/x does), and NaN is the NaN it was.
+      if (m->rows() != n.rows() || m->cols() != n.cols() ||
+          std::memcmp(m->data(), n.data(), sizeof(double) * static_cast<std::size_t>(m->size())) != 0)
+        return false;
+    } else if (!(x == y)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 void Params::set(const std::string& name, Value value, bool given, const Where& where) {

@@ -115,6 +115,9 @@ class Params {
   // Every parameter as JSON, by name: {"value": ..., "given": bool} (a definition as {entry: its
   // name, "source": where it was defined}, a matrix as nested arrays or a number).
   Json to_json() const;
+  // The same values, bit for bit, and the same ones given (a compiled diagram re-set with new
+  // parameters remakes only the blocks whose values changed: engine/compile/program.hpp).
+  bool same_values(const Params& other) const;
 
   // Filled by the engine while it resolves a block's parameters.
   void set(const std::string& name, Value value, bool given, const Where& where);

@@ -8,6 +8,7 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
   std::vector<FlatBlock>& blocks = diagram.blocks;
   std::vector<int> position(blocks.size());
   for (std::size_t i = 0; i < order.size(); ++i) position[order[i]] = static_cast<int>(i);
+  program.position_of_flat_ = position;
   // Every output port numbered block by block: block b's outputs are first_output[b] onwards.
   std::vector<std::size_t> first_output(blocks.size() + 1, 0);
   for (std::size_t b = 0; b < blocks.size(); ++b) first_output[b + 1] = first_output[b] + blocks[b].output_sizes.size();

@@ -29,6 +29,15 @@ class Flattener {
     return std::move(flat_);
   }
 
+  // The same walk, resolving every real block's parameters and sample time but constructing
+  // none and following no link (what was checked when the diagram was compiled stays checked).
+  std::vector<ResolvedBlock> resolve(const Diagram& diagram) {
+    std::vector<ResolvedBlock> resolved;
+    resolved_ = &resolved;
+    instantiate(diagram, "", -1, -1, std::nullopt, nullptr);
+    return resolved;
+  }
+
  private:
   enum class Kind { Real, Subsystem, Inport, Outport };
   // An input's source within its instance: a block there (index) and its output port.
@@ -131,7 +140,8 @@ class Flattener {
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
       inst.scope->check_references();
-      for (const auto& definition : diagram.definitions)
+      if (!resolved_)
+        for (const auto& definition : diagram.definitions)
         if (const DefinitionSection* section = registry_.find_definitions(definition->section); section && section->check)
           section->check(*definition);
     }
@@ -167,7 +177,8 @@ class Flattener {
       instances_[index].blocks.push_back(std::move(local));
     }
 
-    for (const DiagramLink& link : diagram.links) add_link(index, link);
+    if (!resolved_)
+      for (const DiagramLink& link : diagram.links) add_link(index, link);
   }
 
   void subsystem(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
@@ -270,6 +281,7 @@ class Flattener {
     BlockAccess::set_period(*flat.block, dt_ * static_cast<double>(flat.sample.period));
     flat.sources.assign(flat.block->input_count(), {-1, -1});
     flat.output_sizes.assign(flat.block->output_count(), Size{});
+    if (resolved_) resolved_->push_back({static_cast<int>(flat_.blocks.size()), nullptr, Params(), flat.sample});
     flat_.blocks.push_back(std::move(flat));
     return static_cast<int>(flat_.blocks.size()) - 1;
   }
@@ -308,6 +320,19 @@ class Flattener {
       return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
     };
     FlatBlock flat;
+    if (resolved_) {
+      try {
+        resolved_->push_back({static_cast<int>(flat_.blocks.size()), &info,
+                              resolve_params(info, *b.params, path, block_where(diagram, b, path), context),
+                              sample.value_or(SampleTime{})});
+      } catch (const Error& e) {
+        throw e.with_where(block_where(diagram, b, path));
+      }
+      local.kind = Kind::Real;
+      local.flat = static_cast<int>(flat_.blocks.size());
+      flat_.blocks.emplace_back();  // its place, so that the flat indices are compile's
+      return;
+    }
     try {
       Params params = resolve_params(info, *b.params, path, block_where(diagram, b, path), context);
       flat.block = info.make(params);
@@ -575,6 +600,7 @@ class Flattener {
   const double dt_;
   FlatDiagram flat_;
   int group_ = -1;  // the enabled subsystem being instantiated (FlatDiagram::groups), or -1
+  std::vector<ResolvedBlock>* resolved_ = nullptr;  // resolve(): the blocks' parameters go here
   std::deque<Instance> instances_;
   // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
   struct PassOrigin {
@@ -593,6 +619,11 @@ class Flattener {
 
 FlatDiagram flatten(const Diagram& diagram, const Registry& registry, const CompileOptions& options, double dt) {
   return Flattener(registry, options, dt).run(diagram);
+}
+
+std::vector<ResolvedBlock> resolve_blocks(const Diagram& diagram, const Registry& registry, const CompileOptions& options,
+                                          double dt) {
+  return Flattener(registry, options, dt).resolve(diagram);
 }
 
 }  // namespace blockrun

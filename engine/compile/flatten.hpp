@@ -15,4 +15,19 @@ namespace blockrun {
 
 FlatDiagram flatten(const Diagram& diagram, const Registry& registry, const CompileOptions& options, double dt);
 
+// A real block as flatten would construct it: its index in FlatDiagram::blocks, its type, its
+// resolved parameters and its sample time (for a block the engine adds, its sample time alone).
+struct ResolvedBlock {
+  int flat = -1;
+  const BlockInfo* info = nullptr;  // null: a block the engine adds (an enabled subsystem's gate)
+  Params params;
+  SampleTime sample;
+};
+
+// The walk of flatten for a diagram compiled before (Program::set_parameters): every real block's
+// parameters and sample time under `options`, in listing order, with no block constructed and no
+// link followed.
+std::vector<ResolvedBlock> resolve_blocks(const Diagram& diagram, const Registry& registry, const CompileOptions& options,
+                                          double dt);
+
 }  // namespace blockrun

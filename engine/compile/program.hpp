@@ -96,6 +96,15 @@ class Program {
   std::vector<std::string> execution_order() const;
   const ProgramBlock* find(const std::string& path) const;
 
+  // Re-sets a compiled program's parameters, t_final and seed to what compile(diagram, registry,
+  // options) would give, without compiling again (`diagram` and `registry`: those it was compiled
+  // from): only the blocks whose resolved parameters changed are constructed again, each bound to
+  // the buffers of the one it replaces. Refuses (Error, naming the block), leaving the program as
+  // it was, values that change a signal's size, a block's ports, state or sample time: those need
+  // compile(). Returns the positions (in execution order) of the blocks replaced; a Simulator
+  // running the program must be told (Simulator::set_parameters does both).
+  std::vector<int> set_parameters(const Diagram& diagram, const Registry& registry, const CompileOptions& options);
+
  private:
   friend Program compile(const Diagram&, const Registry&, const CompileOptions&);
   friend void allocate(FlatDiagram&, const std::vector<int>&, Program&);
@@ -106,6 +115,7 @@ class Program {
   long steps_ = 0;
   std::uint64_t seed_ = 0;
   std::vector<ProgramBlock> blocks_;
+  std::vector<int> position_of_flat_;  // flatten's block i is blocks_[position_of_flat_[i]]
   std::vector<ProgramGroup> groups_;
   std::vector<double> arena_;  // every output's values
   std::vector<double> continuous_state_, state_derivatives_;

@@ -276,6 +276,22 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   if (!program_.continuous_state().empty()) continuous_ = std::make_unique<ContinuousPart>(*this);
 }
 
+void Simulator::set_parameters(const Diagram& diagram, const Registry& registry, const CompileOptions& options) {
+  if (running_) throw Error("the parameters of a compiled diagram cannot change while it runs", {}, "end the run first");
+  // The blocks replaced are the same kinds, with the same ports and functions: only what points
+  // at them changes.
+  for (int i : program_.set_parameters(diagram, registry, options)) {
+    nodes_[i].block = program_.blocks()[i].block.get();
+    BlockAccess::set_event_sink(*nodes_[i].block, &events_);
+  }
+  for (std::size_t f = 0; f < function_watch_.size(); ++f) {
+    const Watch& w = watches_[function_watch_[f]];
+    const int index = static_cast<int>(f) - w.first;
+    function_kinds_[f] = nodes_[w.node].block->zero_crossing_kind(index);
+    function_names_[f] = nodes_[w.node].block->zero_crossing_name(index);
+  }
+}
+
 // What events need, decided once (docs/diagram-format.md#events): every block's event sink, the
 // zero-crossing functions of the blocks that locate them, the sources with time events, and the
 // blocks an event between grid times recomputes.

@@ -92,6 +92,11 @@ class Simulator {
   // A sink's log as rows of [t, values...] (its name: the block's path joined by dots).
   Eigen::MatrixXd log(const std::string& name) const { return logs_.get(name).matrix(); }
   const Program& program() const { return program_; }
+  // Re-sets the program's parameters, t_final and seed between runs (Program::set_parameters:
+  // refused when they change a size; `diagram` and `registry` are those it was compiled from).
+  // The next run is the run of compile(diagram, registry, options), bit for bit. Not while a run
+  // is in progress (begin .. end).
+  void set_parameters(const Diagram& diagram, const Registry& registry, const CompileOptions& options);
 
  private:
   struct Node {
