@@ -65,9 +65,22 @@ void BM_ScaraStepLoop(benchmark::State& state) {
 }
 BENCHMARK(BM_ScaraStepLoop)->Unit(benchmark::kMicrosecond);
 
-// A whole case as a sweep's thread runs it: compile with its overrides, run (in the log memory of
-// the thread's previous case), reduce.
+// A whole case as a sweep's thread runs it: the thread's compiled diagram re-set with its
+// overrides and seed, run (in the log memory of the thread's previous case), reduced.
 void BM_ScaraCase(benchmark::State& state) {
+  const Sweep& sweep = sweep_of(400);
+  long i = 0;
+  SweepWorker worker;
+  for (auto _ : state) {
+    CaseResult r = sweep.run_case(i++ % sweep.cases(), {}, worker);
+    if (!r.ok) state.SkipWithError(r.message.c_str());
+  }
+  state.counters["compiles"] = static_cast<double>(worker.compiles());
+}
+BENCHMARK(BM_ScaraCase)->Unit(benchmark::kMicrosecond);
+
+// The same compiling every case (as sweeps did before a thread kept its compiled diagram).
+void BM_ScaraCaseCompiled(benchmark::State& state) {
   const Sweep& sweep = sweep_of(400);
   long i = 0;
   LogBook logs;
@@ -76,7 +89,17 @@ void BM_ScaraCase(benchmark::State& state) {
     if (!r.ok) state.SkipWithError(r.message.c_str());
   }
 }
-BENCHMARK(BM_ScaraCase)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ScaraCaseCompiled)->Unit(benchmark::kMicrosecond);
+
+// Re-setting a compiled diagram with a case's overrides and seed, the part of BM_ScaraCase that
+// replaces compiling.
+void BM_ScaraSetParameters(benchmark::State& state) {
+  const Sweep& sweep = sweep_of(400);
+  Simulator simulator(compile(sweep.diagram(), registry(), sweep.compile_options(0)));
+  long i = 0;
+  for (auto _ : state) simulator.set_parameters(sweep.diagram(), registry(), sweep.compile_options(i++ % sweep.cases()));
+}
+BENCHMARK(BM_ScaraSetParameters)->Unit(benchmark::kMicrosecond);
 
 // The parts of a case beyond the loop, one by one.
 void BM_ScaraCompile(benchmark::State& state) {

@@ -449,6 +449,35 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir) cons
   return run_case(i, logs_dir, logs);
 }
 
+SweepWorker::SweepWorker() = default;
+SweepWorker::~SweepWorker() = default;
+
+namespace {
+
+RunOptions case_run_options(const std::optional<fs::path>& logs_dir, const StopRequest* stop) {
+  RunOptions run;
+  run.out_dir = logs_dir;
+  run.keep_logs_in_memory = true;
+  run.pictures = false;
+  run.stop = stop;
+  return run;
+}
+
+}  // namespace
+
+// A case's run on `simulator`, reduced to its result.
+void Sweep::finish_case(Simulator& simulator, const RunOptions& run, CaseResult& result) const {
+  const RunResult outcome = simulator.run(run);
+  if (outcome.stopped) {
+    result.stopped = true;
+  } else if (outcome.failure) {
+    result.message = one_line(outcome.failure->what());
+  } else {
+    result.metrics = reduce(simulator.logs());
+    result.ok = true;
+  }
+}
+
 CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogBook& logs, const StopRequest* stop) const {
   const auto started = std::chrono::steady_clock::now();
   CaseResult result;
@@ -461,20 +490,35 @@ CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, LogB
       LogBook& logs;
       ~GiveBack() { logs = simulator.release_logs(); }
     } give_back{simulator, logs};
-    RunOptions run;
-    run.out_dir = logs_dir;
-    run.keep_logs_in_memory = true;
-    run.pictures = false;
-    run.stop = stop;
-    const RunResult outcome = simulator.run(run);
-    if (outcome.stopped) {
-      result.stopped = true;
-    } else if (outcome.failure) {
-      result.message = one_line(outcome.failure->what());
-    } else {
-      result.metrics = reduce(simulator.logs());
-      result.ok = true;
+    finish_case(simulator, case_run_options(logs_dir, stop), result);
+  } catch (const std::exception& e) {  // refused parameters, a missing log: this case fails, not the sweep
+    result.message = one_line(exception_text(e));
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+CaseResult Sweep::run_case(long i, const std::optional<fs::path>& logs_dir, SweepWorker& worker, const StopRequest* stop) const {
+  const auto started = std::chrono::steady_clock::now();
+  CaseResult result;
+  result.index = i;
+  try {
+    const CompileOptions options = compile_options(i);
+    bool set = false;
+    if (worker.simulator_) {
+      try {
+        worker.simulator_->set_parameters(*diagram_, *registry_, options);
+        set = true;
+      } catch (const Error&) {  // a size changes, or the values are refused: compiling says which
+      }
     }
+    if (!set) {
+      auto compiled = std::make_unique<Simulator>(compile(*diagram_, *registry_, options));
+      ++worker.compiles_;
+      if (worker.simulator_) compiled->adopt_logs(worker.simulator_->release_logs());
+      worker.simulator_ = std::move(compiled);
+    }
+    finish_case(*worker.simulator_, case_run_options(logs_dir, stop), result);
   } catch (const std::exception& e) {  // refused parameters, a missing log: this case fails, not the sweep
     result.message = one_line(exception_text(e));
   }
@@ -533,14 +577,14 @@ void run_cases(const Sweep& sweep, int jobs, const std::function<long()>& next,
   std::exception_ptr failure;
   std::atomic<bool> stop{false};
   const auto work = [&](int thread) {
-    LogBook logs;  // this thread's, case after case
+    SweepWorker worker;  // this thread's compiled diagram, case after case
     try {
       while (!stop && !(stop_request && stop_request->requested())) {
         const long i = next();
         if (i < 0) return;
         std::optional<fs::path> logs_dir;
         if (logs_root) logs_dir = *logs_root / ("case_" + std::to_string(i));
-        CaseResult r = sweep.run_case(i, logs_dir, logs, stop_request);
+        CaseResult r = sweep.run_case(i, logs_dir, worker, stop_request);
         if (r.stopped) return;
         r.worker = std::to_string(thread);
         std::lock_guard<std::mutex> guard(lock);

@@ -6,8 +6,9 @@
 //   write_sweep_results(sweep, rows, "out/sweep");
 //
 // The sweep file and its diagram (with every data file and robot) are read and checked once; each
-// case compiles the loaded diagram with its own parameters and seed, runs it with its logs in
-// memory and reduces them. Case i's parameters and seed are a pure function of the sweep file and
+// thread compiles the loaded diagram once and re-sets it with each case's own parameters and seed
+// (compiling again for a case whose values change a size), runs it with its logs in memory and
+// reduces them. Case i's parameters and seed are a pure function of the sweep file and
 // i, so results do not depend on how many threads, shards or processes share the work.
 #pragma once
 
@@ -37,7 +38,26 @@ namespace blockrun {
 bool launched_by_mpi();
 
 class LogBook;
+class Simulator;
+struct RunOptions;
 class SweepJournal;
+
+// What one of a sweep's threads keeps from case to case: the diagram compiled once and re-set
+// with each case's parameters and seed (Simulator::set_parameters), compiled again only for a case
+// whose values change a size; and with it its logs' memory.
+class SweepWorker {
+ public:
+  SweepWorker();
+  ~SweepWorker();
+  SweepWorker(const SweepWorker&) = delete;
+  SweepWorker& operator=(const SweepWorker&) = delete;
+  long compiles() const { return compiles_; }  // how many cases compiled (the rest were re-set)
+
+ private:
+  friend class Sweep;
+  std::unique_ptr<Simulator> simulator_;
+  long compiles_ = 0;
+};
 
 // How a metric reduces its columns over a log's rows (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram).
 enum class Reduction {
@@ -127,6 +147,11 @@ class Sweep {
   // this case's logs are left there for the next.
   CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir, LogBook& logs,
                       const StopRequest* stop = nullptr) const;
+  // The same on `worker`'s compiled diagram, re-set with case i's parameters and seed (the run is
+  // that of a fresh compile, bit for bit), compiled anew when they change a size: what a sweep's
+  // thread runs.
+  CaseResult run_case(long i, const std::optional<std::filesystem::path>& logs_dir, SweepWorker& worker,
+                      const StopRequest* stop = nullptr) const;
 
   // results.csv: `case,seed,<parameters>,<metrics>,status,message`.
   std::vector<std::string> parameter_columns() const;  // a vector parameter as <name>_1..<name>_n
@@ -139,6 +164,7 @@ class Sweep {
  private:
   Sweep() = default;
   class Reader;
+  void finish_case(Simulator& simulator, const RunOptions& run, CaseResult& result) const;
 
   std::string file_, name_;
   const Registry* registry_ = nullptr;
