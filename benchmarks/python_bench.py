@@ -4,7 +4,8 @@
 1. d.run() of SCARA Part 1 (5 s, 5001 steps) against the same compile + Simulator::run in C++
    alone (blockrun._blockrun._cpp_seconds_per_run: no Python in its loop).
 2. SCARA Part 1 cut to t_final = 0.1 s run 100 times: a compiled diagram's sim.run() against
-   load + compile + run each time.
+   load + compile + run each time; and with a new K each run, sim.run(set=) (no recompile)
+   against d.run(set=) (compile + run).
 3. Four runs of SCARA Part 1 on two Python threads against one.
 4. A Python block's cost per call: a stateless square, and x' = -a x (ode4: 4 calls of
    derivatives() and 1 of output() per step), against the same in C++ blocks (Fcn; Integrator
@@ -48,6 +49,12 @@ each = best(lambda: [blockrun.load(SCARA).run(t_final=0.1) for _ in range(runs)]
 cpp_each = _blockrun._cpp_seconds_per_run(SCARA, None, 0.1, runs, True)
 print(f"2. t_final = 0.1 s, {runs} runs: compiled sim.run() {compiled * 1e6:.0f} us per run, load + compile + run "
       f"{each * 1e6:.0f} us ({each / compiled:.1f}x; C++ load + compile + run {cpp_each * 1e6:.0f} us)")
+
+ks = [100 + 10 * i for i in range(runs)]
+reset = best(lambda: [sim.run(set={"K": k}) for k in ks], 3) / runs
+fresh = best(lambda: [d.run(set={"K": k}, t_final=0.1) for k in ks], 3) / runs
+print(f"   a new K each run: sim.run(set={{'K': k}}) {reset * 1e6:.0f} us per run, d.run(set=..., t_final=0.1) "
+      f"(compile + run) {fresh * 1e6:.0f} us ({fresh / reset:.1f}x)")
 
 # 3
 def four_runs(threads):

@@ -2,6 +2,7 @@
 # logs as NumPy views, reruns, stepping, the GIL released, blocks written in Python, sweeps.
 import json
 import os
+import signal
 import subprocess
 import threading
 
@@ -100,6 +101,77 @@ def test_a_compiled_diagram_runs_again_from_its_initial_states(source):
     assert np.array_equal(first["log_error"].values, kept)  # the first result is its own
     other_k = blockrun.load(source / SCARA).run(set={"K": 100}, t_final=0.2)
     assert not np.array_equal(other_k["log_error"].values, kept)
+
+
+def test_set_re_sets_parameters_without_compiling_and_runs_as_a_fresh_compile(source):
+    d = blockrun.load(source / SCARA)
+    sim = d.compile(set={"K": 500}, t_final=0.2)
+    before = sim.run()["log_error"].values.copy()
+    sim.set(K=100)
+    assert sim.parameters == {"K": 100}
+    again = sim.run()
+    fresh = d.run(set={"K": 100}, t_final=0.2)
+    for name in fresh.logs:
+        assert np.array_equal(again[name].values, fresh[name].values), name
+    assert not np.array_equal(again["log_error"].values, before)
+    # run(set=...) re-sets too, and keeps the value; a dict does what keywords do
+    q0 = [0.9, -0.9, 0.6, 0.0]
+    sim.run(set={"K": 500, "q0": np.array(q0)})
+    assert sim.parameters == {"K": 500, "q0": q0}
+    sim.set({"q0": [0.95170261203685502, -0.94610728878163164, 0.6, -0.0055953232552233834]})
+    assert np.array_equal(sim.run()["log_error"].values, before)
+
+
+def test_a_value_that_changes_a_size_is_refused_and_the_compiled_diagram_kept():
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "sized", "simulation": {"dt": 0.1, "t_final": 1},
+        "parameters": {"v": [1, 2], "K": 2},
+        "blocks": [{"name": "c", "type": "Constant", "params": {"value": "$v"}},
+                   {"name": "g", "type": "Gain", "params": {"gain": "$K"}}, {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "c", "to": "g"}, {"from": "g", "to": "log"}]})
+    sim = d.compile()
+    sim.set(v=[3, 4])
+    assert sim.run()["log"].values[-1].tolist() == [6, 8]
+    with pytest.raises(blockrun.DiagramError) as caught:
+        sim.set(K=3, v=[1, 2, 3])
+    assert str(caught.value).startswith("<string>:16:6: block 'c' (Constant): the new parameter values change the size of "
+                                        "its output 'out' from 2x1 to 3x1; compile again")
+    assert caught.value.block == "c"
+    assert caught.value.hint == "a compiled diagram keeps its signals' sizes, ports, states and sample times"
+    assert sim.parameters == {"v": [3, 4]}  # neither K nor v changed
+    assert sim.run()["log"].values[-1].tolist() == [6, 8]
+    with pytest.raises(blockrun.DiagramError, match="unknown parameter 'Kp'"):
+        sim.set(Kp=3)
+
+
+def test_a_dropped_results_log_memory_is_reused_by_the_next_run(source):
+    sim = blockrun.load(source / SCARA).compile(t_final=0.05)
+    address = sim.run()["log_q"].values.__array_interface__["data"][0]  # the Result is dropped here
+    again = sim.run()["log_q"].values
+    assert again.__array_interface__["data"][0] == address
+    kept = sim.run()  # held: the next run takes memory of its own
+    other = sim.run()
+    assert kept["log_q"].values.__array_interface__["data"][0] != other["log_q"].values.__array_interface__["data"][0]
+    assert np.array_equal(kept["log_q"].values, other["log_q"].values)
+
+
+def test_ctrl_c_interrupts_a_run_with_the_logs_so_far():
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "long", "simulation": {"dt": 1e-3, "t_final": 1e5},
+        "blocks": [{"name": "clk", "type": "Clock"}, {"name": "log", "type": "ToWorkspace", "params": {"decimation": 1000}}],
+        "links": [{"from": "clk", "to": "log"}]})
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as caught:
+            d.run()  # 10^8 steps: seconds without Ctrl-C
+    finally:
+        timer.cancel()
+    r = caught.value.result
+    assert not r.completed and 0 < r.steps_run < 100_000_001
+    t = r["log"].t
+    assert len(t) >= 1 and t[-1] <= r.steps_run * 1e-3
+    assert "interrupted after t = " in str(caught.value)
 
 
 def test_advance_to_steps_the_run_and_ends_it_as_a_whole_run(source):

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -183,6 +184,26 @@ py::list events_of(const RunResult& run) {
   return events;
 }
 
+// Where a compiled diagram's dropped Results leave their logs' memory, for its next run to fill
+// rather than fault in fresh pages (Simulator::adopt_logs): one LogBook, the last one dropped.
+struct LogRecycler {
+  std::mutex lock;
+  std::optional<LogBook> spare;
+};
+
+// The logs of a run, shared by its Result and the arrays over them; once the last of those is
+// gone, their memory goes back to `recycler` while the compiled diagram is there.
+std::shared_ptr<const LogBook> shared_logs(LogBook logs, const std::shared_ptr<LogRecycler>& recycler) {
+  std::weak_ptr<LogRecycler> to = recycler;
+  return std::shared_ptr<const LogBook>(new LogBook(std::move(logs)), [to](const LogBook* book) {
+    std::unique_ptr<LogBook> owned(const_cast<LogBook*>(book));
+    if (const auto r = to.lock()) {
+      std::lock_guard<std::mutex> hold(r->lock);
+      if (!r->spare) r->spare.emplace(std::move(*owned));
+    }
+  });
+}
+
 struct PyResult {
   std::shared_ptr<const LogBook> book;
   RunResult run;
@@ -200,14 +221,61 @@ struct PyResult {
 };
 
 // What a finished run gives: its Result, or RunError (with the Result) when it failed midway.
-PyResult result_of(RunResult run, LogBook logs, const std::string& diagram) {
-  PyResult r{std::make_shared<const LogBook>(std::move(logs)), std::move(run), diagram};
+PyResult result_of(RunResult run, LogBook logs, const std::string& diagram, const std::shared_ptr<LogRecycler>& recycler = {}) {
+  PyResult r{shared_logs(std::move(logs), recycler), std::move(run), diagram};
   if (r.run.failure) {
     const Error failure = *r.run.failure;
     raise(failure, py::cast(std::move(r)));
   }
   return r;
 }
+
+// ---- Ctrl-C: KeyboardInterrupt with the logs up to the step it stopped at. -------------------
+
+// A run on Python's main thread, while Python's SIGINT handler is its own (KeyboardInterrupt):
+// Ctrl-C asks the run to stop after the step in progress (RunOptions::stop), the run ends as a
+// stopped one does (its logs written up to that step), and KeyboardInterrupt is raised with its
+// Result as `result` (docs/python.md#ctrl-c). Made and ended with the GIL held.
+class Interruptible {
+ public:
+  Interruptible() {
+    if (active_) return;  // a run inside a run (a Python block's): the outer one listens
+    const py::module_ threading = py::module_::import("threading");
+    if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
+    const py::module_ signal = py::module_::import("signal");
+    if (!signal.attr("getsignal")(SIGINT).is(signal.attr("default_int_handler"))) return;
+    stop_.clear();
+    struct sigaction on_interrupt {};
+    on_interrupt.sa_handler = [](int number) { stop_.request(number); };
+    sigemptyset(&on_interrupt.sa_mask);
+    if (sigaction(SIGINT, &on_interrupt, &python_) != 0) return;
+    active_ = mine_ = true;
+  }
+  ~Interruptible() {
+    if (!mine_) return;
+    sigaction(SIGINT, &python_, nullptr);
+    active_ = false;
+  }
+  Interruptible(const Interruptible&) = delete;
+  Interruptible& operator=(const Interruptible&) = delete;
+
+  const StopRequest* stop() const { return mine_ ? &stop_ : nullptr; }
+  bool interrupted() const { return mine_ && stop_.requested(); }
+
+  // KeyboardInterrupt, with the stopped run's Result as `result`.
+  [[noreturn]] static void raise(py::object result, double t) {
+    py::object e = py::module_::import("builtins").attr("KeyboardInterrupt")("the run was interrupted after t = " + number_text(t));
+    e.attr("result") = std::move(result);
+    PyErr_SetObject(PyExc_KeyboardInterrupt, e.ptr());
+    throw py::error_already_set();
+  }
+
+ private:
+  static inline StopRequest stop_;
+  static inline bool active_ = false;  // under the GIL
+  bool mine_ = false;
+  struct sigaction python_ {};
+};
 
 // ---- Diagrams and compiled diagrams. ---------------------------------------------------------
 
@@ -221,19 +289,38 @@ struct PyDiagram {
 struct PySimulation {
   PyDiagram diagram;
   std::unique_ptr<Simulator> simulator;
+  CompileOptions compiled;  // what it was compiled with, and the values sim.set() gave since
   RunOptions options;
   std::mutex lock;
   double time = 0;
+  std::shared_ptr<LogRecycler> recycler = std::make_shared<LogRecycler>();
 
-  // Runs a whole run (one started by advance_to is ended first), the logs handed to its Result.
-  std::pair<RunResult, LogBook> run_once() {
-    std::lock_guard<std::mutex> hold(lock);
-    if (simulator->running()) simulator->end();
-    RunResult r = simulator->run(options);
-    time = simulator->program().time(std::max(0L, r.steps_run - 1));
+  // Before a run begins: the memory of the logs of a Result dropped since, if any.
+  void reuse_logs() {
+    std::optional<LogBook> spare;
+    {
+      std::lock_guard<std::mutex> hold(recycler->lock);
+      spare.swap(recycler->spare);
+    }
+    if (spare) simulator->adopt_logs(std::move(*spare));
+  }
+  // The logs of the run that ended, for its Result; the simulator keeps none.
+  LogBook hand_over_logs() {
     LogBook logs = simulator->release_logs();
     simulator->adopt_logs(LogBook{});
-    return {std::move(r), std::move(logs)};
+    return logs;
+  }
+
+  // Runs a whole run (one started by advance_to is ended first), the logs handed to its Result.
+  std::pair<RunResult, LogBook> run_once(const StopRequest* stop) {
+    std::lock_guard<std::mutex> hold(lock);
+    if (simulator->running()) simulator->end();
+    reuse_logs();
+    RunOptions run = options;
+    run.stop = stop;
+    RunResult r = simulator->run(run);
+    time = simulator->program().time(std::max(0L, r.steps_run - 1));
+    return {std::move(r), hand_over_logs()};
   }
 };
 
@@ -247,17 +334,41 @@ std::shared_ptr<PySimulation> compile_diagram(const PyDiagram& d, const py::obje
     py::gil_scoped_release nogil;
     s->simulator = std::make_unique<Simulator>(compile(*d.model, *d.registry, options));
   }
+  s->compiled = std::move(options);
   s->time = s->simulator->program().t_start();
   return s;
 }
 
-PyResult run_simulation(PySimulation& s) {
+// sim.set(K=500), sim.set({"K": 500}): new values for the top-level parameters of a compiled
+// diagram, kept for its next runs, with no second compile (Simulator::set_parameters); a value
+// that changes a signal's size is refused (DiagramError) and nothing is changed. A run that
+// advance_to started is ended first, as run() ends it.
+void set_simulation(PySimulation& s, const py::object& values) {
+  CompileOptions next = s.compiled;
+  for (auto& [name, value] : compile_options(values, py::none(), py::none()).overrides) {
+    auto same = std::find_if(next.overrides.begin(), next.overrides.end(), [&](const auto& o) { return o.first == name; });
+    if (same != next.overrides.end()) same->second = std::move(value);
+    else next.overrides.emplace_back(std::move(name), std::move(value));
+  }
+  py::gil_scoped_release nogil;
+  std::lock_guard<std::mutex> hold(s.lock);
+  if (s.simulator->running()) s.simulator->end();
+  s.simulator->set_parameters(*s.diagram.model, *s.diagram.registry, next);
+  s.compiled = std::move(next);
+}
+
+PyResult run_simulation(PySimulation& s, const py::object& set) {
+  if (!set.is_none()) set_simulation(s, set);
   std::pair<RunResult, LogBook> done;
+  Interruptible ctrl_c;
   {
     py::gil_scoped_release nogil;
-    done = s.run_once();
+    done = s.run_once(ctrl_c.stop());
   }
-  return result_of(std::move(done.first), std::move(done.second), s.diagram.model->name);
+  const bool interrupted = ctrl_c.interrupted() && done.first.stopped;
+  PyResult result = result_of(std::move(done.first), std::move(done.second), s.diagram.model->name, s.recycler);
+  if (interrupted) Interruptible::raise(py::cast(std::move(result)), s.time);
+  return result;
 }
 
 // The largest step k with t_k <= t (to a millionth of a step, so that advance_to(1.5) on a grid of
@@ -273,17 +384,18 @@ void advance_simulation(PySimulation& s, double t) {
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> hold(s.lock);
     Simulator& sim = *s.simulator;
-    if (!sim.running()) sim.begin(s.options);
+    if (!sim.running()) {
+      s.reuse_logs();
+      sim.begin(s.options);
+    }
     const long k = step_at(sim.program(), t);
     if (k >= sim.next_step() && !sim.advance_to(k)) {
       RunResult r = sim.end();
-      LogBook logs = sim.release_logs();
-      sim.adopt_logs(LogBook{});
-      failed.emplace(std::move(r), std::move(logs));
+      failed.emplace(std::move(r), s.hand_over_logs());
     }
     if (sim.next_step() > 0) s.time = sim.program().time(std::min(sim.next_step() - 1, sim.program().steps()));
   }
-  if (failed) result_of(std::move(failed->first), std::move(failed->second), s.diagram.model->name);
+  if (failed) result_of(std::move(failed->first), std::move(failed->second), s.diagram.model->name, s.recycler);
 }
 
 PyResult end_simulation(PySimulation& s) {
@@ -292,12 +404,14 @@ PyResult end_simulation(PySimulation& s) {
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> hold(s.lock);
     Simulator& sim = *s.simulator;
-    if (!sim.running()) sim.begin(s.options);
+    if (!sim.running()) {
+      s.reuse_logs();
+      sim.begin(s.options);
+    }
     done.first = sim.end();
-    done.second = sim.release_logs();
-    sim.adopt_logs(LogBook{});
+    done.second = s.hand_over_logs();
   }
-  return result_of(std::move(done.first), std::move(done.second), s.diagram.model->name);
+  return result_of(std::move(done.first), std::move(done.second), s.diagram.model->name, s.recycler);
 }
 
 // sim.signal("block.port"): the output's value now, as the Python blocks see signals (a 1x1 as a
@@ -466,7 +580,22 @@ PYBIND11_MODULE(_blockrun, m) {
       });
 
   py::class_<PySimulation, std::shared_ptr<PySimulation>>(m, "Simulation", "A compiled diagram: run() again without compiling, or step it with advance_to(t).")
-      .def("run", &run_simulation, "a fresh run from the initial states")
+      .def("run", &run_simulation, py::kw_only(), py::arg("set") = py::none(),
+           "a fresh run from the initial states (set=: new parameter values first, as set() takes them)")
+      .def("set", [](PySimulation& s, const py::object& values, const py::kwargs& named) {
+             py::dict all;
+             if (!values.is_none()) all = py::dict(values);
+             for (const auto& [name, value] : named) all[name] = value;
+             set_simulation(s, all);
+           }, py::arg("values") = py::none(), py::pos_only(),
+           "new values for the diagram's parameters, kept for the next runs, without compiling again: set(K=500) or "
+           "set({\"K\": 500}); refused (DiagramError) when one changes a signal's size")
+      .def_property_readonly("parameters", [](const PySimulation& s) {
+             py::dict values;
+             const py::object loads = py::module_::import("json").attr("loads");
+             for (const auto& [name, value] : s.compiled.overrides) values[py::str(name)] = loads(value.dump());
+             return values;
+           }, "the values set (compile's set= and set() since), by name; the others are the diagram's own")
       .def("advance_to", &advance_simulation, py::arg("t"), "run the grid up to t, keeping the state")
       .def("end", &end_simulation, "end the run advance_to started: its Result")
       .def_property_readonly("time", [](const PySimulation& s) { return s.time; })
@@ -481,7 +610,7 @@ PYBIND11_MODULE(_blockrun, m) {
       .def("compile", &compile_diagram, py::kw_only(), py::arg("set") = py::none(), py::arg("t_final") = py::none(),
            py::arg("seed") = py::none(), py::arg("out") = py::none())
       .def("run", [](const PyDiagram& d, const py::object& set, const py::object& t_final, const py::object& seed, const py::object& out) {
-             return run_simulation(*compile_diagram(d, set, t_final, seed, out));
+             return run_simulation(*compile_diagram(d, set, t_final, seed, out), py::none());
            }, py::kw_only(), py::arg("set") = py::none(), py::arg("t_final") = py::none(), py::arg("seed") = py::none(),
            py::arg("out") = py::none())
       .def("__repr__", [](const PyDiagram& d) { return "<blockrun.Diagram '" + d.model->name + "'>"; });
