@@ -100,13 +100,25 @@ template <class Rows>
 double reduce_rows(Reduction r, const Rows& rows, const std::vector<int>& columns) {
   const Eigen::Index n = rows.rows();
   if (n == 0) return std::nan("");
-  const auto norm_of_row = [&](Eigen::Index k) {
+  const auto square_of_row = [&](Eigen::Index k) {
     double s = 0;
     for (int c : columns) s += rows(k, c) * rows(k, c);
-    return std::sqrt(s);
+    return s;
   };
+  const auto norm_of_row = [&](Eigen::Index k) { return std::sqrt(square_of_row(k)); };
   if (r == Reduction::Final) return rows(n - 1, columns[0]);
   if (r == Reduction::FinalNorm) return norm_of_row(n - 1);
+  if (r == Reduction::MaxNorm) {
+    // The largest square's root: sqrt is monotonic and correctly rounded, so this is the largest
+    // norm, bit for bit, for one root rather than one per row (a NaN stays, as it does there).
+    double largest = -INFINITY;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double s = square_of_row(k);
+      largest = s > largest || std::isnan(s) ? s : largest;
+      if (std::isnan(largest)) break;
+    }
+    return std::sqrt(largest);
+  }
   const bool norms = r == Reduction::MaxNorm || r == Reduction::RmsNorm;
   double acc = r == Reduction::Max || r == Reduction::MaxNorm ? -INFINITY : r == Reduction::Min ? INFINITY : 0.0;
   long count = 0;

@@ -11,6 +11,7 @@
 #include "blocks/library.hpp"
 #include "engine/counter_random.hpp"
 #include "engine/compile/program.hpp"
+#include "engine/run/log.hpp"
 #include "engine/run/simulator.hpp"
 #include "engine/analysis/sweep.hpp"
 #include "engine/analysis/sweep_results.hpp"
@@ -222,6 +223,27 @@ TEST(Sweep, AFailingCaseIsARowWithItsMessageAndTheOthersStillRun) {
   EXPECT_EQ(row.rfind("1,", 0), 0u);
   EXPECT_NE(row.find(",500,,failed,"), std::string::npos) << row;
   EXPECT_EQ(std::count(row.begin(), row.end(), '\n'), 1) << row;
+}
+
+TEST(Sweep, AThreadCompilesOnceAndReSetsEachCaseGivingWhatCompilingEachCaseGives) {
+  TempDir dir;
+  dir.write("toy.json", kToyDiagram);
+  const auto file = dir.write("s.json", R"({"blockrun_sweep": 1, "diagram": "toy.json", "grid": {"lo": [-10, 500, -1], "g": [-2, 3]},
+    "random": {"cases": 2, "params": {"noise": {"uniform": [0, 1]}}},
+    "metrics": {"b_min": {"log": "log", "reduce": "min", "columns": ["b"]}, "r_max": {"log": "log_r", "reduce": "max_norm"}}})");
+  const Sweep sweep = Sweep::load(file.string(), registry());
+  SweepWorker worker;
+  LogBook logs;
+  for (long i = 0; i < sweep.cases(); ++i) {
+    const CaseResult re_set = sweep.run_case(i, {}, worker), compiled = sweep.run_case(i, {}, logs);
+    EXPECT_EQ(re_set.ok, compiled.ok) << "case " << i;
+    EXPECT_EQ(re_set.message, compiled.message) << "case " << i;
+    ASSERT_EQ(re_set.metrics.size(), compiled.metrics.size());
+    for (std::size_t m = 0; m < re_set.metrics.size(); ++m)
+      EXPECT_EQ(std::memcmp(&re_set.metrics[m], &compiled.metrics[m], sizeof(double)), 0) << "case " << i << ", metric " << m;
+  }
+  EXPECT_FALSE(sweep.run_case(4, {}, worker).ok);  // lo = 500: refused, as compiling refuses it
+  EXPECT_EQ(worker.compiles(), 1);  // a refused case fails to compile and leaves the thread's diagram as it was
 }
 
 struct Refusal {
