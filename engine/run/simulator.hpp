@@ -134,6 +134,12 @@ class Simulator {
   // nearest steps' times where every block hits.
   void check_restart_step(long k, const Where& where) const;
 
+  // Re-sets the program's parameters, t_final and seed between runs (Program::set_parameters:
+  // refused when they change a size; `diagram` and `registry` are those it was compiled from).
+  // The next run is the run of compile(diagram, registry, options), bit for bit. Not while a run
+  // is in progress (begin .. end).
+  void set_parameters(const Diagram& diagram, const Registry& registry, const CompileOptions& options);
+
  private:
   struct Node {
     Block* block;
