@@ -80,6 +80,18 @@ class CrossingWatch {
     return d;
   }
   double last() const { return last_; }
+  // As an operating point keeps it (docs/diagram-format.md#operating-points): kSavedSize numbers.
+  static constexpr int kSavedSize = 3;
+  void save(double* to) const {
+    to[0] = last_;
+    to[1] = arrived_;
+    to[2] = known_ ? 1.0 : 0.0;
+  }
+  void restore(const double* from) {
+    last_ = from[0];
+    arrived_ = static_cast<signed char>(from[1]);
+    known_ = from[2] != 0;
+  }
 
  private:
   double last_ = 0;

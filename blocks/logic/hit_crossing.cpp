@@ -90,24 +90,20 @@ bool HitCrossing::refresh_modes(const Step&) {
   return false;
 }
 
-// docs/diagram-format.md#operating-points: u - offset at the last hit, the crossings located
-// since the last grid time (1 or 0), then 1 once a hit has been.
-int HitCrossing::discrete_state_size() const { return 2 * static_cast<int>(last_.size()) + 1; }
+// docs/diagram-format.md#operating-points: each element's watch (u - offset at the last hit and
+// how it reached 0, CrossingWatch), then the crossings located since the last grid time (1 or 0).
+int HitCrossing::discrete_state_size() const {
+  return (CrossingWatch::kSavedSize + 1) * static_cast<int>(watch_.size());
+}
 void HitCrossing::save_state(double* to) const {
-  const std::size_t n = last_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    to[i] = last_[i];
-    to[n + i] = pending_[i] ? 1.0 : 0.0;
-  }
-  to[2 * n] = has_last_ ? 1.0 : 0.0;
+  const std::size_t n = watch_.size();
+  for (std::size_t i = 0; i < n; ++i) watch_[i].save(to + CrossingWatch::kSavedSize * i);
+  for (std::size_t i = 0; i < n; ++i) to[CrossingWatch::kSavedSize * n + i] = pending_[i] ? 1.0 : 0.0;
 }
 void HitCrossing::restore_state(const double* from) {
-  const std::size_t n = last_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    last_[i] = from[i];
-    pending_[i] = from[n + i] != 0;
-  }
-  has_last_ = from[2 * n] != 0;
+  const std::size_t n = watch_.size();
+  for (std::size_t i = 0; i < n; ++i) watch_[i].restore(from + CrossingWatch::kSavedSize * i);
+  for (std::size_t i = 0; i < n; ++i) pending_[i] = from[CrossingWatch::kSavedSize * n + i] != 0;
 }
 
 }  // namespace blockrun::blocks

@@ -75,16 +75,10 @@ class TriggerGate final : public Block {
   Crossing zero_crossing_direction(int) const override { return direction_; }
   std::string zero_crossing_name(int) const override { return "trigger"; }
   EventKind zero_crossing_kind(int) const override { return EventKind::Trigger; }
-  // docs/diagram-format.md#operating-points: the trigger at the last test, then 1 before the first.
-  int discrete_state_size() const override { return 2; }
-  void save_state(double* to) const override {
-    to[0] = last_;
-    to[1] = first_ ? 1.0 : 0.0;
-  }
-  void restore_state(const double* from) override {
-    last_ = from[0];
-    first_ = from[1] != 0;
-  }
+  // docs/diagram-format.md#operating-points: the trigger as its last test left it (CrossingWatch).
+  int discrete_state_size() const override { return CrossingWatch::kSavedSize; }
+  void save_state(double* to) const override { trigger_.save(to); }
+  void restore_state(const double* from) override { trigger_.restore(from); }
 
  private:
   Crossing direction_;
