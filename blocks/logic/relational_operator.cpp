@@ -2,13 +2,16 @@
 
 #include <functional>
 
+#include "blocks/common/zero_crossings.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo RelationalOperator::info() {
   return BlockInfo("RelationalOperator", "logic",
                    "Compares its two inputs element by element: y = 1 where u1 op u2 holds, else 0. A 1x1 input "
                    "beside a larger one is expanded. Comparisons are IEEE's: a NaN makes every operator false "
-                   "except ~=.")
+                   "except ~=. Under zero crossing (ode45, cvode) it watches u1 - u2 element by element and keeps "
+                   "its output, 0 or 1, between events.")
       .param(ParamSpec::choice("operator", {"==", "~=", "<", "<=", ">", ">="}, "<=",
                                "the comparison u1 op u2 (~= is 'not equal', as in MATLAB)"))
       .input("in1", "u1, the left operand")
@@ -28,6 +31,7 @@ RelationalOperator::RelationalOperator(const Params& params) : Block(params) {
 void RelationalOperator::infer_sizes(SizeContext& sizes) {
   const Size y = elementwise_size(sizes, "the operands have one size, or one of them is 1x1");
   for (int i = 0; i < 2; ++i) stride_[i] = sizes.input(i) == y ? 1 : 0;
+  if (locating_events()) holds_.assign(y.count(), 0);
   sizes.set_output(0, y);
 }
 
@@ -41,7 +45,12 @@ void RelationalOperator::apply(Compare compare) {
   for (Eigen::Index e = 0; e < n; ++e) y[e] = compare(a[e * sa], b[e * sb]) ? 1.0 : 0.0;
 }
 
-void RelationalOperator::output(const Step&) {
+void RelationalOperator::output(const Step& step) {
+  if (step.keep_modes && locating_events()) {  // inside an integration: the mode (docs/diagram-format.md#events)
+    double* y = out(0).data();
+    for (std::size_t e = 0; e < holds_.size(); ++e) y[e] = holds_[e] ? 1.0 : 0.0;
+    return;
+  }
   switch (op_) {
     case Op::Equal: return apply(std::equal_to<double>());
     case Op::NotEqual: return apply(std::not_equal_to<double>());
@@ -50,6 +59,44 @@ void RelationalOperator::output(const Step&) {
     case Op::Greater: return apply(std::greater<double>());
     case Op::GreaterEqual: return apply(std::greater_equal<double>());
   }
+}
+
+void RelationalOperator::zero_crossings(const Step&, double* g) const {
+  const double* a = in(0).data();
+  const double* b = in(1).data();
+  const int sa = stride_[0], sb = stride_[1];
+  for (std::size_t e = 0; e < holds_.size(); ++e) g[e] = a[e * sa] - b[e * sb];
+}
+
+// "u1 - u2"; "u1(2) - u2(2)" for vectors, "u1(2) - u2" beside a 1x1 u2.
+std::string RelationalOperator::zero_crossing_name(int e) const {
+  return element_name("u1", e, input_size(0).count()) + " - " + element_name("u2", e, input_size(1).count());
+}
+
+template <class Compare>
+bool RelationalOperator::set_modes(Compare compare) {
+  const double* a = in(0).data();
+  const double* b = in(1).data();
+  const int sa = stride_[0], sb = stride_[1];
+  bool changed = false;
+  for (std::size_t e = 0; e < holds_.size(); ++e) {
+    const char now = compare(a[e * sa], b[e * sb]) ? 1 : 0;
+    changed = changed || now != holds_[e];
+    holds_[e] = now;
+  }
+  return changed;
+}
+
+bool RelationalOperator::refresh_modes(const Step&) {
+  switch (op_) {
+    case Op::Equal: return set_modes(std::equal_to<double>());
+    case Op::NotEqual: return set_modes(std::not_equal_to<double>());
+    case Op::Less: return set_modes(std::less<double>());
+    case Op::LessEqual: return set_modes(std::less_equal<double>());
+    case Op::Greater: return set_modes(std::greater<double>());
+    case Op::GreaterEqual: return set_modes(std::greater_equal<double>());
+  }
+  return false;
 }
 
 }  // namespace blockrun::blocks

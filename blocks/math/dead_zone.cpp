@@ -1,11 +1,15 @@
 #include "blocks/math/dead_zone.hpp"
 
+#include "blocks/common/zero_crossings.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo DeadZone::info() {
   return BlockInfo("DeadZone", "math",
                    "A dead zone, element by element: y = 0 for start <= u <= end, y = u - end above it, y = u - "
-                   "start below it (start <= end). A NaN input gives NaN.")
+                   "start below it (start <= end). A NaN input gives NaN. Under zero crossing (ode45, cvode) it "
+                   "watches u - start and u - end element by element and keeps each element's mode, below, "
+                   "inside or above, between events.")
       .param(ParamSpec::number("start", -0.5, "the lower edge of the dead zone"))
       .param(ParamSpec::number("end", 0.5, "the upper edge of the dead zone, >= start"))
       .input("in", "u, any size")
@@ -20,9 +24,14 @@ DeadZone::DeadZone(const Params& params) : Block(params), start_(params.number("
   add_output("out");
 }
 
-void DeadZone::infer_sizes(SizeContext& sizes) { sizes.set_output(0, sizes.input(0)); }
+void DeadZone::infer_sizes(SizeContext& sizes) {
+  const Size u = sizes.input(0);
+  if (locating_events()) mode_.assign(u.count(), Inside);
+  sizes.set_output(0, u);
+}
 
-void DeadZone::output(const Step&) {
+void DeadZone::output(const Step& step) {
+  if (step.keep_modes && locating_events()) return output_in_modes();
   double* y = out(0).data();
   const double* u = in(0).data();
   const Eigen::Index n = output_size(0).count();
@@ -30,6 +39,44 @@ void DeadZone::output(const Step&) {
     const double x = u[e];
     y[e] = x > end_ ? x - end_ : x < start_ ? x - start_ : x == x ? 0.0 : x;
   }
+}
+
+// Inside an integration under zero crossing (docs/diagram-format.md#events): each element by the
+// mode its last major time left.
+void DeadZone::output_in_modes() {
+  double* y = out(0).data();
+  const double* u = in(0).data();
+  for (std::size_t e = 0; e < mode_.size(); ++e) {
+    switch (mode_[e]) {
+      case Below: y[e] = u[e] - start_; break;
+      case Inside: y[e] = u[e] == u[e] ? 0.0 : u[e]; break;
+      case Above: y[e] = u[e] - end_; break;
+    }
+  }
+}
+
+// Element e's functions: g[2e] = u_e - start, g[2e + 1] = u_e - end.
+void DeadZone::zero_crossings(const Step&, double* g) const {
+  const double* u = in(0).data();
+  for (std::size_t e = 0; e < mode_.size(); ++e) {
+    g[2 * e] = u[e] - start_;
+    g[2 * e + 1] = u[e] - end_;
+  }
+}
+
+std::string DeadZone::zero_crossing_name(int f) const {
+  return element_name("u", f / 2, static_cast<long>(mode_.size())) + (f % 2 == 0 ? " - start" : " - end");
+}
+
+bool DeadZone::refresh_modes(const Step&) {
+  const double* u = in(0).data();
+  bool changed = false;
+  for (std::size_t e = 0; e < mode_.size(); ++e) {
+    const Mode now = mode_of(u[e]);
+    changed = changed || now != mode_[e];
+    mode_[e] = now;
+  }
+  return changed;
 }
 
 }  // namespace blockrun::blocks

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "blocks/common/zero_crossings.hpp"
+
 namespace blockrun::blocks {
 
 namespace {
@@ -18,7 +20,9 @@ BlockInfo MathFunction::info() {
                    "Applies a function to every element: abs, sqrt, exp (the default, as in "
                    "Simulink), log (natural), sin, cos, tan (radians), square (u^2) or reciprocal "
                    "(1/u). Outside a function's domain the result is IEEE's nan or inf "
-                   "(sqrt(-1) = nan, log(0) = -inf, 1/0 = inf), not an error.")
+                   "(sqrt(-1) = nan, log(0) = -inf, 1/0 = inf), not an error. Under zero crossing (ode45, "
+                   "cvode) abs watches u element by element and keeps the sign of u between events; the "
+                   "other functions watch nothing.")
       .param(ParamSpec::choice("function", function_names(), "exp", "the function applied to each element"))
       .input("in", "u, any size")
       .output("out", "f(u), element by element");
@@ -36,7 +40,11 @@ MathFunction::MathFunction(const Params& params) : Block(params) {
   add_output("out");
 }
 
-void MathFunction::infer_sizes(SizeContext& sizes) { sizes.set_output(0, sizes.input(0)); }
+void MathFunction::infer_sizes(SizeContext& sizes) {
+  const Size u = sizes.input(0);
+  if (locating_events() && function_ == Function::Abs) negative_.assign(u.count(), 0);
+  sizes.set_output(0, u);
+}
 
 namespace {
 template <class F>
@@ -45,12 +53,16 @@ void apply(const double* u, double* y, Eigen::Index n, F f) {
 }
 }  // namespace
 
-void MathFunction::output(const Step&) {
+void MathFunction::output(const Step& step) {
   auto y = out(0);
   const auto u = in(0);
   const double* ud = u.data();
   double* yd = y.data();
   const Eigen::Index n = y.size();
+  if (step.keep_modes && !negative_.empty()) {  // abs inside an integration: by the kept sign (docs/diagram-format.md#events)
+    for (Eigen::Index i = 0; i < n; ++i) yd[i] = negative_[i] ? -ud[i] : ud[i];
+    return;
+  }
   switch (function_) {
     case Function::Abs: apply(ud, yd, n, [](double x) { return std::abs(x); }); break;
     case Function::Sqrt: apply(ud, yd, n, [](double x) { return std::sqrt(x); }); break;
@@ -62,6 +74,26 @@ void MathFunction::output(const Step&) {
     case Function::Square: apply(ud, yd, n, [](double x) { return x * x; }); break;
     case Function::Reciprocal: apply(ud, yd, n, [](double x) { return 1.0 / x; }); break;
   }
+}
+
+void MathFunction::zero_crossings(const Step&, double* g) const {
+  const double* u = in(0).data();
+  for (std::size_t i = 0; i < negative_.size(); ++i) g[i] = u[i];
+}
+
+std::string MathFunction::zero_crossing_name(int i) const {
+  return element_name("u", i, static_cast<long>(negative_.size()));
+}
+
+bool MathFunction::refresh_modes(const Step&) {
+  const double* u = in(0).data();
+  bool changed = false;
+  for (std::size_t i = 0; i < negative_.size(); ++i) {
+    const char now = u[i] < 0 ? 1 : 0;
+    changed = changed || now != negative_[i];
+    negative_[i] = now;
+  }
+  return changed;
 }
 
 }  // namespace blockrun::blocks

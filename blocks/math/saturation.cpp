@@ -1,8 +1,10 @@
 #include "blocks/math/saturation.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "blocks/common/limits.hpp"
+#include "blocks/common/zero_crossings.hpp"
 
 namespace blockrun::blocks {
 
@@ -10,7 +12,9 @@ BlockInfo Saturation::info() {
   return BlockInfo("Saturation", "math",
                    "Holds its input inside [lower, upper] element by element: y = min(max(u, lower), "
                    "upper). Limits are scalars (for every element) or vectors (one per element); "
-                   "\"inf\" is allowed and a limit left out is no limit.")
+                   "\"inf\" is allowed and a limit left out is no limit. Under zero crossing (ode45, cvode) it "
+                   "watches u - upper and u - lower (each finite limit, element by element) and keeps each "
+                   "element's mode, below, inside or above, between events.")
       .param(ParamSpec::vector("lower", nullptr, "the lower limit, a scalar or a vector; left out: none").limit().may_be_absent())
       .param(ParamSpec::vector("upper", nullptr, "the upper limit, a scalar or a vector; left out: none").limit().may_be_absent())
       .input("in", "u")
@@ -47,10 +51,19 @@ void Saturation::infer_sizes(SizeContext& sizes) {
     lower_(i) = lower_given_(lower_given_.size() == 1 ? 0 : i);
     upper_(i) = upper_given_(upper_given_.size() == 1 ? 0 : i);
   }
+  watched_.clear();
+  if (locating_events()) {
+    for (int i = 0; i < y.count(); ++i) {
+      if (std::isfinite(upper_(i))) watched_.push_back({i, true});
+      if (std::isfinite(lower_(i))) watched_.push_back({i, false});
+    }
+    mode_.assign(y.count(), Inside);
+  }
   sizes.set_output(0, y);
 }
 
-void Saturation::output(const Step&) {
+void Saturation::output(const Step& step) {
+  if (step.keep_modes && locating_events()) return output_in_modes();
   auto y = out(0);
   const auto u = in(0);
   double* yd = y.data();
@@ -60,6 +73,45 @@ void Saturation::output(const Step&) {
     const double x = ud[expand_input_ ? 0 : i];
     yd[i] = x < lower_(i) ? lower_(i) : (x > upper_(i) ? upper_(i) : x);
   }
+}
+
+// Inside an integration under zero crossing (docs/diagram-format.md#events): each element by the
+// mode its last major time left.
+void Saturation::output_in_modes() {
+  double* y = out(0).data();
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(mode_.size()); ++i) {
+    switch (mode_[i]) {
+      case Below: y[i] = lower_(i); break;
+      case Inside: y[i] = input(i); break;
+      case Above: y[i] = upper_(i); break;
+    }
+  }
+}
+
+void Saturation::zero_crossings(const Step&, double* g) const {
+  for (std::size_t f = 0; f < watched_.size(); ++f) {
+    const int i = watched_[f].element;
+    g[f] = input(i) - (watched_[f].upper ? upper_(i) : lower_(i));
+  }
+}
+
+// "u - upper"; "u(2) - upper" for a vector input; "u - upper(2)" for a 1x1 input beside vector limits.
+std::string Saturation::zero_crossing_name(int f) const {
+  const int i = watched_[f].element;
+  const long n = static_cast<long>(mode_.size());
+  const char* limit = watched_[f].upper ? "upper" : "lower";
+  if (expand_input_) return "u - " + element_name(limit, i, n);
+  return element_name("u", i, n) + " - " + limit;
+}
+
+bool Saturation::refresh_modes(const Step&) {
+  bool changed = false;
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(mode_.size()); ++i) {
+    const Mode now = mode_of(input(i), i);
+    changed = changed || now != mode_[i];
+    mode_[i] = now;
+  }
+  return changed;
 }
 
 }  // namespace blockrun::blocks
