@@ -30,10 +30,11 @@ class RelationalOperator final : public Block {
   template <class Compare>
   void apply(Compare compare);
   template <class Compare>
-  bool set_modes(Compare compare);
+  bool set_modes(Compare compare, bool at_event);
   Op op_;
   int stride_[2] = {1, 1};
   std::vector<char> holds_;  // under zero crossing: each element's output as the last major time left it
+  std::vector<signed char> zero_side_;  // per element: past_zero's side (blocks/common/zero_crossings.hpp)
 };
 
 }  // namespace blockrun::blocks

@@ -37,7 +37,11 @@ void Switch::infer_sizes(SizeContext& sizes) {
   const Size y = elementwise_size(sizes, "in1 and in3 have one size (a 1x1 is expanded); the control in2 is 1x1 "
                                          "or of that size");
   for (int i = 0; i < 3; ++i) stride_[i] = sizes.input(i) == y ? 1 : 0;
-  if (locating_events()) passes_in1_.assign(sizes.input(1).count(), 1);
+  if (locating_events()) {
+    passes_in1_.assign(sizes.input(1).count(), 1);
+    zero_side_.assign(passes_in1_.size(), 0);
+    control_sign_.assign(passes_in1_.size(), 0);
+  }
   sizes.set_output(0, y);
 }
 
@@ -78,7 +82,7 @@ void Switch::output_in_modes() {
 void Switch::zero_crossings(const Step&, double* g) const {
   const double* c = in(1).data();
   const double h = criterion_ == Criterion::NonZero ? 0.0 : threshold_;
-  for (std::size_t j = 0; j < passes_in1_.size(); ++j) g[j] = c[j] - h;
+  for (std::size_t j = 0; j < passes_in1_.size(); ++j) g[j] = past_zero(c[j] - h, zero_side_[j]);
 }
 
 std::string Switch::zero_crossing_name(int j) const {
@@ -86,13 +90,20 @@ std::string Switch::zero_crossing_name(int j) const {
   return criterion_ == Criterion::NonZero ? u2 : u2 + " - threshold";
 }
 
-bool Switch::refresh_modes(const Step&) {
+bool Switch::refresh_modes(const Step& step) {
   const double* c = in(1).data();
+  const double h = criterion_ == Criterion::NonZero ? 0.0 : threshold_;
   bool changed = false;
   for (std::size_t j = 0; j < passes_in1_.size(); ++j) {
-    const char now = passes(c[j]) ? 1 : 0;
+    char now = passes(c[j]) ? 1 : 0;
+    // At a located event a control met exactly at its threshold is crossing it: the input past
+    // it passes (`u2 ~= 0` passes in1 on both sides of 0).
+    const bool on_it = step.at_event && c[j] == h;
+    if (on_it) now = criterion_ == Criterion::NonZero ? 1 : passes_in1_[j] ? 0 : 1;
     changed = changed || now != passes_in1_[j];
     passes_in1_[j] = now;
+    zero_side_[j] = !on_it ? 0 : criterion_ == Criterion::NonZero ? -control_sign_[j] : now ? 1 : -1;
+    if (c[j] != 0) control_sign_[j] = c[j] > 0 ? 1 : -1;
   }
   return changed;
 }

@@ -37,6 +37,8 @@ class Switch final : public Block {
   double threshold_;
   int stride_[3] = {1, 1, 1};  // 0 for an expanded 1x1 input
   std::vector<char> passes_in1_;  // under zero crossing: per control element, the mode the last major time left
+  std::vector<signed char> zero_side_;  // per function: past_zero's side (blocks/common/zero_crossings.hpp)
+  std::vector<signed char> control_sign_;  // `u2 ~= 0`: the sign of u2 when last not 0
 };
 
 }  // namespace blockrun::blocks

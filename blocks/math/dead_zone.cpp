@@ -26,7 +26,10 @@ DeadZone::DeadZone(const Params& params) : Block(params), start_(params.number("
 
 void DeadZone::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
-  if (locating_events()) mode_.assign(u.count(), Inside);
+  if (locating_events()) {
+    mode_.assign(u.count(), Inside);
+    zero_side_.assign(2 * mode_.size(), 0);
+  }
   sizes.set_output(0, u);
 }
 
@@ -59,8 +62,8 @@ void DeadZone::output_in_modes() {
 void DeadZone::zero_crossings(const Step&, double* g) const {
   const double* u = in(0).data();
   for (std::size_t e = 0; e < mode_.size(); ++e) {
-    g[2 * e] = u[e] - start_;
-    g[2 * e + 1] = u[e] - end_;
+    g[2 * e] = past_zero(u[e] - start_, zero_side_[2 * e]);
+    g[2 * e + 1] = past_zero(u[e] - end_, zero_side_[2 * e + 1]);
   }
 }
 
@@ -68,13 +71,19 @@ std::string DeadZone::zero_crossing_name(int f) const {
   return element_name("u", f / 2, static_cast<long>(mode_.size())) + (f % 2 == 0 ? " - start" : " - end");
 }
 
-bool DeadZone::refresh_modes(const Step&) {
+bool DeadZone::refresh_modes(const Step& step) {
   const double* u = in(0).data();
   bool changed = false;
   for (std::size_t e = 0; e < mode_.size(); ++e) {
-    const Mode now = mode_of(u[e]);
+    Mode now = mode_of(u[e]);
+    // At a located event an edge met exactly is being crossed: the mode past it.
+    const bool at_start = step.at_event && u[e] == start_, at_end = step.at_event && u[e] == end_;
+    if (at_start) now = mode_[e] == Below ? Inside : Below;
+    else if (at_end) now = mode_[e] == Above ? Inside : Above;
     changed = changed || now != mode_[e];
     mode_[e] = now;
+    zero_side_[2 * e] = at_start ? (now == Below ? -1 : 1) : 0;
+    zero_side_[2 * e + 1] = at_end ? (now == Above ? 1 : -1) : 0;
   }
   return changed;
 }

@@ -31,6 +31,7 @@ class DeadZone final : public Block {
   double start_;
   double end_;
   std::vector<Mode> mode_;  // under zero crossing: each element's, as the last major time left it
+  std::vector<signed char> zero_side_;  // per function: past_zero's side (blocks/common/zero_crossings.hpp)
 };
 
 }  // namespace blockrun::blocks

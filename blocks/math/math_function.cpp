@@ -42,7 +42,10 @@ MathFunction::MathFunction(const Params& params) : Block(params) {
 
 void MathFunction::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
-  if (locating_events() && function_ == Function::Abs) negative_.assign(u.count(), 0);
+  if (locating_events() && function_ == Function::Abs) {
+    negative_.assign(u.count(), 0);
+    zero_side_.assign(u.count(), 0);
+  }
   sizes.set_output(0, u);
 }
 
@@ -78,18 +81,21 @@ void MathFunction::output(const Step& step) {
 
 void MathFunction::zero_crossings(const Step&, double* g) const {
   const double* u = in(0).data();
-  for (std::size_t i = 0; i < negative_.size(); ++i) g[i] = u[i];
+  for (std::size_t i = 0; i < negative_.size(); ++i) g[i] = past_zero(u[i], zero_side_[i]);
 }
 
 std::string MathFunction::zero_crossing_name(int i) const {
   return element_name("u", i, static_cast<long>(negative_.size()));
 }
 
-bool MathFunction::refresh_modes(const Step&) {
+bool MathFunction::refresh_modes(const Step& step) {
   const double* u = in(0).data();
   bool changed = false;
   for (std::size_t i = 0; i < negative_.size(); ++i) {
-    const char now = u[i] < 0 ? 1 : 0;
+    // At a located event a u met exactly at 0 is crossing it: the sign past it.
+    const bool on_it = step.at_event && u[i] == 0;
+    const char now = on_it ? !negative_[i] : u[i] < 0 ? 1 : 0;
+    zero_side_[i] = on_it ? (now ? -1 : 1) : 0;
     changed = changed || now != negative_[i];
     negative_[i] = now;
   }

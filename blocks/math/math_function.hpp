@@ -33,6 +33,7 @@ class MathFunction final : public Block {
   enum class Function { Abs, Sqrt, Exp, Log, Sin, Cos, Tan, Square, Reciprocal };
   Function function_;
   std::vector<char> negative_;  // abs under zero crossing: u < 0, per element, as the last major time left it
+  std::vector<signed char> zero_side_;  // per element: past_zero's side (blocks/common/zero_crossings.hpp)
 };
 
 }  // namespace blockrun::blocks

@@ -1,5 +1,6 @@
 #include "blocks/math/min_max.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -38,6 +39,7 @@ void MinMax::infer_sizes(SizeContext& sizes) {
   const int operands = over_elements ? sizes.input(0).count() : input_count();
   operands_ = locating_events() && operands >= 2 ? operands : 0;
   extreme_.assign(operands_ > 0 ? y.count() : 0, 0);
+  zero_side_.assign(extreme_.size() * operands_, 0);
   sizes.set_output(0, y);
 }
 
@@ -76,7 +78,7 @@ void MinMax::zero_crossings(const Step&, double* g) const {
   for (std::size_t e = 0; e < extreme_.size(); ++e) {
     const auto element = static_cast<Eigen::Index>(e);
     const double y = operand(extreme_[e], element);
-    for (int i = 0; i < operands_; ++i) g[e * operands_ + i] = y - operand(i, element);
+    for (int i = 0; i < operands_; ++i) g[e * operands_ + i] = past_zero(y - operand(i, element), zero_side_[e * operands_ + i]);
   }
 }
 
@@ -90,15 +92,26 @@ std::string MinMax::zero_crossing_name(int f) const {
   return y + " - " + element_name("u" + std::to_string(i + 1), e, input_size(i).count());
 }
 
-// The extreme by output()'s rule: the first operand wins among equals, a NaN wins.
-bool MinMax::refresh_modes(const Step&) {
+// The extreme by output()'s rule: the first operand wins among equals, a NaN wins; but at a
+// located event an operand met exactly by another is being passed: the other takes over.
+bool MinMax::refresh_modes(const Step& step) {
   bool changed = false;
+  std::fill(zero_side_.begin(), zero_side_.end(), 0);
   for (std::size_t e = 0; e < extreme_.size(); ++e) {
     const auto element = static_cast<Eigen::Index>(e);
     int best = 0;
     for (int i = 1; i < operands_ && !std::isnan(operand(best, element)); ++i) {
       const double x = operand(i, element), y = operand(best, element);
       if (std::isnan(x) || (max_ ? x > y : x < y)) best = i;
+    }
+    const int kept = extreme_[e];
+    if (step.at_event && operand(best, element) == operand(kept, element)) {
+      for (int i = 0; i < operands_; ++i)
+        if (i != kept && operand(i, element) == operand(kept, element)) {
+          best = i;
+          zero_side_[e * operands_ + kept] = max_ ? 1 : -1;  // y - u_kept, just past 0
+          break;
+        }
     }
     changed = changed || best != extreme_[e];
     extreme_[e] = best;

@@ -38,6 +38,7 @@ class MinMax final : public Block {
   // per output element the extreme's operand as the last major time left it.
   int operands_ = 0;
   std::vector<int> extreme_;
+  std::vector<signed char> zero_side_;  // per function: past_zero's side (blocks/common/zero_crossings.hpp)
 };
 
 }  // namespace blockrun::blocks

@@ -11,8 +11,8 @@ BlockInfo Relay::info() {
                    "off_value for the state after this step's switching. Discrete with state (held between "
                    "hits), direct feedthrough. A NaN input keeps the state. Without a sample_time under zero "
                    "crossing (ode45, cvode) it is continuous-rate instead: it watches u - on_point (rising) "
-                   "while off and u - off_point (falling) while on, element by element, and switches at the "
-                   "located crossing.")
+                   "while off and u - off_point (falling) while on, element by element (one function, named "
+                   "'u - on_point/off_point' in events.csv), and switches at the located crossing.")
       .param(ParamSpec::number("on_point", 1, "switches on when u >= on_point"))
       .param(ParamSpec::number("off_point", 0, "switches off when u <= off_point; <= on_point"))
       .param(ParamSpec::number("on_value", 1, "the output while on"))

@@ -58,6 +58,7 @@ void Saturation::infer_sizes(SizeContext& sizes) {
       if (std::isfinite(lower_(i))) watched_.push_back({i, false});
     }
     mode_.assign(y.count(), Inside);
+    zero_side_.assign(watched_.size(), 0);
   }
   sizes.set_output(0, y);
 }
@@ -91,7 +92,7 @@ void Saturation::output_in_modes() {
 void Saturation::zero_crossings(const Step&, double* g) const {
   for (std::size_t f = 0; f < watched_.size(); ++f) {
     const int i = watched_[f].element;
-    g[f] = input(i) - (watched_[f].upper ? upper_(i) : lower_(i));
+    g[f] = past_zero(input(i) - (watched_[f].upper ? upper_(i) : lower_(i)), zero_side_[f]);
   }
 }
 
@@ -104,12 +105,22 @@ std::string Saturation::zero_crossing_name(int f) const {
   return element_name("u", i, n) + " - " + limit;
 }
 
-bool Saturation::refresh_modes(const Step&) {
+bool Saturation::refresh_modes(const Step& step) {
   bool changed = false;
   for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(mode_.size()); ++i) {
-    const Mode now = mode_of(input(i), i);
+    const double x = input(i);
+    Mode now = mode_of(x, i);
+    // At a located event a limit met exactly is being crossed: the mode past it.
+    if (step.at_event && x == upper_(i)) now = mode_[i] == Above ? Inside : Above;
+    else if (step.at_event && x == lower_(i)) now = mode_[i] == Below ? Inside : Below;
     changed = changed || now != mode_[i];
     mode_[i] = now;
+  }
+  for (std::size_t f = 0; f < watched_.size(); ++f) {
+    const int i = watched_[f].element;
+    const bool upper = watched_[f].upper;
+    const bool on_it = step.at_event && input(i) == (upper ? upper_(i) : lower_(i));
+    zero_side_[f] = !on_it ? 0 : upper ? (mode_[i] == Above ? 1 : -1) : (mode_[i] == Below ? -1 : 1);
   }
   return changed;
 }

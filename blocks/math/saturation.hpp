@@ -48,6 +48,7 @@ class Saturation final : public Block {
   };
   std::vector<Watched> watched_;
   std::vector<Mode> mode_;
+  std::vector<signed char> zero_side_;  // per function: past_zero's side (blocks/common/zero_crossings.hpp)
 };
 
 }  // namespace blockrun::blocks
