@@ -12,7 +12,7 @@ namespace blockrun::testing {
 namespace {
 
 using blockrun::test::vec;
-constexpr double kPi = std::numbers::pi;
+using blockrun::test::kPi;
 
 std::string crossing_diagram(const std::string& params, const std::string& simulation) {
   return diagram(R"({"name": "u", "type": "Sine", "params": {"frequency": 5, "phase": 0.5}},
