@@ -101,7 +101,7 @@ blockrun_test_program(pictures_tests DIRS blocks/pictures LINK blockrun_blocks)
 add_test(NAME layers_check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
 
 # The seeds' claims measured on the shipped diagrams.
-blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks blockrun_testing)
+blockrun_test_program(diagram_tests DIRS diagrams LINK blockrun_blocks blockrun_testing blockrun_analysis)
 
 # The real blockrun program: a catalogue of bad inputs (tests/cli/bad), `blockrun sweep` and
 # `merge`, a schema check of the shipped diagrams, and examples/embed built with find_package
