@@ -170,6 +170,10 @@ Eigen::VectorXd solve_square(Equations& equations, Eigen::VectorXd z) {
   KINSetNumMaxIters(memory, 200);
   KINSetFuncNormTol(memory, 1e-13);
   KINSetScaledStepTol(memory, 1e-15);
+  // KINSOL caps a step at 1000 |z0| (1 when z0 = 0) and gives up after five steps at the cap, so a
+  // free input far from its start (a torque of 60 N m from 0) was never reached: no cap, the line
+  // search alone shortens a step.
+  KINSetMaxNewtonStep(memory, std::numeric_limits<double>::max());
   KINSol(memory, u, KIN_LINESEARCH, scale, scale);
   z = view(u);
   KINFree(&memory);

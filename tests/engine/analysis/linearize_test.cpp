@@ -129,6 +129,17 @@ TEST(Trim, TheCubicHeldAtOnePointFiveTakesItsCube) {
   EXPECT_NEAR(op["inputs"]["u.out"][0].get<double>(), 3.375, 1e-10);
 }
 
+// u = 125 is 125 away from the start u = 0: more than five of KINSOL's default longest steps
+// (1000 |z0|, 1 when z0 = 0), after which it used to stop at u = 5.
+TEST(Trim, AFreeInputFarFromItsStartIsReached) {
+  auto model = point_model(cubic(0), {"u"}, {});
+  TrimRequest request;
+  request.fixed = {{"x", {5}}};
+  const TrimResult r = trim(*model, request);
+  EXPECT_TRUE(r.converged) << r.u(0);
+  EXPECT_NEAR(r.u(0), 125, 1e-10 * 125);
+}
+
 TEST(Trim, TheCubicWithATargetOutputIsSquareToo) {
   auto model = point_model(cubic(1), {"u"}, {"x"});
   TrimRequest request;
