@@ -258,7 +258,8 @@ TEST(ArmControl, TheLqrGainHoldsThePose) {
 
   const PlantAtPoint plant = held_plant();
   const MatrixXd A_K = plant.A - plant.B * K;
-  auto closed = point_model("arm_lqr_hold.json", {}, {"tau_hold"}, {"q"});
+  // At the held pose itself (the diagram starts 0.2 rad away from it).
+  auto closed = point_model("arm_lqr_hold.json", {{"q_initial", Json::array({kHeldPose(0), kHeldPose(1)})}}, {"tau_hold"}, {"q"});
   const blockrun::LinearModel lin = blockrun::linearize(*closed);
   ASSERT_EQ(lin.A.rows(), 4);
   auto sorted = [](const Eigen::VectorXcd& v) {
