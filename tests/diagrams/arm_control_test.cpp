@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <iostream>
 #include <algorithm>
 #include <complex>
 #include <fstream>
@@ -155,6 +156,8 @@ TEST(ArmControl, HangingAtRestIsTheComplexStepJacobian) {
   const MatrixXd J = complex_step_jacobian(x0, VectorXd::Zero(2));
   EXPECT_LT(relative_error(plant.A, J.leftCols(4)), 1e-8) << plant.A << "\n\n" << J.leftCols(4);
   EXPECT_LT(relative_error(plant.B, J.rightCols(2)), 1e-8) << plant.B << "\n\n" << J.rightCols(2);
+  std::cout << "[claim] hanging: A, B against the complex step: " << relative_error(plant.A, J.leftCols(4)) << ", "
+            << relative_error(plant.B, J.rightCols(2)) << "\n";
   const Eigen::VectorXcd lambda = plant.A.eigenvalues(), exact = J.leftCols(4).eigenvalues();
   std::vector<double> w, w_exact;
   for (int i = 0; i < 4; ++i) {
@@ -180,6 +183,8 @@ TEST(ArmControl, WhileMovingIsTheComplexStepJacobian) {
   const MatrixXd J = complex_step_jacobian(plant.x, VectorXd::Zero(2));
   EXPECT_LT(relative_error(plant.A, J.leftCols(4)), 1e-8) << plant.A << "\n\n" << J.leftCols(4);
   EXPECT_LT(relative_error(plant.B, J.rightCols(2)), 1e-8) << plant.B << "\n\n" << J.rightCols(2);
+  std::cout << "[claim] moving (t = 0.5, x = " << plant.x.transpose() << "): A, B against the complex step: "
+            << relative_error(plant.A, J.leftCols(4)) << ", " << relative_error(plant.B, J.rightCols(2)) << "\n";
 }
 
 const VectorXd kHeldPose = (VectorXd(2) << 0.5, -0.3).finished();
@@ -196,6 +201,9 @@ TEST(ArmControl, TrimAtAPoseIsTheGravityTorque) {
   EXPECT_EQ(r.equations, 4);
   const VectorXd g = library_gravity(kHeldPose);
   EXPECT_LT((r.u - g).cwiseAbs().maxCoeff(), 1e-10) << r.u.transpose() << " against " << g.transpose();
+  std::cout.precision(17);
+  std::cout << "[claim] trim at q*: tau = " << r.u.transpose() << ", |tau - g(q*)| = " << (r.u - g).cwiseAbs().maxCoeff() << "\n";
+  std::cout.precision(6);
   const MatrixXd P = to_closed_form_order(model->state_names());
   const VectorXd x = P * r.x;
   EXPECT_LT((x.head(2) - kHeldPose).norm(), 1e-15);
@@ -255,6 +263,7 @@ TEST(ArmControl, TheLqrGainHoldsThePose) {
   for (Eigen::Index r = 0; r < q.rows(); ++r)
     if (q(r, 0) >= 5 - 1e-9) worst_after_5s = std::max(worst_after_5s, (q.row(r).tail(2).transpose() - kHeldPose).cwiseAbs().maxCoeff());
   EXPECT_LT(worst_after_5s, 1e-6);
+  std::cout << "[claim] LQR hold: max |q - q*| after 5 s " << worst_after_5s << "\n";
 
   const PlantAtPoint plant = held_plant();
   const MatrixXd A_K = plant.A - plant.B * K;
