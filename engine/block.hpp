@@ -49,9 +49,12 @@ inline bool crossed(Crossing direction, double before, double now) {
   return direction == Crossing::Rising ? rising : direction == Crossing::Falling ? falling : rising || falling;
 }
 // A value watched for crossings from one major time to the next (docs/diagram-format.md#events):
-// `crossed`'s rule, except that a value that reached exactly 0 by crossing does not cross again
-// when it leaves 0 on the side it came to (-1, then 0 at a located event, then +1 is one rising
-// crossing, not two), while one that sits at 0 and then moves crosses as the rule says.
+// `crossed`'s rule, except that a value that a located event left exactly at 0 (the root finder
+// stopped on it) does not cross again at the next grid time when it has left 0 on the side it
+// came to: the signal crossed once. At a located event the rule holds as written (the root finder
+// saw the sign change: a ball that bounced between two impacts with no grid time between crosses
+// again), and so do values tested at grid times alone (-1, 0, 1 at three grid times are two
+// rising crossings).
 class CrossingWatch {
  public:
   // Nothing seen yet: the next value crosses nothing (no event at t_start).
@@ -59,24 +62,28 @@ class CrossingWatch {
     known_ = false;
     arrived_ = 0;
   }
-  // +1 if the value crossed rising from the last one remembered to `now`, -1 falling, 0 neither.
-  int change(double now) const {
+  // +1 if the value crossed rising from the last one remembered to `now`, -1 falling, 0 neither;
+  // `located`: this major time is a located event (Step::at_event).
+  int change(double now, bool located) const {
     if (!known_) return 0;
     const int d = (last_ < 0 && now >= 0) || (last_ == 0 && now > 0)   ? 1
                   : (last_ > 0 && now <= 0) || (last_ == 0 && now < 0) ? -1
                                                                         : 0;
-    return last_ == 0 && d == arrived_ ? 0 : d;
+    return !located && last_ == 0 && d == arrived_ ? 0 : d;
   }
-  // Remembers `now` for the next look, with `d`, the change just seen (change's result, or 0).
-  void remember(double now, int d) {
-    arrived_ = now == 0 ? (d != 0 ? d : (known_ && last_ == 0 ? arrived_ : 0)) : 0;
+  // Remembers `now` for the next look, with `d`, the change just seen (change's result, or 0),
+  // and whether this major time is a located event (Step::at_event).
+  void remember(double now, int d, bool located) {
+    if (now != 0) arrived_ = 0;
+    else if (d != 0) arrived_ = located ? static_cast<signed char>(d) : 0;
+    else if (!(known_ && last_ == 0)) arrived_ = 0;
     last_ = now;
     known_ = true;
   }
-  // change(now), then remember(now, it).
-  int see(double now) {
-    const int d = change(now);
-    remember(now, d);
+  // change(now), then remember(now, it, located).
+  int see(double now, bool located) {
+    const int d = change(now, located);
+    remember(now, d, located);
     return d;
   }
   double last() const { return last_; }

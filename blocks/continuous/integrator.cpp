@@ -144,7 +144,7 @@ void Integrator::major_time(const Step& step) {
   const Crossing direction = reset_ == Reset::Rising ? Crossing::Rising : reset_ == Reset::Falling ? Crossing::Falling : Crossing::Either;
   for (Eigen::Index j = 0; j < count; ++j) {
     const double now = r.data()[j];
-    const int change = last_reset_[static_cast<std::size_t>(j)].see(now);
+    const int change = last_reset_[static_cast<std::size_t>(j)].see(now, step.at_event);
     const bool edge = tested_ && watched(direction, change);
     // Under zero crossing the engine logs the crossing of the reset function itself.
     if (edge && !locating_events())
@@ -278,12 +278,12 @@ EventKind Integrator::zero_crossing_kind(int i) const {
 // After every major output pass: each limited component clamped into its limits, and its mode
 // set from the state and the rate (on upper when x >= upper and u > 0, on lower when x <= lower
 // and u < 0, else free). A level reset's hold was set by the output itself.
-bool Integrator::refresh_modes(const Step&) {
+bool Integrator::refresh_modes(const Step& step) {
   bool changed = false;
   // The reset input as the engine's functions see it from here on: a block before this one may
   // have moved it in its own refresh (a clamp onto a limit), and an edge is from that value.
   if (reset_in_ >= 0)
-    for (std::size_t j = 0; j < last_reset_.size(); ++j) last_reset_[j].remember(in(reset_in_).data()[j], 0);
+    for (std::size_t j = 0; j < last_reset_.size(); ++j) last_reset_[j].remember(in(reset_in_).data()[j], 0, step.at_event);
   if (limited_) {
     auto x = continuous_state();
     const ConstSignal u = in(0);

@@ -60,7 +60,7 @@ void HitCrossing::output(const Step& step) {
     // function crossed since the last one (the engine logs it), and at the grid time after an
     // event where it crossed.
     for (std::size_t i = 0; i < n; ++i) {
-      const bool now = !step.keep_modes && watched(direction_, watch_[i].change(u[i] - offset_));
+      const bool now = !step.keep_modes && watched(direction_, watch_[i].change(u[i] - offset_, step.at_event));
       y[i] = now || (!step.keep_modes && !step.at_event && pending_[i]) ? 1.0 : 0.0;
       if (step.keep_modes) continue;
       if (step.at_event) pending_[i] = pending_[i] || now;
@@ -70,7 +70,7 @@ void HitCrossing::output(const Step& step) {
   }
   // Tested at the hits: the crossing between the previous hit and this one is seen here.
   for (std::size_t i = 0; i < n; ++i) {
-    const int change = watch_[i].change(u[i] - offset_);
+    const int change = watch_[i].change(u[i] - offset_, false);
     const bool hit = watched(direction_, change);
     y[i] = hit ? 1.0 : 0.0;
     if (hit) report_event(step, EventKind::Crossing, names_[i].c_str(), direction_of(change));
@@ -80,13 +80,13 @@ void HitCrossing::output(const Step& step) {
 void HitCrossing::update(const Step&) {
   if (locating_events()) return;  // the last value is kept by refresh_modes
   const double* u = in(0).data();
-  for (std::size_t i = 0; i < watch_.size(); ++i) watch_[i].see(u[i] - offset_);
+  for (std::size_t i = 0; i < watch_.size(); ++i) watch_[i].see(u[i] - offset_, false);
 }
 
 // After every major pass under zero crossing: the value the next crossing is measured from.
-bool HitCrossing::refresh_modes(const Step&) {
+bool HitCrossing::refresh_modes(const Step& step) {
   const double* u = in(0).data();
-  for (std::size_t i = 0; i < watch_.size(); ++i) watch_[i].see(u[i] - offset_);
+  for (std::size_t i = 0; i < watch_.size(); ++i) watch_[i].see(u[i] - offset_, step.at_event);
   return false;
 }
 

@@ -57,7 +57,7 @@ class TriggerGate final : public Block {
   // Tests the trigger at a major time, and remembers the value for the next test; a firing is
   // an event (DIR/events.csv: "trigger rising").
   bool fired(const Step& step) {
-    const int change = trigger_.see(in(0)(0));
+    const int change = trigger_.see(in(0)(0), step.at_event);
     if (!watched(direction_, change) || !enabled()) return false;
     report_event(step, EventKind::Trigger, "trigger", direction_of(change));
     return true;

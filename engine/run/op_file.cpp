@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <unordered_map>
 
@@ -26,9 +28,18 @@ long grid_step(const Program& program, double t, const Where& where) {
   const long k = static_cast<long>(steps);
   if (std::abs(program.time(k) - t) <= 1e-9 * dt) return k;
   const long below = t < program.time(k) ? k - 1 : k, above = below + 1;
+  // Each as the shortest text that is accepted for it (0.7, not 0.7000000000000001).
+  const auto shortest = [&](double grid) {
+    char text[32];
+    for (int digits = 1; digits <= 17; ++digits) {
+      std::snprintf(text, sizeof text, "%.*g", digits, grid);
+      if (std::abs(std::strtod(text, nullptr) - grid) <= 1e-9 * dt) break;
+    }
+    return std::string(text);
+  };
   std::vector<std::string> nearest;
-  if (below >= 0) nearest.push_back(number_text(program.time(below)));
-  if (above <= program.steps()) nearest.push_back(number_text(program.time(above)));
+  if (below >= 0) nearest.push_back(shortest(program.time(below)));
+  if (above <= program.steps()) nearest.push_back(shortest(program.time(above)));
   throw Error("t = " + number_text(t) + " is not a grid time (t_start + k*dt, dt = " + number_text(dt) + ")", where,
               "the nearest grid times are " + join(nearest, " and "));
 }

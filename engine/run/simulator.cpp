@@ -353,7 +353,7 @@ bool Simulator::log_crossings(const Step& step) {
   watched_values(step, g_now_.data());
   bool any = false;
   for (std::size_t f = 0; f < g_now_.size(); ++f) {
-    const int change = g_watch_[f].change(g_now_[f]);
+    const int change = g_watch_[f].change(g_now_[f], step.at_event);
     g_change_[f] = static_cast<signed char>(change);
     if (!watched(static_cast<Crossing>(root_directions_[f]), change)) continue;
     any = true;
@@ -374,7 +374,7 @@ bool Simulator::refresh_modes(const Step& step) {
   }
   current_ = nullptr;
   watched_values(step, g_now_.data());
-  for (std::size_t f = 0; f < g_now_.size(); ++f) g_watch_[f].remember(g_now_[f], g_change_[f]);
+  for (std::size_t f = 0; f < g_now_.size(); ++f) g_watch_[f].remember(g_now_[f], g_change_[f], step.at_event);
   for (const Watch& w : watches_)
     for (int f = 0; f < w.count; ++f)
       root_directions_[w.first + f] = static_cast<int>(nodes_[w.node].block->zero_crossing_direction(f));

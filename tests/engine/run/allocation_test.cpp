@@ -218,3 +218,22 @@ TEST(Allocation, NoneInTheStepLoopWithAnEnabledSubsystemSwitchedOnAndOff) {
 
 }  // namespace
 }  // namespace blockrun::testing
+
+namespace blockrun::testing {
+namespace {
+
+// Events (docs/diagram-format.md#events): the bouncing ball's twelve located impacts, each a
+// reset at t* with its event pass and a solver restart, and the time events of a pulse.
+TEST(Allocation, NoneInTheStepLoopAtLocatedEvents) {
+  const fs::path ball = fs::path(BLOCKRUN_SOURCE_DIR) / "diagrams" / "hybrid" / "bouncing_ball.json";
+  Simulator sim(compile_text(read_text(ball), {}, ball.string()));
+  const Counts c = run_counting(sim, {});
+  ASSERT_GE(c.at_first, 0);
+  EXPECT_EQ(c.at_last - c.at_first, 0) << "allocations between step " << c.first_k << " and the last step";
+  const Counts again = run_counting(sim, {});
+  EXPECT_EQ(again.at_last - again.at_first, 0);
+  EXPECT_GE(sim.run().events.size(), 12u);
+}
+
+}  // namespace
+}  // namespace blockrun::testing

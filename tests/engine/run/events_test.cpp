@@ -78,21 +78,29 @@ std::string step_twice(const std::string& solver, const std::string& zero_crossi
                  R"({"dt": 0.01, "t_final": 1, "solver": ")" + solver + "\"" + tolerances + zero_crossing + "}");
 }
 
-TEST(CrossingWatch, FollowsTheRuleAndCountsAZeroReachedByCrossingOnce) {
+TEST(CrossingWatch, FollowsTheRuleAndCountsAZeroALocatedEventLeftOnce) {
   CrossingWatch w;
-  EXPECT_EQ(w.see(-1), 0);  // nothing to compare with yet
-  EXPECT_EQ(w.see(0), 1);   // from < 0 to >= 0: rising
-  EXPECT_EQ(w.see(2), 0);   // leaving 0 on the side it came to: the same crossing
-  EXPECT_EQ(w.see(0), -1);  // from > 0 to <= 0: falling
-  EXPECT_EQ(w.see(0), 0);
-  EXPECT_EQ(w.see(-3), 0);  // still the falling crossing that reached 0
-  EXPECT_EQ(w.see(5), 1);
-  CrossingWatch sitting;    // a value that starts at 0 and then moves crosses, as the rule says
-  sitting.see(0);
-  EXPECT_EQ(sitting.see(1), 1);
+  EXPECT_EQ(w.see(-1, false), 0);  // nothing to compare with yet
+  EXPECT_EQ(w.see(0, true), 1);    // located: from < 0 to >= 0, rising
+  EXPECT_EQ(w.see(2, false), 0);   // leaving 0 on the side it came to: the same crossing
+  EXPECT_EQ(w.see(0, true), -1);   // from > 0 to <= 0: falling
+  EXPECT_EQ(w.see(0, false), 0);
+  EXPECT_EQ(w.see(-3, false), 0);  // still the falling crossing that reached 0
+  EXPECT_EQ(w.see(5, false), 1);
+  CrossingWatch bounce;  // at a located event the rule holds: the root finder saw the change
+  bounce.see(1, false);
+  EXPECT_EQ(bounce.see(0, true), -1);
+  EXPECT_EQ(bounce.see(-1e-15, true), -1);
+  CrossingWatch grid;  // tested at grid times: the rule to the letter, -1, 0, 1 crosses twice
+  grid.see(-1, false);
+  EXPECT_EQ(grid.see(0, false), 1);
+  EXPECT_EQ(grid.see(1, false), 1);
+  CrossingWatch sitting;  // a value that starts at 0 and then moves crosses, as the rule says
+  sitting.see(0, false);
+  EXPECT_EQ(sitting.see(1, false), 1);
   sitting.forget();
-  sitting.see(0);
-  EXPECT_EQ(sitting.see(-1), -1);
+  sitting.see(0, false);
+  EXPECT_EQ(sitting.see(-1, false), -1);
   EXPECT_TRUE(watched(Crossing::Either, -1));
   EXPECT_FALSE(watched(Crossing::Rising, -1));
   EXPECT_FALSE(watched(Crossing::Falling, 0));

@@ -190,7 +190,7 @@ TEST(OperatingPoint, ABlockMissingFromTheFileKeepsItsInitialState) {
 
 TEST(OperatingPoint, AStepWhereASlowBlockHoldsAnOutputIsRefusedNamingTimesThatWork) {
   Simulator sim(compile_text(diagram(
-      R"({"name": "u", "type": "Sine"}, {"name": "g", "type": "ZeroOrderHold", "params": {"sample_time": 0.2}},
+      R"({"name": "u", "type": "Sine"}, {"name": "g", "type": "ZeroOrderHold", "sample_time": 0.2},
          {"name": "log", "type": "ToWorkspace"})",
       R"({"from": "u", "to": "g"}, {"from": "g", "to": "log"})")));
   try {
