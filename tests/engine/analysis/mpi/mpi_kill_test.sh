@@ -21,7 +21,13 @@ timeout 60 "$mpirun" --enable-recovery -np 3 --oversubscribe sh -c '
   echo $status > "$2/status.$r"' "$blockrun" "$sweep" "$scratch" 2> "$scratch/mpirun.stderr" &
 launcher=$!
 while [ ! -s "$scratch/pid.$victim" ]; do sleep 0.1; done
-sleep 1
+# Mid-way: once process 0 has journaled its first finished cases (a fixed delay is too long when
+# the sweep is quick: the processes then finish before the kill).
+tries=0
+while [ "$(cat "$scratch/out/journal.csv" 2>/dev/null | wc -l)" -lt 20 ] && [ $tries -lt 400 ]; do
+  sleep 0.05
+  tries=$((tries + 1))
+done
 kill -9 "$(cat "$scratch/pid.$victim")"
 echo "killed process $victim with SIGKILL"
 status=0
