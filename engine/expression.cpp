@@ -5,6 +5,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <mutex>
 
 #include "engine/error.hpp"
 #include "engine/names.hpp"
@@ -52,6 +53,12 @@ const ExpressionScope& empty_scope() {
 }
 
 double evaluate_expression(const std::string& text, const ExpressionScope& scope, bool allow_inf) {
+  // muparser's error messages are a table the library fills as it makes its errors, shared by
+  // every parser and not guarded: two threads compiling at once (a sweep's) race on it
+  // (ThreadSanitizer saw it). Expressions are evaluated before the first step only, so one at
+  // a time costs a sweep nothing worth measuring.
+  static std::mutex muparser;
+  const std::lock_guard<std::mutex> one_at_a_time(muparser);
   mu::Parser parser;
   parser.DefineNameChars("0123456789_abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ$");
   parser.DefineConst("pi", 3.14159265358979323846);
