@@ -40,17 +40,10 @@ struct Step {
 // Which sign changes a zero-crossing function watches (docs/diagram-format.md#events).
 enum class Crossing : signed char { Falling = -1, Either = 0, Rising = 1 };
 
-// Whether a value that was `before` and is `now` crossed in `direction`: rising is from < 0 to
-// >= 0 or from 0 to > 0; falling from > 0 to <= 0 or from 0 to < 0; either is both. NaN crosses
-// nothing.
-inline bool crossed(Crossing direction, double before, double now) {
-  const bool rising = (before < 0 && now >= 0) || (before == 0 && now > 0);
-  const bool falling = (before > 0 && now <= 0) || (before == 0 && now < 0);
-  return direction == Crossing::Rising ? rising : direction == Crossing::Falling ? falling : rising || falling;
-}
-// A value watched for crossings from one major time to the next (docs/diagram-format.md#events):
-// `crossed`'s rule, except that a value that a located event left exactly at 0 (the root finder
-// stopped on it) does not cross again at the next grid time when it has left 0 on the side it
+// A value watched for crossings from one major time to the next (docs/diagram-format.md#events),
+// by the rule there (rising: from < 0 to >= 0 or from 0 to > 0; falling: from > 0 to <= 0 or from
+// 0 to < 0), except that a value that a located event left exactly at 0 (the root finder stopped
+// on it) does not cross again at the next grid time when it has left 0 on the side it
 // came to: the signal crossed once. At a located event the rule holds as written (the root finder
 // saw the sign change: a ball that bounced between two impacts with no grid time between crosses
 // again), and so do values tested at grid times alone (-1, 0, 1 at three grid times are two
