@@ -157,18 +157,18 @@ def test_a_dropped_results_log_memory_is_reused_by_the_next_run(source):
 
 def test_ctrl_c_interrupts_a_run_with_the_logs_so_far():
     d = blockrun.from_dict({
-        "blockrun": 1, "name": "long", "simulation": {"dt": 1e-3, "t_final": 1e5},
+        "blockrun": 1, "name": "long", "simulation": {"dt": 1e-3, "t_final": 1e6},
         "blocks": [{"name": "clk", "type": "Clock"}, {"name": "log", "type": "ToWorkspace", "params": {"decimation": 1000}}],
         "links": [{"from": "clk", "to": "log"}]})
     timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt) as caught:
-            d.run()  # 10^8 steps: seconds without Ctrl-C
+            d.run()  # 10^9 steps: many seconds without Ctrl-C, however fast the machine
     finally:
         timer.cancel()
     r = caught.value.result
-    assert not r.completed and 0 < r.steps_run < 100_000_001
+    assert not r.completed and 0 < r.steps_run < 1_000_000_001
     t = r["log"].t
     assert len(t) >= 1 and t[-1] <= r.steps_run * 1e-3
     assert "interrupted after t = " in str(caught.value)
@@ -207,8 +207,11 @@ def test_signal_is_an_outputs_current_value():
 # ---- the GIL ------------------------------------------------------------------------------------
 
 def test_a_run_lets_other_python_threads_run(source):
-    # The Python block hits at t = 0 and t = 1 only; between them 100,000 steps of C++ run. With
-    # the GIL released the main thread gets in between; held, it would wait for the whole run.
+    # The Python block hits at t = 0 and at t_final only; between them 10^8 steps of C++ run
+    # (seconds). With the GIL released the helper thread gets in between, marks, and presses
+    # Ctrl-C, so the run ends early and the marks are in this order; with the GIL held the helper
+    # could only get in at the last hit, after the whole run. No timing decides the outcome: the
+    # run lasts until the helper has run.
     order = []
     inside = threading.Event()
 
@@ -221,19 +224,28 @@ def test_a_run_lets_other_python_threads_run(source):
             inside.set()
             return u
 
+    def helper():
+        if inside.wait(60):
+            order.append(("helper", None))
+            os.kill(os.getpid(), signal.SIGINT)
+
     blockrun.register(Marker, name="TestMarker")
     d = blockrun.from_dict({
-        "blockrun": 1, "name": "gil", "simulation": {"dt": 1e-5, "t_final": 1},
+        "blockrun": 1, "name": "gil", "simulation": {"dt": 1e-3, "t_final": 1e5},
         "blocks": [{"name": "s", "type": "Sine"}, {"name": "g", "type": "Gain", "params": {"gain": 2}},
-                   {"name": "m", "type": "TestMarker", "sample_time": 1}, {"name": "end", "type": "Terminator"}],
+                   {"name": "m", "type": "TestMarker", "sample_time": 1e5}, {"name": "end", "type": "Terminator"}],
         "links": [{"from": "s", "to": "g"}, {"from": "g", "to": "m"}, {"from": "m", "to": "end"}]})
     sim = d.compile()
-    worker = threading.Thread(target=sim.run)
-    worker.start()
-    assert inside.wait(30)
-    order.append(("main", None))
-    worker.join()
-    assert order == [("run", 0.0), ("main", None), ("run", 1.0)]
+    other = threading.Thread(target=helper)
+    other.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as caught:
+            sim.run()
+    finally:
+        inside.set()
+        other.join()
+    assert order == [("run", 0.0), ("helper", None)]
+    assert not caught.value.result.completed
 
 
 def test_two_threads_give_what_one_gives(source):
