@@ -1,7 +1,8 @@
 // Linearization (docs/diagram-format.md#linearization-and-trim): the model of how small changes
-// of the input points' values move a diagram's continuous states and its output points around an
-// operating point, x' = A x + B u, y = C x + D u, by central differences of evaluations that
-// leave the run as it was (Simulator::evaluate).
+// of the input points' values move a diagram's states and its output points around an operating
+// point, x' = A x + B u, y = C x + D u (continuous states), or x_{k+1} = A x_k + B u_k,
+// y_k = C x_k + D u_k (discrete states of one period), by central differences of evaluations
+// that leave the run as it was (Simulator::evaluate, Simulator::evaluate_discrete).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,9 +19,13 @@
 namespace blockrun {
 
 // Where a linearization or a trim starts: the initial states (default), the states the run
-// reaches at grid time `at`, or those a hook sets after begin() (an operating-point file, --op).
+// reaches at grid time `at`, those of an operating-point file (`op_file`, its inputs held at their
+// signals), or those a hook sets after begin(). At most one of at and op_file.
 struct OperatingPointChoice {
   std::optional<double> at;
+  // op.json (blockrun --save-op, trim --out): its time, its states, and its "inputs" added at
+  // those signals (docs/diagram-format.md#operating-points).
+  std::optional<std::string> op_file;
   // Called once the simulator is begun at step 0, instead of running to `at`: sets the states
   // (continuous, in Program::continuous_state(), and discrete) and the input points' du.
   std::function<void(Simulator&)> set;
@@ -31,8 +36,9 @@ struct OperatingPointChoice {
 class PointModel {
  public:
   // Compiles `diagram` with `inputs` as input points (added to options.input_points), refusing
-  // unknown points and, unless `discrete_allowed`, a diagram with discrete states (naming one
-  // block of each kind when it mixes them).
+  // unknown points, a diagram that mixes continuous and discrete states (naming one block of each
+  // kind) and discrete blocks of different sample times (naming two); with discrete states, an
+  // operating point that is no sample hit of them.
   PointModel(const Diagram& diagram, const Registry& registry, CompileOptions options, const std::vector<std::string>& inputs,
              const std::vector<std::string>& outputs, const OperatingPointChoice& point);
   ~PointModel();
@@ -43,7 +49,14 @@ class PointModel {
   const Eigen::VectorXd& x0() const { return x0_; }
   const Eigen::VectorXd& u0() const { return u0_; }  // the input points' du at the operating point
   double t() const { return t_; }
-  // x' and y at (x, u); nothing changes in the simulator.
+  // The states are discrete, of one period: sample_time() > 0 is that period (T, seconds);
+  // evaluate's xdot is then x_{k+1}. Continuous states (or none): 0.
+  bool discrete() const { return sample_time_ > 0; }
+  double sample_time() const { return sample_time_; }
+  // An operating-point file's inputs that are not among the input points, held at their values:
+  // "BLOCK.PORT" and the values (trim writes them back into its op.json).
+  const std::vector<std::pair<std::string, std::vector<double>>>& held_inputs() const { return held_inputs_; }
+  // x' (or x_{k+1}) and y at (x, u); nothing changes in the simulator.
   void evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd& xdot, Eigen::VectorXd& y);
 
   // "<block path>[i]" per state (1-based i), "BLOCK.PORT[i]" per input and output element.
@@ -68,17 +81,21 @@ class PointModel {
   std::size_t output_sizes_total_ = 0;
   std::vector<std::string> state_names_, input_names_, output_names_;
   std::vector<std::pair<std::string, int>> state_owners_;
+  double sample_time_ = 0;
+  std::vector<int> discrete_blocks_;  // discrete: the blocks whose states x is, in execution order
+  std::vector<std::pair<std::string, std::vector<double>>> held_inputs_;
 };
 
 struct LinearModel {
   Eigen::MatrixXd A, B, C, D;
-  double sample_time = 0;  // 0: continuous (x' = A x + B u)
+  double sample_time = 0;  // 0: continuous (x' = A x + B u); T: x_{k+1} = A x_k + B u_k
   double t = 0;            // the operating point's time
   std::vector<std::string> states, inputs, outputs;
 };
 
 // A, B, C, D at the model's operating point by central differences, step h_j = eps^(1/3) *
-// max(1, |v_j|) per variable: exact to rounding on linear diagrams.
+// max(1, |v_j|) per variable: exact to rounding on linear diagrams. Discrete models too (then
+// sample_time is the states' period).
 LinearModel linearize(PointModel& model);
 
 // The model as JSON: {"A": [[...]], "B", "C", "D", "sample_time", "states", "inputs", "outputs", "t"}.

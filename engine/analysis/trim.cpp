@@ -213,6 +213,10 @@ Eigen::VectorXd solve_least_squares(Equations& equations, Eigen::VectorXd z) {
 }  // namespace
 
 TrimResult trim(PointModel& model, const TrimRequest& request) {
+  if (model.discrete() && model.state_count() > 0)
+    throw trim_error("trim", "the diagram's states are discrete ('" + model.state_owners()[0].first + "', every " +
+                                 number_text(model.sample_time()) + " s): trim finds equilibria x' = 0 of continuous states",
+                     "trim a diagram whose states are continuous; blockrun linearize takes discrete ones");
   Equations equations(model, request);
   TrimResult result;
   result.unknowns = equations.unknowns();
@@ -266,6 +270,7 @@ Json operating_point_json(const PointModel& model, const TrimResult& result) {
       if (element.rfind(name + "[", 0) == 0) values.push_back(result.u(at++));
     inputs[name] = values;
   }
+  for (const auto& [name, values] : model.held_inputs()) inputs[name] = values;  // from --op, held there
   op["inputs"] = inputs;
   return op;
 }

@@ -35,12 +35,14 @@ struct TrimResult {
 // The tolerance both the largest |x'| and the largest target error must reach.
 inline constexpr double kTrimTolerance = 1e-9;
 
-// Starts from the model's operating point (its states, the free inputs at their du) with the
-// fixed states set; refuses fewer unknowns than equations, with the counts, and a fixed block
-// that has no continuous state or values of the wrong size.
+// Starts from the model's operating point (its states, the free inputs at their du: 0, or an
+// operating-point file's values) with the fixed states set; refuses a model with discrete
+// states, fewer unknowns than equations, with the counts, and a fixed block that has no
+// continuous state or values of the wrong size.
 TrimResult trim(PointModel& model, const TrimRequest& request);
 
-// {"blockrun_op": 1, "t": ..., "states": {"<dotted path>": [...]}, "inputs": {"B.P": [...]}}.
+// {"blockrun_op": 1, "t": ..., "states": {"<dotted path>": [...]}, "inputs": {"B.P": [...]}}: the
+// free inputs, and the inputs an operating-point file held (PointModel::held_inputs).
 Json operating_point_json(const PointModel& model, const TrimResult& result);
 
 }  // namespace blockrun

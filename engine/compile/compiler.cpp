@@ -190,7 +190,7 @@ Program compile(const Diagram& model, const Registry& registry, const CompileOpt
   program.steps_ = step_count(program, model, options.t_final.has_value());
 
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
-  insert_input_points(diagram, options.input_points, program.dt_);
+  insert_input_points(diagram, options.input_points, options.file_input_points, program.dt_);
   std::vector<AlgebraicLoop> loops;  // solved ones (docs/diagram-format.md#algebraic-loops)
   // Loops first: they also leave sizes undecidable.
   const std::vector<int> order = sort_by_feedthrough(diagram, sim.solve_algebraic_loops ? &loops : nullptr);

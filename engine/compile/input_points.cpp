@@ -9,7 +9,12 @@ namespace blockrun {
 
 void InputPoint::infer_sizes(SizeContext& sizes) { sizes.set_output(0, sizes.input(0)); }
 
-void InputPoint::initialize() { du_.resize(static_cast<std::size_t>(input_size(0).count()), 0.0); }
+void InputPoint::initialize() {
+  const auto n = static_cast<std::size_t>(input_size(0).count());
+  if (du_.size() != n) du_.assign(n, 0.0);  // a du set before the run (an operating point's inputs) stays
+}
+
+int InputPoint::element_count() const { return input_size(0).count(); }
 
 void InputPoint::output(const Step&) {
   const ConstSignal u = in(0);
@@ -32,15 +37,17 @@ std::string slashed(std::string path) {
   return path;
 }
 
-Error point_error(const std::string& option, const std::string& message, const std::string& hint) {
+Where option_where(const std::string& option) {
   Where w;
   w.field = option;
-  return Error(message, w, hint);
+  return w;
 }
+
+Error point_error(const Where& where, const std::string& message, const std::string& hint) { return Error(message, where, hint); }
 
 // The blocks as (path, the block) from either form of the diagram.
 template <class Blocks>
-SignalPoint find_point(const Blocks& blocks, const std::string& text, const std::string& option) {
+SignalPoint find_point(const Blocks& blocks, const std::string& text, const Where& option) {
   const auto block_named = [&](const std::string& path) -> const Block* {
     for (const auto& b : blocks)
       if (b.path == path && b.path.find('#') == std::string::npos) return b.block.get();
@@ -80,26 +87,46 @@ SignalPoint find_point(const Blocks& blocks, const std::string& text, const std:
 }  // namespace
 
 SignalPoint find_signal_point(const FlatDiagram& diagram, const std::string& text, const std::string& option) {
-  return find_point(diagram.blocks, text, option);
+  return find_point(diagram.blocks, text, option_where(option));
 }
 
 SignalPoint find_signal_point(const Program& program, const std::string& text, const std::string& option) {
-  return find_point(program.blocks(), text, option);
+  return find_point(program.blocks(), text, option_where(option));
 }
 
-void insert_input_points(FlatDiagram& diagram, const std::vector<std::string>& points, double dt) {
+SignalPoint find_signal_point(const Program& program, const std::string& text, const Where& where) {
+  return find_point(program.blocks(), text, where);
+}
+
+void insert_input_points(FlatDiagram& diagram, const std::vector<std::string>& points,
+                         const std::vector<std::pair<std::string, Where>>& file_points, double dt) {
   std::vector<std::string> done;
+  std::vector<std::pair<SignalPoint, Where>> wanted;
   for (const std::string& text : points) {
-    const SignalPoint point = find_signal_point(diagram, text, "--input");
+    const SignalPoint point = find_point(diagram.blocks, text, option_where("--input"));
     if (std::find(done.begin(), done.end(), point.name) != done.end())
-      throw point_error("--input", "'" + point.name + "' is given twice", "name each input point once");
+      throw point_error(option_where("--input"), "'" + point.name + "' is given twice", "name each input point once");
     done.push_back(point.name);
+    wanted.emplace_back(point, option_where("--input"));
+  }
+  // An operating point's inputs: a signal also given above is that one point (its value the file's).
+  const std::size_t given = done.size();
+  for (const auto& [text, where] : file_points) {
+    const SignalPoint point = find_point(diagram.blocks, text, where);
+    const auto seen = std::find(done.begin(), done.end(), point.name);
+    if (seen != done.end() && seen - done.begin() < static_cast<std::ptrdiff_t>(given)) continue;
+    if (seen != done.end())
+      throw point_error(where, "'" + point.name + "' is named twice among the operating point's inputs", "name each signal once");
+    done.push_back(point.name);
+    wanted.emplace_back(point, where);
+  }
+  for (const auto& [point, where] : wanted) {
     int source = -1;
     for (std::size_t b = 0; b < diagram.blocks.size(); ++b)
       if (diagram.blocks[b].path == point.block) source = static_cast<int>(b);
     for (const FlatGroup& g : diagram.groups)
       if (source >= g.gate && source < g.end)
-        throw point_error("--input", "'" + point.name + "' is inside the enabled or triggered subsystem of '" +
+        throw point_error(where, "'" + point.name + "' is inside the enabled or triggered subsystem of '" +
                                          diagram.blocks[g.gate].path + "', where input points are not supported",
                           "put the point on a signal outside the subsystem (the subsystem's input or output)");
     const int added = static_cast<int>(diagram.blocks.size());

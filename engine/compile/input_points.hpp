@@ -33,9 +33,12 @@ class InputPoint final : public Block {
   void infer_sizes(SizeContext& sizes) override;
   void initialize() override;
   void output(const Step&) override;
-  // The perturbation, one value per element of the signal (column-major), zero until set.
+  // The perturbation, one value per element of the signal (column-major), zero until set; once
+  // set (after compile, an operating point's inputs) it is kept from run to run.
   std::vector<double>& du() { return du_; }
   const std::vector<double>& du() const { return du_; }
+  // The signal's elements (once sizes are known): the size du must have.
+  int element_count() const;
 
  private:
   std::vector<double> du_;
@@ -49,10 +52,16 @@ std::string input_point_path(const SignalPoint& point);
 SignalPoint find_signal_point(const FlatDiagram& diagram, const std::string& text, const std::string& option);
 // The same against a compiled program (output points are measured there).
 SignalPoint find_signal_point(const Program& program, const std::string& text, const std::string& option);
+// The same, refusing with `where` (an operating-point file's entry).
+SignalPoint find_signal_point(const Program& program, const std::string& text, const Where& where);
 
 // Inserts one InputPoint per point (each point once: a repeated one is refused), rewiring every
-// input the signal fed. A signal inside an enabled or triggered subsystem is refused.
-void insert_input_points(FlatDiagram& diagram, const std::vector<std::string>& points, double dt);
+// input the signal fed. A signal inside an enabled or triggered subsystem is refused. `points`
+// come from the command line (refused as --input), `file_points` from an operating point's
+// "inputs" (refused where the file names them); a file point that is also among `points` is
+// that one point.
+void insert_input_points(FlatDiagram& diagram, const std::vector<std::string>& points,
+                         const std::vector<std::pair<std::string, Where>>& file_points, double dt);
 
 // The InputPoint a compiled program holds for `point` (compiled with it among input_points), or null.
 InputPoint* find_input_point(Program& program, const SignalPoint& point);

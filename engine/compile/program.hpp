@@ -33,6 +33,9 @@ struct CompileOptions {
   // Input points of a linearization or a trim, "BLOCK[.PORT]" (engine/compile/input_points.hpp):
   // a perturbation added to each of those signals, zero unless an analysis sets it.
   std::vector<std::string> input_points;
+  // Input points an operating-point file names (its "inputs", docs/diagram-format.md#operating-points),
+  // each with where the file names it (a refusal points there); one also among input_points is that point.
+  std::vector<std::pair<std::string, Where>> file_input_points;
 };
 
 // One block of the flat diagram, in execution order.

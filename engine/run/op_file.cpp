@@ -8,6 +8,7 @@
 #include <fstream>
 #include <unordered_map>
 
+#include "engine/compile/input_points.hpp"
 #include "engine/load/json_source.hpp"
 
 namespace blockrun {
@@ -81,11 +82,9 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
   for (std::size_t i = 0; i < doc->nodes[0].count; ++i) {
     const std::uint32_t node = doc->element(0, i);
     const std::string key(doc->nodes[node].key());
-    if (key == "blockrun_op" || key == "t" || key == "states") continue;
-    if (key == "inputs")
-      throw Error("`inputs` (a trim's free inputs) are not applied by this blockrun yet", at(node),
-                  "remove `inputs` to start from the states alone");
-    throw Error("unknown key '" + key + "' in an operating point", at(node), did_you_mean(key, {"blockrun_op", "t", "states"}));
+    if (key == "blockrun_op" || key == "t" || key == "states" || key == "inputs") continue;  // inputs: read_op_inputs
+    throw Error("unknown key '" + key + "' in an operating point", at(node),
+                did_you_mean(key, {"blockrun_op", "t", "states", "inputs"}));
   }
   const std::uint32_t version = doc->descendant(0, {"blockrun_op"});
   if (version == JsonDocument::kNoNode)
@@ -137,6 +136,55 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
   }
   simulator.check_restart_step(op.step, at(t_node));
   return op;
+}
+
+std::vector<OpInput> read_op_inputs(const std::string& file) {
+  const auto doc = parse_json_file(file);
+  std::vector<OpInput> inputs;
+  if (!doc->root.is_object()) return inputs;  // read_op_file refuses it
+  const std::uint32_t inputs_node = doc->descendant(0, {"inputs"});
+  if (inputs_node == JsonDocument::kNoNode) return inputs;
+  const auto at = [&](std::uint32_t node) { return doc->where_of(node); };
+  const Json& all = doc->root["inputs"];
+  if (!all.is_object())
+    throw Error("\"inputs\" is not an object", at(inputs_node), "\"inputs\": {\"BLOCK.PORT\": [values], ...}, as trim writes it");
+  for (std::size_t i = 0; i < doc->nodes[inputs_node].count; ++i) {
+    const std::uint32_t node = doc->element(inputs_node, i);
+    OpInput input;
+    input.point = std::string(doc->nodes[node].key());
+    input.where = at(node);
+    const Json& values = all[input.point];
+    if (!values.is_array())
+      throw Error("the input '" + input.point + "' is " + values.dump() + ", not an array of numbers", input.where);
+    for (std::size_t j = 0; j < values.size(); ++j) {
+      if (!values[j].is_number())
+        throw Error("value " + std::to_string(j + 1) + " of the input '" + input.point + "' is " + values[j].dump() +
+                        ", not a number",
+                    at(doc->element(node, j)));
+      input.values.push_back(values[j].get<double>());
+    }
+    inputs.push_back(std::move(input));
+  }
+  return inputs;
+}
+
+void add_op_input_points(CompileOptions& options, const std::vector<OpInput>& inputs) {
+  for (const OpInput& input : inputs) options.file_input_points.emplace_back(input.point, input.where);
+}
+
+void apply_op_inputs(Program& program, const std::vector<OpInput>& inputs) {
+  for (const OpInput& input : inputs) {
+    const SignalPoint point = find_signal_point(program, input.point, input.where);
+    InputPoint* block = find_input_point(program, point);
+    if (!block) throw Error("the input '" + input.point + "' was not compiled in as an input point", input.where);
+    const auto count = static_cast<std::size_t>(block->element_count());
+    if (input.values.size() != count)
+      throw Error("the input '" + point.name + "' has " + std::to_string(input.values.size()) + " value" +
+                      (input.values.size() == 1 ? "" : "s") + ", but the signal has " + std::to_string(count) + " element" +
+                      (count == 1 ? "" : "s"),
+                  input.where, "one value per element of the signal, as blockrun trim --out writes them");
+    block->du() = input.values;
+  }
 }
 
 }  // namespace blockrun

@@ -27,7 +27,27 @@ std::filesystem::path write_op_file(const std::filesystem::path& dir, const Simu
 
 // Reads op.json for the simulator's diagram: a block missing keeps its initial state; an unknown
 // block (with the near name), one without state, a wrong number of values, a `t` that is no grid
-// time and any other malformed content are refused with file:line:column.
+// time and any other malformed content are refused with file:line:column. Its "inputs" are read
+// by read_op_inputs.
 OperatingPoint read_op_file(const std::string& file, const Simulator& simulator);
+
+// One of op.json's "inputs" (a trim's free inputs): a constant perturbation added at that signal
+// for the whole run (docs/diagram-format.md#operating-points).
+struct OpInput {
+  std::string point;           // "BLOCK.PORT" as written
+  std::vector<double> values;  // one per element of the signal
+  Where where;                 // the file's entry
+};
+
+// op.json's "inputs", before the diagram is compiled (none when the file has none); refuses
+// "inputs" that are not an object of arrays of numbers, with file:line:column.
+std::vector<OpInput> read_op_inputs(const std::string& file);
+
+// Adds them to options.file_input_points, to be compiled in as input points.
+void add_op_input_points(CompileOptions& options, const std::vector<OpInput>& inputs);
+
+// Sets each one's input point to its values in a program compiled with them (add_op_input_points),
+// from then on for every run; refuses a wrong number of values, where the file gives them.
+void apply_op_inputs(Program& program, const std::vector<OpInput>& inputs);
 
 }  // namespace blockrun

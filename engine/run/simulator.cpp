@@ -971,4 +971,65 @@ void Simulator::evaluate(long k, const double* x, double* xdot, const std::funct
   current_ = current_before;
 }
 
+// One period of a discrete diagram for linearize (docs/diagram-format.md#linearization-and-trim):
+// phases 1 and 3 of step k at the states x, in the present modes and gates, everything put back after.
+void Simulator::evaluate_discrete(long k, const std::vector<int>& stateful, const double* x, double* x_next,
+                                  const std::function<void()>& measure) {
+  auto& blocks = program_.blocks();
+  std::vector<double>& arena = program_.arena();
+  const std::vector<double> arena_before = arena;
+  std::vector<double> saved;  // every block's discrete state (its modes too), in block order
+  for (const ProgramBlock& b : blocks) {
+    const int size = b.block->discrete_state_size();
+    if (size == 0) continue;
+    saved.resize(saved.size() + static_cast<std::size_t>(size));
+    b.block->save_state(saved.data() + saved.size() - size);
+  }
+  const Node* const current_before = current_;
+  const auto put_back = [&] {
+    arena = arena_before;
+    const double* from = saved.data();
+    for (ProgramBlock& b : blocks) {
+      const int size = b.block->discrete_state_size();
+      if (size == 0) continue;
+      b.block->restore_state(from);
+      from += size;
+    }
+    current_ = current_before;
+  };
+  Node* const nodes = nodes_.data();
+  const Group* const groups = groups_.data();
+  const auto running = [groups](int g) { return groups[g].active; };
+  const auto nothing = [](int) {};
+  const Step step{k, program_.time(k), true, false, false};
+  try {
+    const double* from = x;
+    for (int b : stateful) {
+      blocks[static_cast<std::size_t>(b)].block->restore_state(from);
+      from += blocks[static_cast<std::size_t>(b)].block->discrete_state_size();
+    }
+    for_each_running(producers_, running, nothing, [&](int i) {
+      current_ = &nodes[i];
+      nodes[i].block->output(step);
+    });
+    current_ = nullptr;
+    if (measure) measure();
+    for_each_running(stateful_, running, nothing, [&](int i) {
+      current_ = &nodes[i];
+      nodes[i].block->update(step);
+    });
+    current_ = nullptr;
+    double* to = x_next;
+    for (int b : stateful) {
+      blocks[static_cast<std::size_t>(b)].block->save_state(to);
+      to += blocks[static_cast<std::size_t>(b)].block->discrete_state_size();
+    }
+  } catch (const Error& e) {
+    const Error located = current_ ? e.with_where(blocks[static_cast<std::size_t>(current_ - nodes)].where()) : e;
+    put_back();
+    throw located;
+  }
+  put_back();
+}
+
 }  // namespace blockrun

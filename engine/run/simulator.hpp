@@ -123,6 +123,15 @@ class Simulator {
   // place. The outputs, the state and its derivative are then put back as they were; no update
   // runs, so discrete states do not move. Between begin() (or advance_to) and end().
   void evaluate(long k, const double* x, double* xdot, const std::function<void()>& measure = {});
+  // One period of a discrete diagram from step k, without side effects, for a discrete
+  // linearization (docs/diagram-format.md#linearization-and-trim): the discrete states of the
+  // blocks `stateful` (indices into Program::blocks, each its Block::discrete_state_size numbers,
+  // in that order) set from x, every block's output at step k (each as at a hit), `measure`
+  // called while they are in place, every update of step k, and the states of `stateful` after it
+  // written into x_next (x_{k+1}). Every output and every block's discrete state is then put back
+  // as it was. Between begin() (or advance_to) and end().
+  void evaluate_discrete(long k, const std::vector<int>& stateful, const double* x, double* x_next,
+                         const std::function<void()>& measure = {});
 
   // Operating points (docs/diagram-format.md#operating-points). How many numbers block b's state
   // is (OperatingPoint::states[b]), and the state now, before step next_step() (after begin, or

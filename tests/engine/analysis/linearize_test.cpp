@@ -31,6 +31,15 @@ ComplexMatrix response(const LinearModel& m, Complex s) {
   return m.C.cast<Complex>() * sI_A.partialPivLu().solve(m.B.cast<Complex>()) + m.D.cast<Complex>();
 }
 
+std::string refusal(const std::string& json, const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+  try {
+    point_model(json, inputs, outputs);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "not refused";
+}
+
 const Complex kFrequencies[] = {{0, 0}, {0, 1}, {0.5, 2}, {0, 10}, {-0.3, 0.7}};
 
 // r -> e = r - y -> K = 2 -> G(s) = 1/(s^2 + 3s + 2) -> y: T(s) = 2/(s^2 + 3s + 4).
@@ -98,6 +107,136 @@ TEST(Linearize, ASaturationInEachOfItsModes) {
     ASSERT_EQ(lin.D.rows(), 1);
     EXPECT_EQ(lin.A.size(), 0);
     EXPECT_NEAR(lin.D(0, 0), gain, 1e-12) << "c = " << value;
+  }
+}
+
+// Discrete models (docs/diagram-format.md#linearization-and-trim): r -> e = r - y -> K = 0.8 ->
+// G(z) = (0.5 z + 0.2) / (z^2 - 1.2 z + 0.5), T = 0.05 on a grid of dt = 0.01 -> y. The
+// DiscreteTransferFunction's state is [u_{k-1}, u_{k-2}, y_{k-1}, y_{k-2}], y_k = c x with
+// c = [0.5, 0.2, 1.2, -0.5], its input u_k = K (r + du - y_k): A's rows -K c, e1, c, e3, B = [K 0 0 0]',
+// C = c, D = 0, and T(z) = K (0.5 z + 0.2) / (z^2 - 1.2 z + 0.5 + K (0.5 z + 0.2)).
+std::string discrete_loop() {
+  return diagram(
+      R"({"name": "r", "type": "Constant", "params": {"value": 1}},
+         {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+         {"name": "K", "type": "Gain", "params": {"gain": 0.8}},
+         {"name": "plant", "type": "DiscreteTransferFunction", "params": {"numerator": [0.5, 0.2], "denominator": [1, -1.2, 0.5]},
+          "sample_time": 0.05})",
+      R"({"from": "r", "to": "e.in1"}, {"from": "e", "to": "K"}, {"from": "K", "to": "plant"},
+         {"from": "plant", "to": "e.in2"})",
+      R"({"dt": 0.01, "t_final": 1})");
+}
+
+TEST(Linearize, ADiscreteTransferFunctionInFeedbackIsTheClosedLoop) {
+  const double K = 0.8, T = 0.05;
+  Eigen::RowVector4d c(0.5, 0.2, 1.2, -0.5);
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  A.row(0) = -K * c;
+  A(1, 0) = 1;
+  A.row(2) = c;
+  A(3, 2) = 1;
+  const Eigen::Vector4d B(K, 0, 0, 0);
+  // At the initial states and at t = 0.5, a hit, where the states are the run's (the model alike).
+  for (const double at : {0.0, 0.5}) {
+    OperatingPointChoice point;
+    if (at > 0) point.at = at;
+    auto model = point_model(discrete_loop(), {"r"}, {"plant.y"}, point);
+    const LinearModel lin = linearize(*model);
+    EXPECT_EQ(lin.sample_time, T);
+    EXPECT_EQ(lin.t, at);
+    EXPECT_EQ(lin.states, (std::vector<std::string>{"plant[1]", "plant[2]", "plant[3]", "plant[4]"}));
+    ASSERT_EQ(lin.A.rows(), 4);
+    ASSERT_EQ(lin.B.cols(), 1);
+    EXPECT_LT((lin.A - A).cwiseAbs().maxCoeff(), 1e-10) << lin.A;
+    EXPECT_LT((lin.B - B).cwiseAbs().maxCoeff(), 1e-10) << lin.B;
+    EXPECT_LT((lin.C - c).cwiseAbs().maxCoeff(), 1e-10) << lin.C;
+    EXPECT_LT(lin.D.cwiseAbs().maxCoeff(), 1e-10) << lin.D;
+    double worst = 0;
+    for (const double w : {0.0, 1.0, 5.0, 20.0, 60.0}) {
+      const Complex z = std::exp(Complex(0, w * T));
+      const Complex expected = K * (0.5 * z + 0.2) / (z * z - 1.2 * z + 0.5 + K * (0.5 * z + 0.2));
+      worst = std::max(worst, std::abs(response(lin, z)(0, 0) - expected) / std::abs(expected));
+    }
+    EXPECT_LT(worst, 1e-10) << "at t = " << at;
+    if (at > 0) EXPECT_NE(model->x0().norm(), 0);  // the run moved the states there
+  }
+}
+
+// u -> e = u - 0.5 d -> i (DiscreteIntegrator, trapezoidal, K = 2, T = 0.05: h = K T / 2 = 0.05)
+// -> d (UnitDelay): y_i = x_i + h e, x_i' = y_i + h e, x_d' = y_i, so with [x_i, x_d] and v the
+// input: A = [1 -0.05; 1 -0.025], B = [0.1; 0.05], C (d, i) = [0 1; 1 -0.025], D = [0; 0.05], to
+// the rounding of central differences (about eps |x| / h = 1e-11 here).
+TEST(Linearize, AUnitDelayAndADiscreteIntegratorInALoop) {
+  const std::string json = diagram(
+      R"({"name": "u", "type": "Constant", "params": {"value": 0}},
+         {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+         {"name": "i", "type": "DiscreteIntegrator", "params": {"gain": 2, "method": "trapezoidal", "initial": 0.3}, "sample_time": 0.05},
+         {"name": "d", "type": "UnitDelay", "sample_time": 0.05},
+         {"name": "fb", "type": "Gain", "params": {"gain": 0.5}})",
+      R"({"from": "u", "to": "e.in1"}, {"from": "e", "to": "i"}, {"from": "i", "to": "d"}, {"from": "d", "to": "fb"},
+         {"from": "fb", "to": "e.in2"})",
+      R"({"dt": 0.01, "t_final": 1})");
+  auto model = point_model(json, {"u"}, {"d", "i"});
+  const LinearModel lin = linearize(*model);
+  ASSERT_EQ(lin.states.size(), 2u);
+  const int xi = lin.states[0] == "i[1]" ? 0 : 1, xd = 1 - xi;
+  EXPECT_EQ(lin.states[static_cast<std::size_t>(xd)], "d[1]");
+  Eigen::Matrix2d A;
+  A << 1, -0.05, 1, -0.025;
+  const Eigen::Vector2d B(0.1, 0.05);
+  Eigen::Matrix2d C;
+  C << 0, 1, 1, -0.025;
+  const Eigen::Vector2d D(0, 0.05);
+  const auto at = [&](const Eigen::MatrixXd& M, int row, int col) { return M(row, col); };
+  const int order[2] = {xi, xd};
+  for (int r = 0; r < 2; ++r) {
+    for (int q = 0; q < 2; ++q) {
+      EXPECT_NEAR(at(lin.A, order[r], order[q]), A(r, q), 1e-10) << "A(" << r << ", " << q << ")";
+      EXPECT_NEAR(at(lin.C, r, order[q]), C(r, q), 1e-10) << "C(" << r << ", " << q << ")";
+    }
+    EXPECT_NEAR(lin.B(order[r], 0), B(r), 1e-10);
+    EXPECT_NEAR(lin.D(r, 0), D(r), 1e-10);
+  }
+  EXPECT_EQ(lin.sample_time, 0.05);
+  EXPECT_EQ(model->x0()(xi), 0.3);
+  EXPECT_EQ(lin.outputs, (std::vector<std::string>{"d.out[1]", "i.out[1]"}));
+}
+
+TEST(Linearize, AnOperatingPointBetweenTheDiscreteHitsIsRefused) {
+  OperatingPointChoice point;
+  point.at = 0.12;
+  try {
+    point_model(discrete_loop(), {"r"}, {"plant.y"}, point);
+    FAIL() << "not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the operating point t = 0.12 is not a sample hit of the discrete states ('plant' "
+                                         "(DiscreteTransferFunction) every 0.05 s)"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(e.hint().find("t = 0.1 or 0.15"), std::string::npos) << e.hint();
+  }
+}
+
+TEST(Linearize, DiscreteStatesOfTwoPeriodsAreRefusedNamingBoth) {
+  const std::string json = diagram(R"({"name": "c", "type": "Constant", "params": {"value": 1}},
+                                      {"name": "d1", "type": "UnitDelay", "sample_time": 0.05},
+                                      {"name": "d2", "type": "UnitDelay", "sample_time": 0.1})",
+                                   R"({"from": "c", "to": "d1"}, {"from": "d1", "to": "d2"})", R"({"dt": 0.01, "t_final": 1})");
+  const std::string message = refusal(json, {"c"}, {"d2"});
+  EXPECT_NE(message.find("the diagram's discrete blocks have different sample times: 'd1' (UnitDelay) every 0.05 s and 'd2' "
+                         "(UnitDelay) every 0.1 s, and a discrete linear model has one"),
+            std::string::npos)
+      << message;
+}
+
+// Trim finds x' = 0: a discrete diagram is refused, saying so.
+TEST(Trim, ADiscreteDiagramIsRefused) {
+  auto model = point_model(discrete_loop(), {"r"}, {});
+  try {
+    trim(*model, {});
+    FAIL() << "not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the diagram's states are discrete ('plant', every 0.05 s)"), std::string::npos) << e.what();
   }
 }
 
@@ -193,15 +332,6 @@ TEST(Trim, AnEquilibriumThatCannotBeReachedNamesTheEquationsLeft) {
   const TrimResult r = trim(*model, {});
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.remaining, (std::vector<std::string>{"x' of x[1] = 1"}));
-}
-
-std::string refusal(const std::string& json, const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
-  try {
-    point_model(json, inputs, outputs);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "not refused";
 }
 
 TEST(Linearize, AnUnknownPointIsRefusedWithTheNearName) {
