@@ -24,28 +24,32 @@ namespace blockrun::cli {
 namespace {
 
 const char* const kLinearizeHelp = R"(usage:
-  blockrun linearize DIAGRAM.json --input BLOCK[.PORT]... --output BLOCK[.PORT]... [--at T] [--set NAME=VALUE]... [--out FILE.json|FILE.mat]
+  blockrun linearize DIAGRAM.json --input BLOCK[.PORT]... --output BLOCK[.PORT]... [--op op.json | --at T] [--set NAME=VALUE]... [--out FILE.json|FILE.mat]
 
-The linear model x' = A x + B u, y = C x + D u of the diagram around an operating point
-(docs/diagram-format.md#linearization-and-trim):
+The linear model of the diagram around an operating point (docs/diagram-format.md#linearization-and-trim):
+continuous states: x' = A x + B u, y = C x + D u; discrete states of one period T:
+x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k], with "sample_time" T.
   --input BLOCK[.PORT]   an input point: u perturbs the signal leaving BLOCK.PORT (the first output
                          without .PORT) wherever it goes; repeat, or give several after one --input
   --output BLOCK[.PORT]  an output point: y measures the signal leaving BLOCK.PORT
   --at T                 the operating point: the states the run reaches at grid time T
                          (default: the initial states)
-  --op FILE              (not yet: operating points from a file, blockrun --save-op)
+  --op FILE              the operating point of an op.json (blockrun --save-op, blockrun trim --out):
+                         its t, its states, and its "inputs" added at those signals
   --set NAME=VALUE       a top-level parameter, as for a run
   --out FILE.json        {"A","B","C","D" (rows as arrays), "sample_time", "states", "inputs",
-                         "outputs", "t"}; FILE.mat: the variables A, B, C, D, states, inputs, outputs
-                         Without --out the matrices are printed.
-x: every continuous state in execution order ("<block path>[i]"); the diagram's states must all be
-continuous (a diagram with discrete states is refused). Central differences, steps
+                         "outputs", "t"}; FILE.mat: the variables A, B, C, D, sample_time, t, states,
+                         inputs, outputs. Without --out the matrices are printed.
+x: the diagram's states in execution order ("<block path>[i]"): all continuous, or all discrete
+with one sample time (each block's discrete state as op.json has it); a diagram mixing both, or
+discrete blocks of different sample times, is refused. A discrete model starts at a sample hit
+and runs one period: every output, then every update. Central differences, steps
 eps^(1/3) * max(1, |value|): exact to rounding on linear diagrams; blocks with modes in the mode of
 the operating point.
 )";
 
 const char* const kTrimHelp = R"(usage:
-  blockrun trim DIAGRAM.json [--free BLOCK[.PORT]...] [--target BLOCK[.PORT]=VALUE...] [--fix BLOCK=VALUE...] [--at T] [--set NAME=VALUE]... [--out op.json]
+  blockrun trim DIAGRAM.json [--free BLOCK[.PORT]...] [--target BLOCK[.PORT]=VALUE...] [--fix BLOCK=VALUE...] [--op op.json | --at T] [--set NAME=VALUE]... [--out op.json]
 
 An equilibrium of the diagram (docs/diagram-format.md#linearization-and-trim): the continuous states
 and the free inputs' values such that x' = 0 and every target equals its value.
@@ -55,12 +59,15 @@ and the free inputs' values such that x' = 0 and every target equals its value.
   --fix BLOCK=VALUE            hold BLOCK's continuous states at VALUE (their x' = 0 stays an equation)
   --at T                       start from the states the run reaches at grid time T (default: the
                                initial states); the free inputs start at 0
-  --op FILE                    (not yet: start from an operating-point file)
+  --op FILE                    start from an op.json's t and states; its "inputs" are added at those
+                               signals (a free one starts at its value there) and written back
   --out op.json                {"blockrun_op": 1, "t", "states": {"<block path>": [...]},
-                               "inputs": {"BLOCK.PORT": [...]}}
+                               "inputs": {"BLOCK.PORT": [...]}}, which blockrun --op and
+                               blockrun linearize --op read
 As many unknowns as equations: Newton's method (SUNDIALS KINSOL, line search); more unknowns: the
 least-squares solution nearest the start; fewer: refused. Prints the largest |x'| and target
-error; exit 1, naming the equations left, when they are not both below 1e-9.
+error; exit 1, naming the equations left, when they are not both below 1e-9. Continuous states
+only: a diagram with discrete states is refused.
 )";
 
 Error usage(const std::string& command, const std::string& message, const std::string& hint = {}) {
@@ -162,9 +169,7 @@ int run_control_command(int argc, char** argv, const Registry& registry) {
         throw usage(command, "--at: " + e.message(), "--at T, a grid time of the run");
       }
     } else if (a == "--op") {
-      // The hook for operating points from a file (OperatingPointChoice::set), which
-      // `blockrun --save-op` writes: not read yet.
-      throw usage(command, "--op is not supported yet", "start from the initial states, or from a grid time with --at T");
+      point.op_file = value_of();
     } else if (a == "--set") {
       try {
         compile.set(value_of());
@@ -177,6 +182,7 @@ int run_control_command(int argc, char** argv, const Registry& registry) {
     else throw usage(command, "two diagrams given: '" + diagram + "' and '" + a + "'");
   }
   if (diagram.empty()) throw usage(command, "no diagram given");
+  if (point.at && point.op_file) throw usage(command, "--at and --op both give the operating point", "give one: --at T or --op FILE");
   if (linearizing && (inputs.empty() || outputs.empty()))
     throw usage(command, std::string("no ") + (inputs.empty() ? "--input" : "--output") + " point given",
                 "blockrun linearize DIAGRAM.json --input BLOCK[.PORT] --output BLOCK[.PORT]");
@@ -202,7 +208,10 @@ int run_control_command(int argc, char** argv, const Registry& registry) {
                 << lin.outputs.size() << " outputs, t = " << number_text(lin.t) << ")\n";
       return kExitOk;
     }
-    std::cout << "linear model at t = " << number_text(lin.t) << " (continuous: x' = A x + B u, y = C x + D u)\n"
+    std::cout << "linear model at t = " << number_text(lin.t)
+              << (lin.sample_time > 0 ? " (discrete, sample time " + number_text(lin.sample_time) +
+                                            ": x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k])\n"
+                                      : std::string(" (continuous: x' = A x + B u, y = C x + D u)\n"))
               << "states: " << terminal_text(join(lin.states)) << "\n"
               << "inputs: " << terminal_text(join(lin.inputs)) << "\n"
               << "outputs: " << terminal_text(join(lin.outputs)) << "\n"

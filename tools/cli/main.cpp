@@ -40,8 +40,8 @@ const char* const kUsage = R"(usage:
                         [--save-op T] [--op FILE]
   blockrun --check DIAGRAM.json [--set NAME=VALUE]...
   blockrun --draw DIAGRAM.json [--out DIR]
-  blockrun linearize DIAGRAM.json --input BLOCK[.PORT]... --output BLOCK[.PORT]... [--at T] [--out FILE.json|FILE.mat]
-  blockrun trim DIAGRAM.json [--free BLOCK[.PORT]...] [--target BLOCK[.PORT]=VALUE...] [--fix BLOCK=VALUE...] [--out op.json]
+  blockrun linearize DIAGRAM.json --input BLOCK[.PORT]... --output BLOCK[.PORT]... [--op FILE | --at T] [--out FILE.json|FILE.mat]
+  blockrun trim DIAGRAM.json [--free BLOCK[.PORT]...] [--target BLOCK[.PORT]=VALUE...] [--fix BLOCK=VALUE...] [--op FILE | --at T] [--out op.json]
   blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--shard I/M] [--resume] [--plot] [--quiet]
   mpirun --enable-recovery -np P blockrun sweep SWEEP.json [--out DIR] [--jobs N] [--resume]
   blockrun merge DIR... --out DIR
@@ -60,7 +60,8 @@ const char* const kUsage = R"(usage:
   --save-op T       also write DIR/op.json, the diagram's state (every block's, continuous and
                     discrete) at the grid time T (docs/diagram-format.md, "Operating points")
   --op FILE         start from the operating point FILE (an op.json) instead of the initial
-                    states: the run covers its time T .. t_final, as the uninterrupted run does
+                    states: the run covers its time T .. t_final, as the uninterrupted run does;
+                    its "inputs" (blockrun trim's free inputs) are added at those signals throughout
   --plot            also draw every ToWorkspace log as a Scope would (DIR/<name>.png, .svg)
   --report          also write DIR/index.html: the run as one self-contained interactive page
                     (the diagram's blocks, every log as a zoomable plot, the arm in 3-D)
@@ -378,8 +379,18 @@ int run(const Options& o, const Registry& registry) {
   doing = "loading the diagram";
   kept->model = load_diagram(o.diagram, registry);
   const std::shared_ptr<const Diagram>& model = kept->model;
+  // An operating point's inputs (a trim's free inputs) are input points held at their values for
+  // the whole run (docs/diagram-format.md#operating-points).
+  std::vector<OpInput> op_inputs;
+  CompileOptions compile_options = o.compile;
+  if (o.op) {
+    doing = "reading the operating point";
+    op_inputs = read_op_inputs(*o.op);
+    add_op_input_points(compile_options, op_inputs);
+  }
   doing = "compiling the diagram";
-  Program program = compile(*model, registry, o.compile);
+  Program program = compile(*model, registry, compile_options);
+  apply_op_inputs(program, op_inputs);
   for (const std::string& note : program.notes()) std::cerr << "blockrun: " << note << "\n";
   if (o.mode == "check") {
     std::cout << cli::terminal_text(model->name) << ": " << program.blocks().size() << " blocks, " << program.steps() + 1
