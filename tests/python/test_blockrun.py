@@ -416,3 +416,76 @@ def test_events_are_the_runs_event_log():
     r = d.run()
     assert r.events == [(0.5005, "s", "time", "step")]
     assert abs(r["log"].values[-1, 0] - 0.4995 ** 2 / 2) < 1e-9
+
+
+# ---- control design: linearize and trim ------------------------------------------------------------
+
+def cubic(x0=1.5):
+    """x' = u - x^3 from x0, u a Constant 0, x logged."""
+    return blockrun.from_dict({
+        "blockrun": 1, "name": "cubic", "simulation": {"dt": 0.1, "t_final": 1, "solver": "ode45"},
+        "blocks": [{"name": "u", "type": "Constant", "params": {"value": 0}},
+                   {"name": "cube", "type": "Product", "params": {"ops": "***"}},
+                   {"name": "dx", "type": "Sum", "params": {"signs": "+-"}},
+                   {"name": "x", "type": "Integrator", "params": {"initial": x0}},
+                   {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "u", "to": "dx.in1"}, {"from": "cube", "to": "dx.in2"}, {"from": "dx", "to": "x"},
+                  {"from": "x", "to": ["cube.in1", "cube.in2", "cube.in3", "log"]}]})
+
+
+def test_linearize_a_transfer_function_in_feedback_is_the_closed_loop():
+    # r -> e = r - y -> 2 -> 1/(s^2 + 3s + 2) -> y: T(s) = 2/(s^2 + 3s + 4).
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "loop", "simulation": {"dt": 0.1, "t_final": 1, "solver": "ode45"},
+        "blocks": [{"name": "r", "type": "Constant", "params": {"value": 1}},
+                   {"name": "e", "type": "Sum", "params": {"signs": "+-"}},
+                   {"name": "K", "type": "Gain", "params": {"gain": 2}},
+                   {"name": "plant", "type": "TransferFunction", "params": {"numerator": [1], "denominator": [1, 3, 2]}}],
+        "links": [{"from": "r", "to": "e.in1"}, {"from": "e", "to": "K"}, {"from": "K", "to": "plant"},
+                  {"from": "plant", "to": "e.in2"}]})
+    lin = blockrun.linearize(d, inputs="r", outputs=["plant.y"])
+    assert lin["A"].shape == (2, 2) and lin["A"].dtype == np.float64
+    assert lin["states"] == ["plant[1]", "plant[2]"]
+    assert (lin["inputs"], lin["outputs"], lin["sample_time"], lin["t"]) == (["r.out[1]"], ["plant.y[1]"], 0, 0)
+    for s in (0, 1j, 0.5 + 2j, 10j):
+        got = (lin["C"] @ np.linalg.solve(s * np.eye(2) - lin["A"], lin["B"]) + lin["D"])[0, 0]
+        assert abs(got - 2 / (s * s + 3 * s + 4)) <= 1e-10 * abs(2 / (s * s + 3 * s + 4))
+
+
+def test_trim_then_linearize_about_the_operating_point(tmp_path):
+    d = cubic(0)
+    t = blockrun.trim(d, free="u", fix={"x": 1.5}, out=tmp_path / "op.json")
+    assert t["converged"] and t["unknowns"] == t["equations"] == 1
+    assert t["u"][0] == pytest.approx(3.375, abs=1e-10) and t["x"][0] == 1.5
+    assert t["op"]["inputs"]["u.out"][0] == pytest.approx(3.375, abs=1e-10)
+    assert json.loads((tmp_path / "op.json").read_text()) == t["op"]
+    lin = blockrun.linearize(d, ["u"], ["x", "cube"], op=tmp_path / "op.json")
+    assert lin["A"][0, 0] == pytest.approx(-6.75, abs=1e-9)  # -3 x^2 at x = 1.5
+    assert lin["C"][1, 0] == pytest.approx(6.75, abs=1e-9)
+    assert lin["B"][0, 0] == pytest.approx(1, abs=1e-9)
+    # From the initial state x = 0 instead: A = -3 * 0^2.
+    lin = blockrun.linearize(d, "u", "x")
+    assert lin["A"][0, 0] == pytest.approx(0, abs=1e-9) and lin["t"] == 0
+
+
+def test_linearize_and_trim_refusals_are_diagram_errors():
+    with pytest.raises(blockrun.DiagramError) as caught:
+        blockrun.linearize(cubic(), inputs="cub", outputs="x")
+    assert "no block 'cub' with an output in the diagram" in str(caught.value)
+    assert caught.value.hint == "did you mean 'cube'?"
+    with pytest.raises(blockrun.DiagramError) as caught:
+        blockrun.trim(cubic(), targets={"x": 1}, fix={"x": 1.5})
+    assert "more equations (2: 1 x' = 0 and 1 targets) than unknowns (0:" in str(caught.value)
+    with pytest.raises(blockrun.DiagramError):
+        blockrun.linearize(cubic(), "u", "x", op="op.json", at=0.5)
+
+
+def test_a_trim_that_cannot_converge_is_a_run_error_with_its_result():
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "ramp", "simulation": {"dt": 0.1, "t_final": 1, "solver": "ode45"},
+        "blocks": [{"name": "one", "type": "Constant", "params": {"value": 1}}, {"name": "x", "type": "Integrator"}],
+        "links": [{"from": "one", "to": "x"}]})
+    with pytest.raises(blockrun.RunError) as caught:
+        blockrun.trim(d)
+    assert caught.value.result["remaining"] == ["x' of x[1] = 1"]
+    assert not caught.value.result["converged"]

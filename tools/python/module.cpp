@@ -7,8 +7,10 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,8 +21,10 @@
 #include <vector>
 
 #include "blockrun.hpp"
+#include "engine/analysis/linearize.hpp"
 #include "engine/analysis/sweep.hpp"
 #include "engine/analysis/sweep_results.hpp"
+#include "engine/analysis/trim.hpp"
 #include "tools/python/python_block.hpp"
 
 #ifndef BLOCKRUN_VERSION
@@ -498,6 +502,114 @@ py::tuple sweep_rows(const std::string& path, int jobs, const py::object& out) {
   return py::make_tuple(header, rows);
 }
 
+// ---- Control design: linearize and trim (docs/python.md#control-design), as the commands. ------
+
+py::array_t<double> numpy_matrix(const Eigen::MatrixXd& M) {
+  py::array_t<double> a({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
+  auto view = a.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = 0; j < M.cols(); ++j) view(i, j) = M(i, j);
+  return a;
+}
+
+py::array_t<double> numpy_vector(const Eigen::VectorXd& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
+  return a;
+}
+
+// op= (a path, op.json) and at= (a grid time): at most one.
+OperatingPointChoice point_choice(const py::object& op, const py::object& at) {
+  OperatingPointChoice point;
+  if (!op.is_none()) point.op_file = py::str(py::module_::import("os").attr("fspath")(op)).cast<std::string>();
+  if (!at.is_none()) point.at = at.cast<double>();
+  if (point.op_file && point.at) {
+    Where w;
+    w.field = "op";
+    throw Error("both at= and op= give the operating point", w, "give one: at=T or op=\"op.json\"");
+  }
+  return point;
+}
+
+py::dict linearize_diagram(const PyDiagram& d, const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                           const py::object& op, const py::object& at, const py::object& set) {
+  const CompileOptions options = compile_options(set, py::none(), py::none());
+  const OperatingPointChoice point = point_choice(op, at);
+  LinearModel lin;
+  {
+    py::gil_scoped_release nogil;
+    PointModel model(*d.model, *d.registry, options, inputs, outputs, point);
+    lin = linearize(model);
+  }
+  py::dict r;
+  r["A"] = numpy_matrix(lin.A);
+  r["B"] = numpy_matrix(lin.B);
+  r["C"] = numpy_matrix(lin.C);
+  r["D"] = numpy_matrix(lin.D);
+  r["sample_time"] = lin.sample_time;
+  r["states"] = lin.states;
+  r["inputs"] = lin.inputs;
+  r["outputs"] = lin.outputs;
+  r["t"] = lin.t;
+  return r;
+}
+
+// trim(d, free=[...], targets={"B.P": value}, fix={"B": value}, ...): the values as numbers or lists.
+py::dict trim_diagram(const PyDiagram& d, const std::vector<std::string>& free,
+                      const std::vector<std::pair<std::string, std::vector<double>>>& targets,
+                      const std::vector<std::pair<std::string, std::vector<double>>>& fixed, const py::object& op,
+                      const py::object& at, const py::object& set, const py::object& out) {
+  const CompileOptions options = compile_options(set, py::none(), py::none());
+  const OperatingPointChoice point = point_choice(op, at);
+  std::optional<fs::path> file;
+  if (!out.is_none()) file = fs::path(py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>());
+  TrimRequest request;
+  std::vector<std::string> target_points;
+  for (const auto& [name, values] : targets) {
+    target_points.push_back(name);
+    request.targets.push_back(values);
+  }
+  for (auto [name, values] : fixed) {
+    std::replace(name.begin(), name.end(), '/', '.');
+    request.fixed.emplace_back(name, values);
+  }
+  TrimResult result;
+  Json op_point;
+  std::vector<std::string> states, inputs;
+  {
+    py::gil_scoped_release nogil;
+    PointModel model(*d.model, *d.registry, options, free, target_points, point);
+    result = trim(model, request);
+    op_point = operating_point_json(model, result);
+    states = model.state_names();
+    inputs = model.input_names();
+    if (file) {
+      std::ofstream to(*file);
+      to << op_point.dump(2) << "\n";
+      to.close();
+      if (!to) throw write_failure(file->string(), "the operating point", errno);
+    }
+  }
+  py::dict r;
+  r["converged"] = result.converged;
+  r["x"] = numpy_vector(result.x);
+  r["u"] = numpy_vector(result.u);
+  r["states"] = states;
+  r["inputs"] = inputs;
+  r["largest_derivative"] = result.largest_derivative;
+  r["largest_target_error"] = result.largest_target_error;
+  r["unknowns"] = result.unknowns;
+  r["equations"] = result.equations;
+  r["method"] = result.method;
+  r["remaining"] = result.remaining;
+  r["op"] = py::module_::import("json").attr("loads")(op_point.dump());
+  if (!result.converged)  // as the command's exit 1, the result with it
+    raise(run_error("trim did not reach |x'| and target errors below " + number_text(kTrimTolerance) +
+                    "; the equations left: " + join(result.remaining)),
+          r);
+  return r;
+}
+
 // For benchmarks/python_bench.py: the seconds per run of the same work in C++ alone (compile and
 // Simulator::run with the logs in memory; with `load`, loading too), `runs` times, no Python in
 // the loop. Not part of the API.
@@ -620,6 +732,10 @@ PYBIND11_MODULE(_blockrun, m) {
   m.def("blocks", [] { return registry()->types(); }, "the block types, the library's and those registered");
   m.def("describe", [](const std::string& type) { return describe_block(registry()->get(type)); }, py::arg("type"));
   m.def("_schema_text", [] { return diagram_schema(*registry()).dump(); });
+  m.def("_linearize", &linearize_diagram, py::arg("diagram"), py::arg("inputs"), py::arg("outputs"), py::arg("op"), py::arg("at"),
+        py::arg("set"));
+  m.def("_trim", &trim_diagram, py::arg("diagram"), py::arg("free"), py::arg("targets"), py::arg("fixed"), py::arg("op"),
+        py::arg("at"), py::arg("set"), py::arg("out"));
   m.def("_sweep_rows", &sweep_rows, py::arg("path"), py::arg("jobs"), py::arg("out"));
   m.def("_register", [](std::string name, py::object cls, std::string doc, std::vector<python::PortSpec> inputs,
                         std::vector<python::PortSpec> outputs, std::vector<std::pair<std::string, py::object>> parameters,

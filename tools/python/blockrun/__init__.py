@@ -17,7 +17,7 @@ from . import _blockrun
 from ._blockrun import Diagram, Log, Result, Simulation, blocks, describe, __version__
 
 __all__ = ["load", "loads", "from_dict", "Diagram", "Simulation", "Result", "Log", "DiagramError", "RunError",
-           "register", "blocks", "describe", "schema", "sweep", "__version__"]
+           "register", "blocks", "describe", "schema", "sweep", "linearize", "trim", "__version__"]
 
 
 class DiagramError(ValueError):
@@ -106,6 +106,57 @@ def sweep(path, jobs=None, out=None):
             except ValueError:
                 columns[name] = numpy.array(column, dtype=str)
     return columns
+
+
+# ---- Control design (docs/diagram-format.md#linearization-and-trim) ----------------------------
+
+def _names(points, what):
+    if isinstance(points, str):
+        return [points]
+    if points is None:
+        return []
+    names = list(points)
+    for p in names:
+        if not isinstance(p, str):
+            raise DiagramError(f"{what}: {p!r} is not a signal's name", hint='"BLOCK.PORT" or "BLOCK"')
+    return names
+
+
+def _values(mapping, what):
+    """{"name": number or list or array} as [(name, [floats])], in the mapping's order."""
+    pairs = []
+    for name, value in (mapping or {}).items():
+        if hasattr(value, "tolist"):
+            value = value.tolist()
+        flat = value if isinstance(value, (list, tuple)) else [value]
+        try:
+            pairs.append((str(name), [float(v) for v in flat]))
+        except (TypeError, ValueError):
+            raise DiagramError(f"{what}: '{name}': {value!r} is not a number or a list of numbers",
+                               hint=f'{what}={{"{name}": 1.5}}') from None
+    return pairs
+
+
+def linearize(diagram, inputs, outputs, op=None, at=None, set=None):
+    """The linear model of `diagram` around an operating point, as `blockrun linearize`: a dict
+    with A, B, C, D (NumPy float64 matrices), sample_time (0: x' = A x + B u; T: x[k+1] = A x[k] +
+    B u[k]), states, inputs, outputs (the names) and t. `inputs` and `outputs` are "BLOCK.PORT" (or
+    "BLOCK", its first output), a name or a list; the point is the initial states, an op.json's
+    (`op`, a path: its states and its inputs held at their signals) or the run's at grid time
+    `at`; `set` as Diagram.run's. Releases the GIL."""
+    return _blockrun._linearize(diagram, _names(inputs, "inputs"), _names(outputs, "outputs"), op, at, set)
+
+
+def trim(diagram, free=(), targets=None, fix=None, op=None, at=None, set=None, out=None):
+    """An equilibrium of `diagram`, as `blockrun trim`: x' = 0 and every target output at its value,
+    choosing the continuous states (those of the blocks in `fix` held at their values) and the
+    `free` input points' values. `targets` = {"BLOCK.PORT": value}, `fix` = {"BLOCK": value}, a
+    value a number (for every element) or a list. Returns a dict: converged, x and u (NumPy),
+    states and inputs (their names), largest_derivative, largest_target_error, unknowns,
+    equations, method, remaining, and op (the operating point as op.json has it; `out`: also
+    written to that file). Not converged: RunError, with that dict as its `result`. Releases the
+    GIL."""
+    return _blockrun._trim(diagram, _names(free, "free"), _values(targets, "targets"), _values(fix, "fix"), op, at, set, out)
 
 
 # ---- Blocks written in Python ------------------------------------------------------------------
