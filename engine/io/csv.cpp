@@ -1,7 +1,11 @@
 #include "engine/io/csv.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace blockrun {
 
@@ -222,6 +226,181 @@ std::string csv_line(const std::vector<std::string>& fields) {
   }
   line += '\n';
   return line;
+}
+
+// ---- 17 significant digits (write_17_significant_digits)
+
+namespace {
+
+using u128 = unsigned __int128;
+
+// 10^k ~= significand * 2^exponent with significand in [2^127, 2^128), rounded down: the
+// significand is below the exact one by less than 1.
+struct PowerOfTen {
+  u128 significand;
+  int exponent;
+};
+// 10^(16 - E) for every decimal exponent E of a finite double (-324 .. 308), and one more.
+constexpr int kMinPowerOfTen = -293, kMaxPowerOfTen = 340;
+using PowerTable = std::array<PowerOfTen, kMaxPowerOfTen - kMinPowerOfTen + 1>;
+
+constexpr PowerTable make_powers_of_ten() {
+  PowerTable out{};
+  constexpr int kLimbs = 24;  // 1536 bits: 10^340 and 2^1535 / 10^293 to well beyond 128 bits
+  using Big = std::array<std::uint64_t, kLimbs>;  // little-endian
+  // The top 128 bits of n, and how many bits are below them.
+  const auto top = [](const Big& n, int& below) {
+    int high = kLimbs - 1;
+    while (n[high] == 0) --high;
+    const int bits = high * 64 + 64 - std::countl_zero(n[high]);
+    below = bits - 128;
+    u128 v = 0;
+    for (int b = bits - 1; b >= bits - 128; --b) v = v << 1 | (b >= 0 && (n[b / 64] >> (b % 64) & 1) ? 1 : 0);
+    return v;
+  };
+  Big n{};
+  n[0] = 1;  // 10^k, exactly
+  for (int k = 0; k <= kMaxPowerOfTen; ++k) {
+    int below = 0;
+    out[k - kMinPowerOfTen].significand = top(n, below);
+    out[k - kMinPowerOfTen].exponent = below;
+    std::uint64_t carry = 0;
+    for (auto& limb : n) {
+      const u128 v = static_cast<u128>(limb) * 10 + carry;
+      limb = static_cast<std::uint64_t>(v);
+      carry = static_cast<std::uint64_t>(v >> 64);
+    }
+  }
+  constexpr int kB = kLimbs * 64 - 1;
+  n = {};
+  n[kLimbs - 1] = std::uint64_t{1} << 63;  // 2^kB, divided by 10 again and again: floor(2^kB / 10^j), exactly
+  for (int j = 1; j <= -kMinPowerOfTen; ++j) {
+    u128 rest = 0;
+    for (int i = kLimbs - 1; i >= 0; --i) {
+      const u128 v = rest << 64 | n[i];
+      n[i] = static_cast<std::uint64_t>(v / 10);
+      rest = v % 10;
+    }
+    int below = 0;
+    out[-j - kMinPowerOfTen].significand = top(n, below);
+    out[-j - kMinPowerOfTen].exponent = below - kB;
+  }
+  return out;
+}
+constexpr PowerTable kPowersOfTen = make_powers_of_ten();
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+void write_8_digits(char* p, std::uint32_t v) {
+  const std::uint32_t a = v / 10000, b = v % 10000;
+  std::memcpy(p, kDigitPairs + 2 * (a / 100), 2);
+  std::memcpy(p + 2, kDigitPairs + 2 * (a % 100), 2);
+  std::memcpy(p + 4, kDigitPairs + 2 * (b / 100), 2);
+  std::memcpy(p + 6, kDigitPairs + 2 * (b % 100), 2);
+}
+
+// m 2^q 10^k (m < 2^53) rounded to an integer, when the table's 128 bits decide it: the integer
+// part and whether to round up. False for a tie (exactly half) and within the table's error of
+// half, where only the exact value decides.
+bool round_scaled(std::uint64_t m, int q, int k, std::uint64_t& integer, bool& round_up) {
+  const PowerOfTen& p = kPowersOfTen[k - kMinPowerOfTen];
+  const u128 low_product = static_cast<u128>(m) * static_cast<std::uint64_t>(p.significand);
+  const u128 high = static_cast<u128>(m) * static_cast<std::uint64_t>(p.significand >> 64) + (low_product >> 64);
+  const std::uint64_t low = static_cast<std::uint64_t>(low_product);
+  // m * significand = high 2^64 + low, and the value is that times 2^(q + exponent): its
+  // fraction is the `shift` bits below the integer part (shift in 70 .. 127 for the k asked).
+  const int shift = -(q + p.exponent);
+  integer = static_cast<std::uint64_t>(high >> (shift - 64));
+  const u128 fraction_high = high & ((static_cast<u128>(1) << (shift - 64)) - 1);
+  const u128 half_high = static_cast<u128>(1) << (shift - 65);
+  // The exact fraction is in [fraction, fraction + m): the significand is low by less than 1.
+  if (fraction_high > half_high || (fraction_high == half_high && low != 0)) {
+    round_up = true;
+    return true;
+  }
+  if (fraction_high < half_high &&
+      (half_high - fraction_high >= 2 || static_cast<u128>(low) + m <= static_cast<u128>(1) << 64)) {
+    round_up = false;
+    return true;
+  }
+  return false;
+}
+
+char* write_by_to_chars(char* p, double x) {
+  return std::to_chars(p, p + kCsvNumberChars, x, std::chars_format::general, 17).ptr;
+}
+
+}  // namespace
+
+char* write_17_significant_digits(char* p, double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int biased = static_cast<int>(bits >> 52 & 0x7ff);
+  std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
+  if (biased == 0x7ff || (biased == 0 && m == 0)) return write_by_to_chars(p, x);  // inf, nan, 0
+  int q = -1074;  // |x| = m 2^q
+  if (biased != 0) {
+    m |= std::uint64_t{1} << 52;
+    q = biased - 1075;
+  }
+  // The decimal exponent: floor(e2 log10 2) (exact for |e2| < 1650) or one more.
+  const int e2 = q + 63 - std::countl_zero(m);  // 2^e2 <= |x| < 2^(e2 + 1)
+  int e10 = static_cast<int>((static_cast<std::int64_t>(e2) * 78913) >> 18);
+  constexpr std::uint64_t k1e16 = 10000000000000000, k1e17 = 100000000000000000;
+  std::uint64_t d = 0;  // the 17 digits
+  bool up = false;
+  if (!round_scaled(m, q, 16 - e10, d, up)) return write_by_to_chars(p, x);
+  if (d >= k1e17) {
+    ++e10;
+    if (!round_scaled(m, q, 16 - e10, d, up)) return write_by_to_chars(p, x);
+  }
+  d += up ? 1 : 0;
+  if (d == k1e17) {  // 9.99..95 and above rounds to the next power of ten
+    d = k1e16;
+    ++e10;
+  }
+  char digits[17];
+  const auto high = static_cast<std::uint32_t>(d / 100000000), low = static_cast<std::uint32_t>(d % 100000000);
+  digits[0] = static_cast<char>('0' + high / 100000000);
+  write_8_digits(digits + 1, high % 100000000);
+  write_8_digits(digits + 9, low);
+  int n = 17;  // printf's %g drops trailing zeros, and the point when nothing follows it
+  while (digits[n - 1] == '0') --n;
+  if (bits >> 63) *p++ = '-';
+  if (e10 >= -4 && e10 < 17) {  // %g's fixed notation
+    if (e10 < 0) {
+      *p++ = '0';
+      *p++ = '.';
+      for (int i = -1; i > e10; --i) *p++ = '0';
+      std::memcpy(p, digits, static_cast<std::size_t>(n));
+      return p + n;
+    }
+    const int whole = e10 + 1;  // digits beyond n are zeros
+    std::memcpy(p, digits, static_cast<std::size_t>(whole));
+    p += whole;
+    if (n <= whole) return p;
+    *p++ = '.';
+    std::memcpy(p, digits + whole, static_cast<std::size_t>(n - whole));
+    return p + (n - whole);
+  }
+  *p++ = digits[0];  // scientific: d.dddde+XX, at least two digits of exponent
+  if (n > 1) {
+    *p++ = '.';
+    std::memcpy(p, digits + 1, static_cast<std::size_t>(n - 1));
+    p += n - 1;
+  }
+  *p++ = 'e';
+  *p++ = e10 < 0 ? '-' : '+';
+  int e = e10 < 0 ? -e10 : e10;
+  if (e >= 100) {
+    *p++ = static_cast<char>('0' + e / 100);
+    e %= 100;
+  }
+  std::memcpy(p, kDigitPairs + 2 * e, 2);
+  return p + 2;
 }
 
 std::string csv_number(double x) {

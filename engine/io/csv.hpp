@@ -98,6 +98,12 @@ std::string csv_line(const std::vector<std::string>& fields);
 // The most characters write_csv_number writes ("-2.2250738585072014e-308").
 inline constexpr int kCsvNumberChars = 24;
 
+// x as printf's "%.17g" (std::to_chars's general format with precision 17) writes it, byte for
+// byte, at most kCsvNumberChars characters, but some three times faster: the 17 digits from one
+// 64 x 128-bit product with a table of powers of ten, std::to_chars itself where that product
+// cannot decide the last digit (a tie, or within the table's error of one) and for 0, inf, nan.
+char* write_17_significant_digits(char* p, double x);
+
 // x with 17 significant digits, so that it reads back as the same double; every NaN as "nan".
 // Writes at most kCsvNumberChars characters at p and returns their end (inline: a log writes its
 // rows with it as the run goes).
@@ -106,7 +112,7 @@ inline char* write_csv_number(char* p, double x) {
     *p++ = 'n', *p++ = 'a', *p++ = 'n';
     return p;
   }
-  return std::to_chars(p, p + kCsvNumberChars, x, std::chars_format::general, 17).ptr;
+  return write_17_significant_digits(p, x);
 }
 std::string csv_number(double x);
 

@@ -4,6 +4,7 @@
 // writer's quoting and 17-digit numbers read back.
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -251,6 +252,44 @@ TEST(CsvWriter, NumbersHave17SignificantDigitsAndReadBackAsTheSameDouble) {
     ASSERT_EQ(parse_csv_number(text, back), CsvNumber::Ok) << text;
     EXPECT_EQ(back, x) << text;
   }
+}
+
+// The text printf's "%.17g" gives, through std::to_chars (the standard says they are the same).
+std::string printf_17g(double x) {
+  char text[64];
+  return std::string(text, std::to_chars(text, text + sizeof text, x, std::chars_format::general, 17).ptr);
+}
+
+TEST(CsvWriter, NumbersAreWrittenByteForByteAsPrintfWrites17g) {
+  std::vector<double> values = {0.0, -0.0, 1, -1, 0.1, 0.3, 1.0 / 3, 2.0 / 3, 5e-324, 1e-323,
+                                std::numeric_limits<double>::min(), std::numeric_limits<double>::max(),
+                                1234567890123456.25, 1234567890123456.75, -1234567890123456.25,  // ties: half to even
+                                9007199254740993.0, 99999999999999999.0, 9.9999999999999999e22, 1e16, 1e17, 1e-5,
+                                1.0001e-4, 9.99999999999999e-5, 123456789012345678.0};
+  for (int e = -325; e <= 308; ++e) {  // around every power of ten, and its multiples
+    const double p = std::pow(10.0, e);
+    for (int d = 1; d <= 9; ++d)
+      for (double x : {d * p, std::nextafter(d * p, 0.0), std::nextafter(d * p, 1e308)}) values.push_back(x);
+  }
+  for (int k = 1; k < 20000; ++k)
+    for (double x : {k * 0.001, k * 0.1, k * 0.25, k / 1024.0, 1e15 + k * 0.125, k * 1e-5, -k * 0.5}) values.push_back(x);
+  for (int k = 0; k < 1100; ++k) values.push_back(std::ldexp(1.0, -1074 + k));  // subnormals and above
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 100000; ++k) {
+    double x = 0;
+    const std::uint64_t bits = random();
+    std::memcpy(&x, &bits, sizeof x);
+    if (!std::isnan(x)) values.push_back(x);
+    values.push_back(normal(random) * std::pow(10.0, static_cast<int>(random() % 40) - 20));
+  }
+  int different = 0;
+  for (double x : values) {
+    char text[kCsvNumberChars + 8];
+    const std::string written(text, write_csv_number(text, x));
+    if (written != printf_17g(x) && ++different <= 10) ADD_FAILURE() << written << " for " << printf_17g(x);
+  }
+  EXPECT_EQ(different, 0) << "of " << values.size();
 }
 
 // Each record as "line: line:column:text | ...", to compare readings.
