@@ -20,12 +20,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "blocks/library.hpp"
 #include "blocks/robotics/robot/kinematics.hpp"
@@ -51,6 +54,26 @@ void run_program(benchmark::State& state, blockrun::Program program) {
     if (!result.completed) state.SkipWithError("the run failed");
     state.SetIterationTime(result.seconds);
   }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(steps) * 1e-9,
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+
+// The same with every log streamed to its CSV file in a temporary folder, as `blockrun --out DIR`
+// writes them (the pictures off): the text of each row is part of the step.
+void run_program_to_csv(benchmark::State& state, blockrun::Program program) {
+  blockrun::Simulator sim(std::move(program));
+  const long steps = sim.program().steps() + 1;
+  blockrun::RunOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / ("robotics_benchmark_" + std::to_string(::getpid()));
+  options.pictures = false;
+  for (auto _ : state) {
+    const blockrun::RunResult result = sim.run(options);
+    if (!result.completed) state.SkipWithError("the run failed");
+    state.SetIterationTime(result.seconds);
+  }
+  std::filesystem::remove_all(*options.out_dir);
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(steps) * 1e-9,
                                                      benchmark::Counter::kIsIterationInvariantRate |
@@ -96,6 +119,10 @@ void run_diagram_without_sinks(benchmark::State& state, const std::string& relat
 }
 
 void BM_ScaraInverseDiagram(benchmark::State& state) { run_diagram(state, "diagrams/scara/jacobian_inverse.json"); }
+void BM_ScaraInverseDiagramToCsv(benchmark::State& state) {
+  const auto model = blockrun::load_diagram(source("diagrams/scara/jacobian_inverse.json"), registry());
+  run_program_to_csv(state, blockrun::compile(*model, registry()));
+}
 void BM_ScaraInverseDiagramWithoutSinks(benchmark::State& state) {
   run_diagram_without_sinks(state, "diagrams/scara/jacobian_inverse.json");
 }
@@ -380,6 +407,7 @@ void BM_JacobianInverseSvd4x4(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ScaraInverseDiagram)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScaraInverseDiagramToCsv)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraInverseDiagramWithoutSinks)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraInverseHandWritten)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScaraInverseHandWrittenChecked)->UseManualTime()->Unit(benchmark::kMillisecond);
