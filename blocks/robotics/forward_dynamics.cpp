@@ -56,7 +56,7 @@ void ForwardDynamics::output(const Step& step) {
   if (ok) {
     const double scale = B_.diagonal().cwiseAbs().maxCoeff();
     const double tolerance = n_ * std::numeric_limits<double>::epsilon() * scale;
-    const auto L = llt_.matrixLLT();
+    const auto& L = llt_.matrixLLT();  // a reference: a copy would allocate at every call
     for (int i = 0; i < n_ && ok; ++i) ok = L(i, i) * L(i, i) > tolerance && std::isfinite(L(i, i));
   }
   if (!ok) {

@@ -12,11 +12,12 @@
 
 using namespace robotics_diagrams;
 
-TEST(RoboticsAllocation, NoBlockOfTheShippedDiagramsAllocatesPerStep) {
-  const std::set<std::string> robotics = {"DirectKinematics", "JacobianSubsystem", "NullSpaceSubsystem", "Manipulability"};
-  for (const char* name : {"scara/jacobian_inverse.json", "scara/jacobian_transpose.json",
-                           "scara/pseudo_inverse_wrist_high.json", "lecture/planar3_manipulability.json",
-                           "lecture/forward_kinematics_arm4.json"}) {
+namespace {
+
+// Runs the diagrams once, then their blocks' outputs for 1000 more steps, and counts the
+// allocations inside the blocks of the `counted` types.
+void expect_no_allocation(const std::set<std::string>& counted, std::initializer_list<const char*> diagrams) {
+  for (const char* name : diagrams) {
     DiagramRun run = run_diagram(name);
     ASSERT_TRUE(run.result.completed) << name;
     auto& blocks = const_cast<blockrun::Program&>(run.sim->program()).blocks();
@@ -25,7 +26,7 @@ TEST(RoboticsAllocation, NoBlockOfTheShippedDiagramsAllocatesPerStep) {
         const blockrun::Step step{k, k * 0.001};
         for (auto& b : blocks) {
           if (b.block->is_sink()) continue;
-          if (pass == 1 && robotics.count(b.type) > 0) {
+          if (pass == 1 && counted.count(b.type) > 0) {
             ASSERT_EQ(allocation_counter::count_in([&] { b.block->output(step); }), 0)
                 << name << ": block " << b.path << " (" << b.type << ")";
           } else {
@@ -35,4 +36,18 @@ TEST(RoboticsAllocation, NoBlockOfTheShippedDiagramsAllocatesPerStep) {
       }
     }
   }
+}
+
+}  // namespace
+
+TEST(RoboticsAllocation, NoBlockOfTheShippedDiagramsAllocatesPerStep) {
+  expect_no_allocation({"DirectKinematics", "JacobianSubsystem", "NullSpaceSubsystem", "Manipulability"},
+                       {"scara/jacobian_inverse.json", "scara/jacobian_transpose.json", "scara/pseudo_inverse_wrist_high.json",
+                        "lecture/planar3_manipulability.json", "lecture/forward_kinematics_arm4.json"});
+}
+
+// ForwardDynamics' positive-definiteness test once copied B's Cholesky factor on every call.
+TEST(RoboticsAllocation, NoDynamicsBlockAllocatesPerStep) {
+  expect_no_allocation({"ForwardDynamics", "ManipulatorDynamics", "InverseDynamics"},
+                       {"dynamics/computed_torque.json", "dynamics/computed_torque_continuous.json"});
 }
