@@ -47,8 +47,7 @@ void ForwardDynamics::output(const Step& step) {
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
   const Eigen::Map<const Eigen::VectorXd> tau(in(2).data(), n_);
   Eigen::Map<Eigen::VectorXd> qdd(out(0).data(), n_);
-  dyn_.inertia_matrix(q, B_);
-  dyn_.nonlinear_effects(q, qd, h_);
+  dyn_.inertia_and_effects(q, qd, B_, h_);
   llt_.compute(B_);
   // Positive definite in floating point, not merely by the sign of a pivot: a joint that moves no
   // mass leaves a pivot of round-off size, and solving with it would give a huge, meaningless qdd.

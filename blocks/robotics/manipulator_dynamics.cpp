@@ -36,6 +36,12 @@ void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {
 void ManipulatorDynamics::output(const Step&) {
   const Eigen::Map<const Eigen::VectorXd> q(in(0).data(), n_);
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
+  if (output_used(0) && output_used(1)) {
+    Eigen::Map<Eigen::MatrixXd> B(out(0).data(), n_, n_);
+    Eigen::Map<Eigen::VectorXd> h(out(1).data(), n_);
+    dyn_.inertia_and_effects(q, qd, B, h);
+    return;
+  }
   if (output_used(0)) {
     Eigen::Map<Eigen::MatrixXd> B(out(0).data(), n_, n_);
     dyn_.inertia_matrix(q, B);

@@ -277,6 +277,15 @@ void Dynamics::inertia_matrix(const ConstVectorRef& q, MatrixRef B) {
   crba(B);
 }
 
+void Dynamics::inertia_and_effects(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef B, VectorRef h) {
+  check_size("B", B.rows(), B.cols(), n_);
+  check_size("qd", qd.size(), n_);
+  check_size("h", h.size(), n_);
+  update_transforms(q);
+  crba(B);  // reads the transforms only; rnea neither reads nor writes what crba writes
+  rnea(qd.data(), nullptr, true, h);
+}
+
 void Dynamics::coriolis_matrix(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef C) {
   check_size("qd", qd.size(), n_);
   check_size("C", C.rows(), C.cols(), n_);

@@ -96,6 +96,10 @@ class Dynamics {
   //   B_ji = B_ij = S_j . F for j = i-1..1.
   void inertia_matrix(const ConstVectorRef& q, MatrixRef B);
 
+  // B(q) and h(q, qd) together, the joints' transforms computed once for both: the same numbers
+  // as inertia_matrix(q, B) and nonlinear_effects(q, qd, h), at the cost of one of them less.
+  void inertia_and_effects(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef B, VectorRef h);
+
   // The Coriolis/centrifugal matrix built from the Christoffel symbols of B,
   //   C_ij = sum_k c_ijk qd_k,  c_ijk = 1/2 (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i),
   // the one for which dB/dt - 2C is skew-symmetric and C(q, qd) qd = h(q, qd) - G(q).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cstring>
 #include <random>
 
 #include "tests/blocks/robotics/robot/arms.hpp"
@@ -172,6 +173,24 @@ TEST_P(DynamicsProperties, InverseAndForwardDynamicsRoundTrip) {
   EXPECT_LT(worst_tau, 1e-10);
 }
 
+// One pass over the transforms for both: the very numbers of the two calls, bit for bit.
+TEST_P(DynamicsProperties, InertiaAndEffectsTogetherAreBitForBitTheTwoCalls) {
+  const Case c = GetParam();
+  const int n = c.n;
+  Dynamics dyn(test::random_arm(n, c.seed, c.convention));
+  std::mt19937 rng(c.seed + 700);
+  MatrixXd B(n, n), B_together(n, n);
+  VectorXd h(n), h_together(n);
+  for (int trial = 0; trial < 20; ++trial) {
+    const VectorXd q = test::random_vector(n, rng, M_PI), qd = test::random_vector(n, rng, 2);
+    dyn.inertia_matrix(q, B);
+    dyn.nonlinear_effects(q, qd, h);
+    dyn.inertia_and_effects(q, qd, B_together, h_together);
+    EXPECT_EQ(std::memcmp(B.data(), B_together.data(), sizeof(double) * n * n), 0) << "trial " << trial;
+    EXPECT_EQ(std::memcmp(h.data(), h_together.data(), sizeof(double) * n), 0) << "trial " << trial;
+  }
+}
+
 TEST_P(DynamicsProperties, NoHeapAllocationPerCall) {
   BLOCKRUN_SKIP_UNLESS_COUNTING_MALLOC();
   const Case c = GetParam();
@@ -192,6 +211,7 @@ TEST_P(DynamicsProperties, NoHeapAllocationPerCall) {
     dyn.coriolis_torques(q, qd, out);
     dyn.inertia_matrix(q, B);
     dyn.inertia_matrix(q, big.topLeftCorner(n, n));
+    dyn.inertia_and_effects(q, qd, B, h);
     dyn.coriolis_matrix(q, qd, C);
     dyn.forward_dynamics(q, qd, tau, out);
     dyn.forward_dynamics(q, qd, tau, big.col(1).head(n));
