@@ -305,6 +305,7 @@ class Block {
   bool is_piecewise_constant() const { return piecewise_constant_; }
   bool has_continuous_form() const { return continuous_form_; }
   bool has_time_events() const { return time_events_; }
+  bool output_repeatable() const { return output_repeatable_; }
   bool state_is_mode() const { return state_is_mode_; }
   // Under ode45/cvode with zero_crossing, for a continuous-rate block (set before infer_sizes).
   bool locating_events() const { return locating_; }
@@ -346,6 +347,12 @@ class Block {
   void declare_continuous_form() { continuous_form_ = true; }
   // Outputs that jump at times known from the parameters (Step, PulseGenerator): next_time_event.
   void declare_time_events() { time_events_ = true; }
+  // `output` is a function of t, the inputs and the continuous state alone, with no effect of its
+  // own at a solver's time (Step::integrating), and what it shows after a major time's call is
+  // what such a call would show right after it. A solver's evaluation at the major time t_k and
+  // the state phase 1 just saw (RK4's k1 = f(t_k, x_k), docs/diagram-format.md#31-continuous-time)
+  // then takes phase 1's outputs instead of recomputing them, when every recomputed block says so.
+  void declare_output_repeatable() { output_repeatable_ = true; }
   // A block whose only state is its mode (Relay's on/off): without a sample_time under zero
   // crossing it is continuous-rate, its state changed in refresh_modes, not in update.
   void declare_state_is_mode() { state_is_mode_ = true; }
@@ -414,6 +421,7 @@ class Block {
   bool continuous_form_ = false;
   bool continuous_rate_ = false;
   bool time_events_ = false;
+  bool output_repeatable_ = false;
   bool state_is_mode_ = false;
   bool locating_ = false;
   EventSink* events_ = nullptr;

@@ -76,6 +76,7 @@ Integrator::Integrator(const Params& params) : Block(params), initial_(params.ma
   if (reset_ != Reset::None) reset_in_ = add_input("reset");
   if (external_) x0_in_ = add_input("x0");
   add_output("out");
+  declare_output_repeatable();  // the state; a major time's reset is done before it shows it
   if (params.boolean("state_port")) state_out_ = add_state_output("state");
   declare_continuous_state();
 }

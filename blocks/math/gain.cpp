@@ -21,6 +21,7 @@ Gain::Gain(const Params& params) : Block(params), gain_(params.matrix("gain")) {
   scalar_gain_ = gain_.size() == 1;
   add_input("in", /*feedthrough=*/true);
   add_output("out");
+  declare_output_repeatable();
 }
 
 void Gain::infer_sizes(SizeContext& sizes) {

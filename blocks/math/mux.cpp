@@ -22,6 +22,7 @@ Mux::Mux(const Params& params) : Block(params) {
   count_inputs_by({"inputs", ""});
   offsets_.assign(n, 0);
   add_output("out");
+  declare_output_repeatable();
 }
 
 void Mux::infer_sizes(SizeContext& sizes) {

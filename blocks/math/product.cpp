@@ -97,6 +97,7 @@ Product::Product(const Params& params) : Block(params), ops_(params.string("ops"
   divisors_.resize(ops_.size());
   count_inputs_by({"ops", "add a '*' or '/' to `ops`"});
   add_output("out");
+  declare_output_repeatable();
 }
 
 void Product::infer_sizes(SizeContext& sizes) {

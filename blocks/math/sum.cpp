@@ -51,6 +51,7 @@ Sum::Sum(const Params& params) : Block(params) {
   expand_.assign(signs.size(), false);
   count_inputs_by({"signs", "add a '+' or '-' to `signs`"});
   add_output("out");
+  declare_output_repeatable();
 }
 
 void Sum::infer_sizes(SizeContext& sizes) {

@@ -35,6 +35,7 @@ ForwardDynamics::ForwardDynamics(const Params& params)
   add_input("qd", /*feedthrough=*/true);
   add_input("tau", /*feedthrough=*/true);
   add_output("qdd");
+  declare_output_repeatable();
 }
 
 void ForwardDynamics::infer_sizes(SizeContext& sizes) {

@@ -25,6 +25,7 @@ ManipulatorDynamics::ManipulatorDynamics(const Params& params)
   add_input("qd", /*feedthrough=*/true);
   add_output("B");
   add_output("h");
+  declare_output_repeatable();
 }
 
 void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {

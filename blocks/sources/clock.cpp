@@ -8,7 +8,10 @@ BlockInfo Clock::info() {
       .output("out", "t_k, 1x1");
 }
 
-Clock::Clock(const Params& params) : Block(params) { add_output("out"); }
+Clock::Clock(const Params& params) : Block(params) {
+  add_output("out");
+  declare_output_repeatable();
+}
 
 void Clock::infer_sizes(SizeContext& sizes) { sizes.set_output(0, {1, 1}); }
 

@@ -38,6 +38,7 @@ CubicTrajectory::CubicTrajectory(const Params& params)
   add_output("pos");
   add_output("vel");
   add_output("acc");
+  declare_output_repeatable();
 }
 
 void CubicTrajectory::infer_sizes(SizeContext& sizes) {

@@ -104,6 +104,13 @@ class Simulator::ContinuousPart final : public OdeSystem {
     std::erase_if(recomputed, [&](int b) { return blocks[b].solved_in_loop; });  // their LoopCut runs them
     recomputed_ = sim.phase(recomputed);
     integrated_ = sim.phase(integrated);
+    // Phase 1's outputs stand for an evaluation at (t_k, x_k) when every recomputed block's output
+    // is repeatable and computed at every grid time; under zero crossing the modes differ.
+    reuse_major_outputs_ = !sim.locating_;
+    for (int b : recomputed)
+      if (!blocks[b].block->output_repeatable() || blocks[b].period_steps != 1 || blocks[b].offset_steps != 0)
+        reuse_major_outputs_ = false;
+    if (reuse_major_outputs_) major_state_.assign(sim.program_.continuous_state().size(), 0.0);
     std::size_t total = 0;
     for (const auto& h : held_) total += static_cast<std::size_t>(h.second);
     held_values_.assign(total, 0.0);
@@ -128,12 +135,27 @@ class Simulator::ContinuousPart final : public OdeSystem {
   void reset(double t0) {
     solver_->reset(*this, t0);
     restart_ = true;
+    fresh_ = false;
+  }
+
+  // After phase 1 at the grid time t: the recomputed blocks' outputs are those at (t, x) for the
+  // state x now, until an evaluation elsewhere overwrites them.
+  void major_outputs(double t) {
+    if (!reuse_major_outputs_) return;
+    const std::vector<double>& x = sim_.program_.continuous_state();
+    std::copy(x.begin(), x.end(), major_state_.begin());
+    major_t_ = t;
+    fresh_ = true;
   }
 
   // The continuous-rate blocks the derivatives and the zero-crossing functions read, at (tau, xi).
   void recompute(double t, const double* x) {
     double* const state = this->state();
     if (x != state) std::copy(x, x + size(), state);
+    if (fresh_) {
+      if (t == major_t_ && std::memcmp(x, major_state_.data(), sizeof(double) * major_state_.size()) == 0) return;
+      fresh_ = false;
+    }
     const Step step{k_, t, sim_.locating_, false, true};
     Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
@@ -202,6 +224,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
       }
       for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
       if (reached >= t_next) break;
+      fresh_ = false;
       sim_.event_pass(k, reached);  // a time event or a located crossing, before t_{k+1}
       changed = true;
       t = reached;
@@ -253,6 +276,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
   std::unique_ptr<Solver> solver_;
   long k_ = 0;
   bool restart_ = true;
+  bool reuse_major_outputs_ = false;  // phase 1's outputs stand for an evaluation at (t_k, x_k)
+  bool fresh_ = false;                // they are in place: no evaluation since phase 1
+  double major_t_ = 0;
+  std::vector<double> major_state_;   // the state phase 1 saw
 };
 
 Simulator::~Simulator() = default;
@@ -625,6 +652,7 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
         if (nodes[i].hit) nodes[i].block->output(step);
       });
     }
+    if (continuous_) continuous_->major_outputs(step.t);
     if (locating_) grid_events(step);  // modes refreshed, crossings at the grid time
     // 2. logging
     for_each_running(sinks_, running, nothing, [&](int i) {

@@ -1,6 +1,8 @@
 // Continuous time (docs/diagram-format.md#31-continuous-time): the solvers' formulas and orders, the variable-step solvers
 // against closed forms, a stiff system, a continuous plant under a digital controller against
 // its exact zero-order-hold solution, and the refusals and run failures.
+#include <cstring>
+
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "tests/engine/engine_helpers.hpp"
@@ -52,6 +54,65 @@ TEST(Continuous, Ode4IsTheRungeKuttaRecursion) {
     const Eigen::Vector2d k1 = A * x, k2 = A * (x + h / 2 * k1), k3 = A * (x + h / 2 * k2), k4 = A * (x + h * k3);
     x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
+}
+
+// y = -u, counting its output() calls; `repeatable` says so (Block::declare_output_repeatable).
+template <bool repeatable>
+class CountingNegate final : public Block {
+ public:
+  static BlockInfo info() {
+    return BlockInfo(repeatable ? "CountingNegateRepeatable" : "CountingNegate", "test", "y = -u, counting its outputs.")
+        .input("in", "u")
+        .output("out", "-u");
+  }
+  explicit CountingNegate(const Params& p) : Block(p) {
+    add_input("in");
+    add_output("out");
+    if (repeatable) declare_output_repeatable();
+  }
+  void infer_sizes(SizeContext& s) override { s.set_output(0, s.input(0)); }
+  void initialize() override { calls = 0; }
+  void output(const Step&) override {
+    ++calls;
+    out(0) = -in(0);
+  }
+  long calls = 0;
+};
+
+// x' = -x through the counting block, 10 steps of ode4.
+std::string decay(const std::string& type) {
+  return diagram(R"({"name": "x", "type": "Integrator", "params": {"initial": 1}},
+                    {"name": "neg", "type": ")" + type + R"("}, {"name": "log", "type": "ToWorkspace"})",
+                 R"({"from": "x", "to": ["neg", "log"]}, {"from": "neg", "to": "x"})",
+                 R"({"dt": 0.1, "t_final": 1, "solver": "ode4"})");
+}
+
+// RK4's k1 = f(t_k, x_k) is taken from phase 1's outputs when every recomputed block's output is
+// repeatable: 11 phase-1 calls and 3 of the 4 stages per step, the same numbers bit for bit.
+TEST(Continuous, Ode4TakesK1FromPhaseOneWhenTheOutputsAreRepeatable) {
+  static const bool added = [] {
+    test_registry().add<CountingNegate<true>>();
+    test_registry().add<CountingNegate<false>>();
+    return true;
+  }();
+  (void)added;
+  Simulator reused(compile_text(decay("CountingNegateRepeatable")));
+  Simulator recomputed(compile_text(decay("CountingNegate")));
+  ASSERT_TRUE(reused.run().completed);
+  ASSERT_TRUE(recomputed.run().completed);
+  const auto calls = [](const Simulator& sim) {
+    for (const auto& b : sim.program().blocks())
+      if (b.path == "neg") return b.type == "CountingNegate" ? static_cast<CountingNegate<false>&>(*b.block).calls
+                                                            : static_cast<CountingNegate<true>&>(*b.block).calls;
+    return -1L;
+  };
+  EXPECT_EQ(calls(reused), 11 + 3 * 10);
+  EXPECT_EQ(calls(recomputed), 11 + 4 * 10);
+  const Eigen::MatrixXd a = reused.log("log"), b = recomputed.log("log");
+  ASSERT_EQ(a.rows(), 11);
+  ASSERT_EQ(b.rows(), 11);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0);
+  EXPECT_NEAR(a(10, 1), std::exp(-1.0), 1e-6);
 }
 
 // A second-order step response, wn^2 / (s^2 + 2 zeta wn s + wn^2), zeta = 0.3, wn = 5.
