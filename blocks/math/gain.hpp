@@ -18,6 +18,7 @@ class Gain final : public Block {
   void output(const Step&) override;
 
  private:
+  void output_matrix_gain();  // a gain with more than one element
   enum class Multiplication { Elementwise, Matrix, MatrixRight };
   Eigen::MatrixXd gain_;
   Multiplication multiplication_;

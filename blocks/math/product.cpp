@@ -251,6 +251,10 @@ void Product::output_matrix(const Step& step) {
       y = in(0);
       return;
     }
+    if (n == 2 && !divide_[1]) {  // u1 * u2 (B(q) tau'): the same product, straight into y
+      y.noalias() = in(0) * in(1);
+      return;
+    }
     cols = static_cast<int>(in(0).cols());
     Map(cur_data, rows_, cols) = in(0);
     i = 1;

@@ -101,19 +101,24 @@ void Sum::output(const Step&) {
   for (int i = 0; i < n; ++i) {
     const auto u = in(i);
     const bool negative = negative_[i];
+    // Inputs of the output's size in plain loops, the same operations as y = u, y = -u, y += u
+    // and y -= u on the matrices.
+    const Eigen::Index count = y.size();
+    double* const yd = y.data();
+    const double* const ud = u.data();
     if (i == 0) {
       if (expand_[0])
         y.setConstant(negative ? -u(0, 0) : u(0, 0));
       else if (negative)
-        y = -u;
+        for (Eigen::Index e = 0; e < count; ++e) yd[e] = -ud[e];
       else
-        y = u;
+        for (Eigen::Index e = 0; e < count; ++e) yd[e] = ud[e];
     } else if (expand_[i]) {
       y.array() += negative ? -u(0, 0) : u(0, 0);
     } else if (negative) {
-      y -= u;
+      for (Eigen::Index e = 0; e < count; ++e) yd[e] -= ud[e];
     } else {
-      y += u;
+      for (Eigen::Index e = 0; e < count; ++e) yd[e] += ud[e];
     }
   }
 }
