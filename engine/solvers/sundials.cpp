@@ -124,6 +124,13 @@ void SundialsSolver::reset(OdeSystem& system, double t0) {
   context_ = c;
   N_Vector y = N_VMake_Serial(system.size(), system.state(), c);  // the engine's arena, not a copy
   y_ = y;
+  // ode45: the fused linear combination of the stages (one pass over the elements instead of a
+  // scale and a linear sum per stage), which ERKStep's clones of y inherit. It makes the same
+  // operations on each element in the same order as the unfused scale and sums (z = c0 x0, then
+  // z += c_i x_i), except for two vectors with c1 = +-c0 != 1, which ERKStep never asks for (its
+  // two-vector combination is y + h a10 F0): the same numbers.
+  if (method_ == Method::DormandPrince)
+    check(N_VEnableLinearCombination_Serial(y, SUNTRUE), "N_VEnableLinearCombination_Serial", t0);
   const double max_step = options_.max_step;
   if (method_ == Method::Bdf) {
     memory_ = CVodeCreate(CV_BDF, c);
