@@ -19,12 +19,13 @@ std::filesystem::path default_out_dir(std::string_view name) { return std::files
 
 namespace {
 
-// Runs f(i) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled
+// Runs f(node) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled
 // subsystem; gate(g) says whether subsystem g runs (phase 1 evaluates its enable there), and
-// skipped(g) is told of each subsystem passed over.
+// skipped(g) is told of each subsystem passed over. The walk is over the phase's own list of
+// nodes, decided when it was built: a load, the call, and nothing else per block.
 template <class Phase, class Gate, class Skipped, class F>
 inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped, F&& f) {
-  const int* const blocks = phase.blocks.data();
+  auto* const* const nodes = phase.nodes.data();
   const std::size_t runs = phase.runs.size();
   for (std::size_t r = 0; r < runs;) {
     const auto& run = phase.runs[r];
@@ -33,7 +34,7 @@ inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped,
       r = static_cast<std::size_t>(run.skip_to);
       continue;
     }
-    for (int j = run.begin; j < run.end; ++j) f(blocks[j]);
+    for (int j = run.begin, end = run.end; j < end; ++j) f(nodes[j]);
     ++r;
   }
 }
@@ -157,12 +158,11 @@ class Simulator::ContinuousPart final : public OdeSystem {
       fresh_ = false;
     }
     const Step step{k_, t, sim_.locating_, false, true};
-    Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
-    for_each_running(recomputed_, running, [](int) {}, [&](int i) {
-      sim_.current_ = &nodes[i];
-      nodes[i].block->output(step);
+    for_each_running(recomputed_, running, [](int) {}, [&](Node* node) {
+      sim_.current_ = node;
+      node->block->output(step);
     });
   }
 
@@ -179,10 +179,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
     const auto frozen = [groups, dx](int g) {
       std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
     };
-    for_each_running(integrated_, running, frozen, [&](int i) {
-      sim_.current_ = &nodes[i];
-      nodes[i].block->derivatives(step);
-      const ProgramBlock& b = blocks[i];
+    for_each_running(integrated_, running, frozen, [&](Node* node) {
+      sim_.current_ = node;
+      node->block->derivatives(step);
+      const ProgramBlock& b = blocks[static_cast<std::size_t>(node - nodes)];
       for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j)
         if (!std::isfinite(dx[j])) not_finite(step, b, j - b.state_offset, dx[j]);
     });
@@ -437,22 +437,21 @@ void Simulator::event_pass(long k, double t) {
   for (std::size_t i = 0; i < timed_.size(); ++i)
     if (next_times_[i] <= t) events_.report(*nodes_[timed_[i]].block, step, EventKind::Time,
                                             nodes_[timed_[i]].block->time_event_name(), Crossing::Either);
-  Node* const nodes = nodes_.data();
   const auto gate = [this, &step](int g) { return gate_at_event(g, step); };
   const Group* const groups = groups_.data();
   const auto fired = [groups](int g) { return groups[g].active && groups[g].trigger; };
   const auto nothing = [](int) {};
-  for_each_running(event_outputs_, gate, nothing, [&](int i) {
-    current_ = &nodes[i];
-    nodes[i].block->output(step);
+  for_each_running(event_outputs_, gate, nothing, [&](Node* node) {
+    current_ = node;
+    node->block->output(step);
   });
-  for_each_running(event_sinks_, fired, nothing, [&](int i) {
-    current_ = &nodes[i];
-    nodes[i].block->record(step);
+  for_each_running(event_sinks_, fired, nothing, [&](Node* node) {
+    current_ = node;
+    node->block->record(step);
   });
-  for_each_running(event_updates_, fired, nothing, [&](int i) {
-    current_ = &nodes[i];
-    nodes[i].block->update(step);
+  for_each_running(event_updates_, fired, nothing, [&](Node* node) {
+    current_ = node;
+    node->block->update(step);
   });
   current_ = nullptr;
   log_crossings(step);
@@ -484,9 +483,10 @@ void Simulator::event_pass(long k, double t) {
 
 // Cuts a phase's blocks where each enabled subsystem starts and ends (groups_ are listed by start,
 // so where one ends the enclosing one goes on).
-Simulator::Phase Simulator::phase(const std::vector<int>& blocks) const {
+Simulator::Phase Simulator::phase(const std::vector<int>& blocks) {
   Phase p;
   p.blocks = blocks;
+  for (int i : blocks) p.nodes.push_back(&nodes_[static_cast<std::size_t>(i)]);
   struct Edge {
     int position, group;
     bool start;
@@ -631,15 +631,16 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const Group* const groups = groups_.data();
   const auto running = [groups](int g) { return groups[g].active; };
   const auto nothing = [](int) {};
+  const bool all_base_rate = all_base_rate_;
 
   for (; k <= last; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
     at = step;
     // 1. outputs, in execution order
-    if (all_base_rate_) {
-      for_each_running(producers_, gate, nothing, [&](int i) {
-        current_ = &nodes[i];
-        nodes[i].block->output(step);
+    if (all_base_rate) {
+      for_each_running(producers_, gate, nothing, [&](Node* node) {
+        current_ = node;
+        node->block->output(step);
       });
     } else {
       for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
@@ -647,25 +648,32 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
         node.hit = node.countdown == 0;
         node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
       }
-      for_each_running(producers_, gate, nothing, [&](int i) {
-        current_ = &nodes[i];
-        if (nodes[i].hit) nodes[i].block->output(step);
+      for_each_running(producers_, gate, nothing, [&](Node* node) {
+        current_ = node;
+        if (node->hit) node->block->output(step);
       });
     }
     if (continuous_) continuous_->major_outputs(step.t);
     if (locating_) grid_events(step);  // modes refreshed, crossings at the grid time
     // 2. logging
-    for_each_running(sinks_, running, nothing, [&](int i) {
-      current_ = &nodes[i];
-      if (all_base_rate_ || nodes[i].hit) nodes[i].block->record(step);
+    for_each_running(sinks_, running, nothing, [&](Node* node) {
+      current_ = node;
+      if (all_base_rate || node->hit) node->block->record(step);
     });
     logged_through_ = k;
     // 3. update (the last step runs phases 1 and 2 only)
     if (k < n) {
-      for_each_running(stateful_, running, nothing, [&](int i) {
-        current_ = &nodes[i];
-        if (all_base_rate_ || nodes[i].hit) nodes[i].block->update(step);
-      });
+      if (all_base_rate) {
+        for_each_running(stateful_, running, nothing, [&](Node* node) {
+          current_ = node;
+          node->block->update(step);
+        });
+      } else {
+        for_each_running(stateful_, running, nothing, [&](Node* node) {
+          current_ = node;
+          if (node->hit) node->block->update(step);
+        });
+      }
       // 4. integration over [t_k, t_{k+1}] (continuous time)
       if (continuous_) continuous_->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);
     }
@@ -969,9 +977,9 @@ void Simulator::evaluate(long k, const double* x, double* xdot, const std::funct
   const auto nothing = [](int) {};
   const auto& blocks = program_.blocks();
   try {
-    for_each_running(producers_, running, nothing, [&](int i) {
-      current_ = &nodes[i];
-      nodes[i].block->output(step);
+    for_each_running(producers_, running, nothing, [&](Node* node) {
+      current_ = node;
+      node->block->output(step);
     });
     std::fill(derivatives.begin(), derivatives.end(), 0.0);  // a disabled subsystem's states are frozen
     std::vector<char> frozen(blocks.size(), 0);

@@ -158,6 +158,7 @@ class Simulator {
   };
   struct Phase {
     std::vector<int> blocks;
+    std::vector<Node*> nodes;  // &nodes_[blocks[j]], for the walk (nodes_ is not resized after)
     std::vector<Run> runs;
   };
   // An enabled or triggered subsystem while the run goes.
@@ -175,7 +176,7 @@ class Simulator {
     int first;
     int count;
   };
-  Phase phase(const std::vector<int>& blocks) const;
+  Phase phase(const std::vector<int>& blocks);
   bool open_gate(int g, const Step& step);
   bool gate_at_event(int g, const Step& step);
   // Events (docs/diagram-format.md#events).
