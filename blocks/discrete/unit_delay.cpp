@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "blocks/common/elementwise.hpp"
 #include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
@@ -35,17 +36,10 @@ void UnitDelay::initialize() {
   out(0) = x_;
 }
 
-namespace {
-// n doubles from one buffer to another: a plain loop, for the one to a few elements a delay holds.
-inline void copy_values(const double* from, Eigen::Index n, double* to) {
-  for (Eigen::Index i = 0; i < n; ++i) to[i] = from[i];
-}
-}  // namespace
-
 // The input, the output and x_ have one size (infer_delayed_size).
-void UnitDelay::output(const Step&) { copy_values(x_.data(), x_.size(), out(0).data()); }
+void UnitDelay::output(const Step&) { copy_elements(x_.data(), x_.size(), out(0).data()); }
 
-void UnitDelay::update(const Step&) { copy_values(in(0).data(), x_.size(), x_.data()); }
+void UnitDelay::update(const Step&) { copy_elements(in(0).data(), x_.size(), x_.data()); }
 
 // docs/diagram-format.md#operating-points: x_k.
 int UnitDelay::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }

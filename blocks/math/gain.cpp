@@ -1,5 +1,7 @@
 #include "blocks/math/gain.hpp"
 
+#include "blocks/common/elementwise.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo Gain::info() {
@@ -44,17 +46,11 @@ void Gain::infer_sizes(SizeContext& sizes) {
   }
 }
 
-// The usual gain, a scalar: y = K u, one multiplication per element in a plain loop, in a
-// function small enough to need no stack frame (the matrix gains' code is kept out of it).
+// The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
+// to need no stack frame (the matrix gains' code is kept out of it).
 void Gain::output(const Step&) {
   if (!scalar_gain_) return output_matrix_gain();
-  auto y = out(0);
-  const auto u = in(0);
-  const double k = gain_(0, 0);
-  const Eigen::Index count = y.size();
-  double* const yd = y.data();
-  const double* const ud = u.data();
-  for (Eigen::Index e = 0; e < count; ++e) yd[e] = k * ud[e];
+  scale_elements(gain_(0, 0), in(0).data(), output_size(0).count(), out(0).data());
 }
 
 [[gnu::noinline]] void Gain::output_matrix_gain() {

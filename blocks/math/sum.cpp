@@ -69,21 +69,28 @@ void Sum::infer_sizes(SizeContext& sizes) {
 
 // Two inputs of one size, the usual Sum (an error e = xd - x, a feedforward v = xd_dot + K e):
 // one pass over plain arrays, with the same operations as the general loop ((-a) + b for "-+").
+namespace {
+// y = (+-a) + (+-b), element by element, on ports that never overlap.
+template <bool negative_a, bool negative_b>
+inline void signed_sum(const double* __restrict a, const double* __restrict b, Eigen::Index n, double* __restrict y) {
+  for (Eigen::Index e = 0; e < n; ++e) {
+    const double left = negative_a ? -a[e] : a[e];
+    y[e] = negative_b ? left - b[e] : left + b[e];
+  }
+}
+}  // namespace
+
 void Sum::output_pair() {
   const Eigen::Index count = output_size(0).count();
-  double* __restrict y = out(0).data();
-  const double* __restrict a = in(0).data();
-  const double* __restrict b = in(1).data();
+  double* const y = out(0).data();
+  const double* const a = in(0).data();
+  const double* const b = in(1).data();
   if (!negative_[0]) {
-    if (!negative_[1])
-      for (Eigen::Index e = 0; e < count; ++e) y[e] = a[e] + b[e];
-    else
-      for (Eigen::Index e = 0; e < count; ++e) y[e] = a[e] - b[e];
+    if (!negative_[1]) signed_sum<false, false>(a, b, count, y);
+    else signed_sum<false, true>(a, b, count, y);
   } else {
-    if (!negative_[1])
-      for (Eigen::Index e = 0; e < count; ++e) y[e] = -a[e] + b[e];
-    else
-      for (Eigen::Index e = 0; e < count; ++e) y[e] = -a[e] - b[e];
+    if (!negative_[1]) signed_sum<true, false>(a, b, count, y);
+    else signed_sum<true, true>(a, b, count, y);
   }
 }
 
