@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "blocks/common/elementwise.hpp"
 #include "blocks/common/state_size.hpp"
 
 namespace blockrun::blocks {
@@ -35,9 +36,10 @@ void UnitDelay::initialize() {
   out(0) = x_;
 }
 
-void UnitDelay::output(const Step&) { out(0) = x_; }
+// The input, the output and x_ have one size (infer_delayed_size).
+void UnitDelay::output(const Step&) { copy_elements(x_.data(), x_.size(), out(0).data()); }
 
-void UnitDelay::update(const Step&) { x_ = in(0); }
+void UnitDelay::update(const Step&) { copy_elements(in(0).data(), x_.size(), x_.data()); }
 
 // docs/diagram-format.md#operating-points: x_k.
 int UnitDelay::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }

@@ -1,5 +1,7 @@
 #include "blocks/math/gain.hpp"
 
+#include "blocks/common/elementwise.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo Gain::info() {
@@ -21,6 +23,7 @@ Gain::Gain(const Params& params) : Block(params), gain_(params.matrix("gain")) {
   scalar_gain_ = gain_.size() == 1;
   add_input("in", /*feedthrough=*/true);
   add_output("out");
+  declare_output_repeatable();
 }
 
 void Gain::infer_sizes(SizeContext& sizes) {
@@ -43,13 +46,16 @@ void Gain::infer_sizes(SizeContext& sizes) {
   }
 }
 
+// The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
+// to need no stack frame (the matrix gains' code is kept out of it).
 void Gain::output(const Step&) {
+  if (!scalar_gain_) return output_matrix_gain();
+  scale_elements(gain_(0, 0), in(0).data(), output_size(0).count(), out(0).data());
+}
+
+[[gnu::noinline]] void Gain::output_matrix_gain() {
   auto y = out(0);
   const auto u = in(0);
-  if (scalar_gain_) {
-    y = gain_(0, 0) * u;
-    return;
-  }
   switch (multiplication_) {
     case Multiplication::Elementwise:
       if (u.size() == 1)

@@ -97,6 +97,7 @@ Product::Product(const Params& params) : Block(params), ops_(params.string("ops"
   divisors_.resize(ops_.size());
   count_inputs_by({"ops", "add a '*' or '/' to `ops`"});
   add_output("out");
+  declare_output_repeatable();
 }
 
 void Product::infer_sizes(SizeContext& sizes) {
@@ -248,6 +249,10 @@ void Product::output_matrix(const Step& step) {
   if (!divide_[0]) {
     if (n == 1) {
       y = in(0);
+      return;
+    }
+    if (n == 2 && !divide_[1]) {  // u1 * u2 (B(q) tau'): the same product, straight into y
+      y.noalias() = in(0) * in(1);
       return;
     }
     cols = static_cast<int>(in(0).cols());

@@ -35,6 +35,7 @@ ForwardDynamics::ForwardDynamics(const Params& params)
   add_input("qd", /*feedthrough=*/true);
   add_input("tau", /*feedthrough=*/true);
   add_output("qdd");
+  declare_output_repeatable();
 }
 
 void ForwardDynamics::infer_sizes(SizeContext& sizes) {
@@ -47,8 +48,7 @@ void ForwardDynamics::output(const Step& step) {
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
   const Eigen::Map<const Eigen::VectorXd> tau(in(2).data(), n_);
   Eigen::Map<Eigen::VectorXd> qdd(out(0).data(), n_);
-  dyn_.inertia_matrix(q, B_);
-  dyn_.nonlinear_effects(q, qd, h_);
+  dyn_.inertia_and_effects(q, qd, B_, h_);
   llt_.compute(B_);
   // Positive definite in floating point, not merely by the sign of a pivot: a joint that moves no
   // mass leaves a pivot of round-off size, and solving with it would give a huge, meaningless qdd.
@@ -56,7 +56,7 @@ void ForwardDynamics::output(const Step& step) {
   if (ok) {
     const double scale = B_.diagonal().cwiseAbs().maxCoeff();
     const double tolerance = n_ * std::numeric_limits<double>::epsilon() * scale;
-    const auto L = llt_.matrixLLT();
+    const auto& L = llt_.matrixLLT();  // a reference: a copy would allocate at every call
     for (int i = 0; i < n_ && ok; ++i) ok = L(i, i) * L(i, i) > tolerance && std::isfinite(L(i, i));
   }
   if (!ok) {

@@ -25,6 +25,7 @@ ManipulatorDynamics::ManipulatorDynamics(const Params& params)
   add_input("qd", /*feedthrough=*/true);
   add_output("B");
   add_output("h");
+  declare_output_repeatable();
 }
 
 void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {
@@ -36,6 +37,12 @@ void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {
 void ManipulatorDynamics::output(const Step&) {
   const Eigen::Map<const Eigen::VectorXd> q(in(0).data(), n_);
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
+  if (output_used(0) && output_used(1)) {
+    Eigen::Map<Eigen::MatrixXd> B(out(0).data(), n_, n_);
+    Eigen::Map<Eigen::VectorXd> h(out(1).data(), n_);
+    dyn_.inertia_and_effects(q, qd, B, h);
+    return;
+  }
   if (output_used(0)) {
     Eigen::Map<Eigen::MatrixXd> B(out(0).data(), n_, n_);
     dyn_.inertia_matrix(q, B);

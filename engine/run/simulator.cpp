@@ -19,12 +19,13 @@ std::filesystem::path default_out_dir(std::string_view name) { return std::files
 
 namespace {
 
-// Runs f(i) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled
+// Runs f(node) for each block of a phase (Simulator::Phase) that is not inside a disabled enabled
 // subsystem; gate(g) says whether subsystem g runs (phase 1 evaluates its enable there), and
-// skipped(g) is told of each subsystem passed over.
+// skipped(g) is told of each subsystem passed over. The walk is over the phase's own list of
+// nodes, decided when it was built: a load, the call, and nothing else per block.
 template <class Phase, class Gate, class Skipped, class F>
 inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped, F&& f) {
-  const int* const blocks = phase.blocks.data();
+  auto* const* const nodes = phase.nodes.data();
   const std::size_t runs = phase.runs.size();
   for (std::size_t r = 0; r < runs;) {
     const auto& run = phase.runs[r];
@@ -33,7 +34,7 @@ inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped,
       r = static_cast<std::size_t>(run.skip_to);
       continue;
     }
-    for (int j = run.begin; j < run.end; ++j) f(blocks[j]);
+    for (int j = run.begin, end = run.end; j < end; ++j) f(nodes[j]);
     ++r;
   }
 }
@@ -104,6 +105,13 @@ class Simulator::ContinuousPart final : public OdeSystem {
     std::erase_if(recomputed, [&](int b) { return blocks[b].solved_in_loop; });  // their LoopCut runs them
     recomputed_ = sim.phase(recomputed);
     integrated_ = sim.phase(integrated);
+    // Phase 1's outputs stand for an evaluation at (t_k, x_k) when every recomputed block's output
+    // is repeatable and computed at every grid time; under zero crossing the modes differ.
+    reuse_major_outputs_ = !sim.locating_;
+    for (int b : recomputed)
+      if (!blocks[b].block->output_repeatable() || blocks[b].period_steps != 1 || blocks[b].offset_steps != 0)
+        reuse_major_outputs_ = false;
+    if (reuse_major_outputs_) major_state_.assign(sim.program_.continuous_state().size(), 0.0);
     std::size_t total = 0;
     for (const auto& h : held_) total += static_cast<std::size_t>(h.second);
     held_values_.assign(total, 0.0);
@@ -128,19 +136,33 @@ class Simulator::ContinuousPart final : public OdeSystem {
   void reset(double t0) {
     solver_->reset(*this, t0);
     restart_ = true;
+    fresh_ = false;
+  }
+
+  // After phase 1 at the grid time t: the recomputed blocks' outputs are those at (t, x) for the
+  // state x now, until an evaluation elsewhere overwrites them.
+  void major_outputs(double t) {
+    if (!reuse_major_outputs_) return;
+    const std::vector<double>& x = sim_.program_.continuous_state();
+    std::copy(x.begin(), x.end(), major_state_.begin());
+    major_t_ = t;
+    fresh_ = true;
   }
 
   // The continuous-rate blocks the derivatives and the zero-crossing functions read, at (tau, xi).
   void recompute(double t, const double* x) {
     double* const state = this->state();
     if (x != state) std::copy(x, x + size(), state);
+    if (fresh_) {
+      if (t == major_t_ && std::memcmp(x, major_state_.data(), sizeof(double) * major_state_.size()) == 0) return;
+      fresh_ = false;
+    }
     const Step step{k_, t, sim_.locating_, false, true};
-    Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
-    for_each_running(recomputed_, running, [](int) {}, [&](int i) {
-      sim_.current_ = &nodes[i];
-      nodes[i].block->output(step);
+    for_each_running(recomputed_, running, [](int) {}, [&](Node* node) {
+      sim_.current_ = node;
+      node->block->output(step);
     });
   }
 
@@ -157,10 +179,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
     const auto frozen = [groups, dx](int g) {
       std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
     };
-    for_each_running(integrated_, running, frozen, [&](int i) {
-      sim_.current_ = &nodes[i];
-      nodes[i].block->derivatives(step);
-      const ProgramBlock& b = blocks[i];
+    for_each_running(integrated_, running, frozen, [&](Node* node) {
+      sim_.current_ = node;
+      node->block->derivatives(step);
+      const ProgramBlock& b = blocks[static_cast<std::size_t>(node - nodes)];
       for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j)
         if (!std::isfinite(dx[j])) not_finite(step, b, j - b.state_offset, dx[j]);
     });
@@ -202,6 +224,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
       }
       for (int i : integrated_.blocks) moved = nodes[i].block->project_state() || moved;
       if (reached >= t_next) break;
+      fresh_ = false;
       sim_.event_pass(k, reached);  // a time event or a located crossing, before t_{k+1}
       changed = true;
       t = reached;
@@ -253,6 +276,10 @@ class Simulator::ContinuousPart final : public OdeSystem {
   std::unique_ptr<Solver> solver_;
   long k_ = 0;
   bool restart_ = true;
+  bool reuse_major_outputs_ = false;  // phase 1's outputs stand for an evaluation at (t_k, x_k)
+  bool fresh_ = false;                // they are in place: no evaluation since phase 1
+  double major_t_ = 0;
+  std::vector<double> major_state_;   // the state phase 1 saw
 };
 
 Simulator::~Simulator() = default;
@@ -410,22 +437,21 @@ void Simulator::event_pass(long k, double t) {
   for (std::size_t i = 0; i < timed_.size(); ++i)
     if (next_times_[i] <= t) events_.report(*nodes_[timed_[i]].block, step, EventKind::Time,
                                             nodes_[timed_[i]].block->time_event_name(), Crossing::Either);
-  Node* const nodes = nodes_.data();
   const auto gate = [this, &step](int g) { return gate_at_event(g, step); };
   const Group* const groups = groups_.data();
   const auto fired = [groups](int g) { return groups[g].active && groups[g].trigger; };
   const auto nothing = [](int) {};
-  for_each_running(event_outputs_, gate, nothing, [&](int i) {
-    current_ = &nodes[i];
-    nodes[i].block->output(step);
+  for_each_running(event_outputs_, gate, nothing, [&](Node* node) {
+    current_ = node;
+    node->block->output(step);
   });
-  for_each_running(event_sinks_, fired, nothing, [&](int i) {
-    current_ = &nodes[i];
-    nodes[i].block->record(step);
+  for_each_running(event_sinks_, fired, nothing, [&](Node* node) {
+    current_ = node;
+    node->block->record(step);
   });
-  for_each_running(event_updates_, fired, nothing, [&](int i) {
-    current_ = &nodes[i];
-    nodes[i].block->update(step);
+  for_each_running(event_updates_, fired, nothing, [&](Node* node) {
+    current_ = node;
+    node->block->update(step);
   });
   current_ = nullptr;
   log_crossings(step);
@@ -457,9 +483,10 @@ void Simulator::event_pass(long k, double t) {
 
 // Cuts a phase's blocks where each enabled subsystem starts and ends (groups_ are listed by start,
 // so where one ends the enclosing one goes on).
-Simulator::Phase Simulator::phase(const std::vector<int>& blocks) const {
+Simulator::Phase Simulator::phase(const std::vector<int>& blocks) {
   Phase p;
   p.blocks = blocks;
+  for (int i : blocks) p.nodes.push_back(&nodes_[static_cast<std::size_t>(i)]);
   struct Edge {
     int position, group;
     bool start;
@@ -604,15 +631,16 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const Group* const groups = groups_.data();
   const auto running = [groups](int g) { return groups[g].active; };
   const auto nothing = [](int) {};
+  const bool all_base_rate = all_base_rate_;
 
   for (; k <= last; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
     at = step;
     // 1. outputs, in execution order
-    if (all_base_rate_) {
-      for_each_running(producers_, gate, nothing, [&](int i) {
-        current_ = &nodes[i];
-        nodes[i].block->output(step);
+    if (all_base_rate) {
+      for_each_running(producers_, gate, nothing, [&](Node* node) {
+        current_ = node;
+        node->block->output(step);
       });
     } else {
       for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
@@ -620,24 +648,32 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
         node.hit = node.countdown == 0;
         node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
       }
-      for_each_running(producers_, gate, nothing, [&](int i) {
-        current_ = &nodes[i];
-        if (nodes[i].hit) nodes[i].block->output(step);
+      for_each_running(producers_, gate, nothing, [&](Node* node) {
+        current_ = node;
+        if (node->hit) node->block->output(step);
       });
     }
+    if (continuous_) continuous_->major_outputs(step.t);
     if (locating_) grid_events(step);  // modes refreshed, crossings at the grid time
     // 2. logging
-    for_each_running(sinks_, running, nothing, [&](int i) {
-      current_ = &nodes[i];
-      if (all_base_rate_ || nodes[i].hit) nodes[i].block->record(step);
+    for_each_running(sinks_, running, nothing, [&](Node* node) {
+      current_ = node;
+      if (all_base_rate || node->hit) node->block->record(step);
     });
     logged_through_ = k;
     // 3. update (the last step runs phases 1 and 2 only)
     if (k < n) {
-      for_each_running(stateful_, running, nothing, [&](int i) {
-        current_ = &nodes[i];
-        if (all_base_rate_ || nodes[i].hit) nodes[i].block->update(step);
-      });
+      if (all_base_rate) {
+        for_each_running(stateful_, running, nothing, [&](Node* node) {
+          current_ = node;
+          node->block->update(step);
+        });
+      } else {
+        for_each_running(stateful_, running, nothing, [&](Node* node) {
+          current_ = node;
+          if (node->hit) node->block->update(step);
+        });
+      }
       // 4. integration over [t_k, t_{k+1}] (continuous time)
       if (continuous_) continuous_->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);
     }
@@ -941,9 +977,9 @@ void Simulator::evaluate(long k, const double* x, double* xdot, const std::funct
   const auto nothing = [](int) {};
   const auto& blocks = program_.blocks();
   try {
-    for_each_running(producers_, running, nothing, [&](int i) {
-      current_ = &nodes[i];
-      nodes[i].block->output(step);
+    for_each_running(producers_, running, nothing, [&](Node* node) {
+      current_ = node;
+      node->block->output(step);
     });
     std::fill(derivatives.begin(), derivatives.end(), 0.0);  // a disabled subsystem's states are frozen
     std::vector<char> frozen(blocks.size(), 0);
