@@ -1044,15 +1044,15 @@ void Simulator::evaluate_discrete(long k, const std::vector<int>& stateful, cons
       blocks[static_cast<std::size_t>(b)].block->restore_state(from);
       from += blocks[static_cast<std::size_t>(b)].block->discrete_state_size();
     }
-    for_each_running(producers_, running, nothing, [&](int i) {
-      current_ = &nodes[i];
-      nodes[i].block->output(step);
+    for_each_running(producers_, running, nothing, [&](Node* node) {
+      current_ = node;
+      node->block->output(step);
     });
     current_ = nullptr;
     if (measure) measure();
-    for_each_running(stateful_, running, nothing, [&](int i) {
-      current_ = &nodes[i];
-      nodes[i].block->update(step);
+    for_each_running(stateful_, running, nothing, [&](Node* node) {
+      current_ = node;
+      node->block->update(step);
     });
     current_ = nullptr;
     double* to = x_next;
