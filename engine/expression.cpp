@@ -57,16 +57,12 @@ double evaluate_expression(const std::string& text, const ExpressionScope& scope
   // every parser and not guarded: two threads compiling at once (a sweep's) race on it
   // (ThreadSanitizer saw it). Expressions are evaluated before the first step only, so one at
   // a time costs a sweep nothing worth measuring.
-  static std::mutex muparser;
-  const std::lock_guard<std::mutex> one_at_a_time(muparser);
-  mu::Parser parser;
-  parser.DefineNameChars("0123456789_abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ$");
-  parser.DefineConst("pi", 3.14159265358979323846);
-  parser.DefineConst("inf", std::numeric_limits<double>::infinity());
-
   // Every $NAME must be a scalar parameter of the scope; unknown names are refused with a hint.
+  // Their values first, before the lock: a parameter that is itself an expression ("2*$K") is
+  // evaluated here, by this function.
+  const std::vector<std::string> names = dollar_names(text);
   std::deque<double> values;  // stable addresses for muparser's variables
-  for (const std::string& name : dollar_names(text)) {
+  for (const std::string& name : names) {
     const std::optional<double> value = scope.scalar(name);
     if (!value) {
       std::vector<std::string> known = scope.names();
@@ -75,8 +71,15 @@ double evaluate_expression(const std::string& text, const ExpressionScope& scope
                                 : did_you_mean(name, known));
     }
     values.push_back(*value);
-    parser.DefineVar("$" + name, &values.back());
   }
+
+  static std::mutex muparser;
+  const std::lock_guard<std::mutex> one_at_a_time(muparser);
+  mu::Parser parser;
+  parser.DefineNameChars("0123456789_abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ$");
+  parser.DefineConst("pi", 3.14159265358979323846);
+  parser.DefineConst("inf", std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < names.size(); ++i) parser.DefineVar("$" + names[i], &values[i]);
 
   double result = 0;
   try {

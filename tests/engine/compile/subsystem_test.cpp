@@ -59,6 +59,20 @@ TEST(Subsystem, InlineWithParameterEvaluatedInParent) {
   EXPECT_DOUBLE_EQ(sim.log("log")(0, 1), 9.0);  // 1.5 * 2 * 3
 }
 
+// An expression naming a parameter that is itself an expression: the inner one is evaluated
+// while the outer one is (expressions are evaluated one at a time, and that must not wait on itself).
+TEST(Subsystem, AnExpressionOfAParameterThatIsAnExpression) {
+  Simulator sim(compile_text(diagram(
+      std::string(R"({"name": "c", "type": "Constant", "params": {"value": "$b + 1"}},
+         {"name": "sub", "type": "Subsystem", "params": {"parameters": {"k": "$b*2"}, "diagram": )") +
+          kGainSub + R"(}},
+         {"name": "log", "type": "ToWorkspace"})",
+      R"({"from": "c", "to": "sub"}, {"from": "sub", "to": "log"})", R"({"dt": 0.1, "t_final": 0.1})",
+      R"("parameters": {"a": 3, "b": "2*$a"})")));
+  ASSERT_TRUE(sim.run().completed);
+  EXPECT_DOUBLE_EQ(sim.log("log")(0, 1), 84.0);  // (6 + 1) * 12
+}
+
 TEST(Subsystem, ByPathRelativeToTheDiagramFile) {
   TempDir dir;
   dir.write("parts/gain.json", kGainSub);
