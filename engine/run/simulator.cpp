@@ -833,6 +833,7 @@ struct DeferredWork {
 // Each piece of work once, side by side: a thread per piece, up to two per processor (much of it
 // is waiting for gnuplot, whose processes then share the processors).
 void run_side_by_side(std::vector<DeferredWork>& deferred) {
+  if (deferred.empty()) return;  // a rerun in memory: no thread, and no look at the processors (a file read)
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < deferred.size(); i = next++) {

@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 #include "blockrun.hpp"
 #include "engine/analysis/sweep.hpp"
 #include "engine/analysis/sweep_results.hpp"
@@ -240,10 +242,9 @@ class Interruptible {
  public:
   Interruptible() {
     if (active_) return;  // a run inside a run (a Python block's): the outer one listens
-    const py::module_ threading = py::module_::import("threading");
-    if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
-    const py::module_ signal = py::module_::import("signal");
-    if (!signal.attr("getsignal")(SIGINT).is(signal.attr("default_int_handler"))) return;
+    const Python& python = functions();
+    if (PyThread_get_thread_ident() != main_thread_ident(python)) return;
+    if (!python.getsignal(SIGINT).is(python.default_int_handler)) return;
     stop_.clear();
     struct sigaction on_interrupt {};
     on_interrupt.sa_handler = [](int number) { stop_.request(number); };
@@ -272,6 +273,30 @@ class Interruptible {
 
  private:
   static inline StopRequest stop_;
+  // What the test above calls, looked up once (importing each run costs more than a short run's
+  // bookkeeping): kept to the end of the process, as the registry's Python classes are.
+  struct Python {
+    py::object main_thread, getsignal, default_int_handler;
+  };
+  static const Python& functions() {
+    static const Python* const kept = [] {
+      // _signal's getsignal: signal.getsignal wraps it to make enums, by a ValueError raised and caught.
+      const py::module_ threading = py::module_::import("threading"), signal = py::module_::import("_signal");
+      return new Python{threading.attr("main_thread"), signal.attr("getsignal"), signal.attr("default_int_handler")};
+    }();
+    return *kept;
+  }
+  // threading.main_thread()'s ident, asked again only in a new process (a fork's child has its own).
+  static unsigned long main_thread_ident(const Python& python) {
+    static pid_t asked_in = -1;
+    static unsigned long ident = 0;
+    if (const pid_t now = getpid(); now != asked_in) {
+      ident = python.main_thread().attr("ident").cast<unsigned long>();
+      asked_in = now;
+    }
+    return ident;
+  }
+
   static inline bool active_ = false;  // under the GIL
   bool mine_ = false;
   struct sigaction python_ {};
