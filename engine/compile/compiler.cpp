@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <set>
 #include <string>
 
 #include "engine/compile/arena.hpp"
@@ -103,6 +105,24 @@ std::string structure_change(const Block& was, const Block& now) {
   return {};
 }
 
+// The values `options` sets, by name (the last one where a name is set twice), as JSON text: two
+// values are the same only when they are written alike (0 and -0 differ, as their inverses do).
+std::map<std::string, std::string> override_texts(const CompileOptions& options) {
+  std::map<std::string, std::string> texts;
+  for (const auto& [name, value] : options.overrides) texts[name] = value.dump();
+  return texts;
+}
+
+// The names whose values differ between two sets of overrides (set in one and not the other included).
+std::set<std::string> changed_names(const std::map<std::string, std::string>& was, const std::map<std::string, std::string>& now) {
+  std::set<std::string> changed;
+  for (const auto& [name, text] : was)
+    if (const auto it = now.find(name); it == now.end() || it->second != text) changed.insert(name);
+  for (const auto& [name, text] : now)
+    if (!was.count(name)) changed.insert(name);
+  return changed;
+}
+
 }  // namespace
 
 std::vector<int> Program::set_parameters(const Diagram& model, const Registry& registry, const CompileOptions& options) {
@@ -118,9 +138,13 @@ std::vector<int> Program::set_parameters(const Diagram& model, const Registry& r
                 model.where("/simulation"));
   const long steps = step_count(timing, model, options.t_final.has_value());
 
-  // Every block made again first, the program changed only once they all fit.
+  // Every block made again first, the program changed only once they all fit; only those that
+  // name a value changed since the last resolve (all of them for another diagram object).
+  std::map<std::string, std::string> overrides = override_texts(options);
+  const std::set<std::string> changed = changed_names(overrides_, overrides);
+  const bool same_model = resolved_from_ == &model && resolved_with_ == &registry;
   std::vector<std::pair<int, std::unique_ptr<Block>>> replacements;
-  for (ResolvedBlock& r : resolve_blocks(model, registry, options, dt_)) {
+  for (ResolvedBlock& r : resolve_blocks(model, registry, options, dt_, same_model ? &changed : nullptr)) {
     if (r.flat >= static_cast<int>(position_of_flat_.size()))
       throw Error("set_parameters: not the diagram this program was compiled from", model.where());
     const int p = position_of_flat_[r.flat];
@@ -171,6 +195,9 @@ std::vector<int> Program::set_parameters(const Diagram& model, const Registry& r
   t_final_ = timing.t_final_;
   steps_ = steps;
   seed_ = options.seed.value_or(sim.seed);
+  overrides_ = std::move(overrides);
+  resolved_from_ = &model;
+  resolved_with_ = &registry;
   return replaced;
 }
 
@@ -188,6 +215,9 @@ Program compile(const Diagram& model, const Registry& registry, const CompileOpt
     throw Error("t_final (" + number_text(program.t_final_) + ") is before t_start (" + number_text(program.t_start_) + ")",
                 model.where("/simulation"));
   program.steps_ = step_count(program, model, options.t_final.has_value());
+  program.overrides_ = override_texts(options);
+  program.resolved_from_ = &model;
+  program.resolved_with_ = &registry;
 
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
   insert_input_points(diagram, options.input_points, program.dt_);

@@ -32,9 +32,12 @@ class Flattener {
 
   // The same walk, resolving every real block's parameters and sample time but constructing
   // none and following no link (what was checked when the diagram was compiled stays checked).
-  std::vector<ResolvedBlock> resolve(const Diagram& diagram) {
+  // With `changed`, only the blocks whose parameters or sample time may depend on those top-level
+  // parameters: every other one is what it was (see resolve_blocks).
+  std::vector<ResolvedBlock> resolve(const Diagram& diagram, const std::set<std::string>* changed) {
     std::vector<ResolvedBlock> resolved;
     resolved_ = &resolved;
+    changed_ = changed;
     instantiate(diagram, "", -1, -1, std::nullopt, nullptr);
     return resolved;
   }
@@ -78,6 +81,10 @@ class Flattener {
     std::vector<Local> blocks;           // as diagram->blocks lists them
     std::vector<int> inports, outports;  // the Inport / Outport blocks, in port order
     std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
+    // resolve() with changed names: the parameters of this instance whose values may differ from
+    // the last resolve's, unless `all_changed` (then every block is resolved).
+    std::set<std::string> changed;
+    bool all_changed = true;
   };
 
   // A Local's port names (which outlive the flattening: a block's own, a port block's, or
@@ -143,6 +150,16 @@ class Flattener {
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
       inst.scope->check_references();
+      if (resolved_) {
+        if (parent < 0 && changed_) {
+          inst.all_changed = false;
+          inst.changed = *changed_;
+        } else if (parent >= 0) {
+          inst.all_changed = pass_changed_.all;
+          inst.changed = std::move(pass_changed_.names);
+        }
+        if (!inst.all_changed) close_over_parameters(diagram, inst.changed);
+      }
       if (!resolved_)
         for (const auto& definition : diagram.definitions)
         if (const DefinitionSection* section = registry_.find_definitions(definition->section); section && section->check)
@@ -210,6 +227,16 @@ class Flattener {
     local.kind = Kind::Subsystem;
     local.child = static_cast<int>(instances_.size());
     pass_origin_ = {&diagram, path, &b};
+    if (resolved_) {
+      // Its diagram's parameters that take a changed value; all of them when its sample time,
+      // which its blocks inherit, may have changed.
+      const Instance& inst = instances_[index];
+      pass_changed_ = {};
+      pass_changed_.all = inst.all_changed || (b.sample_time && mentions(*b.sample_time, inst.changed));
+      if (!pass_changed_.all)
+        for (const auto& [name, value] : passed_values.items())
+          if (mentions(value, inst.changed)) pass_changed_.names.insert(name);
+    }
     const std::optional<bool> reset = enabled_subsystem(diagram, b, path);
     const std::optional<Crossing> trigger = triggered_subsystem(diagram, b, path, reset.has_value());
     const bool grouped = reset || trigger;
@@ -398,6 +425,13 @@ class Flattener {
       return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
     };
     FlatBlock flat;
+    if (resolved_ && !instances_[index].all_changed && !mentions(*b.params, instances_[index].changed) &&
+        !(b.sample_time && mentions(*b.sample_time, instances_[index].changed))) {
+      local.kind = Kind::Real;  // depends on no changed parameter: as it was
+      local.flat = static_cast<int>(flat_.blocks.size());
+      flat_.blocks.emplace_back();
+      return;
+    }
     if (resolved_) {
       try {
         resolved_->push_back({static_cast<int>(flat_.blocks.size()), &info,
@@ -467,6 +501,32 @@ class Flattener {
       if (!info.find_param(name))
         throw Error("unknown parameter '" + name + "' for " + info.type, pw, did_you_mean(name, info.param_names()));
       if (name == "port" && !value.is_string()) throw Error("expected the port's name, a string", pw);
+    }
+  }
+
+  // Whether a value as written names one of `names` ($NAME, or inside an expression, an array or
+  // an object).
+  static bool mentions(const Json& value, const std::set<std::string>& names) {
+    if (names.empty()) return false;
+    if (value.is_string()) {
+      std::string name;
+      if (is_reference(value, &name)) return names.count(name) > 0;
+      for (const std::string& n : dollar_names(value.get_ref<const std::string&>()))
+        if (names.count(n)) return true;
+      return false;
+    }
+    if (value.is_array() || value.is_object())
+      for (const auto& element : value)
+        if (mentions(element, names)) return true;
+    return false;
+  }
+
+  // `names` with every parameter of `diagram` whose value names one of them, and so on.
+  static void close_over_parameters(const Diagram& diagram, std::set<std::string>& names) {
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const auto& [name, value] : diagram.parameters.items())
+        if (!names.count(name) && mentions(value, names)) grew = names.insert(name).second;
     }
   }
 
@@ -708,6 +768,12 @@ class Flattener {
   FlatDiagram flat_;
   int group_ = -1;  // the enabled or triggered subsystem being instantiated (FlatDiagram::groups), or -1
   std::vector<ResolvedBlock>* resolved_ = nullptr;  // resolve(): the blocks' parameters go here
+  const std::set<std::string>* changed_ = nullptr;  // resolve(): the top-level names changed, or all
+  struct PassChanged {
+    bool all = true;
+    std::set<std::string> names;
+  };
+  PassChanged pass_changed_;  // resolve(): what the Subsystem being instantiated passes changed
   std::deque<Instance> instances_;
   // The Subsystem block whose diagram is being instantiated, for messages about what it passes.
   struct PassOrigin {
@@ -729,8 +795,8 @@ FlatDiagram flatten(const Diagram& diagram, const Registry& registry, const Comp
 }
 
 std::vector<ResolvedBlock> resolve_blocks(const Diagram& diagram, const Registry& registry, const CompileOptions& options,
-                                          double dt) {
-  return Flattener(registry, options, dt).resolve(diagram);
+                                          double dt, const std::set<std::string>* changed) {
+  return Flattener(registry, options, dt).resolve(diagram, changed);
 }
 
 }  // namespace blockrun

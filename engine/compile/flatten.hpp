@@ -6,6 +6,9 @@
 // sources, misplaced Inports and Outports.
 #pragma once
 
+#include <set>
+#include <string>
+
 #include "engine/compile/flat_diagram.hpp"
 #include "engine/load/diagram.hpp"
 #include "engine/compile/program.hpp"
@@ -26,8 +29,11 @@ struct ResolvedBlock {
 
 // The walk of flatten for a diagram compiled before (Program::set_parameters): every real block's
 // parameters and sample time under `options`, in listing order, with no block constructed and no
-// link followed.
+// link followed. With `changed` (the top-level parameters whose values differ from those the
+// blocks were last resolved with), only the blocks whose parameters or sample time name one of
+// them, directly or through other parameters and the values subsystems pass down; the scopes are
+// still built and checked whole, so a refused value is refused as before.
 std::vector<ResolvedBlock> resolve_blocks(const Diagram& diagram, const Registry& registry, const CompileOptions& options,
-                                          double dt);
+                                          double dt, const std::set<std::string>* changed = nullptr);
 
 }  // namespace blockrun

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -126,6 +127,12 @@ class Program {
   double dt_ = 0, t_start_ = 0, t_final_ = 0;
   long steps_ = 0;
   std::uint64_t seed_ = 0;
+  // The top-level values (--set, set_parameters) the blocks were last resolved with, each as its
+  // JSON text, and the diagram and registry: set_parameters resolves again only the blocks that
+  // name a value that changed.
+  std::map<std::string, std::string> overrides_;
+  const Diagram* resolved_from_ = nullptr;
+  const Registry* resolved_with_ = nullptr;
   std::vector<ProgramBlock> blocks_;
   std::vector<int> position_of_flat_;  // flatten's block i is blocks_[position_of_flat_[i]]
   std::vector<ProgramGroup> groups_;

@@ -1,6 +1,7 @@
 // Re-setting a compiled program's parameters (Program::set_parameters, Simulator::set_parameters):
 // the next run is that of a fresh compile with the same values, bit for bit; values that change a
 // size, or a sample time, are refused with the block named and the program left as it was.
+#include <algorithm>
 #include <cstring>
 
 #include "tests/engine/engine_helpers.hpp"
@@ -80,6 +81,53 @@ TEST(SetParameters, OnlyTheBlocksWhoseValuesChangedAreMadeAgain) {
   EXPECT_EQ(program.blocks()[index_of(program, "d")].block.get(), delay);
   EXPECT_EQ(program.blocks()[index_of(program, "g")].block->params().number("gain"), 3);
   EXPECT_TRUE(program.set_parameters(*model, test_registry(), with({{"K", 3}})).empty());  // nothing changed
+}
+
+// $K reaches its blocks directly, through another parameter (G = "2*$K") and through the values
+// a subsystem passes down (k = "$G + 1", used inside as $k and through its own h = "$k*10"); $w
+// reaches one block only; the delay's sample time takes $T. Re-setting one of them remakes only
+// the blocks that name it, in whichever way, and equals a fresh compile bit for bit.
+const std::string kReachDiagram = diagram(
+    R"({"name": "c", "type": "Constant", "params": {"value": [1, 2]}},
+       {"name": "g", "type": "Gain", "params": {"gain": "$G"}},
+       {"name": "w", "type": "Constant", "params": {"value": ["$w", 1]}},
+       {"name": "sub", "type": "Subsystem", "params": {"parameters": {"k": "$G + 1"}, "diagram": {
+         "parameters": {"k": 0, "h": "$k*10"},
+         "blocks": [{"name": "u", "type": "Inport"}, {"name": "a", "type": "Gain", "params": {"gain": "$k"}},
+                    {"name": "b", "type": "Gain", "params": {"gain": "$h"}}, {"name": "one", "type": "Gain"},
+                    {"name": "y", "type": "Outport"}],
+         "links": [{"from": "u", "to": "a"}, {"from": "a", "to": "b"}, {"from": "b", "to": "one"}, {"from": "one", "to": "y"}]}}},
+       {"name": "d", "type": "UnitDelay", "params": {"initial": [0, 0]}, "sample_time": "$T"},
+       {"name": "log", "type": "ToWorkspace"},
+       {"name": "dlog", "type": "ToWorkspace"},
+       {"name": "nlog", "type": "ToWorkspace"})",
+    R"({"from": "c", "to": "g"}, {"from": "g", "to": "sub.u"}, {"from": "sub.y", "to": ["log", "d"]},
+       {"from": "d", "to": "dlog"}, {"from": "w", "to": "nlog"})",
+    R"({"dt": 0.01, "t_final": 0.2})", R"("parameters": {"K": 2, "G": "2*$K", "w": 3, "T": 0.05})");
+
+std::vector<std::string> replaced_by(Program& program, const Diagram& model, const CompileOptions& options) {
+  std::vector<std::string> replaced;
+  for (int p : program.set_parameters(model, test_registry(), options)) replaced.push_back(program.blocks()[p].path);
+  std::sort(replaced.begin(), replaced.end());
+  return replaced;
+}
+
+TEST(SetParameters, TheBlocksAValueReachesThroughParametersAndSubsystemsAreMadeAgain) {
+  const auto model = load_diagram_text(kReachDiagram, "test.json", test_registry());
+  Program program = compile(*model, test_registry(), with({{"w", 4}}));
+  EXPECT_EQ(replaced_by(program, *model, with({{"w", 4}, {"K", 5}})), (std::vector<std::string>{"g", "sub/a", "sub/b"}));
+  EXPECT_EQ(replaced_by(program, *model, with({{"K", 5}})), std::vector<std::string>{"w"});  // w back to its own 3
+  EXPECT_TRUE(replaced_by(program, *model, with({{"K", 5}, {"w", 3}})).empty());  // the same values, written apart
+  EXPECT_EQ(replaced_by(program, *model, with({{"K", 5}, {"w", -0.0}})), std::vector<std::string>{"w"});  // -0 is not 3
+  EXPECT_EQ(replaced_by(program, *model, with({{"K", 5}, {"w", 0.0}})), std::vector<std::string>{"w"});  // nor is 0 -0
+  const Error e = expect_error([&] { program.set_parameters(*model, test_registry(), with({{"K", 5}, {"T", 0.1}})); });
+  EXPECT_EQ(e.where().block, "d");
+
+  Simulator sim(compile(*model, test_registry()));
+  for (const CompileOptions& options : {with({{"K", 7}}), with({{"K", 7}, {"w", -2}}), with({{"G", 1}}), with({})}) {
+    sim.set_parameters(*model, test_registry(), options);
+    expect_bit_identical(logs_of(sim), fresh_run(*model, options));
+  }
 }
 
 TEST(SetParameters, AValueThatChangesASizeIsRefusedAndTheProgramKeptAsItWas) {
