@@ -152,6 +152,53 @@ double reduce_rows(Reduction r, const Rows& rows, const std::vector<int>& column
   }
 }
 
+// The metrics that reduce each row's norm (max_norm, rms_norm, final_norm) of the same columns of
+// one log kept in memory, in one pass over its rows: each row's sum of squares made once for all
+// of them, with the operations of reduce_rows in its order, so each value is reduce_rows' bit for
+// bit (docs/sweeps.md: a case costs little beyond its run).
+struct NormPass {
+  const Log* log;
+  const std::vector<int>* columns;
+  std::vector<std::pair<std::size_t, Reduction>> metrics;  // (index into the values, reduction)
+
+  void reduce(std::vector<double>& values) const {
+    const auto rows = log->rows_in_memory();
+    const Eigen::Index n = rows.rows();
+    const Eigen::Index width = rows.cols();
+    const double* data = rows.data();
+    const std::vector<int>& cols = *columns;
+    bool wants_max = false, wants_rms = false;
+    for (const auto& [m, r] : metrics) {
+      wants_max = wants_max || r == Reduction::MaxNorm;
+      wants_rms = wants_rms || r == Reduction::RmsNorm;
+    }
+    const auto square_of_row = [&](Eigen::Index k) {
+      const double* row = data + k * width;
+      double s = 0;
+      for (int c : cols) s += row[c] * row[c];
+      return s;
+    };
+    double largest = -INFINITY, acc = 0.0;
+    if (wants_max || wants_rms) {
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const double s = square_of_row(k);
+        // reduce_rows stops at the first NaN and keeps it: so does this, NaN staying NaN.
+        if (!std::isnan(largest)) largest = s > largest || std::isnan(s) ? s : largest;
+        const double norm = std::sqrt(s);
+        acc += norm * norm;
+      }
+    }
+    for (const auto& [m, r] : metrics) {
+      if (n == 0) values[m] = std::nan("");
+      else if (r == Reduction::MaxNorm) values[m] = std::sqrt(largest);
+      else if (r == Reduction::RmsNorm) values[m] = std::sqrt(acc / static_cast<double>(n));
+      else values[m] = std::sqrt(square_of_row(n - 1));  // FinalNorm
+    }
+  }
+};
+
+bool reduces_norms(Reduction r) { return r == Reduction::MaxNorm || r == Reduction::RmsNorm || r == Reduction::FinalNorm; }
+
 }  // namespace
 
 // Reads the sweep file with the position of every value, refusing as it goes.
@@ -445,14 +492,24 @@ CompileOptions Sweep::compile_options(long i) const {
 }
 
 std::vector<double> Sweep::reduce(const LogBook& logs) const {
-  std::vector<double> values;
-  values.reserve(metrics_.size());
-  for (const SweepMetric& m : metrics_) {
+  std::vector<double> values(metrics_.size());
+  std::vector<std::vector<int>> columns(metrics_.size());
+  std::vector<NormPass> passes;  // the norms of the same columns of a log in memory, together
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    const SweepMetric& m = metrics_[i];
     const Log& log = metric_log(m, logs);
-    const std::vector<int> columns = metric_columns(m, log);
-    values.push_back(log.kept_in_memory() ? reduce_rows(m.reduce, log.rows_in_memory(), columns)
-                                          : reduce_rows(m.reduce, log.matrix(), columns));
+    columns[i] = metric_columns(m, log);
+    if (log.kept_in_memory() && reduces_norms(m.reduce)) {
+      auto pass = std::find_if(passes.begin(), passes.end(),
+                               [&](const NormPass& p) { return p.log == &log && *p.columns == columns[i]; });
+      if (pass == passes.end()) pass = passes.insert(passes.end(), NormPass{&log, &columns[i], {}});
+      pass->metrics.emplace_back(i, m.reduce);
+      continue;
+    }
+    values[i] = log.kept_in_memory() ? reduce_rows(m.reduce, log.rows_in_memory(), columns[i])
+                                     : reduce_rows(m.reduce, log.matrix(), columns[i]);
   }
+  for (const NormPass& pass : passes) pass.reduce(values);
   return values;
 }
 
