@@ -805,6 +805,18 @@ bool Simulator::advance_to(long last) {
   return !pending_.failure && !stopped_;
 }
 
+bool Simulator::advance_to(long last, const StopRequest& pause) {
+  const StopRequest* const own = options_.stop;
+  options_.stop = &pause;
+  const bool went = advance_to(last);
+  options_.stop = own;
+  if (!went && stopped_ && !pending_.failure) {  // paused: the steps so far are whole, the run goes on
+    stopped_ = false;
+    return true;
+  }
+  return went;
+}
+
 RunResult Simulator::end() {
   RunResult result = std::move(pending_);
   pending_ = RunResult{};

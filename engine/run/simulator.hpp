@@ -97,6 +97,11 @@ class Simulator {
   // failed or was stopped (end() then says why); run() is begin, advance_to(N), end.
   void begin(const RunOptions& options = {});
   bool advance_to(long k);
+  // advance_to(k) that `pause`, once asked, stops after the step in progress without ending the
+  // run: it then returns true with next_step() <= k, and the next advance_to goes on from there,
+  // as if never paused (Python's advance_to under Ctrl-C). False as advance_to(k) says. The run's
+  // own RunOptions::stop is not looked at meanwhile.
+  bool advance_to(long k, const StopRequest& pause);
   RunResult end();
   // The next step advance_to would run (0 after begin, N + 1 once the run is through).
   long next_step() const { return next_step_; }

@@ -174,6 +174,65 @@ def test_ctrl_c_interrupts_a_run_with_the_logs_so_far():
     assert "interrupted after t = " in str(caught.value)
 
 
+def interrupted_after(seconds, call):
+    """call() with a SIGINT sent to the process after `seconds`: its KeyboardInterrupt."""
+    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as caught:
+            call()
+    finally:
+        timer.cancel()
+    return caught.value
+
+
+def test_ctrl_c_pauses_advance_to_where_it_stopped_and_the_run_goes_on():
+    d = blockrun.from_dict({
+        "blockrun": 1, "name": "long", "simulation": {"dt": 1e-3, "t_final": 1e6},
+        "blocks": [{"name": "clk", "type": "Clock"}, {"name": "log", "type": "ToWorkspace", "params": {"decimation": 1000}}],
+        "links": [{"from": "clk", "to": "log"}]})
+    sim = d.compile()
+    e = interrupted_after(0.2, lambda: sim.advance_to(1e6))  # 10^9 steps: many seconds without Ctrl-C
+    assert "interrupted after t = " in str(e) and e.result is None
+    stopped = sim.time
+    assert 0 < stopped < 1e6
+    assert sim.signal("clk") == stopped  # the clock's output at the last step run
+    sim.advance_to(stopped + 1.0)  # goes on from there: 1000 steps more
+    assert sim.time == pytest.approx(stopped + 1.0)
+    r = sim.end()
+    assert not r.completed and r.steps_run == round(sim.time / 1e-3) + 1
+    t = r["log"].t
+    assert np.array_equal(t, np.arange(len(t)) * 1.0)  # every 1000th step, none lost or doubled at the pause
+    assert t[-1] <= sim.time
+
+
+def test_ctrl_c_stops_a_sweep_keeping_the_cases_that_finished(tmp_path):
+    diagram = tmp_path / "d.json"
+    diagram.write_text(json.dumps({
+        "blockrun": 1, "name": "d", "simulation": {"dt": 1e-3, "t_final": 10}, "parameters": {"a": 1},
+        "blocks": [{"name": "c", "type": "Constant", "params": {"value": "$a"}},
+                   {"name": "log", "type": "ToWorkspace", "params": {"decimation": 1000}}],
+        "links": [{"from": "c", "to": "log"}]}))
+    sweep = tmp_path / "s.json"
+    sweep.write_text(json.dumps({  # 10^5 cases of 10^4 steps: 10^9 steps, many seconds without Ctrl-C
+        "blockrun_sweep": 1, "diagram": str(diagram),
+        "random": {"cases": 100000, "seed": 1, "params": {"a": {"uniform": [0, 1]}}},
+        "metrics": {"a_final": {"log": "log", "reduce": "final"}}}))
+    out = tmp_path / "out"
+    e = interrupted_after(0.5, lambda: blockrun.sweep(sweep, jobs=1, out=out))
+    columns = e.result
+    finished = len(columns["case"])
+    assert 0 < finished < 100000
+    assert f"the sweep was interrupted: {finished} of 100000 cases finished, kept in {out / 'journal.csv'}" == str(e)
+    assert columns["case"].tolist() == list(range(finished))  # one thread: the first cases, in order
+    assert columns["status"].tolist() == ["ok"] * finished
+    assert np.array_equal(columns["a_final"], columns["a"])
+    assert not (out / "results.csv").exists()  # as blockrun sweep: the rows are in the journal
+    with open(out / "journal.csv") as f:
+        lines = [line for line in f.read().split("\n") if line.strip("\0")]
+    assert len(lines) == 1 + finished
+
+
 def test_advance_to_steps_the_run_and_ends_it_as_a_whole_run(source):
     d = blockrun.load(source / SCARA)
     whole = d.run(t_final=0.2)

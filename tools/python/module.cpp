@@ -22,6 +22,7 @@
 
 #include "blockrun.hpp"
 #include "engine/analysis/sweep.hpp"
+#include "engine/analysis/sweep_journal.hpp"
 #include "engine/analysis/sweep_results.hpp"
 #include "tools/python/python_block.hpp"
 
@@ -272,7 +273,6 @@ class Interruptible {
   }
 
  private:
-  static inline StopRequest stop_;
   // What the test above calls, looked up once (importing each run costs more than a short run's
   // bookkeeping): kept to the end of the process, as the registry's Python classes are.
   struct Python {
@@ -297,6 +297,7 @@ class Interruptible {
     return ident;
   }
 
+  static inline StopRequest stop_;
   static inline bool active_ = false;  // under the GIL
   bool mine_ = false;
   struct sigaction python_ {};
@@ -403,8 +404,12 @@ long step_at(const Program& p, double t) {
   return static_cast<long>(std::min<double>(k, static_cast<double>(p.steps())));
 }
 
+// Ctrl-C (docs/python.md#ctrl-c) pauses it after the step in progress: KeyboardInterrupt, with
+// the run kept where it stopped (sim.time), for advance_to, signal() and end() to go on from.
 void advance_simulation(PySimulation& s, double t) {
   std::optional<std::pair<RunResult, LogBook>> failed;
+  bool paused = false;
+  Interruptible ctrl_c;
   {
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> hold(s.lock);
@@ -414,13 +419,19 @@ void advance_simulation(PySimulation& s, double t) {
       sim.begin(s.options);
     }
     const long k = step_at(sim.program(), t);
-    if (k >= sim.next_step() && !sim.advance_to(k)) {
-      RunResult r = sim.end();
-      failed.emplace(std::move(r), s.hand_over_logs());
+    if (k >= sim.next_step()) {
+      const bool goes_on = ctrl_c.stop() ? sim.advance_to(k, *ctrl_c.stop()) : sim.advance_to(k);
+      if (!goes_on) {
+        RunResult r = sim.end();
+        failed.emplace(std::move(r), s.hand_over_logs());
+      } else {
+        paused = sim.next_step() <= k;
+      }
     }
     if (sim.next_step() > 0) s.time = sim.program().time(std::min(sim.next_step() - 1, sim.program().steps()));
   }
   if (failed) result_of(std::move(failed->first), std::move(failed->second), s.diagram.model->name, s.recycler);
+  if (paused) Interruptible::raise(py::none(), s.time);
 }
 
 PyResult end_simulation(PySimulation& s) {
@@ -505,22 +516,38 @@ PyDiagram load_text(const std::string& text, const std::string& file) {
 
 // ---- Sweeps: results.csv's header and rows (the Python layer makes columns of them). ---------
 
+// Ctrl-C (on the main thread) hands out no further case, as it does to `blockrun sweep`
+// (docs/sweeps.md#nothing-finished-is-lost): the rows are then those of the cases that finished,
+// and `interrupted` says so. With `out`, each finished case is in DIR/journal.csv as it ends, and
+// results.csv is written only by a sweep that finished, as the command line does.
 py::tuple sweep_rows(const std::string& path, int jobs, const py::object& out) {
   std::vector<std::string> rows;
   std::string header;
   std::optional<fs::path> dir;
   if (!out.is_none()) dir = fs::path(py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>());
+  bool interrupted = false;
+  long cases = 0;
+  Interruptible ctrl_c;
   {
     py::gil_scoped_release nogil;
     const Sweep sweep = Sweep::load(path, *registry());
     SweepOptions options;
     options.jobs = jobs;
+    options.stop = ctrl_c.stop();
+    std::optional<SweepJournal> journal;
+    if (dir) {
+      write_sweep_shard_info(sweep, *dir);
+      journal.emplace(SweepJournal::start(sweep, *dir));
+      options.journal = &*journal;
+    }
     const std::vector<CaseResult> results = run_sweep(sweep, options);
-    if (dir) write_sweep_results(sweep, results, *dir);
+    cases = sweep.cases();
+    interrupted = ctrl_c.interrupted() && static_cast<long>(results.size()) < cases;
+    if (dir && !interrupted) write_sweep_results(sweep, results, *dir);
     header = sweep.header();
     for (const CaseResult& r : results) rows.push_back(sweep.row(r));
   }
-  return py::make_tuple(header, rows);
+  return py::make_tuple(header, rows, interrupted, cases);
 }
 
 // For benchmarks/python_bench.py: the seconds per run of the same work in C++ alone (compile and

@@ -85,10 +85,13 @@ def sweep(path, jobs=None, out=None):
     """Runs a sweep file's cases (docs/sweeps.md) on `jobs` threads (default: the machine's cores)
     and returns results.csv as a dict of columns: NumPy arrays, float64 for the numbers (case and
     seed as integers), strings for status and message. With `out`, also writes results.csv,
-    timings.csv and shard.json there, as `blockrun sweep --out` does."""
+    timings.csv and shard.json there, as `blockrun sweep --out` does, each case in journal.csv as
+    it finishes. Ctrl-C hands out no further case, lets the running ones finish and raises
+    KeyboardInterrupt with the finished cases' columns as its `result` (with `out`, they are in
+    journal.csv, and `blockrun sweep --resume` runs the rest; no results.csv is written)."""
     import numpy
 
-    header, rows = _blockrun._sweep_rows(_os.fspath(path), int(jobs or 0), out)
+    header, rows, interrupted, cases = _blockrun._sweep_rows(_os.fspath(path), int(jobs or 0), out)
     names = next(_csv.reader([header.rstrip("\n")]))
     values = list(_csv.reader(_io.StringIO("".join(rows))))
     columns = {}
@@ -105,6 +108,11 @@ def sweep(path, jobs=None, out=None):
                 columns[name] = numpy.array([float(v) if v != "" else float("nan") for v in column], dtype=numpy.float64)
             except ValueError:
                 columns[name] = numpy.array(column, dtype=str)
+    if interrupted:
+        kept = f", kept in {_os.path.join(_os.fspath(out), 'journal.csv')}" if out is not None else ""
+        e = KeyboardInterrupt(f"the sweep was interrupted: {len(rows)} of {cases} cases finished{kept}")
+        e.result = columns
+        raise e
     return columns
 
 
