@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <set>
 #include <string>
@@ -105,20 +106,42 @@ std::string structure_change(const Block& was, const Block& now) {
   return {};
 }
 
-// The values `options` sets, by name (the last one where a name is set twice), as JSON text: two
-// values are the same only when they are written alike (0 and -0 differ, as their inverses do).
-std::map<std::string, std::string> override_texts(const CompileOptions& options) {
-  std::map<std::string, std::string> texts;
-  for (const auto& [name, value] : options.overrides) texts[name] = value.dump();
-  return texts;
+// The values `options` sets, by name (the last one where a name is set twice).
+std::map<std::string, Json> override_values(const CompileOptions& options) {
+  std::map<std::string, Json> values;
+  for (const auto& [name, value] : options.overrides) values[name] = value;
+  return values;
+}
+
+// Whether two values are written alike: of the same JSON type, numbers bit for bit (0 and -0
+// differ, as their inverses do; 3 and 3.0 are taken as different too).
+bool written_alike(const Json& a, const Json& b) {
+  if (a.type() != b.type()) return false;
+  if (a.is_number_float()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::memcmp(&x, &y, sizeof x) == 0;
+  }
+  if (a.is_array()) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!written_alike(a[i], b[i])) return false;
+    return true;
+  }
+  if (a.is_object()) {
+    if (a.size() != b.size()) return false;
+    for (auto it = a.begin(), jt = b.begin(); it != a.end(); ++it, ++jt)
+      if (it.key() != jt.key() || !written_alike(*it, *jt)) return false;
+    return true;
+  }
+  return a == b;
 }
 
 // The names whose values differ between two sets of overrides (set in one and not the other included).
-std::set<std::string> changed_names(const std::map<std::string, std::string>& was, const std::map<std::string, std::string>& now) {
+std::set<std::string> changed_names(const std::map<std::string, Json>& was, const std::map<std::string, Json>& now) {
   std::set<std::string> changed;
-  for (const auto& [name, text] : was)
-    if (const auto it = now.find(name); it == now.end() || it->second != text) changed.insert(name);
-  for (const auto& [name, text] : now)
+  for (const auto& [name, value] : was)
+    if (const auto it = now.find(name); it == now.end() || !written_alike(it->second, value)) changed.insert(name);
+  for (const auto& [name, value] : now)
     if (!was.count(name)) changed.insert(name);
   return changed;
 }
@@ -140,7 +163,7 @@ std::vector<int> Program::set_parameters(const Diagram& model, const Registry& r
 
   // Every block made again first, the program changed only once they all fit; only those that
   // name a value changed since the last resolve (all of them for another diagram object).
-  std::map<std::string, std::string> overrides = override_texts(options);
+  std::map<std::string, Json> overrides = override_values(options);
   const std::set<std::string> changed = changed_names(overrides_, overrides);
   const bool same_model = resolved_from_ == &model && resolved_with_ == &registry;
   std::vector<std::pair<int, std::unique_ptr<Block>>> replacements;
@@ -215,7 +238,7 @@ Program compile(const Diagram& model, const Registry& registry, const CompileOpt
     throw Error("t_final (" + number_text(program.t_final_) + ") is before t_start (" + number_text(program.t_start_) + ")",
                 model.where("/simulation"));
   program.steps_ = step_count(program, model, options.t_final.has_value());
-  program.overrides_ = override_texts(options);
+  program.overrides_ = override_values(options);
   program.resolved_from_ = &model;
   program.resolved_with_ = &registry;
 

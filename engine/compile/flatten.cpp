@@ -509,9 +509,11 @@ class Flattener {
   static bool mentions(const Json& value, const std::set<std::string>& names) {
     if (names.empty()) return false;
     if (value.is_string()) {
+      const std::string& text = value.get_ref<const std::string&>();
+      if (text.find('$') == std::string::npos) return false;  // most strings: a file, a choice, a label
       std::string name;
       if (is_reference(value, &name)) return names.count(name) > 0;
-      for (const std::string& n : dollar_names(value.get_ref<const std::string&>()))
+      for (const std::string& n : dollar_names(text))
         if (names.count(n)) return true;
       return false;
     }

@@ -127,10 +127,10 @@ class Program {
   double dt_ = 0, t_start_ = 0, t_final_ = 0;
   long steps_ = 0;
   std::uint64_t seed_ = 0;
-  // The top-level values (--set, set_parameters) the blocks were last resolved with, each as its
-  // JSON text, and the diagram and registry: set_parameters resolves again only the blocks that
-  // name a value that changed.
-  std::map<std::string, std::string> overrides_;
+  // The top-level values (--set, set_parameters) the blocks were last resolved with, and the
+  // diagram and registry: set_parameters resolves again only the blocks that name a value that
+  // changed.
+  std::map<std::string, Json> overrides_;
   const Diagram* resolved_from_ = nullptr;
   const Registry* resolved_with_ = nullptr;
   std::vector<ProgramBlock> blocks_;
