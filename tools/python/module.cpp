@@ -115,11 +115,33 @@ py::object exception_for(const Error& e, const py::object& result = py::none()) 
 // set={"K": 500, "q0": [1, -1, 0.6, 0], "K2": "2*pi"}: each value as JSON (NumPy arrays and
 // numbers as their lists and numbers), a string kept as a string (an expression, a word), as
 // `--set NAME=VALUE` takes them.
+// A finite float or an int that fits 64 bits, as the JSON json.dumps would write of it (a float's
+// repr reads back as the same double), without the round trip: most values a sweep or a notebook
+// sets. Anything else: nothing.
+std::optional<Json> plain_number(const py::handle& value) {
+  if (PyFloat_CheckExact(value.ptr())) {
+    const double x = PyFloat_AS_DOUBLE(value.ptr());
+    if (std::isfinite(x)) return Json(x);
+  } else if (PyLong_CheckExact(value.ptr())) {
+    int overflow = 0;
+    const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+    if (!overflow && !(n == -1 && PyErr_Occurred()))
+      return n >= 0 ? Json(static_cast<std::uint64_t>(n)) : Json(static_cast<std::int64_t>(n));
+    PyErr_Clear();
+  }
+  return std::nullopt;
+}
+
 CompileOptions compile_options(const py::object& set, const py::object& t_final, const py::object& seed) {
   CompileOptions o;
   if (!set.is_none()) {
-    const py::object dumps = py::module_::import("json").attr("dumps");
+    py::object dumps;
     for (const auto& [key, value] : py::dict(set)) {
+      if (std::optional<Json> number = plain_number(value)) {
+        o.overrides.emplace_back(std::string(py::str(key)), std::move(*number));
+        continue;
+      }
+      if (!dumps) dumps = py::module_::import("json").attr("dumps");
       py::object plain = py::reinterpret_borrow<py::object>(value);
       if (py::hasattr(plain, "tolist")) plain = plain.attr("tolist")();
       Json json;
