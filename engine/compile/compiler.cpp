@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
 #include <string>
 
 #include "engine/compile/arena.hpp"
@@ -103,6 +106,46 @@ std::string structure_change(const Block& was, const Block& now) {
   return {};
 }
 
+// The values `options` sets, by name (the last one where a name is set twice).
+std::map<std::string, Json> override_values(const CompileOptions& options) {
+  std::map<std::string, Json> values;
+  for (const auto& [name, value] : options.overrides) values[name] = value;
+  return values;
+}
+
+// Whether two values are written alike: of the same JSON type, numbers bit for bit (0 and -0
+// differ, as their inverses do; 3 and 3.0 are taken as different too).
+bool written_alike(const Json& a, const Json& b) {
+  if (a.type() != b.type()) return false;
+  if (a.is_number_float()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::memcmp(&x, &y, sizeof x) == 0;
+  }
+  if (a.is_array()) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!written_alike(a[i], b[i])) return false;
+    return true;
+  }
+  if (a.is_object()) {
+    if (a.size() != b.size()) return false;
+    for (auto it = a.begin(), jt = b.begin(); it != a.end(); ++it, ++jt)
+      if (it.key() != jt.key() || !written_alike(*it, *jt)) return false;
+    return true;
+  }
+  return a == b;
+}
+
+// The names whose values differ between two sets of overrides (set in one and not the other included).
+std::set<std::string> changed_names(const std::map<std::string, Json>& was, const std::map<std::string, Json>& now) {
+  std::set<std::string> changed;
+  for (const auto& [name, value] : was)
+    if (const auto it = now.find(name); it == now.end() || !written_alike(it->second, value)) changed.insert(name);
+  for (const auto& [name, value] : now)
+    if (!was.count(name)) changed.insert(name);
+  return changed;
+}
+
 }  // namespace
 
 std::vector<int> Program::set_parameters(const Diagram& model, const Registry& registry, const CompileOptions& options) {
@@ -118,9 +161,13 @@ std::vector<int> Program::set_parameters(const Diagram& model, const Registry& r
                 model.where("/simulation"));
   const long steps = step_count(timing, model, options.t_final.has_value());
 
-  // Every block made again first, the program changed only once they all fit.
+  // Every block made again first, the program changed only once they all fit; only those that
+  // name a value changed since the last resolve (all of them for another diagram object).
+  std::map<std::string, Json> overrides = override_values(options);
+  const std::set<std::string> changed = changed_names(overrides_, overrides);
+  const bool same_model = resolved_from_ == &model && resolved_with_ == &registry;
   std::vector<std::pair<int, std::unique_ptr<Block>>> replacements;
-  for (ResolvedBlock& r : resolve_blocks(model, registry, options, dt_)) {
+  for (ResolvedBlock& r : resolve_blocks(model, registry, options, dt_, same_model ? &changed : nullptr)) {
     if (r.flat >= static_cast<int>(position_of_flat_.size()))
       throw Error("set_parameters: not the diagram this program was compiled from", model.where());
     const int p = position_of_flat_[r.flat];
@@ -171,6 +218,9 @@ std::vector<int> Program::set_parameters(const Diagram& model, const Registry& r
   t_final_ = timing.t_final_;
   steps_ = steps;
   seed_ = options.seed.value_or(sim.seed);
+  overrides_ = std::move(overrides);
+  resolved_from_ = &model;
+  resolved_with_ = &registry;
   return replaced;
 }
 
@@ -188,6 +238,9 @@ Program compile(const Diagram& model, const Registry& registry, const CompileOpt
     throw Error("t_final (" + number_text(program.t_final_) + ") is before t_start (" + number_text(program.t_start_) + ")",
                 model.where("/simulation"));
   program.steps_ = step_count(program, model, options.t_final.has_value());
+  program.overrides_ = override_values(options);
+  program.resolved_from_ = &model;
+  program.resolved_with_ = &registry;
 
   FlatDiagram diagram = flatten(model, registry, options, program.dt_);
   insert_input_points(diagram, options.input_points, options.file_input_points, program.dt_);

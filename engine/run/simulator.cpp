@@ -841,6 +841,18 @@ bool Simulator::advance_to(long last) {
   return !pending_.failure && !stopped_;
 }
 
+bool Simulator::advance_to(long last, const StopRequest& pause) {
+  const StopRequest* const own = options_.stop;
+  options_.stop = &pause;
+  const bool went = advance_to(last);
+  options_.stop = own;
+  if (!went && stopped_ && !pending_.failure) {  // paused: the steps so far are whole, the run goes on
+    stopped_ = false;
+    return true;
+  }
+  return went;
+}
+
 RunResult Simulator::end() {
   RunResult result = std::move(pending_);
   pending_ = RunResult{};
@@ -869,6 +881,7 @@ struct DeferredWork {
 // Each piece of work once, side by side: a thread per piece, up to two per processor (much of it
 // is waiting for gnuplot, whose processes then share the processors).
 void run_side_by_side(std::vector<DeferredWork>& deferred) {
+  if (deferred.empty()) return;  // a rerun in memory: no thread, and no look at the processors (a file read)
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < deferred.size(); i = next++) {

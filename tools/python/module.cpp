@@ -20,9 +20,12 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 #include "blockrun.hpp"
 #include "engine/analysis/linearize.hpp"
 #include "engine/analysis/sweep.hpp"
+#include "engine/analysis/sweep_journal.hpp"
 #include "engine/analysis/sweep_results.hpp"
 #include "engine/analysis/trim.hpp"
 #include "tools/python/python_block.hpp"
@@ -116,11 +119,33 @@ py::object exception_for(const Error& e, const py::object& result = py::none()) 
 // set={"K": 500, "q0": [1, -1, 0.6, 0], "K2": "2*pi"}: each value as JSON (NumPy arrays and
 // numbers as their lists and numbers), a string kept as a string (an expression, a word), as
 // `--set NAME=VALUE` takes them.
+// A finite float or an int that fits 64 bits, as the JSON json.dumps would write of it (a float's
+// repr reads back as the same double), without the round trip: most values a sweep or a notebook
+// sets. Anything else: nothing.
+std::optional<Json> plain_number(const py::handle& value) {
+  if (PyFloat_CheckExact(value.ptr())) {
+    const double x = PyFloat_AS_DOUBLE(value.ptr());
+    if (std::isfinite(x)) return Json(x);
+  } else if (PyLong_CheckExact(value.ptr())) {
+    int overflow = 0;
+    const long long n = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+    if (!overflow && !(n == -1 && PyErr_Occurred()))
+      return n >= 0 ? Json(static_cast<std::uint64_t>(n)) : Json(static_cast<std::int64_t>(n));
+    PyErr_Clear();
+  }
+  return std::nullopt;
+}
+
 CompileOptions compile_options(const py::object& set, const py::object& t_final, const py::object& seed) {
   CompileOptions o;
   if (!set.is_none()) {
-    const py::object dumps = py::module_::import("json").attr("dumps");
+    py::object dumps;
     for (const auto& [key, value] : py::dict(set)) {
+      if (std::optional<Json> number = plain_number(value)) {
+        o.overrides.emplace_back(std::string(py::str(key)), std::move(*number));
+        continue;
+      }
+      if (!dumps) dumps = py::module_::import("json").attr("dumps");
       py::object plain = py::reinterpret_borrow<py::object>(value);
       if (py::hasattr(plain, "tolist")) plain = plain.attr("tolist")();
       Json json;
@@ -244,10 +269,9 @@ class Interruptible {
  public:
   Interruptible() {
     if (active_) return;  // a run inside a run (a Python block's): the outer one listens
-    const py::module_ threading = py::module_::import("threading");
-    if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
-    const py::module_ signal = py::module_::import("signal");
-    if (!signal.attr("getsignal")(SIGINT).is(signal.attr("default_int_handler"))) return;
+    const Python& python = functions();
+    if (PyThread_get_thread_ident() != main_thread_ident(python)) return;
+    if (!python.getsignal(SIGINT).is(python.default_int_handler)) return;
     stop_.clear();
     struct sigaction on_interrupt {};
     on_interrupt.sa_handler = [](int number) { stop_.request(number); };
@@ -275,6 +299,30 @@ class Interruptible {
   }
 
  private:
+  // What the test above calls, looked up once (importing each run costs more than a short run's
+  // bookkeeping): kept to the end of the process, as the registry's Python classes are.
+  struct Python {
+    py::object main_thread, getsignal, default_int_handler;
+  };
+  static const Python& functions() {
+    static const Python* const kept = [] {
+      // _signal's getsignal: signal.getsignal wraps it to make enums, by a ValueError raised and caught.
+      const py::module_ threading = py::module_::import("threading"), signal = py::module_::import("_signal");
+      return new Python{threading.attr("main_thread"), signal.attr("getsignal"), signal.attr("default_int_handler")};
+    }();
+    return *kept;
+  }
+  // threading.main_thread()'s ident, asked again only in a new process (a fork's child has its own).
+  static unsigned long main_thread_ident(const Python& python) {
+    static pid_t asked_in = -1;
+    static unsigned long ident = 0;
+    if (const pid_t now = getpid(); now != asked_in) {
+      ident = python.main_thread().attr("ident").cast<unsigned long>();
+      asked_in = now;
+    }
+    return ident;
+  }
+
   static inline StopRequest stop_;
   static inline bool active_ = false;  // under the GIL
   bool mine_ = false;
@@ -382,8 +430,12 @@ long step_at(const Program& p, double t) {
   return static_cast<long>(std::min<double>(k, static_cast<double>(p.steps())));
 }
 
+// Ctrl-C (docs/python.md#ctrl-c) pauses it after the step in progress: KeyboardInterrupt, with
+// the run kept where it stopped (sim.time), for advance_to, signal() and end() to go on from.
 void advance_simulation(PySimulation& s, double t) {
   std::optional<std::pair<RunResult, LogBook>> failed;
+  bool paused = false;
+  Interruptible ctrl_c;
   {
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> hold(s.lock);
@@ -393,13 +445,19 @@ void advance_simulation(PySimulation& s, double t) {
       sim.begin(s.options);
     }
     const long k = step_at(sim.program(), t);
-    if (k >= sim.next_step() && !sim.advance_to(k)) {
-      RunResult r = sim.end();
-      failed.emplace(std::move(r), s.hand_over_logs());
+    if (k >= sim.next_step()) {
+      const bool goes_on = ctrl_c.stop() ? sim.advance_to(k, *ctrl_c.stop()) : sim.advance_to(k);
+      if (!goes_on) {
+        RunResult r = sim.end();
+        failed.emplace(std::move(r), s.hand_over_logs());
+      } else {
+        paused = sim.next_step() <= k;
+      }
     }
     if (sim.next_step() > 0) s.time = sim.program().time(std::min(sim.next_step() - 1, sim.program().steps()));
   }
   if (failed) result_of(std::move(failed->first), std::move(failed->second), s.diagram.model->name, s.recycler);
+  if (paused) Interruptible::raise(py::none(), s.time);
 }
 
 PyResult end_simulation(PySimulation& s) {
@@ -484,22 +542,38 @@ PyDiagram load_text(const std::string& text, const std::string& file) {
 
 // ---- Sweeps: results.csv's header and rows (the Python layer makes columns of them). ---------
 
+// Ctrl-C (on the main thread) hands out no further case, as it does to `blockrun sweep`
+// (docs/sweeps.md#nothing-finished-is-lost): the rows are then those of the cases that finished,
+// and `interrupted` says so. With `out`, each finished case is in DIR/journal.csv as it ends, and
+// results.csv is written only by a sweep that finished, as the command line does.
 py::tuple sweep_rows(const std::string& path, int jobs, const py::object& out) {
   std::vector<std::string> rows;
   std::string header;
   std::optional<fs::path> dir;
   if (!out.is_none()) dir = fs::path(py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>());
+  bool interrupted = false;
+  long cases = 0;
+  Interruptible ctrl_c;
   {
     py::gil_scoped_release nogil;
     const Sweep sweep = Sweep::load(path, *registry());
     SweepOptions options;
     options.jobs = jobs;
+    options.stop = ctrl_c.stop();
+    std::optional<SweepJournal> journal;
+    if (dir) {
+      write_sweep_shard_info(sweep, *dir);
+      journal.emplace(SweepJournal::start(sweep, *dir));
+      options.journal = &*journal;
+    }
     const std::vector<CaseResult> results = run_sweep(sweep, options);
-    if (dir) write_sweep_results(sweep, results, *dir);
+    cases = sweep.cases();
+    interrupted = ctrl_c.interrupted() && static_cast<long>(results.size()) < cases;
+    if (dir && !interrupted) write_sweep_results(sweep, results, *dir);
     header = sweep.header();
     for (const CaseResult& r : results) rows.push_back(sweep.row(r));
   }
-  return py::make_tuple(header, rows);
+  return py::make_tuple(header, rows, interrupted, cases);
 }
 
 // ---- Control design: linearize and trim (docs/python.md#control-design), as the commands. ------
