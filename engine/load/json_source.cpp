@@ -34,6 +34,26 @@ std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
   return k;
 }
 
+namespace {
+// Empties every container below `value`, deepest first, so that each value is destroyed where it
+// is. A parsed document is at most kMaxJsonDepth deep; below that (a root set by hand) nlohmann's
+// destructor takes what is left.
+void free_in_place(Json& value, int depth = 0) {
+  if (depth > kMaxJsonDepth) return;
+  if (value.is_array()) {
+    auto& elements = value.get_ref<Json::array_t&>();
+    for (Json& element : elements) free_in_place(element, depth + 1);
+    elements.clear();
+  } else if (value.is_object()) {
+    auto& members = static_cast<Json::object_t::Container&>(value.get_ref<Json::object_t&>());
+    for (auto& member : members) free_in_place(member.second, depth + 1);
+    members.clear();
+  }
+}
+}  // namespace
+
+JsonDocument::~JsonDocument() { free_in_place(root); }
+
 std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string_view token) const {
   if (node >= nodes.size()) return {};
   const Node& n = nodes[node];

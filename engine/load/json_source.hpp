@@ -23,6 +23,15 @@ struct JsonDocument {
   Json root;
   std::string file;  // as given (for messages)
 
+  JsonDocument() = default;
+  JsonDocument(const JsonDocument&) = default;
+  JsonDocument(JsonDocument&&) = default;
+  JsonDocument& operator=(const JsonDocument&) = default;
+  JsonDocument& operator=(JsonDocument&&) = default;
+  // Frees the values bottom-up, each where it is: nlohmann's own destructor moves every value of
+  // a large document through a stack of its own first.
+  ~JsonDocument();
+
   // The location of a JSON pointer ("/blocks/2/params/gain"): where the value (or its key) is,
   // or where its nearest ancestor that exists is.
   Where where(const std::string& pointer) const;
