@@ -103,31 +103,34 @@ namespace {
 void record_expression_scope(const BlockInfo& info, const Json& given, const ResolveContext& context,
                              Params& params) {
   if (!given.is_object() || !context.scope) return;
-  Json values = Json::object();
+  Json values;  // an object once a name is found (most blocks have none: nothing is made for them)
   bool any = false;
+  const auto scan = [&](const std::string& text) {
+    for (std::size_t at = text.find('$'); at != std::string::npos; at = text.find('$', at + 1)) {
+      // $NAME: [A-Za-z_][A-Za-z0-9_]* (scanned by hand: a regex per string cost more than the block)
+      std::size_t end = at + 1;
+      if (end == text.size() || !is_name_start(text[end])) continue;
+      while (end < text.size() && is_name_char(text[end])) ++end;
+      any = true;
+      if (values.is_null()) values = Json::object();
+      const std::string name = text.substr(at + 1, end - at - 1);
+      at = end - 1;
+      try {
+        if (const std::optional<double> v = context.scope->scalar(name)) values[name] = *v;
+      } catch (const Error&) {
+        // not a scalar: left out
+      }
+    }
+  };
   for (const ParamSpec& spec : info.params) {
-    if ((spec.kind != ParamKind::String && spec.kind != ParamKind::StringList) || !given.contains(spec.name)) continue;
-    const Json& value = given.at(spec.name);
-    std::vector<std::string> texts;
-    if (value.is_string()) texts.push_back(value.get<std::string>());
+    if (spec.kind != ParamKind::String && spec.kind != ParamKind::StringList) continue;
+    const auto found = given.find(spec.name);
+    if (found == given.end()) continue;
+    const Json& value = *found;
+    if (value.is_string()) scan(value.get_ref<const std::string&>());
     if (value.is_array())
       for (const auto& e : value)
-        if (e.is_string()) texts.push_back(e.get<std::string>());
-    for (const std::string& text : texts)
-      for (std::size_t at = text.find('$'); at != std::string::npos; at = text.find('$', at + 1)) {
-        // $NAME: [A-Za-z_][A-Za-z0-9_]* (scanned by hand: a regex per string cost more than the block)
-        std::size_t end = at + 1;
-        if (end == text.size() || !is_name_start(text[end])) continue;
-        while (end < text.size() && is_name_char(text[end])) ++end;
-        any = true;
-        const std::string name = text.substr(at + 1, end - at - 1);
-        at = end - 1;
-        try {
-          if (const std::optional<double> v = context.scope->scalar(name)) values[name] = *v;
-        } catch (const Error&) {
-          // not a scalar: left out
-        }
-      }
+        if (e.is_string()) scan(e.get_ref<const std::string&>());
   }
   if (!any) return;
   params.set(kExpressionScope, Json{{"values", values}, {"names", context.scope->names()}}, false, {});
