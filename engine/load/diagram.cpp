@@ -376,7 +376,7 @@ class Loader {
     if (!v.is_string())
       throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where_of(node));
     PortRef p;
-    p.text = v.get<std::string>();
+    p.text = v.get_ref<const std::string&>();
     p.node = node;
     const auto dot = p.text.find('.');
     p.block_length = static_cast<std::uint32_t>(std::min(dot, p.text.size()));
