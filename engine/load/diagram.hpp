@@ -54,9 +54,37 @@ struct PortRef {
   }
 };
 
+// A link's 'to' ends, in the order written: the usual single one kept in place (no allocation
+// per link), several in a vector.
+class LinkEnds {
+ public:
+  void reserve(std::size_t count) {
+    if (count > 1) many_.reserve(count);
+  }
+  void push_back(PortRef end) {
+    if (count_ == 0) {
+      one_ = std::move(end);
+    } else {
+      if (count_ == 1) many_.push_back(std::move(one_));
+      many_.push_back(std::move(end));
+    }
+    ++count_;
+  }
+  const PortRef* begin() const { return count_ > 1 ? many_.data() : &one_; }
+  const PortRef* end() const { return begin() + count_; }
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  const PortRef& operator[](std::size_t i) const { return begin()[i]; }
+
+ private:
+  PortRef one_;
+  std::vector<PortRef> many_;
+  std::size_t count_ = 0;
+};
+
 struct DiagramLink {
   PortRef from;
-  std::vector<PortRef> to;
+  LinkEnds to;
   std::uint32_t node = JsonDocument::kNoNode;
 };
 
