@@ -57,6 +57,7 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
     pb.type = std::move(f.type);
     pb.period_steps = f.sample.period;
     pb.offset_steps = f.sample.offset;
+    pb.sources.reserve(f.sources.size());
     for (const auto& [src, port] : f.sources) pb.sources.emplace_back(position[src], port);
     pb.block = std::move(f.block);
     program.blocks_.push_back(std::move(pb));
