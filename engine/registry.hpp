@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -114,6 +115,7 @@ class Registry {
 
  private:
   std::vector<BlockInfo> infos_;
+  std::unordered_map<std::string, std::size_t> index_;  // type -> its place in infos_ (every block looks its type up)
   std::vector<ForeignName> aliases_;
   std::vector<DefinitionSection> sections_;
 };
