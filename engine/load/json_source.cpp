@@ -1,6 +1,7 @@
 #include "engine/load/json_source.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <filesystem>
@@ -457,13 +458,11 @@ class QuickReader {
     at(p_);
     return (builder_.*end)();
   }
-  // A string at its opening quote, without \u escapes or non-ASCII characters.
+  // A string at its opening quote, without \u escapes or non-ASCII characters, into `out` (empty).
   bool string(std::string& out) {
     const char* const begin = ++p_;
-    while (p_ < end_ && *p_ != '"' && *p_ != '\\' && static_cast<unsigned char>(*p_) >= 0x20 &&
-           static_cast<unsigned char>(*p_) < 0x80)
-      ++p_;
-    out.assign(begin, p_);
+    while (p_ < end_ && kPlain[static_cast<unsigned char>(*p_)]) ++p_;
+    out.append(begin, p_);
     while (p_ < end_ && *p_ != '"') {
       const unsigned char c = static_cast<unsigned char>(*p_++);
       if (c < 0x20 || c >= 0x80) return false;
@@ -526,6 +525,13 @@ class QuickReader {
     if (r.ec != std::errc() || r.ptr != p_) return false;  // out of range (or below it): nlohmann decides
     return builder_.number_float(v, empty_);
   }
+
+  // The characters a string holds as they are: printable ASCII but the quote and the backslash.
+  static constexpr auto kPlain = [] {
+    std::array<bool, 256> plain{};
+    for (int c = 0x20; c < 0x80; ++c) plain[c] = c != '"' && c != '\\';
+    return plain;
+  }();
 
   const char* p_;
   const char* const end_;
