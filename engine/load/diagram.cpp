@@ -304,20 +304,23 @@ class Loader {
     const Json* params = nullptr;
     const Json* sample_time = nullptr;
     const Json* comment = nullptr;
+    std::uint32_t name_node = JsonDocument::kNoNode;  // by its place among the members, as written
+    std::size_t place = 0;
     for (const auto& [key, value] : b.get_ref<const Json::object_t&>()) {
-      if (key == "name") name = &value;
+      if (key == "name") name = &value, name_node = d.document->element(node, place);
       else if (key == "type") type = &value;
       else if (key == "params") params = &value;
       else if (key == "sample_time") sample_time = &value;
       else if (key == "comment") comment = &value;
       else refuse_block_key(d, b, node, key);
+      ++place;
     }
     DiagramBlock m;
     m.node = node;
     if (!name) throw Error("block without a 'name'", d.where_of(node));
     if (!type) throw Error("block without a 'type'", d.where_of(node));
     m.name = text(d, *name, "name", node);
-    check_name(d, m.name, d.document->descendant(node, {"name"}), "block");
+    check_name(d, m.name, name_node, "block");
     if (const DiagramBlock* other = d.find_block(m.name)) {
       const Where first = d.where_of(other->node);
       throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
@@ -394,17 +397,20 @@ class Loader {
     if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
     const Json* from = nullptr;
     const Json* to = nullptr;
+    const JsonDocument& doc = *d.document;
+    // The members' nodes by their place (the document keeps an object's members in the order written).
+    std::uint32_t from_node = JsonDocument::kNoNode, to_node = JsonDocument::kNoNode;
+    std::size_t place = 0;
     for (const auto& [key, value] : l.get_ref<const Json::object_t&>()) {
-      if (key == "from") from = &value;
-      else if (key == "to") to = &value;
+      if (key == "from") from = &value, from_node = doc.element(node, place);
+      else if (key == "to") to = &value, to_node = doc.element(node, place);
       else throw Error("unknown key '" + key + "' in a link", d.where_of(node, {key}), did_you_mean(key, kLinkKeys));
+      ++place;
     }
     if (!from || !to) throw Error("a link needs 'from' and 'to'", d.where_of(node));
     DiagramLink m;
     m.node = node;
-    const JsonDocument& doc = *d.document;
-    m.from = port_ref(d, *from, doc.descendant(node, {"from"}));
-    const std::uint32_t to_node = doc.descendant(node, {"to"});
+    m.from = port_ref(d, *from, from_node);
     if (to->is_array()) {
       if (to->empty()) throw Error("a link's 'to' is empty", d.where_of(to_node));
       m.to.reserve(to->size());

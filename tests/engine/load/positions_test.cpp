@@ -106,6 +106,37 @@ TEST(Positions, AnUnknownBlockInALinkIsPointedAtThatEnd) {
   EXPECT_NE(std::string(e.what()).find("did you mean 'sum'?"), std::string::npos) << e.what();
 }
 
+// The loader takes a member's node by its place among the object's members: whatever order
+// they are written in.
+TEST(Positions, ALinkEndWrittenAfterTheOtherIsPointedAtItself) {
+  // line 19: `    {"to": "sub", "from": "gg"},`: the key "from" is columns 19 to 24
+  const Error e = place_refusal(text_with(R"({"from": "g", "to": "sub"})", R"({"to": "sub", "from": "gg"})"));
+  expect_place(e, 19, 25);
+  EXPECT_NE(std::string(e.what()).find("link names an unknown block 'gg'"), std::string::npos) << e.what();
+}
+
+TEST(Positions, ABadBlockNameWrittenAfterTheTypeIsPointedAtTheName) {
+  // line 6: `    {"type": "Gain", "name": "g-x", ...`: the key "name" is columns 22 to 27
+  const Error e = place_refusal(text_with(R"({"name": "g", "type": "Gain")", R"({"type": "Gain", "name": "g-x")"));
+  expect_place(e, 6, 28);
+  EXPECT_NE(std::string(e.what()).find("block name 'g-x' may use only letters, digits and _"), std::string::npos)
+      << e.what();
+}
+
+TEST(Positions, ALinkKeepsItsEndsInTheOrderWritten) {
+  const auto model = load_diagram_text(
+      text_with(R"(["g", "sum.in2"])", R"(["g", "sum.in2", "out"])"), "d.json", positions_registry());
+  ASSERT_EQ(model->links.size(), 4u);
+  std::vector<std::string> ends;
+  for (const PortRef& end : model->links[0].to) ends.emplace_back(end.text);
+  EXPECT_EQ(ends, (std::vector<std::string>{"g", "sum.in2", "out"}));
+  EXPECT_EQ(model->links[0].to[1].block(), "sum");
+  EXPECT_EQ(model->links[0].to[1].port(), "in2");
+  ASSERT_EQ(model->links[1].to.size(), 1u);
+  EXPECT_EQ(model->links[1].to[0].text, "sub");
+  EXPECT_EQ(model->links[1].to[0].block_index, 2u);
+}
+
 TEST(Positions, AnUnknownPortIsPointedAtItsLinkEndAndNamesTheBlockAndPort) {
   const Error e = place_refusal(text_with(R"("sum.in2")", R"("sum.in3")"));
   expect_place(e, 18, 42);
