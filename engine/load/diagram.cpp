@@ -408,7 +408,8 @@ class Loader {
       ++place;
     }
     if (!from || !to) throw Error("a link needs 'from' and 'to'", d.where_of(node));
-    DiagramLink m;
+    // Made in place (a link is some 150 bytes); a refusal below discards the whole diagram.
+    DiagramLink& m = d.links.emplace_back();
     m.node = node;
     m.from = port_ref(d, *from, from_node);
     if (to->is_array()) {
@@ -418,7 +419,6 @@ class Loader {
     } else {
       m.to.push_back(port_ref(d, *to, to_node));
     }
-    d.links.push_back(std::move(m));
   }
 
   const Registry& registry_;
