@@ -1,6 +1,7 @@
 #include "engine/load/json_source.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <filesystem>
@@ -33,6 +34,26 @@ std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
   k += key;
   return k;
 }
+
+namespace {
+// Empties every container below `value`, deepest first, so that each value is destroyed where it
+// is. A parsed document is at most kMaxJsonDepth deep; below that (a root set by hand) nlohmann's
+// destructor takes what is left.
+void free_in_place(Json& value, int depth = 0) {
+  if (depth > kMaxJsonDepth) return;
+  if (value.is_array()) {
+    auto& elements = value.get_ref<Json::array_t&>();
+    for (Json& element : elements) free_in_place(element, depth + 1);
+    elements.clear();
+  } else if (value.is_object()) {
+    auto& members = static_cast<Json::object_t::Container&>(value.get_ref<Json::object_t&>());
+    for (auto& member : members) free_in_place(member.second, depth + 1);
+    members.clear();
+  }
+}
+}  // namespace
+
+JsonDocument::~JsonDocument() { free_in_place(root); }
 
 std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string_view token) const {
   if (node >= nodes.size()) return {};
@@ -437,13 +458,11 @@ class QuickReader {
     at(p_);
     return (builder_.*end)();
   }
-  // A string at its opening quote, without \u escapes or non-ASCII characters.
+  // A string at its opening quote, without \u escapes or non-ASCII characters, into `out` (empty).
   bool string(std::string& out) {
     const char* const begin = ++p_;
-    while (p_ < end_ && *p_ != '"' && *p_ != '\\' && static_cast<unsigned char>(*p_) >= 0x20 &&
-           static_cast<unsigned char>(*p_) < 0x80)
-      ++p_;
-    out.assign(begin, p_);
+    while (p_ < end_ && kPlain[static_cast<unsigned char>(*p_)]) ++p_;
+    out.append(begin, p_);
     while (p_ < end_ && *p_ != '"') {
       const unsigned char c = static_cast<unsigned char>(*p_++);
       if (c < 0x20 || c >= 0x80) return false;
@@ -506,6 +525,13 @@ class QuickReader {
     if (r.ec != std::errc() || r.ptr != p_) return false;  // out of range (or below it): nlohmann decides
     return builder_.number_float(v, empty_);
   }
+
+  // The characters a string holds as they are: printable ASCII but the quote and the backslash.
+  static constexpr auto kPlain = [] {
+    std::array<bool, 256> plain{};
+    for (int c = 0x20; c < 0x80; ++c) plain[c] = c != '"' && c != '\\';
+    return plain;
+  }();
 
   const char* p_;
   const char* const end_;
