@@ -1,14 +1,13 @@
 #include "engine/run/op_file.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <unordered_map>
 
 #include "engine/compile/input_points.hpp"
+#include "engine/io/text_file.hpp"
 #include "engine/load/json_source.hpp"
 
 namespace blockrun {
@@ -64,10 +63,7 @@ std::filesystem::path write_op_file(const std::filesystem::path& dir, const Simu
   const std::string text = op_json(simulator, op);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  std::ofstream out(file, std::ios::binary);
-  if (out) out << text;
-  if (out) out.flush();
-  if (!out) throw write_failure(file.string(), "the operating point", errno);
+  write_text_file(file, text, "the operating point");
   return file;
 }
 

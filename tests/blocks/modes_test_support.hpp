@@ -55,6 +55,14 @@ inline double time_error(const ModesRun& run, const std::string& block, const st
   return worst;
 }
 
+// The largest |x(t) - exact(t)| over the rows of the log, x in its first column after t.
+template <class Exact>
+double value_error(const ModesRun& run, Exact&& exact) {
+  double worst = 0;
+  for (Eigen::Index r = 0; r < run.log.rows(); ++r) worst = std::max(worst, std::abs(run.log(r, 1) - exact(run.log(r, 0))));
+  return worst;
+}
+
 // The figures a test measured, for the report.
 inline void print_measured(const std::string& what, double time_error, double value_error) {
   std::printf("[measured] %s: crossing times within %.2g s, grid values within %.2g\n", what.c_str(), time_error,

@@ -1,10 +1,8 @@
 #include "tools/cli/control_command.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -14,6 +12,7 @@
 #include "engine/analysis/trim.hpp"
 #include "engine/expression.hpp"
 #include "engine/io/matfile.hpp"
+#include "engine/io/text_file.hpp"
 #include "engine/load/diagram.hpp"
 #include "tools/cli/terminal_text.hpp"
 
@@ -116,12 +115,7 @@ std::string matrix_text(const std::string& name, const Eigen::MatrixXd& M, const
   return s;
 }
 
-void write_json(const fs::path& path, const Json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  out.close();
-  if (!out) throw write_failure(path.string(), "the file", errno);
-}
+void write_json(const fs::path& path, const Json& j) { write_text_file(path, j.dump(2) + "\n", "the file"); }
 
 }  // namespace
 

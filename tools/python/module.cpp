@@ -7,10 +7,8 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
-#include <cerrno>
 #include <cmath>
 #include <csignal>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -28,6 +26,7 @@
 #include "engine/analysis/sweep_journal.hpp"
 #include "engine/analysis/sweep_results.hpp"
 #include "engine/analysis/trim.hpp"
+#include "engine/io/text_file.hpp"
 #include "tools/python/python_block.hpp"
 
 #ifndef BLOCKRUN_VERSION
@@ -657,12 +656,7 @@ py::dict trim_diagram(const PyDiagram& d, const std::vector<std::string>& free,
     op_point = operating_point_json(model, result);
     states = model.state_names();
     inputs = model.input_names();
-    if (file) {
-      std::ofstream to(*file);
-      to << op_point.dump(2) << "\n";
-      to.close();
-      if (!to) throw write_failure(file->string(), "the operating point", errno);
-    }
+    if (file) write_text_file(*file, op_point.dump(2) + "\n", "the operating point");
   }
   py::dict r;
   r["converged"] = result.converged;

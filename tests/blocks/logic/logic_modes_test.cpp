@@ -37,8 +37,7 @@ TEST(SwitchModes, OnASinesSignItsIntegralIsTheTriangleWave) {
       EXPECT_EQ(run.events[i].detail, i % 2 == 0 ? "u2 - threshold falling" : "u2 - threshold rising");
     const double e_times = std::max(time_error(run, "sw", "u2 - threshold falling", {half, 3 * half}),
                                     time_error(run, "sw", "u2 - threshold rising", {2 * half, 4 * half}));
-    double e_x = 0;
-    for (Eigen::Index r = 0; r < run.log.rows(); ++r) e_x = std::max(e_x, std::abs(run.log(r, 1) - (F(run.log(r, 0)) - F(t0))));
+    const double e_x = value_error(run, [&](double t) { return F(t) - F(t0); });
     print_measured(std::string("Switch on sign(sin 3t) integrated, ") + solver, e_times, e_x);
     EXPECT_LT(e_times, 1e-8) << solver;
     EXPECT_LT(e_x, 1e-8) << solver;
@@ -88,8 +87,7 @@ TEST(RelationalOperatorModes, TheTimeASineSpendsAboveALevel) {
     ASSERT_EQ(run.events.size(), 6u) << solver;
     const double e_times = std::max(time_error(run, "above", "u1 - u2 rising", rises),
                                     time_error(run, "above", "u1 - u2 falling", falls));
-    double e_x = 0;
-    for (Eigen::Index r = 0; r < run.log.rows(); ++r) e_x = std::max(e_x, std::abs(run.log(r, 1) - x_exact(run.log(r, 0))));
+    const double e_x = value_error(run, x_exact);
     print_measured(std::string("sin(2t) > 0.5 integrated, ") + solver, e_times, e_x);
     EXPECT_LT(e_times, 1e-8) << solver;
     EXPECT_LT(e_x, 1e-8) << solver;

@@ -69,9 +69,7 @@ TEST(SaturationModes, ASineHeldInsideItsLimitsIntegratesToTheClosedForm) {
                                      time_error(run, "sat", "u - lower rising", lo_rise),
                                      time_error(run, "sat", "u - lower falling", lo_fall)});
     EXPECT_EQ(run.events.size(), up_rise.size() + up_fall.size() + lo_rise.size() + lo_fall.size()) << solver;
-    double e_x = 0;
-    for (Eigen::Index r = 0; r < run.log.rows(); ++r)
-      e_x = std::max(e_x, std::abs(run.log(r, 1) - saturated_sine_integral(0.05, run.log(r, 0))));
+    const double e_x = value_error(run, [&](double t) { return saturated_sine_integral(0.05, t); });
     print_measured(std::string("Saturation of sin(2t) in [-0.5, 0.8], ") + solver, e_times, e_x);
     EXPECT_LT(e_times, 1e-8) << solver;
     EXPECT_LT(e_x, 1e-8) << solver;
@@ -164,9 +162,7 @@ TEST(AbsModes, TheIntegralOfARectifiedSineAndItsCrossingRows) {
     }
     const double e_times = std::max(time_error(run, "abs", "u falling", {kPi / w, 3 * kPi / w}),
                                     time_error(run, "abs", "u rising", {2 * kPi / w}));
-    double e_x = 0;
-    for (Eigen::Index r = 0; r < run.log.rows(); ++r)
-      e_x = std::max(e_x, std::abs(run.log(r, 1) - (F(run.log(r, 0)) - F(t0))));
+    const double e_x = value_error(run, [&](double t) { return F(t) - F(t0); });
     print_measured(std::string("abs(sin 3t) integrated, ") + solver, e_times, e_x);
     EXPECT_LT(e_times, 1e-8) << solver;
     EXPECT_LT(e_x, 1e-8) << solver;
@@ -209,8 +205,7 @@ TEST(MinMaxModes, TheMaxOfASineAndAConstantSwitchesWhereTheyMeet) {
     EXPECT_EQ(run.events.size(), takes_over.size() + gives_back.size()) << solver;
     const double e_times = std::max(time_error(run, "mm", "max - u1 falling", takes_over),
                                     time_error(run, "mm", "max - u2 falling", gives_back));
-    double e_x = 0;
-    for (Eigen::Index r = 0; r < run.log.rows(); ++r) e_x = std::max(e_x, std::abs(run.log(r, 1) - integral(run.log(r, 0))));
+    const double e_x = value_error(run, integral);
     print_measured(std::string("max(sin 2t, 0.3) integrated, ") + solver, e_times, e_x);
     EXPECT_LT(e_times, 1e-8) << solver;
     EXPECT_LT(e_x, 1e-8) << solver;
@@ -245,8 +240,7 @@ TEST(RelayModes, AnOscillatorSwitchesAtTheClosedFormTimes) {
       EXPECT_EQ(run.events[i].detail, std::string("u - on_point/off_point ") + (i % 2 == 0 ? "rising" : "falling"));
     const double e_times = std::max(time_error(run, "relay", "u - on_point/off_point rising", ons),
                                     time_error(run, "relay", "u - on_point/off_point falling", offs));
-    double e_x = 0;
-    for (Eigen::Index r = 0; r < run.log.rows(); ++r) e_x = std::max(e_x, std::abs(run.log(r, 1) - x_exact(run.log(r, 0))));
+    const double e_x = value_error(run, x_exact);
     print_measured(std::string("relay oscillator, ") + solver, e_times, e_x);
     EXPECT_LT(e_times, 1e-8) << solver;
     EXPECT_LT(e_x, 1e-8) << solver;
