@@ -116,18 +116,21 @@ std::optional<Log::NonFinite> Log::first_non_finite() const {
   if (!keep_) return non_finite_;
   const std::size_t width = values_ + 1, used = static_cast<std::size_t>(rows_) * width;
   if (used > memory_.size()) return std::nullopt;  // released
-  // In chunks: every value's exponent tested (all ones: inf or NaN) and or-ed together, which
-  // vectorises with no branch per value; the exact row is looked for only in a chunk that has one.
+  // In chunks, with no branch per value: a value is inf or NaN when its exponent's bits are all
+  // ones, and exactly then does adding one to the exponent field carry into the sign bit; the
+  // sums or-ed together (and, add, or on 64-bit lanes: it vectorises) say whether a chunk has one,
+  // and the exact row is looked for only in a chunk that has.
   constexpr std::size_t kChunk = 1024;
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000, kExponentOne = 0x0010000000000000;
   for (std::size_t from = 0; from < used; from += kChunk) {
     const std::size_t to = std::min(used, from + kChunk);
-    std::uint32_t all_ones = 0;
+    std::uint64_t carries = 0;
     for (std::size_t i = from; i < to; ++i) {
       std::uint64_t bits;
       std::memcpy(&bits, &memory_[i], sizeof bits);
-      all_ones |= static_cast<std::uint32_t>((bits >> 52 & 0x7ff) == 0x7ff);
+      carries |= (bits & kExponent) + kExponentOne;
     }
-    if (!all_ones) [[likely]]
+    if (!(carries >> 63)) [[likely]]
       continue;
     for (std::size_t r = from / width; r * width < to; ++r)
       if (auto bad = non_finite_in(memory_[r * width], memory_.data() + r * width + 1)) return bad;

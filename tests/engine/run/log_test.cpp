@@ -200,6 +200,32 @@ TEST(LogBook, NotesTheFirstNonFiniteValue) {
   EXPECT_EQ(log.matrix()(1, 2), -inf);           // logged as it is
 }
 
+// Only inf and NaN count, whatever their sign, the largest finite numbers and the subnormals not,
+// and in whichever chunk of the log's memory they first come (a row of 3 values, 2,000 rows).
+TEST(LogBook, TheFirstNonFiniteValueIsFoundAmongTheLargestFiniteOnes) {
+  const double inf = std::numeric_limits<double>::infinity(), largest = std::numeric_limits<double>::max();
+  const double values[] = {-inf, inf, std::nan(""), -std::nan("")};
+  for (const double bad : values)
+    for (const long at : {0L, 700L, 1999L}) {
+      LogBook book;
+      Log& log = book.open("a", {"u", "v"}, 2000, std::nullopt, true);
+      for (long k = 0; k < 2000; ++k) {
+        const double row[2] = {k % 2 ? largest : -largest, k == at ? bad : std::numeric_limits<double>::denorm_min()};
+        log.append(0.5 * static_cast<double>(k), row);
+      }
+      ASSERT_TRUE(log.first_non_finite()) << bad << " at row " << at;
+      EXPECT_EQ(log.first_non_finite()->t, 0.5 * static_cast<double>(at));
+      EXPECT_EQ(log.first_non_finite()->column, 1u);
+    }
+  LogBook book;
+  Log& log = book.open("a", {"u"}, 2000, std::nullopt, true);
+  for (long k = 0; k < 2000; ++k) {
+    const double row[1] = {k % 2 ? largest : -std::numeric_limits<double>::min()};
+    log.append(static_cast<double>(k), row);
+  }
+  EXPECT_FALSE(log.first_non_finite());
+}
+
 // A log only on file notes it as it writes the rows; its text says inf as it is.
 TEST(LogBook, ALogOnFileOnlyNotesTheFirstNonFiniteValueToo) {
   blockrun::test::TempDir dir;
