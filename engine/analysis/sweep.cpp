@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+
 #include "engine/counter_random.hpp"
 #include "engine/io/csv.hpp"
 #include "engine/load/json_source.hpp"
@@ -17,6 +18,7 @@
 #include "engine/run/log.hpp"
 #include "engine/compile/program.hpp"
 #include "engine/run/simulator.hpp"
+#include "engine/analysis/row_norms.hpp"
 #include "engine/analysis/sweep_results.hpp"
 #include "engine/analysis/sweep_journal.hpp"
 
@@ -153,9 +155,9 @@ double reduce_rows(Reduction r, const Rows& rows, const std::vector<int>& column
 }
 
 // The metrics that reduce each row's norm (max_norm, rms_norm, final_norm) of the same columns of
-// one log kept in memory, in one pass over its rows: each row's sum of squares made once for all
-// of them, with the operations of reduce_rows in its order, so each value is reduce_rows' bit for
-// bit (docs/sweeps.md: a case costs little beyond its run).
+// one log kept in memory, in one pass over its rows (reduce_row_norms): each row's sum of squares
+// made once for all of them, with the operations of reduce_rows in its order, so each value is
+// reduce_rows' bit for bit (docs/sweeps.md: a case costs little beyond its run).
 struct NormPass {
   const Log* log;
   const std::vector<int>* columns;
@@ -163,36 +165,23 @@ struct NormPass {
 
   void reduce(std::vector<double>& values) const {
     const auto rows = log->rows_in_memory();
-    const Eigen::Index n = rows.rows();
-    const Eigen::Index width = rows.cols();
+    const std::size_t n = static_cast<std::size_t>(rows.rows()), width = static_cast<std::size_t>(rows.cols());
     const double* data = rows.data();
-    const std::vector<int>& cols = *columns;
-    bool wants_max = false, wants_rms = false;
+    const bool norms = std::any_of(metrics.begin(), metrics.end(), [](const auto& m) { return m.second != Reduction::FinalNorm; });
+    const RowNorms all = norms && n > 0 ? reduce_row_norms(data, n, width, *columns) : RowNorms{};
     for (const auto& [m, r] : metrics) {
-      wants_max = wants_max || r == Reduction::MaxNorm;
-      wants_rms = wants_rms || r == Reduction::RmsNorm;
-    }
-    const auto square_of_row = [&](Eigen::Index k) {
-      const double* row = data + k * width;
-      double s = 0;
-      for (int c : cols) s += row[c] * row[c];
-      return s;
-    };
-    double largest = -INFINITY, acc = 0.0;
-    if (wants_max || wants_rms) {
-      for (Eigen::Index k = 0; k < n; ++k) {
-        const double s = square_of_row(k);
-        // reduce_rows stops at the first NaN and keeps it: so does this, NaN staying NaN.
-        if (!std::isnan(largest)) largest = s > largest || std::isnan(s) ? s : largest;
-        const double norm = std::sqrt(s);
-        acc += norm * norm;
+      if (n == 0) {
+        values[m] = std::nan("");
+      } else if (r == Reduction::MaxNorm) {
+        values[m] = std::sqrt(all.largest_square);
+      } else if (r == Reduction::RmsNorm) {
+        values[m] = std::sqrt(all.sum_of_squares / static_cast<double>(n));
+      } else {  // FinalNorm
+        const double* last = data + (n - 1) * width;
+        double s = 0;
+        for (int c : *columns) s += last[c] * last[c];
+        values[m] = std::sqrt(s);
       }
-    }
-    for (const auto& [m, r] : metrics) {
-      if (n == 0) values[m] = std::nan("");
-      else if (r == Reduction::MaxNorm) values[m] = std::sqrt(largest);
-      else if (r == Reduction::RmsNorm) values[m] = std::sqrt(acc / static_cast<double>(n));
-      else values[m] = std::sqrt(square_of_row(n - 1));  // FinalNorm
     }
   }
 };

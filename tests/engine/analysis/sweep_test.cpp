@@ -7,6 +7,9 @@
 #include <ostream>
 #include <cstring>
 #include <map>
+#include <array>
+#include <limits>
+#include <random>
 
 #include "blocks/library.hpp"
 #include "engine/counter_random.hpp"
@@ -129,6 +132,52 @@ TEST(Sweep, EveryReductionMatchesItsHandWorkedValue) {
   ASSERT_EQ(r.metrics.size(), expected.size());
   for (std::size_t m = 0; m < expected.size(); ++m)
     EXPECT_NEAR(r.metrics[m], expected[m], 1e-15) << sweep.metrics()[m].name;
+}
+
+// max_norm and rms_norm of a long log (three chunks of the one pass and a part) are those of the
+// row-by-row definition bit for bit: each row's 0 + a^2 + b^2 + c^2 in the columns' order, the
+// largest's root, and the root of the mean of the squared roots summed in row order; with a NaN
+// (either sign) or an inf in a row of the second chunk too. (The metrics name no columns: all of
+// the log's, here three.)
+TEST(Sweep, NormsOfALongLogAreTheRowByRowOnesBitForBit) {
+  TempDir dir;
+  dir.write("toy.json", kToyDiagram);
+  const auto file = dir.write("s.json", R"({"blockrun_sweep": 1, "diagram": "toy.json",
+    "metrics": {"max": {"log": "log", "reduce": "max_norm"}, "rms": {"log": "log", "reduce": "rms_norm"},
+                "last": {"log": "log", "reduce": "final_norm"}}})");
+  const Sweep sweep = Sweep::load(file.string(), registry());
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double odd : {0.0, std::nan(""), -std::nan(""), inf}) {
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> value(-0.5, 0.5);
+    LogBook logs;
+    Log& log = logs.open("log", {"a", "b", "c"}, 1000, std::nullopt, true);
+    std::vector<std::array<double, 3>> rows(1000);
+    for (long k = 0; k < 1000; ++k) {
+      for (double& v : rows[k]) v = value(random);
+      if (k == 600) rows[k][1] = odd;
+      // The largest row, whose square is 1 + 2 ulp in this order of the columns (1 + 1 ulp backwards).
+      if (k == 700) rows[k] = {1, 0x1.8p-27, 0x1.8p-27};
+      log.append(0.001 * static_cast<double>(k), rows[k].data());
+    }
+    double largest = -inf, sum = 0, last = 0;
+    for (const auto& [a, b, c] : rows) {
+      double s = 0;
+      s += a * a;
+      s += b * b;
+      s += c * c;
+      if (!std::isnan(largest)) largest = s > largest || std::isnan(s) ? s : largest;
+      const double norm = std::sqrt(s);
+      sum += norm * norm;
+      last = norm;
+    }
+    const std::vector<double> expected = {std::sqrt(largest), std::sqrt(sum / 1000), last};
+    const std::vector<double> got = sweep.reduce(logs);
+    ASSERT_EQ(got.size(), 3u);
+    for (std::size_t m = 0; m < 3; ++m)  // a NaN's sign is the compiler's choice of operand order
+      EXPECT_TRUE(std::isnan(expected[m]) ? std::isnan(got[m]) : std::memcmp(&got[m], &expected[m], sizeof(double)) == 0)
+          << sweep.metrics()[m].name << " with " << odd << ": " << got[m] << " against " << expected[m];
+  }
 }
 
 TEST(Sweep, ResultsAreTheSameBytesWhateverTheThreadsAndShards) {
