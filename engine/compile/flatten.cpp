@@ -167,8 +167,16 @@ class Flattener {
     }
 
     for (const DiagramBlock& b : diagram.blocks) {
-      const std::string path = path_of(prefix, b.name);
       const BlockInfo& info = registry_.get(b.type);
+      if (resolved_ && info.role == StructureRole::None && !may_change(b, instances_[index])) {
+        Local local;  // depends on no changed parameter: as it was, its place kept (the flat indices are compile's)
+        local.kind = Kind::Real;
+        local.flat = static_cast<int>(flat_.blocks.size());
+        flat_.blocks.emplace_back();
+        instances_[index].blocks.push_back(std::move(local));
+        continue;
+      }
+      const std::string path = path_of(prefix, b.name);
       Local local;
       local.diagram = &diagram;
       local.written = &b;
@@ -425,13 +433,6 @@ class Flattener {
       return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
     };
     FlatBlock flat;
-    if (resolved_ && !instances_[index].all_changed && !mentions(*b.params, instances_[index].changed) &&
-        !(b.sample_time && mentions(*b.sample_time, instances_[index].changed))) {
-      local.kind = Kind::Real;  // depends on no changed parameter: as it was
-      local.flat = static_cast<int>(flat_.blocks.size());
-      flat_.blocks.emplace_back();
-      return;
-    }
     if (resolved_) {
       try {
         resolved_->push_back({static_cast<int>(flat_.blocks.size()), &info,
@@ -502,6 +503,12 @@ class Flattener {
         throw Error("unknown parameter '" + name + "' for " + info.type, pw, did_you_mean(name, info.param_names()));
       if (name == "port" && !value.is_string()) throw Error("expected the port's name, a string", pw);
     }
+  }
+
+  // resolve(): whether a block's parameters or sample time may take another value, naming a
+  // parameter of its instance that changed.
+  static bool may_change(const DiagramBlock& b, const Instance& inst) {
+    return inst.all_changed || mentions(*b.params, inst.changed) || (b.sample_time && mentions(*b.sample_time, inst.changed));
   }
 
   // Whether a value as written names one of `names` ($NAME, or inside an expression, an array or
