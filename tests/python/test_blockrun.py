@@ -527,6 +527,40 @@ def test_trim_then_linearize_about_the_operating_point(tmp_path):
     assert lin["A"][0, 0] == pytest.approx(0, abs=1e-9) and lin["t"] == 0
 
 
+def test_runs_from_an_operating_point_are_the_programs_runs_with_op(program, tmp_path):
+    # x_{k+1} = x_k + K from 0, logged, and a trim's free input held (op.json "inputs").
+    (tmp_path / "count.json").write_text(json.dumps({
+        "blockrun": 1, "name": "count", "simulation": {"dt": 0.1, "t_final": 1}, "parameters": {"K": 1},
+        "blocks": [{"name": "x", "type": "UnitDelay"}, {"name": "next", "type": "Sum"},
+                   {"name": "k", "type": "Constant", "params": {"value": "$K"}}, {"name": "log", "type": "ToWorkspace"}],
+        "links": [{"from": "x", "to": ["next.in1", "log"]}, {"from": "k", "to": "next.in2"}, {"from": "next", "to": "x"}]}))
+    saved = run_program(program, str(tmp_path / "count.json"), "--save-op", "0.5", "--out", str(tmp_path / "a"), "--quiet")
+    assert saved.returncode == 0, saved.stderr
+    op = tmp_path / "a" / "op.json"
+    again = run_program(program, str(tmp_path / "count.json"), "--op", str(op), "--out", str(tmp_path / "b"), "--quiet")
+    assert again.returncode == 0, again.stderr
+    _, rows = read_csv(tmp_path / "b" / "log.csv")
+    d = blockrun.load(tmp_path / "count.json")
+    r = d.run(op=op)
+    assert np.array_equal(r["log"].t, rows[:, 0]) and np.array_equal(r["log"].values, rows[:, 1:])
+    assert r["log"].t[0] == 0.5 and r["log"].t[1] == pytest.approx(0.6) and list(r["log"].values[:2, 0]) == [5, 6]
+    sim = d.compile(op=op)
+    assert sim.time == 0.5
+    for _ in range(2):  # each run starts from the operating point again
+        r = sim.run()
+        assert np.array_equal(r["log"].values, rows[:, 1:]) and sim.time == 1
+    sim.advance_to(0.7)
+    assert sim.time == pytest.approx(0.7) and sim.signal("x") == 7
+    assert list(sim.run(set={"K": 2})["log"].values[:3, 0]) == [5, 7, 9]
+    # The trim's op.json: its free input u held at 3.375 keeps x at the equilibrium 1.5.
+    blockrun.trim(cubic(0), free="u", fix={"x": 1.5}, out=tmp_path / "eq.json")
+    x = cubic(0).run(op=tmp_path / "eq.json")["log"].values[:, 0]
+    assert np.all(np.abs(x - 1.5) < 1e-9)
+    with pytest.raises(blockrun.DiagramError) as caught:
+        d.compile(op=tmp_path / "missing.json")
+    assert "missing.json" in str(caught.value)
+
+
 def test_linearize_and_trim_refusals_are_diagram_errors():
     with pytest.raises(blockrun.DiagramError) as caught:
         blockrun.linearize(cubic(), inputs="cub", outputs="x")

@@ -370,23 +370,35 @@ struct PySimulation {
     RunOptions run = options;
     run.stop = stop;
     RunResult r = simulator->run(run);
-    time = simulator->program().time(std::max(0L, r.steps_run - 1));
+    time = simulator->program().time(r.first_step + std::max(0L, r.steps_run - 1));  // steps_run counts from an op's step
     return {std::move(r), hand_over_logs()};
   }
 };
 
 std::shared_ptr<PySimulation> compile_diagram(const PyDiagram& d, const py::object& set, const py::object& t_final,
-                                              const py::object& seed, const py::object& out) {
+                                              const py::object& seed, const py::object& out, const py::object& op) {
   CompileOptions options = compile_options(set, t_final, seed);
   auto s = std::make_shared<PySimulation>();
   s->diagram = d;
   s->options = run_options(out);
+  const std::optional<std::string> op_file =
+      op.is_none() ? std::nullopt : std::optional<std::string>(py::str(py::module_::import("os").attr("fspath")(op)));
   {
     py::gil_scoped_release nogil;
-    s->simulator = std::make_unique<Simulator>(compile(*d.model, *d.registry, options));
+    // An operating point (docs/diagram-format.md#operating-points): every run starts from its
+    // states, its inputs held at their values, as `blockrun --op` runs.
+    std::vector<OpInput> op_inputs;
+    if (op_file) {
+      op_inputs = read_op_inputs(*op_file);
+      add_op_input_points(options, op_inputs);
+    }
+    Program program = compile(*d.model, *d.registry, options);
+    apply_op_inputs(program, op_inputs);
+    s->simulator = std::make_unique<Simulator>(std::move(program));
+    if (op_file) s->options.start = read_op_file(*op_file, *s->simulator);
   }
   s->compiled = std::move(options);
-  s->time = s->simulator->program().t_start();
+  s->time = s->simulator->program().time(s->options.start ? s->options.start->step : 0);
   return s;
 }
 
@@ -788,11 +800,11 @@ PYBIND11_MODULE(_blockrun, m) {
   py::class_<PyDiagram>(m, "Diagram", "A loaded diagram: run() it, or compile() it once to run it many times.")
       .def_property_readonly("name", [](const PyDiagram& d) { return d.model->name; })
       .def("compile", &compile_diagram, py::kw_only(), py::arg("set") = py::none(), py::arg("t_final") = py::none(),
-           py::arg("seed") = py::none(), py::arg("out") = py::none())
-      .def("run", [](const PyDiagram& d, const py::object& set, const py::object& t_final, const py::object& seed, const py::object& out) {
-             return run_simulation(*compile_diagram(d, set, t_final, seed, out), py::none());
-           }, py::kw_only(), py::arg("set") = py::none(), py::arg("t_final") = py::none(), py::arg("seed") = py::none(),
-           py::arg("out") = py::none())
+           py::arg("seed") = py::none(), py::arg("out") = py::none(), py::arg("op") = py::none())
+      .def("run", [](const PyDiagram& d, const py::object& set, const py::object& t_final, const py::object& seed, const py::object& out,
+                     const py::object& op) { return run_simulation(*compile_diagram(d, set, t_final, seed, out, op), py::none()); },
+           py::kw_only(), py::arg("set") = py::none(), py::arg("t_final") = py::none(), py::arg("seed") = py::none(),
+           py::arg("out") = py::none(), py::arg("op") = py::none())
       .def("__repr__", [](const PyDiagram& d) { return "<blockrun.Diagram '" + d.model->name + "'>"; });
 
   m.def("load", &load_file, py::arg("path"));
