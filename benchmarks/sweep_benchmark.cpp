@@ -1,5 +1,6 @@
 // Sweeps (docs/diagram-format.md#7-sweeps-many-runs-of-one-diagram) of the SCARA Jacobian-transpose diagram (Part 1: 5,001 steps, dt = 1 ms):
-//  - what one case costs beyond its step loop: compile (with its overrides), open the logs, reduce;
+//  - what one case costs beyond its step loop: re-set the thread's compiled diagram with its
+//    overrides (or compile it, as sweeps did before), reduce its logs (goal <= 15 us);
 //  - the speed-up of 2 jobs over 1 (goal >= 1.8x on a 2-core machine);
 //  - the throughput of a 10,000-case sweep against the ideal cases x step loop / cores
 //    (counter "vs_ideal", goal <= 1.25).
@@ -100,6 +101,21 @@ void BM_ScaraSetParameters(benchmark::State& state) {
   for (auto _ : state) simulator.set_parameters(sweep.diagram(), registry(), sweep.compile_options(i++ % sweep.cases()));
 }
 BENCHMARK(BM_ScaraSetParameters)->Unit(benchmark::kMicrosecond);
+
+// What a case does beyond its step loop, without the loop: its overrides and seed made, the
+// thread's compiled diagram re-set with them, and its logs (those of a run made once) reduced.
+// Against BM_ScaraCase - BM_ScaraStepLoop, the same figure without two noisy timings' difference.
+void BM_ScaraCaseBeyondItsLoop(benchmark::State& state) {
+  const Sweep& sweep = sweep_of(400);
+  Simulator simulator(compile(sweep.diagram(), registry(), sweep.compile_options(0)));
+  simulator.run(in_memory());
+  long i = 0;
+  for (auto _ : state) {
+    simulator.set_parameters(sweep.diagram(), registry(), sweep.compile_options(i++ % sweep.cases()));
+    benchmark::DoNotOptimize(sweep.reduce(simulator.logs()));
+  }
+}
+BENCHMARK(BM_ScaraCaseBeyondItsLoop)->Unit(benchmark::kMicrosecond);
 
 // The parts of a case beyond the loop, one by one.
 void BM_ScaraCompile(benchmark::State& state) {
