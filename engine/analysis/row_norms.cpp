@@ -3,19 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__x86_64__) || defined(__i386__)
+#if defined(__x86_64__)
 #include <immintrin.h>
-#define BLOCKRUN_X86 1
+#define BLOCKRUN_X86_64 1
 #endif
 
 namespace blockrun {
 
 namespace {
 
+// Rows go in chunks: each chunk's squares, then its largest and its roots, vectorised; the sum of
+// a chunk's squared norms is taken while the next chunk's squares are made.
 constexpr std::size_t kChunk = 256;
 
-// v[j] = sqrt(v[j]) * sqrt(v[j]), numbers with no NaN. A packed square root is the scalar one
-// (IEEE 754: correctly rounded), so every width gives the same bits.
+// ---- The squared roots: v[j] = sqrt(v[j]) * sqrt(v[j]), for numbers with no NaN. -------------
+// A packed square root is the scalar one (IEEE 754: correctly rounded), so every width gives the
+// same bits; the widest the processor has is chosen once.
+
 void squared_roots_scalar(double* v, std::size_t count) {
   for (std::size_t j = 0; j < count; ++j) {
     const double root = std::sqrt(v[j]);
@@ -23,7 +27,7 @@ void squared_roots_scalar(double* v, std::size_t count) {
   }
 }
 
-#if BLOCKRUN_X86
+#if BLOCKRUN_X86_64
 __attribute__((target("avx512f"))) void squared_roots_avx512(double* v, std::size_t count) {
   std::size_t j = 0;
   for (; j + 8 <= count; j += 8) {
@@ -45,9 +49,8 @@ __attribute__((target("avx2"))) void squared_roots_avx2(double* v, std::size_t c
 
 using SquaredRoots = void (*)(double*, std::size_t);
 
-// The widest the processor runs, chosen once.
 SquaredRoots squared_roots() {
-#if BLOCKRUN_X86
+#if BLOCKRUN_X86_64
   static const SquaredRoots chosen = __builtin_cpu_supports("avx512f") ? squared_roots_avx512
                                      : __builtin_cpu_supports("avx2")  ? squared_roots_avx2
                                                                        : squared_roots_scalar;
@@ -57,46 +60,72 @@ SquaredRoots squared_roots() {
 #endif
 }
 
-// Each row's sum of squares 0 + x_c1^2 + x_c2^2 + ... in the columns' order, into squares[j]; the
-// largest of them so far in `largest` (a sum of squares is never -0, so with no NaN any order of
-// comparisons gives the same), whether there was a NaN in `nan`. And, interleaved with that
-// independent work, the previous chunk's squared norms added to `sum` in row order: the one chain
-// of dependent additions, which alone would hold the loop to an addition's latency per row.
-template <int N>
-void squares_and_sum(const double* block, std::size_t width, const int* columns, std::size_t count, double* squares,
-                     const double* previous, std::size_t previous_count, double& largest, bool& nan, double& sum) {
-  double m = largest, total = sum;
-  bool any_nan = false;
-  for (std::size_t j = 0; j < count; ++j) {
-    const double* row = block + j * width;
-    double s = 0;
-    for (int c = 0; c < N; ++c) s += row[columns[c]] * row[columns[c]];
-    squares[j] = s;
-    any_nan |= s != s;
-    m = s > m ? s : m;
-    if (j < previous_count) total += previous[j];
+// ---- The largest of a chunk's squares, and whether one is a NaN. -----------------------------
+// Without a NaN, the maximum is the same in any order (and a sum of squares is never -0), so
+// it is taken two lanes at a time; a NaN is seen as a comparison with itself that fails.
+
+bool largest_without_nan(const double* v, std::size_t count, double& largest) {
+  std::size_t j = 0;
+  double m = largest;
+  bool nan = false;
+#if BLOCKRUN_X86_64  // SSE2: every x86-64 has it
+  __m128d lanes = _mm_set1_pd(largest), unordered = _mm_setzero_pd();
+  for (; j + 2 <= count; j += 2) {
+    const __m128d x = _mm_loadu_pd(v + j);
+    unordered = _mm_or_pd(unordered, _mm_cmpunord_pd(x, x));
+    lanes = _mm_max_pd(x, lanes);
   }
-  for (std::size_t j = count; j < previous_count; ++j) total += previous[j];
+  nan = _mm_movemask_pd(unordered) != 0;
+  m = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
+#endif
+  for (; j < count; ++j) {
+    nan |= v[j] != v[j];
+    m = v[j] > m ? v[j] : m;
+  }
+  if (nan) return false;
   largest = m;
-  nan = any_nan;
+  return true;
+}
+
+// ---- Each row's sum of squares, with the previous chunk's sum. -------------------------------
+// squares[j] = x_c1^2 + x_c2^2 + ... of row j, in the columns' order (the definition's 0 + x_c1^2
+// is x_c1^2 exactly: a square is never -0). Interleaved with that independent work, `previous`
+// (the last chunk's squared norms) is added to `sum` in row order: the one chain of dependent
+// additions, which alone would hold the pass to an addition's latency per row.
+template <int N>
+void squares_beside_sum(const double* block, std::size_t width, const int* columns, std::size_t count, double* squares,
+                        const double* previous, std::size_t previous_count, double& sum) {
+  int c[N];
+  std::copy(columns, columns + N, c);
+  double total = sum;
+  const auto square = [&](std::size_t j) {
+    const double* row = block + j * width;
+    double s = row[c[0]] * row[c[0]];
+    for (int k = 1; k < N; ++k) s += row[c[k]] * row[c[k]];
+    return s;
+  };
+  if (previous_count >= count) {  // a whole chunk before this one: no test per row
+    for (std::size_t j = 0; j < count; ++j) {
+      squares[j] = square(j);
+      total += previous[j];
+    }
+    for (std::size_t j = count; j < previous_count; ++j) total += previous[j];
+  } else {  // the first chunk, or the one after a NaN's (nothing before it waits)
+    for (std::size_t j = 0; j < count; ++j) squares[j] = square(j);
+    for (std::size_t j = 0; j < previous_count; ++j) total += previous[j];
+  }
   sum = total;
 }
 
-// The same for any number of columns.
-void squares_and_sum_any(const double* block, std::size_t width, const std::vector<int>& columns, std::size_t count,
-                         double* squares, const double* previous, std::size_t previous_count, double& largest, bool& nan,
-                         double& sum) {
-  nan = false;
+void squares_beside_sum_any(const double* block, std::size_t width, const std::vector<int>& columns, std::size_t count,
+                            double* squares, const double* previous, std::size_t previous_count, double& sum) {
   for (std::size_t j = 0; j < count; ++j) {
     const double* row = block + j * width;
     double s = 0;
     for (const int c : columns) s += row[c] * row[c];
     squares[j] = s;
-    nan |= s != s;
-    largest = s > largest ? s : largest;
-    if (j < previous_count) sum += previous[j];
   }
-  for (std::size_t j = count; j < previous_count; ++j) sum += previous[j];
+  for (std::size_t j = 0; j < previous_count; ++j) sum += previous[j];
 }
 
 }  // namespace
@@ -110,18 +139,16 @@ RowNorms reduce_row_norms(const double* data, std::size_t rows, std::size_t widt
     const std::size_t count = std::min(kChunk, rows - from);
     double* squares = chunks[k % 2];
     const double* previous = chunks[(k + 1) % 2];
-    double chunk_largest = largest;
-    bool nan = false;
     const double* block = data + from * width;
     switch (columns.size()) {
-      case 1: squares_and_sum<1>(block, width, columns.data(), count, squares, previous, pending, chunk_largest, nan, sum); break;
-      case 2: squares_and_sum<2>(block, width, columns.data(), count, squares, previous, pending, chunk_largest, nan, sum); break;
-      case 3: squares_and_sum<3>(block, width, columns.data(), count, squares, previous, pending, chunk_largest, nan, sum); break;
-      case 4: squares_and_sum<4>(block, width, columns.data(), count, squares, previous, pending, chunk_largest, nan, sum); break;
-      default: squares_and_sum_any(block, width, columns, count, squares, previous, pending, chunk_largest, nan, sum);
+      case 1: squares_beside_sum<1>(block, width, columns.data(), count, squares, previous, pending, sum); break;
+      case 2: squares_beside_sum<2>(block, width, columns.data(), count, squares, previous, pending, sum); break;
+      case 3: squares_beside_sum<3>(block, width, columns.data(), count, squares, previous, pending, sum); break;
+      case 4: squares_beside_sum<4>(block, width, columns.data(), count, squares, previous, pending, sum); break;
+      default: squares_beside_sum_any(block, width, columns, count, squares, previous, pending, sum);
     }
     pending = 0;
-    if (nan || std::isnan(largest)) [[unlikely]] {
+    if (std::isnan(largest) || !largest_without_nan(squares, count, largest)) [[unlikely]] {
       // Row by row as the definition goes: the first NaN is kept, and it runs through the sum.
       for (std::size_t j = 0; j < count; ++j) {
         const double s = squares[j];
@@ -131,7 +158,6 @@ RowNorms reduce_row_norms(const double* data, std::size_t rows, std::size_t widt
       }
       continue;
     }
-    largest = chunk_largest;
     roots(squares, count);
     pending = count;
   }
