@@ -508,7 +508,10 @@ class Flattener {
   // resolve(): whether a block's parameters or sample time may take another value, naming a
   // parameter of its instance that changed.
   static bool may_change(const DiagramBlock& b, const Instance& inst) {
-    return inst.all_changed || mentions(*b.params, inst.changed) || (b.sample_time && mentions(*b.sample_time, inst.changed));
+    if (inst.all_changed) return true;
+    for (const std::string& name : b.names_used)
+      if (inst.changed.count(name)) return true;
+    return false;
   }
 
   // Whether a value as written names one of `names` ($NAME, or inside an expression, an array or

@@ -336,9 +336,23 @@ class Loader {
     if (comment) m.comment = text(d, *comment, "comment", node);
     if (params) m.params = params;
     if (sample_time) m.sample_time = *sample_time;
+    add_names_used(*m.params, m.names_used);
+    if (m.sample_time) add_names_used(*m.sample_time, m.names_used);
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m, pointer_join("/blocks", index));
     d.block_index.insert(m.name, d.blocks.size());
     d.blocks.push_back(std::move(m));
+  }
+
+  // The NAMEs of the $NAMEs in a value as written (strings; inside arrays and objects too).
+  static void add_names_used(const Json& value, std::vector<std::string>& names) {
+    if (value.is_string()) {
+      const std::string& text = value.get_ref<const std::string&>();
+      if (text.find('$') == std::string::npos) return;  // most strings: a file, a choice, a label
+      for (std::string& name : dollar_names(text))
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(std::move(name));
+    } else if (value.is_array() || value.is_object()) {
+      for (const auto& element : value) add_names_used(element, names);
+    }
   }
 
   [[noreturn]] static void refuse_block_key(const Diagram& d, const Json& b, std::uint32_t node, const std::string& key) {

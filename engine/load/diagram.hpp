@@ -34,6 +34,9 @@ struct DiagramBlock {
   // Diagram keeps alive, so loading copies no parameter.
   const Json* params = &null_json();
   std::optional<Json> sample_time;   // as written
+  // Every NAME of a $NAME its params and sample time write (alone or in an expression), once
+  // each: which parameters of its diagram its values depend on (Program::set_parameters).
+  std::vector<std::string> names_used;
   std::uint32_t node = JsonDocument::kNoNode;  // the block object's node in its document (for messages)
   std::shared_ptr<const Diagram> subsystem;  // a Subsystem's inner diagram
 
