@@ -2,6 +2,10 @@
 
 #include "blocks/robotics/robot_cache.hpp"
 
+#include <cstdint>
+#include <map>
+#include <mutex>
+
 namespace blockrun::blocks {
 
 std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const std::string& name) {
@@ -18,6 +22,43 @@ std::shared_ptr<const robot::Robot> dynamics_robot(const Params& params, const s
 
 DynamicsBlock::DynamicsBlock(const Params& params)
     : Block(params), robot_(dynamics_robot(params)), dyn_(*robot_), n_(robot_->dof()) {}
+
+SharedDynamics::SharedDynamics(std::shared_ptr<const robot::Robot> model)
+    : model_(std::move(model)), dyn_(*model_), n_(model_->dof()), B_(n_, n_), h_(n_), last_(2 * static_cast<std::size_t>(n_)) {}
+
+void SharedDynamics::compute(const double* q, const double* qd) {
+  dyn_.inertia_and_effects(Eigen::Map<const Eigen::VectorXd>(q, n_), Eigen::Map<const Eigen::VectorXd>(qd, n_), B_, h_);
+  std::copy(q, q + n_, last_.begin());
+  std::copy(qd, qd + n_, last_.begin() + n_);
+  valid_ = true;
+  ++computations_;
+}
+
+std::shared_ptr<SharedDynamics> shared_dynamics(const std::shared_ptr<const robot::Robot>& model, const double* q_buffer,
+                                                const double* qd_buffer) {
+  struct Shared {
+    std::mutex mutex;
+    std::map<std::string, std::weak_ptr<SharedDynamics>> entries;
+  };
+  static Shared registry;
+  const auto address = [](const void* p) { return std::to_string(reinterpret_cast<std::uintptr_t>(p)); };
+  const std::string key = address(model.get()) + "/" + address(q_buffer) + "/" + address(qd_buffer);
+  std::lock_guard<std::mutex> lock(registry.mutex);
+  for (auto it = registry.entries.begin(); it != registry.entries.end();)  // forget expired entries
+    it = it->second.expired() ? registry.entries.erase(it) : std::next(it);
+  if (auto found = registry.entries.find(key); found != registry.entries.end())
+    if (auto shared = found->second.lock()) return shared;
+  auto shared = std::make_shared<SharedDynamics>(model);
+  registry.entries[key] = shared;
+  return shared;
+}
+
+void DynamicsBlock::share_dynamics() {
+  // Called again (without allocating) when an enabled subsystem resets its blocks: the buffers
+  // are the same, so is the entry.
+  if (!shared_) shared_ = shared_dynamics(robot_, in(0).data(), in(1).data());
+  shared_->invalidate();
+}
 
 void DynamicsBlock::expect_joint_inputs(SizeContext& sizes, std::initializer_list<const char*> inputs) const {
   int port = 0;

@@ -19,11 +19,12 @@ class ForwardDynamics final : public DynamicsBlock {
   explicit ForwardDynamics(const Params& params);
 
   void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
   void output(const Step& step) override;
 
  private:
-  Eigen::MatrixXd B_;
-  Eigen::VectorXd h_;
+  // The run failure of a B(q) that is not positive definite, naming q and B.
+  [[noreturn]] void refuse(const Step& step, const double* q, const Eigen::MatrixXd& B) const;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

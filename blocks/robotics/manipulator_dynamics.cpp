@@ -34,13 +34,17 @@ void ManipulatorDynamics::infer_sizes(SizeContext& sizes) {
   sizes.set_output(1, {n_, 1});
 }
 
+void ManipulatorDynamics::initialize() {
+  if (output_used(0) && output_used(1)) share_dynamics();
+}
+
 void ManipulatorDynamics::output(const Step&) {
   const Eigen::Map<const Eigen::VectorXd> q(in(0).data(), n_);
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
   if (output_used(0) && output_used(1)) {
-    Eigen::Map<Eigen::MatrixXd> B(out(0).data(), n_, n_);
-    Eigen::Map<Eigen::VectorXd> h(out(1).data(), n_);
-    dyn_.inertia_and_effects(q, qd, B, h);
+    shared_->at(q.data(), qd.data());  // a ForwardDynamics of the same robot and q, qd takes them too
+    Eigen::Map<Eigen::MatrixXd>(out(0).data(), n_, n_) = shared_->B();
+    Eigen::Map<Eigen::VectorXd>(out(1).data(), n_) = shared_->h();
     return;
   }
   if (output_used(0)) {

@@ -16,6 +16,7 @@ class ManipulatorDynamics final : public DynamicsBlock {
   explicit ManipulatorDynamics(const Params& params);
 
   void infer_sizes(SizeContext& sizes) override;
+  void initialize() override;
   void output(const Step&) override;
 };
 

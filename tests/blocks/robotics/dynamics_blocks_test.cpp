@@ -5,12 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "blocks/library.hpp"
+#include "blocks/robotics/dynamics_support.hpp"
 #include "blocks/robotics/robot/dynamics.hpp"
 #include "blocks/robotics/robot/robot.hpp"
 #include "engine/error.hpp"
@@ -378,5 +382,103 @@ TEST(DynamicsBlocks, DescribeTheirEquations) {
   EXPECT_TRUE(contains(registry().get("InverseDynamics").doc, "tau = B(q) qdd + C(q, qd) qd + G(q)"));
 }
 
+// B(q) and h(q, qd) computed once for every dynamics block of a robot at the same q and qd: a
+// second request at the same values, bit for bit, takes the numbers of the first.
+TEST(SharedDynamics, ComputesBAndHOncePerQAndQdAndGivesTheLibrarysNumbers) {
+  const auto model = std::make_shared<const blockrun::robot::Robot>(load_robot("planar2"));
+  VectorXd q = vec({0.3, -0.7}), qd = vec({1.5, 0.0});
+  const auto shared = blockrun::blocks::shared_dynamics(model, q.data(), qd.data());
+  EXPECT_EQ(blockrun::blocks::shared_dynamics(model, q.data(), qd.data()), shared);  // same robot, same buffers
+  VectorXd other = qd;
+  EXPECT_NE(blockrun::blocks::shared_dynamics(model, q.data(), other.data()), shared);
+
+  blockrun::robot::Dynamics library(*model);
+  MatrixXd B(2, 2);
+  VectorXd h(2);
+  library.inertia_and_effects(q, qd, B, h);
+  shared->at(q.data(), qd.data());
+  shared->at(q.data(), qd.data());
+  EXPECT_EQ(shared->computations(), 1);
+  EXPECT_EQ(shared->B(), B);
+  EXPECT_EQ(shared->h(), h);
+  qd(1) = -0.0;  // equal as a number, not as bits: computed again
+  shared->at(q.data(), qd.data());
+  EXPECT_EQ(shared->computations(), 2);
+  q(0) = 0.4;
+  shared->at(q.data(), qd.data());
+  EXPECT_EQ(shared->computations(), 3);
+  library.inertia_and_effects(q, qd, B, h);
+  EXPECT_EQ(shared->B(), B);
+  EXPECT_EQ(shared->h(), h);
+}
+
+// A computed-torque controller's ManipulatorDynamics ("model", robot `controller`) and the
+// plant's ForwardDynamics ("dut", robot `plant`) on the same q and qd, for one step: the logs of
+// model.B, model.h and dut.qdd (each as a column of its values, row by row).
+std::vector<VectorXd> controller_and_plant(const std::string& controller, const std::string& plant, const VectorXd& q,
+                                           const VectorXd& qd, const VectorXd& tau, Json robots = nullptr) {
+  Json d = one_block("ForwardDynamics", plant, {{"q", q}, {"qd", qd}, {"tau", tau}}, {"qdd"}, robots);
+  d["blocks"].push_back({{"name", "model"}, {"type", "ManipulatorDynamics"}, {"params", {{"robot", controller}}}});
+  d["blocks"].push_back({{"name", "log_B"}, {"type", "ToWorkspace"}});
+  d["blocks"].push_back({{"name", "log_h"}, {"type", "ToWorkspace"}});
+  d["links"].push_back({{"from", "c_q"}, {"to", "model.q"}});
+  d["links"].push_back({{"from", "c_qd"}, {"to", "model.qd"}});
+  d["links"].push_back({{"from", "model.B"}, {"to", "log_B"}});
+  d["links"].push_back({{"from", "model.h"}, {"to", "log_h"}});
+  blockrun::Simulator sim(compile_json(d));
+  const blockrun::RunResult result = sim.run();
+  if (result.failure) throw *result.failure;
+  std::vector<VectorXd> logs;
+  for (const char* name : {"log_B", "log_h", "log_qdd"}) {
+    const MatrixXd log = sim.log(name);
+    logs.push_back(log.row(0).tail(log.cols() - 1).transpose());
+  }
+  return logs;
+}
+
+// The controller's B and h are the library's (shared with the plant when the robot is the same,
+// the plant's own otherwise), and the plant's qdd is Eigen's LLT solve with them bit for bit: on
+// one and two joints ForwardDynamics solves in plain arithmetic, the same operations in the
+// same order; on four, with LLT itself.
+TEST(ForwardDynamics, NextToAManipulatorDynamicsGivesTheLibrarysNumbersBitForBit) {
+  std::vector<std::pair<VectorXd, VectorXd>> states = planar2_states();
+  states.push_back({vec({0.0, -0.0}), vec({-0.0, 0.0})});
+  for (const std::string controller : {"planar2", "planar2_heavy"}) {
+    blockrun::robot::Dynamics model(load_robot(controller)), plant(load_robot("planar2"));
+    for (const auto& [q, qd] : states) {
+      MatrixXd B(2, 2), B_plant(2, 2);
+      VectorXd h(2), h_plant(2);
+      model.inertia_and_effects(q, qd, B, h);
+      plant.inertia_and_effects(q, qd, B_plant, h_plant);
+      // tau - h with zeros (and a -0) in it as well: the solves skip a division by a zero.
+      for (const VectorXd& tau : {vec({12.0, -4.5}), VectorXd(h_plant), vec({h_plant(0), -3.0}), vec({2.5, h_plant(1)})}) {
+        const auto logs = controller_and_plant(controller, "planar2", q, qd, tau);
+        VectorXd qdd = tau - h_plant;
+        Eigen::LLT<MatrixXd>(B_plant).solveInPlace(qdd);
+        EXPECT_EQ(logs[0], Eigen::Map<const VectorXd>(MatrixXd(B.transpose()).data(), 4)) << controller;
+        EXPECT_EQ(logs[1], h) << controller;
+        for (int i = 0; i < 2; ++i)
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(logs[2](i)), std::bit_cast<std::uint64_t>(qdd(i)))
+              << controller << " q = " << q.transpose() << " tau = " << tau.transpose() << ": " << logs[2].transpose()
+              << " vs " << qdd.transpose();
+      }
+    }
+  }
+  // One joint (a rod about z, gravity along -y), and four (arm4, through LLT).
+  Json robots = {{"rod", {{"gravity", {0, -9.81, 0}},
+                          {"joints", Json::array({{{"type", "revolute"}, {"a", 1}, {"mass", 2}, {"com", {-0.5, 0, 0}}}})}}}};
+  for (const VectorXd& tau : {vec({3.0}), vec({0.0})}) {
+    const auto logs = controller_and_plant("rod", "rod", vec({0.4}), vec({-1.2}), tau, robots);
+    VectorXd qdd = tau - logs[1];
+    Eigen::LLT<MatrixXd>(MatrixXd(logs[0].reshaped(1, 1))).solveInPlace(qdd);
+    EXPECT_EQ(logs[2], qdd);
+  }
+  const VectorXd q4 = vec({-0.2, 0.6, -1.0, 0.9}), qd4 = vec({1.1, -0.3, 0.5, 0.8}), tau4 = vec({5, -2, 1, 0.5});
+  const auto logs = controller_and_plant("arm4", "arm4", q4, qd4, tau4);
+  MatrixXd B4 = logs[0].reshaped(4, 4).transpose();
+  VectorXd qdd4 = tau4 - logs[1];
+  Eigen::LLT<MatrixXd>(B4).solveInPlace(qdd4);
+  EXPECT_EQ(logs[2], qdd4);
+}
 }  // namespace
 }  // namespace dynamics_blocks_test
