@@ -58,7 +58,32 @@ struct SundialsCallback {
   }
 };
 
+void linear_combination(int nvec, const double* c, const double* const* x, bool x0_is_z, double* z, long n) {
+  const double c0 = c[0];
+  for (long j = 0; j < n; ++j) {
+    double sum = x0_is_z ? (c0 == 1 ? z[j] : z[j] * c0) : c0 * x[0][j];
+    for (int i = 1; i < nvec; ++i) sum += c[i] * x[i][j];
+    z[j] = sum;
+  }
+}
+
 namespace {
+// N_VLinearCombination for ERKStep's vectors (docs/diagram-format.md#31-continuous-time):
+// linear_combination where it applies, the library's own (a scale, a linear sum, an x_i that is
+// z) elsewhere.
+constexpr int kMaxFusedVectors = 16;
+int fused_linear_combination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+  if (nvec < 3 || nvec > kMaxFusedVectors) return N_VLinearCombination_Serial(nvec, c, X, z);
+  double* const zd = NV_DATA_S(z);
+  const double* x[kMaxFusedVectors];
+  for (int i = 0; i < nvec; ++i) {
+    x[i] = NV_DATA_S(X[i]);
+    if (i > 0 && x[i] == zd) return N_VLinearCombination_Serial(nvec, c, X, z);
+  }
+  linear_combination(nvec, c, x, X[0] == z, zd, NV_LENGTH_S(z));
+  return 0;
+}
+
 // A source whose derivative jumps at a grid time (a CubicTrajectory's acceleration at t1) makes
 // the first step after it fail its error test until the step is as small as the jump demands:
 // from dt down to 1e-10 takes more than the libraries' default of 7 failures in a row.
@@ -128,9 +153,12 @@ void SundialsSolver::reset(OdeSystem& system, double t0) {
   // scale and a linear sum per stage), which ERKStep's clones of y inherit. It makes the same
   // operations on each element in the same order as the unfused scale and sums (z = c0 x0, then
   // z += c_i x_i), except for two vectors with c1 = +-c0 != 1, which ERKStep never asks for (its
-  // two-vector combination is y + h a10 F0): the same numbers.
-  if (method_ == Method::DormandPrince)
+  // two-vector combination is y + h a10 F0): the same numbers. Of three or more vectors, it is
+  // linear_combination's, the library's operations element by element.
+  if (method_ == Method::DormandPrince) {
     check(N_VEnableLinearCombination_Serial(y, SUNTRUE), "N_VEnableLinearCombination_Serial", t0);
+    y->ops->nvlinearcombination = &fused_linear_combination;
+  }
   const double max_step = options_.max_step;
   if (method_ == Method::Bdf) {
     memory_ = CVodeCreate(CV_BDF, c);

@@ -16,6 +16,13 @@
 
 namespace blockrun {
 
+// ode45's stage combinations z = sum c_i x_i over n elements, nvec >= 3 vectors: the operations of
+// SUNDIALS' N_VLinearCombination_Serial on each element, in its order (z = c_0 x_0, or z = z c_0
+// where x_0 is z, the product skipped where c_0 is 1; then z += c_i x_i for i = 1, 2, ...), so the
+// same numbers, but element by element rather than vector by vector: each element stays in a
+// register instead of a load and a store per vector. `x0_is_z`: x[0] is z; no other x[i] may be.
+void linear_combination(int nvec, const double* c, const double* const* x, bool x0_is_z, double* z, long n);
+
 class SundialsSolver final : public Solver {
  public:
   enum class Method { DormandPrince, Bdf };
