@@ -3,6 +3,7 @@
 // it carries no inertial parameters, its Dynamics, and the size check of their n x 1 joint inputs.
 #pragma once
 
+#include <cstdint>
 #include <cstring>
 #include <initializer_list>
 #include <memory>
@@ -34,8 +35,7 @@ class SharedDynamics {
   explicit SharedDynamics(std::shared_ptr<const robot::Robot> model);
   // Computes B(q) and h(q, qd) (n values each of q and qd) unless they are already at these.
   void at(const double* q, const double* qd) {
-    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(n_);
-    if (valid_ && std::memcmp(q, last_.data(), bytes) == 0 && std::memcmp(qd, last_.data() + n_, bytes) == 0) return;
+    if (valid_ && same_bits(q, last_.data()) && same_bits(qd, last_.data() + n_)) return;
     compute(q, qd);
   }
   const Eigen::MatrixXd& B() const { return B_; }
@@ -44,6 +44,16 @@ class SharedDynamics {
   long computations() const { return computations_; }  // for tests
 
  private:
+  // The n values of a and b are the same bit for bit (-0 is not 0; a nan is its own bits).
+  bool same_bits(const double* a, const double* b) const {
+    for (int i = 0; i < n_; ++i) {
+      std::uint64_t x, y;
+      std::memcpy(&x, a + i, sizeof x);
+      std::memcpy(&y, b + i, sizeof y);
+      if (x != y) return false;
+    }
+    return true;
+  }
   void compute(const double* q, const double* qd);
   std::shared_ptr<const robot::Robot> model_;
   robot::Dynamics dyn_;

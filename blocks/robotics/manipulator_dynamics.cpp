@@ -1,5 +1,7 @@
 #include "blocks/robotics/manipulator_dynamics.hpp"
 
+#include <algorithm>
+
 #include "blocks/robotics/dynamics_support.hpp"
 
 namespace blockrun::blocks {
@@ -43,8 +45,8 @@ void ManipulatorDynamics::output(const Step&) {
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
   if (output_used(0) && output_used(1)) {
     shared_->at(q.data(), qd.data());  // a ForwardDynamics of the same robot and q, qd takes them too
-    Eigen::Map<Eigen::MatrixXd>(out(0).data(), n_, n_) = shared_->B();
-    Eigen::Map<Eigen::VectorXd>(out(1).data(), n_) = shared_->h();
+    std::copy_n(shared_->B().data(), n_ * n_, out(0).data());
+    std::copy_n(shared_->h().data(), n_, out(1).data());
     return;
   }
   if (output_used(0)) {
