@@ -622,60 +622,42 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const long progress_every = std::max(1L, n / 200);
   const bool report_progress = static_cast<bool>(progress_);
   long next_progress = report_progress ? (k + progress_every - 1) / progress_every * progress_every : n + 1;
-  Node* const nodes = nodes_.data();
-  const std::size_t count = nodes_.size();
-  // Phase 1 decides, where each enabled subsystem starts, whether it runs this step; phases 2, 3
-  // and 4 follow that decision.
-  Step at{0, 0};
-  const auto gate = [this, &at](int g) { return open_gate(g, at); };
-  const Group* const groups = groups_.data();
-  const auto running = [groups](int g) { return groups[g].active; };
-  const auto nothing = [](int) {};
-  const bool all_base_rate = all_base_rate_;
+  // Every block at the base rate and no enabled subsystem (each phase one run of its blocks): the
+  // three phases walk plain arrays read here once, where the general walks read the phases again
+  // at every step (a block's call could change them, as far as the compiler knows).
+  const bool plain = all_base_rate_ && groups_.empty();
+  Node* const* const outputs = producers_.nodes.data();
+  Node* const* const outputs_end = outputs + producers_.nodes.size();
+  Node* const* const records = sinks_.nodes.data();
+  Node* const* const records_end = records + sinks_.nodes.size();
+  Node* const* const updates = stateful_.nodes.data();
+  Node* const* const updates_end = updates + stateful_.nodes.size();
+  ContinuousPart* const continuous = continuous_.get();
+  const bool locating = locating_;
 
   for (; k <= last; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
-    at = step;
-    // 1. outputs, in execution order
-    if (all_base_rate) {
-      for_each_running(producers_, gate, nothing, [&](Node* node) {
-        current_ = node;
-        node->block->output(step);
-      });
+    if (plain) [[likely]] {
+      for (Node* const* node = outputs; node != outputs_end; ++node) {  // 1. outputs, in execution order
+        current_ = *node;
+        (*node)->block->output(step);
+      }
+      if (continuous) continuous->major_outputs(step.t);
+      if (locating) grid_events(step);
+      for (Node* const* node = records; node != records_end; ++node) {  // 2. logging
+        current_ = *node;
+        (*node)->block->record(step);
+      }
+      logged_through_ = k;
+      if (k < n) {
+        for (Node* const* node = updates; node != updates_end; ++node) {  // 3. update
+          current_ = *node;
+          (*node)->block->update(step);
+        }
+        if (continuous) continuous->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);  // 4.
+      }
     } else {
-      for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
-        Node& node = nodes[i];
-        node.hit = node.countdown == 0;
-        node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
-      }
-      for_each_running(producers_, gate, nothing, [&](Node* node) {
-        current_ = node;
-        if (node->hit) node->block->output(step);
-      });
-    }
-    if (continuous_) continuous_->major_outputs(step.t);
-    if (locating_) grid_events(step);  // modes refreshed, crossings at the grid time
-    // 2. logging
-    for_each_running(sinks_, running, nothing, [&](Node* node) {
-      current_ = node;
-      if (all_base_rate || node->hit) node->block->record(step);
-    });
-    logged_through_ = k;
-    // 3. update (the last step runs phases 1 and 2 only)
-    if (k < n) {
-      if (all_base_rate) {
-        for_each_running(stateful_, running, nothing, [&](Node* node) {
-          current_ = node;
-          node->block->update(step);
-        });
-      } else {
-        for_each_running(stateful_, running, nothing, [&](Node* node) {
-          current_ = node;
-          if (node->hit) node->block->update(step);
-        });
-      }
-      // 4. integration over [t_k, t_{k+1}] (continuous time)
-      if (continuous_) continuous_->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);
+      general_step(k, step);
     }
     if (k == next_progress || (k == n && report_progress)) {  // the last step is always reported
       progress_(k, n);
@@ -687,6 +669,63 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
       stopped_ = true;
       break;
     }
+  }
+}
+
+// One step of loop() in general: blocks at several rates (each block's hit), enabled subsystems.
+// Phase 1 decides, where each enabled subsystem starts, whether it runs this step; phases 2, 3
+// and 4 follow that decision.
+void Simulator::general_step(long k, const Step& step) {
+  const long n = program_.steps();
+  const double t_start = program_.t_start();
+  const double dt = program_.dt();
+  Node* const nodes = nodes_.data();
+  const std::size_t count = nodes_.size();
+  const bool all_base_rate = all_base_rate_;
+  const auto gate = [this, &step](int g) { return open_gate(g, step); };
+  const Group* const groups = groups_.data();
+  const auto running = [groups](int g) { return groups[g].active; };
+  const auto nothing = [](int) {};
+  // 1. outputs, in execution order
+  if (all_base_rate) {
+    for_each_running(producers_, gate, nothing, [&](Node* node) {
+      current_ = node;
+      node->block->output(step);
+    });
+  } else {
+    for (std::size_t i = 0; i < count; ++i) {  // every block's hit, for phases 2 and 3 as well
+      Node& node = nodes[i];
+      node.hit = node.countdown == 0;
+      node.countdown = node.hit ? node.period - 1 : node.countdown - 1;
+    }
+    for_each_running(producers_, gate, nothing, [&](Node* node) {
+      current_ = node;
+      if (node->hit) node->block->output(step);
+    });
+  }
+  if (continuous_) continuous_->major_outputs(step.t);
+  if (locating_) grid_events(step);  // modes refreshed, crossings at the grid time
+  // 2. logging
+  for_each_running(sinks_, running, nothing, [&](Node* node) {
+    current_ = node;
+    if (all_base_rate || node->hit) node->block->record(step);
+  });
+  logged_through_ = k;
+  // 3. update (the last step runs phases 1 and 2 only)
+  if (k < n) {
+    if (all_base_rate) {
+      for_each_running(stateful_, running, nothing, [&](Node* node) {
+        current_ = node;
+        node->block->update(step);
+      });
+    } else {
+      for_each_running(stateful_, running, nothing, [&](Node* node) {
+        current_ = node;
+        if (node->hit) node->block->update(step);
+      });
+    }
+    // 4. integration over [t_k, t_{k+1}] (continuous time)
+    if (continuous_) continuous_->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);
   }
 }
 

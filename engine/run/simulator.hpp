@@ -206,6 +206,7 @@ class Simulator {
   bool held_at(long k, int* block) const;
   void finish(RunResult& result, long last_step, const RunOptions& options);
   void loop(long& k, long last, const StopRequest& stop);
+  void general_step(long k, const Step& step);  // one step of loop() with rates or enabled subsystems
   class ContinuousPart;  // the continuous blocks as the solver's OdeSystem (phase 4)
 
   Program program_;
