@@ -24,4 +24,22 @@ inline void scale_elements(double k, const double* __restrict u, Eigen::Index n,
   for (Eigen::Index i = 0; i < n; ++i) y[i] = k * u[i];
 }
 
+// y = x + h .* u.
+inline void add_scaled_elements(const double* __restrict x, const double* __restrict h, const double* __restrict u,
+                                Eigen::Index n, double* __restrict y) {
+  for (Eigen::Index i = 0; i < n; ++i) y[i] = x[i] + h[i] * u[i];
+}
+
+// x = x + h .* u, in place.
+inline void add_scaled_elements_in_place(const double* __restrict h, const double* __restrict u, Eigen::Index n,
+                                         double* __restrict x) {
+  for (Eigen::Index i = 0; i < n; ++i) x[i] = x[i] + h[i] * u[i];
+}
+
+// y = a + w (b - a): a point on the line through a and b.
+inline void interpolate_elements(const double* __restrict a, const double* __restrict b, double w, Eigen::Index n,
+                                 double* __restrict y) {
+  for (Eigen::Index i = 0; i < n; ++i) y[i] = a[i] + w * (b[i] - a[i]);
+}
+
 }  // namespace blockrun::blocks

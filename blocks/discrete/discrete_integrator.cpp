@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "blocks/common/elementwise.hpp"
 #include "blocks/common/limits.hpp"
 #include "blocks/common/state_size.hpp"
 
@@ -66,31 +67,33 @@ void DiscreteIntegrator::initialize() {
   out(0) = x_;
 }
 
+// Without limits, plain loops over the block's own storage and the ports (elementwise.hpp), with
+// the operations of the matrix expressions they stand for: y = x, y = x + h u, x = x + h u. The
+// limits' code is kept out of these functions, which then need no stack frame.
 void DiscreteIntegrator::output(const Step&) {
-  auto y = out(0);
-  if (method_ == Method::ForwardEuler) {
-    y = x_;
-    return;
-  }
-  const auto u = in(0);
-  if (limited_)
-    y = (x_ + h_.cwiseProduct(u)).cwiseMax(lo_).cwiseMin(hi_);
-  else
-    y = x_ + h_.cwiseProduct(u);
+  if (method_ == Method::ForwardEuler) return copy_elements(x_.data(), x_.size(), out(0).data());
+  if (limited_) return output_limited();
+  add_scaled_elements(x_.data(), h_.data(), in(0).data(), x_.size(), out(0).data());
 }
 
 void DiscreteIntegrator::update(const Step&) {
-  const auto u = in(0);
   // forward_euler: x_{k+1} = clamp(x_k + K*T*u_k); backward_euler: x_{k+1} = y_k, the same sum;
   // trapezoidal: y_k = clamp(x_k + h*u_k), then x_{k+1} = clamp(y_k + h*u_k). Element by element,
   // so each line may write x_ in place.
-  if (limited_) {
-    x_ = (x_ + h_.cwiseProduct(u)).cwiseMax(lo_).cwiseMin(hi_);
-    if (method_ == Method::Trapezoidal) x_ = (x_ + h_.cwiseProduct(u)).cwiseMax(lo_).cwiseMin(hi_);
-  } else {
-    x_ += h_.cwiseProduct(u);
-    if (method_ == Method::Trapezoidal) x_ += h_.cwiseProduct(u);
-  }
+  if (limited_) return update_limited();
+  const double* const u = in(0).data();
+  add_scaled_elements_in_place(h_.data(), u, x_.size(), x_.data());
+  if (method_ == Method::Trapezoidal) add_scaled_elements_in_place(h_.data(), u, x_.size(), x_.data());
+}
+
+[[gnu::noinline]] void DiscreteIntegrator::output_limited() {
+  out(0) = (x_ + h_.cwiseProduct(in(0))).cwiseMax(lo_).cwiseMin(hi_);
+}
+
+[[gnu::noinline]] void DiscreteIntegrator::update_limited() {
+  const auto u = in(0);
+  x_ = (x_ + h_.cwiseProduct(u)).cwiseMax(lo_).cwiseMin(hi_);
+  if (method_ == Method::Trapezoidal) x_ = (x_ + h_.cwiseProduct(u)).cwiseMax(lo_).cwiseMin(hi_);
 }
 
 // docs/diagram-format.md#operating-points: x_k.

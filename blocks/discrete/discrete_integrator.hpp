@@ -28,6 +28,8 @@ class DiscreteIntegrator final : public Block {
   void restore_state(const double* from) override;
 
  private:
+  void output_limited();  // backward_euler, trapezoidal with limits
+  void update_limited();
   enum class Method { ForwardEuler, BackwardEuler, Trapezoidal };
   Method method_;
   Eigen::MatrixXd initial_, gain_, lower_, upper_;  // as given (limits: -inf / inf when absent)

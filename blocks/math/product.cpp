@@ -164,6 +164,7 @@ void Product::infer_matrix(SizeContext& sizes) {
 }
 
 void Product::output(const Step& step) {
+  if (fixed_solve_) return output_fixed_solve(step);
   if (matrix_)
     output_matrix(step);
   else
@@ -200,6 +201,13 @@ void Product::output_elementwise() {
       y.array() *= u.array();
     }
   }
+}
+
+// "/*" of a square matrix up to 6x6 and a vector: y = in1 \ in2, in fixed-size types.
+void Product::output_fixed_solve(const Step& step) {
+  const double rcond = fixed_solve_(in(0).data(), in(1).data(), out(0).data());
+  if (!(rcond >= std::numeric_limits<double>::epsilon())) [[unlikely]]
+    singular(0, step, rcond == 0, rcond);
 }
 
 void Product::factorize(int i, const Step& step) {
@@ -258,10 +266,6 @@ void Product::output_matrix(const Step& step) {
     cols = static_cast<int>(in(0).cols());
     Map(cur_data, rows_, cols) = in(0);
     i = 1;
-  } else if (fixed_solve_) {
-    const double rcond = fixed_solve_(in(0).data(), in(1).data(), y.data());
-    if (!(rcond >= std::numeric_limits<double>::epsilon())) singular(0, step, rcond == 0, rcond);
-    return;
   } else {
     factorize(0, step);
     if (n == 1) {

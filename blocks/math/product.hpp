@@ -58,6 +58,7 @@ class Product final : public Block {
   void infer_matrix(SizeContext& sizes);
   void output_elementwise();
   void output_matrix(const Step& step);
+  void output_fixed_solve(const Step& step);  // fixed_solve_'s case of output_matrix
   // Factorises input i, checks that it is regular (else throws run_failure) and leaves its
   // inverse in divisors_[i].inverse.
   void factorize(int i, const Step& step);

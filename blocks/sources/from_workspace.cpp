@@ -1,5 +1,7 @@
 #include "blocks/sources/from_workspace.hpp"
 
+#include "blocks/common/elementwise.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -526,11 +528,7 @@ void FromWorkspace::output(const Step& step) {
   const double w = (t - times_[i]) / (times_[i + 1] - times_[i]);
   // y = v_a + w (v_b - v_a), one pass over plain arrays (Eigen's dynamic-size expression costs
   // more than the arithmetic for a few channels); the same operations, so the same bits.
-  const Eigen::Index channels = values_.rows();
-  const double* __restrict va = values_.col(a).data();
-  const double* __restrict vb = values_.col(a + 1).data();
-  double* __restrict out = y.data();
-  for (Eigen::Index c = 0; c < channels; ++c) out[c] = va[c] + w * (vb[c] - va[c]);
+  interpolate_elements(values_.col(a).data(), values_.col(a + 1).data(), w, values_.rows(), y.data());
 }
 
 }  // namespace blockrun::blocks
