@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "blocks/common/elementwise.hpp"
 #include "blocks/robotics/robot/kinematics.hpp"
 #include "blocks/robotics/robot/robot.hpp"
 #include "engine/block.hpp"
@@ -47,9 +48,10 @@ class SharedChain {
   // Updates the frames at q (n values) unless they are already at this q.
   const robot::Kinematics& at(const double* q) {
     const int n = kin_.dof();
-    if (valid_ && std::equal(q, q + n, last_q_.data())) return kin_;
-    kin_.update(Eigen::Map<const Eigen::VectorXd>(q, n));
-    std::copy(q, q + n, last_q_.data());
+    double* const last = last_q_.data();
+    if (valid_ && std::equal(q, q + n, last)) return kin_;
+    kin_.update(q);
+    copy_elements(q, n, last);
     valid_ = true;
     return kin_;
   }

@@ -162,6 +162,8 @@ std::string why_phi_is_undefined(const Robot& robot) {
 Kinematics::Kinematics(Robot robot, Task task)
     : robot_(std::move(robot)),
       task_(std::move(task)),
+      n_(robot_.dof()),
+      m_(static_cast<int>(task_.size())),
       frames_(robot_.dof() + 2, Eigen::Isometry3d::Identity()),  // frame 0, the base, set below once
       thetas_(robot_.dof(), 0.0),
       phi_undefined_(why_phi_is_undefined(robot_)) {
@@ -198,6 +200,7 @@ Kinematics::Kinematics(Robot robot, Task task)
   for (const TaskCoordinate c : task_)
     twist_rows_.push_back(c == TaskCoordinate::Phi ? 5 : c >= TaskCoordinate::Roll ? static_cast<int>(c) + 2 : static_cast<int>(c));
   task_has_phi_ = wants_phi;
+  xyz_phi_task_ = twist_rows_ == std::vector<int>{0, 1, 2, 5};
   for (const TaskCoordinate c : task_) task_has_euler_ = task_has_euler_ || c >= TaskCoordinate::Roll;
 
   if (phi_undefined_.empty()) {
@@ -255,15 +258,19 @@ void apply_dh(Convention convention, const Eigen::Isometry3d& T, double ct, doub
 
 // Every frame's last row stays 0 0 0 1 (set at construction): only the upper 3x4 is written.
 void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  require_size("q", q.rows(), q.cols(), dof(), 1);
+  update(q.data());
+}
+
+void Kinematics::update(const double* q) {
   const int n = dof();
-  require_size("q", q.rows(), q.cols(), n, 1);
   if (axis_model_) [[unlikely]] {
     update_axis_joints(q);
     return;
   }
   for (int i = 0; i < n; ++i) {
     const JointStep& j = steps_[i];
-    const double v = j.scale * q(i) + j.offset;  // the joint's variable: theta or d
+    const double v = j.scale * q[i] + j.offset;  // the joint's variable: theta or d
     double ct = j.cos_theta, st = j.sin_theta, d = j.d;
     if (j.revolute) {
       ct = std::cos(v);
@@ -280,12 +287,12 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
 // Frame i+1 = frame i * origin * Motion: F = frame i * origin, then the rotation about (or the
 // translation along) the axis a: R' = F_R Rot(a, v), p' = F_p (revolute); R' = F_R,
 // p' = F_p + v F_R a (prismatic). The joint's axis in the base frame is F_R a either way.
-void Kinematics::update_axis_joints(const Eigen::Ref<const Eigen::VectorXd>& q) {
+void Kinematics::update_axis_joints(const double* q) {
   const int n = dof();
   for (int i = 0; i < n; ++i) {
     const JointStep& j = steps_[i];
     const AxisStep& a = axis_steps_[i];
-    const double v = j.scale * q(i) + j.offset;
+    const double v = j.scale * q[i] + j.offset;
     const Eigen::Isometry3d& T = frames_[i];
     const Eigen::Matrix3d FR = T.linear() * a.origin_R;
     const Eigen::Vector3d Fp = T.translation() + T.linear() * a.origin_p;
@@ -307,13 +314,20 @@ namespace {
 [[noreturn, gnu::noinline]] void phi_refused(const std::string& why) { throw Error(why); }
 }  // namespace
 
+inline double Kinematics::phi_sum() const {
+  const JointStep* const steps = steps_.data();
+  const double* const signs = axis_signs_.data();
+  const double* const thetas = thetas_.data();
+  double sum = 0;
+  for (int i = 0; i < n_; ++i)
+    if (steps[i].revolute) sum += signs[i] * thetas[i];
+  return sum;
+}
+
 double Kinematics::phi() const {
   if (!phi_undefined_.empty()) [[unlikely]]
     phi_refused(phi_undefined_);
-  double sum = 0;
-  for (int i = 0; i < dof(); ++i)
-    if (steps_[i].revolute) sum += axis_signs_[i] * thetas_[i];
-  return sum;
+  return phi_sum();
 }
 
 // For 3 or 4 task rows (x y z, x y z phi, ...) the rows are gathered in registers and stored
@@ -379,8 +393,13 @@ void Kinematics::task(Eigen::Ref<Eigen::VectorXd> x) const {
     for (int r = 0; r < task_size(); ++r) x(r) = coordinates(twist_rows_[r]);
     return;
   }
+  const Eigen::Vector3d p = pose().translation();
+  if (xyz_phi_task_) {  // phi is defined: the constructor refused it otherwise
+    Eigen::Map<Eigen::Vector4d>{x.data()} = Eigen::Vector4d(p.x(), p.y(), p.z(), phi_sum());
+    return;
+  }
   Twist coordinates;  // by the row of a twist each coordinate reads: x y z at 0..2, phi at 5
-  coordinates << pose().translation(), 0, 0, task_has_phi_ ? phi() : 0;
+  coordinates << p, 0, 0, task_has_phi_ ? phi() : 0;
   put_task_rows(coordinates, x.data());
 }
 
@@ -451,7 +470,37 @@ void Kinematics::jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {
     for (int i = 0; i < dof(); ++i) put_euler_rows(joint_column(i), Tinv, &J(0, i));
     return;
   }
+  if (!axis_model_) return dh_jacobian(J.data(), J.outerStride());
   for (int i = 0; i < dof(); ++i) put_task_rows(joint_column(i), &J(0, i));
+}
+
+// joint_column(i) for each joint, with the same operations on the same values: z_i and o_i are
+// frame i-1's (standard) or frame i's (modified) z column and origin, p_e the pose's origin;
+// revolute [s z x (p_e - o); s z], prismatic [s z; 0], the cross product as Eigen forms it.
+void Kinematics::dh_jacobian(double* J, Eigen::Index column_stride) const {
+  const int n = n_;
+  const double* const pe = pose().translation().data();
+  const double px = pe[0], py = pe[1], pz = pe[2];
+  const int first = robot_.convention == Convention::Standard ? 0 : 1;
+  const Eigen::Isometry3d* const frames = frames_.data() + first;
+  const JointStep* const steps = steps_.data();
+  for (int i = 0; i < n; ++i) {
+    const double* const f = frames[i].matrix().data();  // column-major 4x4: z at 8..10, o at 12..14
+    const double zx = f[8], zy = f[9], zz = f[10];
+    const double s = steps[i].scale;
+    Twist column;
+    if (steps[i].revolute) {
+      const double rx = px - f[12], ry = py - f[13], rz = pz - f[14];
+      column << s * (zy * rz - zz * ry), s * (zz * rx - zx * rz), s * (zx * ry - zy * rx), s * zx, s * zy, s * zz;
+    } else {
+      column << s * zx, s * zy, s * zz, 0, 0, 0;
+    }
+    double* const out = J + i * column_stride;
+    if (xyz_phi_task_)
+      Eigen::Map<Eigen::Vector4d>{out} = Eigen::Vector4d(column(0), column(1), column(2), column(5));
+    else
+      put_task_rows(column, out);
+  }
 }
 
 void Kinematics::geometric_jacobian(Eigen::Ref<Eigen::MatrixXd> J) const {

@@ -100,12 +100,15 @@ class Kinematics {
 
   const Robot& robot() const { return robot_; }
   const Task& task_coordinates() const { return task_; }
-  int dof() const { return robot_.dof(); }
-  int task_size() const { return static_cast<int>(task_.size()); }
+  int dof() const { return n_; }
+  int task_size() const { return m_; }
 
   // Computes every frame at q (n elements): frame 0 = base, frame i = base A_1 ... A_i
   // (i = 1..n), frame n+1 = the end effector, base A_1 ... A_n tool. Call before the queries below.
   void update(const Eigen::Ref<const Eigen::VectorXd>& q);
+  // The same from q's dof() values, without the size check (the blocks' step: sizes were checked
+  // when the program was compiled).
+  void update(const double* q);
 
   // The frames of the last update, for drawing the arm: frame_count() = n + 2.
   int frame_count() const { return static_cast<int>(frames_.size()); }
@@ -169,10 +172,12 @@ class Kinematics {
   const Eigen::Isometry3d& axis_frame(int i) const;  // DH: the frame whose z is joint i's axis (0-based i)
   Eigen::Vector3d axis_direction(int i) const;       // z_i, joint i's unit axis in the base frame
   Eigen::Vector3d axis_point(int i) const;           // o_i, a point of joint i's axis
-  void update_axis_joints(const Eigen::Ref<const Eigen::VectorXd>& q);  // update() of Convention::Axis
+  void update_axis_joints(const double* q);  // update() of Convention::Axis
   Twist joint_column(int i) const;                    // column i (0-based) of the geometric Jacobian
   Twist joint_column_derivative(int i, int k) const;  // d(column i)/dq_k
   void put_task_rows(const Twist& source, double* out) const;  // the task's rows of a column, out[0..m)
+  // jacobian() of a DH robot whose task has no Euler angles: J's columns straight from the frames.
+  void dh_jacobian(double* J, Eigen::Index column_stride) const;
   // The task's rows of a column (linear; angular) where the task holds Euler angles: the Euler
   // angles' rows are Tinv applied to the angular part.
   void put_euler_rows(const Twist& column, const Eigen::Matrix3d& Tinv, double* out) const;
@@ -180,6 +185,7 @@ class Kinematics {
 
   Robot robot_;
   Task task_;
+  int n_ = 0, m_ = 0;                      // robot_.dof() and task_.size(), read every step
   std::vector<Eigen::Isometry3d> frames_;  // n + 2
   int pose_frame_ = 0;  // n + 1, or n where the tool is the identity (frame n+1 is frame n, not copied)
   // What update() needs of each joint, read once from the robot: the variable is theta or d.
@@ -203,6 +209,8 @@ class Kinematics {
   bool tool_is_identity_ = false;
   std::vector<int> twist_rows_;            // the row of a Twist each task coordinate reads
   bool task_has_phi_ = false;
+  bool xyz_phi_task_ = false;              // the task is x, y, z, phi in that order
+  double phi_sum() const;                  // phi() where it is defined
   bool task_has_euler_ = false;
   std::vector<double> thetas_;             // theta_i of the last update
   std::vector<double> axis_signs_;         // s_i for phi (empty where phi is undefined)
