@@ -21,6 +21,7 @@ Gain::Gain(const Params& params) : Block(params), gain_(params.matrix("gain")) {
                     : m == "matrix_right" ? Multiplication::MatrixRight
                                           : Multiplication::Elementwise;
   scalar_gain_ = gain_.size() == 1;
+  if (scalar_gain_) scalar_ = gain_(0, 0);
   add_input("in", /*feedthrough=*/true);
   add_output("out");
   declare_output_repeatable();
@@ -29,6 +30,7 @@ Gain::Gain(const Params& params) : Block(params), gain_(params.matrix("gain")) {
 void Gain::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
   const Size k = Size::of(gain_);
+  count_ = u.count();  // the output's, for a scalar gain
   switch (multiplication_) {
     case Multiplication::Elementwise:
       if (k.is_scalar()) return sizes.set_output(0, u);
@@ -50,7 +52,7 @@ void Gain::infer_sizes(SizeContext& sizes) {
 // to need no stack frame (the matrix gains' code is kept out of it).
 void Gain::output(const Step&) {
   if (!scalar_gain_) return output_matrix_gain();
-  scale_elements(gain_(0, 0), in(0).data(), output_size(0).count(), out(0).data());
+  scale_elements(scalar_, in(0).data(), count_, out(0).data());
 }
 
 [[gnu::noinline]] void Gain::output_matrix_gain() {

@@ -23,6 +23,8 @@ class Gain final : public Block {
   Eigen::MatrixXd gain_;
   Multiplication multiplication_;
   bool scalar_gain_;
+  double scalar_ = 0;         // K, when it is a scalar
+  Eigen::Index count_ = 0;    // elements of u (and y, with a scalar K)
 };
 
 }  // namespace blockrun::blocks

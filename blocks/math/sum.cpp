@@ -63,7 +63,10 @@ void Sum::infer_sizes(SizeContext& sizes) {
   const Size y =
       elementwise_size(sizes, "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
-  pair_ = n == 2 && !expand_[0] && !expand_[1];
+  pair_ = n != 2 || expand_[0] || expand_[1] ? Pair::None
+          : negative_[0] ? (negative_[1] ? Pair::MinusMinus : Pair::MinusPlus)
+                         : (negative_[1] ? Pair::PlusMinus : Pair::PlusPlus);
+  count_ = y.count();
   sizes.set_output(0, y);
 }
 
@@ -80,22 +83,17 @@ inline void signed_sum(const double* __restrict a, const double* __restrict b, E
 }
 }  // namespace
 
-void Sum::output_pair() {
-  const Eigen::Index count = output_size(0).count();
-  double* const y = out(0).data();
-  const double* const a = in(0).data();
-  const double* const b = in(1).data();
-  if (!negative_[0]) {
-    if (!negative_[1]) signed_sum<false, false>(a, b, count, y);
-    else signed_sum<false, true>(a, b, count, y);
-  } else {
-    if (!negative_[1]) signed_sum<true, false>(a, b, count, y);
-    else signed_sum<true, true>(a, b, count, y);
+void Sum::output(const Step&) {
+  switch (pair_) {
+    case Pair::None: return output_general();
+    case Pair::PlusPlus: return signed_sum<false, false>(in(0).data(), in(1).data(), count_, out(0).data());
+    case Pair::PlusMinus: return signed_sum<false, true>(in(0).data(), in(1).data(), count_, out(0).data());
+    case Pair::MinusPlus: return signed_sum<true, false>(in(0).data(), in(1).data(), count_, out(0).data());
+    case Pair::MinusMinus: return signed_sum<true, true>(in(0).data(), in(1).data(), count_, out(0).data());
   }
 }
 
-void Sum::output(const Step&) {
-  if (pair_) return output_pair();
+[[gnu::noinline]] void Sum::output_general() {
   auto y = out(0);
   const int n = input_count();
   if (n == 1) {

@@ -24,10 +24,14 @@ class Sum final : public Block {
   void output(const Step&) override;
 
  private:
-  void output_pair();
+  void output_general();  // every case but a pair
   std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
-  bool pair_ = false;         // two inputs of the output's size
+  // Two inputs of the output's size, by their signs (None: any other case), and the output's
+  // element count: both decided with the sizes.
+  enum class Pair : unsigned char { None, PlusPlus, PlusMinus, MinusPlus, MinusMinus };
+  Pair pair_ = Pair::None;
+  Eigen::Index count_ = 0;
 };
 
 }  // namespace blockrun::blocks
