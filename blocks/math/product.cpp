@@ -45,6 +45,82 @@ std::string ops_hint(const std::string& ops) {
 
 using regularity::norm1;
 
+// Eigen's PartialPivLU<Matrix<double, N, N>> and its solve() written out for a fixed N, with the
+// same operations in the same order, so that they give the same bits at a fraction of the cost
+// (Eigen reaches its unblocked LU through dynamic-size Refs). m[c][r] is column c, row r, as
+// Eigen stores the matrix. The factorisation, for k = 0 .. N-2: the pivot is the first row r >= k
+// with the largest |m(r, k)| (a nan never wins); unless it is 0, rows k and r are swapped whole and
+// m(k+1.., k) divided by it; then m(i, j) -= m(k, j) * m(i, k) for i, j > k. The solve: x = P b
+// (the transpositions in order), then the unit lower and the upper triangle, each row's terms
+// added as Eigen's unrolled sum adds them (tree_sum), then x_i /= u_ii for the upper one.
+template <int N>
+struct SmallLu {
+  double m[N][N];
+  int transpositions[N];
+};
+
+template <int N>
+inline void factorize_small(const double* a, SmallLu<N>& lu) {
+  auto& m = lu.m;
+  std::copy_n(a, N * N, &m[0][0]);
+  for (int k = 0; k + 1 < N; ++k) {
+    int best = k;
+    double biggest = std::abs(m[k][k]);
+    for (int r = k + 1; r < N; ++r) {
+      const double v = std::abs(m[k][r]);
+      if (v > biggest) {
+        biggest = v;
+        best = r;
+      }
+    }
+    lu.transpositions[k] = best;
+    if (biggest != 0) {
+      if (best != k)
+        for (int c = 0; c < N; ++c) std::swap(m[c][k], m[c][best]);
+      const double pivot = m[k][k];
+      for (int r = k + 1; r < N; ++r) m[k][r] /= pivot;
+    }
+    for (int c = k + 1; c < N; ++c) {
+      const double u = m[c][k];
+      for (int r = k + 1; r < N; ++r) m[c][r] -= u * m[k][r];
+    }
+  }
+  lu.transpositions[N - 1] = N - 1;
+}
+
+// terms[0] + ... + terms[Length-1] in Eigen's unrolled order: the halves added, recursively.
+template <int Length>
+inline double tree_sum(const double* terms) {
+  if constexpr (Length == 1)
+    return terms[0];
+  else
+    return tree_sum<Length / 2>(terms) + tree_sum<Length - Length / 2>(terms + Length / 2);
+}
+
+// Row i of the unit lower triangle: x_i -= sum_{j < i} l_ij x_j.
+template <int N, int I>
+inline void lower_row(const SmallLu<N>& lu, double* x) {
+  if constexpr (I > 0) {
+    double terms[I];
+    for (int j = 0; j < I; ++j) terms[j] = lu.m[j][I] * x[j];
+    x[I] -= tree_sum<I>(terms);
+  }
+  if constexpr (I + 1 < N) lower_row<N, I + 1>(lu, x);
+}
+
+// Row d of the upper triangle, from the last: x_d = (x_d - sum_{j > d} u_dj x_j) / u_dd.
+template <int N, int D>
+inline void upper_row(const SmallLu<N>& lu, double* x) {
+  constexpr int count = N - 1 - D;
+  if constexpr (count > 0) {
+    double terms[count];
+    for (int j = 0; j < count; ++j) terms[j] = lu.m[D + 1 + j][D] * x[D + 1 + j];
+    x[D] -= tree_sum<count>(terms);
+  }
+  x[D] /= lu.m[D][D];
+  if constexpr (D > 0) upper_row<N, D - 1>(lu, x);
+}
+
 // x = a \ b for an N x N a and an N-vector b (the "/*" of a Jacobian and a task velocity), by the
 // same LU with partial pivoting and the same regularity test as the general path, in fixed-size
 // types. Returns the reciprocal condition number, or kClearlyRegular (a lower bound of it) for a
@@ -53,17 +129,23 @@ template <int N>
 double solve_fixed(const double* a_data, const double* b_data, double* x_data) {
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
+  SmallLu<N> lu;
+  factorize_small<N>(a_data, lu);
+  double x[N];
+  std::copy_n(b_data, N, x);
+  for (int k = 0; k < N; ++k) std::swap(x[k], x[lu.transpositions[k]]);
+  lower_row<N, 0>(lu, x);
+  upper_row<N, N - 1>(lu, x);
+  std::copy_n(x, N, x_data);
   const Eigen::Map<const Matrix> a(a_data);
-  const Eigen::PartialPivLU<Matrix> lu(a);
-  const Vector b = Eigen::Map<const Vector>(b_data);
-  const Vector x = lu.solve(b);  // a local: the solve's chain stays in registers
-  Eigen::Map<Vector>{x_data} = x;
   const double norm = norm1(a);
-  if (regularity::clearly_regular(a, norm, lu.matrixLU().diagonal())) return regularity::kClearlyRegular;
+  Vector pivots;
+  for (int k = 0; k < N; ++k) pivots(k) = lu.m[k][k];
+  if (regularity::clearly_regular(a, norm, pivots)) return regularity::kClearlyRegular;
   if (!std::isfinite(norm)) return 1;
   for (int k = 0; k < N; ++k)
-    if (lu.matrixLU()(k, k) == 0) return 0;
-  const Matrix inverse = lu.inverse();  // not the cofactor inverse: its determinant underflows at small scales
+    if (pivots(k) == 0) return 0;
+  const Matrix inverse = Eigen::PartialPivLU<Matrix>(a).inverse();  // not the cofactor inverse: its determinant underflows at small scales
   return 1.0 / (norm * norm1(inverse));
 }
 

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
 
 #include "blocks/library.hpp"
 #include "engine/testing/block_harness.hpp"
@@ -280,4 +283,48 @@ TEST(Product, MatrixTrailingDivideMatchesTheInverseOnARectangularLeftFactor) {
   h.set_input(0, left);
   h.set_input(1, c);
   expect_close(h.output(), left * inv_c, 1e-13);
+}
+
+// The fixed-size path of "/*" (a square in1 up to 6x6 and a vector in2) writes Eigen's
+// PartialPivLU and its solve out by hand: its result must be Eigen's, bit for bit, whatever the
+// pivoting (ties between candidate pivots included: small integers make many).
+namespace {
+template <int N>
+void expect_solve_bits_as_eigen(std::mt19937& random, int* compared) {
+  std::uniform_int_distribution<int> small(-2, 2);
+  std::uniform_real_distribution<double> real(-1.0, 1.0);
+  BlockHarness h(registry(), "Product", matrix_ops("/*"), {{N, N}, {N, 1}});
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix<double, N, N> a;
+    Eigen::Matrix<double, N, 1> b;
+    for (int i = 0; i < N * N; ++i) a.data()[i] = trial % 2 ? small(random) : real(random) * std::pow(10.0, small(random));
+    for (int i = 0; i < N; ++i) b(i) = real(random);
+    const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu(a);
+    const Eigen::Matrix<double, N, 1> expected = lu.solve(b);
+    h.set_input(0, a);
+    h.set_input(1, b);
+    Eigen::MatrixXd got;
+    try {
+      got = h.output();
+    } catch (const Error&) {
+      continue;  // singular to working precision: refused, as tested above
+    }
+    ++*compared;
+    for (int i = 0; i < N; ++i)
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(got(i, 0)), std::bit_cast<std::uint64_t>(expected(i)))
+          << N << "x" << N << ", trial " << trial << ", element " << i << ": " << got(i, 0) << " against " << expected(i);
+  }
+}
+}  // namespace
+
+TEST(Product, MatrixVectorSolveIsEigensPartialPivLuBitForBit) {
+  std::mt19937 random(26);
+  int compared = 0;
+  expect_solve_bits_as_eigen<1>(random, &compared);
+  expect_solve_bits_as_eigen<2>(random, &compared);
+  expect_solve_bits_as_eigen<3>(random, &compared);
+  expect_solve_bits_as_eigen<4>(random, &compared);
+  expect_solve_bits_as_eigen<5>(random, &compared);
+  expect_solve_bits_as_eigen<6>(random, &compared);
+  EXPECT_GT(compared, 900);  // of 1200: most are regular
 }
