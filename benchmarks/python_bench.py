@@ -6,7 +6,8 @@
 2. SCARA Part 1 cut to t_final = 0.1 s run 100 times: a compiled diagram's sim.run() against
    load + compile + run each time; and with a new K each run, sim.run(set=) (no recompile)
    against d.run(set=) (compile + run).
-3. Four runs of SCARA Part 1 on two Python threads against one.
+3. Four runs of SCARA Part 1 on two Python threads against one (best of 5 each), and 40 runs in
+   11 one-against-two pairs (median), with the longest a thread waited on the other.
 4. A Python block's cost per call: a stateless square, and x' = -a x (ode4: 4 calls of
    derivatives() and 1 of output() per step), against the same in C++ blocks (Fcn; Integrator
    with a Gain), each less the same diagram without the block.
@@ -70,6 +71,39 @@ def four_runs(threads):
 
 one, two = best(lambda: four_runs(1), 5), best(lambda: four_runs(2), 5)
 print(f"3. four SCARA runs (d.run()): one thread {one * 1e3:.1f} ms, two threads {two * 1e3:.1f} ms ({one / two:.2f}x)")
+
+
+def paired_ratio(runs, rounds=11):
+    """One thread against two on `runs` runs, in pairs (a drifting machine moves both of a pair):
+    the median of the ratios, and each thread's CPU time against its wall time (waiting on
+    another thread, for the GIL or a lock, would show as wall time without CPU time)."""
+    def timed(threads):
+        waits = []
+        def work(n):
+            c0, w0 = time.thread_time(), time.perf_counter()
+            for _ in range(n):
+                d.run()
+            waits.append((time.perf_counter() - w0) - (time.thread_time() - c0))
+        pool = [threading.Thread(target=work, args=(runs // threads,)) for _ in range(threads)]
+        start = time.perf_counter()
+        for t in pool:
+            t.start()
+        for t in pool:
+            t.join()
+        return time.perf_counter() - start, max(waits)
+    ratios, waited = [], 0.0
+    for _ in range(rounds):
+        one, _ = timed(1)
+        two, wait = timed(2)
+        ratios.append(one / two)
+        waited = max(waited, wait)
+    ratios.sort()
+    return ratios[len(ratios) // 2], ratios[0], ratios[-1], waited
+
+
+median, low, high, waited = paired_ratio(40)
+print(f"   {40} runs, one thread against two, 11 pairs: median {median:.2f}x ({low:.2f}-{high:.2f}); "
+      f"the longest a thread waited (wall - CPU) {waited * 1e3:.2f} ms")
 sims = [d.compile(), d.compile()]
 
 
