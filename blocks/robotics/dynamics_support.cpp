@@ -3,8 +3,6 @@
 #include "blocks/robotics/robot_cache.hpp"
 
 #include <cstdint>
-#include <map>
-#include <mutex>
 
 namespace blockrun::blocks {
 
@@ -36,21 +34,9 @@ void SharedDynamics::compute(const double* q, const double* qd) {
 
 std::shared_ptr<SharedDynamics> shared_dynamics(const std::shared_ptr<const robot::Robot>& model, const double* q_buffer,
                                                 const double* qd_buffer) {
-  struct Shared {
-    std::mutex mutex;
-    std::map<std::string, std::weak_ptr<SharedDynamics>> entries;
-  };
-  static Shared registry;
   const auto address = [](const void* p) { return std::to_string(reinterpret_cast<std::uintptr_t>(p)); };
   const std::string key = address(model.get()) + "/" + address(q_buffer) + "/" + address(qd_buffer);
-  std::lock_guard<std::mutex> lock(registry.mutex);
-  for (auto it = registry.entries.begin(); it != registry.entries.end();)  // forget expired entries
-    it = it->second.expired() ? registry.entries.erase(it) : std::next(it);
-  if (auto found = registry.entries.find(key); found != registry.entries.end())
-    if (auto shared = found->second.lock()) return shared;
-  auto shared = std::make_shared<SharedDynamics>(model);
-  registry.entries[key] = shared;
-  return shared;
+  return shared_by_key<SharedDynamics>(key, [&] { return std::make_shared<SharedDynamics>(model); });
 }
 
 void DynamicsBlock::share_dynamics() {

@@ -42,24 +42,12 @@ std::shared_ptr<const robot::Robot> cached_robot(const Definition& ref) {
 
 std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot::Kinematics& kinematics,
                                           const double* q_buffer) {
-  struct Chains {
-    std::mutex mutex;
-    std::map<std::string, std::weak_ptr<SharedChain>> chains;
-  };
-  static Chains registry;
   // The model is the cache's (one object per robot definition), so its address names the robot.
   std::string key = std::to_string(reinterpret_cast<std::uintptr_t>(q_buffer)) + "/" +
                     std::to_string(reinterpret_cast<std::uintptr_t>(model));
   key += "|task";
   for (auto c : kinematics.task_coordinates()) key += robot::task_name(c);
-  std::lock_guard<std::mutex> lock(registry.mutex);
-  for (auto it = registry.chains.begin(); it != registry.chains.end();)  // forget expired chains
-    it = it->second.expired() ? registry.chains.erase(it) : std::next(it);
-  if (auto found = registry.chains.find(key); found != registry.chains.end())
-    if (auto chain = found->second.lock()) return chain;
-  auto chain = std::make_shared<SharedChain>(kinematics);
-  registry.chains[key] = chain;
-  return chain;
+  return shared_by_key<SharedChain>(key, [&] { return std::make_shared<SharedChain>(kinematics); });
 }
 
 std::string euler_singularity_message() {

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <algorithm>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "blocks/common/elementwise.hpp"
@@ -62,6 +64,23 @@ class SharedChain {
   robot::JointVector last_q_;
   bool valid_ = false;
 };
+
+// The object the blocks of one program share under `key` (SharedChain, SharedDynamics): the one
+// made for that key while some block still holds it, else a new one from make(). Keys name
+// buffers of a program's arena, so two programs never share one; entries no block holds are
+// forgotten. One table per type, for the whole process, taken under its lock.
+template <class T, class Make>
+std::shared_ptr<T> shared_by_key(const std::string& key, Make make) {
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<T>> entries;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = entries.begin(); it != entries.end();) it = it->second.expired() ? entries.erase(it) : std::next(it);
+  if (auto found = entries.find(key); found != entries.end())
+    if (auto shared = found->second.lock()) return shared;
+  std::shared_ptr<T> shared = make();
+  entries[key] = shared;
+  return shared;
+}
 
 // `model` is cached_robot()'s pointer for the robot, `kinematics` the block's own (robot and task).
 std::shared_ptr<SharedChain> shared_chain(const robot::Robot* model, const robot::Kinematics& kinematics,
