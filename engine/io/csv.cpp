@@ -294,18 +294,26 @@ constexpr char kDigitPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-void write_8_digits(char* p, std::uint32_t v) {
-  const std::uint32_t a = v / 10000, b = v % 10000;
-  std::memcpy(p, kDigitPairs + 2 * (a / 100), 2);
-  std::memcpy(p + 2, kDigitPairs + 2 * (a % 100), 2);
-  std::memcpy(p + 4, kDigitPairs + 2 * (b / 100), 2);
-  std::memcpy(p + 6, kDigitPairs + 2 * (b % 100), 2);
+// The 8 decimal digits of v < 10^8, one a byte, the first in the lowest byte (so in memory order
+// on a little-endian machine): the value split in halves, quarters and digits in the lanes of
+// one 64-bit word, each division by 100 or 10 a multiplication and a shift exact for the lane's
+// range (x / 100 = x 10486 >> 20 for x < 43,699; x / 10 = x 103 >> 10 for x < 179).
+constexpr std::uint64_t eight_digits(std::uint32_t v) {
+  const std::uint64_t halves = (v / 10000) | static_cast<std::uint64_t>(v % 10000) << 32;
+  const std::uint64_t hundreds = (halves * 10486 >> 20) & 0x0000007F0000007F;
+  const std::uint64_t quarters = hundreds | (halves - hundreds * 100) << 16;
+  const std::uint64_t tens = (quarters * 103 >> 10) & 0x000F000F000F000F;
+  return tens | (quarters - tens * 10) << 8;
 }
+static_assert(eight_digits(12345678) == 0x0807060504030201 && eight_digits(99999999) == 0x0909090909090909 &&
+              eight_digits(0) == 0 && eight_digits(10000000) == 1);
+static_assert(std::endian::native == std::endian::little, "eight_digits lays digits out for a little-endian machine");
+constexpr std::uint64_t kAsciiZeros = 0x3030303030303030;
 
 // m 2^q 10^k (m < 2^53) rounded to an integer, when the table's 128 bits decide it: the integer
 // part and whether to round up. False for a tie (exactly half) and within the table's error of
 // half, where only the exact value decides.
-bool round_scaled(std::uint64_t m, int q, int k, std::uint64_t& integer, bool& round_up) {
+[[gnu::always_inline]] inline bool round_scaled(std::uint64_t m, int q, int k, std::uint64_t& integer, bool& round_up) {
   const PowerOfTen& p = kPowersOfTen[k - kMinPowerOfTen];
   const u128 low_product = static_cast<u128>(m) * static_cast<std::uint64_t>(p.significand);
   const u128 high = static_cast<u128>(m) * static_cast<std::uint64_t>(p.significand >> 64) + (low_product >> 64);
@@ -340,7 +348,12 @@ char* write_17_significant_digits(char* p, double x) {
   std::memcpy(&bits, &x, sizeof bits);
   const int biased = static_cast<int>(bits >> 52 & 0x7ff);
   std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
-  if (biased == 0x7ff || (biased == 0 && m == 0)) return write_by_to_chars(p, x);  // inf, nan, 0
+  if (bits << 1 == 0) {  // 0 and -0, as %g writes them
+    if (bits) *p++ = '-';
+    *p++ = '0';
+    return p;
+  }
+  if (biased == 0x7ff) return write_by_to_chars(p, x);  // inf, nan
   int q = -1074;  // |x| = m 2^q
   if (biased != 0) {
     m |= std::uint64_t{1} << 52;
@@ -362,34 +375,40 @@ char* write_17_significant_digits(char* p, double x) {
     d = k1e16;
     ++e10;
   }
-  char digits[17];
-  const auto high = static_cast<std::uint32_t>(d / 100000000), low = static_cast<std::uint32_t>(d % 100000000);
-  digits[0] = static_cast<char>('0' + high / 100000000);
-  write_8_digits(digits + 1, high % 100000000);
-  write_8_digits(digits + 9, low);
-  int n = 17;  // printf's %g drops trailing zeros, and the point when nothing follows it
-  while (digits[n - 1] == '0') --n;
+  // The digits, then the count left when printf's %g drops the trailing zeros: a zero digit is a
+  // zero byte, the last ones the word's highest.
+  const auto first = static_cast<std::uint32_t>(d / k1e16);
+  const std::uint64_t rest = d - first * k1e16;
+  const std::uint64_t middle = eight_digits(static_cast<std::uint32_t>(rest / 100000000)),
+                      last = eight_digits(static_cast<std::uint32_t>(rest % 100000000));
+  const int n = last ? 17 - std::countl_zero(last) / 8 : middle ? 9 - std::countl_zero(middle) / 8 : 1;
+  char digits[40];  // 17 and room for the fixed-size copies below
+  digits[0] = static_cast<char>('0' + first);
+  const std::uint64_t middle_text = middle + kAsciiZeros, last_text = last + kAsciiZeros;
+  std::memcpy(digits + 1, &middle_text, 8);
+  std::memcpy(digits + 9, &last_text, 8);
+  // Copies are of 16 or 17 bytes whatever the count (no call to memcpy), the pointer advanced by
+  // the count: what lies beyond is overwritten by what follows, or left unused.
   if (bits >> 63) *p++ = '-';
   if (e10 >= -4 && e10 < 17) {  // %g's fixed notation
     if (e10 < 0) {
-      *p++ = '0';
-      *p++ = '.';
-      for (int i = -1; i > e10; --i) *p++ = '0';
-      std::memcpy(p, digits, static_cast<std::size_t>(n));
+      std::memcpy(p, "0.000", 5);
+      p += 1 - e10;
+      std::memcpy(p, digits, 17);
       return p + n;
     }
     const int whole = e10 + 1;  // digits beyond n are zeros
-    std::memcpy(p, digits, static_cast<std::size_t>(whole));
+    std::memcpy(p, digits, 17);
     p += whole;
     if (n <= whole) return p;
     *p++ = '.';
-    std::memcpy(p, digits + whole, static_cast<std::size_t>(n - whole));
+    std::memcpy(p, digits + whole, 16);
     return p + (n - whole);
   }
   *p++ = digits[0];  // scientific: d.dddde+XX, at least two digits of exponent
   if (n > 1) {
     *p++ = '.';
-    std::memcpy(p, digits + 1, static_cast<std::size_t>(n - 1));
+    std::memcpy(p, digits + 1, 16);
     p += n - 1;
   }
   *p++ = 'e';
@@ -404,7 +423,7 @@ char* write_17_significant_digits(char* p, double x) {
 }
 
 std::string csv_number(double x) {
-  char buffer[kCsvNumberChars];
+  char buffer[kCsvNumberRoom];
   return std::string(buffer, write_csv_number(buffer, x));
 }
 

@@ -97,16 +97,20 @@ std::string csv_line(const std::vector<std::string>& fields);
 
 // The most characters write_csv_number writes ("-2.2250738585072014e-308").
 inline constexpr int kCsvNumberChars = 24;
+// The room write_csv_number needs at p: it copies its digits in fixed-size pieces, which may write
+// (and leave) bytes beyond the number's end, where the next one goes.
+inline constexpr int kCsvNumberRoom = 40;
 
 // x as printf's "%.17g" (std::to_chars's general format with precision 17) writes it, byte for
-// byte, at most kCsvNumberChars characters, but some three times faster: the 17 digits from one
-// 64 x 128-bit product with a table of powers of ten, std::to_chars itself where that product
-// cannot decide the last digit (a tie, or within the table's error of one) and for 0, inf, nan.
+// byte, at most kCsvNumberChars characters in kCsvNumberRoom bytes, but some five times faster:
+// the 17 digits from one 64 x 128-bit product with a table of powers of ten, std::to_chars itself
+// where that product cannot decide the last digit (a tie, or within the table's error of one)
+// and for inf and nan.
 char* write_17_significant_digits(char* p, double x);
 
 // x with 17 significant digits, so that it reads back as the same double; every NaN as "nan".
-// Writes at most kCsvNumberChars characters at p and returns their end (inline: a log writes its
-// rows with it as the run goes).
+// Writes at most kCsvNumberChars characters at p and returns their end, but needs kCsvNumberRoom
+// bytes there (inline: a log writes its rows with it as the run goes).
 inline char* write_csv_number(char* p, double x) {
   if (x != x) {
     *p++ = 'n', *p++ = 'a', *p++ = 'n';

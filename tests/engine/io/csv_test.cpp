@@ -285,7 +285,7 @@ TEST(CsvWriter, NumbersAreWrittenByteForByteAsPrintfWrites17g) {
   }
   int different = 0;
   for (double x : values) {
-    char text[kCsvNumberChars + 8];
+    char text[kCsvNumberRoom];
     const std::string written(text, write_csv_number(text, x));
     if (written != printf_17g(x) && ++different <= 10) ADD_FAILURE() << written << " for " << printf_17g(x);
   }
