@@ -11,7 +11,8 @@
 namespace blockrun {
 
 Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
-         std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory)
+         std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory,
+         std::shared_ptr<LastTimeText> last_time)
     : name_(std::move(name)),
       labels_(std::move(labels)),
       values_(labels_.size()),
@@ -29,8 +30,9 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
     std::filesystem::create_directories(csv_->parent_path(), ec);
     file_ = std::fopen(csv_->c_str(), "w");
     if (!file_) throw write_failure(csv_->string(), "the log", errno);
-    file_buffer_.resize(1 << 16);
-    std::setvbuf(file_, file_buffer_.data(), _IOFBF, file_buffer_.size());
+    row_room_ = (values_ + 1) * (kCsvNumberRoom + 1);
+    text_.resize(std::max<std::size_t>(std::size_t{1} << 16, 2 * row_room_));
+    last_time_ = last_time ? std::move(last_time) : std::make_shared<LastTimeText>();
     std::vector<std::string> header = {"t"};
     header.insert(header.end(), labels_.begin(), labels_.end());
     const std::string line = csv_line(header);
@@ -54,6 +56,11 @@ void Log::fail_to_write(int error_number) {
 
 void Log::close_file() noexcept {
   if (!file_) return;
+  if (!write_failed_ && text_size_ > 0 && std::fwrite(text_.data(), 1, text_size_, file_) != text_size_) {
+    write_failed_ = true;
+    write_errno_ = errno;
+  }
+  text_size_ = 0;
   const int closed = std::fclose(file_);  // writes what is buffered: a full disk shows here
   const int error_number = errno;
   file_ = nullptr;
@@ -143,25 +150,44 @@ void Log::grow_memory(std::size_t at_least) { memory_.resize(std::max(2 * memory
 void Log::write_row(double t, const double* values) {
   if (!keep_ && !non_finite_) [[likely]]
     non_finite_ = non_finite_in(t, values);
-  const std::size_t n = labels_.size();
-  char line[32 * 64];
-  char* p = line;
-  char* const end = line + sizeof line - 1;
-  p = write_csv_number(p, t);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (end - p < kCsvNumberChars + 1) {  // a very wide row: write what is there and go on
-      write(line, static_cast<std::size_t>(p - line));
-      p = line;
-    }
+  if (text_size_ + row_room_ > text_.size()) [[unlikely]]
+    write_text();
+  char* p = text_.data() + text_size_;
+  p = write_time(p, t);
+  for (std::size_t i = 0; i < values_; ++i) {
     *p++ = ',';
     p = write_csv_number(p, values[i]);
   }
   *p++ = '\n';
-  write(line, static_cast<std::size_t>(p - line));
+  text_size_ = static_cast<std::size_t>(p - text_.data());
+}
+
+char* Log::write_time(char* p, double t) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &t, sizeof bits);
+  LastTimeText& last = *last_time_;
+  static_assert(sizeof last.text >= kCsvNumberChars && kCsvNumberRoom >= sizeof last.text);
+  if (last.size != 0 && last.bits == bits) {
+    std::memcpy(p, last.text, sizeof last.text);
+    return p + last.size;
+  }
+  char* const end = write_csv_number(p, t);
+  std::memcpy(last.text, p, sizeof last.text);
+  last.bits = bits;
+  last.size = static_cast<int>(end - p);
+  return end;
+}
+
+void Log::write_text() {
+  const std::size_t size = text_size_;
+  text_size_ = 0;  // written or failed: never again
+  write(text_.data(), size);
 }
 
 void Log::flush() {
-  if (file_ && !write_failed_ && std::fflush(file_) != 0) fail_to_write(errno);
+  if (!file_ || write_failed_) return;
+  write_text();
+  if (std::fflush(file_) != 0) fail_to_write(errno);
 }
 
 void Log::close() {
@@ -178,7 +204,7 @@ Eigen::MatrixXd Log::matrix() const {
       for (long c = 0; c < cols; ++c) m(r, c) = memory_[r * cols + c];
     return m;
   }
-  if (file_) std::fflush(file_);
+  if (file_) const_cast<Log&>(*this).flush();  // the rows so far, on file (a Log is never const itself)
   return read_csv_log(*csv_);
 }
 
@@ -195,7 +221,9 @@ Log& LogBook::open(std::string name, std::vector<std::string> labels, long expec
   if (out_dir) csv = *out_dir / (name + ".csv");
   std::vector<double> memory;
   if (next_spare_ < spare_.size()) memory = std::move(spare_[next_spare_++]);
-  return logs_.emplace_back(std::move(name), std::move(labels), expected_rows, csv, keep_in_memory, std::move(memory));
+  if (!last_time_) last_time_ = std::make_shared<LastTimeText>();  // moved from
+  return logs_.emplace_back(std::move(name), std::move(labels), expected_rows, csv, keep_in_memory, std::move(memory),
+                            last_time_);
 }
 
 const Log* LogBook::find(const std::string& name) const {

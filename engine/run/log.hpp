@@ -10,18 +10,29 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace blockrun {
 
+// The text of the last time a log wrote, for the other logs of the run: they record at the same
+// times, and a number's text is most of a row's cost.
+struct LastTimeText {
+  std::uint64_t bits = 0;
+  int size = 0;  // 0: none yet
+  char text[32] = {};
+};
+
 class Log {
  public:
   // `labels` name the columns after t. `expected_rows` sizes the in-memory buffer.
   // `memory` is storage to reuse for the in-memory rows (a previous run's, see LogBook::clear).
+  // `last_time` is shared by the logs of a run (LogBook::open); a log alone has its own.
   Log(std::string name, std::vector<std::string> labels, long expected_rows,
-      std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory = {});
+      std::optional<std::filesystem::path> csv, bool keep_in_memory, std::vector<double> memory = {},
+      std::shared_ptr<LastTimeText> last_time = nullptr);
   ~Log();
   Log(const Log&) = delete;
   Log& operator=(const Log&) = delete;
@@ -82,7 +93,9 @@ class Log {
   std::optional<NonFinite> non_finite_in(double t, const double* values) const;
   void grow_memory(std::size_t at_least);
   void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
-  void write_row(double t, const double* values);  // one CSV line
+  void write_row(double t, const double* values);  // one CSV line, into text_
+  char* write_time(char* p, double t);              // t's text, or the last log's for the same t
+  void write_text();                                // text_ to the file
   void write(const char* text, std::size_t size) {
     if (std::fwrite(text, 1, size, file_) != size) [[unlikely]]
       fail_to_write(errno);
@@ -96,7 +109,12 @@ class Log {
   std::size_t values_ = 0;  // labels_.size(): values per row after t
   std::optional<std::filesystem::path> csv_;
   std::FILE* file_ = nullptr;
-  std::vector<char> file_buffer_;
+  // The rows' text not yet handed to the file, written in pieces of some 64 KiB (room for a row
+  // is made before the run).
+  std::vector<char> text_;
+  std::size_t text_size_ = 0;
+  std::size_t row_room_ = 0;  // the most a row's text takes
+  std::shared_ptr<LastTimeText> last_time_;
   bool keep_ = false;
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
@@ -123,6 +141,7 @@ class LogBook {
 
  private:
   std::deque<Log> logs_;
+  std::shared_ptr<LastTimeText> last_time_ = std::make_shared<LastTimeText>();
   std::vector<std::vector<double>> spare_;  // the memory of the last run's logs, in opening order
   std::size_t next_spare_ = 0;
 };

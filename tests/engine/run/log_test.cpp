@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <random>
 #include <stdexcept>
 
 #include "engine/io/csv.hpp"
@@ -239,6 +240,50 @@ TEST(LogBook, ALogOnFileOnlyNotesTheFirstNonFiniteValueToo) {
   EXPECT_EQ(log.first_non_finite()->t, 0.5);
   EXPECT_EQ(log.first_non_finite()->column, 0u);  // u
   EXPECT_FALSE(log.kept_in_memory());
+}
+
+// The logs of a run write their rows' text in pieces and share the last time's text: whatever the
+// order they record in, each file holds every row as written alone, read back mid-run too.
+TEST(LogBook, LogsOnFileWriteEveryRowsTextAsItsOwnWhicheverLogWroteTheSameTimeBefore) {
+  blockrun::test::TempDir dir;
+  LogBook book;
+  Log& a = book.open("a", {"u"}, 0, dir.path(), false);
+  Log& b = book.open("b", {"v", "w"}, 0, dir.path(), true);
+  std::string expected_a = "t,u\n", expected_b = "t,v,w\n";
+  const auto row_a = [&](double t, double u) {
+    a.append(t, &u);
+    expected_a += csv_number(t) + "," + csv_number(u) + "\n";
+  };
+  const auto row_b = [&](double t, double v, double w) {
+    const double values[2] = {v, w};
+    b.append(t, values);
+    expected_b += csv_number(t) + "," + csv_number(v) + "," + csv_number(w) + "\n";
+  };
+  // The same time in both, one time in a alone, times equal as numbers but not as bits.
+  row_a(0.1, 1);
+  row_b(0.1, 2, 3);
+  row_a(0.2, -0.0);
+  row_b(0.30000000000000004, 0.0, 5e-324);
+  row_a(0.30000000000000004, 1e300);
+  row_a(0.0, 4);
+  row_b(-0.0, 5, 6);
+  row_b(-0.0, 7, 8);
+  row_a(1e-7, 0.5);
+  std::mt19937_64 random(3);  // many rows, more than a piece holds
+  std::uniform_real_distribution<double> value(-1e6, 1e6);
+  for (int k = 0; k < 5000; ++k) {
+    const double t = 0.001 * k;
+    if (random() % 3) row_a(t, value(random));
+    if (random() % 3) row_b(t, value(random), value(random));
+  }
+  const Eigen::MatrixXd so_far = a.matrix();  // from the file: every row written so far
+  EXPECT_EQ(so_far.rows(), a.rows());
+  EXPECT_EQ(so_far(0, 0), 0.1);
+  EXPECT_EQ(so_far(a.rows() - 1, 1), read_csv_log(dir.path() / "a.csv")(a.rows() - 1, 1));
+  row_a(5, 1);
+  book.close_all();
+  EXPECT_EQ(read_text(dir.path() / "a.csv"), expected_a);
+  EXPECT_EQ(read_text(dir.path() / "b.csv"), expected_b);
 }
 
 // x_{k+1} = 10 x_k from 1 overflows to inf at t = 309: the run completes, and says so once per log.
