@@ -9,3 +9,5 @@ foreach(source IN LISTS BENCHMARK_SOURCES)
 endforeach()
 # It writes its MAT-files with matio directly.
 target_link_libraries(matfile_benchmark PRIVATE PkgConfig::MATIO)
+# A program of its own, timed as a whole process against blockrun's (farm-bench; benchmarks/README.md).
+add_executable(closed_form_arm ${CMAKE_CURRENT_SOURCE_DIR}/closed_form_arm.cpp)
