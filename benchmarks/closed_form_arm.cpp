@@ -23,7 +23,7 @@ static void Bh(const Arm& a, const double* q, const double* qd, double B[4], dou
 }
 static const double qi[2] = {-M_PI / 2, 0}, qf[2] = {0, M_PI / 2}, t1 = 2, kp = 100, kv = 20;
 static void desired(double t, double* p, double* v, double* acc) {
-  const double s = std::fmin(std::fmax(t / t1, 0.0), 1.0), in = (t > 0 && t < t1) ? 1 : 0;
+  const double s = std::fmin(std::fmax(t / t1, 0.0), 1.0), in = t <= t1 ? 1 : 0;  // the cubic's own values at 0 and t1
   for (int i = 0; i < 2; ++i) {
     const double d = qf[i] - qi[i];
     p[i] = qi[i] + d * (3 * s * s - 2 * s * s * s);

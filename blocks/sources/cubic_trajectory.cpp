@@ -47,27 +47,32 @@ void CubicTrajectory::infer_sizes(SizeContext& sizes) {
 }
 
 void CubicTrajectory::output(const Step& step) {
-  auto pos = out(0);
-  auto vel = out(1);
-  auto acc = out(2);
+  // Element loops over the buffers (this runs every step): the same operations as the vector
+  // expressions they replace, element by element.
+  double* const pos = out(0).data();
+  double* const vel = out(1).data();
+  double* const acc = out(2).data();
+  const long n = initial_.size();
   const double t = step.t;
-  if (t < t0_) {
-    pos = initial_;
-    vel.setZero();
-    acc.setZero();
-    return;
-  }
-  if (t > t1_) {
-    pos = final_;
-    vel.setZero();
-    acc.setZero();
+  if (t < t0_ || t > t1_) {
+    const double* const end = t < t0_ ? initial_.data() : final_.data();
+    for (long i = 0; i < n; ++i) {
+      pos[i] = end[i];
+      vel[i] = 0;
+      acc[i] = 0;
+    }
     return;
   }
   const double D = t1_ - t0_;
   const double s = (t - t0_) / D;
-  pos = initial_ + (3 * s * s - 2 * s * s * s) * delta_;
-  vel = ((6 * s - 6 * s * s) / D) * delta_;
-  acc = ((6 - 12 * s) / (D * D)) * delta_;
+  const double p = 3 * s * s - 2 * s * s * s, v = (6 * s - 6 * s * s) / D, a = (6 - 12 * s) / (D * D);
+  const double* const initial = initial_.data();
+  const double* const delta = delta_.data();
+  for (long i = 0; i < n; ++i) {
+    pos[i] = initial[i] + p * delta[i];
+    vel[i] = v * delta[i];
+    acc[i] = a * delta[i];
+  }
 }
 
 }  // namespace blockrun::blocks
