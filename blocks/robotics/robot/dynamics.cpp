@@ -67,7 +67,7 @@ void dh_transform(Convention convention, double a, double alpha, double d, doubl
   dh_transform_cs(convention, a, std::cos(alpha), std::sin(alpha), d, theta, R, p);
 }
 
-Dynamics::Dynamics(const Robot& robot)
+Dynamics::Dynamics(const Robot& robot, Path path)
     : n_(robot.dof()),
       convention_(robot.convention),
       base_R_(robot.base.linear()),
@@ -80,6 +80,14 @@ Dynamics::Dynamics(const Robot& robot)
       v2_(Eigen::VectorXd::Zero(n_)),
       B_(Eigen::MatrixXd::Zero(n_, n_)),
       llt_(n_) {
+  kernels_ = {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba};
+  if (path == Path::Fixed) {
+    switch (convention_) {
+      case Convention::Standard: kernels_ = kernels_for<Convention::Standard>(n_); break;
+      case Convention::Modified: kernels_ = kernels_for<Convention::Modified>(n_); break;
+      case Convention::Axis: kernels_ = kernels_for<Convention::Axis>(n_); break;
+    }
+  }
   for (int i = 0; i < n_; ++i) {
     const Joint& j = robot.joints[static_cast<std::size_t>(i)];
     Link& l = links_[static_cast<std::size_t>(i)];
@@ -103,8 +111,12 @@ Dynamics::Dynamics(const Robot& robot)
   }
 }
 
-void Dynamics::update_transforms(const ConstVectorRef& q) {
+void Dynamics::transforms(const ConstVectorRef& q) {
   check_size("q", q.size(), n_);
+  (this->*kernels_.transforms)(q.data());
+}
+
+void Dynamics::update_transforms(const double* q) {
   for (int i = 0; i < n_; ++i) {
     const Link& l = links_[static_cast<std::size_t>(i)];
     Work& w = work_[static_cast<std::size_t>(i)];
@@ -136,7 +148,7 @@ void Dynamics::update_transforms(const ConstVectorRef& q) {
   }
 }
 
-void Dynamics::rnea(const double* qd, const double* qdd, bool with_gravity, VectorRef tau) {
+void Dynamics::rnea(const double* qd, const double* qdd, bool with_gravity, double* tau) {
   const bool standard = convention_ == Convention::Standard;
   Vector3d w_prev = Vector3d::Zero(), wd_prev = Vector3d::Zero();
   Vector3d a_prev = with_gravity ? Vector3d(-gravity0_) : Vector3d::Zero();
@@ -191,7 +203,7 @@ void Dynamics::rnea(const double* qd, const double* qdd, bool with_gravity, Vect
   }
 }
 
-void Dynamics::crba(MatrixRef B) {
+void Dynamics::crba(double* B, Eigen::Index stride) {
   const bool standard = convention_ == Convention::Standard;
   for (int i = 0; i < n_; ++i) {
     const Link& l = links_[static_cast<std::size_t>(i)];
@@ -229,16 +241,260 @@ void Dynamics::crba(MatrixRef B) {
     const Work& k = work_[static_cast<std::size_t>(i)];
     Vector3d n = k.Jc * k.Sw + k.hc.cross(k.Sv);
     Vector3d f = k.Mc * k.Sv + k.Sw.cross(k.hc);
-    B(i, i) = k.Sw.dot(n) + k.Sv.dot(f);
+    B[i + i * stride] = k.Sw.dot(n) + k.Sv.dot(f);
     for (int j = i; j >= 1; --j) {
       const Work& c = work_[static_cast<std::size_t>(j)];
       const Work& pj = work_[static_cast<std::size_t>(j - 1)];
       f = c.R * f;
       n = c.R * n + c.p.cross(f);
       const double b = pj.Sw.dot(n) + pj.Sv.dot(f);
-      B(i, j - 1) = b;
-      B(j - 1, i) = b;
+      B[i + (j - 1) * stride] = b;
+      B[(j - 1) + i * stride] = b;
     }
+  }
+}
+
+// The fixed-size code: update_transforms, rnea and crba above for N joints and convention C,
+// written out on plain doubles so that the compiler keeps the per-link values in registers. Each
+// operation is the one Eigen makes for the expression above, in Eigen's order (3.4, SSE2, no FMA):
+// a dot product and a row of M^T v add (x0 + x1) + x2; M v and M N (M column-major) add
+// (x0 + x1) + x2 in rows 0 and 1, which Eigen computes as one packet, and x0 + (x1 + x2) in row
+// 2, computed alone; s * (a b^T) is (s a_i) b_j. tests/blocks/robotics/robot/dynamics_fixed_size_test.cpp compares the two
+// codes bit for bit.
+namespace {
+
+struct V3 {
+  double x, y, z;
+};
+
+inline V3 load(const Vector3d& v) { return {v[0], v[1], v[2]}; }
+inline void store(const V3& a, Vector3d& v) { v << a.x, a.y, a.z; }
+inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline V3 cross(const V3& a, const V3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double dot(const V3& a, const V3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+// M v, M column-major (m[i + 3 j] = M(i, j)).
+inline V3 mul(const double* m, const V3& v) {
+  return {(m[0] * v.x + m[3] * v.y) + m[6] * v.z, (m[1] * v.x + m[4] * v.y) + m[7] * v.z,
+          m[2] * v.x + (m[5] * v.y + m[8] * v.z)};
+}
+// M^T v.
+inline V3 mul_t(const double* m, const V3& v) {
+  return {(m[0] * v.x + m[1] * v.y) + m[2] * v.z, (m[3] * v.x + m[4] * v.y) + m[5] * v.z,
+          (m[6] * v.x + m[7] * v.y) + m[8] * v.z};
+}
+// R J R^T as Eigen evaluates c.R * c.Jc * c.R.transpose(): T = R J first, then T R^T.
+inline void rotate_inertia(const double* R, const double* J, double* out) {
+  double T[9];
+  for (int j = 0; j < 3; ++j) {
+    const V3 c = mul(R, V3{J[3 * j], J[3 * j + 1], J[3 * j + 2]});
+    T[3 * j] = c.x;
+    T[3 * j + 1] = c.y;
+    T[3 * j + 2] = c.z;
+  }
+  for (int j = 0; j < 3; ++j) {
+    out[3 * j] = (T[0] * R[j] + T[3] * R[j + 3]) + T[6] * R[j + 6];
+    out[3 * j + 1] = (T[1] * R[j] + T[4] * R[j + 3]) + T[7] * R[j + 6];
+    out[3 * j + 2] = T[2] * R[j] + (T[5] * R[j + 3] + T[8] * R[j + 6]);
+  }
+}
+
+}  // namespace
+
+template <int N, Convention C>
+void Dynamics::update_transforms_fixed(const double* q) {
+  const Link* links = links_.data();
+  Work* work = work_.data();
+  #pragma GCC unroll 6
+  for (int i = 0; i < N; ++i) {
+    const Link& l = links[i];
+    Work& w = work[i];
+    const double x = l.scale * q[i] + l.offset;
+    if constexpr (C == Convention::Axis) {
+      if (l.prismatic) {
+        w.R = l.origin_R;
+        w.p = l.origin_p + x * (l.origin_R * l.axis);
+      } else {
+        w.R.noalias() = l.origin_R * axis_rotation(l.axis, x);
+        w.p = l.origin_p;
+      }
+      w.r.noalias() = w.R.transpose() * w.p;
+      w.u = l.axis;
+    } else {
+      const double theta = l.prismatic ? l.theta : x;
+      const double d = l.prismatic ? x : l.d;
+      const double ct = std::cos(theta), st = std::sin(theta);
+      const double ca = l.cos_alpha, sa = l.sin_alpha;
+      double* R = w.R.data();
+      V3 p;
+      if constexpr (C == Convention::Standard) {
+        R[0] = ct, R[3] = -st * ca, R[6] = st * sa;
+        R[1] = st, R[4] = ct * ca, R[7] = -ct * sa;
+        R[2] = 0, R[5] = sa, R[8] = ca;
+        p = {l.a * ct, l.a * st, d};
+        store({0, sa, ca}, w.u);  // z_{i-1} in frame i: R^T e_z
+      } else {
+        R[0] = ct, R[3] = -st, R[6] = 0;
+        R[1] = st * ca, R[4] = ct * ca, R[7] = -sa;
+        R[2] = st * sa, R[5] = ct * sa, R[8] = ca;
+        p = {l.a, -d * sa, d * ca};
+        store({0, 0, 1}, w.u);  // z_i
+      }
+      store(p, w.p);
+      store(mul_t(R, p), w.r);
+    }
+  }
+}
+
+template <int N, Convention C>
+void Dynamics::rnea_fixed(const double* qd, const double* qdd, bool with_gravity, double* tau) {
+  constexpr bool standard = C == Convention::Standard;
+  const Link* links = links_.data();
+  const Work* work = work_.data();
+  V3 f[N], n[N];  // wrench of link i-1 on link i, about o_i, frame i
+  V3 w_prev{0, 0, 0}, wd_prev{0, 0, 0};
+  V3 a_prev = with_gravity ? V3{-gravity0_[0], -gravity0_[1], -gravity0_[2]} : V3{0, 0, 0};
+  #pragma GCC unroll 6
+  for (int i = 0; i < N; ++i) {
+    const Link& l = links[i];
+    const Work& k = work[i];
+    const double xd = qd ? l.scale * qd[i] : 0.0;
+    const double xdd = qdd ? l.scale * qdd[i] : 0.0;
+    const double* R = k.R.data();
+    const V3 u = load(k.u), r = load(k.r);
+    const V3 wp = mul_t(R, w_prev), wdp = mul_t(R, wd_prev), ap = mul_t(R, a_prev);
+    V3 w, wd, a;
+    if (!l.prismatic) {
+      w = wp + xd * u;
+      wd = (wdp + cross(wp, xd * u)) + xdd * u;
+      if constexpr (standard) {
+        a = (ap + cross(wd, r)) + cross(w, cross(w, r));
+      } else {
+        a = (ap + cross(wdp, r)) + cross(wp, cross(wp, r));
+      }
+    } else {
+      w = wp;
+      wd = wdp;
+      a = (((ap + cross(wd, r)) + cross(w, cross(w, r))) + (2.0 * xd) * cross(w, u)) + xdd * u;
+    }
+    const V3 com = load(l.com);
+    const double* I = l.inertia.data();
+    const V3 ac = (a + cross(wd, com)) + cross(w, cross(w, com));
+    f[i] = l.mass * ac;
+    n[i] = (cross(com, f[i]) + mul(I, wd)) + cross(w, mul(I, w));
+    w_prev = w;
+    wd_prev = wd;
+    a_prev = a;
+  }
+  #pragma GCC unroll 6
+  for (int i = N - 1; i >= 0; --i) {
+    const Link& l = links[i];
+    const Work& k = work[i];
+    if (i + 1 < N) {
+      const Work& c = work[i + 1];
+      const V3 fc = mul(c.R.data(), f[i + 1]);
+      f[i] = f[i] + fc;
+      n[i] = n[i] + (mul(c.R.data(), n[i + 1]) + cross(load(c.p), fc));
+    }
+    const V3 u = load(k.u);
+    double t;
+    if (l.prismatic) {
+      t = dot(u, f[i]);
+    } else if constexpr (standard) {
+      t = dot(u, n[i] + cross(load(k.r), f[i]));
+    } else {
+      t = dot(u, n[i]);
+    }
+    tau[i] = l.scale * t;
+  }
+}
+
+template <int N, Convention C>
+void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
+  constexpr bool standard = C == Convention::Standard;
+  const Link* links = links_.data();
+  const Work* work = work_.data();
+  // Composite inertia of links i..N about o_i in frame i, and joint i's motion subspace.
+  double M[N];
+  V3 h[N], Sw[N], Sv[N];
+  double J[N][9];
+  #pragma GCC unroll 6
+  for (int i = 0; i < N; ++i) {
+    const Link& l = links[i];
+    const V3 u = load(work[i].u);
+    M[i] = l.mass;
+    h[i] = load(l.first_moment);
+    for (int e = 0; e < 9; ++e) J[i][e] = l.inertia_o.data()[e];
+    if (l.prismatic) {
+      Sw[i] = {0, 0, 0};
+      Sv[i] = l.scale * u;
+    } else {
+      Sw[i] = l.scale * u;
+      if constexpr (standard) {
+        Sv[i] = cross(Sw[i], load(work[i].r));
+      } else {
+        Sv[i] = {0, 0, 0};
+      }
+    }
+  }
+  #pragma GCC unroll 6
+  for (int i = N - 1; i >= 1; --i) {
+    const double* R = work[i].R.data();
+    const V3 p = load(work[i].p);
+    const V3 hr = mul(R, h[i]);
+    M[i - 1] += M[i];
+    h[i - 1] = h[i - 1] + (hr + M[i] * p);
+    double Jr[9];
+    rotate_inertia(R, J[i], Jr);
+    const double hp = dot(hr, p);
+    const double pv[3] = {p.x, p.y, p.z}, hv[3] = {hr.x, hr.y, hr.z};
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) {
+        // Eigen folds the scalar of c.Mc * (c.p * c.p.transpose()) into the product's left side.
+        Jr[row + 3 * col] -= (pv[row] * hv[col] + hv[row] * pv[col]) + (M[i] * pv[row]) * pv[col];
+      }
+    }
+    const double diagonal = 2.0 * hp + M[i] * dot(p, p);
+    Jr[0] += diagonal;
+    Jr[4] += diagonal;
+    Jr[8] += diagonal;
+    for (int e = 0; e < 9; ++e) J[i - 1][e] += Jr[e];
+  }
+  #pragma GCC unroll 6
+  for (int i = 0; i < N; ++i) {
+    V3 n = mul(J[i], Sw[i]) + cross(h[i], Sv[i]);
+    V3 f = M[i] * Sv[i] + cross(Sw[i], h[i]);
+    B[i + i * stride] = dot(Sw[i], n) + dot(Sv[i], f);
+    #pragma GCC unroll 6
+    for (int j = i; j >= 1; --j) {
+      const double* R = work[j].R.data();
+      f = mul(R, f);
+      n = mul(R, n) + cross(load(work[j].p), f);
+      const double b = dot(Sw[j - 1], n) + dot(Sv[j - 1], f);
+      B[i + (j - 1) * stride] = b;
+      B[(j - 1) + i * stride] = b;
+    }
+  }
+}
+
+template <int N, Convention C>
+Dynamics::Kernels Dynamics::fixed_kernels() {
+  return {&Dynamics::update_transforms_fixed<N, C>, &Dynamics::rnea_fixed<N, C>,
+          &Dynamics::crba_fixed<N, C>};
+}
+
+template <Convention C>
+Dynamics::Kernels Dynamics::kernels_for(int n) {
+  switch (n) {
+    case 1: return fixed_kernels<1, C>();
+    case 2: return fixed_kernels<2, C>();
+    case 3: return fixed_kernels<3, C>();
+    case 4: return fixed_kernels<4, C>();
+    case 5: return fixed_kernels<5, C>();
+    case 6: return fixed_kernels<6, C>();
+    default: return {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba};
   }
 }
 
@@ -247,58 +503,58 @@ void Dynamics::inverse_dynamics(const ConstVectorRef& q, const ConstVectorRef& q
   check_size("qd", qd.size(), n_);
   check_size("qdd", qdd.size(), n_);
   check_size("tau", tau.size(), n_);
-  update_transforms(q);
-  rnea(qd.data(), qdd.data(), true, tau);
+  transforms(q);
+  run_rnea(qd.data(), qdd.data(), true, tau.data());
 }
 
 void Dynamics::nonlinear_effects(const ConstVectorRef& q, const ConstVectorRef& qd, VectorRef h) {
   check_size("qd", qd.size(), n_);
   check_size("h", h.size(), n_);
-  update_transforms(q);
-  rnea(qd.data(), nullptr, true, h);
+  transforms(q);
+  run_rnea(qd.data(), nullptr, true, h.data());
 }
 
 void Dynamics::gravity_torques(const ConstVectorRef& q, VectorRef g) {
   check_size("G", g.size(), n_);
-  update_transforms(q);
-  rnea(nullptr, nullptr, true, g);
+  transforms(q);
+  run_rnea(nullptr, nullptr, true, g.data());
 }
 
 void Dynamics::coriolis_torques(const ConstVectorRef& q, const ConstVectorRef& qd, VectorRef c) {
   check_size("qd", qd.size(), n_);
   check_size("C*qd", c.size(), n_);
-  update_transforms(q);
-  rnea(qd.data(), nullptr, false, c);
+  transforms(q);
+  run_rnea(qd.data(), nullptr, false, c.data());
 }
 
 void Dynamics::inertia_matrix(const ConstVectorRef& q, MatrixRef B) {
   check_size("B", B.rows(), B.cols(), n_);
-  update_transforms(q);
-  crba(B);
+  transforms(q);
+  run_crba(B.data(), B.outerStride());
 }
 
 void Dynamics::inertia_and_effects(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef B, VectorRef h) {
   check_size("B", B.rows(), B.cols(), n_);
   check_size("qd", qd.size(), n_);
   check_size("h", h.size(), n_);
-  update_transforms(q);
-  crba(B);  // reads the transforms only; rnea neither reads nor writes what crba writes
-  rnea(qd.data(), nullptr, true, h);
+  transforms(q);
+  run_crba(B.data(), B.outerStride());  // reads the transforms only; rnea neither reads nor writes what crba writes
+  run_rnea(qd.data(), nullptr, true, h.data());
 }
 
 void Dynamics::coriolis_matrix(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef C) {
   check_size("qd", qd.size(), n_);
   check_size("C", C.rows(), C.cols(), n_);
-  update_transforms(q);
+  transforms(q);
   // c(a e_j, qd) = a c(e_j, qd): a step of qd's own size keeps the polarisation well conditioned.
   double step = n_ > 0 ? qd.cwiseAbs().maxCoeff() : 1.0;
   if (!(step > 0) || !std::isfinite(step)) step = 1.0;
   for (int j = 0; j < n_; ++j) {
     v1_ = qd;
     v1_[j] += step;
-    rnea(v1_.data(), nullptr, false, C.col(j));
+    run_rnea(v1_.data(), nullptr, false, C.col(j).data());
     v1_[j] = qd[j] - step;
-    rnea(v1_.data(), nullptr, false, v2_);
+    run_rnea(v1_.data(), nullptr, false, v2_.data());
     C.col(j) = (0.25 / step) * (C.col(j) - v2_);
   }
 }
@@ -308,9 +564,9 @@ void Dynamics::forward_dynamics(const ConstVectorRef& q, const ConstVectorRef& q
   check_size("qd", qd.size(), n_);
   check_size("tau", tau.size(), n_);
   check_size("qdd", qdd.size(), n_);
-  update_transforms(q);
-  crba(B_);
-  rnea(qd.data(), nullptr, true, v1_);
+  transforms(q);
+  run_crba(B_.data(), B_.outerStride());
+  run_rnea(qd.data(), nullptr, true, v1_.data());
   llt_.compute(B_);
   if (llt_.info() != Eigen::Success) {
     throw Error("dynamics: the joint-space inertia matrix B(q) is not positive definite",
@@ -323,7 +579,7 @@ void Dynamics::forward_dynamics(const ConstVectorRef& q, const ConstVectorRef& q
 
 double Dynamics::kinetic_energy(const ConstVectorRef& q, const ConstVectorRef& qd) {
   check_size("qd", qd.size(), n_);
-  update_transforms(q);
+  transforms(q);
   const bool standard = convention_ == Convention::Standard;
   Vector3d w_prev = Vector3d::Zero(), v_prev = Vector3d::Zero();
   double T = 0;
@@ -350,7 +606,7 @@ double Dynamics::kinetic_energy(const ConstVectorRef& q, const ConstVectorRef& q
 }
 
 double Dynamics::potential_energy(const ConstVectorRef& q) {
-  update_transforms(q);
+  transforms(q);
   Matrix3d R = base_R_;
   Vector3d p = base_p_;
   double U = 0;

@@ -46,9 +46,16 @@ class Dynamics {
   using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
   using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
 
+  // Which code runs the recursions. Fixed (the default): for chains of 1 to 6 joints, code
+  // compiled for that number of joints and that convention (loops unrolled, no test of the
+  // convention per link); longer chains run the general code. General: the code for any chain,
+  // which tests compare the fixed-size code with. Both make the same floating-point operations
+  // in the same order, so the same numbers to the bit.
+  enum class Path { Fixed, General };
+
   // Copies what it needs from the robot (the Robot may be destroyed afterwards) and allocates
   // the workspace. Links without inertia data are massless.
-  explicit Dynamics(const Robot& robot);
+  explicit Dynamics(const Robot& robot, Path path = Path::Fixed);
 
   int dof() const { return n_; }
 
@@ -157,10 +164,36 @@ class Dynamics {
     Eigen::Vector3d Sw, Sv;    // motion subspace (angular, linear at o_i)
   };
 
-  void update_transforms(const ConstVectorRef& q);
-  // RNEA on the transforms from update_transforms(); qd/qdd may be null (zero).
-  void rnea(const double* qd, const double* qdd, bool with_gravity, VectorRef tau);
-  void crba(MatrixRef B);
+  // The general code, any n: the transforms A_i(q_i) into work_ (q has n elements).
+  void update_transforms(const double* q);
+  // RNEA on the transforms from update_transforms(); qd/qdd may be null (zero); tau has n.
+  void rnea(const double* qd, const double* qdd, bool with_gravity, double* tau);
+  // CRBA on the transforms, into B (column-major, column j at B + j * stride).
+  void crba(double* B, Eigen::Index stride);
+
+  // The same three for N joints and convention C, operation for operation.
+  template <int N, Convention C>
+  void update_transforms_fixed(const double* q);
+  template <int N, Convention C>
+  void rnea_fixed(const double* qd, const double* qdd, bool with_gravity, double* tau);
+  template <int N, Convention C>
+  void crba_fixed(double* B, Eigen::Index stride);
+
+  // The code chosen at construction (Path, n, convention).
+  struct Kernels {
+    void (Dynamics::*transforms)(const double* q);
+    void (Dynamics::*rnea)(const double* qd, const double* qdd, bool with_gravity, double* tau);
+    void (Dynamics::*crba)(double* B, Eigen::Index stride);
+  };
+  template <int N, Convention C>
+  static Kernels fixed_kernels();
+  template <Convention C>
+  static Kernels kernels_for(int n);
+  void transforms(const ConstVectorRef& q);
+  void run_rnea(const double* qd, const double* qdd, bool with_gravity, double* tau) {
+    (this->*kernels_.rnea)(qd, qdd, with_gravity, tau);
+  }
+  void run_crba(double* B, Eigen::Index stride) { (this->*kernels_.crba)(B, stride); }
 
   int n_ = 0;
   Convention convention_ = Convention::Standard;
@@ -173,6 +206,7 @@ class Dynamics {
   Eigen::VectorXd v1_, v2_;  // scratch vectors, size n
   Eigen::MatrixXd B_;        // scratch matrix, n x n
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  Kernels kernels_;
 };
 
 }  // namespace blockrun::robot
