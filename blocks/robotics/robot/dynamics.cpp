@@ -22,21 +22,25 @@ inline Matrix3d cross_cross(const Vector3d& a, const Vector3d& b) {
   return m;
 }
 
-void check_size(const char* what, Eigen::Index got, int n) {
-  if (got != n) {
-    throw Error(std::string("dynamics: ") + what + " has " + std::to_string(got) +
-                    " elements, the robot has " + std::to_string(n) + " joints",
-                {}, {}, Error::Kind::RunFailed);
-  }
+[[noreturn, gnu::noinline]] void size_error(const char* what, Eigen::Index got, int n) {
+  throw Error(std::string("dynamics: ") + what + " has " + std::to_string(got) +
+                  " elements, the robot has " + std::to_string(n) + " joints",
+              {}, {}, Error::Kind::RunFailed);
 }
 
-void check_size(const char* what, Eigen::Index rows, Eigen::Index cols, int n) {
-  if (rows != n || cols != n) {
-    throw Error(std::string("dynamics: ") + what + " is " + std::to_string(rows) + "x" +
-                    std::to_string(cols) + ", expected " + std::to_string(n) + "x" +
-                    std::to_string(n),
-                {}, {}, Error::Kind::RunFailed);
-  }
+[[noreturn, gnu::noinline]] void size_error(const char* what, Eigen::Index rows, Eigen::Index cols, int n) {
+  throw Error(std::string("dynamics: ") + what + " is " + std::to_string(rows) + "x" +
+                  std::to_string(cols) + ", expected " + std::to_string(n) + "x" + std::to_string(n),
+              {}, {}, Error::Kind::RunFailed);
+}
+
+// The tests inline, the message out of line.
+inline void check_size(const char* what, Eigen::Index got, int n) {
+  if (got != n) [[unlikely]] size_error(what, got, n);
+}
+
+inline void check_size(const char* what, Eigen::Index rows, Eigen::Index cols, int n) {
+  if (rows != n || cols != n) [[unlikely]] size_error(what, rows, cols, n);
 }
 
 }  // namespace
@@ -80,7 +84,8 @@ Dynamics::Dynamics(const Robot& robot, Path path)
       v2_(Eigen::VectorXd::Zero(n_)),
       B_(Eigen::MatrixXd::Zero(n_, n_)),
       llt_(n_) {
-  kernels_ = {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba};
+  kernels_ = {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba,
+                 &Dynamics::inertia_and_effects_general};
   if (path == Path::Fixed) {
     switch (convention_) {
       case Convention::Standard: kernels_ = kernels_for<Convention::Standard>(n_); break;
@@ -416,17 +421,20 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
   constexpr bool standard = C == Convention::Standard;
   const Link* links = links_.data();
   const Work* work = work_.data();
-  // Composite inertia of links i..N about o_i in frame i, and joint i's motion subspace.
+  // Composite inertia of links i..N about o_i in frame i (each link has one child, so link i's
+  // own inertia plus its child's moved to frame i: the general code's += on link i's own), and
+  // joint i's motion subspace.
   double M[N];
   V3 h[N], Sw[N], Sv[N];
   double J[N][9];
+  const double* Jp[N];  // link N's own inertia, the others' composite in J
+  M[N - 1] = links[N - 1].mass;
+  h[N - 1] = load(links[N - 1].first_moment);
+  Jp[N - 1] = links[N - 1].inertia_o.data();
   #pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     const V3 u = load(work[i].u);
-    M[i] = l.mass;
-    h[i] = load(l.first_moment);
-    for (int e = 0; e < 9; ++e) J[i][e] = l.inertia_o.data()[e];
     if (l.prismatic) {
       Sw[i] = {0, 0, 0};
       Sv[i] = l.scale * u;
@@ -443,11 +451,12 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
   for (int i = N - 1; i >= 1; --i) {
     const double* R = work[i].R.data();
     const V3 p = load(work[i].p);
+    const Link& parent = links[i - 1];
     const V3 hr = mul(R, h[i]);
-    M[i - 1] += M[i];
-    h[i - 1] = h[i - 1] + (hr + M[i] * p);
+    M[i - 1] = parent.mass + M[i];
+    h[i - 1] = load(parent.first_moment) + (hr + M[i] * p);
     double Jr[9];
-    rotate_inertia(R, J[i], Jr);
+    rotate_inertia(R, Jp[i], Jr);
     const double hp = dot(hr, p);
     const double pv[3] = {p.x, p.y, p.z}, hv[3] = {hr.x, hr.y, hr.z};
     for (int col = 0; col < 3; ++col) {
@@ -460,11 +469,12 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
     Jr[0] += diagonal;
     Jr[4] += diagonal;
     Jr[8] += diagonal;
-    for (int e = 0; e < 9; ++e) J[i - 1][e] += Jr[e];
+    for (int e = 0; e < 9; ++e) J[i - 1][e] = parent.inertia_o.data()[e] + Jr[e];
+    Jp[i - 1] = J[i - 1];
   }
   #pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
-    V3 n = mul(J[i], Sw[i]) + cross(h[i], Sv[i]);
+    V3 n = mul(Jp[i], Sw[i]) + cross(h[i], Sv[i]);
     V3 f = M[i] * Sv[i] + cross(Sw[i], h[i]);
     B[i + i * stride] = dot(Sw[i], n) + dot(Sv[i], f);
     #pragma GCC unroll 6
@@ -479,10 +489,19 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
   }
 }
 
+// One call for the three, inlined into one function.
+template <int N, Convention C>
+[[gnu::flatten]] void Dynamics::inertia_and_effects_fixed(const double* q, const double* qd, double* B, Eigen::Index stride,
+                                         double* h) {
+  update_transforms_fixed<N, C>(q);
+  crba_fixed<N, C>(B, stride);
+  rnea_fixed<N, C>(qd, nullptr, true, h);
+}
+
 template <int N, Convention C>
 Dynamics::Kernels Dynamics::fixed_kernels() {
   return {&Dynamics::update_transforms_fixed<N, C>, &Dynamics::rnea_fixed<N, C>,
-          &Dynamics::crba_fixed<N, C>};
+          &Dynamics::crba_fixed<N, C>, &Dynamics::inertia_and_effects_fixed<N, C>};
 }
 
 template <Convention C>
@@ -494,7 +513,8 @@ Dynamics::Kernels Dynamics::kernels_for(int n) {
     case 4: return fixed_kernels<4, C>();
     case 5: return fixed_kernels<5, C>();
     case 6: return fixed_kernels<6, C>();
-    default: return {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba};
+    default: return {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba,
+                 &Dynamics::inertia_and_effects_general};
   }
 }
 
@@ -537,9 +557,15 @@ void Dynamics::inertia_and_effects(const ConstVectorRef& q, const ConstVectorRef
   check_size("B", B.rows(), B.cols(), n_);
   check_size("qd", qd.size(), n_);
   check_size("h", h.size(), n_);
-  transforms(q);
-  run_crba(B.data(), B.outerStride());  // reads the transforms only; rnea neither reads nor writes what crba writes
-  run_rnea(qd.data(), nullptr, true, h.data());
+  check_size("q", q.size(), n_);
+  (this->*kernels_.inertia_and_effects)(q.data(), qd.data(), B.data(), B.outerStride(), h.data());
+}
+
+void Dynamics::inertia_and_effects_general(const double* q, const double* qd, double* B, Eigen::Index stride,
+                                           double* h) {
+  update_transforms(q);
+  crba(B, stride);  // reads the transforms only; rnea neither reads nor writes what crba writes
+  rnea(qd, nullptr, true, h);
 }
 
 void Dynamics::coriolis_matrix(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef C) {

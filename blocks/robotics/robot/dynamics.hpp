@@ -178,12 +178,18 @@ class Dynamics {
   void rnea_fixed(const double* qd, const double* qdd, bool with_gravity, double* tau);
   template <int N, Convention C>
   void crba_fixed(double* B, Eigen::Index stride);
+  // update_transforms, crba and rnea(qd, null, with gravity) in one call.
+  void inertia_and_effects_general(const double* q, const double* qd, double* B, Eigen::Index stride, double* h);
+  template <int N, Convention C>
+  void inertia_and_effects_fixed(const double* q, const double* qd, double* B, Eigen::Index stride, double* h);
 
   // The code chosen at construction (Path, n, convention).
   struct Kernels {
     void (Dynamics::*transforms)(const double* q);
     void (Dynamics::*rnea)(const double* qd, const double* qdd, bool with_gravity, double* tau);
     void (Dynamics::*crba)(double* B, Eigen::Index stride);
+    void (Dynamics::*inertia_and_effects)(const double* q, const double* qd, double* B, Eigen::Index stride,
+                                          double* h);
   };
   template <int N, Convention C>
   static Kernels fixed_kernels();
