@@ -3,6 +3,7 @@
 #include "blocks/robotics/robot/dynamics.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "blocks/robotics/robot/kinematics.hpp"
@@ -280,10 +281,19 @@ inline V3 cross(const V3& a, const V3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 inline double dot(const V3& a, const V3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+// Two doubles as one SSE2 register (GCC's vector extension): rows 0 and 1 of M v and M N lane by
+// lane, as Eigen's packet does, each lane the scalar operations.
+typedef double Pair __attribute__((vector_size(16)));
+inline Pair load_pair(const double* m) {
+  Pair p;
+  std::memcpy(&p, m, sizeof p);
+  return p;
+}
 // M v, M column-major (m[i + 3 j] = M(i, j)).
 inline V3 mul(const double* m, const V3& v) {
-  return {(m[0] * v.x + m[3] * v.y) + m[6] * v.z, (m[1] * v.x + m[4] * v.y) + m[7] * v.z,
-          m[2] * v.x + (m[5] * v.y + m[8] * v.z)};
+  const Pair xy = (load_pair(m) * Pair{v.x, v.x} + load_pair(m + 3) * Pair{v.y, v.y}) +
+                  load_pair(m + 6) * Pair{v.z, v.z};
+  return {xy[0], xy[1], m[2] * v.x + (m[5] * v.y + m[8] * v.z)};
 }
 // M^T v.
 inline V3 mul_t(const double* m, const V3& v) {
@@ -300,8 +310,10 @@ inline void rotate_inertia(const double* R, const double* J, double* out) {
     T[3 * j + 2] = c.z;
   }
   for (int j = 0; j < 3; ++j) {
-    out[3 * j] = (T[0] * R[j] + T[3] * R[j + 3]) + T[6] * R[j + 6];
-    out[3 * j + 1] = (T[1] * R[j] + T[4] * R[j + 3]) + T[7] * R[j + 6];
+    const Pair xy = (load_pair(T) * Pair{R[j], R[j]} + load_pair(T + 3) * Pair{R[j + 3], R[j + 3]}) +
+                    load_pair(T + 6) * Pair{R[j + 6], R[j + 6]};
+    out[3 * j] = xy[0];
+    out[3 * j + 1] = xy[1];
     out[3 * j + 2] = T[2] * R[j] + (T[5] * R[j + 3] + T[8] * R[j + 6]);
   }
 }
