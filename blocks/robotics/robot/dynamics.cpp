@@ -86,7 +86,7 @@ Dynamics::Dynamics(const Robot& robot, Path path)
       B_(Eigen::MatrixXd::Zero(n_, n_)),
       llt_(n_) {
   kernels_ = {&Dynamics::update_transforms, &Dynamics::rnea, &Dynamics::crba,
-                 &Dynamics::inertia_and_effects_general};
+              &Dynamics::inertia_and_effects_general};
   if (path == Path::Fixed) {
     switch (convention_) {
       case Convention::Standard: kernels_ = kernels_for<Convention::Standard>(n_); break;
@@ -265,8 +265,10 @@ void Dynamics::crba(double* B, Eigen::Index stride) {
 // operation is the one Eigen makes for the expression above, in Eigen's order (3.4, SSE2, no FMA):
 // a dot product and a row of M^T v add (x0 + x1) + x2; M v and M N (M column-major) add
 // (x0 + x1) + x2 in rows 0 and 1, which Eigen computes as one packet, and x0 + (x1 + x2) in row
-// 2, computed alone; s * (a b^T) is (s a_i) b_j. tests/blocks/robotics/robot/dynamics_fixed_size_test.cpp compares the two
-// codes bit for bit.
+// 2, computed alone; s * (a b^T) is (s a_i) b_j. The operations that Eigen's packets do two at a
+// time stay two at a time here where that saves instructions (M v). Eigen's order is the
+// general code's, whatever it is: tests/blocks/robotics/robot/dynamics_fixed_size_test.cpp
+// compares the two codes bit for bit, and fails on any difference.
 namespace {
 
 struct V3 {
@@ -324,7 +326,7 @@ template <int N, Convention C>
 void Dynamics::update_transforms_fixed(const double* q) {
   const Link* links = links_.data();
   Work* work = work_.data();
-  #pragma GCC unroll 6
+#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     Work& w = work[i];
@@ -373,7 +375,7 @@ void Dynamics::rnea_fixed(const double* qd, const double* qdd, bool with_gravity
   V3 f[N], n[N];  // wrench of link i-1 on link i, about o_i, frame i
   V3 w_prev{0, 0, 0}, wd_prev{0, 0, 0};
   V3 a_prev = with_gravity ? V3{-gravity0_[0], -gravity0_[1], -gravity0_[2]} : V3{0, 0, 0};
-  #pragma GCC unroll 6
+#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     const Work& k = work[i];
@@ -405,7 +407,7 @@ void Dynamics::rnea_fixed(const double* qd, const double* qdd, bool with_gravity
     wd_prev = wd;
     a_prev = a;
   }
-  #pragma GCC unroll 6
+#pragma GCC unroll 6
   for (int i = N - 1; i >= 0; --i) {
     const Link& l = links[i];
     const Work& k = work[i];
@@ -443,7 +445,7 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
   M[N - 1] = links[N - 1].mass;
   h[N - 1] = load(links[N - 1].first_moment);
   Jp[N - 1] = links[N - 1].inertia_o.data();
-  #pragma GCC unroll 6
+#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     const V3 u = load(work[i].u);
@@ -459,7 +461,7 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
       }
     }
   }
-  #pragma GCC unroll 6
+#pragma GCC unroll 6
   for (int i = N - 1; i >= 1; --i) {
     const double* R = work[i].R.data();
     const V3 p = load(work[i].p);
@@ -484,12 +486,12 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
     for (int e = 0; e < 9; ++e) J[i - 1][e] = parent.inertia_o.data()[e] + Jr[e];
     Jp[i - 1] = J[i - 1];
   }
-  #pragma GCC unroll 6
+#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     V3 n = mul(Jp[i], Sw[i]) + cross(h[i], Sv[i]);
     V3 f = M[i] * Sv[i] + cross(Sw[i], h[i]);
     B[i + i * stride] = dot(Sw[i], n) + dot(Sv[i], f);
-    #pragma GCC unroll 6
+  #pragma GCC unroll 6
     for (int j = i; j >= 1; --j) {
       const double* R = work[j].R.data();
       f = mul(R, f);
