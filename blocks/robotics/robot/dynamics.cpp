@@ -326,7 +326,6 @@ template <int N, Convention C>
 void Dynamics::update_transforms_fixed(const double* q) {
   const Link* links = links_.data();
   Work* work = work_.data();
-#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     Work& w = work[i];
@@ -375,7 +374,6 @@ void Dynamics::rnea_fixed(const double* qd, const double* qdd, bool with_gravity
   V3 f[N], n[N];  // wrench of link i-1 on link i, about o_i, frame i
   V3 w_prev{0, 0, 0}, wd_prev{0, 0, 0};
   V3 a_prev = with_gravity ? V3{-gravity0_[0], -gravity0_[1], -gravity0_[2]} : V3{0, 0, 0};
-#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     const Work& k = work[i];
@@ -407,7 +405,6 @@ void Dynamics::rnea_fixed(const double* qd, const double* qdd, bool with_gravity
     wd_prev = wd;
     a_prev = a;
   }
-#pragma GCC unroll 6
   for (int i = N - 1; i >= 0; --i) {
     const Link& l = links[i];
     const Work& k = work[i];
@@ -445,7 +442,6 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
   M[N - 1] = links[N - 1].mass;
   h[N - 1] = load(links[N - 1].first_moment);
   Jp[N - 1] = links[N - 1].inertia_o.data();
-#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     const Link& l = links[i];
     const V3 u = load(work[i].u);
@@ -461,7 +457,6 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
       }
     }
   }
-#pragma GCC unroll 6
   for (int i = N - 1; i >= 1; --i) {
     const double* R = work[i].R.data();
     const V3 p = load(work[i].p);
@@ -486,12 +481,10 @@ void Dynamics::crba_fixed(double* B, Eigen::Index stride) {
     for (int e = 0; e < 9; ++e) J[i - 1][e] = parent.inertia_o.data()[e] + Jr[e];
     Jp[i - 1] = J[i - 1];
   }
-#pragma GCC unroll 6
   for (int i = 0; i < N; ++i) {
     V3 n = mul(Jp[i], Sw[i]) + cross(h[i], Sv[i]);
     V3 f = M[i] * Sv[i] + cross(Sw[i], h[i]);
     B[i + i * stride] = dot(Sw[i], n) + dot(Sv[i], f);
-  #pragma GCC unroll 6
     for (int j = i; j >= 1; --j) {
       const double* R = work[j].R.data();
       f = mul(R, f);
