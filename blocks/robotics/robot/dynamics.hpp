@@ -47,10 +47,11 @@ class Dynamics {
   using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
 
   // Which code runs the recursions. Fixed (the default): for chains of 1 to 6 joints, code
-  // compiled for that number of joints and that convention (loops unrolled, no test of the
-  // convention per link); longer chains run the general code. General: the code for any chain,
-  // which tests compare the fixed-size code with. Both make the same floating-point operations
-  // in the same order, so the same numbers to the bit.
+  // compiled for that number of joints and that convention (loop bounds known, no test of the
+  // convention per link, the per-link values on plain doubles); longer chains run the general
+  // code. General: the Eigen code for any chain, which tests compare the fixed-size code with.
+  // Both make the same floating-point operations in the same order, so the same numbers to the
+  // bit.
   enum class Path { Fixed, General };
 
   // Copies what it needs from the robot (the Robot may be destroyed afterwards) and allocates
