@@ -24,6 +24,45 @@ inline void scale_elements(double k, const double* __restrict u, Eigen::Index n,
   for (Eigen::Index i = 0; i < n; ++i) y[i] = k * u[i];
 }
 
+// The same loops with the element count known when the block's sizes are: `Kernel<N>::run` for
+// N > 0 has the loop's N elements written out by the compiler (no count tested at run time, no
+// remainder; pairs in SIMD registers), Kernel<0>::run the general loop over the count it is given.
+// A block picks one with kernel_for_count once, with the sizes, and calls it through the pointer:
+// the same operation on each element, so the same results, whichever runs.
+template <int N>
+struct CopyElements {
+  static void run(const double* __restrict from, Eigen::Index n, double* __restrict to) {
+    if constexpr (N == 0)
+      copy_elements(from, n, to);
+    else
+      for (int i = 0; i < N; ++i) to[i] = from[i];
+  }
+};
+
+template <int N>
+struct ScaleElements {
+  static void run(double k, const double* __restrict u, Eigen::Index n, double* __restrict y) {
+    if constexpr (N == 0)
+      scale_elements(k, u, n, y);
+    else
+      for (int i = 0; i < N; ++i) y[i] = k * u[i];
+  }
+};
+
+// Kernel<n>::run for the small counts most signals have (a scalar, a point in 2-D or 3-D, a
+// SCARA's or a 6-joint arm's joints), Kernel<0>::run for any other.
+template <template <int> class Kernel>
+constexpr decltype(&Kernel<0>::run) kernel_for_count(Eigen::Index n) {
+  switch (n) {
+    case 1: return &Kernel<1>::run;
+    case 2: return &Kernel<2>::run;
+    case 3: return &Kernel<3>::run;
+    case 4: return &Kernel<4>::run;
+    case 6: return &Kernel<6>::run;
+    default: return &Kernel<0>::run;
+  }
+}
+
 // y = x + h .* u.
 inline void add_scaled_elements(const double* __restrict x, const double* __restrict h, const double* __restrict u,
                                 Eigen::Index n, double* __restrict y) {

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "blocks/common/elementwise.hpp"
+
 namespace blockrun::blocks {
 
 BlockInfo Sum::info() {
@@ -54,6 +56,31 @@ Sum::Sum(const Params& params) : Block(params) {
   declare_output_repeatable();
 }
 
+// Two inputs of one size, the usual Sum (an error e = xd - x, a feedforward v = xd_dot + K e):
+// one pass over plain arrays, with the same operations as the general loop ((-a) + b for "-+").
+namespace {
+// y = (+-a) + (+-b), element by element, on ports that never overlap; Of<N> as the kernels of
+// blocks/common/elementwise.hpp (N elements, or any count for N = 0).
+template <bool negative_a, bool negative_b>
+struct SignedSum {
+  template <int N>
+  struct Of {
+    static void run(const double* __restrict a, const double* __restrict b, Eigen::Index n, double* __restrict y) {
+      const Eigen::Index count = N > 0 ? N : n;
+      for (Eigen::Index e = 0; e < count; ++e) {
+        const double left = negative_a ? -a[e] : a[e];
+        y[e] = negative_b ? left - b[e] : left + b[e];
+      }
+    }
+  };
+};
+
+template <bool negative_a, bool negative_b>
+auto signed_sum_for(Eigen::Index count) {
+  return kernel_for_count<SignedSum<negative_a, negative_b>::template Of>(count);
+}
+}  // namespace
+
 void Sum::infer_sizes(SizeContext& sizes) {
   const int n = input_count();
   if (n == 1) {
@@ -63,34 +90,16 @@ void Sum::infer_sizes(SizeContext& sizes) {
   const Size y =
       elementwise_size(sizes, "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
-  pair_ = n != 2 || expand_[0] || expand_[1] ? Pair::None
-          : negative_[0] ? (negative_[1] ? Pair::MinusMinus : Pair::MinusPlus)
-                         : (negative_[1] ? Pair::PlusMinus : Pair::PlusPlus);
   count_ = y.count();
+  pair_sum_ = n != 2 || expand_[0] || expand_[1] ? nullptr
+              : negative_[0] ? (negative_[1] ? signed_sum_for<true, true>(count_) : signed_sum_for<true, false>(count_))
+                             : (negative_[1] ? signed_sum_for<false, true>(count_) : signed_sum_for<false, false>(count_));
   sizes.set_output(0, y);
 }
 
-// Two inputs of one size, the usual Sum (an error e = xd - x, a feedforward v = xd_dot + K e):
-// one pass over plain arrays, with the same operations as the general loop ((-a) + b for "-+").
-namespace {
-// y = (+-a) + (+-b), element by element, on ports that never overlap.
-template <bool negative_a, bool negative_b>
-inline void signed_sum(const double* __restrict a, const double* __restrict b, Eigen::Index n, double* __restrict y) {
-  for (Eigen::Index e = 0; e < n; ++e) {
-    const double left = negative_a ? -a[e] : a[e];
-    y[e] = negative_b ? left - b[e] : left + b[e];
-  }
-}
-}  // namespace
-
 void Sum::output(const Step&) {
-  switch (pair_) {
-    case Pair::None: return output_general();
-    case Pair::PlusPlus: return signed_sum<false, false>(in(0).data(), in(1).data(), count_, out(0).data());
-    case Pair::PlusMinus: return signed_sum<false, true>(in(0).data(), in(1).data(), count_, out(0).data());
-    case Pair::MinusPlus: return signed_sum<true, false>(in(0).data(), in(1).data(), count_, out(0).data());
-    case Pair::MinusMinus: return signed_sum<true, true>(in(0).data(), in(1).data(), count_, out(0).data());
-  }
+  if (!pair_sum_) return output_general();
+  pair_sum_(in(0).data(), in(1).data(), count_, out(0).data());
 }
 
 [[gnu::noinline]] void Sum::output_general() {

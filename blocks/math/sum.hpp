@@ -27,10 +27,9 @@ class Sum final : public Block {
   void output_general();  // every case but a pair
   std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
-  // Two inputs of the output's size, by their signs (None: any other case), and the output's
-  // element count: both decided with the sizes.
-  enum class Pair : unsigned char { None, PlusPlus, PlusMinus, MinusPlus, MinusMinus };
-  Pair pair_ = Pair::None;
+  // Two inputs of the output's size: y = (+-a) + (+-b) by their signs, a loop over the output's
+  // count_ elements (null: any other case); both decided with the sizes.
+  void (*pair_sum_)(const double* a, const double* b, Eigen::Index n, double* y) = nullptr;
   Eigen::Index count_ = 0;
 };
 

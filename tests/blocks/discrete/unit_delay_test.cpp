@@ -62,3 +62,22 @@ TEST(UnitDelay, InputOfAnotherSizeThanInitialIsRefused) {
     EXPECT_NE(std::string(e.what()).find("3x1"), std::string::npos) << e.what();
   }
 }
+
+TEST(UnitDelay, DelaysSignalsOfEveryCount) {
+  // The copies are chosen with the sizes (written out for 1, 2, 3, 4 and 6 elements, general
+  // otherwise): every count outputs x_0, then the previous input, element by element.
+  for (int count = 1; count <= 8; ++count) {
+    BlockHarness h(standard_registry(), "UnitDelay", {{"initial", 0.5}}, {{count, 1}});
+    Eigen::VectorXd u0(count), u1(count);
+    for (int e = 0; e < count; ++e) {
+      u0(e) = 1.0 + e;
+      u1(e) = -2.0 * e - 0.25;
+    }
+    h.set_input(0, u0);
+    expect_equal(h.step(), Eigen::MatrixXd::Constant(count, 1, 0.5), std::to_string(count) + " elements, y0 = x0");
+    h.set_input(0, u1);
+    expect_equal(h.step(), Eigen::MatrixXd(u0), std::to_string(count) + " elements, y1 = u0");
+    h.set_input(0, u0);
+    expect_equal(h.step(), Eigen::MatrixXd(u1), std::to_string(count) + " elements, y2 = u1");
+  }
+}

@@ -29,3 +29,17 @@ TEST(Gain, ElementwiseSizeMismatchIsRefusedNamingThePort) {
     EXPECT_NE(std::string(e.what()).find("3x1"), std::string::npos) << e.what();
   }
 }
+
+TEST(Gain, ScalarGainScalesSignalsOfEveryCount) {
+  // The loop is chosen with the sizes (written out for 1, 2, 3, 4 and 6 elements, general
+  // otherwise): every count gives K u element by element.
+  for (int count = 1; count <= 8; ++count) {
+    BlockHarness h(standard_registry(), "Gain", {{"gain", -0.75}}, {{count, 1}});
+    Eigen::VectorXd u(count);
+    for (int e = 0; e < count; ++e) u(e) = 1.0 / (e + 3) - 0.125 * e;
+    h.set_input(0, u);
+    const Eigen::MatrixXd y = h.output();
+    ASSERT_EQ(y.size(), count);
+    for (int e = 0; e < count; ++e) EXPECT_EQ(y(e), -0.75 * u(e)) << count << " elements, element " << e;
+  }
+}

@@ -135,3 +135,28 @@ TEST(Sum, BadSignsAreRefusedWithWhatWasMeant) {
   what = sum_refusal({{"signs", ""}}, {});
   EXPECT_NE(what.find("empty"), std::string::npos) << what;
 }
+
+TEST(Sum, TwoInputsOfEveryCountAndSignPattern) {
+  // The pair's loop is chosen with the sizes (written out for 1, 2, 3, 4 and 6 elements, general
+  // otherwise): each count and sign pattern gives (+-a) + (+-b) element by element, -0 included.
+  for (int count = 1; count <= 8; ++count) {
+    Eigen::VectorXd a(count), b(count);
+    for (int e = 0; e < count; ++e) {
+      a(e) = e == 0 ? 0.0 : 0.5 * e - 1.25;
+      b(e) = e == 0 ? 0.0 : 1.0 / (e + 2);
+    }
+    for (const std::string signs : {"++", "+-", "-+", "--"}) {
+      BlockHarness h(registry(), "Sum", {{"signs", signs}}, {{count, 1}, {count, 1}});
+      h.set_input(0, a);
+      h.set_input(1, b);
+      const Eigen::MatrixXd y = h.output();
+      ASSERT_EQ(y.size(), count);
+      for (int e = 0; e < count; ++e) {
+        const double left = signs[0] == '-' ? -a(e) : a(e);
+        const double expected = signs[1] == '-' ? left - b(e) : left + b(e);
+        EXPECT_EQ(y(e), expected) << signs << ", " << count << " elements, element " << e;
+        EXPECT_EQ(std::signbit(y(e)), std::signbit(expected)) << signs << ", " << count << " elements, element " << e;
+      }
+    }
+  }
+}
