@@ -2,6 +2,7 @@
 
 #include <new>
 
+#include "blocks/common/elementwise.hpp"
 #include "engine/io/matfile.hpp"
 
 namespace blockrun::blocks {
@@ -69,6 +70,8 @@ void ToWorkspace::infer_sizes(SizeContext& sizes) {
     labels_ = given_labels_;
   }
   row_.assign(u.count(), 0.0);
+  count_ = u.count();
+  copy_vector_ = u.rows == 1 || u.cols == 1 ? kernel_for_count<CopyElements>(count_) : nullptr;
 }
 
 void ToWorkspace::start(RunSetup& setup) {
@@ -99,12 +102,24 @@ void ToWorkspace::start(RunSetup& setup) {
   log_ = &setup.logs->open(setup.log_name, labels_, rows, setup.out_dir, setup.keep_logs_in_memory);
 }
 
+// The usual record, a vector into a log kept in memory: the row's place claimed in the memory set
+// aside before the run, t and the elements copied there; no stack frame, no call but the copy's.
 void ToWorkspace::record(const Step& step) {
   if (to_skip_ > 0) {
     --to_skip_;
     return;
   }
   to_skip_ = decimation_ - 1;
+  if (copy_vector_) {
+    if (double* row = log_->claim_row()) [[likely]] {
+      row[0] = step.t;
+      return copy_vector_(in(0).data(), count_, row + 1);
+    }
+  }
+  record_row(step);
+}
+
+[[gnu::noinline]] void ToWorkspace::record_row(const Step& step) {
   const auto u = in(0);
   if (u.cols() == 1) {
     log_->append(step.t, u.data());

@@ -45,6 +45,12 @@ class ToWorkspace : public Block {
   long to_skip_ = 0;  // hits left before the next recorded one (decimation)
   Log* log_ = nullptr;
   std::vector<double> row_;  // the input row by row, when it has more than one column
+  // A vector input's elements are the row's values in their order: copied straight into the
+  // log's memory by the loop for their count (null: a matrix input, taken row by row).
+  void (*copy_vector_)(const double* from, Eigen::Index n, double* to) = nullptr;
+  Eigen::Index count_ = 0;  // the input's elements
+
+  void record_row(const Step& step);  // the general record: a matrix input, a log on file
 };
 
 }  // namespace blockrun::blocks

@@ -15,6 +15,7 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
     : name_(std::move(name)),
       labels_(std::move(labels)),
       values_(labels_.size()),
+      row_width_(values_ + 1),
       csv_(std::move(csv)),
       keep_(keep_in_memory || !csv_),
       memory_(std::move(memory)),
@@ -42,6 +43,11 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
       throw;
     }
   }
+  set_claimable_rows();
+}
+
+void Log::set_claimable_rows() {
+  claimable_rows_ = keep_ && !file_ ? static_cast<long>(memory_.size() / row_width_) : 0;
 }
 
 Log::~Log() { close_file(); }
@@ -138,7 +144,10 @@ std::optional<Log::NonFinite> Log::first_non_finite() const {
   return std::nullopt;
 }
 
-void Log::grow_memory(std::size_t at_least) { memory_.resize(std::max(2 * memory_.size(), at_least)); }
+void Log::grow_memory(std::size_t at_least) {
+  memory_.resize(std::max(2 * memory_.size(), at_least));
+  set_claimable_rows();
+}
 
 void Log::write_row(double t, const double* values) {
   if (!keep_ && !non_finite_) [[likely]]
@@ -185,6 +194,7 @@ Eigen::MatrixXd Log::matrix() const {
 std::vector<double> Log::release_memory() {
   rows_ = 0;
   keep_ = false;
+  claimable_rows_ = 0;
   return std::move(memory_);
 }
 

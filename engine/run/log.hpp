@@ -32,6 +32,17 @@ class Log {
     if (file_) write_row(t, values);
     ++rows_;
   }
+  // The place of the next row of a log kept in memory only, while the memory set aside before the
+  // run has room for it, counted as appended: the caller writes t and the values there (a bounds
+  // test, the row's place, the count; no call). Null for a log on file, or for more rows than
+  // expected: append() then.
+  double* claim_row() {
+    if (rows_ >= claimable_rows_) [[unlikely]]
+      return nullptr;
+    double* row = memory_.data() + static_cast<std::size_t>(rows_) * row_width_;
+    ++rows_;
+    return row;
+  }
   // Both throw a write_failure (a full disk, a file-size limit) the first time the file cannot be
   // written; close() then cuts a torn last row off, so that the file holds complete rows only.
   void flush();
@@ -82,6 +93,7 @@ class Log {
   std::optional<NonFinite> non_finite_in(double t, const double* values) const;
   void grow_memory(std::size_t at_least);
   void reserve_memory(long rows);  // the expected rows, or an Error saying how much that is
+  void set_claimable_rows();  // after memory_ or the file changes: the rows claim_row() can place
   void write_row(double t, const double* values);  // one CSV line
   void write(const char* text, std::size_t size) {
     if (std::fwrite(text, 1, size, file_) != size) [[unlikely]]
@@ -100,6 +112,8 @@ class Log {
   bool keep_ = false;
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
+  std::size_t row_width_ = 1;  // values_ + 1
+  long claimable_rows_ = 0;    // rows memory_ holds, for a log in memory only; 0 otherwise
   long expected_rows_ = 0;
   std::optional<NonFinite> non_finite_;  // a log on file only: noted by write_row
   bool write_failed_ = false;

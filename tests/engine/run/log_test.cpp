@@ -185,6 +185,62 @@ TEST(LogBook, GrowsPastTheExpectedRowsAndReusesMemoryWithoutOldRows) {
   EXPECT_EQ(second.matrix(), one);
 }
 
+// A log in memory only hands out the places of its rows (claim_row) while the memory set aside
+// holds them; claimed and appended rows are one log in their order, and past the memory the
+// claim says no until append() has grown it. A log on file is never claimed.
+TEST(LogBook, ClaimedAndAppendedRowsAreOneLogInTheirOrder) {
+  LogBook book;
+  Log& log = book.open("a", {"u"}, /*expected_rows=*/2, std::nullopt, true);
+  double* row = log.claim_row();
+  ASSERT_NE(row, nullptr);
+  row[0] = 0;
+  row[1] = 10;
+  const double second[1] = {11};
+  log.append(1, second);
+  EXPECT_EQ(log.claim_row(), nullptr);  // the two rows set aside are used
+  EXPECT_EQ(log.rows(), 2);
+  const double third[1] = {12};
+  log.append(2, third);  // grows the memory: room for the 4th row
+  row = log.claim_row();
+  ASSERT_NE(row, nullptr);
+  row[0] = 3;
+  row[1] = 13;
+  Eigen::MatrixXd expected(4, 2);
+  expected << 0, 10, 1, 11, 2, 12, 3, 13;
+  EXPECT_EQ(log.matrix(), expected);
+
+  TempDir dir;
+  EXPECT_EQ(book.open("f", {"u"}, 2, dir.path(), false).claim_row(), nullptr);
+  EXPECT_EQ(book.open("g", {"u"}, 2, dir.path(), true).claim_row(), nullptr);  // on file and in memory
+}
+
+// ToWorkspace into memory: a column, a row vector and a matrix signal, decimated, as on file.
+TEST(LogMatrix, VectorsAndMatricesInMemoryAsOnFile) {
+  const std::string text = diagram(
+      R"({"name": "clk", "type": "Clock"}, {"name": "g", "type": "Gain", "params": {"gain": [[1, 2, 3]]}},
+         {"name": "m", "type": "Gain", "params": {"gain": [[1, 2], [3, 4]]}},
+         {"name": "col", "type": "ToWorkspace"}, {"name": "row", "type": "ToWorkspace", "params": {"decimation": 2}},
+         {"name": "mat", "type": "ToWorkspace"})",
+      R"({"from": "clk", "to": ["g", "m"]}, {"from": "g", "to": "row"}, {"from": "m", "to": "mat"},
+         {"from": "clk", "to": "col"})",
+      R"({"dt": 0.5, "t_final": 2})");
+  Simulator memory(compile_text(text));
+  ASSERT_TRUE(memory.run().completed);
+  const Eigen::MatrixXd row = memory.log("row");
+  ASSERT_EQ(row.rows(), 3);  // k = 0, 2, 4
+  ASSERT_EQ(row.cols(), 4);
+  EXPECT_EQ(row.row(1), Eigen::RowVector4d(1, 1, 2, 3));
+  const Eigen::MatrixXd mat = memory.log("mat");
+  ASSERT_EQ(mat.rows(), 5);
+  EXPECT_EQ(mat.row(4), (Eigen::Matrix<double, 1, 5>() << 2, 2, 4, 6, 8).finished());  // row by row
+  EXPECT_EQ(memory.log("col").col(1), memory.log("col").col(0));
+
+  TempDir dir;
+  Simulator file(compile_text(text));
+  ASSERT_TRUE(run_to(file, dir.path()).completed);
+  for (const char* name : {"col", "row", "mat"}) EXPECT_EQ(file.log(name), memory.log(name)) << name;
+}
+
 // A log notes where its values first stop being finite: the row's time and the column.
 TEST(LogBook, NotesTheFirstNonFiniteValue) {
   LogBook book;
