@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace blockrun::blocks {
 
@@ -24,43 +25,33 @@ inline void scale_elements(double k, const double* __restrict u, Eigen::Index n,
   for (Eigen::Index i = 0; i < n; ++i) y[i] = k * u[i];
 }
 
-// The same loops with the element count known when the block's sizes are: `Kernel<N>::run` for
-// N > 0 has the loop's N elements written out by the compiler (no count tested at run time, no
-// remainder; pairs in SIMD registers), Kernel<0>::run the general loop over the count it is given.
-// A block picks one with kernel_for_count once, with the sizes, and calls it through the pointer:
-// the same operation on each element, so the same results, whichever runs.
+// The same loops with the element count known to the compiler: for N > 0 its N elements written
+// out (no count tested at run time, no remainder; pairs in SIMD registers), for N = 0 the loop
+// over the count n. The same operation on each element, so the same results, whichever runs.
 template <int N>
-struct CopyElements {
-  static void run(const double* __restrict from, Eigen::Index n, double* __restrict to) {
-    if constexpr (N == 0)
-      copy_elements(from, n, to);
-    else
-      for (int i = 0; i < N; ++i) to[i] = from[i];
-  }
-};
+inline void copy_elements_of(const double* __restrict from, Eigen::Index n, double* __restrict to) {
+  copy_elements(from, N > 0 ? N : n, to);  // in pairs: GCC makes a memcpy call of a plain loop
+}
 
 template <int N>
-struct ScaleElements {
-  static void run(double k, const double* __restrict u, Eigen::Index n, double* __restrict y) {
-    if constexpr (N == 0)
-      scale_elements(k, u, n, y);
-    else
-      for (int i = 0; i < N; ++i) y[i] = k * u[i];
-  }
-};
+inline void scale_elements_of(double k, const double* __restrict u, Eigen::Index n, double* __restrict y) {
+  if constexpr (N == 0)
+    scale_elements(k, u, n, y);
+  else
+    for (int i = 0; i < N; ++i) y[i] = k * u[i];
+}
 
-// Kernel<n>::run for the small counts most signals have (a scalar, a point in 2-D or 3-D, a
-// SCARA's or a 6-joint arm's joints), Kernel<0>::run for any other.
-template <template <int> class Kernel>
-constexpr decltype(&Kernel<0>::run) kernel_for_count(Eigen::Index n) {
-  switch (n) {
-    case 1: return &Kernel<1>::run;
-    case 2: return &Kernel<2>::run;
-    case 3: return &Kernel<3>::run;
-    case 4: return &Kernel<4>::run;
-    case 6: return &Kernel<6>::run;
-    default: return &Kernel<0>::run;
-  }
+// f(std::integral_constant<int, N>{}), inline, with N = n for the counts most signals have, 1 (a
+// scalar) and 4 (a SCARA's joints, a quaternion), and N = 0 (the loop over n) for any other: two
+// tests of a count fixed with the sizes, which the branch predictor learns, and no call.
+template <typename F>
+[[gnu::always_inline]] inline void for_count(Eigen::Index n, F&& f) {
+  if (n == 1)
+    f(std::integral_constant<int, 1>{});
+  else if (n == 4)
+    f(std::integral_constant<int, 4>{});
+  else
+    f(std::integral_constant<int, 0>{});
 }
 
 // y = x + h .* u.

@@ -34,13 +34,22 @@ void UnitDelay::initialize() {
   else
     x_ = initial_;
   out(0) = x_;
-  copy_ = kernel_for_count<CopyElements>(x_.size());
 }
 
 // The input, the output and x_ have one size (infer_delayed_size).
-void UnitDelay::output(const Step&) { copy_(x_.data(), x_.size(), out(0).data()); }
+void UnitDelay::output(const Step&) {
+  const Eigen::Index count = x_.size();
+  const double* const x = x_.data();
+  double* const y = out(0).data();
+  for_count(count, [&](auto n) { copy_elements_of<n>(x, count, y); });
+}
 
-void UnitDelay::update(const Step&) { copy_(in(0).data(), x_.size(), x_.data()); }
+void UnitDelay::update(const Step&) {
+  const Eigen::Index count = x_.size();
+  const double* const u = in(0).data();
+  double* const x = x_.data();
+  for_count(count, [&](auto n) { copy_elements_of<n>(u, count, x); });
+}
 
 // docs/diagram-format.md#operating-points: x_k.
 int UnitDelay::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }

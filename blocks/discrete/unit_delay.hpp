@@ -24,8 +24,6 @@ class UnitDelay final : public Block {
  private:
   Eigen::MatrixXd initial_;
   Eigen::MatrixXd x_;
-  // to = from over x_'s elements, the loop for that count (chosen in initialize).
-  void (*copy_)(const double* from, Eigen::Index n, double* to) = nullptr;
 };
 
 }  // namespace blockrun::blocks

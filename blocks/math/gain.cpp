@@ -31,7 +31,6 @@ void Gain::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
   const Size k = Size::of(gain_);
   count_ = u.count();  // the output's, for a scalar gain
-  scale_ = scalar_gain_ ? kernel_for_count<ScaleElements>(count_) : nullptr;
   switch (multiplication_) {
     case Multiplication::Elementwise:
       if (k.is_scalar()) return sizes.set_output(0, u);
@@ -52,8 +51,10 @@ void Gain::infer_sizes(SizeContext& sizes) {
 // The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
 // to need no stack frame (the matrix gains' code is kept out of it), by the loop for u's count.
 void Gain::output(const Step&) {
-  if (!scale_) return output_matrix_gain();
-  scale_(scalar_, in(0).data(), count_, out(0).data());
+  if (!scalar_gain_) return output_matrix_gain();
+  const double* const u = in(0).data();
+  double* const y = out(0).data();
+  for_count(count_, [&](auto n) { scale_elements_of<n>(scalar_, u, count_, y); });
 }
 
 [[gnu::noinline]] void Gain::output_matrix_gain() {

@@ -25,8 +25,6 @@ class Gain final : public Block {
   bool scalar_gain_;
   double scalar_ = 0;         // K, when it is a scalar
   Eigen::Index count_ = 0;    // elements of u (and y, with a scalar K)
-  // y = K u for a scalar K, a loop over count_ elements chosen with the sizes (null: a matrix K).
-  void (*scale_)(double k, const double* u, Eigen::Index n, double* y) = nullptr;
 };
 
 }  // namespace blockrun::blocks

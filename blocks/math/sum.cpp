@@ -2,8 +2,6 @@
 
 #include <string>
 
-#include "blocks/common/elementwise.hpp"
-
 namespace blockrun::blocks {
 
 BlockInfo Sum::info() {
@@ -59,25 +57,24 @@ Sum::Sum(const Params& params) : Block(params) {
 // Two inputs of one size, the usual Sum (an error e = xd - x, a feedforward v = xd_dot + K e):
 // one pass over plain arrays, with the same operations as the general loop ((-a) + b for "-+").
 namespace {
-// y = (+-a) + (+-b), element by element, on ports that never overlap; Of<N> as the kernels of
-// blocks/common/elementwise.hpp (N elements, or any count for N = 0).
-template <bool negative_a, bool negative_b>
-struct SignedSum {
-  template <int N>
-  struct Of {
-    static void run(const double* __restrict a, const double* __restrict b, Eigen::Index n, double* __restrict y) {
-      const Eigen::Index count = N > 0 ? N : n;
-      for (Eigen::Index e = 0; e < count; ++e) {
-        const double left = negative_a ? -a[e] : a[e];
-        y[e] = negative_b ? left - b[e] : left + b[e];
-      }
-    }
-  };
-};
+// y = (+-a) + (+-b), element by element, on ports that never overlap: N elements written out, or
+// (N = 0) a loop over n, as the loops of blocks/common/elementwise.hpp.
+template <bool negative_a, bool negative_b, int N>
+void signed_sum(const double* __restrict a, const double* __restrict b, Eigen::Index n, double* __restrict y) {
+  const Eigen::Index count = N > 0 ? N : n;
+  for (Eigen::Index e = 0; e < count; ++e) {
+    const double left = negative_a ? -a[e] : a[e];
+    y[e] = negative_b ? left - b[e] : left + b[e];
+  }
+}
 
+// The loop for these signs and `count` elements (1 and 4 written out): one pointer called, where
+// a switch on the signs and then tests of the count would cost a jump table and the tests.
 template <bool negative_a, bool negative_b>
 auto signed_sum_for(Eigen::Index count) {
-  return kernel_for_count<SignedSum<negative_a, negative_b>::template Of>(count);
+  return count == 1   ? &signed_sum<negative_a, negative_b, 1>
+         : count == 4 ? &signed_sum<negative_a, negative_b, 4>
+                      : &signed_sum<negative_a, negative_b, 0>;
 }
 }  // namespace
 

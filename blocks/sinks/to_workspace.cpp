@@ -71,7 +71,7 @@ void ToWorkspace::infer_sizes(SizeContext& sizes) {
   }
   row_.assign(u.count(), 0.0);
   count_ = u.count();
-  copy_vector_ = u.rows == 1 || u.cols == 1 ? kernel_for_count<CopyElements>(count_) : nullptr;
+  vector_input_ = u.rows == 1 || u.cols == 1;
 }
 
 void ToWorkspace::start(RunSetup& setup) {
@@ -103,17 +103,20 @@ void ToWorkspace::start(RunSetup& setup) {
 }
 
 // The usual record, a vector into a log kept in memory: the row's place claimed in the memory set
-// aside before the run, t and the elements copied there; no stack frame, no call but the copy's.
+// aside before the run, t and the elements copied there; no stack frame, no call.
 void ToWorkspace::record(const Step& step) {
   if (to_skip_ > 0) {
     --to_skip_;
     return;
   }
   to_skip_ = decimation_ - 1;
-  if (copy_vector_) {
+  if (vector_input_) {
     if (double* row = log_->claim_row()) [[likely]] {
       row[0] = step.t;
-      return copy_vector_(in(0).data(), count_, row + 1);
+      const double* const u = in(0).data();
+      const Eigen::Index count = count_;
+      for_count(count, [&](auto n) { copy_elements_of<n>(u, count, row + 1); });
+      return;
     }
   }
   record_row(step);

@@ -46,8 +46,8 @@ class ToWorkspace : public Block {
   Log* log_ = nullptr;
   std::vector<double> row_;  // the input row by row, when it has more than one column
   // A vector input's elements are the row's values in their order: copied straight into the
-  // log's memory by the loop for their count (null: a matrix input, taken row by row).
-  void (*copy_vector_)(const double* from, Eigen::Index n, double* to) = nullptr;
+  // log's memory (a matrix input is taken row by row).
+  bool vector_input_ = false;
   Eigen::Index count_ = 0;  // the input's elements
 
   void record_row(const Step& step);  // the general record: a matrix input, a log on file

@@ -64,7 +64,7 @@ TEST(UnitDelay, InputOfAnotherSizeThanInitialIsRefused) {
 }
 
 TEST(UnitDelay, DelaysSignalsOfEveryCount) {
-  // The copies are chosen with the sizes (written out for 1, 2, 3, 4 and 6 elements, general
+  // The copies are chosen with the sizes (written out for 1 and 4 elements, general
   // otherwise): every count outputs x_0, then the previous input, element by element.
   for (int count = 1; count <= 8; ++count) {
     BlockHarness h(standard_registry(), "UnitDelay", {{"initial", 0.5}}, {{count, 1}});

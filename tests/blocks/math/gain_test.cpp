@@ -31,7 +31,7 @@ TEST(Gain, ElementwiseSizeMismatchIsRefusedNamingThePort) {
 }
 
 TEST(Gain, ScalarGainScalesSignalsOfEveryCount) {
-  // The loop is chosen with the sizes (written out for 1, 2, 3, 4 and 6 elements, general
+  // The loop is chosen with the sizes (written out for 1 and 4 elements, general
   // otherwise): every count gives K u element by element.
   for (int count = 1; count <= 8; ++count) {
     BlockHarness h(standard_registry(), "Gain", {{"gain", -0.75}}, {{count, 1}});

@@ -137,7 +137,7 @@ TEST(Sum, BadSignsAreRefusedWithWhatWasMeant) {
 }
 
 TEST(Sum, TwoInputsOfEveryCountAndSignPattern) {
-  // The pair's loop is chosen with the sizes (written out for 1, 2, 3, 4 and 6 elements, general
+  // The pair's loop is chosen with the sizes (written out for 1 and 4 elements, general
   // otherwise): each count and sign pattern gives (+-a) + (+-b) element by element, -0 included.
   for (int count = 1; count <= 8; ++count) {
     Eigen::VectorXd a(count), b(count);
