@@ -19,6 +19,7 @@
 namespace blockrun {
 
 class LogBook;
+class Log;
 
 // The step being run: k counts from 0 at t_start, t = t_start + k*dt. Inside an integration
 // (phase 4, continuous time) t is the solver's time tau in [t_k, t_{k+1}].
@@ -235,6 +236,16 @@ class Block {
   virtual void output(const Step&) {}
   // Phase 2 (sinks): record the inputs at k.
   virtual void record(const Step&) {}
+  // A sink whose record at every hit is one row [t, values[0 .. count)] appended to `log`, and
+  // nothing else (ToWorkspace with decimation 1 on a vector): asked after `start`, it lets the
+  // step loop write the row into the log's memory itself, with no call, while the log is kept in
+  // memory only and has room (Log::claim_row), and call `record` otherwise. No log: record.
+  struct PlainRecord {
+    Log* log = nullptr;
+    const double* values = nullptr;
+    Eigen::Index count = 0;
+  };
+  virtual PlainRecord plain_record() const { return {}; }
   // Phase 3 (blocks with state): x_{k+1} from x_k and the inputs at k.
   virtual void update(const Step&) {}
   // The discrete state as numbers, for operating points (docs/diagram-format.md#operating-points):

@@ -122,6 +122,12 @@ void ToWorkspace::record(const Step& step) {
   record_row(step);
 }
 
+// Every hit recorded, a vector's elements in their order: the step loop may write the row itself.
+Block::PlainRecord ToWorkspace::plain_record() const {
+  if (decimation_ != 1 || !vector_input_ || !log_) return {};
+  return {log_, in(0).data(), count_};
+}
+
 [[gnu::noinline]] void ToWorkspace::record_row(const Step& step) {
   const auto u = in(0);
   if (u.cols() == 1) {

@@ -22,6 +22,7 @@ class ToWorkspace : public Block {
   void infer_sizes(SizeContext& sizes) override;
   void start(RunSetup& setup) override;
   void record(const Step& step) override;
+  PlainRecord plain_record() const override;
   void finish(const RunEnd& end) override;
 
   // The default column labels of a signal of size `s` logged under `name`.

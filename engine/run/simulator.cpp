@@ -606,6 +606,11 @@ void Simulator::prepare(const RunOptions& options) {
       throw Error(exception_text(e) + " while preparing its run").with_where(b.where());
     }
   }
+  records_.clear();
+  for (Node* node : sinks_.nodes) {
+    const Block::PlainRecord plain = node->block->plain_record();
+    records_.push_back({node, plain.log, plain.values, plain.count});
+  }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
   events_.clear();
   for (CrossingWatch& w : g_watch_) w.forget();
@@ -614,6 +619,29 @@ void Simulator::prepare(const RunOptions& options) {
   last_event_t_ = -std::numeric_limits<double>::infinity();
   if (continuous_) continuous_->reset(program_.t_start());
 }
+
+namespace {
+// to = from, n values: a sink's row into its log (ports and logs never overlap). Four (a SCARA's
+// joints, a quaternion) written out; otherwise in pairs, written out: a plain copy loop becomes a
+// call to memmove.
+inline void copy_values(const double* __restrict from, Eigen::Index n, double* __restrict to) {
+  if (n == 4) {
+    const double a = from[0], b = from[1], c = from[2], d = from[3];
+    to[0] = a;
+    to[1] = b;
+    to[2] = c;
+    to[3] = d;
+    return;
+  }
+  Eigen::Index i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const double a = from[i], b = from[i + 1];
+    to[i] = a;
+    to[i + 1] = b;
+  }
+  if (i < n) to[i] = from[i];
+}
+}  // namespace
 
 void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const long n = program_.steps();
@@ -628,8 +656,8 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   const bool plain = all_base_rate_ && groups_.empty();
   Node* const* const outputs = producers_.nodes.data();
   Node* const* const outputs_end = outputs + producers_.nodes.size();
-  Node* const* const records = sinks_.nodes.data();
-  Node* const* const records_end = records + sinks_.nodes.size();
+  const SinkRecord* const records = records_.data();
+  const SinkRecord* const records_end = records + records_.size();
   Node* const* const updates = stateful_.nodes.data();
   Node* const* const updates_end = updates + stateful_.nodes.size();
   ContinuousPart* const continuous = continuous_.get();
@@ -644,9 +672,16 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
       }
       if (continuous) continuous->major_outputs(step.t);
       if (locating) grid_events(step);
-      for (Node* const* node = records; node != records_end; ++node) {  // 2. logging
-        current_ = *node;
-        (*node)->block->record(step);
+      for (const SinkRecord* r = records; r != records_end; ++r) {  // 2. logging
+        if (r->log) {
+          if (double* row = r->log->claim_row()) [[likely]] {
+            row[0] = step.t;
+            copy_values(r->values, r->count, row + 1);
+            continue;
+          }
+        }
+        current_ = r->node;
+        r->node->block->record(step);
       }
       logged_through_ = k;
       if (k < n) {

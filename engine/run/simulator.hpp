@@ -214,6 +214,15 @@ class Simulator {
   std::vector<Node> nodes_;
   Phase producers_;  // blocks with output ports: phase 1 (a block without any has nothing to show)
   Phase sinks_;
+  // Phase 2 of the plain loop, sinks_ in order: a sink's own row straight into its log's memory
+  // where it has a Block::PlainRecord (log not null), its record() call otherwise. Set in prepare.
+  struct SinkRecord {
+    Node* node;
+    Log* log;
+    const double* values;
+    Eigen::Index count;
+  };
+  std::vector<SinkRecord> records_;
   Phase stateful_;
   std::vector<Group> groups_;
   bool all_base_rate_ = true;
