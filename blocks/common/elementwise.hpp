@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace blockrun::blocks {
 
@@ -22,6 +23,35 @@ inline void copy_elements(const double* __restrict from, Eigen::Index n, double*
 // y = k u.
 inline void scale_elements(double k, const double* __restrict u, Eigen::Index n, double* __restrict y) {
   for (Eigen::Index i = 0; i < n; ++i) y[i] = k * u[i];
+}
+
+// The same loops with the element count known to the compiler: for N > 0 its N elements written
+// out (no count tested at run time, no remainder; pairs in SIMD registers), for N = 0 the loop
+// over the count n. The same operation on each element, so the same results, whichever runs.
+template <int N>
+inline void copy_elements_of(const double* __restrict from, Eigen::Index n, double* __restrict to) {
+  copy_elements(from, N > 0 ? N : n, to);  // in pairs: GCC makes a memcpy call of a plain loop
+}
+
+template <int N>
+inline void scale_elements_of(double k, const double* __restrict u, Eigen::Index n, double* __restrict y) {
+  if constexpr (N == 0)
+    scale_elements(k, u, n, y);
+  else
+    for (int i = 0; i < N; ++i) y[i] = k * u[i];
+}
+
+// f(std::integral_constant<int, N>{}), inline, with N = n for the counts most signals have, 1 (a
+// scalar) and 4 (a SCARA's joints, a quaternion), and N = 0 (the loop over n) for any other: two
+// tests of a count fixed with the sizes, which the branch predictor learns, and no call.
+template <typename F>
+[[gnu::always_inline]] inline void for_count(Eigen::Index n, F&& f) {
+  if (n == 1)
+    f(std::integral_constant<int, 1>{});
+  else if (n == 4)
+    f(std::integral_constant<int, 4>{});
+  else
+    f(std::integral_constant<int, 0>{});
 }
 
 // y = x + h .* u.

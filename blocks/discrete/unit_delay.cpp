@@ -37,9 +37,19 @@ void UnitDelay::initialize() {
 }
 
 // The input, the output and x_ have one size (infer_delayed_size).
-void UnitDelay::output(const Step&) { copy_elements(x_.data(), x_.size(), out(0).data()); }
+void UnitDelay::output(const Step&) {
+  const Eigen::Index count = x_.size();
+  const double* const x = x_.data();
+  double* const y = out(0).data();
+  for_count(count, [&](auto n) { copy_elements_of<n>(x, count, y); });
+}
 
-void UnitDelay::update(const Step&) { copy_elements(in(0).data(), x_.size(), x_.data()); }
+void UnitDelay::update(const Step&) {
+  const Eigen::Index count = x_.size();
+  const double* const u = in(0).data();
+  double* const x = x_.data();
+  for_count(count, [&](auto n) { copy_elements_of<n>(u, count, x); });
+}
 
 // docs/diagram-format.md#operating-points: x_k.
 int UnitDelay::discrete_state_size() const { return static_cast<int>(output_size(0).count()); }

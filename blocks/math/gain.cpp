@@ -49,10 +49,12 @@ void Gain::infer_sizes(SizeContext& sizes) {
 }
 
 // The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
-// to need no stack frame (the matrix gains' code is kept out of it).
+// to need no stack frame (the matrix gains' code is kept out of it), by the loop for u's count.
 void Gain::output(const Step&) {
   if (!scalar_gain_) return output_matrix_gain();
-  scale_elements(scalar_, in(0).data(), count_, out(0).data());
+  const double* const u = in(0).data();
+  double* const y = out(0).data();
+  for_count(count_, [&](auto n) { scale_elements_of<n>(scalar_, u, count_, y); });
 }
 
 [[gnu::noinline]] void Gain::output_matrix_gain() {

@@ -2,6 +2,7 @@
 
 #include <new>
 
+#include "blocks/common/elementwise.hpp"
 #include "engine/io/matfile.hpp"
 
 namespace blockrun::blocks {
@@ -69,6 +70,8 @@ void ToWorkspace::infer_sizes(SizeContext& sizes) {
     labels_ = given_labels_;
   }
   row_.assign(u.count(), 0.0);
+  count_ = u.count();
+  vector_input_ = u.rows == 1 || u.cols == 1;
 }
 
 void ToWorkspace::start(RunSetup& setup) {
@@ -99,12 +102,33 @@ void ToWorkspace::start(RunSetup& setup) {
   log_ = &setup.logs->open(setup.log_name, labels_, rows, setup.out_dir, setup.keep_logs_in_memory);
 }
 
+// The usual record, a vector into a log kept in memory: the row's place claimed in the memory set
+// aside before the run, t and the elements copied there; no stack frame, no call.
 void ToWorkspace::record(const Step& step) {
   if (to_skip_ > 0) {
     --to_skip_;
     return;
   }
   to_skip_ = decimation_ - 1;
+  if (vector_input_) {
+    if (double* row = log_->claim_row()) [[likely]] {
+      row[0] = step.t;
+      const double* const u = in(0).data();
+      const Eigen::Index count = count_;
+      for_count(count, [&](auto n) { copy_elements_of<n>(u, count, row + 1); });
+      return;
+    }
+  }
+  record_row(step);
+}
+
+// Every hit recorded, a vector's elements in their order: the step loop may write the row itself.
+Block::PlainRecord ToWorkspace::plain_record() const {
+  if (decimation_ != 1 || !vector_input_ || !log_) return {};
+  return {log_, in(0).data(), count_};
+}
+
+[[gnu::noinline]] void ToWorkspace::record_row(const Step& step) {
   const auto u = in(0);
   if (u.cols() == 1) {
     log_->append(step.t, u.data());

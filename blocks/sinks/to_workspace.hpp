@@ -22,6 +22,7 @@ class ToWorkspace : public Block {
   void infer_sizes(SizeContext& sizes) override;
   void start(RunSetup& setup) override;
   void record(const Step& step) override;
+  PlainRecord plain_record() const override;
   void finish(const RunEnd& end) override;
 
   // The default column labels of a signal of size `s` logged under `name`.
@@ -45,6 +46,12 @@ class ToWorkspace : public Block {
   long to_skip_ = 0;  // hits left before the next recorded one (decimation)
   Log* log_ = nullptr;
   std::vector<double> row_;  // the input row by row, when it has more than one column
+  // A vector input's elements are the row's values in their order: copied straight into the
+  // log's memory (a matrix input is taken row by row).
+  bool vector_input_ = false;
+  Eigen::Index count_ = 0;  // the input's elements
+
+  void record_row(const Step& step);  // the general record: a matrix input, a log on file
 };
 
 }  // namespace blockrun::blocks
