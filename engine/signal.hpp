@@ -22,4 +22,17 @@ struct Size {
 using Signal = Eigen::Map<Eigen::MatrixXd>;              // an output, written by its block
 using ConstSignal = Eigen::Map<const Eigen::MatrixXd>;   // an input, read-only
 
+// to = from, n values of storage that does not overlap (every port has its own place in the
+// arena; a block's state and a log's rows have theirs). In pairs, written out: a plain copy loop
+// becomes a call to memmove, which costs more than a few values' copy.
+inline void copy_values(const double* __restrict from, Eigen::Index n, double* __restrict to) {
+  Eigen::Index i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const double a = from[i], b = from[i + 1];
+    to[i] = a;
+    to[i + 1] = b;
+  }
+  if (i < n) to[i] = from[i];
+}
+
 }  // namespace blockrun

@@ -7,17 +7,13 @@
 #include <Eigen/Core>
 #include <type_traits>
 
+#include "engine/signal.hpp"
+
 namespace blockrun::blocks {
 
-// to = from. In pairs, written out: a plain copy loop becomes a call to memmove.
+// to = from (engine/signal.hpp's copy_values).
 inline void copy_elements(const double* __restrict from, Eigen::Index n, double* __restrict to) {
-  Eigen::Index i = 0;
-  for (; i + 2 <= n; i += 2) {
-    const double a = from[i], b = from[i + 1];
-    to[i] = a;
-    to[i + 1] = b;
-  }
-  if (i < n) to[i] = from[i];
+  copy_values(from, n, to);
 }
 
 // y = k u.

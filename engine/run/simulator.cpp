@@ -621,10 +621,9 @@ void Simulator::prepare(const RunOptions& options) {
 }
 
 namespace {
-// to = from, n values: a sink's row into its log (ports and logs never overlap). Four (a SCARA's
-// joints, a quaternion) written out; otherwise in pairs, written out: a plain copy loop becomes a
-// call to memmove.
-inline void copy_values(const double* __restrict from, Eigen::Index n, double* __restrict to) {
+// A sink's row into its log: four values (a SCARA's joints, a quaternion) written out, else
+// copy_values.
+inline void copy_row_values(const double* __restrict from, Eigen::Index n, double* __restrict to) {
   if (n == 4) {
     const double a = from[0], b = from[1], c = from[2], d = from[3];
     to[0] = a;
@@ -633,13 +632,7 @@ inline void copy_values(const double* __restrict from, Eigen::Index n, double* _
     to[3] = d;
     return;
   }
-  Eigen::Index i = 0;
-  for (; i + 2 <= n; i += 2) {
-    const double a = from[i], b = from[i + 1];
-    to[i] = a;
-    to[i + 1] = b;
-  }
-  if (i < n) to[i] = from[i];
+  copy_values(from, n, to);
 }
 }  // namespace
 
@@ -676,7 +669,7 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
         if (r->log) {
           if (double* row = r->log->claim_row()) [[likely]] {
             row[0] = step.t;
-            copy_values(r->values, r->count, row + 1);
+            copy_row_values(r->values, r->count, row + 1);
             continue;
           }
         }
