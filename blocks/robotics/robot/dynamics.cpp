@@ -122,6 +122,18 @@ void Dynamics::transforms(const ConstVectorRef& q) {
   (this->*kernels_.transforms)(q.data());
 }
 
+void Dynamics::axis_joint_transform(const Link& l, double x, Work& w) {
+  if (l.prismatic) {
+    w.R = l.origin_R;
+    w.p = l.origin_p + x * (l.origin_R * l.axis);
+  } else {
+    w.R.noalias() = l.origin_R * axis_rotation(l.axis, x);
+    w.p = l.origin_p;
+  }
+  w.r.noalias() = w.R.transpose() * w.p;
+  w.u = l.axis;
+}
+
 void Dynamics::update_transforms(const double* q) {
   for (int i = 0; i < n_; ++i) {
     const Link& l = links_[static_cast<std::size_t>(i)];
@@ -130,16 +142,7 @@ void Dynamics::update_transforms(const double* q) {
     // As in kinematics.cpp: the joint's variable replaces its DH field (theta for a revolute
     // joint, d for a prismatic one), which robot.hpp fixes at 0.
     if (convention_ == Convention::Axis) {
-      // Frame i's origin lies on the axis and u_i = axis: the modified-DH recursions apply.
-      if (l.prismatic) {
-        w.R = l.origin_R;
-        w.p = l.origin_p + x * (l.origin_R * l.axis);
-      } else {
-        w.R.noalias() = l.origin_R * axis_rotation(l.axis, x);
-        w.p = l.origin_p;
-      }
-      w.r.noalias() = w.R.transpose() * w.p;
-      w.u = l.axis;
+      axis_joint_transform(l, x, w);
       continue;
     }
     const double theta = l.prismatic ? l.theta : x;
@@ -331,15 +334,7 @@ void Dynamics::update_transforms_fixed(const double* q) {
     Work& w = work[i];
     const double x = l.scale * q[i] + l.offset;
     if constexpr (C == Convention::Axis) {
-      if (l.prismatic) {
-        w.R = l.origin_R;
-        w.p = l.origin_p + x * (l.origin_R * l.axis);
-      } else {
-        w.R.noalias() = l.origin_R * axis_rotation(l.axis, x);
-        w.p = l.origin_p;
-      }
-      w.r.noalias() = w.R.transpose() * w.p;
-      w.u = l.axis;
+      axis_joint_transform(l, x, w);
     } else {
       const double theta = l.prismatic ? l.theta : x;
       const double d = l.prismatic ? x : l.d;

@@ -165,6 +165,9 @@ class Dynamics {
     Eigen::Vector3d Sw, Sv;    // motion subspace (angular, linear at o_i)
   };
 
+  // An axis joint's (URDF's) transform for its variable x, into w (R, p, r, u): frame i's origin
+  // lies on the axis, so the modified-DH recursions apply. Both codes below use it.
+  static void axis_joint_transform(const Link& l, double x, Work& w);
   // The general code, any n: the transforms A_i(q_i) into work_ (q has n elements).
   void update_transforms(const double* q);
   // RNEA on the transforms from update_transforms(); qd/qdd may be null (zero); tau has n.

@@ -85,31 +85,28 @@ void expect_same_numbers(Dynamics& fixed, Dynamics& general, const VectorXd& q, 
   const int n = fixed.dof();
   VectorXd a(n), b(n);
   MatrixXd A(n, n), Bm(n, n);
-  fixed.inverse_dynamics(q, qd, qdd, a);
-  general.inverse_dynamics(q, qd, qdd, b);
-  EXPECT_TRUE(same_bits(a, b)) << "inverse_dynamics";
-  fixed.nonlinear_effects(q, qd, a);
-  general.nonlinear_effects(q, qd, b);
-  EXPECT_TRUE(same_bits(a, b)) << "nonlinear_effects";
-  fixed.gravity_torques(q, a);
-  general.gravity_torques(q, b);
-  EXPECT_TRUE(same_bits(a, b)) << "gravity_torques";
-  fixed.coriolis_torques(q, qd, a);
-  general.coriolis_torques(q, qd, b);
-  EXPECT_TRUE(same_bits(a, b)) << "coriolis_torques";
-  fixed.inertia_matrix(q, A);
-  general.inertia_matrix(q, Bm);
-  EXPECT_TRUE(same_bits(A, Bm)) << "inertia_matrix";
+  // A method's vector (or matrix) from both objects, compared.
+  const auto same_vector = [&](const char* what, const auto& call) {
+    call(fixed, a);
+    call(general, b);
+    EXPECT_TRUE(same_bits(a, b)) << what;
+  };
+  const auto same_matrix = [&](const char* what, const auto& call) {
+    call(fixed, A);
+    call(general, Bm);
+    EXPECT_TRUE(same_bits(A, Bm)) << what;
+  };
+  same_vector("inverse_dynamics", [&](Dynamics& d, VectorXd& out) { d.inverse_dynamics(q, qd, qdd, out); });
+  same_vector("nonlinear_effects", [&](Dynamics& d, VectorXd& out) { d.nonlinear_effects(q, qd, out); });
+  same_vector("gravity_torques", [&](Dynamics& d, VectorXd& out) { d.gravity_torques(q, out); });
+  same_vector("coriolis_torques", [&](Dynamics& d, VectorXd& out) { d.coriolis_torques(q, qd, out); });
+  same_matrix("inertia_matrix", [&](Dynamics& d, MatrixXd& out) { d.inertia_matrix(q, out); });
   fixed.inertia_and_effects(q, qd, A, a);
   general.inertia_and_effects(q, qd, Bm, b);
   EXPECT_TRUE(same_bits(A, Bm)) << "inertia_and_effects B";
   EXPECT_TRUE(same_bits(a, b)) << "inertia_and_effects h";
-  fixed.coriolis_matrix(q, qd, A);
-  general.coriolis_matrix(q, qd, Bm);
-  EXPECT_TRUE(same_bits(A, Bm)) << "coriolis_matrix";
-  fixed.forward_dynamics(q, qd, tau, a);
-  general.forward_dynamics(q, qd, tau, b);
-  EXPECT_TRUE(same_bits(a, b)) << "forward_dynamics";
+  same_matrix("coriolis_matrix", [&](Dynamics& d, MatrixXd& out) { d.coriolis_matrix(q, qd, out); });
+  same_vector("forward_dynamics", [&](Dynamics& d, VectorXd& out) { d.forward_dynamics(q, qd, tau, out); });
   EXPECT_TRUE(same_bits(fixed.kinetic_energy(q, qd), general.kinetic_energy(q, qd)));
   EXPECT_TRUE(same_bits(fixed.potential_energy(q), general.potential_energy(q)));
 }
