@@ -102,10 +102,11 @@ inline constexpr int kCsvNumberChars = 24;
 inline constexpr int kCsvNumberRoom = 40;
 
 // x as printf's "%.17g" (std::to_chars's general format with precision 17) writes it, byte for
-// byte, at most kCsvNumberChars characters in kCsvNumberRoom bytes, but some five times faster:
-// the 17 digits from one 64 x 128-bit product with a table of powers of ten, std::to_chars itself
-// where that product cannot decide the last digit (a tie, or within the table's error of one)
-// and for inf and nan.
+// byte, at most kCsvNumberChars characters in kCsvNumberRoom bytes, in about a third of
+// std::to_chars's instructions (~230 a number against ~700, benchmarks/README.md): the 17 digits
+// from one 64 x 128-bit product with a table of powers of ten, std::to_chars itself where that
+// product cannot decide the last digit (a tie, or within the table's error of one) and for inf
+// and nan.
 char* write_17_significant_digits(char* p, double x);
 
 // x with 17 significant digits, so that it reads back as the same double; every NaN as "nan".

@@ -621,18 +621,13 @@ void Simulator::prepare(const RunOptions& options) {
 }
 
 namespace {
-// A sink's row into its log: four values (a SCARA's joints, a quaternion) written out, else
-// copy_values.
+// A sink's row into its log: copy_values, with the count known to the compiler for four values (a
+// SCARA's joints, a quaternion), so that it writes them out.
 inline void copy_row_values(const double* __restrict from, Eigen::Index n, double* __restrict to) {
-  if (n == 4) {
-    const double a = from[0], b = from[1], c = from[2], d = from[3];
-    to[0] = a;
-    to[1] = b;
-    to[2] = c;
-    to[3] = d;
-    return;
-  }
-  copy_values(from, n, to);
+  if (n == 4)
+    copy_values(from, 4, to);
+  else
+    copy_values(from, n, to);
 }
 }  // namespace
 
