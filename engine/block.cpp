@@ -51,4 +51,11 @@ Error Block::run_failure(const Step& step, const std::string& message) const {
   return run_error(message + " at step " + std::to_string(step.k) + " (t = " + number_text(step.t) + ")", where);
 }
 
+std::string Block::zero_crossing_name(int i) const {
+  // Appended, not "g" + std::to_string(...): GCC 12 reports a false overflow in that operator+.
+  std::string name(1, 'g');
+  name += std::to_string(i + 1);
+  return name;
+}
+
 }  // namespace blockrun

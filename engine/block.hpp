@@ -278,7 +278,7 @@ class Block {
   virtual int zero_crossing_count() const { return 0; }
   virtual void zero_crossings(const Step&, double* g) const { (void)g; }
   virtual Crossing zero_crossing_direction(int) const { return Crossing::Either; }
-  virtual std::string zero_crossing_name(int i) const { return "g" + std::to_string(i + 1); }
+  virtual std::string zero_crossing_name(int i) const;  // "g1", "g2", ...
   virtual EventKind zero_crossing_kind(int) const { return EventKind::Crossing; }
   // After every major output pass (each grid time's phase 1, each event's recomputation), for a
   // block that watches functions: set the modes from the present inputs and state, which the

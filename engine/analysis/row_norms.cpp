@@ -28,6 +28,12 @@ void squared_roots_scalar(double* v, std::size_t count) {
 }
 
 #if BLOCKRUN_X86_64
+// GCC 12's _mm512_sqrt_pd starts from _mm512_undefined_pd(), which its own -Wmaybe-uninitialized
+// reports (every lane is written): quiet that false warning here only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 __attribute__((target("avx512f"))) void squared_roots_avx512(double* v, std::size_t count) {
   std::size_t j = 0;
   for (; j + 8 <= count; j += 8) {
@@ -36,6 +42,9 @@ __attribute__((target("avx512f"))) void squared_roots_avx512(double* v, std::siz
   }
   squared_roots_scalar(v + j, count - j);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 __attribute__((target("avx2"))) void squared_roots_avx2(double* v, std::size_t count) {
   std::size_t j = 0;

@@ -232,7 +232,7 @@ std::string csv_line(const std::vector<std::string>& fields) {
 
 namespace {
 
-using u128 = unsigned __int128;
+__extension__ using u128 = unsigned __int128;  // GCC and clang's; __extension__: not ISO C++
 
 // 10^k ~= significand * 2^exponent with significand in [2^127, 2^128), rounded down: the
 // significand is below the exact one by less than 1.

@@ -16,10 +16,10 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
     : name_(std::move(name)),
       labels_(std::move(labels)),
       values_(labels_.size()),
-      row_width_(values_ + 1),
       csv_(std::move(csv)),
       keep_(keep_in_memory || !csv_),
       memory_(std::move(memory)),
+      row_width_(values_ + 1),
       expected_rows_(std::max<long>(expected_rows, 0)) {
   // Allocated and touched here, before the first step: appending the expected rows only copies.
   if (keep_)
