@@ -14,6 +14,22 @@ endif()
 # engine_tests;blocks_tests;cli_tests with ASan, analysis_tests;cli_tests with TSan); fuzz_replay
 # names the fuzz targets' replays (fuzz/CMakeLists.txt).
 set(BLOCKRUN_TEST_PROGRAMS "all" CACHE STRING "The test programs to build: all, or a list such as engine_tests;cli_tests")
+# The test programs' own code is compiled with less optimization than the libraries it tests:
+# the libraries keep the build's flags (-O3 in Release, what users run), while the tests' own
+# code (gtest's macros, Eigen expressions written out for expected values) took two thirds of a
+# build from scratch and needs no speed. -O1 in an unsanitized build keeps GCC's folding of
+# constant expressions as in the libraries; -O0 under the sanitizers keeps every check and
+# compiles 2.5 times faster than their -O1 (benchmarks/README.md, "The build's own time").
+# Set it empty to build the tests with the build's own flags.
+if(BLOCKRUN_SANITIZED)
+  set(default_test_flags -O0)
+elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
+  set(default_test_flags -O1)
+else()
+  set(default_test_flags "")
+endif()
+set(BLOCKRUN_TEST_CXX_FLAGS "${default_test_flags}" CACHE STRING
+  "Compiler flags for the test programs' own code, after the build's (default: -O1, -O0 under sanitizers)")
 function(blockrun_test_program target)
   cmake_parse_arguments(ARG "" "" "DIRS;LINK" ${ARGN})
   if(NOT BLOCKRUN_TEST_PROGRAMS STREQUAL "all" AND NOT target IN_LIST BLOCKRUN_TEST_PROGRAMS)
@@ -37,6 +53,7 @@ function(blockrun_test_program target)
     target_precompile_headers(${target} PRIVATE ${BLOCKRUN_PCH} <gtest/gtest.h>)
     set_property(GLOBAL PROPERTY BLOCKRUN_TEST_PCH ${target})
   endif()
+  target_compile_options(${target} PRIVATE ${BLOCKRUN_TEST_CXX_FLAGS})
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # In a unity batch a fixture in a file's anonymous namespace is "used by" the batch file.
     target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
