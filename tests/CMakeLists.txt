@@ -57,6 +57,11 @@ function(blockrun_test_program target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # In a unity batch a fixture in a file's anonymous namespace is "used by" the batch file.
     target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    # GCC 12 reports a false overflow in std::string's operator+ where it inlines it (its bugs
+    # 105329 and 105651), which -O1 does in the tests' path building (a literal + a string).
+    if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-stringop-overread)
+    endif()
   endif()
   target_compile_definitions(${target} PRIVATE
     BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -105,8 +105,9 @@ AlgebraicLoop cut_loop(const FlatDiagram& diagram, const std::vector<int>& membe
 LoopCut::LoopCut(const Params& params, AlgebraicLoop loop, std::string description)
     : Block(params), loop_(std::move(loop)), description_(std::move(description)) {
   for (std::size_t j = 0; j < loop_.cuts.size(); ++j) {
-    add_input("in" + std::to_string(j + 1));
-    add_output("v" + std::to_string(j + 1));
+    const std::string number = std::to_string(j + 1);  // appended: GCC 12 reports a false overflow in "in" + to_string
+    add_input(std::string("in").append(number));
+    add_output(std::string("v").append(number));
   }
 }
 
