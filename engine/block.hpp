@@ -248,6 +248,14 @@ class Block {
   virtual PlainRecord plain_record() const { return {}; }
   // Phase 3 (blocks with state): x_{k+1} from x_k and the inputs at k.
   virtual void update(const Step&) {}
+  // Optional, for speed: a plain function that does exactly what `output` (or `update`) does,
+  // for the block's present sizes and parameters, with the tests of them made once when it is
+  // chosen (a scalar Gain on four elements: the four products and nothing else). Asked after
+  // `start`, before each run; the step loop then calls it in place of the virtual call, while
+  // every block runs at the base rate. nullptr (the default): `output` and `update`.
+  using StepFunction = void (*)(Block&, const Step&);
+  virtual StepFunction output_function() const { return nullptr; }
+  virtual StepFunction update_function() const { return nullptr; }
   // The discrete state as numbers, for operating points (docs/diagram-format.md#operating-points):
   // a block that keeps anything between steps (declare_state, a mode, a held value) says how many
   // numbers it is (from sizes and parameters alone, also before `initialize`; fixed for the run),

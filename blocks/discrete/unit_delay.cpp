@@ -37,18 +37,34 @@ void UnitDelay::initialize() {
 }
 
 // The input, the output and x_ have one size (infer_delayed_size).
-void UnitDelay::output(const Step&) {
-  const Eigen::Index count = x_.size();
-  const double* const x = x_.data();
-  double* const y = out(0).data();
-  for_count(count, [&](auto n) { copy_elements_of<n>(x, count, y); });
+template <int N>
+void UnitDelay::output_of(Block& block, const Step&) {
+  UnitDelay& delay = static_cast<UnitDelay&>(block);
+  copy_elements_of<N>(delay.x_.data(), delay.x_.size(), delay.out(0).data());
 }
 
-void UnitDelay::update(const Step&) {
+template <int N>
+void UnitDelay::update_of(Block& block, const Step&) {
+  UnitDelay& delay = static_cast<UnitDelay&>(block);
+  copy_elements_of<N>(delay.in(0).data(), delay.x_.size(), delay.x_.data());
+}
+
+void UnitDelay::output(const Step& step) {
+  for_count(x_.size(), [&](auto n) { output_of<n>(*this, step); });
+}
+
+void UnitDelay::update(const Step& step) {
+  for_count(x_.size(), [&](auto n) { update_of<n>(*this, step); });
+}
+
+Block::StepFunction UnitDelay::output_function() const {
   const Eigen::Index count = x_.size();
-  const double* const u = in(0).data();
-  double* const x = x_.data();
-  for_count(count, [&](auto n) { copy_elements_of<n>(u, count, x); });
+  return count == 1 ? &output_of<1> : count == 4 ? &output_of<4> : &output_of<0>;
+}
+
+Block::StepFunction UnitDelay::update_function() const {
+  const Eigen::Index count = x_.size();
+  return count == 1 ? &update_of<1> : count == 4 ? &update_of<4> : &update_of<0>;
 }
 
 // docs/diagram-format.md#operating-points: x_k.

@@ -17,11 +17,17 @@ class UnitDelay final : public Block {
   void initialize() override;
   void output(const Step& step) override;
   void update(const Step& step) override;
+  StepFunction output_function() const override;  // for the count of elements
+  StepFunction update_function() const override;
   int discrete_state_size() const override;
   void save_state(double* to) const override;
   void restore_state(const double* from) override;
 
  private:
+  template <int N>
+  static void output_of(Block& delay, const Step&);  // y = x, N elements (0: x's count)
+  template <int N>
+  static void update_of(Block& delay, const Step&);  // x = u
   Eigen::MatrixXd initial_;
   Eigen::MatrixXd x_;
 };

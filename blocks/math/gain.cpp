@@ -50,11 +50,20 @@ void Gain::infer_sizes(SizeContext& sizes) {
 
 // The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
 // to need no stack frame (the matrix gains' code is kept out of it), by the loop for u's count.
-void Gain::output(const Step&) {
+template <int N>
+void Gain::scale(Block& block, const Step&) {
+  Gain& gain = static_cast<Gain&>(block);
+  scale_elements_of<N>(gain.scalar_, gain.in(0).data(), gain.count_, gain.out(0).data());
+}
+
+void Gain::output(const Step& step) {
   if (!scalar_gain_) return output_matrix_gain();
-  const double* const u = in(0).data();
-  double* const y = out(0).data();
-  for_count(count_, [&](auto n) { scale_elements_of<n>(scalar_, u, count_, y); });
+  for_count(count_, [&](auto n) { scale<n>(*this, step); });
+}
+
+Block::StepFunction Gain::output_function() const {
+  if (!scalar_gain_) return nullptr;
+  return count_ == 1 ? &scale<1> : count_ == 4 ? &scale<4> : &scale<0>;
 }
 
 [[gnu::noinline]] void Gain::output_matrix_gain() {

@@ -16,8 +16,11 @@ class Gain final : public Block {
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step&) override;
+  StepFunction output_function() const override;  // a scalar gain's, for u's count
 
  private:
+  template <int N>
+  static void scale(Block& gain, const Step&);  // y = K u, K a scalar, N elements (0: count_)
   void output_matrix_gain();  // a gain with more than one element
   enum class Multiplication { Elementwise, Matrix, MatrixRight };
   Eigen::MatrixXd gain_;

@@ -68,15 +68,22 @@ void signed_sum(const double* __restrict a, const double* __restrict b, Eigen::I
   }
 }
 
+}  // namespace
+
+template <bool negative_a, bool negative_b, int N>
+void Sum::pair_sum(Block& block, const Step&) {
+  Sum& sum = static_cast<Sum&>(block);
+  signed_sum<negative_a, negative_b, N>(sum.in(0).data(), sum.in(1).data(), sum.count_, sum.out(0).data());
+}
+
 // The loop for these signs and `count` elements (1 and 4 written out): one pointer called, where
 // a switch on the signs and then tests of the count would cost a jump table and the tests.
 template <bool negative_a, bool negative_b>
-auto signed_sum_for(Eigen::Index count) {
-  return count == 1   ? &signed_sum<negative_a, negative_b, 1>
-         : count == 4 ? &signed_sum<negative_a, negative_b, 4>
-                      : &signed_sum<negative_a, negative_b, 0>;
+Block::StepFunction Sum::pair_sum_for(Eigen::Index count) {
+  return count == 1   ? &pair_sum<negative_a, negative_b, 1>
+         : count == 4 ? &pair_sum<negative_a, negative_b, 4>
+                      : &pair_sum<negative_a, negative_b, 0>;
 }
-}  // namespace
 
 void Sum::infer_sizes(SizeContext& sizes) {
   const int n = input_count();
@@ -89,14 +96,14 @@ void Sum::infer_sizes(SizeContext& sizes) {
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
   count_ = y.count();
   pair_sum_ = n != 2 || expand_[0] || expand_[1] ? nullptr
-              : negative_[0] ? (negative_[1] ? signed_sum_for<true, true>(count_) : signed_sum_for<true, false>(count_))
-                             : (negative_[1] ? signed_sum_for<false, true>(count_) : signed_sum_for<false, false>(count_));
+              : negative_[0] ? (negative_[1] ? pair_sum_for<true, true>(count_) : pair_sum_for<true, false>(count_))
+                             : (negative_[1] ? pair_sum_for<false, true>(count_) : pair_sum_for<false, false>(count_));
   sizes.set_output(0, y);
 }
 
-void Sum::output(const Step&) {
+void Sum::output(const Step& step) {
   if (!pair_sum_) return output_general();
-  pair_sum_(in(0).data(), in(1).data(), count_, out(0).data());
+  pair_sum_(*this, step);
 }
 
 [[gnu::noinline]] void Sum::output_general() {

@@ -22,14 +22,20 @@ class Sum final : public Block {
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step&) override;
+  StepFunction output_function() const override { return pair_sum_; }
 
  private:
   void output_general();  // every case but a pair
+  // y = (+-u1) + (+-u2), N elements (0: count_).
+  template <bool negative_a, bool negative_b, int N>
+  static void pair_sum(Block& sum, const Step&);
+  template <bool negative_a, bool negative_b>
+  static StepFunction pair_sum_for(Eigen::Index count);
   std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
   // Two inputs of the output's size: y = (+-a) + (+-b) by their signs, a loop over the output's
   // count_ elements (null: any other case); both decided with the sizes.
-  void (*pair_sum_)(const double* a, const double* b, Eigen::Index n, double* y) = nullptr;
+  StepFunction pair_sum_ = nullptr;
   Eigen::Index count_ = 0;
 };
 

@@ -611,6 +611,17 @@ void Simulator::prepare(const RunOptions& options) {
     const Block::PlainRecord plain = node->block->plain_record();
     records_.push_back({node, plain.log, plain.values, plain.count});
   }
+  const auto calls = [](const Phase& phase, Block::StepFunction (Block::*chosen)() const, Block::StepFunction virtual_call) {
+    std::vector<StepCall> list;
+    list.reserve(phase.nodes.size());
+    for (const Node* node : phase.nodes) {
+      const Block::StepFunction f = (node->block->*chosen)();
+      list.push_back({f ? f : virtual_call, node->block, node});
+    }
+    return list;
+  };
+  output_calls_ = calls(producers_, &Block::output_function, [](Block& b, const Step& step) { b.output(step); });
+  update_calls_ = calls(stateful_, &Block::update_function, [](Block& b, const Step& step) { b.update(step); });
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
   events_.clear();
   for (CrossingWatch& w : g_watch_) w.forget();
@@ -642,21 +653,21 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
   // three phases walk plain arrays read here once, where the general walks read the phases again
   // at every step (a block's call could change them, as far as the compiler knows).
   const bool plain = all_base_rate_ && groups_.empty();
-  Node* const* const outputs = producers_.nodes.data();
-  Node* const* const outputs_end = outputs + producers_.nodes.size();
+  const StepCall* const outputs = output_calls_.data();
+  const StepCall* const outputs_end = outputs + output_calls_.size();
   const SinkRecord* const records = records_.data();
   const SinkRecord* const records_end = records + records_.size();
-  Node* const* const updates = stateful_.nodes.data();
-  Node* const* const updates_end = updates + stateful_.nodes.size();
+  const StepCall* const updates = update_calls_.data();
+  const StepCall* const updates_end = updates + update_calls_.size();
   ContinuousPart* const continuous = continuous_.get();
   const bool locating = locating_;
 
   for (; k <= last; ++k) {
     const Step step{k, t_start + static_cast<double>(k) * dt};
     if (plain) [[likely]] {
-      for (Node* const* node = outputs; node != outputs_end; ++node) {  // 1. outputs, in execution order
-        current_ = *node;
-        (*node)->block->output(step);
+      for (const StepCall* c = outputs; c != outputs_end; ++c) {  // 1. outputs, in execution order
+        current_ = c->node;
+        c->function(*c->block, step);
       }
       if (continuous) continuous->major_outputs(step.t);
       if (locating) grid_events(step);
@@ -673,9 +684,9 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
       }
       logged_through_ = k;
       if (k < n) {
-        for (Node* const* node = updates; node != updates_end; ++node) {  // 3. update
-          current_ = *node;
-          (*node)->block->update(step);
+        for (const StepCall* c = updates; c != updates_end; ++c) {  // 3. update
+          current_ = c->node;
+          c->function(*c->block, step);
         }
         if (continuous) continuous->advance(k, step.t, t_start + static_cast<double>(k + 1) * dt);  // 4.
       }

@@ -224,6 +224,16 @@ class Simulator {
   };
   std::vector<SinkRecord> records_;
   Phase stateful_;
+  // Phases 1 and 3 of the plain loop, producers_ and stateful_ in order: each block's
+  // Block::output_function / update_function, or a function that makes the virtual call. Set in
+  // prepare, after start (the blocks' sizes and parameters are those of the run).
+  struct StepCall {
+    Block::StepFunction function;
+    Block* block;
+    const Node* node;
+  };
+  std::vector<StepCall> output_calls_;
+  std::vector<StepCall> update_calls_;
   std::vector<Group> groups_;
   bool all_base_rate_ = true;
   const Node* current_ = nullptr;

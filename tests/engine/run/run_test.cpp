@@ -183,6 +183,54 @@ const std::string kSetDiagram = diagram(
     R"({"from": "c", "to": "g"}, {"from": "g", "to": "log"})", R"({"dt": 0.1, "t_final": 1})",
     R"("parameters": {"K": 2, "q0": [1, 2], "twoK": "2*$K"})");
 
+// The plain loop calls Gain's, Sum's and UnitDelay's step functions (Block::output_function,
+// update_function) in place of their virtual output and update: for one element, four (written
+// out) and three (the loop over the count), each sign pair. The loop g = 0.5 (s_a v + s_b d),
+// d = UnitDelay(g), v = [1, 2, 4, 8][..width]: with "+-" on v = 1, g = 0.5, 0.25, 0.375, 0.3125,
+// ...; every value is exact (halves of sums of powers of two), so the test compares bits.
+TEST(Run, TheStepLoopsDirectCallsComputeWhatTheBlocksEquationsSay) {
+  for (const int width : {1, 3, 4}) {
+    for (const std::string signs : {"+-", "-+", "++", "--"}) {
+      const std::vector<double> all = {1, 2, 4, 8};
+      const std::vector<double> v(all.begin(), all.begin() + width);
+      const Json value = width == 1 ? Json(1.0) : Json(v);
+      const Json initial = width == 1 ? Json(0.0) : Json(std::vector<double>(v.size(), 0.0));
+      const std::string text =
+          diagram(R"({"name": "v", "type": "Constant", "params": {"value": )" + value.dump() +
+                      R"(}}, {"name": "s", "type": "Sum", "params": {"signs": ")" + signs +
+                      R"("}}, {"name": "g", "type": "Gain", "params": {"gain": 0.5}},
+                      {"name": "d", "type": "UnitDelay", "params": {"initial": )" + initial.dump() +
+                      R"(}}, {"name": "log", "type": "ToWorkspace"})",
+                  R"({"from": "v", "to": "s.in1"}, {"from": "d", "to": "s.in2"}, {"from": "s", "to": "g"},
+                     {"from": "g", "to": "d"}, {"from": "g", "to": "log"})",
+                  R"({"dt": 1, "t_final": 6})");
+      Simulator sim(compile_text(text));
+      for (const char* path : {"s", "g", "d"}) {
+        const Block& block = *sim.program().blocks()[index_of(sim.program(), path)].block;
+        EXPECT_NE(block.output_function(), nullptr) << path << ": the test is of the direct calls";
+      }
+      EXPECT_NE(sim.program().blocks()[index_of(sim.program(), "d")].block->update_function(), nullptr);
+      ASSERT_TRUE(sim.run().completed);
+      const Eigen::MatrixXd m = sim.log("log");
+      ASSERT_EQ(m.rows(), 7);
+      ASSERT_EQ(m.cols(), width + 1);
+      if (width == 1 && signs == "+-") {
+        const double hand[] = {0.5, 0.25, 0.375, 0.3125, 0.34375, 0.328125, 0.3359375};
+        for (int k = 0; k < 7; ++k) EXPECT_EQ(m(k, 1), hand[k]) << "k = " << k;
+      }
+      for (int e = 0; e < width; ++e) {
+        double d = 0;
+        for (int k = 0; k < 7; ++k) {
+          const double a = signs[0] == '-' ? -v[e] : v[e];
+          const double g = 0.5 * (signs[1] == '-' ? a - d : a + d);
+          EXPECT_EQ(m(k, 1 + e), g) << "width " << width << ", signs " << signs << ", element " << e << ", k = " << k;
+          d = g;
+        }
+      }
+    }
+  }
+}
+
 TEST(Set, ScalarAndVectorOverrides) {
   {
     Simulator sim(compile_text(kSetDiagram));
