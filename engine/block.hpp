@@ -251,8 +251,9 @@ class Block {
   // Optional, for speed: a plain function that does exactly what `output` (or `update`) does,
   // for the block's present sizes and parameters, with the tests of them made once when it is
   // chosen (a scalar Gain on four elements: the four products and nothing else). Asked after
-  // `start`, before each run; the step loop then calls it in place of the virtual call, while
-  // every block runs at the base rate. nullptr (the default): `output` and `update`.
+  // `start`, before each run; the step loop (while every block runs at the base rate) and the
+  // solver's evaluations then call it in place of the virtual call. nullptr (the default):
+  // `output` and `update`.
   using StepFunction = void (*)(Block&, const Step&);
   virtual StepFunction output_function() const { return nullptr; }
   virtual StepFunction update_function() const { return nullptr; }

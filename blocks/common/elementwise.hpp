@@ -50,6 +50,18 @@ template <typename F>
     f(std::integral_constant<int, 0>{});
 }
 
+// What choose(std::integral_constant<int, N>{}) returns, with N = n for the counts a block's step
+// function is written out for (1, 2: a planar arm's joints, 4), and N = 0 (the loop over n) for
+// any other: for Block::output_function, chosen once with the sizes, so a third count costs
+// nothing at run time.
+template <typename Choose>
+auto chosen_for_count(Eigen::Index n, Choose&& choose) {
+  return n == 1   ? choose(std::integral_constant<int, 1>{})
+         : n == 2 ? choose(std::integral_constant<int, 2>{})
+         : n == 4 ? choose(std::integral_constant<int, 4>{})
+                  : choose(std::integral_constant<int, 0>{});
+}
+
 // y = x + h .* u.
 inline void add_scaled_elements(const double* __restrict x, const double* __restrict h, const double* __restrict u,
                                 Eigen::Index n, double* __restrict y) {

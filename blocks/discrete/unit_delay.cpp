@@ -58,13 +58,11 @@ void UnitDelay::update(const Step& step) {
 }
 
 Block::StepFunction UnitDelay::output_function() const {
-  const Eigen::Index count = x_.size();
-  return count == 1 ? &output_of<1> : count == 4 ? &output_of<4> : &output_of<0>;
+  return chosen_for_count(x_.size(), [](auto n) -> StepFunction { return &output_of<n>; });
 }
 
 Block::StepFunction UnitDelay::update_function() const {
-  const Eigen::Index count = x_.size();
-  return count == 1 ? &update_of<1> : count == 4 ? &update_of<4> : &update_of<0>;
+  return chosen_for_count(x_.size(), [](auto n) -> StepFunction { return &update_of<n>; });
 }
 
 // docs/diagram-format.md#operating-points: x_k.

@@ -31,6 +31,7 @@ void Gain::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
   const Size k = Size::of(gain_);
   count_ = u.count();  // the output's, for a scalar gain
+  if (scalar_gain_) scale_ = chosen_for_count(count_, [](auto n) -> StepFunction { return &scale<n>; });
   switch (multiplication_) {
     case Multiplication::Elementwise:
       if (k.is_scalar()) return sizes.set_output(0, u);
@@ -57,13 +58,8 @@ void Gain::scale(Block& block, const Step&) {
 }
 
 void Gain::output(const Step& step) {
-  if (!scalar_gain_) return output_matrix_gain();
-  for_count(count_, [&](auto n) { scale<n>(*this, step); });
-}
-
-Block::StepFunction Gain::output_function() const {
-  if (!scalar_gain_) return nullptr;
-  return count_ == 1 ? &scale<1> : count_ == 4 ? &scale<4> : &scale<0>;
+  if (!scale_) return output_matrix_gain();
+  scale_(*this, step);
 }
 
 [[gnu::noinline]] void Gain::output_matrix_gain() {

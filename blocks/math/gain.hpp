@@ -16,7 +16,7 @@ class Gain final : public Block {
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step&) override;
-  StepFunction output_function() const override;  // a scalar gain's, for u's count
+  StepFunction output_function() const override { return scale_; }
 
  private:
   template <int N>
@@ -28,6 +28,7 @@ class Gain final : public Block {
   bool scalar_gain_;
   double scalar_ = 0;         // K, when it is a scalar
   Eigen::Index count_ = 0;    // elements of u (and y, with a scalar K)
+  StepFunction scale_ = nullptr;  // a scalar K's y = K u for u's count (null: a matrix K)
 };
 
 }  // namespace blockrun::blocks

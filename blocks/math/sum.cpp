@@ -1,6 +1,10 @@
 #include "blocks/math/sum.hpp"
 
 #include <string>
+#include <type_traits>
+#include <utility>
+
+#include "blocks/common/elementwise.hpp"
 
 namespace blockrun::blocks {
 
@@ -54,35 +58,45 @@ Sum::Sum(const Params& params) : Block(params) {
   declare_output_repeatable();
 }
 
-// Two inputs of one size, the usual Sum (an error e = xd - x, a feedforward v = xd_dot + K e):
-// one pass over plain arrays, with the same operations as the general loop ((-a) + b for "-+").
+// Two or three inputs of one size, the usual Sums (an error e = xd - x, a feedforward
+// v = xd_dot + K e, a PD law qdd_d + Kv e' + Kp e): one pass over plain arrays, with the same
+// operations as the general loop ((-a) + b for "-+", then - c or + c).
 namespace {
-// y = (+-a) + (+-b), element by element, on ports that never overlap: N elements written out, or
-// (N = 0) a loop over n, as the loops of blocks/common/elementwise.hpp.
-template <bool negative_a, bool negative_b, int N>
-void signed_sum(const double* __restrict a, const double* __restrict b, Eigen::Index n, double* __restrict y) {
+// y = ((+-a) +- b) +- c, element by element (c absent for two inputs), on ports that never
+// overlap: N elements written out, or (N = 0) a loop over n, as the loops of
+// blocks/common/elementwise.hpp. Bit i of Negative: sign i + 1 is '-'.
+template <int Inputs, unsigned Negative, int N>
+void signed_sum(const double* __restrict a, const double* __restrict b, const double* __restrict c, Eigen::Index n,
+                double* __restrict y) {
   const Eigen::Index count = N > 0 ? N : n;
   for (Eigen::Index e = 0; e < count; ++e) {
-    const double left = negative_a ? -a[e] : a[e];
-    y[e] = negative_b ? left - b[e] : left + b[e];
+    double v = (Negative & 1) ? -a[e] : a[e];
+    v = (Negative & 2) ? v - b[e] : v + b[e];
+    if constexpr (Inputs == 3) v = (Negative & 4) ? v - c[e] : v + c[e];
+    y[e] = v;
   }
 }
-
 }  // namespace
 
-template <bool negative_a, bool negative_b, int N>
-void Sum::pair_sum(Block& block, const Step&) {
+template <int Inputs, unsigned Negative, int N>
+void Sum::few_inputs_sum(Block& block, const Step&) {
   Sum& sum = static_cast<Sum&>(block);
-  signed_sum<negative_a, negative_b, N>(sum.in(0).data(), sum.in(1).data(), sum.count_, sum.out(0).data());
+  signed_sum<Inputs, Negative, N>(sum.in(0).data(), sum.in(1).data(), Inputs == 3 ? sum.in(2).data() : nullptr,
+                                  sum.count_, sum.out(0).data());
 }
 
-// The loop for these signs and `count` elements (1 and 4 written out): one pointer called, where
-// a switch on the signs and then tests of the count would cost a jump table and the tests.
-template <bool negative_a, bool negative_b>
-Block::StepFunction Sum::pair_sum_for(Eigen::Index count) {
-  return count == 1   ? &pair_sum<negative_a, negative_b, 1>
-         : count == 4 ? &pair_sum<negative_a, negative_b, 4>
-                      : &pair_sum<negative_a, negative_b, 0>;
+// The loop for these signs and `count` elements (chosen_for_count): one pointer called, where a
+// switch on the signs and then tests of the count would cost a jump table and the tests.
+template <int Inputs, unsigned... Negatives>
+Block::StepFunction Sum::few_inputs_sum_for(unsigned negative, Eigen::Index count,
+                                            std::integer_sequence<unsigned, Negatives...>) {
+  StepFunction chosen = nullptr;
+  const auto choose = [&](auto sign_bits) {
+    chosen = chosen_for_count(
+        count, [](auto n) -> StepFunction { return &few_inputs_sum<Inputs, decltype(sign_bits)::value, n>; });
+  };
+  ((negative == Negatives ? choose(std::integral_constant<unsigned, Negatives>{}) : void()), ...);
+  return chosen;
 }
 
 void Sum::infer_sizes(SizeContext& sizes) {
@@ -95,15 +109,22 @@ void Sum::infer_sizes(SizeContext& sizes) {
       elementwise_size(sizes, "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
   for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
   count_ = y.count();
-  pair_sum_ = n != 2 || expand_[0] || expand_[1] ? nullptr
-              : negative_[0] ? (negative_[1] ? pair_sum_for<true, true>(count_) : pair_sum_for<true, false>(count_))
-                             : (negative_[1] ? pair_sum_for<false, true>(count_) : pair_sum_for<false, false>(count_));
+  unsigned negative = 0;
+  bool expanded = false;
+  for (int i = 0; i < n; ++i) {
+    if (negative_[i]) negative |= 1u << i;
+    expanded = expanded || expand_[i];
+  }
+  few_inputs_sum_ = expanded ? nullptr
+                    : n == 2 ? few_inputs_sum_for<2>(negative, count_, std::make_integer_sequence<unsigned, 4>{})
+                    : n == 3 ? few_inputs_sum_for<3>(negative, count_, std::make_integer_sequence<unsigned, 8>{})
+                             : nullptr;
   sizes.set_output(0, y);
 }
 
 void Sum::output(const Step& step) {
-  if (!pair_sum_) return output_general();
-  pair_sum_(*this, step);
+  if (!few_inputs_sum_) return output_general();
+  few_inputs_sum_(*this, step);
 }
 
 [[gnu::noinline]] void Sum::output_general() {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "engine/block.hpp"
@@ -22,20 +23,21 @@ class Sum final : public Block {
 
   void infer_sizes(SizeContext& sizes) override;
   void output(const Step&) override;
-  StepFunction output_function() const override { return pair_sum_; }
+  StepFunction output_function() const override { return few_inputs_sum_; }
 
  private:
-  void output_general();  // every case but a pair
-  // y = (+-u1) + (+-u2), N elements (0: count_).
-  template <bool negative_a, bool negative_b, int N>
-  static void pair_sum(Block& sum, const Step&);
-  template <bool negative_a, bool negative_b>
-  static StepFunction pair_sum_for(Eigen::Index count);
+  void output_general();  // every case but two or three inputs of one size
+  // y = ((+-u1) +- u2) +- u3 by Negative's bits, N elements (0: count_).
+  template <int Inputs, unsigned Negative, int N>
+  static void few_inputs_sum(Block& sum, const Step&);
+  template <int Inputs, unsigned... Negatives>
+  static StepFunction few_inputs_sum_for(unsigned negative, Eigen::Index count,
+                                         std::integer_sequence<unsigned, Negatives...>);
   std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
-  // Two inputs of the output's size: y = (+-a) + (+-b) by their signs, a loop over the output's
-  // count_ elements (null: any other case); both decided with the sizes.
-  StepFunction pair_sum_ = nullptr;
+  // Two or three inputs of the output's size: their signed sum, a loop over the output's count_
+  // elements (null: any other case); decided with the sizes.
+  StepFunction few_inputs_sum_ = nullptr;
   Eigen::Index count_ = 0;
 };
 

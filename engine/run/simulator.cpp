@@ -39,6 +39,10 @@ inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped,
   }
 }
 
+// What a block without a step function of its own is called through (Block::output_function).
+void virtual_output(Block& block, const Step& step) { block.output(step); }
+void virtual_update(Block& block, const Step& step) { block.update(step); }
+
 }  // namespace
 
 // Phase 4 (docs/diagram-format.md#31-continuous-time): the continuous blocks as the solver sees them. x' at (tau, xi): the
@@ -162,7 +166,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     const auto running = [groups](int g) { return groups[g].active; };
     for_each_running(recomputed_, running, [](int) {}, [&](Node* node) {
       sim_.current_ = node;
-      node->block->output(step);
+      node->output(*node->block, step);
     });
   }
 
@@ -297,7 +301,7 @@ Simulator::Simulator(Program program) : program_(std::move(program)) {
   std::vector<int> producers, sinks, stateful;
   for (auto& b : program_.blocks()) {
     const int index = static_cast<int>(nodes_.size());
-    nodes_.push_back({b.block.get(), b.period_steps, b.offset_steps, false});
+    nodes_.push_back({b.block.get(), b.period_steps, b.offset_steps, false, &virtual_output});
     if (b.block->output_count() > 0 && !b.solved_in_loop) producers.push_back(index);
     if (b.block->is_sink()) sinks.push_back(index);
     if (b.block->has_state()) stateful.push_back(index);
@@ -317,6 +321,7 @@ void Simulator::set_parameters(const Diagram& diagram, const Registry& registry,
   // at them changes.
   for (int i : program_.set_parameters(diagram, registry, options)) {
     nodes_[i].block = program_.blocks()[i].block.get();
+    nodes_[i].output = &virtual_output;  // until prepare asks the new block
     BlockAccess::set_event_sink(*nodes_[i].block, &events_);
   }
   for (std::size_t f = 0; f < function_watch_.size(); ++f) {
@@ -611,17 +616,17 @@ void Simulator::prepare(const RunOptions& options) {
     const Block::PlainRecord plain = node->block->plain_record();
     records_.push_back({node, plain.log, plain.values, plain.count});
   }
-  const auto calls = [](const Phase& phase, Block::StepFunction (Block::*chosen)() const, Block::StepFunction virtual_call) {
-    std::vector<StepCall> list;
-    list.reserve(phase.nodes.size());
-    for (const Node* node : phase.nodes) {
-      const Block::StepFunction f = (node->block->*chosen)();
-      list.push_back({f ? f : virtual_call, node->block, node});
-    }
-    return list;
-  };
-  output_calls_ = calls(producers_, &Block::output_function, [](Block& b, const Step& step) { b.output(step); });
-  update_calls_ = calls(stateful_, &Block::update_function, [](Block& b, const Step& step) { b.update(step); });
+  for (Node& node : nodes_) {
+    const Block::StepFunction f = node.block->output_function();
+    node.output = f ? f : &virtual_output;
+  }
+  output_calls_.clear();
+  for (const Node* node : producers_.nodes) output_calls_.push_back({node->output, node->block, node});
+  update_calls_.clear();
+  for (const Node* node : stateful_.nodes) {
+    const Block::StepFunction f = node->block->update_function();
+    update_calls_.push_back({f ? f : &virtual_update, node->block, node});
+  }
   for (Group& g : groups_) g.active = false;  // zeros out until the first enabled step
   events_.clear();
   for (CrossingWatch& w : g_watch_) w.forget();

@@ -160,6 +160,9 @@ class Simulator {
     long period;
     long countdown;
     bool hit;
+    // The block's Block::output_function, or a function making the virtual call: what the
+    // continuous part's evaluations call (set again in prepare, after start).
+    Block::StepFunction output;
   };
   // A phase's blocks (indices into nodes_, in execution order) cut into runs where enabled
   // subsystems start and end: a run whose `group` is >= 0 starts that subsystem, and while it is

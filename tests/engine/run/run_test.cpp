@@ -183,26 +183,32 @@ const std::string kSetDiagram = diagram(
     R"({"from": "c", "to": "g"}, {"from": "g", "to": "log"})", R"({"dt": 0.1, "t_final": 1})",
     R"("parameters": {"K": 2, "q0": [1, 2], "twoK": "2*$K"})");
 
-// The plain loop calls Gain's, Sum's and UnitDelay's step functions (Block::output_function,
-// update_function) in place of their virtual output and update: for one element, four (written
-// out) and three (the loop over the count), each sign pair. The loop g = 0.5 (s_a v + s_b d),
-// d = UnitDelay(g), v = [1, 2, 4, 8][..width]: with "+-" on v = 1, g = 0.5, 0.25, 0.375, 0.3125,
-// ...; every value is exact (halves of sums of powers of two), so the test compares bits.
+// The plain loop and the solver's evaluations call Gain's, Sum's and UnitDelay's step functions
+// (Block::output_function, update_function) in place of their virtual output and update: for one
+// element, two and four (written out) and three (the loop over the count), two and three inputs,
+// each choice of signs. The loop g = 0.5 ((s_1 v +- d) +- c), d = UnitDelay(g), v = [1, 2, 4,
+// 8][..width], c = v / 4 (three signs only): with "+-" on v = 1, g = 0.5, 0.25, 0.375, 0.3125, ...;
+// every value is a sum of a few powers of two, exact, so the test compares bits.
 TEST(Run, TheStepLoopsDirectCallsComputeWhatTheBlocksEquationsSay) {
-  for (const int width : {1, 3, 4}) {
-    for (const std::string signs : {"+-", "-+", "++", "--"}) {
+  for (const int width : {1, 2, 3, 4}) {
+    for (const std::string signs : {"+-", "-+", "++", "--", "+-+", "-+-", "--+", "++-"}) {
       const std::vector<double> all = {1, 2, 4, 8};
       const std::vector<double> v(all.begin(), all.begin() + width);
-      const Json value = width == 1 ? Json(1.0) : Json(v);
-      const Json initial = width == 1 ? Json(0.0) : Json(std::vector<double>(v.size(), 0.0));
+      std::vector<double> c = v;
+      for (double& e : c) e /= 4;
+      const auto value = [width](const std::vector<double>& x) { return width == 1 ? Json(x[0]) : Json(x); };
+      const bool three = signs.size() == 3;
+      const std::string c_sink = three ? "" : R"(, {"name": "log_c", "type": "ToWorkspace"})";
       const std::string text =
-          diagram(R"({"name": "v", "type": "Constant", "params": {"value": )" + value.dump() +
+          diagram(R"({"name": "v", "type": "Constant", "params": {"value": )" + value(v).dump() +
+                      R"(}}, {"name": "c", "type": "Constant", "params": {"value": )" + value(c).dump() +
                       R"(}}, {"name": "s", "type": "Sum", "params": {"signs": ")" + signs +
                       R"("}}, {"name": "g", "type": "Gain", "params": {"gain": 0.5}},
-                      {"name": "d", "type": "UnitDelay", "params": {"initial": )" + initial.dump() +
-                      R"(}}, {"name": "log", "type": "ToWorkspace"})",
-                  R"({"from": "v", "to": "s.in1"}, {"from": "d", "to": "s.in2"}, {"from": "s", "to": "g"},
-                     {"from": "g", "to": "d"}, {"from": "g", "to": "log"})",
+                      {"name": "d", "type": "UnitDelay", "params": {"initial": )" +
+                      value(std::vector<double>(v.size(), 0.0)).dump() + R"(}}, {"name": "log", "type": "ToWorkspace"})" + c_sink,
+                  std::string(R"({"from": "v", "to": "s.in1"}, {"from": "d", "to": "s.in2"}, {"from": "s", "to": "g"},
+                     {"from": "g", "to": "d"}, {"from": "g", "to": "log"}, )") +
+                      (three ? R"({"from": "c", "to": "s.in3"})" : R"({"from": "c", "to": "log_c"})"),
                   R"({"dt": 1, "t_final": 6})");
       Simulator sim(compile_text(text));
       for (const char* path : {"s", "g", "d"}) {
@@ -221,8 +227,10 @@ TEST(Run, TheStepLoopsDirectCallsComputeWhatTheBlocksEquationsSay) {
       for (int e = 0; e < width; ++e) {
         double d = 0;
         for (int k = 0; k < 7; ++k) {
-          const double a = signs[0] == '-' ? -v[e] : v[e];
-          const double g = 0.5 * (signs[1] == '-' ? a - d : a + d);
+          double sum = signs[0] == '-' ? -v[e] : v[e];
+          sum = signs[1] == '-' ? sum - d : sum + d;
+          if (three) sum = signs[2] == '-' ? sum - c[e] : sum + c[e];
+          const double g = 0.5 * sum;
           EXPECT_EQ(m(k, 1 + e), g) << "width " << width << ", signs " << signs << ", element " << e << ", k = " << k;
           d = g;
         }
