@@ -243,7 +243,8 @@ class Simulator::ContinuousPart final : public OdeSystem {
   long evaluations() const { return solver_->evaluations(); }
 
  private:
-  [[noreturn]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
+  // Out of line: its text would give every evaluation a large stack frame.
+  [[noreturn, gnu::noinline, gnu::cold]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
     const std::string text = "the derivative of state " + std::to_string(element + 1) + " is " +
                              (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") + " at step " + std::to_string(step.k) +
                              " (t = " + number_text(step.t) + ")";
