@@ -152,7 +152,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   // The continuous-rate blocks the derivatives and the zero-crossing functions read, at (tau, xi).
   void recompute(double t, const double* x) {
     double* const state = this->state();
-    if (x != state) std::copy(x, x + size(), state);
+    if (x != state) copy_values(x, size(), state);  // none when the solver evaluates in place
     if (fresh_) {
       if (t == major_t_ && std::memcmp(x, major_state_.data(), sizeof(double) * major_state_.size()) == 0) return;
       fresh_ = false;
@@ -170,10 +170,8 @@ class Simulator::ContinuousPart final : public OdeSystem {
     recompute(t, x);
     const int n = size();
     const Step step{k_, t, sim_.locating_, false, true};
-    Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
-    const auto& blocks = sim_.program_.blocks();
     double* const dx = dummy_ ? &dummy_dx_ : sim_.program_.state_derivatives().data();
     // A disabled subsystem's continuous states are frozen: x' = 0.
     const auto frozen = [groups, dx](int g) {
@@ -182,12 +180,13 @@ class Simulator::ContinuousPart final : public OdeSystem {
     for_each_running(integrated_, running, frozen, [&](Node* node) {
       sim_.current_ = node;
       node->block->derivatives(step);
-      const ProgramBlock& b = blocks[static_cast<std::size_t>(node - nodes)];
-      for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j)
-        if (!std::isfinite(dx[j])) not_finite(step, b, j - b.state_offset, dx[j]);
     });
+    // x' finite: one test of the whole vector after the walk, the block named only when it is
+    // not (each block's derivatives write its own states' x' and nothing else, and none throws).
+    if (!all_finite(dx, n)) [[unlikely]]
+      name_not_finite(step, dx);
     sim_.current_ = nullptr;  // a solver's own failure names no block
-    if (xdot != dx) std::copy(dx, dx + n, xdot);
+    if (xdot != dx) copy_values(dx, n, xdot);
   }
 
   // Phase 4 of step k: the continuous states from t_k to t_{k+1}, stopping at each time event
@@ -239,6 +238,29 @@ class Simulator::ContinuousPart final : public OdeSystem {
   long evaluations() const { return solver_->evaluations(); }
 
  private:
+  // True when every x[i] is finite: x - x is 0 for a finite x and nan for an infinite or nan one.
+  static bool all_finite(const double* x, int n) {
+    double zero = 0;
+    for (int i = 0; i < n; ++i) zero += x[i] - x[i];
+    return zero == 0;
+  }
+
+  // The first integrated block, in their order, with a derivative that is not finite, and its
+  // first such state.
+  [[noreturn]] void name_not_finite(const Step& step, const double* dx) const {
+    Node* const nodes = sim_.nodes_.data();
+    const auto& blocks = sim_.program_.blocks();
+    for (Node* node : integrated_.nodes) {
+      const ProgramBlock& b = blocks[static_cast<std::size_t>(node - nodes)];
+      for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j) {
+        if (std::isfinite(dx[j])) continue;
+        sim_.current_ = node;
+        not_finite(step, b, j - b.state_offset, dx[j]);
+      }
+    }
+    throw run_error("a derivative is not finite at step " + std::to_string(step.k), Where{});  // not reached
+  }
+
   [[noreturn]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
     const std::string text = "the derivative of state " + std::to_string(element + 1) + " is " +
                              (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") + " at step " + std::to_string(step.k) +

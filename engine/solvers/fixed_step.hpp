@@ -18,7 +18,7 @@ class FixedStepSolver final : public Solver {
  private:
   Method method_;
   OdeSystem* system_ = nullptr;
-  std::vector<double> start_, k1_, k2_, k3_, k4_, trial_;
+  std::vector<double> start_, k1_, k2_, k3_, k4_;
   long evaluations_ = 0;
 };
 

@@ -256,6 +256,33 @@ TEST(Continuous, RunFailuresNameTheBlockAndTime) {
   EXPECT_NE(std::string(r.failure->what()).find("not finite"), std::string::npos) << r.failure->what();
 }
 
+TEST(Continuous, ANonFiniteDerivativeNamesTheFirstIntegratedBlockAndItsFirstSuchState) {
+  // At t = 0: a' = [1, 1/t] = [1, inf] and b' = (1/t) * 0 = nan. x' is tested once after every
+  // block has written its part: the message still names the first integrated block in the
+  // program's order with a derivative that is not finite, and that block's first such state.
+  const std::string sources = R"({"name": "t", "type": "Clock"},
+      {"name": "inv", "type": "MathFunction", "params": {"function": "reciprocal"}},
+      {"name": "one", "type": "Constant", "params": {"value": 1}}, {"name": "mux", "type": "Mux", "params": {"inputs": 2}},
+      {"name": "zero", "type": "Constant", "params": {"value": 0}}, {"name": "p", "type": "Product"}, )";
+  const std::string a = R"({"name": "a", "type": "Integrator", "params": {"initial": [0, 0]}})";
+  const std::string b = R"({"name": "b", "type": "Integrator"})";
+  const std::string links = R"({"from": "t", "to": "inv"}, {"from": "one", "to": "mux.in1"}, {"from": "inv", "to": "mux.in2"},
+      {"from": "mux", "to": "a"}, {"from": "inv", "to": "p.in1"}, {"from": "zero", "to": "p.in2"}, {"from": "p", "to": "b"})";
+  const std::string simulation = R"({"dt": 0.1, "t_final": 1, "solver": "ode4"})";
+  Simulator a_first(compile_text(diagram(sources + a + ", " + b, links, simulation)));
+  RunResult r = a_first.run();
+  ASSERT_TRUE(r.failure);
+  EXPECT_EQ(r.failure->where().block, "a") << r.failure->what();
+  EXPECT_NE(std::string(r.failure->what()).find("the derivative of state 2 is inf at step 0 (t = 0): not finite"), std::string::npos)
+      << r.failure->what();
+  Simulator b_first(compile_text(diagram(sources + b + ", " + a, links, simulation)));
+  r = b_first.run();
+  ASSERT_TRUE(r.failure);
+  EXPECT_EQ(r.failure->where().block, "b") << r.failure->what();
+  EXPECT_NE(std::string(r.failure->what()).find("the derivative of state 1 is nan at step 0 (t = 0): not finite"), std::string::npos)
+      << r.failure->what();
+}
+
 TEST(Continuous, AToleranceFailureNamesTheStatesWhoseErrorDominates) {
   // x' = x^2 from 1 blows up at t = 1; beside it a quiet y' = -y that meets any tolerance. Both
   // variable-step solvers stop near t = 1 and name the state whose weighted error is largest.
