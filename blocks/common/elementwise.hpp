@@ -38,14 +38,17 @@ inline void scale_elements_of(double k, const double* __restrict u, Eigen::Index
 }
 
 // f(std::integral_constant<int, N>{}), inline, with N = n for the counts most signals have, 1 (a
-// scalar) and 4 (a SCARA's joints, a quaternion), and N = 0 (the loop over n) for any other: two
-// tests of a count fixed with the sizes, which the branch predictor learns, and no call.
+// scalar), 4 (a SCARA's joints, a quaternion) and 2 (a two-link arm's joints), and N = 0 (the
+// loop over n) for any other: at most three tests of a count fixed with the sizes, which the
+// branch predictor learns, and no call.
 template <typename F>
 [[gnu::always_inline]] inline void for_count(Eigen::Index n, F&& f) {
   if (n == 1)
     f(std::integral_constant<int, 1>{});
   else if (n == 4)
     f(std::integral_constant<int, 4>{});
+  else if (n == 2)
+    f(std::integral_constant<int, 2>{});
   else
     f(std::integral_constant<int, 0>{});
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "blocks/common/elementwise.hpp"
 #include "blocks/common/limits.hpp"
 #include "blocks/common/state_size.hpp"
 
@@ -161,16 +162,23 @@ void Integrator::major_time(const Step& step) {
   tested_ = true;
 }
 
+// y = x and x' = u as element loops (blocks/common/elementwise.hpp): the state, its derivative
+// and the ports are each in their own place.
 void Integrator::output(const Step& step) {
   if (!step.integrating) major_time(step);
-  out(0).reshaped() = continuous_state();
+  const auto x = continuous_state();
+  const Eigen::Index n = x.size();
+  double* const y = out(0).data();
+  for_count(n, [&](auto c) { copy_elements_of<c>(x.data(), n, y); });
 }
 
 void Integrator::state_output(int, Signal value) { value.reshaped() = continuous_state(); }
 
 void Integrator::derivatives(const Step&) {
   auto dx = state_derivative();
-  dx = in(0).reshaped();
+  const Eigen::Index n = dx.size();
+  const double* const u = in(0).data();
+  for_count(n, [&](auto c) { copy_elements_of<c>(u, n, dx.data()); });
   if (reset_ == Reset::Level)
     for (Eigen::Index i = 0; i < dx.size(); ++i)
       if (held_[static_cast<std::size_t>(i)]) dx(i) = 0;

@@ -74,7 +74,47 @@ template <bool negative_a, bool negative_b>
 auto signed_sum_for(Eigen::Index count) {
   return count == 1   ? &signed_sum<negative_a, negative_b, 1>
          : count == 4 ? &signed_sum<negative_a, negative_b, 4>
+         : count == 2 ? &signed_sum<negative_a, negative_b, 2>
                       : &signed_sum<negative_a, negative_b, 0>;
+}
+
+// Three inputs of the output's size (tau' = qdd_d + Kv Edot + Kp E): y = ((+-a) + (+-b)) + (+-c),
+// element by element, the general loop's operations in its order; the signs a bit each in Signs
+// (bit i: input i is subtracted).
+using TripleSum = void (*)(const double* const* u, Eigen::Index n, double* y);
+
+template <unsigned Signs, int N>
+void signed_sum3(const double* const* __restrict u, Eigen::Index n, double* __restrict y) {
+  const double* __restrict a = u[0];
+  const double* __restrict b = u[1];
+  const double* __restrict c = u[2];
+  const Eigen::Index count = N > 0 ? N : n;
+  for (Eigen::Index e = 0; e < count; ++e) {
+    const double left = Signs & 1u ? -a[e] : a[e];
+    const double two = Signs & 2u ? left - b[e] : left + b[e];
+    y[e] = Signs & 4u ? two - c[e] : two + c[e];
+  }
+}
+
+template <unsigned Signs>
+TripleSum signed_sum3_for(Eigen::Index count) {
+  return count == 1   ? &signed_sum3<Signs, 1>
+         : count == 4 ? &signed_sum3<Signs, 4>
+         : count == 2 ? &signed_sum3<Signs, 2>
+                      : &signed_sum3<Signs, 0>;
+}
+
+TripleSum triple_sum_for(unsigned signs, Eigen::Index count) {
+  switch (signs) {
+    case 0: return signed_sum3_for<0>(count);
+    case 1: return signed_sum3_for<1>(count);
+    case 2: return signed_sum3_for<2>(count);
+    case 3: return signed_sum3_for<3>(count);
+    case 4: return signed_sum3_for<4>(count);
+    case 5: return signed_sum3_for<5>(count);
+    case 6: return signed_sum3_for<6>(count);
+    default: return signed_sum3_for<7>(count);
+  }
 }
 }  // namespace
 
@@ -91,12 +131,21 @@ void Sum::infer_sizes(SizeContext& sizes) {
   pair_sum_ = n != 2 || expand_[0] || expand_[1] ? nullptr
               : negative_[0] ? (negative_[1] ? signed_sum_for<true, true>(count_) : signed_sum_for<true, false>(count_))
                              : (negative_[1] ? signed_sum_for<false, true>(count_) : signed_sum_for<false, false>(count_));
+  triple_sum_ = nullptr;
+  if (n == 3 && !expand_[0] && !expand_[1] && !expand_[2]) {
+    const unsigned signs = (negative_[0] ? 1u : 0u) | (negative_[1] ? 2u : 0u) | (negative_[2] ? 4u : 0u);
+    triple_sum_ = triple_sum_for(signs, count_);
+  }
   sizes.set_output(0, y);
 }
 
 void Sum::output(const Step&) {
-  if (!pair_sum_) return output_general();
-  pair_sum_(in(0).data(), in(1).data(), count_, out(0).data());
+  if (pair_sum_) return pair_sum_(in(0).data(), in(1).data(), count_, out(0).data());
+  if (triple_sum_) {
+    const double* const u[3] = {in(0).data(), in(1).data(), in(2).data()};
+    return triple_sum_(u, count_, out(0).data());
+  }
+  output_general();
 }
 
 [[gnu::noinline]] void Sum::output_general() {

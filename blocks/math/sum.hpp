@@ -24,13 +24,16 @@ class Sum final : public Block {
   void output(const Step&) override;
 
  private:
-  void output_general();  // every case but a pair
+  void output_general();  // every case but a pair and three inputs of one size
   std::vector<char> negative_;  // s_i == '-'
   std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
   // Two inputs of the output's size: y = (+-a) + (+-b) by their signs, a loop over the output's
   // count_ elements (null: any other case); both decided with the sizes.
   void (*pair_sum_)(const double* a, const double* b, Eigen::Index n, double* y) = nullptr;
   Eigen::Index count_ = 0;
+  // Three inputs of the output's size: y = ((+-u0) + (+-u1)) + (+-u2) by their signs, over count_
+  // elements (null: any other case), decided with the sizes.
+  void (*triple_sum_)(const double* const* u, Eigen::Index n, double* y) = nullptr;
 };
 
 }  // namespace blockrun::blocks

@@ -26,8 +26,8 @@ SharedDynamics::SharedDynamics(std::shared_ptr<const robot::Robot> model)
 
 void SharedDynamics::compute(const double* q, const double* qd) {
   dyn_.inertia_and_effects(Eigen::Map<const Eigen::VectorXd>(q, n_), Eigen::Map<const Eigen::VectorXd>(qd, n_), B_, h_);
-  std::copy(q, q + n_, last_.begin());
-  std::copy(qd, qd + n_, last_.begin() + n_);
+  copy_values(q, n_, last_.data());  // inline: a memmove call costs more than these few values
+  copy_values(qd, n_, last_.data() + n_);
   valid_ = true;
   ++computations_;
 }

@@ -45,8 +45,8 @@ void ManipulatorDynamics::output(const Step&) {
   const Eigen::Map<const Eigen::VectorXd> qd(in(1).data(), n_);
   if (output_used(0) && output_used(1)) {
     shared_->at(q.data(), qd.data());  // a ForwardDynamics of the same robot and q, qd takes them too
-    std::copy_n(shared_->B().data(), n_ * n_, out(0).data());
-    std::copy_n(shared_->h().data(), n_, out(1).data());
+    copy_values(shared_->B().data(), n_ * n_, out(0).data());  // inline, as in SharedDynamics
+    copy_values(shared_->h().data(), n_, out(1).data());
     return;
   }
   if (output_used(0)) {
