@@ -239,7 +239,8 @@ class Block {
   // A sink whose record at every hit is one row [t, values[0 .. count)] appended to `log`, and
   // nothing else (ToWorkspace with decimation 1 on a vector): asked after `start`, it lets the
   // step loop write the row into the log's memory itself, with no call, while the log is kept in
-  // memory only and has room (Log::claim_row), and call `record` otherwise. No log: record.
+  // memory only and has room (Log::claim_row), and append it to the log itself otherwise (a log
+  // on file, one past its memory set aside), `record` not called. No log: record.
   struct PlainRecord {
     Log* log = nullptr;
     const double* values = nullptr;

@@ -144,7 +144,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   void major_outputs(double t) {
     if (!reuse_major_outputs_) return;
     const std::vector<double>& x = sim_.program_.continuous_state();
-    std::copy(x.begin(), x.end(), major_state_.begin());
+    copy_values(x.data(), static_cast<Eigen::Index>(x.size()), major_state_.data());
     major_t_ = t;
     fresh_ = true;
   }
@@ -154,7 +154,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     double* const state = this->state();
     if (x != state) copy_values(x, size(), state);  // none when the solver evaluates in place
     if (fresh_) {
-      if (t == major_t_ && std::memcmp(x, major_state_.data(), sizeof(double) * major_state_.size()) == 0) return;
+      if (t == major_t_ && same_bits(x, major_state_.data(), major_state_.size())) return;
       fresh_ = false;
     }
     const Step step{k_, t, sim_.locating_, false, true};
@@ -196,9 +196,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     bool changed = restart_;
     // A state set outside the solver since the last interval (a reset at a grid time, a clamp).
     const double* const x = state();
-    if (!state_at_end_.empty() &&
-        std::memcmp(x, state_at_end_.data(), sizeof(double) * state_at_end_.size()) != 0)
-      changed = true;
+    if (!same_bits(x, state_at_end_.data(), state_at_end_.size())) changed = true;
     double* snapshot = held_values_.data();
     for (const auto& [data, count] : held_) {
       if (std::memcmp(snapshot, data, sizeof(double) * static_cast<std::size_t>(count)) != 0) {
@@ -229,7 +227,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
       t = reached;
     }
     restart_ = moved;
-    std::copy(x, x + state_at_end_.size(), state_at_end_.data());
+    copy_values(x, static_cast<Eigen::Index>(state_at_end_.size()), state_at_end_.data());
   }
 
   // An enabled subsystem opened or closed (or reset its states): x' jumps, so the solver restarts.
@@ -238,6 +236,17 @@ class Simulator::ContinuousPart final : public OdeSystem {
   long evaluations() const { return solver_->evaluations(); }
 
  private:
+  // a[0 .. n) and b[0 .. n) are the same bit for bit (memcmp's answer, without its call).
+  static bool same_bits(const double* a, const double* b, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint64_t x, y;
+      std::memcpy(&x, a + i, sizeof x);
+      std::memcpy(&y, b + i, sizeof y);
+      if (x != y) return false;
+    }
+    return true;
+  }
+
   // True when every x[i] is finite: x - x is 0 for a finite x and nan for an infinite or nan one.
   static bool all_finite(const double* x, int n) {
     double zero = 0;
@@ -689,6 +698,9 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
             copy_row_values(r->values, r->count, row + 1);
             continue;
           }
+          current_ = r->node;  // a write failure names the sink
+          r->log->append(step.t, r->values);  // on file, or past the memory set aside: what record() does
+          continue;
         }
         current_ = r->node;
         r->node->block->record(step);
