@@ -25,7 +25,7 @@ SharedDynamics::SharedDynamics(std::shared_ptr<const robot::Robot> model)
     : model_(std::move(model)), dyn_(*model_), n_(model_->dof()), B_(n_, n_), h_(n_), last_(2 * static_cast<std::size_t>(n_)) {}
 
 void SharedDynamics::compute(const double* q, const double* qd) {
-  dyn_.inertia_and_effects(Eigen::Map<const Eigen::VectorXd>(q, n_), Eigen::Map<const Eigen::VectorXd>(qd, n_), B_, h_);
+  dyn_.inertia_and_effects(q, qd, B_.data(), h_.data());  // B_ is n_ x n_, h_ n_ (the constructor's)
   copy_values(q, n_, last_.data());  // inline: a memmove call costs more than these few values
   copy_values(qd, n_, last_.data() + n_);
   valid_ = true;

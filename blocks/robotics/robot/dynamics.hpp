@@ -107,6 +107,11 @@ class Dynamics {
   // B(q) and h(q, qd) together, the joints' transforms computed once for both: the same numbers
   // as inertia_matrix(q, B) and nonlinear_effects(q, qd, h), at the cost of one of them less.
   void inertia_and_effects(const ConstVectorRef& q, const ConstVectorRef& qd, MatrixRef B, VectorRef h);
+  // The same on plain arrays whose sizes the caller has made dof() (q, qd, h) and dof() x dof()
+  // (B, column-major): no size to test, no Ref to build (a dynamics block's call per evaluation).
+  void inertia_and_effects(const double* q, const double* qd, double* B, double* h) {
+    (this->*kernels_.inertia_and_effects)(q, qd, B, n_, h);
+  }
 
   // The Coriolis/centrifugal matrix built from the Christoffel symbols of B,
   //   C_ij = sum_k c_ijk qd_k,  c_ijk = 1/2 (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i),
