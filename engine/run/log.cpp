@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <new>
 #include <stdexcept>
 
@@ -156,8 +157,23 @@ void Log::grow_memory(std::size_t at_least) {
   set_claimable_rows();
 }
 
+namespace {
+// True when one of x[0 .. n) is inf or NaN: its exponent's bits all ones, where adding one to the
+// exponent field carries into the sign bit (first_non_finite's test, inline, with no branch per value).
+inline bool any_non_finite(const double* x, std::size_t n) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000, kExponentOne = 0x0010000000000000;
+  std::uint64_t carries = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, x + i, sizeof bits);
+    carries |= (bits & kExponent) + kExponentOne;
+  }
+  return carries >> 63;
+}
+}  // namespace
+
 void Log::write_row(double t, const double* values) {
-  if (!keep_ && !non_finite_) [[likely]]
+  if (!keep_ && !non_finite_ && any_non_finite(values, values_)) [[unlikely]]
     non_finite_ = non_finite_in(t, values);
   if (text_size_ + row_room_ > text_.size()) [[unlikely]]
     write_text();

@@ -48,7 +48,8 @@ inline void for_each_running(const Phase& phase, Gate&& gate, Skipped&& skipped,
 // of those held values changed.
 class Simulator::ContinuousPart final : public OdeSystem {
  public:
-  explicit ContinuousPart(Simulator& sim) : sim_(sim), dummy_(sim.program_.continuous_state().empty()) {
+  explicit ContinuousPart(Simulator& sim)
+      : sim_(sim), dummy_(sim.program_.continuous_state().empty()), ungated_(sim.groups_.empty()) {
     const auto& blocks = sim.program_.blocks();
     const int n = static_cast<int>(blocks.size());
     std::vector<char> needed(n, 0);
@@ -158,6 +159,13 @@ class Simulator::ContinuousPart final : public OdeSystem {
       fresh_ = false;
     }
     const Step step{k_, t, sim_.locating_, false, true};
+    if (ungated_) {  // no enabled subsystem: the nodes in their order, no run to test
+      for (Node* node : recomputed_.nodes) {
+        sim_.current_ = node;
+        node->block->output(step);
+      }
+      return;
+    }
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
     for_each_running(recomputed_, running, [](int) {}, [&](Node* node) {
@@ -177,10 +185,17 @@ class Simulator::ContinuousPart final : public OdeSystem {
     const auto frozen = [groups, dx](int g) {
       std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
     };
-    for_each_running(integrated_, running, frozen, [&](Node* node) {
-      sim_.current_ = node;
-      node->block->derivatives(step);
-    });
+    if (ungated_) {
+      for (Node* node : integrated_.nodes) {
+        sim_.current_ = node;
+        node->block->derivatives(step);
+      }
+    } else {
+      for_each_running(integrated_, running, frozen, [&](Node* node) {
+        sim_.current_ = node;
+        node->block->derivatives(step);
+      });
+    }
     // x' finite: one test of the whole vector after the walk, the block named only when it is
     // not (each block's derivatives write its own states' x' and nothing else, and none throws).
     if (!all_finite(dx, n)) [[unlikely]]
@@ -303,6 +318,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   std::vector<double> held_values_;                  // their values at the last interval
   std::vector<double> state_at_end_;                 // the state where the last interval ended
   const bool dummy_;                                 // no continuous state: one x' = 0 of its own
+  const bool ungated_;                               // no enabled or triggered subsystem
   double dummy_state_ = 0, dummy_dx_ = 0;
   std::unique_ptr<Solver> solver_;
   long k_ = 0;
