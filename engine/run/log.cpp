@@ -50,7 +50,12 @@ Log::Log(std::string name, std::vector<std::string> labels, long expected_rows,
 }
 
 void Log::set_claimable_rows() {
-  claimable_rows_ = keep_ && !file_ ? static_cast<long>(memory_.size() / row_width_) : 0;
+  if (keep_ && !file_) {
+    claim_next_ = memory_.data() + static_cast<std::size_t>(rows_) * row_width_;
+    claim_end_ = memory_.data() + memory_.size() / row_width_ * row_width_;
+  } else {
+    claim_next_ = claim_end_ = nullptr;
+  }
 }
 
 Log::~Log() { close_file(); }
@@ -236,7 +241,7 @@ Eigen::MatrixXd Log::matrix() const {
 std::vector<double> Log::release_memory() {
   rows_ = 0;
   keep_ = false;
-  claimable_rows_ = 0;
+  claim_next_ = claim_end_ = nullptr;
   return std::move(memory_);
 }
 

@@ -48,9 +48,10 @@ class Log {
   // test, the row's place, the count; no call). Null for a log on file, or for more rows than
   // expected: append() then.
   double* claim_row() {
-    if (rows_ >= claimable_rows_) [[unlikely]]
+    if (claim_next_ >= claim_end_) [[unlikely]]
       return nullptr;
-    double* row = memory_.data() + static_cast<std::size_t>(rows_) * row_width_;
+    double* const row = claim_next_;  // a running pointer: no row index times the width
+    claim_next_ += row_width_;
     ++rows_;
     return row;
   }
@@ -99,6 +100,7 @@ class Log {
     std::size_t i = 0;  // in pairs: a loop GCC would make a memmove call of, for a few values
     for (; i + 2 <= values_; i += 2) std::memcpy(row + 1 + i, values + i, 2 * sizeof(double));
     if (i < values_) row[1 + i] = values[i];
+    if (claim_end_) claim_next_ = row + row_width_;  // claim_row goes on after this row
   }
   // The first non-finite value of a row, as a NonFinite, or nothing.
   std::optional<NonFinite> non_finite_in(double t, const double* values) const;
@@ -131,7 +133,10 @@ class Log {
   std::vector<double> memory_;  // row-major, rows_ of them used, sized for the expected rows
   long rows_ = 0;
   std::size_t row_width_ = 1;  // values_ + 1
-  long claimable_rows_ = 0;    // rows memory_ holds, for a log in memory only; 0 otherwise
+  // For a log in memory only, the place of row rows_ and the end of the whole rows memory_ holds
+  // (claim_row's); both null otherwise. Set by set_claimable_rows, moved by every row kept.
+  double* claim_next_ = nullptr;
+  double* claim_end_ = nullptr;
   long expected_rows_ = 0;
   std::optional<NonFinite> non_finite_;  // a log on file only: noted by write_row
   bool write_failed_ = false;
