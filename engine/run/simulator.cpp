@@ -52,7 +52,8 @@ void virtual_update(Block& block, const Step& step) { block.update(step); }
 // of those held values changed.
 class Simulator::ContinuousPart final : public OdeSystem {
  public:
-  explicit ContinuousPart(Simulator& sim) : sim_(sim), dummy_(sim.program_.continuous_state().empty()) {
+  explicit ContinuousPart(Simulator& sim)
+      : sim_(sim), dummy_(sim.program_.continuous_state().empty()), ungated_(sim.groups_.empty()) {
     const auto& blocks = sim.program_.blocks();
     const int n = static_cast<int>(blocks.size());
     std::vector<char> needed(n, 0);
@@ -148,7 +149,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   void major_outputs(double t) {
     if (!reuse_major_outputs_) return;
     const std::vector<double>& x = sim_.program_.continuous_state();
-    std::copy(x.begin(), x.end(), major_state_.begin());
+    copy_values(x.data(), static_cast<Eigen::Index>(x.size()), major_state_.data());
     major_t_ = t;
     fresh_ = true;
   }
@@ -156,12 +157,19 @@ class Simulator::ContinuousPart final : public OdeSystem {
   // The continuous-rate blocks the derivatives and the zero-crossing functions read, at (tau, xi).
   void recompute(double t, const double* x) {
     double* const state = this->state();
-    if (x != state) std::copy(x, x + size(), state);
+    if (x != state) copy_values(x, size(), state);  // none when the solver evaluates in place
     if (fresh_) {
-      if (t == major_t_ && std::memcmp(x, major_state_.data(), sizeof(double) * major_state_.size()) == 0) return;
+      if (t == major_t_ && same_bits(x, major_state_.data(), major_state_.size())) return;
       fresh_ = false;
     }
     const Step step{k_, t, sim_.locating_, false, true};
+    if (ungated_) {  // no enabled subsystem: the nodes in their order, no run to test
+      for (Node* node : recomputed_.nodes) {
+        sim_.current_ = node;
+        node->output(*node->block, step);
+      }
+      return;
+    }
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
     for_each_running(recomputed_, running, [](int) {}, [&](Node* node) {
@@ -174,24 +182,30 @@ class Simulator::ContinuousPart final : public OdeSystem {
     recompute(t, x);
     const int n = size();
     const Step step{k_, t, sim_.locating_, false, true};
-    Node* const nodes = sim_.nodes_.data();
     const Group* const groups = sim_.groups_.data();
     const auto running = [groups](int g) { return groups[g].active; };
-    const auto& blocks = sim_.program_.blocks();
     double* const dx = dummy_ ? &dummy_dx_ : sim_.program_.state_derivatives().data();
     // A disabled subsystem's continuous states are frozen: x' = 0.
     const auto frozen = [groups, dx](int g) {
       std::fill(dx + groups[g].span.state_begin, dx + groups[g].span.state_end, 0.0);
     };
-    for_each_running(integrated_, running, frozen, [&](Node* node) {
-      sim_.current_ = node;
-      node->block->derivatives(step);
-      const ProgramBlock& b = blocks[static_cast<std::size_t>(node - nodes)];
-      for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j)
-        if (!std::isfinite(dx[j])) not_finite(step, b, j - b.state_offset, dx[j]);
-    });
+    if (ungated_) {
+      for (Node* node : integrated_.nodes) {
+        sim_.current_ = node;
+        node->block->derivatives(step);
+      }
+    } else {
+      for_each_running(integrated_, running, frozen, [&](Node* node) {
+        sim_.current_ = node;
+        node->block->derivatives(step);
+      });
+    }
+    // x' finite: one test of the whole vector after the walk, the block named only when it is
+    // not (each block's derivatives write its own states' x' and nothing else, and none throws).
+    if (!all_finite(dx, n)) [[unlikely]]
+      name_not_finite(step, dx);
     sim_.current_ = nullptr;  // a solver's own failure names no block
-    if (xdot != dx) std::copy(dx, dx + n, xdot);
+    if (xdot != dx) copy_values(dx, n, xdot);
   }
 
   // Phase 4 of step k: the continuous states from t_k to t_{k+1}, stopping at each time event
@@ -201,9 +215,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     bool changed = restart_;
     // A state set outside the solver since the last interval (a reset at a grid time, a clamp).
     const double* const x = state();
-    if (!state_at_end_.empty() &&
-        std::memcmp(x, state_at_end_.data(), sizeof(double) * state_at_end_.size()) != 0)
-      changed = true;
+    if (!same_bits(x, state_at_end_.data(), state_at_end_.size())) changed = true;
     double* snapshot = held_values_.data();
     for (const auto& [data, count] : held_) {
       if (std::memcmp(snapshot, data, sizeof(double) * static_cast<std::size_t>(count)) != 0) {
@@ -234,7 +246,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
       t = reached;
     }
     restart_ = moved;
-    std::copy(x, x + state_at_end_.size(), state_at_end_.data());
+    copy_values(x, static_cast<Eigen::Index>(state_at_end_.size()), state_at_end_.data());
   }
 
   // An enabled subsystem opened or closed (or reset its states): x' jumps, so the solver restarts.
@@ -243,7 +255,42 @@ class Simulator::ContinuousPart final : public OdeSystem {
   long evaluations() const { return solver_->evaluations(); }
 
  private:
-  // Out of line: its text would give every evaluation a large stack frame.
+  // a[0 .. n) and b[0 .. n) are the same bit for bit (memcmp's answer, without its call).
+  static bool same_bits(const double* a, const double* b, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint64_t x, y;
+      std::memcpy(&x, a + i, sizeof x);
+      std::memcpy(&y, b + i, sizeof y);
+      if (x != y) return false;
+    }
+    return true;
+  }
+
+  // True when every x[i] is finite: x - x is 0 for a finite x and nan for an infinite or nan one.
+  static bool all_finite(const double* x, int n) {
+    double zero = 0;
+    for (int i = 0; i < n; ++i) zero += x[i] - x[i];
+    return zero == 0;
+  }
+
+  // The first integrated block, in their order, with a derivative that is not finite, and its
+  // first such state.
+  [[noreturn, gnu::noinline, gnu::cold]] void name_not_finite(const Step& step, const double* dx) const {
+    Node* const nodes = sim_.nodes_.data();
+    const auto& blocks = sim_.program_.blocks();
+    for (Node* node : integrated_.nodes) {
+      const ProgramBlock& b = blocks[static_cast<std::size_t>(node - nodes)];
+      for (int j = b.state_offset; j < b.state_offset + b.state_size; ++j) {
+        if (std::isfinite(dx[j])) continue;
+        sim_.current_ = node;
+        not_finite(step, b, j - b.state_offset, dx[j]);
+      }
+    }
+    throw run_error("a derivative is not finite at step " + std::to_string(step.k), Where{});  // not reached
+  }
+
+  // Out of line, and called only from name_not_finite: its text would give every evaluation a
+  // large stack frame.
   [[noreturn, gnu::noinline, gnu::cold]] void not_finite(const Step& step, const ProgramBlock& b, int element, double value) const {
     const std::string text = "the derivative of state " + std::to_string(element + 1) + " is " +
                              (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") + " at step " + std::to_string(step.k) +
@@ -277,6 +324,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
   std::vector<double> held_values_;                  // their values at the last interval
   std::vector<double> state_at_end_;                 // the state where the last interval ended
   const bool dummy_;                                 // no continuous state: one x' = 0 of its own
+  const bool ungated_;                               // no enabled or triggered subsystem
   double dummy_state_ = 0, dummy_dx_ = 0;
   std::unique_ptr<Solver> solver_;
   long k_ = 0;
@@ -684,6 +732,9 @@ void Simulator::loop(long& k, long last, const StopRequest& stop) {
             copy_row_values(r->values, r->count, row + 1);
             continue;
           }
+          current_ = r->node;  // a write failure names the sink
+          r->log->append(step.t, r->values);  // on file, or past the memory set aside: what record() does
+          continue;
         }
         current_ = r->node;
         r->node->block->record(step);
