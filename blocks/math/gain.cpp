@@ -27,6 +27,15 @@ Gain::Gain(const Params& params) : Block(params), gain_(params.matrix("gain")) {
   declare_output_repeatable();
 }
 
+// The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
+// to need no stack frame (the matrix gains' code is kept out of it), by the loop for u's count.
+// Defined before infer_sizes takes its address: clang instantiates it only where it is defined.
+template <int N>
+void Gain::scale(Block& block, const Step&) {
+  Gain& gain = static_cast<Gain&>(block);
+  scale_elements_of<N>(gain.scalar_, gain.in(0).data(), gain.count_, gain.out(0).data());
+}
+
 void Gain::infer_sizes(SizeContext& sizes) {
   const Size u = sizes.input(0);
   const Size k = Size::of(gain_);
@@ -47,14 +56,6 @@ void Gain::infer_sizes(SizeContext& sizes) {
         throw sizes.input_error(0, "is " + u.str() + " but u * K needs " + std::to_string(k.rows) + " columns (K is " + k.str() + ")");
       return sizes.set_output(0, k.is_scalar() ? u : Size{u.rows, k.cols});
   }
-}
-
-// The usual gain, a scalar: y = K u, one multiplication per element, in a function small enough
-// to need no stack frame (the matrix gains' code is kept out of it), by the loop for u's count.
-template <int N>
-void Gain::scale(Block& block, const Step&) {
-  Gain& gain = static_cast<Gain&>(block);
-  scale_elements_of<N>(gain.scalar_, gain.in(0).data(), gain.count_, gain.out(0).data());
 }
 
 void Gain::output(const Step& step) {
