@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 namespace blockrun {
@@ -33,6 +35,21 @@ inline void copy_values(const double* __restrict from, Eigen::Index n, double* _
     to[i + 1] = b;
   }
   if (i < n) to[i] = from[i];
+}
+
+// True when one of x[0 .. n) is inf or NaN, with no branch per value: a value is not finite when
+// its exponent's bits are all ones, and exactly then does adding one to the exponent field carry
+// into the sign bit; the sums or-ed together (and, add, or on 64-bit lanes: it vectorises) say
+// whether any value is.
+inline bool any_non_finite(const double* x, std::size_t n) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000, kExponentOne = 0x0010000000000000;
+  std::uint64_t carries = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, x + i, sizeof bits);
+    carries |= (bits & kExponent) + kExponentOne;
+  }
+  return carries >> 63;
 }
 
 }  // namespace blockrun

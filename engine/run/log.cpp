@@ -8,6 +8,7 @@
 
 #include "engine/error.hpp"
 #include "engine/io/csv.hpp"
+#include "engine/signal.hpp"
 
 namespace blockrun {
 
@@ -135,21 +136,12 @@ std::optional<Log::NonFinite> Log::first_non_finite() const {
   if (!keep_) return non_finite_;
   const std::size_t width = values_ + 1, used = static_cast<std::size_t>(rows_) * width;
   if (used > memory_.size()) return std::nullopt;  // released
-  // In chunks, with no branch per value: a value is inf or NaN when its exponent's bits are all
-  // ones, and exactly then does adding one to the exponent field carry into the sign bit; the
-  // sums or-ed together (and, add, or on 64-bit lanes: it vectorises) say whether a chunk has one,
-  // and the exact row is looked for only in a chunk that has.
+  // In chunks, each tested with no branch per value (any_non_finite); the exact row is looked for
+  // only in a chunk that has one.
   constexpr std::size_t kChunk = 1024;
-  constexpr std::uint64_t kExponent = 0x7ff0000000000000, kExponentOne = 0x0010000000000000;
   for (std::size_t from = 0; from < used; from += kChunk) {
     const std::size_t to = std::min(used, from + kChunk);
-    std::uint64_t carries = 0;
-    for (std::size_t i = from; i < to; ++i) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &memory_[i], sizeof bits);
-      carries |= (bits & kExponent) + kExponentOne;
-    }
-    if (!(carries >> 63)) [[likely]]
+    if (!any_non_finite(memory_.data() + from, to - from)) [[likely]]
       continue;
     for (std::size_t r = from / width; r * width < to; ++r)
       if (auto bad = non_finite_in(memory_[r * width], memory_.data() + r * width + 1)) return bad;
@@ -161,21 +153,6 @@ void Log::grow_memory(std::size_t at_least) {
   memory_.resize(std::max(2 * memory_.size(), at_least));
   set_claimable_rows();
 }
-
-namespace {
-// True when one of x[0 .. n) is inf or NaN: its exponent's bits all ones, where adding one to the
-// exponent field carries into the sign bit (first_non_finite's test, inline, with no branch per value).
-inline bool any_non_finite(const double* x, std::size_t n) {
-  constexpr std::uint64_t kExponent = 0x7ff0000000000000, kExponentOne = 0x0010000000000000;
-  std::uint64_t carries = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t bits;
-    std::memcpy(&bits, x + i, sizeof bits);
-    carries |= (bits & kExponent) + kExponentOne;
-  }
-  return carries >> 63;
-}
-}  // namespace
 
 void Log::write_row(double t, const double* values) {
   if (!keep_ && !non_finite_ && any_non_finite(values, values_)) [[unlikely]]

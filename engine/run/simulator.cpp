@@ -202,7 +202,7 @@ class Simulator::ContinuousPart final : public OdeSystem {
     }
     // x' finite: one test of the whole vector after the walk, the block named only when it is
     // not (each block's derivatives write its own states' x' and nothing else, and none throws).
-    if (!all_finite(dx, n)) [[unlikely]]
+    if (any_non_finite(dx, static_cast<std::size_t>(n))) [[unlikely]]
       name_not_finite(step, dx);
     sim_.current_ = nullptr;  // a solver's own failure names no block
     if (xdot != dx) copy_values(dx, n, xdot);
@@ -264,13 +264,6 @@ class Simulator::ContinuousPart final : public OdeSystem {
       if (x != y) return false;
     }
     return true;
-  }
-
-  // True when every x[i] is finite: x - x is 0 for a finite x and nan for an infinite or nan one.
-  static bool all_finite(const double* x, int n) {
-    double zero = 0;
-    for (int i = 0; i < n; ++i) zero += x[i] - x[i];
-    return zero == 0;
   }
 
   // The first integrated block, in their order, with a derivative that is not finite, and its
