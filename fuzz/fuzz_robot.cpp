@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const auto doc = blockrun::parse_json_text(text, "fuzz_robot.json");
-    const blockrun::robot::Robot robot = blockrun::robot::robot_from_json(doc->root, "", "fuzz_robot.json");
+    const blockrun::robot::Robot robot = blockrun::robot::robot_from_json(doc->json(), "", "fuzz_robot.json");
     blockrun::robot::Kinematics kinematics(robot);
     blockrun::robot::Dynamics dynamics(robot);
     const int n = robot.dof();

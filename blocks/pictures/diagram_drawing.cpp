@@ -219,7 +219,7 @@ class DiagramDrawer {
 
   // An enabled subsystem (docs/diagram-format.md#48-simulinks-common-blocks) is drawn with a node for its enable port inside its cluster.
   static bool enabled(const DiagramBlock& b) {
-    const Json& params = *b.params;
+    const Json& params = b.params;
     return params.is_object() && params.contains("enable") && params["enable"].is_boolean() &&
            params["enable"].get<bool>();
   }
@@ -303,7 +303,7 @@ class DiagramDrawer {
   // resolved when the diagram compiled, as written otherwise) and the block's own sample time.
   std::vector<std::string> parameter_lines(const DiagramBlock& b, const ProgramBlock* compiled) const {
     const Json resolved = compiled ? compiled->block->params().to_json() : Json();
-    const Json& written = *b.params;
+    const Json& written = b.params;
     std::vector<std::string> parts;
     for (const KeyParam& key : key_params(b.type)) {
       const bool given = written.is_object() && written.contains(key.name);

@@ -197,7 +197,7 @@ class Sweep::Reader {
 
   void read(const std::string& path) {
     doc_ = parse_json_file(path);
-    const Json& root = doc_->root;
+    const Json root = doc_->json();
     if (!root.is_object())
       fail("", std::string("a sweep file must be a JSON object, found ") + root.type_name(),
            "a sweep looks like {\"blockrun_sweep\": 1, \"diagram\": \"d.json\", \"grid\": {...}, \"metrics\": {...}}");

@@ -110,8 +110,8 @@ void diagram_sources(const Diagram& d, std::set<fs::path>& files) {
       for (const auto& [key, v] : def->value.items()) named(v);
   }
   for (const DiagramBlock& b : d.blocks) {
-    if (b.params->is_object())
-      for (const auto& [key, v] : b.params->items()) named(v);
+    if (b.params.is_object())
+      for (const auto& [key, v] : b.params.items()) named(v);
     if (b.subsystem) diagram_sources(*b.subsystem, files);
   }
 }
@@ -308,7 +308,7 @@ void check_resume(const Sweep& sweep, const fs::path& dir, long shard, long shar
     throw Error("nothing to resume: '" + info_file.string() + "' does not exist", Where::in_file(info_file.string()),
                 "--resume continues a sweep stopped midway in that --out folder; without --resume the sweep starts from case 0");
   const auto info = parse_json_file(info_file.string());
-  const Json& root = info->root;
+  const Json root = info->json();
   if (!root.is_object() || !root.contains("sources") || !root["sources"].is_object())
     throw Error("'" + info_file.string() + "' records no hashes of the sweep's files, so blockrun cannot tell whether they changed",
                 info->where(""), hint);

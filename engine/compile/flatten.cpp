@@ -213,7 +213,7 @@ class Flattener {
   void subsystem(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
                  std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     check_param_names(info, b, diagram, path);
-    const Json passed_values = b.params->value("parameters", Json::object());
+    const Json passed_values = b.params.value("parameters", Json::object());
     if (!passed_values.is_object()) {
       Where w = diagram.where_of(b.node, {"params", "parameters"});
       w.block = path;
@@ -292,7 +292,7 @@ class Flattener {
   // `on_enable` has no use beside it (the blocks inside run only at trigger events).
   static std::optional<Crossing> triggered_subsystem(const Diagram& diagram, const DiagramBlock& b, const std::string& path,
                                                      bool enabled) {
-    const Json& params = *b.params;
+    const Json& params = b.params;
     if (!params.is_object() || !params.contains("trigger")) return std::nullopt;
     Where w = diagram.where_of(b.node, {"params", "trigger"});
     w.block = path;
@@ -351,7 +351,7 @@ class Flattener {
   // default, or "reset"), read as written: none for a subsystem that is not enabled, else whether
   // its states reset. Refuses `on_enable` on a subsystem that is not enabled.
   static std::optional<bool> enabled_subsystem(const Diagram& diagram, const DiagramBlock& b, const std::string& path) {
-    const Json& params = *b.params;
+    const Json& params = b.params;
     if (!params.is_object()) return std::nullopt;
     auto where = [&](const char* name) {
       Where w = diagram.where_of(b.node, {"params", name});
@@ -430,13 +430,13 @@ class Flattener {
       const JsonDocument* doc = diagram.document.get();
       const std::uint32_t node = doc ? doc->descendant(b.node, {"params", param}) : JsonDocument::kNoNode;
       if (node == JsonDocument::kNoNode) return std::pair<int, int>{0, 0};
-      return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
+      return doc->position(node);
     };
     FlatBlock flat;
     if (resolved_) {
       try {
         resolved_->push_back({static_cast<int>(flat_.blocks.size()), &info,
-                              resolve_params(info, *b.params, path, block_where(diagram, b, path), context),
+                              resolve_params(info, b.params, path, block_where(diagram, b, path), context),
                               sample.value_or(SampleTime{})});
       } catch (const Error& e) {
         throw e.with_where(block_where(diagram, b, path));
@@ -447,7 +447,7 @@ class Flattener {
       return;
     }
     try {
-      Params params = resolve_params(info, *b.params, path, block_where(diagram, b, path), context);
+      Params params = resolve_params(info, b.params, path, block_where(diagram, b, path), context);
       flat.block = info.make(params);
     } catch (const Error& e) {
       throw e.with_where(block_where(diagram, b, path));
@@ -491,10 +491,10 @@ class Flattener {
 
   static void check_param_names(const BlockInfo& info, const DiagramBlock& b, const Diagram& diagram,
                                 const std::string& path) {
-    if (b.params->is_null()) return;
+    if (b.params.is_null()) return;
     Where w = block_where(diagram, b, path);
-    if (!b.params->is_object()) throw Error("'params' must be an object of name: value", w);
-    for (const auto& [name, value] : b.params->items()) {
+    if (!b.params.is_object()) throw Error("'params' must be an object of name: value", w);
+    for (const auto& [name, value] : b.params.items()) {
       Where pw = diagram.where_of(b.node, {"params", name});
       pw.block = path;
       pw.type = b.type;

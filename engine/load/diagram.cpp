@@ -41,8 +41,8 @@ const DiagramBlock* Diagram::find_block(std::string_view block_name) const {
 }
 
 const std::string& DiagramBlock::port_name() const {
-  if (params->is_object() && params->contains("port") && (*params)["port"].is_string())
-    return (*params)["port"].get_ref<const std::string&>();
+  if (params.is_object() && params.contains("port") && params["port"].is_string())
+    return params["port"].get_ref<const std::string&>();
   return name;
 }
 
@@ -75,18 +75,20 @@ class Loader {
     }
   }
 
-  // The diagram `root`, at `pointer` and `node` in `doc` (the document's root for a file).
-  std::shared_ptr<Diagram> load(std::shared_ptr<const JsonDocument> doc, const Json& root, const std::string& pointer,
-                                     std::uint32_t node, const std::string& base_dir, bool top) {
+  // The diagram at `pointer` and `node` in `doc` (the document's root for a file).
+  std::shared_ptr<Diagram> load(std::shared_ptr<const JsonDocument> doc, const std::string& pointer, std::uint32_t node,
+                                const std::string& base_dir, bool top) {
     auto d = std::make_shared<Diagram>();
     d->document = doc;
     d->pointer = pointer;
     d->node = node;
     d->file = doc->file;
     d->base_dir = base_dir;
-    if (!root.is_object())
-      throw Error(std::string("a diagram must be a JSON object, found ") + root.type_name(), d->where(),
+    if (doc->kind(node) != JsonKind::Object)
+      throw Error(std::string("a diagram must be a JSON object, found ") + doc->json(node).type_name(), d->where(),
                   "a diagram looks like {\"blockrun\": 1, \"simulation\": {...}, \"blocks\": [...], \"links\": [...]}");
+    // Its settings as JSON; its blocks and links are read in place.
+    const Json root = doc->json_without(node, {"blocks", "links"});
     check_keys(*d, root, node, top_keys_, top ? "the diagram" : "the subsystem's diagram");
 
     if (root.contains("blockrun")) {
@@ -118,19 +120,17 @@ class Loader {
     }
     for (const DefinitionSection& section : registry_.definitions())
       if (root.contains(section.key)) definitions(*d, section, root[section.key]);
-    if (!root.contains("blocks") || !root["blocks"].is_array())
-      throw Error("'blocks' must be an array of blocks", d->where(root.contains("blocks") ? "/blocks" : ""));
-    const Json& blocks = root["blocks"];
-    const std::uint32_t blocks_node = doc->descendant(node, {"blocks"});
-    d->blocks.reserve(blocks.size());
-    d->block_index.reserve(blocks.size());  // grown once: rehashing 100,000 names moved each several times
-    for (std::size_t i = 0; i < blocks.size(); ++i) block(*d, blocks[i], i, doc->element(blocks_node, i));
-    if (root.contains("links")) {
-      const Json& links = root["links"];
-      if (!links.is_array()) throw Error("'links' must be an array of links", d->where("/links"));
-      const std::uint32_t links_node = doc->descendant(node, {"links"});
-      d->links.reserve(links.size());
-      for (std::size_t i = 0; i < links.size(); ++i) link(*d, links[i], doc->element(links_node, i));
+    const std::uint32_t blocks = doc->descendant(node, {"blocks"});
+    if (blocks == JsonDocument::kNoNode || doc->kind(blocks) != JsonKind::Array)
+      throw Error("'blocks' must be an array of blocks", d->where(blocks != JsonDocument::kNoNode ? "/blocks" : ""));
+    const std::size_t block_count = doc->size(blocks);
+    d->blocks.reserve(block_count);
+    d->block_index.reserve(block_count);  // grown once: rehashing 100,000 names moved each several times
+    for (std::size_t i = 0; i < block_count; ++i) block(*d, i, doc->element(blocks, i));
+    if (const std::uint32_t links = doc->descendant(node, {"links"}); links != JsonDocument::kNoNode) {
+      if (doc->kind(links) != JsonKind::Array) throw Error("'links' must be an array of links", d->where("/links"));
+      d->links.reserve(doc->size(links));
+      for (std::size_t i = 0; i < doc->size(links); ++i) link(*d, doc->element(links, i));
     }
     return d;
   }
@@ -141,7 +141,7 @@ class Loader {
       throw Error("subsystem file includes itself", Where::in_file(path), "a chain of subsystems must end");
     open_.push_back(canonical);
     auto doc = parse_json_file(path);
-    auto d = load(doc, doc->root, "", 0, fs::path(path).parent_path().string(), top);
+    auto d = load(doc, "", 0, fs::path(path).parent_path().string(), top);
     open_.pop_back();
     return d;
   }
@@ -295,72 +295,81 @@ class Loader {
     }
   }
 
-  void block(Diagram& d, const Json& b, std::size_t index, std::uint32_t node) {
-    if (!b.is_object()) throw Error("a block must be an object with name, type and params", d.where_of(node));
-    // One pass over the members (a lookup per key compared every key with every other): each
-    // known key taken, the first unknown one refused, naming the block when it has a name.
-    const Json* name = nullptr;
-    const Json* type = nullptr;
-    const Json* params = nullptr;
-    const Json* sample_time = nullptr;
-    const Json* comment = nullptr;
-    std::uint32_t name_node = JsonDocument::kNoNode;  // by its place among the members, as written
-    std::size_t place = 0;
-    for (const auto& [key, value] : b.get_ref<const Json::object_t&>()) {
-      if (key == "name") name = &value, name_node = d.document->element(node, place);
-      else if (key == "type") type = &value;
-      else if (key == "params") params = &value;
-      else if (key == "sample_time") sample_time = &value;
-      else if (key == "comment") comment = &value;
-      else refuse_block_key(d, b, node, key);
-      ++place;
+  // The string at node `value`, written as member `key` of the object at `node`.
+  static std::string string_at(const Diagram& d, std::uint32_t value, const char* key, std::uint32_t node) {
+    const JsonDocument& doc = *d.document;
+    if (doc.kind(value) != JsonKind::String)
+      throw Error(std::string("'") + key + "' must be a string, found " + doc.json(value).dump(), d.where_of(node, {key}));
+    return std::string(doc.string(value));
+  }
+
+  void block(Diagram& d, std::size_t index, std::uint32_t node) {
+    const JsonDocument& doc = *d.document;
+    if (doc.kind(node) != JsonKind::Object)
+      throw Error("a block must be an object with name, type and params", d.where_of(node));
+    // One pass over the members: each known key taken, the first unknown one refused, naming the
+    // block when it has a name.
+    constexpr std::uint32_t none = JsonDocument::kNoNode;
+    std::uint32_t name = none, type = none, params = none, sample_time = none, comment = none;
+    for (std::size_t place = 0; place < doc.size(node); ++place) {
+      const std::uint32_t member = doc.element(node, place);
+      const std::string_view key = doc.key(member);
+      if (key == "name") name = member;
+      else if (key == "type") type = member;
+      else if (key == "params") params = member;
+      else if (key == "sample_time") sample_time = member;
+      else if (key == "comment") comment = member;
+      else refuse_block_key(d, node, std::string(key));
     }
     DiagramBlock m;
     m.node = node;
-    if (!name) throw Error("block without a 'name'", d.where_of(node));
-    if (!type) throw Error("block without a 'type'", d.where_of(node));
-    m.name = text(d, *name, "name", node);
-    check_name(d, m.name, name_node, "block");
+    if (name == none) throw Error("block without a 'name'", d.where_of(node));
+    if (type == none) throw Error("block without a 'type'", d.where_of(node));
+    m.name = string_at(d, name, "name", node);
+    check_name(d, m.name, name, "block");
     if (const DiagramBlock* other = d.find_block(m.name)) {
       const Where first = d.where_of(other->node);
       throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
                   d.where_of(node, {"name"}), "block names must be unique within a diagram");
     }
-    m.type = text(d, *type, "type", node);
+    m.type = string_at(d, type, "type", node);
     const BlockInfo* info = registry_.find(m.type);
     if (!info) {
       Where w = d.where_of(node, {"type"});
       w.block = m.name;
       throw Error("unknown block type '" + m.type + "'", w, registry_.unknown_type_hint(m.type));
     }
-    if (comment) m.comment = text(d, *comment, "comment", node);
-    if (params) m.params = params;
-    if (sample_time) m.sample_time = *sample_time;
-    add_names_used(*m.params, m.names_used);
-    if (m.sample_time) add_names_used(*m.sample_time, m.names_used);
+    if (comment != none) m.comment = string_at(d, comment, "comment", node);
+    const bool subsystem_diagram_inline = info->role == StructureRole::Subsystem && params != none &&
+                                          doc.kind(doc.descendant(params, {"diagram"})) == JsonKind::Object;
+    if (params != none) m.params = subsystem_diagram_inline ? doc.json_without(params, {"diagram"}) : doc.json(params);
+    if (sample_time != none) m.sample_time = doc.json(sample_time);
+    if (params != none) add_names_used(doc, params, m.names_used);
+    if (sample_time != none) add_names_used(doc, sample_time, m.names_used);
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m, pointer_join("/blocks", index));
     d.block_index.insert(m.name, d.blocks.size());
     d.blocks.push_back(std::move(m));
   }
 
   // The NAMEs of the $NAMEs in a value as written (strings; inside arrays and objects too).
-  static void add_names_used(const Json& value, std::vector<std::string>& names) {
-    if (value.is_string()) {
-      const std::string& text = value.get_ref<const std::string&>();
+  static void add_names_used(const JsonDocument& doc, std::uint32_t node, std::vector<std::string>& names) {
+    if (doc.kind(node) == JsonKind::String) {
+      const std::string_view text = doc.string(node);
       if (text.find('$') == std::string::npos) return;  // most strings: a file, a choice, a label
-      for (std::string& name : dollar_names(text))
+      for (std::string& name : dollar_names(std::string(text)))
         if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(std::move(name));
-    } else if (value.is_array() || value.is_object()) {
-      for (const auto& element : value) add_names_used(element, names);
+    } else {
+      for (std::size_t i = 0; i < doc.size(node); ++i) add_names_used(doc, doc.element(node, i), names);
     }
   }
 
-  [[noreturn]] static void refuse_block_key(const Diagram& d, const Json& b, std::uint32_t node, const std::string& key) {
+  [[noreturn]] static void refuse_block_key(const Diagram& d, std::uint32_t node, const std::string& key) {
     const Error e("unknown key '" + key + "' in a block", d.where_of(node, {key}), did_you_mean(key, kBlockKeys));
-    const auto name = b.find("name");
-    const auto type = b.find("type");
-    if (name != b.end() && name->is_string())
-      throw e.with_block(name->get<std::string>(), type != b.end() && type->is_string() ? type->get<std::string>() : "");
+    const JsonDocument& doc = *d.document;
+    const std::uint32_t name = doc.descendant(node, {"name"});
+    const std::uint32_t type = doc.descendant(node, {"type"});
+    const auto is_string = [&](std::uint32_t n) { return n != JsonDocument::kNoNode && doc.kind(n) == JsonKind::String; };
+    if (is_string(name)) throw e.with_block(std::string(doc.string(name)), is_string(type) ? std::string(doc.string(type)) : "");
     throw e;
   }
 
@@ -369,19 +378,18 @@ class Loader {
     Where w = d.where_of(m.node, {"params"});
     w.block = m.name;
     w.type = m.type;
-    if (!m.params->is_object() || !m.params->contains("diagram"))
+    const JsonDocument& doc = *d.document;
+    const std::uint32_t diagram = doc.descendant(m.node, {"params", "diagram"});
+    if (diagram == JsonDocument::kNoNode)
       throw Error("missing parameter 'diagram' (a path or an inline diagram object)", w);
-    const Json& diagram = (*m.params)["diagram"];
     try {
-      if (diagram.is_string()) {
-        const std::string path = (fs::path(d.base_dir) / diagram.get<std::string>()).lexically_normal().string();
-        if (!fs::exists(path)) throw Error("subsystem file not found: " + path, d.where_of(m.node, {"params", "diagram"}));
+      if (doc.kind(diagram) == JsonKind::String) {
+        const std::string path = (fs::path(d.base_dir) / std::string(doc.string(diagram))).lexically_normal().string();
+        if (!fs::exists(path)) throw Error("subsystem file not found: " + path, d.where_of(diagram));
         return load_file(path, false);
       }
-      if (diagram.is_object()) {
-        return load(d.document, diagram, d.pointer + pointer + "/params/diagram",
-                    d.document->descendant(m.node, {"params", "diagram"}), d.base_dir, false);
-      }
+      if (doc.kind(diagram) == JsonKind::Object)
+        return load(d.document, d.pointer + pointer + "/params/diagram", diagram, d.base_dir, false);
     } catch (const Error& e) {
       throw e.with_block(m.name, m.type);
     }
@@ -389,11 +397,12 @@ class Loader {
     throw Error("'diagram' must be a path or an inline diagram object", w);
   }
 
-  static PortRef port_ref(const Diagram& d, const Json& v, std::uint32_t node) {
-    if (!v.is_string())
-      throw Error("a link end must be a string \"block\" or \"block.port\", found " + v.dump(), d.where_of(node));
+  static PortRef port_ref(const Diagram& d, std::uint32_t node) {
+    const JsonDocument& doc = *d.document;
+    if (doc.kind(node) != JsonKind::String)
+      throw Error("a link end must be a string \"block\" or \"block.port\", found " + doc.json(node).dump(), d.where_of(node));
     PortRef p;
-    p.text = v.get_ref<const std::string&>();
+    p.text = doc.string(node);
     p.node = node;
     const auto dot = p.text.find('.');
     p.block_length = static_cast<std::uint32_t>(std::min(dot, p.text.size()));
@@ -407,31 +416,29 @@ class Loader {
     return p;
   }
 
-  static void link(Diagram& d, const Json& l, std::uint32_t node) {
-    if (!l.is_object()) throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
-    const Json* from = nullptr;
-    const Json* to = nullptr;
+  static void link(Diagram& d, std::uint32_t node) {
     const JsonDocument& doc = *d.document;
-    // The members' nodes by their place (the document keeps an object's members in the order written).
-    std::uint32_t from_node = JsonDocument::kNoNode, to_node = JsonDocument::kNoNode;
-    std::size_t place = 0;
-    for (const auto& [key, value] : l.get_ref<const Json::object_t&>()) {
-      if (key == "from") from = &value, from_node = doc.element(node, place);
-      else if (key == "to") to = &value, to_node = doc.element(node, place);
-      else throw Error("unknown key '" + key + "' in a link", d.where_of(node, {key}), did_you_mean(key, kLinkKeys));
-      ++place;
+    if (doc.kind(node) != JsonKind::Object)
+      throw Error("a link must be an object {\"from\": ..., \"to\": ...}", d.where_of(node));
+    std::uint32_t from = JsonDocument::kNoNode, to = JsonDocument::kNoNode;
+    for (std::size_t place = 0; place < doc.size(node); ++place) {
+      const std::uint32_t member = doc.element(node, place);
+      const std::string_view key = doc.key(member);
+      if (key == "from") from = member;
+      else if (key == "to") to = member;
+      else throw Error("unknown key '" + std::string(key) + "' in a link", d.where_of(member), did_you_mean(std::string(key), kLinkKeys));
     }
-    if (!from || !to) throw Error("a link needs 'from' and 'to'", d.where_of(node));
+    if (from == JsonDocument::kNoNode || to == JsonDocument::kNoNode) throw Error("a link needs 'from' and 'to'", d.where_of(node));
     // Made in place (a link is some 150 bytes); a refusal below discards the whole diagram.
     DiagramLink& m = d.links.emplace_back();
     m.node = node;
-    m.from = port_ref(d, *from, from_node);
-    if (to->is_array()) {
-      if (to->empty()) throw Error("a link's 'to' is empty", d.where_of(to_node));
-      m.to.reserve(to->size());
-      for (std::size_t i = 0; i < to->size(); ++i) m.to.push_back(port_ref(d, (*to)[i], doc.element(to_node, i)));
+    m.from = port_ref(d, from);
+    if (doc.kind(to) == JsonKind::Array) {
+      if (doc.size(to) == 0) throw Error("a link's 'to' is empty", d.where_of(to));
+      m.to.reserve(doc.size(to));
+      for (std::size_t i = 0; i < doc.size(to); ++i) m.to.push_back(port_ref(d, doc.element(to, i)));
     } else {
-      m.to.push_back(port_ref(d, *to, to_node));
+      m.to.push_back(port_ref(d, to));
     }
   }
 
@@ -481,10 +488,13 @@ Definition read_definition(const DefinitionSection& section, const std::string& 
       w.field = section.entry + " '" + name + "'";
       throw Error(e.message() + ": " + path, w, e.hint());
     }
-    def.value = doc->root;
+    def.value = doc->json();
     resolve_paths(fs::path(path).parent_path());
-    if (doc->root.is_object())
-      for (const auto& [key, member] : doc->root.items()) def.written[key] = doc->where_of(doc->descendant(0, {key}));
+    if (doc->kind(0) == JsonKind::Object)
+      for (std::size_t i = 0; i < doc->size(0); ++i) {
+        const std::uint32_t member = doc->element(0, i);
+        def.written[std::string(doc->key(member))] = doc->where_of(member);
+      }
     return def;
   }
   if (!value.is_object())
@@ -505,7 +515,7 @@ std::shared_ptr<const Diagram> load_diagram_text(const std::string& text, const 
                                                       const Registry& registry) {
   Loader loader(registry);
   const std::shared_ptr<const JsonDocument> doc = parse_json_text(text, file);
-  return loader.load(doc, doc->root, "", 0, fs::path(file).parent_path().string(), true);
+  return loader.load(doc, "", 0, fs::path(file).parent_path().string(), true);
 }
 
 }  // namespace blockrun

@@ -21,18 +21,13 @@ namespace blockrun {
 
 struct Diagram;
 
-inline const Json& null_json() {
-  static const Json null;
-  return null;
-}
-
 struct DiagramBlock {
   std::string name;
   std::string type;
   std::string comment;
-  // As written (an object, or null when absent): a view into the diagram's document, which the
-  // Diagram keeps alive, so loading copies no parameter.
-  const Json* params = &null_json();
+  // As written (an object, or null when absent). A Subsystem's inline diagram is not copied
+  // here: the loader reads it in place, into `subsystem`.
+  Json params;
   std::optional<Json> sample_time;   // as written
   // Every NAME of a $NAME its params and sample time write (alone or in an expression), once
   // each: which parameters of its diagram its values depend on (Program::set_parameters).

@@ -4,11 +4,13 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <string_view>
+#include <tuple>
 #include <unordered_set>
 #include <vector>
 
@@ -36,29 +38,71 @@ std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
 }
 
 namespace {
-// Empties every container below `value`, deepest first, so that each value is destroyed where it
-// is. A parsed document is at most kMaxJsonDepth deep; below that (a root set by hand) nlohmann's
-// destructor takes what is left.
-void free_in_place(Json& value, int depth = 0) {
-  if (depth > kMaxJsonDepth) return;
-  if (value.is_array()) {
-    auto& elements = value.get_ref<Json::array_t&>();
-    for (Json& element : elements) free_in_place(element, depth + 1);
-    elements.clear();
-  } else if (value.is_object()) {
-    auto& members = static_cast<Json::object_t::Container&>(value.get_ref<Json::object_t&>());
-    for (auto& member : members) free_in_place(member.second, depth + 1);
-    members.clear();
+// Appends the value of `node` to `out` (a null value, or an array's next element), and its
+// children below it, without the recursion that a document nested kMaxJsonDepth deep would need
+// as deep a stack for: an explicit stack of (container, next child) pairs.
+Json value_of(const JsonDocument& doc, std::uint32_t node) {
+  const JsonDocument::Node& n = doc.nodes[node];
+  switch (n.value_kind()) {
+    case JsonKind::Null: return Json(nullptr);
+    case JsonKind::Boolean: return Json(n.boolean);
+    case JsonKind::Integer: return Json(static_cast<Json::number_integer_t>(n.integer));
+    case JsonKind::Unsigned: return Json(static_cast<Json::number_unsigned_t>(n.unsigned_integer));
+    case JsonKind::Float: return Json(static_cast<Json::number_float_t>(n.number));
+    case JsonKind::String: return Json(std::string(doc.string(node)));
+    case JsonKind::Array: return Json::array();
+    case JsonKind::Object: return Json::object();
   }
+  return Json();
+}
+
+Json build(const JsonDocument& doc, std::uint32_t node, std::initializer_list<std::string_view> left_out) {
+  if (node >= doc.nodes.size()) return Json();
+  Json root = value_of(doc, node);
+  struct Open {
+    Json* value;
+    std::uint32_t node;
+    std::uint32_t next;
+  };
+  std::vector<Open> stack;
+  if (doc.nodes[node].is_container()) stack.push_back({&root, node, 0});
+  while (!stack.empty()) {
+    Open& top = stack.back();
+    const JsonDocument::Node& n = doc.nodes[top.node];
+    if (top.next == n.count) {
+      stack.pop_back();
+      continue;
+    }
+    const std::uint32_t child = doc.children[n.first + top.next++];
+    Json* placed = nullptr;
+    if (n.is_array()) {
+      auto& elements = top.value->get_ref<Json::array_t&>();
+      if (elements.empty()) elements.reserve(n.count);
+      placed = &elements.emplace_back(value_of(doc, child));
+    } else {
+      const std::string_view key = doc.key(child);
+      if (stack.size() == 1 && std::find(left_out.begin(), left_out.end(), key) != left_out.end()) continue;
+      // Appended without the ordered object's search for the key: the parser refused duplicates.
+      auto& members = static_cast<Json::object_t::Container&>(top.value->get_ref<Json::object_t&>());
+      if (members.empty()) members.reserve(n.count);
+      placed = &members.emplace_back(std::string(key), value_of(doc, child)).second;
+    }
+    if (doc.nodes[child].is_container() && doc.nodes[child].count > 0) stack.push_back({placed, child, 0});
+  }
+  return root;
 }
 }  // namespace
 
-JsonDocument::~JsonDocument() { free_in_place(root); }
+Json JsonDocument::json(std::uint32_t node) const { return build(*this, node, {}); }
+
+Json JsonDocument::json_without(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
+  return build(*this, node, keys);
+}
 
 std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string_view token) const {
-  if (node >= nodes.size()) return {};
+  if (node >= nodes.size() || !nodes[node].is_container()) return {};
   const Node& n = nodes[node];
-  if (n.is_array) {
+  if (n.is_array()) {
     std::size_t index = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), index);
     if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || index >= n.count) return {};
@@ -70,7 +114,7 @@ std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string
     return it->second;
   }
   for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
-    if (nodes[children[i]].key() == token) return children[i];
+    if (key(children[i]) == token) return children[i];
   return {};
 }
 
@@ -78,10 +122,16 @@ Where JsonDocument::where_of(std::uint32_t node) const {
   Where w;
   w.file = file;
   if (node < nodes.size()) {
-    w.line = nodes[node].line;
-    w.column = nodes[node].column;
+    std::tie(w.line, w.column) = position(node);
   }
   return w;
+}
+
+std::pair<int, int> JsonDocument::position_of_offset(std::uint32_t offset) const {
+  if (line_starts.empty()) return {1, static_cast<int>(offset) + 1};
+  const auto after = std::upper_bound(line_starts.begin(), line_starts.end(), offset);
+  const auto line = static_cast<int>(after - line_starts.begin());
+  return {line, static_cast<int>(offset - *(after - 1)) + 1};
 }
 
 Where JsonDocument::where(const std::string& pointer) const {
@@ -89,8 +139,7 @@ Where JsonDocument::where(const std::string& pointer) const {
   w.file = file;
   if (nodes.empty()) return w;
   std::uint32_t node = 0;
-  w.line = nodes[0].line;
-  w.column = nodes[0].column;
+  std::tie(w.line, w.column) = position(0);
   // Walk the pointer's tokens ("/a~1b/3" -> "a/b", "3") as far as they lead.
   std::size_t at = 0;
   std::string token;
@@ -109,20 +158,38 @@ Where JsonDocument::where(const std::string& pointer) const {
     const std::optional<std::uint32_t> next = child(node, token);
     if (!next) return w;
     node = *next;
-    w.line = nodes[node].line;
-    w.column = nodes[node].column;
+    std::tie(w.line, w.column) = position(node);
   }
   return w;
 }
 
+
 namespace {
 
+// Where the reader is: the offset of the next character it will read.
 struct Cursor {
-  int line = 1;
-  int column = 1;
+  std::size_t offset = 0;
 };
 
-// A character iterator that keeps the line and column of the next character to be read.
+// The line and column of an offset, counted in the text (for a refusal while the document's
+// table of lines is not made yet).
+Where where_in_text(const std::string& file, const std::string& text, std::size_t offset) {
+  Where w;
+  w.file = file;
+  w.line = 1;
+  w.column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++w.line;
+      w.column = 1;
+    } else {
+      ++w.column;
+    }
+  }
+  return w;
+}
+
+// A character iterator that keeps the offset of the next character to be read.
 class CountingIterator {
  public:
   using iterator_category = std::forward_iterator_tag;
@@ -131,16 +198,11 @@ class CountingIterator {
   using pointer = const char*;
   using reference = const char&;
 
-  CountingIterator(const char* p, Cursor* cursor) : p_(p), cursor_(cursor) {}
+  CountingIterator(const char* p, const char* begin, Cursor* cursor) : p_(p), begin_(begin), cursor_(cursor) {}
   reference operator*() const { return *p_; }
   CountingIterator& operator++() {
-    if (*p_ == '\n') {
-      ++cursor_->line;
-      cursor_->column = 1;
-    } else {
-      ++cursor_->column;
-    }
     ++p_;
+    cursor_->offset = static_cast<std::size_t>(p_ - begin_);
     return *this;
   }
   CountingIterator operator++(int) {
@@ -153,10 +215,12 @@ class CountingIterator {
 
  private:
   const char* p_;
+  const char* begin_;
   Cursor* cursor_;
 };
 
-// Builds the DOM like nlohmann's own SAX parser, and records where each value starts.
+// Builds the document's nodes from nlohmann's SAX events (or the quick reader's, which are the
+// same), and records where each value starts.
 class PositionedBuilder {
  public:
   using number_integer_t = Json::number_integer_t;
@@ -166,30 +230,46 @@ class PositionedBuilder {
   using binary_t = Json::binary_t;
 
   PositionedBuilder(JsonDocument& doc, const Cursor& cursor, const std::string& text)
-      : doc_(doc), cursor_(cursor), text_(text) {}
+      : doc_(doc), cursor_(cursor), text_(text) {
+    // The pool begins with the text itself, so that a string or key written without escapes (most)
+    // is where it is written; the others are appended unescaped, shorter than as written, so the
+    // pool never outgrows twice the text and, reserved once, never moves.
+    if (text.size() > 0x7FFFFFFFu) refuse_too_long("the text");
+    doc_.strings.reserve(2 * text.size());
+    doc_.strings.assign(text);
+  }
 
-  bool null() { return add(Json(nullptr)); }
-  bool boolean(bool v) { return add(Json(v)); }
-  bool number_integer(number_integer_t v) { return add(Json(v)); }
-  bool number_unsigned(number_unsigned_t v) { return add(Json(v)); }
-  bool number_float(number_float_t v, const string_t&) { return add(Json(v)); }
-  bool string(string_t& v) { return add(Json(std::move(v))); }  // the lexer clears its buffer before the next token
-  bool binary(binary_t&) { return add(Json()); }
-  bool start_object(std::size_t) { return open(Json::object(), false); }
+  bool null() { return add(JsonKind::Null), true; }
+  bool boolean(bool v) { return add(JsonKind::Boolean).boolean = v, true; }
+  bool number_integer(number_integer_t v) { return add(JsonKind::Integer).integer = v, true; }
+  bool number_unsigned(number_unsigned_t v) { return add(JsonKind::Unsigned).unsigned_integer = v, true; }
+  bool number_float(number_float_t v, const string_t&) { return add(JsonKind::Float).number = v, true; }
+  bool string(string_t& v) { return string(std::string_view(v)); }
+  bool string(std::string_view v) {
+    const std::uint32_t offset = pool(v);
+    JsonDocument::Node& n = add(JsonKind::String);
+    n.first = offset;
+    n.count = static_cast<std::uint32_t>(v.size());
+    return true;
+  }
+  bool binary(binary_t&) { return null(); }
+  bool start_object(std::size_t) { return open(JsonKind::Object); }
   bool end_object() { return close(); }
-  bool start_array(std::size_t) { return open(Json::array(), true); }
+  bool start_array(std::size_t) { return open(JsonKind::Array); }
   bool end_array() { return close(); }
-  bool key(string_t& k) {
-    Frame& top = stack_[depth_ - 1];
-    if (is_duplicate(top, k)) {
-      Where w;
-      w.file = doc_.file;
-      w.line = cursor_.line;
-      w.column = cursor_.column;
-      throw Error("duplicate key '" + k + "' (JSON would silently keep only the last)", w);
+  bool key(string_t& k) { return key(std::string_view(k)); }
+  bool key(std::string_view k) {
+    const std::uint32_t offset = pool(k);
+    if (k.size() >= (1u << 27)) refuse_too_long("a key");
+    if (is_duplicate(stack_[depth_ - 1], std::string_view(doc_.strings).substr(offset, k.size()))) {
+      throw Error("duplicate key '" + std::string(k) + "' (JSON would silently keep only the last)",
+                  where_in_text(doc_.file, text_, cursor_.offset));
     }
-    key_ = std::move(k);
     member_ = new_node();
+    JsonDocument::Node& n = doc_.nodes[member_];
+    n.key_offset = offset;
+    n.key_length = static_cast<std::uint32_t>(k.size());
+    n.has_key = 1;
     return true;
   }
   bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& ex) {
@@ -249,100 +329,88 @@ class PositionedBuilder {
   // An open array or object. Frames are reused from one container to the next at the same
   // depth, so their buffers stop allocating once the parser has seen each depth once.
   struct Frame {
-    Json* value = nullptr;
     std::uint32_t node = 0;
+    bool is_array = false;
     std::vector<std::uint32_t> children;   // its children's nodes so far
-    // An object's members so far, moved into it when it closes: the ordered object's own vector
-    // holds pairs with a const key, which it copies (subtrees and all) each time it grows.
-    std::vector<std::pair<std::string, Json>> members;
-    std::unordered_set<std::string> keys;  // an object's keys, once it has more than kIndexedObject
+    std::unordered_set<std::string_view> keys;  // an object's keys (in the pool), once it has more than kIndexedObject
   };
 
-  // A set per big object: the ordered object's own lookup is linear, so checking through it
-  // would make an object of n keys cost n^2; a small one is searched in place.
-  bool is_duplicate(Frame& top, const std::string& k) {
-    const auto& members = top.members;
-    if (members.size() < JsonDocument::kIndexedObject) {
-      for (const auto& member : members)
-        if (member.first == k) return true;
+  // A set per big object (its keys are views of the pool, which never moves); a small one is
+  // searched in place.
+  bool is_duplicate(Frame& top, std::string_view k) {
+    if (top.children.size() < JsonDocument::kIndexedObject) {
+      for (const std::uint32_t child : top.children)
+        if (doc_.key(child) == k) return true;
       return false;
     }
     if (top.keys.empty())
-      for (const auto& member : members) top.keys.insert(member.first);
+      for (const std::uint32_t child : top.children) top.keys.insert(doc_.key(child));
     return !top.keys.insert(k).second;
+  }
+
+  // Where `v` is in the pool: in place when it is part of the text, appended otherwise.
+  std::uint32_t pool(std::string_view v) {
+    if (v.data() >= text_.data() && v.data() + v.size() <= text_.data() + text_.size())
+      return static_cast<std::uint32_t>(v.data() - text_.data());
+    const std::size_t offset = doc_.strings.size();
+    if (offset + v.size() > doc_.strings.capacity()) refuse_too_long("the text");
+    doc_.strings.append(v);
+    return static_cast<std::uint32_t>(offset);
+  }
+  [[noreturn]] void refuse_too_long(const char* what) const {
+    throw Error(std::string(what) + " is too long for a JSON document here (2 GB in all, 128 MB a key)",
+                Where::in_file(doc_.file));
   }
 
   std::uint32_t new_node() {
     JsonDocument::Node n;
-    n.line = cursor_.line;
-    n.column = cursor_.column;
+    n.offset = static_cast<std::uint32_t>(cursor_.offset);
     doc_.nodes.push_back(n);
     return static_cast<std::uint32_t>(doc_.nodes.size() - 1);
   }
 
-  // Puts a value where the parser is: the root, an array's next element or the member whose
-  // key was just read. Returns the value and its position node.
-  std::pair<Json*, std::uint32_t> place(Json v) {
+  // A value where the parser is: the root, an array's next element or the member whose key was
+  // just read. Returns its node.
+  JsonDocument::Node& add(JsonKind kind) {
+    std::uint32_t node = 0;
     if (depth_ == 0) {
-      doc_.root = std::move(v);
-      return {&doc_.root, new_node()};
-    }
-    Frame& top = stack_[depth_ - 1];
-    if (top.value->is_array()) {
-      top.value->push_back(std::move(v));
-      const std::uint32_t node = new_node();
+      node = new_node();
+    } else {
+      Frame& top = stack_[depth_ - 1];
+      node = top.is_array ? new_node() : member_;
       top.children.push_back(node);
-      return {&top.value->back(), node};
     }
-    top.members.emplace_back(std::move(key_), std::move(v));  // the key is new (key() checked)
-    top.children.push_back(member_);
-    return {&top.members.back().second, member_};
+    JsonDocument::Node& n = doc_.nodes[node];
+    n.kind = static_cast<std::uint32_t>(kind);
+    return n;
   }
-  bool add(Json v) {
-    place(std::move(v));
-    return true;
-  }
-  bool open(Json container, bool is_array) {
+  bool open(JsonKind kind) {
     if (depth_ >= static_cast<std::size_t>(kMaxJsonDepth)) {
-      Where w;
-      w.file = doc_.file;
-      w.line = cursor_.line;
-      w.column = std::max(1, cursor_.column - 1);  // the bracket just read
+      const Where w = where_in_text(doc_.file, text_, cursor_.offset - 1);  // the bracket just read
       throw Error("arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep", w,
                   "a diagram needs a few levels; this looks like a generated or damaged file");
     }
-    const auto [value, node] = place(std::move(container));
-    doc_.nodes[node].is_array = is_array;
+    add(kind);
+    const auto node = static_cast<std::uint32_t>(depth_ == 0 ? doc_.nodes.size() - 1 : stack_[depth_ - 1].children.back());
     if (depth_ == stack_.size()) stack_.emplace_back();
     Frame& frame = stack_[depth_++];
-    frame.value = value;
     frame.node = node;
+    frame.is_array = kind == JsonKind::Array;
     frame.children.clear();
-    frame.members.clear();
     frame.keys.clear();
     return true;
   }
-  // The container is complete: its children go into the document, and (an object's) their keys,
-  // which stay where they are from now on (nlohmann keeps a container behind a pointer, so moving
-  // the value that holds it moves no key).
+  // The container is complete: its children go into the document, and (a big object's) keys into
+  // its index.
   bool close() {
     Frame& frame = stack_[--depth_];
     JsonDocument::Node& node = doc_.nodes[frame.node];
     node.first = static_cast<std::uint32_t>(doc_.children.size());
     node.count = static_cast<std::uint32_t>(frame.children.size());
     doc_.children.insert(doc_.children.end(), frame.children.begin(), frame.children.end());
-    if (!node.is_array) {
-      // Moved in once, at their final size: appended without the ordered object's linear search.
-      auto& members = static_cast<Json::object_t::Container&>(frame.value->get_ref<Json::object_t&>());
-      members.reserve(frame.members.size());
-      for (auto& [key, value] : frame.members) members.emplace_back(std::move(key), std::move(value));
-      frame.members.clear();
-      const bool indexed = node.count > JsonDocument::kIndexedObject;
-      for (std::size_t i = 0; i < members.size(); ++i) {
-        doc_.nodes[frame.children[i]].key_text = &members[i].first;
-        if (indexed) doc_.members.emplace(JsonDocument::member_key(frame.node, members[i].first), frame.children[i]);
-      }
-    }
+    if (!frame.is_array && node.count > JsonDocument::kIndexedObject)
+      for (const std::uint32_t child : frame.children)
+        doc_.members.emplace(JsonDocument::member_key(frame.node, doc_.key(child)), child);
     return true;
   }
 
@@ -351,8 +419,7 @@ class PositionedBuilder {
   const std::string& text_;
   std::vector<Frame> stack_;  // stack_[0 .. depth_) are open
   std::size_t depth_ = 0;
-  std::string key_;          // the key just read
-  std::uint32_t member_ = 0;  // its position node
+  std::uint32_t member_ = 0;  // the node of the member whose key was just read
 };
 
 // A reader for the common case, 4 times quicker than nlohmann's lexer over CountingIterator: it
@@ -364,8 +431,7 @@ class PositionedBuilder {
 class QuickReader {
  public:
   QuickReader(const std::string& text, Cursor& cursor, PositionedBuilder& builder)
-      : p_(text.data()), end_(text.data() + text.size()), line_start_(text.data()), counted_(text.data()),
-        cursor_(cursor), builder_(builder) {}
+      : p_(text.data()), begin_(text.data()), end_(text.data() + text.size()), cursor_(cursor), builder_(builder) {}
 
   // False: not read (the builder may hold part of the document).
   bool read() {
@@ -377,15 +443,7 @@ class QuickReader {
 
  private:
   // The cursor at `consumed`, the characters before it read.
-  void at(const char* consumed) {
-    for (; counted_ < consumed; ++counted_)
-      if (*counted_ == '\n') {
-        ++line_;
-        line_start_ = counted_ + 1;
-      }
-    cursor_.line = line_;
-    cursor_.column = static_cast<int>(consumed - line_start_) + 1;
-  }
+  void at(const char* consumed) { cursor_.offset = static_cast<std::size_t>(consumed - begin_); }
   void skip_space() {
     while (p_ < end_ && (*p_ == ' ' || *p_ == '\n' || *p_ == '\t' || *p_ == '\r')) ++p_;
   }
@@ -395,7 +453,7 @@ class QuickReader {
       case '{': return object(depth);
       case '[': return array(depth);
       case '"': {
-        std::string s;
+        std::string_view s;
         if (!string(s)) return false;
         at(p_);
         return builder_.string(s);
@@ -419,7 +477,7 @@ class QuickReader {
     skip_space();
     if (p_ < end_ && *p_ == '}') return close(&PositionedBuilder::end_object);
     for (;;) {
-      std::string key;
+      std::string_view key;
       if (p_ == end_ || *p_ != '"' || !string(key)) return false;
       at(p_);
       builder_.key(key);
@@ -458,33 +516,39 @@ class QuickReader {
     at(p_);
     return (builder_.*end)();
   }
-  // A string at its opening quote, without \u escapes or non-ASCII characters, into `out` (empty).
-  bool string(std::string& out) {
+  // A string at its opening quote, without \u escapes or non-ASCII characters: its characters,
+  // a view of the text itself when it has no escape (most), of `unescaped_` otherwise.
+  bool string(std::string_view& out) {
     const char* const begin = ++p_;
     while (p_ < end_ && kPlain[static_cast<unsigned char>(*p_)]) ++p_;
-    out.append(begin, p_);
+    if (p_ < end_ && *p_ == '"') {
+      out = std::string_view(begin, static_cast<std::size_t>(p_++ - begin));
+      return true;
+    }
+    unescaped_.assign(begin, p_);
     while (p_ < end_ && *p_ != '"') {
       const unsigned char c = static_cast<unsigned char>(*p_++);
       if (c < 0x20 || c >= 0x80) return false;
       if (c != '\\') {
-        out += static_cast<char>(c);
+        unescaped_ += static_cast<char>(c);
         continue;
       }
       if (p_ == end_) return false;
       switch (*p_++) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"': unescaped_ += '"'; break;
+        case '\\': unescaped_ += '\\'; break;
+        case '/': unescaped_ += '/'; break;
+        case 'b': unescaped_ += '\b'; break;
+        case 'f': unescaped_ += '\f'; break;
+        case 'n': unescaped_ += '\n'; break;
+        case 'r': unescaped_ += '\r'; break;
+        case 't': unescaped_ += '\t'; break;
         default: return false;
       }
     }
     if (p_ == end_) return false;
     ++p_;
+    out = unescaped_;
     return true;
   }
   // JSON's number grammar; integers as nlohmann keeps them (unsigned, or signed when negative,
@@ -534,15 +598,25 @@ class QuickReader {
   }();
 
   const char* p_;
+  const char* const begin_;
   const char* const end_;
-  int line_ = 1;
-  const char* line_start_;
-  const char* counted_;  // the newlines before it are counted
   Cursor& cursor_;
   PositionedBuilder& builder_;
+  std::string unescaped_;  // the last string that had escapes
   const std::string empty_;
 };
 
+}  // namespace
+
+namespace {
+void index_lines(JsonDocument& doc, const std::string& text) {
+  doc.line_starts.assign(1, 0);
+  for (const char* p = text.data(), *end = p + text.size();;) {
+    p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    if (!p) break;
+    doc.line_starts.push_back(static_cast<std::uint32_t>(++p - text.data()));
+  }
+}
 }  // namespace
 
 std::shared_ptr<const JsonDocument> parse_json_text(const std::string& text, const std::string& file) {
@@ -551,7 +625,10 @@ std::shared_ptr<const JsonDocument> parse_json_text(const std::string& text, con
   try {
     Cursor cursor;
     PositionedBuilder builder(*doc, cursor, text);
-    if (QuickReader(text, cursor, builder).read()) return doc;
+    if (QuickReader(text, cursor, builder).read()) {
+      index_lines(*doc, text);
+      return doc;
+    }
   } catch (const Error&) {
     // a duplicate key or the like: told by nlohmann's reader below, as it always has been
   }
@@ -563,9 +640,10 @@ std::shared_ptr<const JsonDocument> parse_json_text_by_nlohmann(const std::strin
   doc->file = file;
   Cursor cursor;
   PositionedBuilder builder(*doc, cursor, text);
-  CountingIterator first(text.data(), &cursor);
-  CountingIterator last(text.data() + text.size(), &cursor);
+  CountingIterator first(text.data(), text.data(), &cursor);
+  CountingIterator last(text.data() + text.size(), text.data(), &cursor);
   Json::sax_parse(first, last, &builder);
+  index_lines(*doc, text);
   return doc;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "engine/error.hpp"
@@ -19,47 +20,82 @@ namespace blockrun {
 // handful of levels; the limit keeps a hostile file of brackets from costing more than its bytes).
 inline constexpr int kMaxJsonDepth = 256;
 
-struct JsonDocument {
-  Json root;
-  std::string file;  // as given (for messages)
+// What a value of a parsed document is.
+enum class JsonKind : std::uint8_t { Null, Boolean, Integer, Unsigned, Float, String, Array, Object };
 
-  JsonDocument() = default;
-  JsonDocument(const JsonDocument&) = default;
-  JsonDocument(JsonDocument&&) = default;
-  JsonDocument& operator=(const JsonDocument&) = default;
-  JsonDocument& operator=(JsonDocument&&) = default;
-  // Frees the values bottom-up, each where it is: nlohmann's own destructor moves every value of
-  // a large document through a stack of its own first.
-  ~JsonDocument();
+// A parsed JSON file held in its own compact form, read in place: one node per value, with where
+// it is written, its kind and its scalar (a string's characters in one pool), and no tree of
+// nlohmann values, whose allocations were most of the cost of loading a large diagram. `json`
+// makes an nlohmann value of any part of it, for what reads a small part (a block's params) or a
+// small file as JSON.
+struct JsonDocument {
+  std::string file;  // as given (for messages)
 
   // The location of a JSON pointer ("/blocks/2/params/gain"): where the value (or its key) is,
   // or where its nearest ancestor that exists is.
   Where where(const std::string& pointer) const;
 
-  // Where each value starts: one node per value (so memory is linear in the file, whatever its
-  // depth). A container's children are nodes children[first .. first + count), in the order
-  // written; a member's node also holds its key. Objects of more than kIndexedObject members
-  // have their keys in `members` too, so that finding one stays constant time.
-  // 24 bytes: a diagram of 100,000 blocks has about a million of them.
+  // One value. A container's children are nodes children[first .. first + count), in the order
+  // written; a member's node also holds its key, and starts where the key does. Objects of more
+  // than kIndexedObject members have their keys in `members` too, so that finding one stays
+  // constant time. 32 bytes: a diagram of 100,000 blocks has about a million of them.
   struct Node {
-    int line = 0;
-    int column = 0;
-    std::uint32_t first = 0;  // into children
-    std::uint32_t count : 31 = 0;
-    std::uint32_t is_array : 1 = 0;
-    const std::string* key_text = nullptr;  // a member's key (in root, which owns it)
-    std::string_view key() const { return key_text ? std::string_view(*key_text) : std::string_view(); }
+    std::uint32_t offset = 0;  // where it starts in the text, in bytes (position() gives its line and column)
+    std::uint32_t first = 0;  // a container's first child in `children`; a string's offset in `strings`
+    std::uint32_t count = 0;  // a container's children; a string's length
+    std::uint32_t key_offset = 0;    // a member's key, in `strings`
+    std::uint32_t key_length : 27 = 0;
+    std::uint32_t has_key : 1 = 0;
+    std::uint32_t kind : 4 = 0;  // a JsonKind
+    union {
+      bool boolean;
+      std::int64_t integer;
+      std::uint64_t unsigned_integer;
+      double number;
+    };
+    Node() : integer(0) {}
+    JsonKind value_kind() const { return static_cast<JsonKind>(kind); }
+    bool is_array() const { return value_kind() == JsonKind::Array; }
+    bool is_object() const { return value_kind() == JsonKind::Object; }
+    bool is_container() const { return is_array() || is_object(); }
   };
   static constexpr std::uint32_t kIndexedObject = 16;
   std::vector<Node> nodes;                 // nodes[0] is the root
   std::vector<std::uint32_t> children;     // every container's children, container by container
+  // Every string's and key's characters: the text as written, then those that had escapes,
+  // unescaped.
+  std::string strings;
   std::unordered_map<std::string, std::uint32_t> members;  // member_key(node, key) -> node, big objects only
   static std::string member_key(std::uint32_t node, std::string_view key);
-  // The child of a container: an array's element by index, an object's member by key.
-  std::optional<std::uint32_t> child(std::uint32_t node, std::string_view token) const;
+
+  // Where each line of the text starts: line_starts[k] is the offset of line k + 1.
+  std::vector<std::uint32_t> line_starts;
+  // The line and column (both 1-based, the column in bytes) of an offset in the text, and of a node.
+  std::pair<int, int> position_of_offset(std::uint32_t offset) const;
+  std::pair<int, int> position(std::uint32_t node) const { return position_of_offset(nodes[node].offset); }
 
   // A node that is not in the document (a value built in memory, or one that is absent).
   static constexpr std::uint32_t kNoNode = 0xFFFFFFFFu;
+
+  JsonKind kind(std::uint32_t node) const { return nodes[node].value_kind(); }
+  // A member's key ("" for an element or the root).
+  std::string_view key(std::uint32_t node) const {
+    const Node& n = nodes[node];
+    return std::string_view(strings).substr(n.key_offset, n.key_length);
+  }
+  // A string's characters (a node of another kind has none).
+  std::string_view string(std::uint32_t node) const {
+    const Node& n = nodes[node];
+    return n.value_kind() == JsonKind::String ? std::string_view(strings).substr(n.first, n.count) : std::string_view();
+  }
+  // The value of a node as nlohmann's JSON (the whole document by default); an object's members in
+  // the order written. Null for kNoNode.
+  Json json(std::uint32_t node = 0) const;
+  // The same leaving out some of an object's members (a Subsystem's inline diagram, read in place).
+  Json json_without(std::uint32_t node, std::initializer_list<std::string_view> keys) const;
+
+  // The child of a container: an array's element by index, an object's member by key.
+  std::optional<std::uint32_t> child(std::uint32_t node, std::string_view token) const;
   // Where the value of a node is written (the file alone for kNoNode): what `where(pointer)`
   // gives, without building and walking a pointer, for the loader's hot paths.
   Where where_of(std::uint32_t node) const;
@@ -71,8 +107,12 @@ struct JsonDocument {
   }
   // A container's element or member by position (in the order written), or kNoNode.
   std::uint32_t element(std::uint32_t node, std::size_t index) const {
-    if (node >= nodes.size() || index >= nodes[node].count) return kNoNode;
+    if (node >= nodes.size() || index >= nodes[node].count || !nodes[node].is_container()) return kNoNode;
     return children[nodes[node].first + index];
+  }
+  // How many children a container has (0 for a scalar or kNoNode).
+  std::size_t size(std::uint32_t node) const {
+    return node < nodes.size() && nodes[node].is_container() ? nodes[node].count : 0;
   }
 };
 

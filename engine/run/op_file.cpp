@@ -72,12 +72,12 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
   const Program& program = simulator.program();
   const auto& blocks = program.blocks();
   const auto at = [&](std::uint32_t node) { return doc->where_of(node); };
-  const Json& root = doc->root;
+  const Json root = doc->json();
   if (!root.is_object())
     throw Error("an operating point is a JSON object", at(0), "{\"blockrun_op\": 1, \"t\": T, \"states\": {...}}, as --save-op writes it");
   for (std::size_t i = 0; i < doc->nodes[0].count; ++i) {
     const std::uint32_t node = doc->element(0, i);
-    const std::string key(doc->nodes[node].key());
+    const std::string key(doc->key(node));
     if (key == "blockrun_op" || key == "t" || key == "states" || key == "inputs") continue;  // inputs: read_op_inputs
     throw Error("unknown key '" + key + "' in an operating point", at(node),
                 did_you_mean(key, {"blockrun_op", "t", "states", "inputs"}));
@@ -107,7 +107,7 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
   op.states.resize(blocks.size());
   for (std::size_t i = 0; i < doc->nodes[states_node].count; ++i) {
     const std::uint32_t node = doc->element(states_node, i);
-    const std::string name(doc->nodes[node].key());
+    const std::string name(doc->key(node));
     const auto found = by_name.find(name);
     if (found == by_name.end())
       throw Error("no block '" + name + "' in the diagram", at(node), did_you_mean(name, with_state));
@@ -137,17 +137,17 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
 std::vector<OpInput> read_op_inputs(const std::string& file) {
   const auto doc = parse_json_file(file);
   std::vector<OpInput> inputs;
-  if (!doc->root.is_object()) return inputs;  // read_op_file refuses it
+  if (doc->kind(0) != JsonKind::Object) return inputs;  // read_op_file refuses it
   const std::uint32_t inputs_node = doc->descendant(0, {"inputs"});
   if (inputs_node == JsonDocument::kNoNode) return inputs;
   const auto at = [&](std::uint32_t node) { return doc->where_of(node); };
-  const Json& all = doc->root["inputs"];
+  const Json all = doc->json(inputs_node);
   if (!all.is_object())
     throw Error("\"inputs\" is not an object", at(inputs_node), "\"inputs\": {\"BLOCK.PORT\": [values], ...}, as trim writes it");
   for (std::size_t i = 0; i < doc->nodes[inputs_node].count; ++i) {
     const std::uint32_t node = doc->element(inputs_node, i);
     OpInput input;
-    input.point = std::string(doc->nodes[node].key());
+    input.point = std::string(doc->key(node));
     input.where = at(node);
     const Json& values = all[input.point];
     if (!values.is_array())

@@ -35,7 +35,8 @@ Error refusal_of(const std::string& text) {
 TEST(JsonDepth, TwoHundredFiftySixLevelsAreReadAndOneMoreIsRefusedAtItsBracket) {
   ASSERT_EQ(kMaxJsonDepth, 256);
   const auto doc = parse_json_text(nested(256), "t.json");
-  const Json* v = &doc->root;
+  const Json root = doc->json();
+  const Json* v = &root;
   for (int i = 0; i < 256; ++i) v = &(*v)[0];
   EXPECT_EQ(*v, 1);
   // On line 2, `{"x": ` (6 characters, its '{' level 1), then the k-th '[' opens level k + 1 at
@@ -67,7 +68,7 @@ TEST(JsonPositions, EveryValueIsFoundByItsPointer) {
   EXPECT_EQ(doc->where("/a~1b/c~0d/x").line, 3);    // not an index
   EXPECT_EQ(doc->where("/a~1b/c~0d/1").file, "t.json");
   // Members keep their order and duplicates are still refused, at the second one.
-  EXPECT_EQ(doc->root.begin().key(), "a/b");
+  EXPECT_EQ(doc->json().begin().key(), "a/b");
   const Error e = refusal_of("{\"k\": 1,\n \"j\": 2,\n \"k\": 3}");
   EXPECT_EQ(e.where().line, 3);
   EXPECT_NE(e.message().find("duplicate key 'k'"), std::string::npos) << e.what();

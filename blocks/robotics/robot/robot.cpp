@@ -368,7 +368,7 @@ Robot robot_from_file(const std::string& path, const std::string& name) {
   // The diagrams' JSON reader: line and column in its refusals, duplicate keys refused, and
   // nesting deeper than kMaxJsonDepth refused before it costs anything.
   const auto document = parse_json_file(path);
-  const Json& definition = document->root;
+  const Json definition = document->json();
   std::string robot_name = name;
   if (robot_name.empty() && !(definition.is_object() && definition.contains("name")))
     robot_name = std::filesystem::path(path).stem().string();

@@ -18,17 +18,18 @@ void expect_same(const std::string& text, const std::string& name) {
   SCOPED_TRACE(name);
   const auto quick = parse_json_text(text, name);
   const auto slow = parse_json_text_by_nlohmann(text, name);
-  ASSERT_EQ(quick->root, slow->root);
-  EXPECT_EQ(quick->root.dump(), slow->root.dump());  // the same types too (unsigned, signed, double)
+  ASSERT_EQ(quick->json(), slow->json());
+  EXPECT_EQ(quick->json().dump(), slow->json().dump());  // the same types too (unsigned, signed, double)
   ASSERT_EQ(quick->nodes.size(), slow->nodes.size());
-  for (std::size_t i = 0; i < quick->nodes.size(); ++i) {
+  for (std::uint32_t i = 0; i < quick->nodes.size(); ++i) {
     const auto &a = quick->nodes[i], &b = slow->nodes[i];
-    EXPECT_EQ(a.line, b.line) << "node " << i;
-    EXPECT_EQ(a.column, b.column) << "node " << i;
-    EXPECT_EQ(bool(a.is_array), bool(b.is_array)) << "node " << i;
-    EXPECT_EQ(a.first, b.first) << "node " << i;
-    EXPECT_EQ(std::uint32_t(a.count), std::uint32_t(b.count)) << "node " << i;
-    EXPECT_EQ(a.key(), b.key()) << "node " << i;
+    EXPECT_EQ(a.offset, b.offset) << "node " << i;
+    EXPECT_EQ(quick->position(i), slow->position(i)) << "node " << i;
+    EXPECT_EQ(quick->kind(i), slow->kind(i)) << "node " << i;
+    EXPECT_EQ(quick->size(i), slow->size(i)) << "node " << i;
+    if (quick->nodes[i].is_container()) EXPECT_EQ(a.first, b.first) << "node " << i;
+    EXPECT_EQ(quick->key(i), slow->key(i)) << "node " << i;
+    EXPECT_EQ(quick->string(i), slow->string(i)) << "node " << i;
   }
   EXPECT_EQ(quick->children, slow->children);
   EXPECT_EQ(quick->members.size(), slow->members.size());
