@@ -38,10 +38,10 @@ std::string JsonDocument::member_key(std::uint32_t node, std::string_view key) {
 }
 
 namespace {
-// Appends the value of `node` to `out` (a null value, or an array's next element), and its
-// children below it, without the recursion that a document nested kMaxJsonDepth deep would need
-// as deep a stack for: an explicit stack of (container, next child) pairs.
-Json value_of(const JsonDocument& doc, std::uint32_t node) {
+// The value of a node as nlohmann's JSON, its children (an object's members but those left out)
+// below it. The parser refused anything nested deeper than kMaxJsonDepth, so the recursion is as
+// deep at most.
+Json build(const JsonDocument& doc, std::uint32_t node, std::initializer_list<std::string_view> left_out = {}) {
   const JsonDocument::Node& n = doc.nodes[node];
   switch (n.value_kind()) {
     case JsonKind::Null: return Json(nullptr);
@@ -50,53 +50,35 @@ Json value_of(const JsonDocument& doc, std::uint32_t node) {
     case JsonKind::Unsigned: return Json(static_cast<Json::number_unsigned_t>(n.unsigned_integer));
     case JsonKind::Float: return Json(static_cast<Json::number_float_t>(n.number));
     case JsonKind::String: return Json(std::string(doc.string(node)));
-    case JsonKind::Array: return Json::array();
-    case JsonKind::Object: return Json::object();
+    case JsonKind::Array: {
+      Json array = Json::array();
+      auto& elements = array.get_ref<Json::array_t&>();
+      elements.reserve(n.count);
+      for (std::uint32_t i = 0; i < n.count; ++i) elements.push_back(build(doc, doc.children[n.first + i]));
+      return array;
+    }
+    case JsonKind::Object: {
+      Json object = Json::object();
+      // Appended without the ordered object's search for each key: the parser refused duplicates.
+      auto& members = static_cast<Json::object_t::Container&>(object.get_ref<Json::object_t&>());
+      members.reserve(n.count);
+      for (std::uint32_t i = 0; i < n.count; ++i) {
+        const std::uint32_t child = doc.children[n.first + i];
+        const std::string_view key = doc.key(child);
+        if (std::find(left_out.begin(), left_out.end(), key) != left_out.end()) continue;
+        members.emplace_back(std::string(key), build(doc, child));
+      }
+      return object;
+    }
   }
   return Json();
 }
-
-Json build(const JsonDocument& doc, std::uint32_t node, std::initializer_list<std::string_view> left_out) {
-  if (node >= doc.nodes.size()) return Json();
-  Json root = value_of(doc, node);
-  struct Open {
-    Json* value;
-    std::uint32_t node;
-    std::uint32_t next;
-  };
-  std::vector<Open> stack;
-  if (doc.nodes[node].is_container()) stack.push_back({&root, node, 0});
-  while (!stack.empty()) {
-    Open& top = stack.back();
-    const JsonDocument::Node& n = doc.nodes[top.node];
-    if (top.next == n.count) {
-      stack.pop_back();
-      continue;
-    }
-    const std::uint32_t child = doc.children[n.first + top.next++];
-    Json* placed = nullptr;
-    if (n.is_array()) {
-      auto& elements = top.value->get_ref<Json::array_t&>();
-      if (elements.empty()) elements.reserve(n.count);
-      placed = &elements.emplace_back(value_of(doc, child));
-    } else {
-      const std::string_view key = doc.key(child);
-      if (stack.size() == 1 && std::find(left_out.begin(), left_out.end(), key) != left_out.end()) continue;
-      // Appended without the ordered object's search for the key: the parser refused duplicates.
-      auto& members = static_cast<Json::object_t::Container&>(top.value->get_ref<Json::object_t&>());
-      if (members.empty()) members.reserve(n.count);
-      placed = &members.emplace_back(std::string(key), value_of(doc, child)).second;
-    }
-    if (doc.nodes[child].is_container() && doc.nodes[child].count > 0) stack.push_back({placed, child, 0});
-  }
-  return root;
-}
 }  // namespace
 
-Json JsonDocument::json(std::uint32_t node) const { return build(*this, node, {}); }
+Json JsonDocument::json(std::uint32_t node) const { return node < nodes.size() ? build(*this, node) : Json(); }
 
 Json JsonDocument::json_without(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
-  return build(*this, node, keys);
+  return node < nodes.size() ? build(*this, node, keys) : Json();
 }
 
 std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string_view token) const {
@@ -237,6 +219,10 @@ class PositionedBuilder {
     if (text.size() > 0x7FFFFFFFu) refuse_too_long("the text");
     doc_.strings.reserve(2 * text.size());
     doc_.strings.assign(text);
+    // A value takes some 8 bytes of text in a diagram (a large one has about as many nodes as
+    // that): reserved so, the node table is seldom copied as it grows.
+    doc_.nodes.reserve(text.size() / 8 + 1);
+    doc_.children.reserve(text.size() / 8 + 1);
   }
 
   bool null() { return add(JsonKind::Null), true; }
