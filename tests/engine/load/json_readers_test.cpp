@@ -19,6 +19,7 @@ void expect_same(const std::string& text, const std::string& name) {
   const auto quick = parse_json_text(text, name);
   const auto slow = parse_json_text_by_nlohmann(text, name);
   ASSERT_EQ(quick->json(), slow->json());
+  EXPECT_EQ(quick->json().dump(), Json::parse(text).dump());  // and the same as nlohmann's own tree
   EXPECT_EQ(quick->json().dump(), slow->json().dump());  // the same types too (unsigned, signed, double)
   ASSERT_EQ(quick->nodes.size(), slow->nodes.size());
   for (std::uint32_t i = 0; i < quick->nodes.size(); ++i) {
