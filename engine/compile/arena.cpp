@@ -48,7 +48,7 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
     const int n = f.block->continuous_state_size();
     BlockAccess::bind_continuous_state(*f.block, program.continuous_state_.data() + state_offset,
                                        program.state_derivatives_.data() + state_offset, n);
-    ProgramBlock pb;
+    ProgramBlock& pb = program.blocks_.emplace_back();
     pb.continuous_rate = f.continuous_rate;
     pb.state_offset = state_offset;
     pb.state_size = n;
@@ -57,10 +57,10 @@ void allocate(FlatDiagram& diagram, const std::vector<int>& order, Program& prog
     pb.type = std::move(f.type);
     pb.period_steps = f.sample.period;
     pb.offset_steps = f.sample.offset;
-    pb.sources.reserve(f.sources.size());
-    for (const auto& [src, port] : f.sources) pb.sources.emplace_back(position[src], port);
+    // The flat block's list, its sources renumbered in execution order (nothing reads it after).
+    pb.sources = std::move(f.sources);
+    for (auto& [src, port] : pb.sources) src = position[src];
     pb.block = std::move(f.block);
-    program.blocks_.push_back(std::move(pb));
   }
   // The enabled subsystems, consecutive in the order (engine/compile/sort.cpp), listed by where they start.
   const auto state_at = [&](int p) {
