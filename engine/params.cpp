@@ -58,11 +58,11 @@ ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, 
   return spec;
 }
 
-Params::Params(std::string block, std::string type, Where where) {
-  Data& d = *data_;
-  d.where = std::move(where);
-  d.where.block = std::move(block);
-  d.where.type = std::move(type);
+Params::Params(Where where) : data_(std::make_shared<Data>(std::move(where))) {}
+
+Params::Params(std::string block, std::string type, Where where) : Params(std::move(where)) {
+  data_->where.block = std::move(block);
+  data_->where.type = std::move(type);
 }
 
 Params::Data& Params::mutable_data() {

@@ -87,6 +87,8 @@ class Params {
 
   Params() = default;
   Params(std::string block, std::string type, Where where);
+  // The block's place with its path and type: where.block, where.type.
+  explicit Params(Where where);
 
   bool has(const std::string& name) const;    // given, or has a default
   bool given(const std::string& name) const;  // written in the diagram
@@ -134,6 +136,8 @@ class Params {
   // Shared by copies (a block keeps its parameters, the engine its own), and copied only when
   // one of them is changed, so a copy costs a count, not a map.
   struct Data {
+    Data() = default;
+    explicit Data(Where w) : where(std::move(w)) {}
     Where where;  // the block's: its path and type too
     std::string base_dir;
     // By name, sorted: a block has a handful, so one vector rather than a tree node (and an

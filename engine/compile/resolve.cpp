@@ -139,7 +139,9 @@ void record_expression_scope(const BlockInfo& info, const Json& given, const Res
 
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
                       Where where, const ResolveContext& context) {
-  Params params(block_path, info.type, std::move(where));
+  where.block = block_path;
+  where.type = info.type;
+  Params params(std::move(where));
   // The block's place, with its path and type (params is unshared here, so this stays valid).
   const Where& block_where = params.where();
   params.set_base_dir(context.base_dir);
