@@ -46,8 +46,8 @@ Size Block::elementwise_size(const SizeContext& sizes, const std::string& hint) 
 Error Block::run_failure(const Step& step, const std::string& message) const {
   // The time as the shortest text that reads back as it (docs/diagram-format.md#exit-status).
   Where where;
-  where.block = path_;
-  where.type = type_;
+  where.block = path();
+  where.type = type();
   return run_error(message + " at step " + std::to_string(step.k) + " (t = " + number_text(step.t) + ")", where);
 }
 

@@ -333,15 +333,15 @@ class Block {
   // The parameter that sets the number of inputs (outputs), or null.
   const PortCount* input_count_source() const { return input_count_.parameter ? &input_count_ : nullptr; }
   const PortCount* output_count_source() const { return output_count_.parameter ? &output_count_ : nullptr; }
-  const std::string& path() const { return path_; }
-  const std::string& type() const { return type_; }
+  const std::string& path() const { return params_.block(); }
+  const std::string& type() const { return params_.type(); }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
   double period() const { return period_; }
   // The parameters as resolved ($parameters, --set, defaults), kept for reports and tools.
   const Params& params() const { return params_; }
 
  protected:
-  explicit Block(const Params& params) : path_(params.block()), type_(params.type()), params_(params) {}
+  explicit Block(const Params& params) : params_(params) {}
 
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
@@ -446,9 +446,7 @@ class Block {
   bool state_is_mode_ = false;
   bool locating_ = false;
   EventSink* events_ = nullptr;
-  std::string path_;
-  std::string type_;
-  Params params_;
+  Params params_;  // its path and type too
   double period_ = 0;
 };
 
