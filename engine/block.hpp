@@ -346,6 +346,8 @@ class Block {
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
   int add_output(std::string name);
+  // Room for `count` inputs, for a block that adds many (one allocation rather than several).
+  void reserve_inputs(int count) { inputs_.reserve(static_cast<std::size_t>(count)); }
   // An output that shows only the block's state (Integrator's `state` port,
   // docs/diagram-format.md#events): it depends on no input at the same instant, so a loop
   // through it is no algebraic loop. The engine computes it in a block of its own placed before

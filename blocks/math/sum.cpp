@@ -43,16 +43,18 @@ std::string signs_hint(const std::string& signs) {
 Sum::Sum(const Params& params) : Block(params) {
   const std::string& signs = params.string("signs");
   if (signs.empty()) throw params.error("signs", "is empty: a Sum needs at least one input", "write one '+' or '-' per input, e.g. \"++\"");
+  negative_.assign(signs.size(), false);
+  expand_.assign(signs.size(), false);
+  reserve_inputs(static_cast<int>(signs.size()));
   for (std::size_t i = 0; i < signs.size(); ++i) {
     const char c = signs[i];
     if (c != '+' && c != '-')
       throw params.error("signs", "\"" + signs + "\" has '" + std::string(1, c) + "' at position " + std::to_string(i + 1) +
                                       ": only '+' and '-' are allowed",
                          signs_hint(signs));
-    negative_.push_back(c == '-');
+    negative_[i] = c == '-';
     add_input("in" + std::to_string(i + 1), /*feedthrough=*/true);
   }
-  expand_.assign(signs.size(), false);
   count_inputs_by({"signs", "add a '+' or '-' to `signs`"});
   add_output("out");
   declare_output_repeatable();
