@@ -26,7 +26,6 @@ class Sorter {
     }
     for (int g = 0; g < g_count; ++g) refuse_own_enable(g);
     waiting_.assign(n_ + g_count, 0);
-    consumers_.resize(n_ + g_count);
     members_.resize(g_count + 1);
     std::vector<std::pair<int, int>> edges;  // (source unit, consumer unit), one per feedthrough input
     for (int b = 0; b < n_; ++b) {
@@ -44,11 +43,21 @@ class Sorter {
     for (int b = 0; b < n_; ++b)
       if (b != gate_of(group_of_[b]) && unit_of_[b] == b) members_[group_of_[b] + 1].push_back(b);
     for (int g = 0; g < g_count; ++g) members_[groups_[g].parent + 1].push_back(n_ + g);
-    for (auto [from, to] : edges) {
+    for (auto& [from, to] : edges) {
       from = unit_of_[from];
       to = unit_of_[to];
-      if (from == to && from < n_ && loop_at_[from] >= 0) continue;  // inside a solved loop
-      consumers_[from].push_back(to);
+      if (from == to && from < n_ && loop_at_[from] >= 0) from = -1;  // inside a solved loop: no edge
+    }
+    // Each unit's consumers in two lists rather than a list per unit: counted, then placed.
+    consumer_start_.assign(n_ + g_count + 1, 0);
+    for (const auto& [from, to] : edges)
+      if (from >= 0) ++consumer_start_[from + 1];
+    for (std::size_t u = 1; u < consumer_start_.size(); ++u) consumer_start_[u] += consumer_start_[u - 1];
+    consumers_.resize(consumer_start_.back());
+    std::vector<int> placed(consumer_start_.begin(), consumer_start_.end() - 1);
+    for (const auto& [from, to] : edges) {
+      if (from < 0) continue;
+      consumers_[placed[from]++] = to;
       ++waiting_[to];
     }
   }
@@ -119,8 +128,8 @@ class Sorter {
         order.push_back(gate_of(u - n_));
         sort_scope(u - n_, order);
       }
-      for (int c : consumers_[u])
-        if (--waiting_[c] == 0) ready.push(key(c));
+      for (int c = consumer_start_[u]; c < consumer_start_[u + 1]; ++c)
+        if (--waiting_[consumers_[c]] == 0) ready.push(key(consumers_[c]));
     }
     if (placed != members.size()) refuse_loop(scope);
   }
@@ -201,7 +210,8 @@ class Sorter {
   std::vector<int> group_of_;  // the innermost group around each block, or -1
   std::vector<int> depth_;     // a group's nesting depth, 1 for an outermost one
   std::vector<int> waiting_;   // per unit: the feedthrough inputs from units not placed yet
-  std::vector<std::vector<int>> consumers_;
+  std::vector<int> consumer_start_;  // unit u feeds consumers_[consumer_start_[u] .. consumer_start_[u + 1])
+  std::vector<int> consumers_;       // one entry per feedthrough edge
   std::vector<std::vector<int>> members_;  // per scope (+1): its units
 };
 
