@@ -58,7 +58,7 @@ ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, 
   return spec;
 }
 
-Params::Params(Where where) : data_(std::make_shared<Data>(std::move(where))) {}
+Params::Params(Where&& where) : data_(std::make_shared<Data>(std::move(where))) {}
 
 Params::Params(std::string block, std::string type, Where where) : Params(std::move(where)) {
   data_->where.block = std::move(block);
@@ -72,60 +72,60 @@ Params::Data& Params::mutable_data() {
 
 namespace {
 template <class Entries>
-auto entry_at(Entries& entries, const std::string& name) {
+auto entry_at(Entries& entries, std::string_view name) {
   return std::lower_bound(entries.begin(), entries.end(), name,
-                          [](const auto& entry, const std::string& n) { return entry.first < n; });
+                          [](const auto& entry, std::string_view n) { return entry.first < n; });
 }
 }  // namespace
 
-const Params::Entry* Params::Data::find(const std::string& name) const {
+const Params::Entry* Params::Data::find(std::string_view name) const {
   const auto it = entry_at(entries, name);
   return it != entries.end() && it->first == name ? &it->second : nullptr;
 }
 
-bool Params::has(const std::string& name) const { return data_->find(name) != nullptr; }
-bool Params::given(const std::string& name) const {
+bool Params::has(std::string_view name) const { return data_->find(name) != nullptr; }
+bool Params::given(std::string_view name) const {
   const Entry* e = data_->find(name);
   return e && e->given;
 }
 
-const Params::Entry& Params::entry(const std::string& name) const {
+const Params::Entry& Params::entry(std::string_view name) const {
   const Entry* e = data_->find(name);
   if (!e) throw error(name, "has no value and no default");
   return *e;
 }
 
 template <class T>
-const T& Params::get(const std::string& name, const char* what) const {
+const T& Params::get(std::string_view name, const char* what) const {
   const Entry& e = entry(name);
   if (const T* value = std::get_if<T>(&e.value)) return *value;
   throw error(name, std::string("is not ") + what + " (the block read it as one; a bug in the block's declaration)");
 }
 
-const Eigen::MatrixXd& Params::matrix(const std::string& name) const { return get<Eigen::MatrixXd>(name, "a number"); }
+const Eigen::MatrixXd& Params::matrix(std::string_view name) const { return get<Eigen::MatrixXd>(name, "a number"); }
 
-double Params::number(const std::string& name) const {
+double Params::number(std::string_view name) const {
   const Eigen::MatrixXd& m = matrix(name);
   if (m.size() != 1) throw error(name, "must be a scalar, not " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
   return m(0, 0);
 }
 
-Eigen::VectorXd Params::vector(const std::string& name) const {
+Eigen::VectorXd Params::vector(std::string_view name) const {
   const Eigen::MatrixXd& m = matrix(name);
   if (m.cols() != 1) throw error(name, "must be a vector (a JSON array of numbers), not a matrix");
   return m.col(0);
 }
 
-long Params::integer(const std::string& name) const { return get<long>(name, "an integer"); }
-bool Params::boolean(const std::string& name) const { return get<bool>(name, "a bool"); }
-const std::string& Params::string(const std::string& name) const { return get<std::string>(name, "a string"); }
-const std::vector<std::string>& Params::strings(const std::string& name) const { return get<std::vector<std::string>>(name, "a list of strings"); }
-const Definition& Params::definition(const std::string& name) const {
+long Params::integer(std::string_view name) const { return get<long>(name, "an integer"); }
+bool Params::boolean(std::string_view name) const { return get<bool>(name, "a bool"); }
+const std::string& Params::string(std::string_view name) const { return get<std::string>(name, "a string"); }
+const std::vector<std::string>& Params::strings(std::string_view name) const { return get<std::vector<std::string>>(name, "a list of strings"); }
+const Definition& Params::definition(std::string_view name) const {
   return *get<std::shared_ptr<const Definition>>(name, "a definition's name");
 }
-const Json& Params::json(const std::string& name) const { return get<Json>(name, "JSON"); }
+const Json& Params::json(std::string_view name) const { return get<Json>(name, "JSON"); }
 
-Error Params::error(const std::string& name, std::string message, std::string hint) const {
+Error Params::error(std::string_view name, std::string message, std::string hint) const {
   Where w = data_->where;
   if (const Entry* e = data_->find(name); e && e->line > 0) {
     w.line = e->line;

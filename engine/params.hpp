@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -87,24 +88,24 @@ class Params {
 
   Params() = default;
   Params(std::string block, std::string type, Where where);
-  // The block's place with its path and type: where.block, where.type.
-  explicit Params(Where where);
+  // The block's place with its path and type: where.block, where.type (moved in once, not copied).
+  explicit Params(Where&& where);
 
-  bool has(const std::string& name) const;    // given, or has a default
-  bool given(const std::string& name) const;  // written in the diagram
+  bool has(std::string_view name) const;    // given, or has a default
+  bool given(std::string_view name) const;  // written in the diagram
 
-  const Eigen::MatrixXd& matrix(const std::string& name) const;
-  double number(const std::string& name) const;
-  Eigen::VectorXd vector(const std::string& name) const;
-  long integer(const std::string& name) const;
-  bool boolean(const std::string& name) const;
-  const std::string& string(const std::string& name) const;
-  const std::vector<std::string>& strings(const std::string& name) const;
-  const Definition& definition(const std::string& name) const;
-  const Json& json(const std::string& name) const;
+  const Eigen::MatrixXd& matrix(std::string_view name) const;
+  double number(std::string_view name) const;
+  Eigen::VectorXd vector(std::string_view name) const;
+  long integer(std::string_view name) const;
+  bool boolean(std::string_view name) const;
+  const std::string& string(std::string_view name) const;
+  const std::vector<std::string>& strings(std::string_view name) const;
+  const Definition& definition(std::string_view name) const;
+  const Json& json(std::string_view name) const;
 
   // An error located at the parameter (file, line, block, parameter).
-  Error error(const std::string& name, std::string message, std::string hint = {}) const;
+  Error error(std::string_view name, std::string message, std::string hint = {}) const;
   // An error located at the block.
   Error block_error(std::string message, std::string hint = {}) const;
 
@@ -137,18 +138,18 @@ class Params {
   // one of them is changed, so a copy costs a count, not a map.
   struct Data {
     Data() = default;
-    explicit Data(Where w) : where(std::move(w)) {}
+    explicit Data(Where&& w) : where(std::move(w)) {}
     Where where;  // the block's: its path and type too
     std::string base_dir;
     // By name, sorted: a block has a handful, so one vector rather than a tree node (and an
     // allocation) per parameter.
     std::vector<std::pair<std::string, Entry>> entries;
-    const Entry* find(const std::string& name) const;
+    const Entry* find(std::string_view name) const;
   };
   Data& mutable_data();
-  const Entry& entry(const std::string& name) const;
+  const Entry& entry(std::string_view name) const;
   template <class T>
-  const T& get(const std::string& name, const char* what) const;
+  const T& get(std::string_view name, const char* what) const;
 
   std::shared_ptr<Data> data_ = std::make_shared<Data>();
 };
