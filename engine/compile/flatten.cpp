@@ -78,6 +78,7 @@ class Flattener {
     int parent = -1;
     int index_in_parent = -1;  // this subsystem's block in the parent instance
     std::unique_ptr<ParameterScope> scope;
+    ResolveContext context;  // its real blocks' parameters are resolved in it (set_context)
     std::vector<Local> blocks;           // as diagram->blocks lists them
     std::vector<int> inports, outports;  // the Inport / Outport blocks, in port order
     std::set<std::string> port_names[2];  // the names the Inports [0] and Outports [1] give
@@ -150,6 +151,7 @@ class Flattener {
       if (parent < 0) apply_overrides(inst);
       if (passed) pass_down(inst, *passed);
       inst.scope->check_references();
+      set_context(inst, index);
       if (resolved_) {
         if (parent < 0 && changed_) {
           inst.all_changed = false;
@@ -176,11 +178,11 @@ class Flattener {
         instances_[index].blocks.push_back(std::move(local));
         continue;
       }
-      const std::string path = path_of(prefix, b.name);
       Local local;
       local.diagram = &diagram;
       local.written = &b;
-      local.path = path;
+      local.path = path_of(prefix, b.name);
+      const std::string& path = local.path;
       std::optional<SampleTime> sample = inherited;
       if (b.sample_time) {
         refuse_in_triggered(diagram, b, path, nullptr);
@@ -208,6 +210,22 @@ class Flattener {
 
     if (!resolved_)
       for (const DiagramLink& link : diagram.links) add_link(index, link);
+  }
+
+  // What resolving the parameters of the instance's blocks reads: its scope, its diagram's
+  // definitions (outwards), folder and document.
+  void set_context(Instance& inst, int index) {
+    ResolveContext& context = inst.context;
+    context.scope = inst.scope.get();
+    context.base_dir = inst.diagram->base_dir;
+    context.definition = [this, index](const ParamSpec& spec, const std::string& name) {
+      return find_definition(index, spec, name);
+    };
+    context.position = [doc = inst.diagram->document.get()](std::uint32_t block_node, const std::string& param) {
+      const std::uint32_t node = doc ? doc->descendant(block_node, {"params", param}) : JsonDocument::kNoNode;
+      if (node == JsonDocument::kNoNode) return std::pair<int, int>{0, 0};
+      return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
+    };
   }
 
   void subsystem(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
@@ -420,18 +438,8 @@ class Flattener {
 
   void real_block(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
                   std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
-    ResolveContext context;
-    context.scope = instances_[index].scope.get();
-    context.base_dir = diagram.base_dir;
-    context.definition = [this, index](const ParamSpec& spec, const std::string& name) {
-      return find_definition(index, spec, name);
-    };
-    context.position = [&diagram, &b](const std::string& param) {
-      const JsonDocument* doc = diagram.document.get();
-      const std::uint32_t node = doc ? doc->descendant(b.node, {"params", param}) : JsonDocument::kNoNode;
-      if (node == JsonDocument::kNoNode) return std::pair<int, int>{0, 0};
-      return std::pair<int, int>{doc->nodes[node].line, doc->nodes[node].column};
-    };
+    ResolveContext& context = instances_[index].context;
+    context.block_node = b.node;
     FlatBlock flat;
     if (resolved_) {
       try {

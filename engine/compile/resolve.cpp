@@ -149,7 +149,7 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
   // Where a given parameter is written: its line and column, the block's file. Built only for
   // a message; a value keeps just its line and column.
   const auto position = [&](const std::string& name) {
-    return context.position ? context.position(name) : std::pair<int, int>{0, 0};
+    return context.position ? context.position(context.block_node, name) : std::pair<int, int>{0, 0};
   };
   const auto located = [&](const std::string& name) {
     Where w = block_where;

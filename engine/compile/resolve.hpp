@@ -1,6 +1,7 @@
 // From a block's `params` as written to the typed values its constructor reads.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
@@ -17,8 +18,10 @@ struct ResolveContext {
   // through the enclosing diagrams.
   std::function<std::shared_ptr<const Definition>(const ParamSpec& spec, const std::string& name)> definition;
   // The line and column where a parameter's value is written (in the block's file), for messages;
-  // {0, 0} when unknown.
-  std::function<std::pair<int, int>(const std::string& param)> position;
+  // {0, 0} when unknown. Of the block whose node (in its diagram's document) is `block_node`:
+  // a context serves every block of a diagram.
+  std::function<std::pair<int, int>(std::uint32_t block_node, const std::string& param)> position;
+  std::uint32_t block_node = 0;
   std::string base_dir;  // the diagram file's folder
 };
 
