@@ -4,10 +4,10 @@
 
 namespace blockrun {
 
-void SizeContext::expect_input(int i, Size expected, const std::string& why) const {
+void SizeContext::expect_input(int i, Size expected, std::string_view why) const {
   const Size got = input(i);
   if (got == expected) return;
-  throw input_error(i, "is " + got.str() + ", expected " + expected.str() + (why.empty() ? "" : " (" + why + ")"));
+  throw input_error(i, "is " + got.str() + ", expected " + expected.str() + (why.empty() ? "" : " (" + std::string(why) + ")"));
 }
 
 int Block::add_input(std::string name, bool feedthrough) {
@@ -25,7 +25,7 @@ int Block::add_state_output(std::string name) {
   return output_count() - 1;
 }
 
-Size Block::elementwise_size(const SizeContext& sizes, const std::string& hint) const {
+Size Block::elementwise_size(const SizeContext& sizes, std::string_view hint) const {
   int first = -1;  // the first input that is not 1x1: it sets the size
   for (int i = 0; i < input_count(); ++i) {
     const Size s = sizes.input(i);
@@ -38,7 +38,7 @@ Size Block::elementwise_size(const SizeContext& sizes, const std::string& hint) 
     if (s != f)
       throw sizes.input_error(i, "is " + s.str() + " (from " + sizes.source_of(i) + ") but " + input_port(first).name +
                                      " is " + f.str() + " (from " + sizes.source_of(first) + ")",
-                              hint);
+                              std::string(hint));
   }
   return first < 0 ? Size{1, 1} : sizes.input(first);
 }

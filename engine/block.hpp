@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/error.hpp"
@@ -157,7 +158,7 @@ class SizeContext {
   virtual Error error(const std::string& message, const std::string& hint = {}) const = 0;
 
   // Refuses input i unless it has the expected size.
-  void expect_input(int i, Size expected, const std::string& why = {}) const;
+  void expect_input(int i, Size expected, std::string_view why = {}) const;
 };
 
 // How a sink writes its log under the out dir (docs/diagram-format.md#44-sinks): DIR/<name>.csv, streamed as the run
@@ -401,7 +402,7 @@ class Block {
   // inputs that are not 1x1 must all have one size, which is the result (1x1 when every input
   // is); a 1x1 beside them is expanded. Refuses an input of another size, naming it, the first
   // larger input and both sources, with `hint`.
-  Size elementwise_size(const SizeContext& sizes, const std::string& hint) const;
+  Size elementwise_size(const SizeContext& sizes, std::string_view hint) const;
   // The continuous state x and its derivative x', valid from `initialize` on.
   Eigen::Map<Eigen::VectorXd> continuous_state() { return {continuous_.x, continuous_.size}; }
   Eigen::Map<const Eigen::VectorXd> continuous_state() const { return {continuous_.x, continuous_.size}; }
