@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/error.hpp"
@@ -157,7 +158,7 @@ class SizeContext {
   virtual Error error(const std::string& message, const std::string& hint = {}) const = 0;
 
   // Refuses input i unless it has the expected size.
-  void expect_input(int i, Size expected, const std::string& why = {}) const;
+  void expect_input(int i, Size expected, std::string_view why = {}) const;
 };
 
 // How a sink writes its log under the out dir (docs/diagram-format.md#44-sinks): DIR/<name>.csv, streamed as the run
@@ -333,19 +334,21 @@ class Block {
   // The parameter that sets the number of inputs (outputs), or null.
   const PortCount* input_count_source() const { return input_count_.parameter ? &input_count_ : nullptr; }
   const PortCount* output_count_source() const { return output_count_.parameter ? &output_count_ : nullptr; }
-  const std::string& path() const { return path_; }
-  const std::string& type() const { return type_; }
+  const std::string& path() const { return params_.block(); }
+  const std::string& type() const { return params_.type(); }
   // T: the block's sample period in seconds (dt unless it has a sample_time).
   double period() const { return period_; }
   // The parameters as resolved ($parameters, --set, defaults), kept for reports and tools.
   const Params& params() const { return params_; }
 
  protected:
-  explicit Block(const Params& params) : path_(params.block()), type_(params.type()), params_(params) {}
+  explicit Block(const Params& params) : params_(params) {}
 
   // Declarations, made in the constructor.
   int add_input(std::string name, bool feedthrough = true);
   int add_output(std::string name);
+  // Room for `count` inputs, for a block that adds many (one allocation rather than several).
+  void reserve_inputs(int count) { inputs_.reserve(static_cast<std::size_t>(count)); }
   // An output that shows only the block's state (Integrator's `state` port,
   // docs/diagram-format.md#events): it depends on no input at the same instant, so a loop
   // through it is no algebraic loop. The engine computes it in a block of its own placed before
@@ -399,7 +402,7 @@ class Block {
   // inputs that are not 1x1 must all have one size, which is the result (1x1 when every input
   // is); a 1x1 beside them is expanded. Refuses an input of another size, naming it, the first
   // larger input and both sources, with `hint`.
-  Size elementwise_size(const SizeContext& sizes, const std::string& hint) const;
+  Size elementwise_size(const SizeContext& sizes, std::string_view hint) const;
   // The continuous state x and its derivative x', valid from `initialize` on.
   Eigen::Map<Eigen::VectorXd> continuous_state() { return {continuous_.x, continuous_.size}; }
   Eigen::Map<const Eigen::VectorXd> continuous_state() const { return {continuous_.x, continuous_.size}; }
@@ -446,9 +449,7 @@ class Block {
   bool state_is_mode_ = false;
   bool locating_ = false;
   EventSink* events_ = nullptr;
-  std::string path_;
-  std::string type_;
-  Params params_;
+  Params params_;  // its path and type too
   double period_ = 0;
 };
 
