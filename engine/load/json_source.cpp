@@ -45,25 +45,25 @@ Json build(const JsonDocument& doc, std::uint32_t node, std::initializer_list<st
   const JsonDocument::Node& n = doc.nodes[node];
   switch (n.value_kind()) {
     case JsonKind::Null: return Json(nullptr);
-    case JsonKind::Boolean: return Json(n.boolean);
-    case JsonKind::Integer: return Json(static_cast<Json::number_integer_t>(n.integer));
-    case JsonKind::Unsigned: return Json(static_cast<Json::number_unsigned_t>(n.unsigned_integer));
-    case JsonKind::Float: return Json(static_cast<Json::number_float_t>(n.number));
+    case JsonKind::Boolean: return Json(n.boolean());
+    case JsonKind::Integer: return Json(static_cast<Json::number_integer_t>(n.integer()));
+    case JsonKind::Unsigned: return Json(static_cast<Json::number_unsigned_t>(n.unsigned_integer()));
+    case JsonKind::Float: return Json(static_cast<Json::number_float_t>(n.number()));
     case JsonKind::String: return Json(std::string(doc.string(node)));
     case JsonKind::Array: {
       Json array = Json::array();
       auto& elements = array.get_ref<Json::array_t&>();
-      elements.reserve(n.count);
-      for (std::uint32_t i = 0; i < n.count; ++i) elements.push_back(build(doc, doc.children[n.first + i]));
+      elements.reserve(n.count());
+      for (std::uint32_t i = 0; i < n.count(); ++i) elements.push_back(build(doc, doc.children[n.first() + i]));
       return array;
     }
     case JsonKind::Object: {
       Json object = Json::object();
       // Appended without the ordered object's search for each key: the parser refused duplicates.
       auto& members = static_cast<Json::object_t::Container&>(object.get_ref<Json::object_t&>());
-      members.reserve(n.count);
-      for (std::uint32_t i = 0; i < n.count; ++i) {
-        const std::uint32_t child = doc.children[n.first + i];
+      members.reserve(n.count());
+      for (std::uint32_t i = 0; i < n.count(); ++i) {
+        const std::uint32_t child = doc.children[n.first() + i];
         const std::string_view key = doc.key(child);
         if (std::find(left_out.begin(), left_out.end(), key) != left_out.end()) continue;
         members.emplace_back(std::string(key), build(doc, child));
@@ -87,15 +87,15 @@ std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string
   if (n.is_array()) {
     std::size_t index = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), index);
-    if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || index >= n.count) return {};
-    return children[n.first + index];
+    if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || index >= n.count()) return {};
+    return children[n.first() + index];
   }
-  if (n.count > kIndexedObject) {
+  if (n.count() > kIndexedObject) {
     const auto it = members.find(member_key(node, token));
     if (it == members.end()) return {};
     return it->second;
   }
-  for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
+  for (std::uint32_t i = n.first(); i < n.first() + n.count(); ++i)
     if (key(children[i]) == token) return children[i];
   return {};
 }
@@ -226,16 +226,16 @@ class PositionedBuilder {
   }
 
   bool null() { return add(JsonKind::Null), true; }
-  bool boolean(bool v) { return add(JsonKind::Boolean).boolean = v, true; }
-  bool number_integer(number_integer_t v) { return add(JsonKind::Integer).integer = v, true; }
-  bool number_unsigned(number_unsigned_t v) { return add(JsonKind::Unsigned).unsigned_integer = v, true; }
-  bool number_float(number_float_t v, const string_t&) { return add(JsonKind::Float).number = v, true; }
+  bool boolean(bool v) { return add(JsonKind::Boolean).low = v, true; }
+  bool number_integer(number_integer_t v) { return add(JsonKind::Integer).set_scalar(std::int64_t{v}), true; }
+  bool number_unsigned(number_unsigned_t v) { return add(JsonKind::Unsigned).set_scalar(std::uint64_t{v}), true; }
+  bool number_float(number_float_t v, const string_t&) { return add(JsonKind::Float).set_scalar(double{v}), true; }
   bool string(string_t& v) { return string(std::string_view(v)); }
   bool string(std::string_view v) {
     const std::uint32_t offset = pool(v);
     JsonDocument::Node& n = add(JsonKind::String);
-    n.first = offset;
-    n.count = static_cast<std::uint32_t>(v.size());
+    n.low = offset;
+    n.high = static_cast<std::uint32_t>(v.size());
     return true;
   }
   bool binary(binary_t&) { return null(); }
@@ -391,10 +391,10 @@ class PositionedBuilder {
   bool close() {
     Frame& frame = stack_[--depth_];
     JsonDocument::Node& node = doc_.nodes[frame.node];
-    node.first = static_cast<std::uint32_t>(doc_.children.size());
-    node.count = static_cast<std::uint32_t>(frame.children.size());
+    node.low = static_cast<std::uint32_t>(doc_.children.size());
+    node.high = static_cast<std::uint32_t>(frame.children.size());
     doc_.children.insert(doc_.children.end(), frame.children.begin(), frame.children.end());
-    if (!frame.is_array && node.count > JsonDocument::kIndexedObject)
+    if (!frame.is_array && node.count() > JsonDocument::kIndexedObject)
       for (const std::uint32_t child : frame.children)
         doc_.members.emplace(JsonDocument::member_key(frame.node, doc_.key(child)), child);
     return true;

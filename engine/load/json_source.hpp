@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <initializer_list>
 #include <memory>
 #include <optional>
@@ -35,29 +36,48 @@ struct JsonDocument {
   // or where its nearest ancestor that exists is.
   Where where(const std::string& pointer) const;
 
-  // One value. A container's children are nodes children[first .. first + count), in the order
-  // written; a member's node also holds its key, and starts where the key does. Objects of more
-  // than kIndexedObject members have their keys in `members` too, so that finding one stays
-  // constant time. 32 bytes: a diagram of 100,000 blocks has about a million of them.
+  // One value. A container's children are nodes children[first() .. first() + count()), in the
+  // order written; a member's node also holds its key, and starts where the key ends. Objects of
+  // more than kIndexedObject members have their keys in `members` too, so that finding one stays
+  // constant time. 20 bytes: a diagram of 100,000 blocks has about a million of them, and at 32
+  // its table was too large for the allocator to keep between one load and the next.
   struct Node {
-    std::uint32_t offset = 0;  // where it starts in the text, in bytes (position() gives its line and column)
-    std::uint32_t first = 0;  // a container's first child in `children`; a string's offset in `strings`
-    std::uint32_t count = 0;  // a container's children; a string's length
-    std::uint32_t key_offset = 0;    // a member's key, in `strings`
+    std::uint32_t offset = 0;      // where it starts in the text, in bytes (position() gives its line and column)
+    std::uint32_t key_offset = 0;  // a member's key, in `strings`
     std::uint32_t key_length : 27 = 0;
     std::uint32_t has_key : 1 = 0;
-    std::uint32_t kind : 4 = 0;  // a JsonKind
-    union {
-      bool boolean;
-      std::int64_t integer;
-      std::uint64_t unsigned_integer;
-      double number;
-    };
-    Node() : integer(0) {}
+    std::uint32_t kind : 4 = 0;    // a JsonKind
+    // A container's first child (in `children`) and count; a string's offset (in `strings`) and
+    // length; a number's or a boolean's 8 bytes.
+    std::uint32_t low = 0, high = 0;
+
     JsonKind value_kind() const { return static_cast<JsonKind>(kind); }
     bool is_array() const { return value_kind() == JsonKind::Array; }
     bool is_object() const { return value_kind() == JsonKind::Object; }
     bool is_container() const { return is_array() || is_object(); }
+    std::uint32_t first() const { return low; }
+    std::uint32_t count() const { return high; }
+    bool boolean() const { return low != 0; }
+    std::int64_t integer() const { return scalar<std::int64_t>(); }
+    std::uint64_t unsigned_integer() const { return scalar<std::uint64_t>(); }
+    double number() const { return scalar<double>(); }
+    template <class T>
+    void set_scalar(T value) {
+      static_assert(sizeof(T) == 8);
+      std::uint64_t bits;
+      std::memcpy(&bits, &value, 8);
+      low = static_cast<std::uint32_t>(bits);
+      high = static_cast<std::uint32_t>(bits >> 32);
+    }
+
+   private:
+    template <class T>
+    T scalar() const {
+      const std::uint64_t bits = low | (std::uint64_t{high} << 32);
+      T value;
+      std::memcpy(&value, &bits, 8);
+      return value;
+    }
   };
   static constexpr std::uint32_t kIndexedObject = 16;
   std::vector<Node> nodes;                 // nodes[0] is the root
@@ -86,7 +106,7 @@ struct JsonDocument {
   // A string's characters (a node of another kind has none).
   std::string_view string(std::uint32_t node) const {
     const Node& n = nodes[node];
-    return n.value_kind() == JsonKind::String ? std::string_view(strings).substr(n.first, n.count) : std::string_view();
+    return n.value_kind() == JsonKind::String ? std::string_view(strings).substr(n.first(), n.count()) : std::string_view();
   }
   // The value of a node as nlohmann's JSON (the whole document by default); an object's members in
   // the order written. Null for kNoNode.
@@ -107,12 +127,12 @@ struct JsonDocument {
   }
   // A container's element or member by position (in the order written), or kNoNode.
   std::uint32_t element(std::uint32_t node, std::size_t index) const {
-    if (node >= nodes.size() || index >= nodes[node].count || !nodes[node].is_container()) return kNoNode;
-    return children[nodes[node].first + index];
+    if (node >= nodes.size() || !nodes[node].is_container() || index >= nodes[node].count()) return kNoNode;
+    return children[nodes[node].first() + index];
   }
   // How many children a container has (0 for a scalar or kNoNode).
   std::size_t size(std::uint32_t node) const {
-    return node < nodes.size() && nodes[node].is_container() ? nodes[node].count : 0;
+    return node < nodes.size() && nodes[node].is_container() ? nodes[node].count() : 0;
   }
 };
 

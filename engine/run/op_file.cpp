@@ -75,7 +75,7 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
   const Json root = doc->json();
   if (!root.is_object())
     throw Error("an operating point is a JSON object", at(0), "{\"blockrun_op\": 1, \"t\": T, \"states\": {...}}, as --save-op writes it");
-  for (std::size_t i = 0; i < doc->nodes[0].count; ++i) {
+  for (std::size_t i = 0; i < doc->size(0); ++i) {
     const std::uint32_t node = doc->element(0, i);
     const std::string key(doc->key(node));
     if (key == "blockrun_op" || key == "t" || key == "states" || key == "inputs") continue;  // inputs: read_op_inputs
@@ -105,7 +105,7 @@ OperatingPoint read_op_file(const std::string& file, const Simulator& simulator)
     if (simulator.state_size(static_cast<int>(b)) > 0) with_state.push_back(op_name(blocks[b]));
   }
   op.states.resize(blocks.size());
-  for (std::size_t i = 0; i < doc->nodes[states_node].count; ++i) {
+  for (std::size_t i = 0; i < doc->size(states_node); ++i) {
     const std::uint32_t node = doc->element(states_node, i);
     const std::string name(doc->key(node));
     const auto found = by_name.find(name);
@@ -144,7 +144,7 @@ std::vector<OpInput> read_op_inputs(const std::string& file) {
   const Json all = doc->json(inputs_node);
   if (!all.is_object())
     throw Error("\"inputs\" is not an object", at(inputs_node), "\"inputs\": {\"BLOCK.PORT\": [values], ...}, as trim writes it");
-  for (std::size_t i = 0; i < doc->nodes[inputs_node].count; ++i) {
+  for (std::size_t i = 0; i < doc->size(inputs_node); ++i) {
     const std::uint32_t node = doc->element(inputs_node, i);
     OpInput input;
     input.point = std::string(doc->key(node));

@@ -26,11 +26,11 @@ TEST(JsonDocument, ValuesAreReadWhereTheyAreWritten) {
   EXPECT_EQ(doc->key(o), "o");
   ASSERT_EQ(doc->size(n), 5u);
   EXPECT_EQ(doc->kind(doc->element(n, 0)), JsonKind::Unsigned);
-  EXPECT_EQ(doc->nodes[doc->element(n, 0)].unsigned_integer, 1u);
+  EXPECT_EQ(doc->nodes[doc->element(n, 0)].unsigned_integer(), 1u);
   EXPECT_EQ(doc->kind(doc->element(n, 1)), JsonKind::Integer);
-  EXPECT_EQ(doc->nodes[doc->element(n, 1)].integer, -2);
+  EXPECT_EQ(doc->nodes[doc->element(n, 1)].integer(), -2);
   EXPECT_EQ(doc->kind(doc->element(n, 2)), JsonKind::Float);
-  EXPECT_EQ(doc->nodes[doc->element(n, 2)].number, 2.5);
+  EXPECT_EQ(doc->nodes[doc->element(n, 2)].number(), 2.5);
   EXPECT_EQ(doc->kind(doc->element(n, 3)), JsonKind::Boolean);
   EXPECT_EQ(doc->kind(doc->element(n, 4)), JsonKind::Null);
   EXPECT_EQ(doc->string(n), "");                      // not a string

@@ -28,7 +28,7 @@ void expect_same(const std::string& text, const std::string& name) {
     EXPECT_EQ(quick->position(i), slow->position(i)) << "node " << i;
     EXPECT_EQ(quick->kind(i), slow->kind(i)) << "node " << i;
     EXPECT_EQ(quick->size(i), slow->size(i)) << "node " << i;
-    if (quick->nodes[i].is_container()) EXPECT_EQ(a.first, b.first) << "node " << i;
+    if (quick->nodes[i].is_container()) EXPECT_EQ(a.first(), b.first()) << "node " << i;
     EXPECT_EQ(quick->key(i), slow->key(i)) << "node " << i;
     EXPECT_EQ(quick->string(i), slow->string(i)) << "node " << i;
   }
