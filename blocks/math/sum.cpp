@@ -44,6 +44,7 @@ Sum::Sum(const Params& params) : Block(params) {
   const std::string& signs = params.string("signs");
   if (signs.empty()) throw params.error("signs", "is empty: a Sum needs at least one input", "write one '+' or '-' per input, e.g. \"++\"");
   negative_.assign(signs.size(), false);
+  expand_.assign(signs.size(), false);
   reserve_inputs(static_cast<int>(signs.size()));
   for (std::size_t i = 0; i < signs.size(); ++i) {
     const char c = signs[i];
@@ -108,12 +109,13 @@ void Sum::infer_sizes(SizeContext& sizes) {
   }
   const Size y =
       elementwise_size(sizes, "Sum adds inputs of one size; only a 1x1 input is expanded to the others' size");
+  for (int i = 0; i < n; ++i) expand_[i] = !(sizes.input(i) == y);
   count_ = y.count();
   unsigned negative = 0;
   bool expanded = false;
   for (int i = 0; i < n; ++i) {
     if (negative_[i]) negative |= 1u << i;
-    expanded = expanded || !(sizes.input(i) == y);
+    expanded = expanded || expand_[i];
   }
   few_inputs_sum_ = expanded ? nullptr
                     : n == 2 ? few_inputs_sum_for<2>(negative, count_, std::make_integer_sequence<unsigned, 4>{})
@@ -140,20 +142,19 @@ void Sum::output(const Step& step) {
   for (int i = 0; i < n; ++i) {
     const auto u = in(i);
     const bool negative = negative_[i];
-    const bool expanded = !(input_size(i) == output_size(0));  // a 1x1 added to every element
     // Inputs of the output's size in plain loops, the same operations as y = u, y = -u, y += u
     // and y -= u on the matrices.
     const Eigen::Index count = y.size();
     double* const yd = y.data();
     const double* const ud = u.data();
     if (i == 0) {
-      if (expanded)
+      if (expand_[0])
         y.setConstant(negative ? -u(0, 0) : u(0, 0));
       else if (negative)
         for (Eigen::Index e = 0; e < count; ++e) yd[e] = -ud[e];
       else
         for (Eigen::Index e = 0; e < count; ++e) yd[e] = ud[e];
-    } else if (expanded) {
+    } else if (expand_[i]) {
       y.array() += negative ? -u(0, 0) : u(0, 0);
     } else if (negative) {
       for (Eigen::Index e = 0; e < count; ++e) yd[e] -= ud[e];

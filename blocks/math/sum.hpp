@@ -34,6 +34,7 @@ class Sum final : public Block {
   static StepFunction few_inputs_sum_for(unsigned negative, Eigen::Index count,
                                          std::integer_sequence<unsigned, Negatives...>);
   std::vector<char> negative_;  // s_i == '-'
+  std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
   // Two or three inputs of the output's size: their signed sum, a loop over the output's count_
   // elements (null: any other case); decided with the sizes.
   StepFunction few_inputs_sum_ = nullptr;
