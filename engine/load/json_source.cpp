@@ -356,8 +356,8 @@ class PositionedBuilder {
   }
 
   // A value where the parser is: the root, an array's next element or the member whose key was
-  // just read. Returns its node.
-  JsonDocument::Node& add(JsonKind kind) {
+  // just read. Returns its node's index.
+  std::uint32_t place(JsonKind kind) {
     std::uint32_t node = 0;
     if (depth_ == 0) {
       node = new_node();
@@ -366,18 +366,17 @@ class PositionedBuilder {
       node = top.is_array ? new_node() : member_;
       top.children.push_back(node);
     }
-    JsonDocument::Node& n = doc_.nodes[node];
-    n.kind = static_cast<std::uint32_t>(kind);
-    return n;
+    doc_.nodes[node].kind = static_cast<std::uint32_t>(kind);
+    return node;
   }
+  JsonDocument::Node& add(JsonKind kind) { return doc_.nodes[place(kind)]; }
   bool open(JsonKind kind) {
     if (depth_ >= static_cast<std::size_t>(kMaxJsonDepth)) {
       const Where w = where_in_text(doc_.file, text_, cursor_.offset - 1);  // the bracket just read
       throw Error("arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep", w,
                   "a diagram needs a few levels; this looks like a generated or damaged file");
     }
-    add(kind);
-    const auto node = static_cast<std::uint32_t>(depth_ == 0 ? doc_.nodes.size() - 1 : stack_[depth_ - 1].children.back());
+    const std::uint32_t node = place(kind);
     if (depth_ == stack_.size()) stack_.emplace_back();
     Frame& frame = stack_[depth_++];
     frame.node = node;
