@@ -89,10 +89,10 @@ Shard read_shard(const fs::path& dir) {
   if (!fs::exists(info_file))
     throw Error("'" + dir.string() + "' has no shard.json", Where::in_file(dir.string()),
                 "each folder to merge is the --out of a `blockrun sweep ... --shard I/M` run");
-  const auto info_file_json = parse_json_file(info_file.string());
-  const Json info = info_file_json->json();
+  const auto shard_document = parse_json_file(info_file.string());
+  const Json info = shard_document->json();
   if (!info.is_object() || !info.contains("cases") || !info["cases"].is_number_integer())
-    throw Error("shard.json does not say how many cases the sweep has", info_file_json->where(""));
+    throw Error("shard.json does not say how many cases the sweep has", shard_document->where(""));
   s.cases = info["cases"].get<long>();
   if (info.contains("sweep") && info["sweep"].is_string()) s.sweep = info["sweep"].get<std::string>();
   const fs::path results = dir / "results.csv";

@@ -340,8 +340,9 @@ class Loader {
       throw Error("unknown block type '" + m.type + "'", w, registry_.unknown_type_hint(m.type));
     }
     if (comment != none) m.comment = string_at(d, comment, "comment", node);
-    const bool subsystem_diagram_inline = info->role == StructureRole::Subsystem && params != none &&
-                                          doc.kind(doc.descendant(params, {"diagram"})) == JsonKind::Object;
+    const std::uint32_t diagram = params != none ? doc.descendant(params, {"diagram"}) : none;
+    const bool subsystem_diagram_inline =
+        info->role == StructureRole::Subsystem && diagram != none && doc.kind(diagram) == JsonKind::Object;
     if (params != none) m.params = subsystem_diagram_inline ? doc.json_without(params, {"diagram"}) : doc.json(params);
     if (sample_time != none) m.sample_time = doc.json(sample_time);
     if (params != none) add_names_used(doc, params, m.names_used);

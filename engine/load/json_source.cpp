@@ -255,7 +255,6 @@ class PositionedBuilder {
     JsonDocument::Node& n = doc_.nodes[member_];
     n.key_offset = offset;
     n.key_length = static_cast<std::uint32_t>(k.size());
-    n.has_key = 1;
     return true;
   }
   bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& ex) {

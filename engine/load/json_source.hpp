@@ -44,9 +44,8 @@ struct JsonDocument {
   struct Node {
     std::uint32_t offset = 0;      // where it starts in the text, in bytes (position() gives its line and column)
     std::uint32_t key_offset = 0;  // a member's key, in `strings`
-    std::uint32_t key_length : 27 = 0;
-    std::uint32_t has_key : 1 = 0;
-    std::uint32_t kind : 4 = 0;    // a JsonKind
+    std::uint32_t key_length : 28 = 0;  // 0: no key (an element, the root) or the empty key
+    std::uint32_t kind : 4 = 0;         // a JsonKind
     // A container's first child (in `children`) and count; a string's offset (in `strings`) and
     // length; a number's or a boolean's 8 bytes.
     std::uint32_t low = 0, high = 0;

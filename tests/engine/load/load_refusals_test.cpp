@@ -249,3 +249,15 @@ TEST(AliasHints, TheLoaderAnswersAnUnknownTypeWithTheAlias) {
   EXPECT_EQ(e.hint(), "Simulink's 'Zero-Order Hold' is blockrun's ZeroOrderHold") << e.what();
   EXPECT_EQ(e.where().block, "h");
 }
+
+TEST(SubsystemDiagram, ASubsystemWithoutOneIsRefusedAtItsParams) {
+  // params without "diagram" (the loader looks for an inline one there before it refuses).
+  const Error e = expect_error([] {
+    compile_text(diagram(R"({"name": "sub", "type": "Subsystem", "params": {"parameters": {}}})", ""));
+  });
+  const std::string what = e.what();
+  EXPECT_NE(what.find("missing parameter 'diagram' (a path or an inline diagram object)"), std::string::npos) << what;
+  EXPECT_EQ(e.where().block, "sub") << what;
+  EXPECT_EQ(e.where().line, 1) << what;
+  EXPECT_GT(e.where().column, 1) << what;
+}
