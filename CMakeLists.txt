@@ -136,16 +136,17 @@ find_package(Threads REQUIRED)
 # glibc's.
 option(BLOCKRUN_MIMALLOC "Link the blockrun program and the benchmarks with mimalloc (libmimalloc-dev) when found (not in sanitizer builds)" ON)
 if(BLOCKRUN_MIMALLOC AND NOT BLOCKRUN_SANITIZED)
-  find_package(mimalloc CONFIG QUIET)
+  find_package(mimalloc 2 CONFIG QUIET)
   if(NOT TARGET mimalloc)
     message(STATUS "mimalloc not found: the blockrun program uses glibc's malloc (apt-get install libmimalloc-dev)")
   endif()
 endif()
 # Links `target` (a program) with mimalloc, when it is to be used. Its malloc and free come before
-# glibc's in the program's symbol lookup, so every library of the program calls them.
+# glibc's in the program's symbol lookup, so every library of the program calls them; its operator
+# new is the program's own (tools/program_allocator/operator_new.cpp: out of memory throws).
 function(blockrun_use_program_allocator target)
   if(BLOCKRUN_MIMALLOC AND NOT BLOCKRUN_SANITIZED AND TARGET mimalloc)
-    target_link_libraries(${target} PRIVATE mimalloc)
+    target_link_libraries(${target} PRIVATE blockrun_program_allocator mimalloc)
   endif()
 endfunction()
 # The arm's animation, which blockrun draws itself: cairo (Debian's libcairo2-dev) draws its
