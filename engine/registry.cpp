@@ -30,7 +30,7 @@ std::string ForeignName::hint() const {
   return theirs + " is blockrun's " + type + (note.empty() ? "" : ", " + note);
 }
 
-const ParamSpec* BlockInfo::find_param(const std::string& name) const {
+const ParamSpec* BlockInfo::find_param(std::string_view name) const {
   for (const auto& p : params)
     if (p.name == name) return &p;
   return nullptr;

@@ -42,7 +42,7 @@ struct BlockInfo {
   BlockInfo& output(std::string name, std::string doc) { outputs.push_back({std::move(name), std::move(doc)}); return *this; }
   BlockInfo& structure(StructureRole r) { role = r; return *this; }
 
-  const ParamSpec* find_param(const std::string& name) const;
+  const ParamSpec* find_param(std::string_view name) const;
   std::vector<std::string> param_names() const;
 };
 

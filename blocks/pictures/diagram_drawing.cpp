@@ -259,7 +259,7 @@ class DiagramDrawer {
   void diagram(const Diagram& model, const std::string& prefix, const std::string& indent) {
     for (const auto& b : model.blocks) {
       if (b.subsystem) subsystem_cluster(b, prefix + b.name, indent);
-      else block_node(b, prefix + b.name, indent);
+      else block_node(model, b, prefix + b.name, indent);
     }
     for (const auto& link : model.links) {
       const std::string from = endpoint(model, prefix, link.from, false);
@@ -280,7 +280,7 @@ class DiagramDrawer {
 
   // A block as a record: its inputs on the left, name and type in the middle, outputs on the
   // right. An Inport shows no inputs, an Outport no outputs.
-  void block_node(const DiagramBlock& b, const std::string& path, const std::string& indent) {
+  void block_node(const Diagram& model, const DiagramBlock& b, const std::string& path, const std::string& indent) {
     const BlockInfo* info = registry_.find(b.type);
     const StructureRole role = info ? info->role : StructureRole::None;
     const bool port_block = role == StructureRole::Inport || role == StructureRole::Outport;
@@ -289,7 +289,7 @@ class DiagramDrawer {
     if (role != StructureRole::Inport && !p.in.empty()) label += "{" + port_fields(p.in, 'i') + "}|";
     const std::string type = port_block ? b.type + " '" + b.port_name() + "'" : b.type;
     label += record_text(b.name) + "\\n" + record_text("(" + type + ")");
-    for (const std::string& line : parameter_lines(b, program_ ? program_->find(path) : nullptr))
+    for (const std::string& line : parameter_lines(model, b, program_ ? program_->find(path) : nullptr))
       label += "\\n" + record_text(line);
     if (role != StructureRole::Outport && !p.out.empty()) label += "|{" + port_fields(p.out, 'o') + "}";
     label += "}";
@@ -301,9 +301,9 @@ class DiagramDrawer {
 
   // The label's lines below the name and type: the key parameters ("gain = 1000", "gain = 4×4",
   // resolved when the diagram compiled, as written otherwise) and the block's own sample time.
-  std::vector<std::string> parameter_lines(const DiagramBlock& b, const ProgramBlock* compiled) const {
+  std::vector<std::string> parameter_lines(const Diagram& model, const DiagramBlock& b, const ProgramBlock* compiled) const {
     const Json resolved = compiled ? compiled->block->params().to_json() : Json();
-    const Json& written = b.params;
+    const Json written = model.params_of(b);
     std::vector<std::string> parts;
     for (const KeyParam& key : key_params(b.type)) {
       const bool given = written.is_object() && written.contains(key.name);

@@ -110,8 +110,9 @@ void diagram_sources(const Diagram& d, std::set<fs::path>& files) {
       for (const auto& [key, v] : def->value.items()) named(v);
   }
   for (const DiagramBlock& b : d.blocks) {
-    if (b.params.is_object())
-      for (const auto& [key, v] : b.params.items()) named(v);
+    const Json params = d.params_of(b);
+    if (params.is_object())
+      for (const auto& [key, v] : params.items()) named(v);
     if (b.subsystem) diagram_sources(*b.subsystem, files);
   }
 }

@@ -436,6 +436,14 @@ class Flattener {
     else add_input(local, "in");
   }
 
+  // A block's params resolved, from wherever it keeps them as written (DiagramBlock::params).
+  static Params block_params(const Diagram& diagram, const DiagramBlock& b, const std::string& path,
+                             const BlockInfo& info, const ResolveContext& context) {
+    if (b.params_node != JsonDocument::kNoNode && diagram.document)
+      return resolve_params(info, *diagram.document, b.params_node, path, diagram.where_of(b.node), context);
+    return resolve_params(info, b.params, path, diagram.where_of(b.node), context);
+  }
+
   void real_block(const Diagram& diagram, const DiagramBlock& b, int index, const std::string& path,
                   std::optional<SampleTime> sample, const BlockInfo& info, Local& local) {
     ResolveContext& context = instances_[index].context;
@@ -443,8 +451,7 @@ class Flattener {
     FlatBlock flat;
     if (resolved_) {
       try {
-        resolved_->push_back({static_cast<int>(flat_.blocks.size()), &info,
-                              resolve_params(info, b.params, path, block_where(diagram, b, path), context),
+        resolved_->push_back({static_cast<int>(flat_.blocks.size()), &info, block_params(diagram, b, path, info, context),
                               sample.value_or(SampleTime{})});
       } catch (const Error& e) {
         throw e.with_where(block_where(diagram, b, path));
@@ -455,7 +462,7 @@ class Flattener {
       return;
     }
     try {
-      Params params = resolve_params(info, b.params, path, block_where(diagram, b, path), context);
+      Params params = block_params(diagram, b, path, info, context);
       flat.block = info.make(params);
     } catch (const Error& e) {
       throw e.with_where(block_where(diagram, b, path));

@@ -1,6 +1,8 @@
 #include "engine/compile/resolve.hpp"
 
 #include <cmath>
+#include <optional>
+#include <string_view>
 #include <tuple>
 
 #include "engine/names.hpp"
@@ -137,8 +139,141 @@ void record_expression_scope(const BlockInfo& info, const Json& given, const Res
 }
 }  // namespace
 
-Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
-                      Where where, const ResolveContext& context) {
+namespace {
+// A block's params as written, as JSON (a model built by hand, a test's).
+class JsonParams {
+ public:
+  JsonParams(const Json& given, const ResolveContext& context) : given_(given), context_(context) {}
+  using Member = const Json*;
+  static constexpr Member kAbsent = nullptr;  // not given
+
+  bool is_null() const { return given_.is_null(); }
+  bool is_object() const { return given_.is_object(); }
+  template <class F>
+  void for_each_name(F&& f) const {
+    for (const auto& [name, value] : given_.get_ref<const Json::object_t&>()) f(std::string_view(name));
+  }
+  Member find(const std::string& name) const {
+    const auto found = given_.find(name);
+    return found == given_.end() ? nullptr : &*found;
+  }
+  Params::Value convert(const ParamSpec& spec, Member member) const {
+    return convert_in_scope(spec, *member, context_.scope, context_);
+  }
+  std::pair<int, int> position(std::string_view name) const { return position(std::string(name)); }
+  std::pair<int, int> position(const std::string& name) const {
+    return context_.position ? context_.position(context_.block_node, name) : std::pair<int, int>{0, 0};
+  }
+  std::pair<int, int> position(const ParamSpec& spec, Member) const { return position(spec.name); }
+  void record_expression_scope(const BlockInfo& info, Params& params) const {
+    blockrun::record_expression_scope(info, given_, context_, params);
+  }
+
+ private:
+  const Json& given_;
+  const ResolveContext& context_;
+};
+
+// A block's params where its diagram's document holds them: each value converted from its node,
+// the usual ones (a number, a vector of numbers, a plain string, a boolean) directly, any other
+// through its JSON, so that every refusal says what the JSON path says.
+class DocumentParams {
+ public:
+  DocumentParams(const JsonDocument& doc, std::uint32_t node, const ResolveContext& context)
+      : doc_(doc), node_(node), context_(context) {}
+  using Member = std::uint32_t;  // the value's node
+  static constexpr Member kAbsent = JsonDocument::kNoNode;  // not given
+
+  bool is_null() const { return node_ == JsonDocument::kNoNode || doc_.kind(node_) == JsonKind::Null; }
+  bool is_object() const { return node_ != JsonDocument::kNoNode && doc_.kind(node_) == JsonKind::Object; }
+  template <class F>
+  void for_each_name(F&& f) const {
+    for (std::size_t i = 0; i < doc_.size(node_); ++i) f(doc_.key(doc_.element(node_, i)));
+  }
+  Member find(const std::string& name) const { return doc_.child(node_, name).value_or(JsonDocument::kNoNode); }
+  Params::Value convert(const ParamSpec& spec, Member member) const {
+    if (std::optional<Params::Value> value = convert_plain(spec, member)) return std::move(*value);
+    return convert_in_scope(spec, doc_.json(member), context_.scope, context_);
+  }
+  std::pair<int, int> position(std::string_view name) const {
+    const std::optional<std::uint32_t> member = doc_.child(node_, name);
+    return member ? doc_.position(*member) : std::pair<int, int>{0, 0};
+  }
+  std::pair<int, int> position(const ParamSpec&, Member member) const { return doc_.position(member); }
+  // Only for a block whose string parameters write a '$' (most write none: nothing is made).
+  void record_expression_scope(const BlockInfo& info, Params& params) const {
+    if (!context_.scope) return;
+    bool any = false;
+    for (const ParamSpec& spec : info.params) {
+      if (spec.kind != ParamKind::String && spec.kind != ParamKind::StringList) continue;
+      const Member member = find(spec.name);
+      if (member == kAbsent) continue;
+      any = any || has_dollar(member);
+      for (std::size_t i = 0; i < doc_.size(member) && !any; ++i) any = has_dollar(doc_.element(member, i));
+    }
+    if (any) blockrun::record_expression_scope(info, doc_.json(node_), context_, params);
+  }
+
+ private:
+  bool has_dollar(std::uint32_t node) const { return doc_.string(node).find('$') != std::string_view::npos; }
+  static bool is_number(JsonKind kind) {
+    return kind == JsonKind::Integer || kind == JsonKind::Unsigned || kind == JsonKind::Float;
+  }
+  // A number node as a double, as nlohmann's get<double>() makes it.
+  double number(std::uint32_t node) const {
+    const JsonDocument::Node& n = doc_.nodes[node];
+    switch (n.value_kind()) {
+      case JsonKind::Integer: return static_cast<double>(n.integer());
+      case JsonKind::Unsigned: return static_cast<double>(n.unsigned_integer());
+      default: return n.number();
+    }
+  }
+  // The value, when it is one of the usual ones and valid; none for convert_in_scope to take
+  // (a $NAME, an expression, a matrix, a definition, anything refused).
+  std::optional<Params::Value> convert_plain(const ParamSpec& spec, std::uint32_t node) const {
+    const JsonKind kind = doc_.kind(node);
+    switch (spec.kind) {
+      case ParamKind::Number:
+      case ParamKind::Vector:
+      case ParamKind::Matrix:
+        if (is_number(kind) && std::isfinite(number(node))) return Eigen::MatrixXd::Constant(1, 1, number(node));
+        if (kind == JsonKind::Array && spec.kind != ParamKind::Number && doc_.size(node) > 0) {
+          Eigen::MatrixXd m(static_cast<Eigen::Index>(doc_.size(node)), 1);
+          for (std::size_t i = 0; i < doc_.size(node); ++i) {
+            const std::uint32_t e = doc_.element(node, i);
+            if (!is_number(doc_.kind(e)) || !std::isfinite(number(e))) return std::nullopt;
+            m(static_cast<Eigen::Index>(i), 0) = number(e);
+          }
+          return m;
+        }
+        return std::nullopt;
+      case ParamKind::Integer:
+        if (is_number(kind) && number(node) == std::floor(number(node))) return static_cast<long>(number(node));
+        return std::nullopt;
+      case ParamKind::Bool:
+        if (kind == JsonKind::Boolean) return doc_.nodes[node].boolean();
+        return std::nullopt;
+      case ParamKind::String:
+        if (kind == JsonKind::String && !has_dollar(node)) return std::string(doc_.string(node));
+        return std::nullopt;
+      case ParamKind::Choice:
+        if (kind == JsonKind::String && !has_dollar(node))
+          for (const std::string& choice : spec.choices)
+            if (choice == doc_.string(node)) return choice;
+        return std::nullopt;
+      default:
+        return std::nullopt;
+    }
+  }
+
+  const JsonDocument& doc_;
+  const std::uint32_t node_;
+  const ResolveContext& context_;
+};
+
+template <class Given>
+Params resolve_given(const BlockInfo& info, const Given& given, const std::string& block_path, Where where,
+                     const ResolveContext& context) {
   where.block = block_path;
   where.type = info.type;
   Params params(std::move(where));
@@ -148,14 +283,9 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
   params.reserve(info.params.size());
   // Where a given parameter is written: its line and column, the block's file. Built only for
   // a message; a value keeps just its line and column.
-  const auto position = [&](const std::string& name) {
-    return context.position ? context.position(context.block_node, name) : std::pair<int, int>{0, 0};
-  };
-  const auto located = [&](const std::string& name) {
+  const auto located = [&](std::string_view name) {
     Where w = block_where;
-    std::tie(w.line, w.column) = position(name);
-    w.block = block_path;
-    w.type = info.type;
+    std::tie(w.line, w.column) = given.position(name);
     w.parameter = name;
     return w;
   };
@@ -166,32 +296,48 @@ Params resolve_params(const BlockInfo& info, const Json& given, const std::strin
     throw Error("'params' must be an object of name: value", w);
   }
   if (given.is_object()) {
-    for (const auto& [name, value] : given.get_ref<const Json::object_t&>()) {
+    given.for_each_name([&](std::string_view name) {
       if (!info.find_param(name))
-        throw Error("unknown parameter '" + name + "' for " + info.type, located(name), did_you_mean(name, info.param_names()));
-    }
+        throw Error("unknown parameter '" + std::string(name) + "' for " + info.type, located(name),
+                    did_you_mean(std::string(name), info.param_names()));
+    });
   }
   for (const ParamSpec& spec : info.params) {
-    const auto found = given.is_object() ? given.find(spec.name) : given.end();
-    const bool is_given = given.is_object() && found != given.end();
+    const typename Given::Member member = given.is_object() ? given.find(spec.name) : Given::kAbsent;
+    const bool is_given = member != Given::kAbsent;
     if (!is_given && !spec.default_value) {
       if (spec.optional) continue;
       throw Error("missing parameter '" + spec.name + "' (" + spec.doc + ")", block_where);
     }
-    const Json& value = is_given ? *found : *spec.default_value;
     try {
       // A default names no parameters, so it is converted without the scope.
-      Params::Value converted = convert_in_scope(spec, value, is_given ? context.scope : nullptr, context);
-      const auto [line, column] = is_given ? position(spec.name) : std::pair<int, int>{block_where.line, block_where.column};
-      params.set(spec.name, std::move(converted), is_given, line, column);
+      if (!is_given) {
+        params.set(spec.name, convert_in_scope(spec, *spec.default_value, nullptr, context), false, block_where.line,
+                   block_where.column);
+        continue;
+      }
+      Params::Value converted = given.convert(spec, member);
+      const auto [line, column] = given.position(spec, member);
+      params.set(spec.name, std::move(converted), true, line, column);
     } catch (const Error& e) {
       Where here = is_given ? located(spec.name) : block_where;
       here.parameter = spec.name;
       throw e.with_where(here);
     }
   }
-  record_expression_scope(info, given, context, params);
+  given.record_expression_scope(info, params);
   return params;
+}
+}  // namespace
+
+Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path, Where where,
+                      const ResolveContext& context) {
+  return resolve_given(info, JsonParams(given, context), block_path, std::move(where), context);
+}
+
+Params resolve_params(const BlockInfo& info, const JsonDocument& document, std::uint32_t params_node,
+                      const std::string& block_path, Where where, const ResolveContext& context) {
+  return resolve_given(info, DocumentParams(document, params_node, context), block_path, std::move(where), context);
 }
 
 }  // namespace blockrun

@@ -9,6 +9,7 @@
 #include "engine/params.hpp"
 #include "engine/registry.hpp"
 #include "engine/compile/parameter_scope.hpp"
+#include "engine/load/json_source.hpp"
 
 namespace blockrun {
 
@@ -26,9 +27,16 @@ struct ResolveContext {
 };
 
 // Checks every given parameter against the type's declaration (unknown names are refused with
-// the nearest one), fills defaults, and converts each value to its kind.
+// the nearest one), fills defaults, and converts each value to its kind. `block_where` is where the
+// block is written (file, line, column): its block and type are set here, to `block_path` and
+// info.type.
 Params resolve_params(const BlockInfo& info, const Json& given, const std::string& block_path,
                       Where block_where, const ResolveContext& context);
+// The same for params held in a document (a block loaded from a file, DiagramBlock::params_node;
+// kNoNode when it has none), read where they are: the usual values directly, the others through
+// their JSON, with the same refusals.
+Params resolve_params(const BlockInfo& info, const JsonDocument& document, std::uint32_t params_node,
+                      const std::string& block_path, Where block_where, const ResolveContext& context);
 
 // The hidden entry of Params that holds the scalar values of the `$NAME`s written inside a block's
 // string parameters (for blocks whose strings are run-time expressions, such as Fcn):

@@ -40,6 +40,11 @@ const DiagramBlock* Diagram::find_block(std::string_view block_name) const {
   return nullptr;
 }
 
+Json Diagram::params_of(const DiagramBlock& block) const {
+  if (block.params_node != JsonDocument::kNoNode && document) return document->json(block.params_node);
+  return block.params;
+}
+
 const std::string& DiagramBlock::port_name() const {
   if (params.is_object() && params.contains("port") && params["port"].is_string())
     return params["port"].get_ref<const std::string&>();
@@ -343,7 +348,10 @@ class Loader {
     const std::uint32_t diagram = params != none ? doc.descendant(params, {"diagram"}) : none;
     const bool subsystem_diagram_inline =
         info->role == StructureRole::Subsystem && diagram != none && doc.kind(diagram) == JsonKind::Object;
-    if (params != none) m.params = subsystem_diagram_inline ? doc.json_without(params, {"diagram"}) : doc.json(params);
+    // Read as JSON by the compiler: the structure blocks' params. The others' are read from the
+    // document where they are (resolve_params), without a JSON copy of each block's.
+    if (params != none && info->role == StructureRole::None) m.params_node = params;
+    else if (params != none) m.params = subsystem_diagram_inline ? doc.json_without(params, {"diagram"}) : doc.json(params);
     if (sample_time != none) m.sample_time = doc.json(sample_time);
     if (params != none) add_names_used(doc, params, m.names_used);
     if (sample_time != none) add_names_used(doc, sample_time, m.names_used);

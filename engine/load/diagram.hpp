@@ -25,9 +25,13 @@ struct DiagramBlock {
   std::string name;
   std::string type;
   std::string comment;
-  // As written (an object, or null when absent). A Subsystem's inline diagram is not copied
-  // here: the loader reads it in place, into `subsystem`.
+  // As written (an object, or null when absent), for a model built by hand and for the structure
+  // blocks (a Subsystem, an Inport, an Outport), which the compiler reads as JSON. A Subsystem's
+  // inline diagram is not copied here: the loader reads it in place, into `subsystem`. Every
+  // other block loaded from a file keeps its params in its diagram's document, at `params_node`,
+  // and this stays null: Diagram::params_of gives a block's params as JSON either way.
   Json params;
+  std::uint32_t params_node = JsonDocument::kNoNode;
   std::optional<Json> sample_time;   // as written
   // Every NAME of a $NAME its params and sample time write (alone or in an expression), once
   // each: which parameters of its diagram its values depend on (Program::set_parameters).
@@ -129,6 +133,9 @@ struct Diagram {
   Where where_of(std::uint32_t node, std::initializer_list<std::string_view> keys = {}) const;
   // The block of that name, or null (constant time through block_index once it is filled).
   const DiagramBlock* find_block(std::string_view name) const;
+  // One of this diagram's blocks' params as written, as JSON (an object, or null when absent),
+  // wherever the block keeps them (DiagramBlock::params).
+  Json params_of(const DiagramBlock& block) const;
   std::vector<std::string> block_names() const;
 };
 

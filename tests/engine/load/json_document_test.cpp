@@ -77,7 +77,11 @@ TEST(JsonDocument, ASubsystemsInlineDiagramIsReadInPlaceAndNotCopiedIntoItsParam
   EXPECT_EQ(sub.params.dump(), R"({"parameters":{"k":"$K"}})");
   ASSERT_TRUE(sub.subsystem);
   ASSERT_EQ(sub.subsystem->blocks.size(), 3u);
-  EXPECT_EQ(sub.subsystem->blocks[1].params.dump(), R"({"gain":"$G * $k"})");
+  // A Gain's params stay in the document, read where they are: as JSON through params_of.
+  const DiagramBlock& gain = sub.subsystem->blocks[1];
+  EXPECT_TRUE(gain.params.is_null());
+  EXPECT_NE(gain.params_node, JsonDocument::kNoNode);
+  EXPECT_EQ(sub.subsystem->params_of(gain).dump(), R"({"gain":"$G * $k"})");
   EXPECT_EQ(sub.subsystem->links.size(), 2u);
   // The names its values depend on include those its diagram writes.
   EXPECT_EQ(sub.names_used, (std::vector<std::string>{"K", "G", "k"}));
