@@ -126,29 +126,6 @@ function(blockrun_open_on_first_use target source macro name)
 endfunction()
 
 find_package(Threads REQUIRED)
-# The program's allocator: mimalloc (Debian's libmimalloc-dev) in place of glibc's malloc, linked
-# into `blockrun` and the benchmarks (which measure what the program does), never into the
-# libraries (an embedding program keeps its own allocator) nor a sanitizer's build (which owns
-# malloc). Loading and compiling a large diagram makes a few small objects per block that live as
-# long as the compiled diagram; glibc sorts and merges every one of them again when the large
-# buffers beside them are freed, about a fifth of the time at 100,000 blocks
-# (benchmarks/README.md, "Loading and compiling large diagrams"). -DBLOCKRUN_MIMALLOC=OFF keeps
-# glibc's.
-option(BLOCKRUN_MIMALLOC "Link the blockrun program and the benchmarks with mimalloc (libmimalloc-dev) when found (not in sanitizer builds)" ON)
-if(BLOCKRUN_MIMALLOC AND NOT BLOCKRUN_SANITIZED)
-  find_package(mimalloc 2 CONFIG QUIET)
-  if(NOT TARGET mimalloc)
-    message(STATUS "mimalloc not found: the blockrun program uses glibc's malloc (apt-get install libmimalloc-dev)")
-  endif()
-endif()
-# Links `target` (a program) with mimalloc, when it is to be used. Its malloc and free come before
-# glibc's in the program's symbol lookup, so every library of the program calls them; its operator
-# new is the program's own (tools/program_allocator/operator_new.cpp: out of memory throws).
-function(blockrun_use_program_allocator target)
-  if(BLOCKRUN_MIMALLOC AND NOT BLOCKRUN_SANITIZED AND TARGET mimalloc)
-    target_link_libraries(${target} PRIVATE blockrun_program_allocator mimalloc)
-  endif()
-endfunction()
 # The arm's animation, which blockrun draws itself: cairo (Debian's libcairo2-dev) draws its
 # frames, their text through FreeType (libfreetype-dev), and giflib (libgif-dev) encodes the GIF,
 # instead of a hand-written rasteriser and LZW coder: the same pictures, drawn faster, encoded as

@@ -6,11 +6,8 @@ foreach(source IN LISTS BENCHMARK_SOURCES)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE blockrun_blocks blockrun_analysis blockrun_testing benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BLOCKRUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  blockrun_use_program_allocator(${name})
 endforeach()
 # It writes its MAT-files with matio directly.
 target_link_libraries(matfile_benchmark PRIVATE PkgConfig::MATIO)
 # A program of its own, timed as a whole process against blockrun's (farm-bench; benchmarks/README.md).
 add_executable(closed_form_arm ${CMAKE_CURRENT_SOURCE_DIR}/closed_form_arm.cpp)
-# With the program's allocator, as blockrun has: the two processes differ in their work only.
-blockrun_use_program_allocator(closed_form_arm)

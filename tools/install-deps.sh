@@ -20,7 +20,6 @@ python3 python3-jsonschema python3-scipy
 clang libclang-rt-14-dev
 chromium
 libopenmpi-dev openmpi-bin
-libmimalloc-dev
 pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-pandas python3-venv
 "
 # libeigen3-dev: all linear algebra. nlohmann-json3-dev: parsing. libmuparser-dev: expressions.
@@ -37,8 +36,6 @@ pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3
 # with SciPy. clang, libclang-rt-14-dev: libFuzzer and its sanitizers (fuzz/).
 # chromium: the report page's test, in a real browser, headless.
 # libopenmpi-dev, openmpi-bin: parameter sweeps across machines (`mpirun -np P blockrun sweep`).
-# libmimalloc-dev: the blockrun program's allocator (quicker than glibc's with the many small
-# objects a large compiled diagram keeps; CMakeLists.txt says more).
 # pybind11-dev, python3-dev, python3-numpy: the Python module (import blockrun, docs/python.md),
 # its logs NumPy arrays; python3-pytest: its tests; python3-matplotlib, python3-pandas: r.plot()
 # and log.to_pandas(), tested too; python3-venv: installing it into a virtual environment.

@@ -3,7 +3,6 @@ add_executable(blockrun main.cpp sweep_command.cpp control_command.cpp stop_on_s
 target_link_libraries(blockrun PRIVATE blockrun_blocks blockrun_analysis)
 target_compile_options(blockrun PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(blockrun PRIVATE BLOCKRUN_VERSION="${PROJECT_VERSION}")
-blockrun_use_program_allocator(blockrun)
 if(TARGET blockrun_mpi)
   target_link_libraries(blockrun PRIVATE blockrun_mpi)
   target_compile_definitions(blockrun PRIVATE BLOCKRUN_HAVE_MPI=1)
