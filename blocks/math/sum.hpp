@@ -1,10 +1,10 @@
 #pragma once
 
 #include <utility>
-#include <vector>
 
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
+#include "engine/small_vector.hpp"
 
 namespace blockrun::blocks {
 
@@ -33,8 +33,9 @@ class Sum final : public Block {
   template <int Inputs, unsigned... Negatives>
   static StepFunction few_inputs_sum_for(unsigned negative, Eigen::Index count,
                                          std::integer_sequence<unsigned, Negatives...>);
-  std::vector<char> negative_;  // s_i == '-'
-  std::vector<char> expand_;  // input i is a 1x1 added to every element of a larger output
+  // Per input (up to four in place, no allocation for the usual Sum):
+  SmallVector<char, 4> negative_;  // s_i == '-'
+  SmallVector<char, 4> expand_;    // input i is a 1x1 added to every element of a larger output
   // Two or three inputs of the output's size: their signed sum, a loop over the output's count_
   // elements (null: any other case); decided with the sizes.
   StepFunction few_inputs_sum_ = nullptr;

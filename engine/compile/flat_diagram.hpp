@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/block.hpp"
+#include "engine/small_vector.hpp"
 
 namespace blockrun {
 
@@ -33,8 +34,10 @@ struct FlatBlock {
   SampleTime sample;
   bool sample_given = false;     // a sample_time of its own or from an enclosing Subsystem
   bool continuous_rate = false;  // set by the rates pass
-  std::vector<std::pair<int, int>> sources;  // per input: (flat block, its output port)
-  std::vector<Size> output_sizes;            // set by the sizes pass
+  // Per input: (flat block, its output port); per output, its size, set by the sizes pass. Kept
+  // in place for the usual few ports (a diagram's blocks are not two allocations more each).
+  SmallVector<std::pair<int, int>, 3> sources;
+  SmallVector<Size, 2> output_sizes;
 
   // Where the block is written: its parameters keep it (one copy per block, not one per pass).
   const Where& where() const { return block->params().where(); }

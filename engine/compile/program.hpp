@@ -13,6 +13,7 @@
 #include "engine/block.hpp"
 #include "engine/load/diagram.hpp"
 #include "engine/registry.hpp"
+#include "engine/small_vector.hpp"
 #include "engine/solvers/solver.hpp"
 
 namespace blockrun {
@@ -49,8 +50,9 @@ struct ProgramBlock {
   bool continuous_rate = false;  // recomputed at the solver's times (docs/diagram-format.md#31-continuous-time)
   int state_offset = 0;     // its continuous state in Program::continuous_state()
   int state_size = 0;
-  // For each input: the source block (index into Program::blocks) and its output port.
-  std::vector<std::pair<int, int>> sources;
+  // For each input: the source block (index into Program::blocks) and its output port (up to
+  // three kept in place: no allocation for most blocks).
+  SmallVector<std::pair<int, int>, 3> sources;
   // A block of a solved algebraic loop (docs/diagram-format.md#algebraic-loops): its output() is
   // called by the loop's LoopCut (engine/compile/loops.hpp), placed before it, not by phase 1.
   bool solved_in_loop = false;

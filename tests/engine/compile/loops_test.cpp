@@ -49,7 +49,8 @@ TEST(AlgebraicLoops, SolvedLoopIsCutAtItsFirstBlocksInputAndTheNoteSaysSo) {
   EXPECT_FALSE(p.blocks()[4].solved_in_loop);
   // e.in2 reads the guess (the LoopCut's output), which is fed by y.
   EXPECT_EQ(p.blocks()[2].sources[1], (std::pair<int, int>{1, 0}));
-  EXPECT_EQ(cut.sources, (std::vector<std::pair<int, int>>{{3, 0}}));
+  ASSERT_EQ(cut.sources.size(), 1u);
+  EXPECT_EQ(cut.sources[0], (std::pair<int, int>{3, 0}));
   EXPECT_EQ(p.blocks()[4].sources[0], (std::pair<int, int>{3, 0}));
   const auto lines = p.execution_order();
   EXPECT_EQ(lines[1], "2. algebraic loop e -> y -> e (AlgebraicLoop), v1 1x1: in1 <- y.out") << lines[1];
