@@ -16,6 +16,7 @@
 #include "engine/error.hpp"
 #include "engine/params.hpp"
 #include "engine/signal.hpp"
+#include "engine/small_vector.hpp"
 
 namespace blockrun {
 
@@ -434,8 +435,10 @@ class Block {
     double* dx = nullptr;
     int size = 0;
   };
-  std::vector<InputPort> inputs_;
-  std::vector<OutputPort> outputs_;
+  // In the block itself for the usual few (no allocation, and near the block's other members
+  // in the step loop); a block with more has them on the heap.
+  SmallVector<InputPort, 2> inputs_;
+  SmallVector<OutputPort, 1> outputs_;
   PortCount input_count_, output_count_;  // none: no parameter
   ContinuousState continuous_;
   bool has_state_ = false;

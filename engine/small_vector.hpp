@@ -1,8 +1,8 @@
 // A vector that keeps its first N elements in place and allocates only beyond them: for the short
-// lists every compiled block has (where each input comes from, the size of each output), one or
-// two long for most blocks, so that a diagram of many blocks is not as many small allocations
-// more. For plain values only (trivially destructible, default-constructible: pairs of indices,
-// sizes).
+// lists every block and compiled block has (its ports, where each input comes from, the size of
+// each output), one or two long for most blocks, so that a diagram of many blocks is not as many
+// small allocations more, and a block's ports sit in the block itself. Indexing goes through one
+// pointer, as a std::vector's does, wherever the elements are.
 #pragma once
 
 #include <algorithm>
@@ -10,7 +10,8 @@
 #include <cstdint>
 #include <initializer_list>
 #include <iterator>
-#include <type_traits>
+#include <memory>
+#include <new>
 #include <utility>
 
 namespace blockrun {
@@ -18,8 +19,6 @@ namespace blockrun {
 template <class T, std::size_t N>
 class SmallVector {
   static_assert(N > 0, "a SmallVector keeps at least one element in place");
-  static_assert(std::is_trivially_destructible_v<T> && std::is_default_constructible_v<T>,
-                "SmallVector holds plain values");
 
  public:
   using value_type = T;
@@ -36,6 +35,7 @@ class SmallVector {
   }
   SmallVector& operator=(SmallVector&& other) noexcept {
     if (this != &other) {
+      clear();
       release();
       take(other);
     }
@@ -45,12 +45,15 @@ class SmallVector {
     assign(values.begin(), values.end());
     return *this;
   }
-  ~SmallVector() { release(); }
+  ~SmallVector() {
+    clear();
+    release();
+  }
 
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
   std::size_t capacity() const { return capacity_; }
-  bool is_in_place() const { return data_ == in_place_; }  // no allocation made
+  bool is_in_place() const { return data_ == in_place(); }  // no allocation made
 
   T* data() { return data_; }
   const T* data() const { return data_; }
@@ -61,28 +64,37 @@ class SmallVector {
   T& operator[](std::size_t i) { return data_[i]; }
   const T& operator[](std::size_t i) const { return data_[i]; }
 
-  void clear() { size_ = 0; }
+  void clear() {
+    std::destroy(begin(), end());
+    size_ = 0;
+  }
   void reserve(std::size_t count) {
     if (count > capacity_) grow(count);
   }
   void assign(std::size_t count, const T& value) {
     clear();
     reserve(count);
-    std::fill(data_, data_ + count, value);
+    std::uninitialized_fill_n(data_, count, value);
     size_ = static_cast<std::uint32_t>(count);
   }
   template <class Iterator>
   void assign(Iterator first, Iterator last) {
     clear();
-    reserve(static_cast<std::size_t>(std::distance(first, last)));
-    size_ = static_cast<std::uint32_t>(std::copy(first, last, data_) - data_);
+    const auto count = static_cast<std::size_t>(std::distance(first, last));
+    reserve(count);
+    std::uninitialized_copy(first, last, data_);
+    size_ = static_cast<std::uint32_t>(count);
   }
   void push_back(const T& value) { emplace_back(value); }
+  void push_back(T&& value) { emplace_back(std::move(value)); }
   template <class... Args>
   T& emplace_back(Args&&... args) {
-    if (size_ == capacity_) grow(2 * capacity_);
-    data_[size_] = T(std::forward<Args>(args)...);
-    return data_[size_++];
+    if (size_ == capacity_) {
+      T value(std::forward<Args>(args)...);  // before growing: the arguments may be elements
+      grow(2 * capacity_);
+      return *::new (static_cast<void*>(data_ + size_++)) T(std::move(value));
+    }
+    return *::new (static_cast<void*>(data_ + size_++)) T(std::forward<Args>(args)...);
   }
 
   friend bool operator==(const SmallVector& a, const SmallVector& b) {
@@ -90,35 +102,41 @@ class SmallVector {
   }
 
  private:
+  T* in_place() { return reinterpret_cast<T*>(in_place_); }
+  const T* in_place() const { return reinterpret_cast<const T*>(in_place_); }
   void grow(std::size_t count) {
-    T* const heap = new T[count];
-    std::copy(begin(), end(), heap);
+    T* const heap = std::allocator<T>().allocate(count);
+    std::uninitialized_move(begin(), end(), heap);
+    std::destroy(begin(), end());
     release();
     data_ = heap;
     capacity_ = static_cast<std::uint32_t>(count);
   }
-  // Back to the place inside (the size is the caller's to set).
+  // Gives back the heap's room, if any, and points at the place inside (no elements are left).
   void release() {
-    if (data_ != in_place_) delete[] data_;
-    data_ = in_place_;
+    if (data_ != in_place()) std::allocator<T>().deallocate(data_, capacity_);
+    data_ = in_place();
     capacity_ = N;
   }
-  // Takes `other`'s elements, leaving it empty: its allocation, or a copy of those in its place.
+  // Takes `other`'s elements, leaving it empty: its allocation, or its elements moved from its
+  // place into this one's (this one holds none).
   void take(SmallVector& other) {
-    if (other.data_ == other.in_place_) {
-      std::copy(other.begin(), other.end(), in_place_);
+    if (other.is_in_place()) {
+      std::uninitialized_move(other.begin(), other.end(), in_place());
+      size_ = other.size_;
+      other.clear();
     } else {
       data_ = other.data_;
       capacity_ = other.capacity_;
-      other.data_ = other.in_place_;
+      size_ = other.size_;
+      other.data_ = other.in_place();
       other.capacity_ = N;
+      other.size_ = 0;
     }
-    size_ = other.size_;
-    other.size_ = 0;
   }
 
-  T in_place_[N]{};
-  T* data_ = in_place_;
+  alignas(T) std::byte in_place_[N * sizeof(T)];
+  T* data_ = in_place();
   std::uint32_t size_ = 0;
   std::uint32_t capacity_ = N;
 };

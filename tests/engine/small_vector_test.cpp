@@ -1,9 +1,12 @@
 // SmallVector (engine/small_vector.hpp): elements in place up to N, on the heap beyond, the
-// same values either way through copies, moves and growth.
+// same values either way through copies, moves and growth; elements that own memory (a block's
+// ports, with their names) are moved, copied and destroyed as a std::vector's are (run under
+// ASan in CI: a leak or a double free fails).
 #include "engine/small_vector.hpp"
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <utility>
 
 namespace blockrun {
@@ -68,6 +71,34 @@ TEST(SmallVector, CopiesAndMovesKeepTheValuesWhereverTheyAre) {
     assigned = same;  // to itself: unchanged
     EXPECT_EQ(assigned, copy);
   }
+}
+
+TEST(SmallVector, ElementsThatOwnMemoryAreMovedCopiedAndDestroyed) {
+  using Names = SmallVector<std::string, 2>;
+  const std::string long_name(40, 'x');  // too long for std::string's own place: on the heap
+  Names names;
+  names.push_back("in1");
+  names.emplace_back(long_name);
+  names.push_back(names[1]);  // an element of its own, while it grows onto the heap
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_FALSE(names.is_in_place());
+  EXPECT_EQ(names[0], "in1");
+  EXPECT_EQ(names[1], long_name);
+  EXPECT_EQ(names[2], long_name);
+
+  Names in_place = {"a", long_name};
+  EXPECT_TRUE(in_place.is_in_place());
+  Names moved = std::move(in_place);  // moved from place to place: the long name's heap moves with it
+  EXPECT_EQ(moved, (Names{"a", long_name}));
+  EXPECT_TRUE(in_place.empty());  // NOLINT(bugprone-use-after-move): moved-from is empty
+  in_place = names;               // a copy, onto the heap
+  EXPECT_EQ(in_place, names);
+  moved = std::move(names);
+  EXPECT_EQ(moved, in_place);
+  moved.assign(1, "out");
+  EXPECT_EQ(moved, (Names{"out"}));
+  moved.clear();
+  EXPECT_TRUE(moved.empty());
 }
 
 }  // namespace
