@@ -216,17 +216,19 @@ class DocumentParams {
 
  private:
   bool has_dollar(std::uint32_t node) const { return doc_.string(node).find('$') != std::string_view::npos; }
-  static bool is_number(JsonKind kind) {
-    return kind == JsonKind::Integer || kind == JsonKind::Unsigned || kind == JsonKind::Float;
-  }
-  // A number node as a double, as nlohmann's get<double>() makes it.
-  double number(std::uint32_t node) const {
+  // A number node as a double, as nlohmann's get<double>() makes it; none for another kind (or a
+  // value the JSON path refuses, though the parser reads no infinity).
+  std::optional<double> finite_number(std::uint32_t node) const {
     const JsonDocument::Node& n = doc_.nodes[node];
+    double x = 0;
     switch (n.value_kind()) {
-      case JsonKind::Integer: return static_cast<double>(n.integer());
-      case JsonKind::Unsigned: return static_cast<double>(n.unsigned_integer());
-      default: return n.number();
+      case JsonKind::Integer: x = static_cast<double>(n.integer()); break;
+      case JsonKind::Unsigned: x = static_cast<double>(n.unsigned_integer()); break;
+      case JsonKind::Float: x = n.number(); break;
+      default: return std::nullopt;
     }
+    if (!std::isfinite(x)) return std::nullopt;
+    return x;
   }
   // The value, when it is one of the usual ones and valid; none for convert_in_scope to take
   // (a $NAME, an expression, a matrix, a definition, anything refused).
@@ -236,19 +238,19 @@ class DocumentParams {
       case ParamKind::Number:
       case ParamKind::Vector:
       case ParamKind::Matrix:
-        if (is_number(kind) && std::isfinite(number(node))) return Eigen::MatrixXd::Constant(1, 1, number(node));
+        if (const std::optional<double> x = finite_number(node)) return Eigen::MatrixXd::Constant(1, 1, *x);
         if (kind == JsonKind::Array && spec.kind != ParamKind::Number && doc_.size(node) > 0) {
           Eigen::MatrixXd m(static_cast<Eigen::Index>(doc_.size(node)), 1);
           for (std::size_t i = 0; i < doc_.size(node); ++i) {
-            const std::uint32_t e = doc_.element(node, i);
-            if (!is_number(doc_.kind(e)) || !std::isfinite(number(e))) return std::nullopt;
-            m(static_cast<Eigen::Index>(i), 0) = number(e);
+            const std::optional<double> x = finite_number(doc_.element(node, i));
+            if (!x) return std::nullopt;
+            m(static_cast<Eigen::Index>(i), 0) = *x;
           }
           return m;
         }
         return std::nullopt;
       case ParamKind::Integer:
-        if (is_number(kind) && number(node) == std::floor(number(node))) return static_cast<long>(number(node));
+        if (const std::optional<double> x = finite_number(node); x && *x == std::floor(*x)) return static_cast<long>(*x);
         return std::nullopt;
       case ParamKind::Bool:
         if (kind == JsonKind::Boolean) return doc_.nodes[node].boolean();
