@@ -46,13 +46,13 @@ void Registry::add(BlockInfo info) {
   if (find(info.type)) throw Error("block type '" + info.type + "' is registered twice");
   if (!info.make && info.role == StructureRole::None)
     throw Error("block type '" + info.type + "' has no factory");
-  index_.emplace(info.type, infos_.size());
+  index_.insert(info.type, infos_.size());
   infos_.push_back(std::move(info));
 }
 
 const BlockInfo* Registry::find(const std::string& type) const {
-  const auto at = index_.find(type);
-  return at == index_.end() ? nullptr : &infos_[at->second];
+  const std::optional<std::size_t> at = index_.find(type);
+  return at ? &infos_[*at] : nullptr;
 }
 
 const BlockInfo& Registry::get(const std::string& type) const {

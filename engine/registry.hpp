@@ -6,11 +6,11 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "engine/block.hpp"
+#include "engine/name_index.hpp"
 #include "engine/params.hpp"
 
 namespace blockrun {
@@ -115,7 +115,7 @@ class Registry {
 
  private:
   std::vector<BlockInfo> infos_;
-  std::unordered_map<std::string, std::size_t> index_;  // type -> its place in infos_ (every block looks its type up)
+  NameIndex index_;  // type -> its place in infos_ (every block looks its type up)
   std::vector<ForeignName> aliases_;
   std::vector<DefinitionSection> sections_;
 };

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/load/json_source.hpp"
-#include "engine/load/name_index.hpp"
+#include "engine/name_index.hpp"
 #include "engine/params.hpp"
 #include "engine/registry.hpp"
 

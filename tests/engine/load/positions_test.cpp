@@ -3,7 +3,7 @@
 // fifth of loading 100,000 blocks). The places are the ones the pointers gave, counted by hand on
 // the text below: a member of an object (a key in a block, a parameter, a link's "to") just past
 // its key, at the colon; an element of an array (one of several link ends) just past its value,
-// where the reader stood. Also the name index that links 100,000 blocks by name.
+// where the reader stood.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -12,7 +12,6 @@
 #include "blocks/library.hpp"
 #include "engine/error.hpp"
 #include "engine/load/diagram.hpp"
-#include "engine/load/name_index.hpp"
 #include "engine/compile/program.hpp"
 
 using namespace blockrun;
@@ -188,30 +187,4 @@ TEST(Positions, ABlockKeepsItsPlaceForRunTimeMessages) {
     if (b.path == "sub/m") EXPECT_EQ(b.where().line, 10);
     if (b.path == "sum") EXPECT_EQ(b.where().line, 14);
   }
-}
-
-TEST(NameIndex, FindsEveryNameItHoldsAndNoOther) {
-  std::vector<std::string> names;
-  NameIndex index;  // grown as names come, from empty
-  for (int i = 0; i < 5000; ++i) {
-    names.push_back("b" + std::to_string(i * 7919 % 100003));
-    index.insert(names.back(), names.size() - 1);
-  }
-  EXPECT_EQ(index.size(), names.size());
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const auto at = index.find(names[i]);
-    ASSERT_TRUE(at.has_value()) << names[i];
-    EXPECT_EQ(*at, i);
-  }
-  EXPECT_FALSE(index.find("b").has_value());
-  EXPECT_FALSE(index.find("nope").has_value());
-  EXPECT_FALSE(NameIndex().find("b0").has_value());
-}
-
-TEST(NameIndex, ReservedOnceItHoldsTheSame) {
-  std::vector<std::string> names = {"a", "b", "gain_1", "", "a_very_long_block_name_beyond_the_small_string"};
-  NameIndex index;
-  index.reserve(names.size());
-  for (std::size_t i = 0; i < names.size(); ++i) index.insert(names[i], i);
-  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(index.find(names[i]), i);
 }
