@@ -43,7 +43,7 @@ std::string list_blocks(const Registry& registry) {
     for (const BlockInfo* info : families[family]) {
       std::string first = info->doc.substr(0, info->doc.find(". ") == std::string::npos ? info->doc.size()
                                                                                        : info->doc.find(". ") + 1);
-      if (first.size() > 90) first = first.substr(0, 87) + "...";
+      if (first.size() > 90) first.replace(87, std::string::npos, "...");
       std::string name = "  " + info->type;
       name.resize(std::max<std::size_t>(name.size() + 1, 24), ' ');
       out += name + first + "\n";
