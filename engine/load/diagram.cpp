@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <tuple>
 
 #include "engine/expression.hpp"
 #include "engine/names.hpp"
@@ -18,15 +20,18 @@ Where Diagram::where(const std::string& relative_pointer) const {
   return w;
 }
 
+// One Where, made where it is returned (two returned objects made the compiler move one, six
+// strings, at every block).
 Where Diagram::where_of(std::uint32_t node, std::initializer_list<std::string_view> keys) const {
-  if (!document) return Where::in_file(file);
+  Where w;
+  w.file = document && !document->file.empty() ? document->file : file;
+  if (!document) return w;
   for (std::string_view key : keys) {
     const std::optional<std::uint32_t> next = document->child(node, key);
     if (!next) break;
     node = *next;
   }
-  Where w = document->where_of(node);
-  if (w.file.empty()) w.file = file;
+  if (node < document->nodes.size()) std::tie(w.line, w.column) = document->position(node);
   return w;
 }
 
@@ -168,20 +173,18 @@ class Loader {
   }
 
   // A name, checked: at `node` in the document (a block's name), or at `pointer` (a key).
-  static void check_name(const Diagram& d, const std::string& name, std::uint32_t node,
-                         const std::string& what) {
+  static void check_name(const Diagram& d, std::string_view name, std::uint32_t node, const char* what) {
     if (is_name(name)) return;
     refuse_name(name, d.where_of(node), what);
   }
-  static void check_name(const Diagram& d, const std::string& name, const std::string& pointer,
-                         const std::string& what) {
+  static void check_name(const Diagram& d, std::string_view name, const std::string& pointer, const char* what) {
     if (is_name(name)) return;
     refuse_name(name, d.where(pointer), what);
   }
-  static bool is_name(const std::string& name) { return is_block_name(name); }
-  [[noreturn]] static void refuse_name(const std::string& name, const Where& where, const std::string& what) {
+  static bool is_name(std::string_view name) { return is_block_name(name); }
+  [[noreturn]] static void refuse_name(std::string_view name, const Where& where, const char* what) {
     const std::string fixed = as_block_name(name);
-    throw Error(what + " name '" + name + "' may use only letters, digits and _", where,
+    throw Error(what + std::string(" name '") + std::string(name) + "' may use only letters, digits and _", where,
                 fixed.empty() ? std::string() : "did you mean '" + fixed + "'?");
   }
 
@@ -300,12 +303,18 @@ class Loader {
     }
   }
 
-  // The string at node `value`, written as member `key` of the object at `node`.
-  static std::string string_at(const Diagram& d, std::uint32_t value, const char* key, std::uint32_t node) {
+  // The string at node `value`, written as member `key` of the object at `node` (a view of the
+  // document's text).
+  static std::string_view string_at(const Diagram& d, std::uint32_t value, const char* key, std::uint32_t node) {
     const JsonDocument& doc = *d.document;
     if (doc.kind(value) != JsonKind::String)
       throw Error(std::string("'") + key + "' must be a string, found " + doc.json(value).dump(), d.where_of(node, {key}));
-    return std::string(doc.string(value));
+    return doc.string(value);
+  }
+  // A member's key is `word`, one of the format's: compared inline, its length known.
+  template <std::size_t N>
+  static bool is_key(std::string_view key, const char (&word)[N]) {
+    return key.size() == N - 1 && std::memcmp(key.data(), word, N - 1) == 0;
   }
 
   void block(Diagram& d, std::size_t index, std::uint32_t node) {
@@ -319,24 +328,26 @@ class Loader {
     for (std::size_t place = 0; place < doc.size(node); ++place) {
       const std::uint32_t member = doc.element(node, place);
       const std::string_view key = doc.key(member);
-      if (key == "name") name = member;
-      else if (key == "type") type = member;
-      else if (key == "params") params = member;
-      else if (key == "sample_time") sample_time = member;
-      else if (key == "comment") comment = member;
+      if (is_key(key, "name")) name = member;
+      else if (is_key(key, "type")) type = member;
+      else if (is_key(key, "params")) params = member;
+      else if (is_key(key, "sample_time")) sample_time = member;
+      else if (is_key(key, "comment")) comment = member;
       else refuse_block_key(d, node, std::string(key));
     }
-    DiagramBlock m;
-    m.node = node;
     if (name == none) throw Error("block without a 'name'", d.where_of(node));
     if (type == none) throw Error("block without a 'type'", d.where_of(node));
-    m.name = string_at(d, name, "name", node);
-    check_name(d, m.name, name, "block");
-    if (const DiagramBlock* other = d.find_block(m.name)) {
-      const Where first = d.where_of(other->node);
-      throw Error("duplicate block name '" + m.name + "' (also at line " + std::to_string(first.line) + ")",
+    const std::string_view block_name = string_at(d, name, "name", node);
+    check_name(d, block_name, name, "block");
+    if (const std::optional<std::size_t> other = d.block_index.insert_new(block_name, d.blocks.size())) {
+      const Where first = d.where_of(d.blocks[*other].node);
+      throw Error("duplicate block name '" + std::string(block_name) + "' (also at line " + std::to_string(first.line) + ")",
                   d.where_of(node, {"name"}), "block names must be unique within a diagram");
     }
+    // Made in place, as the index already says it is (a refusal below discards the whole diagram).
+    DiagramBlock& m = d.blocks.emplace_back();
+    m.node = node;
+    m.name = block_name;
     m.type = string_at(d, type, "type", node);
     const BlockInfo* info = registry_.find(m.type);
     if (!info) {
@@ -356,8 +367,6 @@ class Loader {
     if (params != none) add_names_used(doc, params, m.names_used);
     if (sample_time != none) add_names_used(doc, sample_time, m.names_used);
     if (info->role == StructureRole::Subsystem) m.subsystem = subsystem(d, m, pointer_join("/blocks", index));
-    d.block_index.insert(m.name, d.blocks.size());
-    d.blocks.push_back(std::move(m));
   }
 
   // The NAMEs of the $NAMEs in a value as written (strings; inside arrays and objects too).
@@ -406,23 +415,22 @@ class Loader {
     throw Error("'diagram' must be a path or an inline diagram object", w);
   }
 
-  static PortRef port_ref(const Diagram& d, std::uint32_t node) {
+  // The link end at `node`, into p (made in place: a PortRef is mostly its text).
+  static void port_ref(const Diagram& d, std::uint32_t node, PortRef& p) {
     const JsonDocument& doc = *d.document;
     if (doc.kind(node) != JsonKind::String)
       throw Error("a link end must be a string \"block\" or \"block.port\", found " + doc.json(node).dump(), d.where_of(node));
-    PortRef p;
     p.text = doc.string(node);
     p.node = node;
     const auto dot = p.text.find('.');
     p.block_length = static_cast<std::uint32_t>(std::min(dot, p.text.size()));
     if (p.block().empty() || (dot != std::string::npos && p.port().empty()))
       throw Error("malformed link end \"" + p.text + "\"", d.where_of(node), "write \"block\" or \"block.port\"");
-    const DiagramBlock* block = d.find_block(p.block());
+    const std::optional<std::size_t> block = d.block_index.find(p.block());
     if (!block)
       throw Error("link names an unknown block '" + std::string(p.block()) + "'", d.where_of(node),
                   did_you_mean(p.block(), d.block_names()));
-    p.block_index = static_cast<std::size_t>(block - d.blocks.data());
-    return p;
+    p.block_index = *block;
   }
 
   static void link(Diagram& d, std::uint32_t node) {
@@ -433,21 +441,21 @@ class Loader {
     for (std::size_t place = 0; place < doc.size(node); ++place) {
       const std::uint32_t member = doc.element(node, place);
       const std::string_view key = doc.key(member);
-      if (key == "from") from = member;
-      else if (key == "to") to = member;
+      if (is_key(key, "from")) from = member;
+      else if (is_key(key, "to")) to = member;
       else throw Error("unknown key '" + std::string(key) + "' in a link", d.where_of(member), did_you_mean(std::string(key), kLinkKeys));
     }
     if (from == JsonDocument::kNoNode || to == JsonDocument::kNoNode) throw Error("a link needs 'from' and 'to'", d.where_of(node));
     // Made in place (a link is some 150 bytes); a refusal below discards the whole diagram.
     DiagramLink& m = d.links.emplace_back();
     m.node = node;
-    m.from = port_ref(d, from);
+    port_ref(d, from, m.from);
     if (doc.kind(to) == JsonKind::Array) {
       if (doc.size(to) == 0) throw Error("a link's 'to' is empty", d.where_of(to));
       m.to.reserve(doc.size(to));
-      for (std::size_t i = 0; i < doc.size(to); ++i) m.to.push_back(port_ref(d, doc.element(to, i)));
+      for (std::size_t i = 0; i < doc.size(to); ++i) port_ref(d, doc.element(to, i), m.to.emplace_back());
     } else {
-      m.to.push_back(port_ref(d, to));
+      port_ref(d, to, m.to.emplace_back());
     }
   }
 

@@ -63,14 +63,13 @@ class LinkEnds {
   void reserve(std::size_t count) {
     if (count > 1) many_.reserve(count);
   }
-  void push_back(PortRef end) {
-    if (count_ == 0) {
-      one_ = std::move(end);
-    } else {
-      if (count_ == 1) many_.push_back(std::move(one_));
-      many_.push_back(std::move(end));
-    }
+  void push_back(PortRef end) { emplace_back() = std::move(end); }
+  // A new end, last, for the caller to fill.
+  PortRef& emplace_back() {
     ++count_;
+    if (count_ == 1) return one_;
+    if (count_ == 2) many_.push_back(std::move(one_));
+    return many_.emplace_back();
   }
   const PortRef* begin() const { return count_ > 1 ? many_.data() : &one_; }
   const PortRef* end() const { return begin() + count_; }
