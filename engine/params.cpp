@@ -60,6 +60,9 @@ ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> choices, 
 
 Params::Params(Where&& where) : data_(std::make_shared<Data>(std::move(where))) {}
 
+Params::Params(Where&& place, std::string_view block, std::string_view type)
+    : data_(std::make_shared<Data>(std::move(place), block, type)) {}
+
 Params::Params(std::string block, std::string type, Where where) : Params(std::move(where)) {
   data_->where.block = std::move(block);
   data_->where.type = std::move(type);
@@ -78,9 +81,12 @@ auto entry_at(Entries& entries, std::string_view name) {
 }
 }  // namespace
 
+// Read one by one, the length before the characters: a block has a handful, and a binary search
+// compared whole names (a call to memcmp each) to find one.
 const Params::Entry* Params::Data::find(std::string_view name) const {
-  const auto it = entry_at(entries, name);
-  return it != entries.end() && it->first == name ? &it->second : nullptr;
+  for (const auto& [entry_name, entry] : entries)
+    if (std::string_view(entry_name) == name) return &entry;  // (the lengths first)
+  return nullptr;
 }
 
 bool Params::has(std::string_view name) const { return data_->find(name) != nullptr; }
@@ -176,8 +182,13 @@ void Params::set(const std::string& name, Value value, bool given, int line, int
   auto& entries = mutable_data().entries;
   Entry entry{std::move(value), given, line, column};
   const auto it = entry_at(entries, name);
-  if (it != entries.end() && it->first == name) it->second = std::move(entry);
-  else entries.emplace(it, name, std::move(entry));
+  if (it != entries.end() && it->first == name) {
+    it->second = std::move(entry);
+    return;
+  }
+  const std::size_t at = static_cast<std::size_t>(it - entries.begin());  // (emplace_back may move them)
+  entries.emplace_back(name, std::move(entry));
+  std::rotate(entries.begin() + at, entries.end() - 1, entries.end());
 }
 
 }  // namespace blockrun

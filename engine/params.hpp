@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/error.hpp"
+#include "engine/small_vector.hpp"
 
 namespace blockrun {
 
@@ -90,6 +91,9 @@ class Params {
   Params(std::string block, std::string type, Where where);
   // The block's place with its path and type: where.block, where.type (moved in once, not copied).
   explicit Params(Where&& where);
+  // The same from a place that names no block yet (a file, line and column): the path and type
+  // set in place, no other field moved that is empty.
+  Params(Where&& place, std::string_view block, std::string_view type);
 
   bool has(std::string_view name) const;    // given, or has a default
   bool given(std::string_view name) const;  // written in the diagram
@@ -139,11 +143,15 @@ class Params {
   struct Data {
     Data() = default;
     explicit Data(Where&& w) : where(std::move(w)) {}
+    // The strings made in place (an assignment from a view took libstdc++'s slow path).
+    Data(Where&& place, std::string_view block, std::string_view type)
+        : where{std::move(place.file), place.line, place.column, std::string(block), std::string(type),
+                std::move(place.port), std::move(place.parameter), std::move(place.field)} {}
     Where where;  // the block's: its path and type too
     std::string base_dir;
-    // By name, sorted: a block has a handful, so one vector rather than a tree node (and an
-    // allocation) per parameter.
-    std::vector<std::pair<std::string, Entry>> entries;
+    // By name, sorted: a block has a handful, so a list rather than a tree node (and an
+    // allocation) per parameter, the usual few kept in place (no allocation of their own).
+    SmallVector<std::pair<std::string, Entry>, 4> entries;
     const Entry* find(std::string_view name) const;
   };
   Data& mutable_data();

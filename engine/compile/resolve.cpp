@@ -276,9 +276,7 @@ class DocumentParams {
 template <class Given>
 Params resolve_given(const BlockInfo& info, const Given& given, const std::string& block_path, Where where,
                      const ResolveContext& context) {
-  where.block = block_path;
-  where.type = info.type;
-  Params params(std::move(where));
+  Params params(std::move(where), block_path, info.type);
   // The block's place, with its path and type (params is unshared here, so this stays valid).
   const Where& block_where = params.where();
   params.set_base_dir(context.base_dir);
