@@ -14,6 +14,10 @@
 #include <unordered_set>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace blockrun {
 
 std::string pointer_join(const std::string& pointer, const std::string& key) {
@@ -247,7 +251,7 @@ class PositionedBuilder {
   bool key(std::string_view k) {
     const std::uint32_t offset = pool(k);
     if (k.size() >= (1u << 27)) refuse_too_long("a key");
-    if (is_duplicate(stack_[depth_ - 1], std::string_view(doc_.strings).substr(offset, k.size()))) {
+    if (is_duplicate(stack_[depth_ - 1], std::string_view(doc_.strings.data() + offset, k.size()))) {
       throw Error("duplicate key '" + std::string(k) + "' (JSON would silently keep only the last)",
                   where_in_text(doc_.file, text_, cursor_.offset));
     }
@@ -324,8 +328,11 @@ class PositionedBuilder {
   // searched in place.
   bool is_duplicate(Frame& top, std::string_view k) {
     if (top.children.size() < JsonDocument::kIndexedObject) {
-      for (const std::uint32_t child : top.children)
-        if (doc_.key(child) == k) return true;
+      for (const std::uint32_t child : top.children) {
+        const JsonDocument::Node& n = doc_.nodes[child];
+        if (n.key_length == k.size() && std::memcmp(doc_.strings.data() + n.key_offset, k.data(), k.size()) == 0)
+          return true;
+      }
       return false;
     }
     if (top.keys.empty())
@@ -429,6 +436,7 @@ class QuickReader {
   // The cursor at `consumed`, the characters before it read.
   void at(const char* consumed) { cursor_.offset = static_cast<std::size_t>(consumed - begin_); }
   void skip_space() {
+    if (p_ < end_ && static_cast<unsigned char>(*p_) > ' ') return;  // the usual case: no space at all
     while (p_ < end_ && (*p_ == ' ' || *p_ == '\n' || *p_ == '\t' || *p_ == '\r')) ++p_;
   }
   bool value(int depth) {
@@ -504,11 +512,16 @@ class QuickReader {
   // a view of the text itself when it has no escape (most), of `unescaped_` otherwise.
   bool string(std::string_view& out) {
     const char* const begin = ++p_;
-    while (p_ < end_ && kPlain[static_cast<unsigned char>(*p_)]) ++p_;
+    p_ = plain_end(p_, end_);
     if (p_ < end_ && *p_ == '"') {
       out = std::string_view(begin, static_cast<std::size_t>(p_++ - begin));
       return true;
     }
+    return escaped_string(begin, out);
+  }
+  // The rest of a string that has an escape (or is not plain ASCII, or not closed), from where
+  // plain_end stopped; kept out of line, so that the usual strings' code stays small.
+  [[gnu::noinline]] bool escaped_string(const char* begin, std::string_view& out) {
     unescaped_.assign(begin, p_);
     while (p_ < end_ && *p_ != '"') {
       const unsigned char c = static_cast<unsigned char>(*p_++);
@@ -580,6 +593,23 @@ class QuickReader {
     for (int c = 0x20; c < 0x80; ++c) plain[c] = c != '"' && c != '\\';
     return plain;
   }();
+  // The first character from p on that is not kPlain (or end): sixteen at a time where the CPU
+  // compares that many at once (every x86-64 does), the rest one by one.
+  static const char* plain_end(const char* p, const char* end) {
+#if defined(__SSE2__)
+    const __m128i quote = _mm_set1_epi8('"'), backslash = _mm_set1_epi8('\\'), space = _mm_set1_epi8(0x20);
+    while (end - p >= 16) {
+      const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+      // Compared as signed bytes, below ' ' is a control character or (negative) one of 0x80 or more.
+      const __m128i stop = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(c, quote), _mm_cmpeq_epi8(c, backslash)),
+                                        _mm_cmplt_epi8(c, space));
+      if (const int mask = _mm_movemask_epi8(stop); mask != 0) return p + __builtin_ctz(static_cast<unsigned>(mask));
+      p += 16;
+    }
+#endif
+    while (p < end && kPlain[static_cast<unsigned char>(*p)]) ++p;
+    return p;
+  }
 
   const char* p_;
   const char* const begin_;

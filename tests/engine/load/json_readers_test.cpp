@@ -69,4 +69,23 @@ TEST(JsonReaders, SameDocumentOnEdgeCases) {
   expect_same("\xef\xbb\xbf{\"bom\": 1}", "a byte order mark: nlohmann's");
 }
 
+TEST(JsonReaders, SameDocumentOnStringsOfEveryLength) {
+  // The quick reader looks for the end of a string 16 characters at a time, then one by one: an
+  // escape, a quote, a DEL (plain) or a non-ASCII character (nlohmann's) at every place of
+  // strings up to 40 long, as a key, a value and an element, and alone, ending the text.
+  int texts = 0;
+  for (std::size_t length = 0; length <= 40; ++length) {
+    for (const std::string special : {"", "\\n", "\\\"", "\x7f", "\xc3\xa9"}) {
+      for (std::size_t at = 0; at <= length; ++at) {
+        std::string s(length, 'a');
+        s.insert(at, special);
+        expect_same("{\"" + s + "\": \"" + s + "\", \"n\": [\"" + s + "\", 1]}", "a string of " + std::to_string(length));
+        expect_same("\"" + s + "\"", "a string alone, to the end of the text");
+        texts += 2;
+      }
+    }
+  }
+  EXPECT_EQ(texts, 2 * 5 * (41 * 42 / 2));
+}
+
 }  // namespace
