@@ -99,8 +99,11 @@ std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string
     if (it == members.end()) return {};
     return it->second;
   }
-  for (std::uint32_t i = n.first(); i < n.first() + n.count(); ++i)
-    if (key(children[i]) == token) return children[i];
+  for (std::uint32_t i = n.first(); i < n.first() + n.count(); ++i) {
+    const Node& member = nodes[children[i]];  // its key's length first, then its characters
+    if (member.key_length == token.size() && std::memcmp(strings.data() + member.key_offset, token.data(), token.size()) == 0)
+      return children[i];
+  }
   return {};
 }
 
@@ -251,10 +254,7 @@ class PositionedBuilder {
   bool key(std::string_view k) {
     const std::uint32_t offset = pool(k);
     if (k.size() >= (1u << 27)) refuse_too_long("a key");
-    if (is_duplicate(stack_[depth_ - 1], std::string_view(doc_.strings.data() + offset, k.size()))) {
-      throw Error("duplicate key '" + std::string(k) + "' (JSON would silently keep only the last)",
-                  where_in_text(doc_.file, text_, cursor_.offset));
-    }
+    if (is_duplicate(stack_[depth_ - 1], std::string_view(doc_.strings.data() + offset, k.size()))) refuse_duplicate(k);
     member_ = new_node();
     JsonDocument::Node& n = doc_.nodes[member_];
     n.key_offset = offset;
@@ -349,7 +349,17 @@ class PositionedBuilder {
     doc_.strings.append(v);
     return static_cast<std::uint32_t>(offset);
   }
-  [[noreturn]] void refuse_too_long(const char* what) const {
+  // The refusals, out of line: the code that makes a message kept apart from the parser's own.
+  [[noreturn, gnu::noinline, gnu::cold]] void refuse_duplicate(std::string_view k) const {
+    throw Error("duplicate key '" + std::string(k) + "' (JSON would silently keep only the last)",
+                where_in_text(doc_.file, text_, cursor_.offset));
+  }
+  [[noreturn, gnu::noinline, gnu::cold]] void refuse_too_deep() const {
+    const Where w = where_in_text(doc_.file, text_, cursor_.offset - 1);  // the bracket just read
+    throw Error("arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep", w,
+                "a diagram needs a few levels; this looks like a generated or damaged file");
+  }
+  [[noreturn, gnu::noinline, gnu::cold]] void refuse_too_long(const char* what) const {
     throw Error(std::string(what) + " is too long for a JSON document here (2 GB in all, 128 MB a key)",
                 Where::in_file(doc_.file));
   }
@@ -377,11 +387,7 @@ class PositionedBuilder {
   }
   JsonDocument::Node& add(JsonKind kind) { return doc_.nodes[place(kind)]; }
   bool open(JsonKind kind) {
-    if (depth_ >= static_cast<std::size_t>(kMaxJsonDepth)) {
-      const Where w = where_in_text(doc_.file, text_, cursor_.offset - 1);  // the bracket just read
-      throw Error("arrays and objects nested more than " + std::to_string(kMaxJsonDepth) + " deep", w,
-                  "a diagram needs a few levels; this looks like a generated or damaged file");
-    }
+    if (depth_ >= static_cast<std::size_t>(kMaxJsonDepth)) refuse_too_deep();
     const std::uint32_t node = place(kind);
     if (depth_ == stack_.size()) stack_.emplace_back();
     Frame& frame = stack_[depth_++];
