@@ -150,8 +150,9 @@ class Params {
     Where where;  // the block's: its path and type too
     std::string base_dir;
     // By name, sorted: a block has a handful, so a list rather than a tree node (and an
-    // allocation) per parameter, the usual few kept in place (no allocation of their own).
-    SmallVector<std::pair<std::string, Entry>, 4> entries;
+    // allocation) per parameter, and up to two (two block types in three) kept in place, with no
+    // allocation of their own (four made a diagram of 100,000 blocks 9% larger in memory).
+    SmallVector<std::pair<std::string, Entry>, 2> entries;
     const Entry* find(std::string_view name) const;
   };
   Data& mutable_data();
