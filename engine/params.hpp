@@ -91,8 +91,8 @@ class Params {
   Params(std::string block, std::string type, Where where);
   // The block's place with its path and type: where.block, where.type (moved in once, not copied).
   explicit Params(Where&& where);
-  // The same from a place that names no block yet (a file, line and column): the path and type
-  // set in place, no other field moved that is empty.
+  // The same from a place that names no block yet (a file, line and column), the path and type
+  // made in place.
   Params(Where&& place, std::string_view block, std::string_view type);
 
   bool has(std::string_view name) const;    // given, or has a default
@@ -145,8 +145,9 @@ class Params {
     explicit Data(Where&& w) : where(std::move(w)) {}
     // The strings made in place (an assignment from a view took libstdc++'s slow path).
     Data(Where&& place, std::string_view block, std::string_view type)
-        : where{std::move(place.file), place.line, place.column, std::string(block), std::string(type),
-                std::move(place.port), std::move(place.parameter), std::move(place.field)} {}
+        : where{.file = std::move(place.file), .line = place.line, .column = place.column,
+                .block = std::string(block), .type = std::string(type), .port = std::move(place.port),
+                .parameter = std::move(place.parameter), .field = std::move(place.field)} {}
     Where where;  // the block's: its path and type too
     std::string base_dir;
     // By name, sorted: a block has a handful, so a list rather than a tree node (and an
