@@ -27,12 +27,8 @@ class NameIndex {
   // The position given with `name`, or none.
   std::optional<std::size_t> find(std::string_view name) const {
     if (slots_.empty()) return std::nullopt;
-    const std::uint32_t h = hash(name);
-    for (std::size_t i = h & mask(); slots_[i].position != 0; i = (i + 1) & mask()) {
-      const Slot& s = slots_[i];
-      if (s.hash == h && std::string_view(text_.data() + s.offset, s.length) == name) return s.position - 1;
-    }
-    return std::nullopt;
+    const Slot& s = slots_[slot_of(name, hash(name))];
+    return s.position != 0 ? std::optional<std::size_t>(s.position - 1) : std::nullopt;
   }
 
   // Adds a name with its position, unless the name is there already: then its position, and the
@@ -40,13 +36,10 @@ class NameIndex {
   std::optional<std::size_t> insert_new(std::string_view name, std::size_t position) {
     if (2 * (size_ + 1) > slots_.size()) rehash(capacity_for(size_ + 1));
     const std::uint32_t h = hash(name);
-    std::size_t i = h & mask();
-    for (; slots_[i].position != 0; i = (i + 1) & mask()) {
-      const Slot& s = slots_[i];
-      if (s.hash == h && std::string_view(text_.data() + s.offset, s.length) == name) return s.position - 1;
-    }
-    slots_[i] = {h, static_cast<std::uint32_t>(position + 1), static_cast<std::uint32_t>(text_.size()),
-                 static_cast<std::uint32_t>(name.size())};
+    Slot& s = slots_[slot_of(name, h)];
+    if (s.position != 0) return s.position - 1;
+    s = {h, static_cast<std::uint32_t>(position + 1), static_cast<std::uint32_t>(text_.size()),
+         static_cast<std::uint32_t>(name.size())};
     text_.append(name);
     ++size_;
     return std::nullopt;
@@ -100,6 +93,15 @@ class NameIndex {
     return c;
   }
   std::size_t mask() const { return slots_.size() - 1; }
+  // The slot that holds `name` (hashed h), or the empty one where it would go.
+  std::size_t slot_of(std::string_view name, std::uint32_t h) const {
+    std::size_t i = h & mask();
+    for (; slots_[i].position != 0; i = (i + 1) & mask()) {
+      const Slot& s = slots_[i];
+      if (s.hash == h && std::string_view(text_.data() + s.offset, s.length) == name) break;
+    }
+    return i;
+  }
   void place(const Slot& s) {
     std::size_t i = s.hash & mask();
     while (slots_[i].position != 0) i = (i + 1) & mask();

@@ -99,11 +99,8 @@ std::optional<std::uint32_t> JsonDocument::child(std::uint32_t node, std::string
     if (it == members.end()) return {};
     return it->second;
   }
-  for (std::uint32_t i = n.first(); i < n.first() + n.count(); ++i) {
-    const Node& member = nodes[children[i]];  // its key's length first, then its characters
-    if (member.key_length == token.size() && std::memcmp(strings.data() + member.key_offset, token.data(), token.size()) == 0)
-      return children[i];
-  }
+  for (std::uint32_t i = n.first(); i < n.first() + n.count(); ++i)
+    if (key(children[i]) == token) return children[i];
   return {};
 }
 
@@ -328,11 +325,8 @@ class PositionedBuilder {
   // searched in place.
   bool is_duplicate(Frame& top, std::string_view k) {
     if (top.children.size() < JsonDocument::kIndexedObject) {
-      for (const std::uint32_t child : top.children) {
-        const JsonDocument::Node& n = doc_.nodes[child];
-        if (n.key_length == k.size() && std::memcmp(doc_.strings.data() + n.key_offset, k.data(), k.size()) == 0)
-          return true;
-      }
+      for (const std::uint32_t child : top.children)
+        if (doc_.key(child) == k) return true;
       return false;
     }
     if (top.keys.empty())

@@ -100,12 +100,12 @@ struct JsonDocument {
   // A member's key ("" for an element or the root).
   std::string_view key(std::uint32_t node) const {
     const Node& n = nodes[node];
-    return std::string_view(strings).substr(n.key_offset, n.key_length);
+    return std::string_view(strings.data() + n.key_offset, n.key_length);  // (the parser checked both)
   }
   // A string's characters (a node of another kind has none).
   std::string_view string(std::uint32_t node) const {
     const Node& n = nodes[node];
-    return n.value_kind() == JsonKind::String ? std::string_view(strings).substr(n.first(), n.count()) : std::string_view();
+    return n.value_kind() == JsonKind::String ? std::string_view(strings.data() + n.first(), n.count()) : std::string_view();
   }
   // The value of a node as nlohmann's JSON (the whole document by default); an object's members in
   // the order written. Null for kNoNode.
